@@ -1,0 +1,22 @@
+# Every dependency comes from a Debian 12 package (scripts/deps.txt); see third_party_notes.md.
+find_package(Threads REQUIRED)
+find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
+find_package(glfw3 CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(GTest CONFIG)
+
+# OpenImageIO's exported interface names /usr/include/opencv4, which Debian does not ship;
+# drop entries that do not exist or CMake stops at generate time.
+find_package(OpenImageIO CONFIG REQUIRED)
+get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+set(_oiio_existing "")
+foreach(_dir IN LISTS _oiio_includes)
+  if(EXISTS "${_dir}")
+    list(APPEND _oiio_existing "${_dir}")
+  endif()
+endforeach()
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
+
+# Spectral data (CIE colour matching functions, illuminants) from Debian's colord-data.
+set(BUBBLE_COLORD_DIR "/usr/share/colord" CACHE PATH "Where colord-data keeps its CGATS files")

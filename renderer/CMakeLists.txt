@@ -1,0 +1,35 @@
+# bubble_core: everything but the app, so tests and the headless path never link the window system.
+add_library(bubble_core STATIC
+  vk/check.cpp
+  vk/context.cpp
+  vk/buffer.cpp
+  vk/image.cpp
+  vk/pipeline.cpp
+  vk/frames.cpp
+  vk/swapchain.cpp
+  render/image_output.cpp
+  render/test_card.cpp
+)
+target_include_directories(bubble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/shaders)
+target_compile_definitions(bubble_core
+  PUBLIC BUBBLE_COLORD_DIR="${BUBBLE_COLORD_DIR}"
+  PRIVATE BUBBLE_BUILD_SHADER_DIR="${BUBBLE_SHADER_OUTPUT_DIR}")
+target_compile_options(bubble_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+target_link_libraries(bubble_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
+                                         OpenImageIO::OpenImageIO Threads::Threads)
+add_dependencies(bubble_core bubble_shaders)
+
+# The command-line parser on its own, so unit tests can use it without the window system.
+add_library(bubble_cli STATIC app/cli.cpp)
+target_include_directories(bubble_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_executable(bubble
+  app/main.cpp
+  app/info.cpp
+  app/bench.cpp
+  app/render.cpp
+  app/view.cpp
+)
+target_compile_definitions(bubble PRIVATE BUBBLE_VERSION="${PROJECT_VERSION}")
+target_compile_options(bubble PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+target_link_libraries(bubble PRIVATE bubble_core bubble_cli glfw)

@@ -1,0 +1,138 @@
+// `bubble bench`: what the device costs, and the figures later subsystems add.
+#include "app/bench.h"
+
+#include "app/commands.h"
+#include "vk/buffer.h"
+#include "vk/check.h"
+#include "vk/frames.h"
+#include "vk/image.h"
+#include "vk/pipeline.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+namespace bubble {
+
+namespace {
+
+const CommandSpec kBenchSpec{"bench",
+                             "[options]",
+                             "Run the benchmarks; each figure is a median over repeated runs after a warm-up.",
+                             {
+                                 {"--json", "", "print a JSON array of {name, value, unit, runs, device}"},
+                                 {"--filter", "PREFIX", "only figures whose name starts with PREFIX"},
+                             },
+                             0};
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+constexpr int kWarmup = 5;
+constexpr int kRuns = 31;
+
+std::vector<BenchFigure> deviceCosts(vk::Context& context) {
+    std::vector<BenchFigure> figures;
+    const VkDevice device = context.device();
+
+    // One empty dispatch between two timestamps: the GPU-side cost of a dispatch.
+    const auto shader = vk::loadShader(device, "vk/empty.comp");
+    const auto layout = vk::makePipelineLayout(context, {}, 0, 0);
+    const auto pipeline = vk::makeComputePipeline(device, layout, shader);
+    vk::GpuTimer timer(context, 2);
+    vk::FrameRing ring(context, 1);
+    const double dispatch_us = medianOf(kWarmup, kRuns, [&] {
+        VkCommandBuffer cmd = ring.begin();
+        timer.reset(cmd);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+        timer.write(cmd, 0);
+        vkCmdDispatch(cmd, 1, 1, 1);
+        timer.write(cmd, 1);
+        ring.submit();
+        ring.waitAll();
+        const auto t = timer.read(2);
+        return timer.milliseconds(t[0], t[1]) * 1000.0;
+    });
+    figures.push_back({"vk.empty_dispatch_us", dispatch_us, "us", kRuns});
+
+    // Submitting an empty command buffer and waiting for its fence, timed on the CPU.
+    const double submit_us = medianOf(kWarmup, kRuns, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        ring.begin();
+        ring.submit();
+        ring.waitAll();
+        return secondsSince(start) * 1e6;
+    });
+    figures.push_back({"vk.submit_wait_us", submit_us, "us", kRuns});
+
+    // Reading back a 1280x720 HDR frame (RGBA16F), the headless path's copy.
+    vk::OffscreenTarget target(context, 1280, 720);
+    context.submitOnce([&](VkCommandBuffer cmd) {
+        const float clear[4] = {0.5f, 0.5f, 0.5f, 1.0f};
+        target.beginRendering(cmd, clear);
+        target.endRendering(cmd);
+    });
+    const double readback_ms = medianOf(2, 11, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        const auto pixels = vk::readbackImage(context, target.color(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+        return secondsSince(start) * 1e3;
+    });
+    figures.push_back({"vk.readback_1280x720_ms", readback_ms, "ms", 11});
+    return figures;
+}
+
+} // namespace
+
+double medianOf(int warmup, int runs, const std::function<double()>& sample) {
+    for (int i = 0; i < warmup; ++i) sample();
+    std::vector<double> values(runs);
+    for (auto& v : values) v = sample();
+    std::sort(values.begin(), values.end());
+    return values.size() % 2 ? values[values.size() / 2]
+                             : 0.5 * (values[values.size() / 2 - 1] + values[values.size() / 2]);
+}
+
+std::vector<BenchGroup> foundationBenchmarks() {
+    return {{{"vk.empty_dispatch_us", "vk.submit_wait_us", "vk.readback_1280x720_ms"}, deviceCosts}};
+}
+
+int runBench(const Arguments& arguments) {
+    const ParsedArgs args = parseArgs(kBenchSpec, arguments);
+    if (args.has("--help")) {
+        std::fputs(helpText(kBenchSpec).c_str(), stdout);
+        return kExitOk;
+    }
+    const std::string prefix = args.getOr("--filter", "");
+    const bool json = args.has("--json");
+    vk::Context context(contextOptions(args));
+
+    std::vector<BenchGroup> groups = foundationBenchmarks();
+    std::vector<BenchFigure> figures;
+    for (const auto& group : groups) {
+        const bool wanted = std::any_of(group.names.begin(), group.names.end(),
+                                        [&](const std::string& n) { return n.rfind(prefix, 0) == 0; });
+        if (!wanted) continue;
+        for (auto& figure : group.run(context))
+            if (figure.name.rfind(prefix, 0) == 0) figures.push_back(figure);
+    }
+    requireNoValidationErrors(context);
+    if (figures.empty()) throw UsageError("--filter: no benchmark figure starts with '" + prefix + "'");
+
+    const std::string device = context.properties().deviceName;
+    if (json) {
+        nlohmann::json out = nlohmann::json::array();
+        for (const auto& f : figures)
+            out.push_back({{"name", f.name}, {"value", f.value}, {"unit", f.unit}, {"runs", f.runs}, {"device", device}});
+        std::printf("%s\n", out.dump(2).c_str());
+    } else {
+        std::printf("device: %s\n%-44s %14s  %-6s %s\n", device.c_str(), "figure", "median", "unit", "runs");
+        for (const auto& f : figures)
+            std::printf("%-44s %14.4g  %-6s %d\n", f.name.c_str(), f.value, f.unit.c_str(), f.runs);
+    }
+    return kExitOk;
+}
+
+} // namespace bubble

@@ -1,0 +1,127 @@
+#include "app/cli.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <sstream>
+
+namespace bubble {
+
+const std::vector<OptionSpec>& globalOptions() {
+    static const std::vector<OptionSpec> options = {
+        {"--device", "NAME|INDEX", "Vulkan device to use (see `bubble info`)"},
+        {"--validate", "", "enable the Vulkan validation layer (also BUBBLE_VALIDATE=1)"},
+        {"--help", "", "show this help"},
+    };
+    return options;
+}
+
+std::optional<std::string> ParsedArgs::get(const std::string& name) const {
+    auto it = values_.find(name);
+    if (it == values_.end()) return std::nullopt;
+    return it->second;
+}
+
+std::string ParsedArgs::getOr(const std::string& name, const std::string& fallback) const {
+    return get(name).value_or(fallback);
+}
+
+double ParsedArgs::number(const std::string& name, double fallback) const {
+    auto text = get(name);
+    if (!text) return fallback;
+    char* end = nullptr;
+    errno = 0;
+    const double value = std::strtod(text->c_str(), &end);
+    if (text->empty() || *end != '\0' || errno == ERANGE)
+        throw UsageError(name + ": expected a number, got '" + *text + "'");
+    return value;
+}
+
+long ParsedArgs::integer(const std::string& name, long fallback, long min, long max) const {
+    auto text = get(name);
+    if (!text) return fallback;
+    char* end = nullptr;
+    errno = 0;
+    const long value = std::strtol(text->c_str(), &end, 10);
+    if (text->empty() || *end != '\0' || errno == ERANGE)
+        throw UsageError(name + ": expected an integer, got '" + *text + "'");
+    if (value < min || value > max)
+        throw UsageError(name + ": " + *text + " is outside [" + std::to_string(min) + ", " +
+                         std::to_string(max) + "]");
+    return value;
+}
+
+ParsedArgs parseArgs(const CommandSpec& spec, const std::vector<std::string>& args) {
+    auto find = [&](const std::string& name) -> const OptionSpec* {
+        for (const auto* list : {&spec.options, &globalOptions()})
+            for (const auto& o : *list)
+                if (o.name == name) return &o;
+        return nullptr;
+    };
+    ParsedArgs parsed;
+    for (size_t i = 0; i < args.size(); ++i) {
+        const std::string& arg = args[i];
+        if (arg.size() > 1 && arg[0] == '-' && !(arg.size() > 1 && (std::isdigit(arg[1]) || arg[1] == '.'))) {
+            std::string name = arg, value;
+            const auto eq = arg.find('=');
+            const bool inline_value = eq != std::string::npos;
+            if (inline_value) {
+                name = arg.substr(0, eq);
+                value = arg.substr(eq + 1);
+            }
+            const OptionSpec* option = find(name);
+            if (!option)
+                throw UsageError("unknown option '" + name + "' for `bubble " + spec.name +
+                                 "` (see `bubble " + spec.name + " --help`)");
+            if (option->value.empty()) {
+                if (inline_value) throw UsageError(name + " takes no value");
+                value = "1";
+            } else if (!inline_value) {
+                if (i + 1 >= args.size()) throw UsageError(name + " needs a value (" + option->value + ")");
+                value = args[++i];
+            }
+            parsed.values_[name] = value;
+        } else {
+            if (parsed.positionals_.size() >= spec.max_positionals)
+                throw UsageError("unexpected argument '" + arg + "' for `bubble " + spec.name + "`");
+            parsed.positionals_.push_back(arg);
+        }
+    }
+    return parsed;
+}
+
+std::string helpText(const CommandSpec& spec) {
+    std::ostringstream out;
+    out << "usage: bubble " << spec.name << (spec.usage.empty() ? "" : " " + spec.usage) << "\n\n"
+        << spec.summary << "\n";
+    auto list = [&](const char* title, const std::vector<OptionSpec>& options) {
+        if (options.empty()) return;
+        out << "\n" << title << ":\n";
+        for (const auto& o : options) {
+            std::string left = "  " + o.name + (o.value.empty() ? "" : " " + o.value);
+            out << left << std::string(left.size() < 30 ? 30 - left.size() : 1, ' ') << o.help << "\n";
+        }
+    };
+    list("options", spec.options);
+    list("global options", globalOptions());
+    return out.str();
+}
+
+void parseSize(const std::string& option, const std::string& text, int& width, int& height) {
+    const auto x = text.find('x');
+    char* end = nullptr;
+    if (x != std::string::npos) {
+        const long w = std::strtol(text.c_str(), &end, 10);
+        if (end == text.c_str() + x) {
+            const long h = std::strtol(text.c_str() + x + 1, &end, 10);
+            if (*end == '\0' && w > 0 && h > 0 && w <= 16384 && h <= 16384) {
+                width = int(w);
+                height = int(h);
+                return;
+            }
+        }
+    }
+    throw UsageError(option + ": expected WIDTHxHEIGHT between 1x1 and 16384x16384, got '" + text + "'");
+}
+
+} // namespace bubble

@@ -1,0 +1,64 @@
+#pragma once
+// The command-line parser shared by every subcommand: option specs, help text, and the
+// errors that map to bubble's exit statuses.
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace bubble {
+
+enum ExitStatus : int {
+    kExitOk = 0,
+    kExitRuntime = 1,  // runtime failure
+    kExitUsage = 2,    // bad usage or bad input
+    kExitNoDevice = 3, // no suitable Vulkan device
+};
+
+// Bad usage or bad input: exit status 2, message for people.
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct OptionSpec {
+    std::string name;      // "--size"
+    std::string value;     // "WxH"; empty for a flag
+    std::string help;
+};
+
+struct CommandSpec {
+    std::string name;                 // "render"
+    std::string usage;                // "[SCENE] [options]"
+    std::string summary;              // one line
+    std::vector<OptionSpec> options;  // besides the global ones
+    size_t max_positionals = 0;
+};
+
+// Options every subcommand takes.
+const std::vector<OptionSpec>& globalOptions();
+
+class ParsedArgs {
+public:
+    bool has(const std::string& name) const { return values_.count(name) != 0; }
+    std::optional<std::string> get(const std::string& name) const;
+    std::string getOr(const std::string& name, const std::string& fallback) const;
+    double number(const std::string& name, double fallback) const;
+    long integer(const std::string& name, long fallback, long min, long max) const;
+    const std::vector<std::string>& positionals() const { return positionals_; }
+
+private:
+    friend ParsedArgs parseArgs(const CommandSpec&, const std::vector<std::string>&);
+    std::map<std::string, std::string> values_;
+    std::vector<std::string> positionals_;
+};
+
+// Throws UsageError for unknown options, missing values and extra positionals.
+ParsedArgs parseArgs(const CommandSpec& spec, const std::vector<std::string>& args);
+std::string helpText(const CommandSpec& spec);
+
+// Parses "WxH" into positive integers.
+void parseSize(const std::string& option, const std::string& text, int& width, int& height);
+
+} // namespace bubble

@@ -1,0 +1,27 @@
+#pragma once
+// The subcommands of `bubble`; each takes the arguments after its name and returns an exit status.
+#include "app/cli.h"
+#include "vk/context.h"
+
+#include <string>
+#include <vector>
+
+namespace bubble {
+
+using Arguments = std::vector<std::string>;
+
+int runInfo(const Arguments& args);
+int runBench(const Arguments& args);
+int runView(const Arguments& args);
+int runRender(const Arguments& args);
+
+// True when a window system is reachable (DISPLAY or WAYLAND_DISPLAY set).
+bool displayAvailable();
+
+// The Vulkan options every subcommand shares (--device, --validate).
+vk::ContextOptions contextOptions(const ParsedArgs& args);
+
+// Fails a headless run or benchmark that produced validation errors.
+void requireNoValidationErrors(const vk::Context& context);
+
+} // namespace bubble

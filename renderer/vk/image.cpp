@@ -1,0 +1,228 @@
+#include "vk/image.h"
+
+#include "vk/buffer.h"
+#include "vk/check.h"
+#include "vk/context.h"
+
+#include <Imath/half.h>
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace bubble::vk {
+
+bool isDepthFormat(VkFormat format) {
+    return format == VK_FORMAT_D32_SFLOAT || format == VK_FORMAT_D16_UNORM ||
+           format == VK_FORMAT_D24_UNORM_S8_UINT || format == VK_FORMAT_D32_SFLOAT_S8_UINT;
+}
+
+uint32_t bytesPerPixel(VkFormat format) {
+    switch (format) {
+    case VK_FORMAT_R8_UNORM:
+        return 1;
+    case VK_FORMAT_R16_SFLOAT:
+        return 2;
+    case VK_FORMAT_R8G8B8A8_UNORM:
+    case VK_FORMAT_R8G8B8A8_SRGB:
+    case VK_FORMAT_B8G8R8A8_UNORM:
+    case VK_FORMAT_B8G8R8A8_SRGB:
+    case VK_FORMAT_R32_SFLOAT:
+    case VK_FORMAT_D32_SFLOAT:
+    case VK_FORMAT_R16G16_SFLOAT:
+        return 4;
+    case VK_FORMAT_R16G16B16A16_SFLOAT:
+    case VK_FORMAT_R32G32_SFLOAT:
+        return 8;
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+        return 16;
+    default:
+        throw std::runtime_error("bytesPerPixel: unsupported format " + std::to_string(format));
+    }
+}
+
+VkImageAspectFlags Image::aspect() const {
+    return isDepthFormat(desc_.format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+}
+
+Image::Image(Context& context, const ImageDesc& desc) : desc_(desc) {
+    const VkDevice device = context.device();
+    VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    info.flags = desc.flags;
+    info.imageType = VK_IMAGE_TYPE_2D;
+    info.format = desc.format;
+    info.extent = {desc.width, desc.height, 1};
+    info.mipLevels = desc.mip_levels;
+    info.arrayLayers = desc.layers;
+    info.samples = VK_SAMPLE_COUNT_1_BIT;
+    info.tiling = VK_IMAGE_TILING_OPTIMAL;
+    info.usage = desc.usage;
+    info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    VkImage raw;
+    VK_CHECK(vkCreateImage(device, &info, nullptr, &raw));
+    image_ = RawImage(device, raw);
+
+    VkMemoryRequirements requirements;
+    vkGetImageMemoryRequirements(device, raw, &requirements);
+    VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    alloc.allocationSize = requirements.size;
+    alloc.memoryTypeIndex = context.findMemoryType(requirements.memoryTypeBits, 0,
+                                                   VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    VkDeviceMemory memory;
+    VK_CHECK(vkAllocateMemory(device, &alloc, nullptr, &memory));
+    memory_ = Memory(device, memory);
+    VK_CHECK(vkBindImageMemory(device, raw, memory, 0));
+
+    VkImageViewCreateInfo view_info{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    view_info.image = raw;
+    view_info.viewType = desc.view_type;
+    view_info.format = desc.format;
+    view_info.subresourceRange = {aspect(), 0, desc.mip_levels, 0, desc.layers};
+    VkImageView view;
+    VK_CHECK(vkCreateImageView(device, &view_info, nullptr, &view));
+    view_ = ImageView(device, view);
+}
+
+void transition(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
+                VkImageLayout to, uint32_t mip_levels, uint32_t layers) {
+    VkImageMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    barrier.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    barrier.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
+    barrier.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    barrier.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+    barrier.oldLayout = from;
+    barrier.newLayout = to;
+    barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    barrier.image = image;
+    barrier.subresourceRange = {aspect, 0, mip_levels, 0, layers};
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.imageMemoryBarrierCount = 1;
+    dep.pImageMemoryBarriers = &barrier;
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+void transition(VkCommandBuffer cmd, const Image& image, VkImageLayout from, VkImageLayout to) {
+    transition(cmd, image.get(), image.aspect(), from, to, image.desc().mip_levels,
+               image.desc().layers);
+}
+
+void uploadImage(Context& context, const Image& image, const void* pixels, VkDeviceSize bytes) {
+    const auto& d = image.desc();
+    const VkDeviceSize expected = VkDeviceSize(d.width) * d.height * d.layers * bytesPerPixel(d.format);
+    if (bytes != expected) throw std::runtime_error("uploadImage: size does not match the image");
+    Buffer staging(context, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
+    std::memcpy(staging.mapped(), pixels, bytes);
+    context.submitOnce([&](VkCommandBuffer cmd) {
+        transition(cmd, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {image.aspect(), 0, 0, d.layers};
+        region.imageExtent = {d.width, d.height, 1};
+        vkCmdCopyBufferToImage(cmd, staging, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+        transition(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    });
+}
+
+std::vector<unsigned char> readbackImage(Context& context, const Image& image, VkImageLayout layout) {
+    const auto& d = image.desc();
+    const VkDeviceSize bytes = VkDeviceSize(d.width) * d.height * bytesPerPixel(d.format);
+    Buffer staging(context, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
+    context.submitOnce([&](VkCommandBuffer cmd) {
+        if (layout != VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL)
+            transition(cmd, image, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {image.aspect(), 0, 0, 1};
+        region.imageExtent = {d.width, d.height, 1};
+        vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging, 1, &region);
+        if (layout != VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL)
+            transition(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, layout);
+    });
+    std::vector<unsigned char> out(bytes);
+    std::memcpy(out.data(), staging.mapped(), bytes);
+    return out;
+}
+
+OffscreenTarget::OffscreenTarget(Context& context, uint32_t width, uint32_t height,
+                                 VkFormat color_format, VkFormat depth_format) {
+    ImageDesc color{width, height};
+    color.format = color_format;
+    color.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+                  VK_IMAGE_USAGE_SAMPLED_BIT;
+    color_ = Image(context, color);
+    ImageDesc depth{width, height};
+    depth.format = depth_format;
+    depth.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+    depth_ = Image(context, depth);
+}
+
+void OffscreenTarget::beginRendering(VkCommandBuffer cmd, const float clear_color[4]) {
+    transition(cmd, color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    transition(cmd, depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color.imageView = color_.view();
+    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    std::memcpy(color.clearValue.color.float32, clear_color, 4 * sizeof(float));
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = depth_.view();
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    info.renderArea = {{0, 0}, {width(), height()}};
+    info.layerCount = 1;
+    info.colorAttachmentCount = 1;
+    info.pColorAttachments = &color;
+    info.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &info);
+    VkViewport viewport{0, 0, float(width()), float(height()), 0, 1};
+    VkRect2D scissor{{0, 0}, {width(), height()}};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+
+void OffscreenTarget::endRendering(VkCommandBuffer cmd) {
+    vkCmdEndRendering(cmd);
+    transition(cmd, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+}
+
+namespace {
+float srgbToLinear(float c) {
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+} // namespace
+
+std::vector<float> OffscreenTarget::readbackRgba(Context& context) const {
+    const auto bytes = readbackImage(context, color_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    const size_t pixels = size_t(width()) * height();
+    std::vector<float> rgba(pixels * 4);
+    switch (color_.desc().format) {
+    case VK_FORMAT_R16G16B16A16_SFLOAT: {
+        const auto* h = reinterpret_cast<const Imath::half*>(bytes.data());
+        for (size_t i = 0; i < rgba.size(); ++i) rgba[i] = float(h[i]);
+        break;
+    }
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+        std::memcpy(rgba.data(), bytes.data(), bytes.size());
+        break;
+    case VK_FORMAT_R8G8B8A8_UNORM:
+    case VK_FORMAT_R8G8B8A8_SRGB: {
+        const bool srgb = color_.desc().format == VK_FORMAT_R8G8B8A8_SRGB;
+        for (size_t i = 0; i < rgba.size(); ++i) {
+            const float v = bytes[i] / 255.0f;
+            rgba[i] = (srgb && i % 4 != 3) ? srgbToLinear(v) : v;
+        }
+        break;
+    }
+    default:
+        throw std::runtime_error("readbackRgba: unsupported colour format");
+    }
+    return rgba;
+}
+
+} // namespace bubble::vk

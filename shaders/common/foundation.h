@@ -1,0 +1,30 @@
+// Layouts shared by the foundation's kernels and draws and their C++ callers.
+#ifndef BUBBLE_COMMON_FOUNDATION_H
+#define BUBBLE_COMMON_FOUNDATION_H
+#include "gpu_types.h"
+
+#define BUBBLE_SAXPY_WORKGROUP 64
+
+BUBBLE_GPU_BEGIN
+
+// test/saxpy.comp: out[i] = a * x[i] + y[i]
+struct SaxpyPush {
+    float a;
+    uint count;
+};
+
+// test/solid.vert + frag: positions from a vertex buffer, one colour
+struct SolidPush {
+    vec4 color;
+};
+
+// render/test_card: a background gradient and a turning RGB triangle
+struct TestCardPush {
+    vec4 sky_top;
+    vec4 sky_bottom;
+    float angle;  // radians
+    float aspect; // width / height
+};
+
+BUBBLE_GPU_END
+#endif

@@ -1,0 +1,18 @@
+// Included by C++ and GLSL: the types push-constant and buffer structs are written in.
+// Push-constant blocks use std430 layout: put vec4s first, then scalars.
+#ifndef BUBBLE_COMMON_GPU_TYPES_H
+#define BUBBLE_COMMON_GPU_TYPES_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+#define BUBBLE_GPU_BEGIN namespace bubble::gpu { using uint = uint32_t; using glm::vec2; using glm::vec4; using glm::mat4; using glm::uvec4;
+#define BUBBLE_GPU_END }
+#define BUBBLE_CONST constexpr
+#else
+#define BUBBLE_GPU_BEGIN
+#define BUBBLE_GPU_END
+#define BUBBLE_CONST const
+#endif
+
+#endif

@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+# Every test runs with the validation layer on; a GPU test fails on any validation error.
+set(BUBBLE_TEST_ENV "BUBBLE_VALIDATE=1" "BUBBLE_SHADER_DIR=${BUBBLE_SHADER_OUTPUT_DIR}")
+
+add_executable(bubble_unit_tests
+  unit/cli_test.cpp
+  unit/image_output_test.cpp
+)
+target_include_directories(bubble_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bubble_unit_tests PRIVATE bubble_core bubble_cli GTest::gtest_main)
+gtest_discover_tests(bubble_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" LABELS cpu)
+
+add_executable(bubble_gpu_tests
+  gpu/vk_core_test.cpp
+)
+target_include_directories(bubble_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bubble_gpu_tests PRIVATE bubble_core GTest::gtest_main)
+gtest_discover_tests(bubble_gpu_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" LABELS gpu)
+
+# The real binary on good and bad input.
+add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:bubble>)
+# The viewer in a real X window (Xvfb), its presented frames checked in a screenshot.
+add_test(NAME window.xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh $<TARGET_FILE:bubble>)
+set_tests_properties(cli.end_to_end window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)

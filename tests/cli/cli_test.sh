@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# End-to-end checks of the real `bubble` binary: exit statuses, messages, and output files.
+set -u
+BUBBLE=${1:?usage: cli_test.sh PATH_TO_BUBBLE}
+SCRATCH=$(mktemp -d)
+trap 'rm -rf "$SCRATCH"' EXIT
+passed=0
+failed=0
+
+# expect STATUS PATTERN -- COMMAND...: the command exits with STATUS and its output matches PATTERN.
+expect() {
+    local status=$1 pattern=$2
+    shift 3
+    local output rc
+    output=$("$@" 2>&1)
+    rc=$?
+    if [[ $rc -eq $status ]] && grep -qE -- "$pattern" <<<"$output"; then
+        passed=$((passed + 1))
+    else
+        failed=$((failed + 1))
+        echo "FAIL: $* -> exit $rc (want $status), output:"
+        sed 's/^/    /' <<<"$output" | head -20
+        echo "    (wanted /$pattern/)"
+    fi
+}
+
+check() { # check DESCRIPTION COMMAND...: the command succeeds
+    local what=$1
+    shift
+    if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what"; fi
+}
+
+expect 0 "usage: bubble" -- "$BUBBLE" --help
+expect 0 "^bubble [0-9]+\.[0-9]+\.[0-9]+" -- "$BUBBLE" --version
+expect 0 "usage: bubble render" -- "$BUBBLE" render --help
+expect 0 "device: .*" -- "$BUBBLE" info
+expect 0 "limits:" -- "$BUBBLE" info --validate
+expect 2 "bubble: error: unknown command 'frobnicate'" -- "$BUBBLE" frobnicate
+expect 2 "bubble: error: unknown option '--bogus'" -- "$BUBBLE" render --bogus
+expect 2 "bubble: error: --size: expected WIDTHxHEIGHT" -- "$BUBBLE" render --size 12by4
+expect 2 "bubble: error: --frames: .* is outside" -- "$BUBBLE" render --frames 0
+expect 2 "bubble: error: --frames: expected an integer" -- "$BUBBLE" render --frames two
+expect 2 "bubble: error: --out: .* has no %d" -- "$BUBBLE" render --frames 2 --out "$SCRATCH/one.png"
+expect 2 "bubble: error: --out: .* one %d" -- "$BUBBLE" render --out "$SCRATCH/f_%s.png"
+expect 2 "bubble: error: --filter: no benchmark figure" -- "$BUBBLE" bench --filter nothing.here
+expect 3 "bubble: error: no Vulkan device matches --device 'NoSuchGPU'; found:" -- "$BUBBLE" info --device NoSuchGPU
+expect 3 "bubble: error: no Vulkan device matches --device '7'" -- "$BUBBLE" info --device 7
+
+# Headless render: files appear, named by the pattern, and nothing else is left in the folder.
+expect 0 "wrote 3 frame" -- "$BUBBLE" render --validate --frames 3 --size 96x64 --out "$SCRATCH/r/f_%02d.png"
+check "three frames written" test -s "$SCRATCH/r/f_00.png" -a -s "$SCRATCH/r/f_01.png" -a -s "$SCRATCH/r/f_02.png"
+check "no temporary files left" test "$(ls -A "$SCRATCH/r" | wc -l)" -eq 3
+expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 32x16 --out "$SCRATCH/hdr.exr"
+check "exr is half float" bash -c "oiiotool --info -v '$SCRATCH/hdr.exr' | grep -q half"
+expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 32x16 --png-bits 16 --out "$SCRATCH/deep.png"
+check "png is 16 bit" bash -c "oiiotool --info -v '$SCRATCH/deep.png' | grep -q uint16"
+# An unwritable target is a runtime failure with the file named, and leaves no file.
+mkdir -p "$SCRATCH/ro" && chmod 500 "$SCRATCH/ro"
+if [[ $(id -u) -ne 0 ]]; then
+    expect 1 "bubble: error: .*ro/x.png" -- "$BUBBLE" render --size 8x8 --out "$SCRATCH/ro/x.png"
+fi
+expect 1 "bubble: error: .*unsupported image type '.bmp'" -- "$BUBBLE" render --size 8x8 --out "$SCRATCH/x.bmp"
+check "no .bmp left" test ! -e "$SCRATCH/x.bmp"
+# With no display and no command: a headless render into out/ (run in the scratch folder).
+expect 0 "no display found; rendering headless into out/" -- env -u DISPLAY -u WAYLAND_DISPLAY \
+    bash -c "cd '$SCRATCH' && '$BUBBLE' --size 64x48"
+check "default render landed in out/" test -s "$SCRATCH/out/frame_0000.png"
+expect 0 "vk.empty_dispatch_us" -- "$BUBBLE" bench --json --filter vk.empty
+
+echo "$passed passed, $failed failed"
+[[ $failed -eq 0 ]]
