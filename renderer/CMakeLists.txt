@@ -7,9 +7,16 @@ add_library(bubble_core STATIC
   vk/pipeline.cpp
   vk/frames.cpp
   vk/swapchain.cpp
+  film/thin_film.cpp
+  film/spectrum.cpp
+  film/colorimetry.cpp
+  film/film_lut.cpp
   render/image_output.cpp
+  render/film_plot.cpp
   render/test_card.cpp
 )
+# The table bake's inner loops are written to vectorise.
+set_source_files_properties(film/film_lut.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")
 target_include_directories(bubble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/shaders)
 target_compile_definitions(bubble_core
   PUBLIC BUBBLE_COLORD_DIR="${BUBBLE_COLORD_DIR}"
@@ -29,6 +36,7 @@ add_executable(bubble
   app/bench.cpp
   app/render.cpp
   app/view.cpp
+  app/film.cpp
 )
 target_compile_definitions(bubble PRIVATE BUBBLE_VERSION="${PROJECT_VERSION}")
 target_compile_options(bubble PRIVATE -Wall -Wextra -Wno-missing-field-initializers)

@@ -14,6 +14,7 @@ int runInfo(const Arguments& args);
 int runBench(const Arguments& args);
 int runView(const Arguments& args);
 int runRender(const Arguments& args);
+int runFilm(const Arguments& args);
 
 // True when a window system is reachable (DISPLAY or WAYLAND_DISPLAY set).
 bool displayAvailable();

@@ -24,6 +24,7 @@ struct Subcommand {
 const Subcommand kSubcommands[] = {
     {"view", "interactive viewer in a window (default when a display is present)", runView},
     {"render", "render frames headless into image files", runRender},
+    {"film", "thin-film reflectance, colours and lookup tables (reflectance, rgb, lut)", runFilm},
     {"info", "Vulkan device, driver, limits and library versions", runInfo},
     {"bench", "benchmarks: medians after warm-up, as a table or JSON", runBench},
 };

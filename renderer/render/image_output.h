@@ -2,6 +2,7 @@
 // Writing frames: PNG (8 or 16 bit, sRGB-encoded) or EXR (half float, linear), chosen by the
 // file extension, written to a temporary file and renamed so no half-written file is left.
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bubble {
@@ -14,6 +15,11 @@ struct ImageWriteOptions {
 // Throws std::runtime_error naming the file on failure.
 void writeImage(const std::string& path, int width, int height, const std::vector<float>& rgba,
                 const ImageWriteOptions& options = {});
+
+// Writes `channels` named float channels (e.g. "highlight.R") to an EXR as half floats, with
+// string metadata; same atomic write as writeImage.
+void writeExrChannels(const std::string& path, int width, int height, const std::vector<std::string>& channels,
+                      const std::vector<float>& pixels, const std::vector<std::pair<std::string, std::string>>& metadata);
 
 // The sRGB transfer function (IEC 61966-2-1) on one linear channel value.
 float linearToSrgb(float linear);
