@@ -13,6 +13,7 @@ add_library(bubble_core STATIC
   film/film_lut.cpp
   render/image_output.cpp
   render/film_plot.cpp
+  render/film_textures.cpp
   render/test_card.cpp
 )
 # The table bake's inner loops are written to vectorise.

@@ -6,6 +6,7 @@ set(BUBBLE_TEST_ENV "BUBBLE_VALIDATE=1" "BUBBLE_SHADER_DIR=${BUBBLE_SHADER_OUTPU
 add_executable(bubble_unit_tests
   unit/cli_test.cpp
   unit/image_output_test.cpp
+  unit/film_test.cpp
 )
 target_include_directories(bubble_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_unit_tests PRIVATE bubble_core bubble_cli GTest::gtest_main)
@@ -13,6 +14,7 @@ gtest_discover_tests(bubble_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRO
 
 add_executable(bubble_gpu_tests
   gpu/vk_core_test.cpp
+  gpu/film_lut_gpu_test.cpp
 )
 target_include_directories(bubble_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_gpu_tests PRIVATE bubble_core GTest::gtest_main)

@@ -2,6 +2,7 @@
 #include "app/bench.h"
 
 #include "app/commands.h"
+#include "film/film_lut.h"
 #include "vk/buffer.h"
 #include "vk/check.h"
 #include "vk/frames.h"
@@ -84,6 +85,16 @@ std::vector<BenchFigure> deviceCosts(vk::Context& context) {
     return figures;
 }
 
+std::vector<BenchFigure> filmTables(vk::Context&) {
+    const Colorimetry colorimetry("D65");
+    const double bake_ms = medianOf(2, 11, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        const FilmLuts luts = bakeFilmLuts(colorimetry);
+        return secondsSince(start) * 1e3;
+    });
+    return {{"film.lut_bake_ms", bake_ms, "ms", 11}};
+}
+
 } // namespace
 
 double medianOf(int warmup, int runs, const std::function<double()>& sample) {
@@ -95,8 +106,9 @@ double medianOf(int warmup, int runs, const std::function<double()>& sample) {
                              : 0.5 * (values[values.size() / 2 - 1] + values[values.size() / 2]);
 }
 
-std::vector<BenchGroup> foundationBenchmarks() {
-    return {{{"vk.empty_dispatch_us", "vk.submit_wait_us", "vk.readback_1280x720_ms"}, deviceCosts}};
+std::vector<BenchGroup> allBenchmarks() {
+    return {{{"vk.empty_dispatch_us", "vk.submit_wait_us", "vk.readback_1280x720_ms"}, deviceCosts},
+            {{"film.lut_bake_ms"}, filmTables}};
 }
 
 int runBench(const Arguments& arguments) {
@@ -109,7 +121,7 @@ int runBench(const Arguments& arguments) {
     const bool json = args.has("--json");
     vk::Context context(contextOptions(args));
 
-    std::vector<BenchGroup> groups = foundationBenchmarks();
+    std::vector<BenchGroup> groups = allBenchmarks();
     std::vector<BenchFigure> figures;
     for (const auto& group : groups) {
         const bool wanted = std::any_of(group.names.begin(), group.names.end(),

@@ -26,6 +26,6 @@ struct BenchGroup {
     std::function<std::vector<BenchFigure>(vk::Context&)> run;
 };
 
-std::vector<BenchGroup> foundationBenchmarks();
+std::vector<BenchGroup> allBenchmarks();
 
 } // namespace bubble

@@ -25,6 +25,12 @@ bool parseDouble(const std::string& text, double& value) {
     return *end == '\0' && errno != ERANGE && std::isfinite(value);
 }
 
+std::string trim(const std::string& s) {
+    const auto b = s.find_first_not_of(" \t\r\"");
+    const auto e = s.find_last_not_of(" \t\r\"");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
 std::string upper(std::string s) {
     std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::toupper(c); });
     return s;
@@ -83,6 +89,14 @@ SampledSpectra readCgats(const std::string& path) {
         keywords[first] = rest;
     }
     if (out.sets.empty() || bands < 2) throw SpectralDataError(path + ": no spectral data found");
+    // The header's SPECTRAL_START_NM / SPECTRAL_END_NM are authoritative: some colord files name
+    // their fields in other units (CIE-A.sp says SPEC_300000 for 300 nm).
+    double start = 0, end = 0;
+    if (keywords.count("SPECTRAL_START_NM") && keywords.count("SPECTRAL_END_NM") &&
+        parseDouble(trim(keywords["SPECTRAL_START_NM"]), start) && parseDouble(trim(keywords["SPECTRAL_END_NM"]), end)) {
+        if (!(end > start)) throw SpectralDataError(path + ": SPECTRAL_END_NM is not above SPECTRAL_START_NM");
+        for (size_t i = 0; i < bands; ++i) out.wavelengths_nm[i] = start + (end - start) * double(i) / double(bands - 1);
+    }
     for (size_t i = 1; i < bands; ++i)
         if (!(out.wavelengths_nm[i] > out.wavelengths_nm[i - 1]))
             throw SpectralDataError(path + ": wavelengths are not increasing");

@@ -6,6 +6,7 @@
 
 #include <Imath/half.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -108,21 +109,39 @@ void transition(VkCommandBuffer cmd, const Image& image, VkImageLayout from, VkI
                image.desc().layers);
 }
 
-void uploadImage(Context& context, const Image& image, const void* pixels, VkDeviceSize bytes) {
+void uploadImageLevels(Context& context, const Image& image, const std::vector<std::vector<unsigned char>>& levels) {
     const auto& d = image.desc();
-    const VkDeviceSize expected = VkDeviceSize(d.width) * d.height * d.layers * bytesPerPixel(d.format);
-    if (bytes != expected) throw std::runtime_error("uploadImage: size does not match the image");
-    Buffer staging(context, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
-    std::memcpy(staging.mapped(), pixels, bytes);
+    if (levels.size() != d.mip_levels) throw std::runtime_error("uploadImageLevels: wrong number of mip levels");
+    VkDeviceSize total = 0;
+    std::vector<VkBufferImageCopy> regions;
+    for (uint32_t level = 0; level < d.mip_levels; ++level) {
+        const uint32_t w = std::max(1u, d.width >> level), h = std::max(1u, d.height >> level);
+        const VkDeviceSize bytes = VkDeviceSize(w) * h * d.layers * bytesPerPixel(d.format);
+        if (levels[level].size() != bytes)
+            throw std::runtime_error("uploadImageLevels: level " + std::to_string(level) + " has the wrong size");
+        VkBufferImageCopy region{};
+        region.bufferOffset = total;
+        region.imageSubresource = {image.aspect(), level, 0, d.layers};
+        region.imageExtent = {w, h, 1};
+        regions.push_back(region);
+        total += (bytes + 15) & ~VkDeviceSize(15); // keep every level's offset aligned
+    }
+    Buffer staging(context, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
+    for (uint32_t level = 0; level < d.mip_levels; ++level)
+        std::memcpy(static_cast<char*>(staging.mapped()) + regions[level].bufferOffset, levels[level].data(),
+                    levels[level].size());
     context.submitOnce([&](VkCommandBuffer cmd) {
         transition(cmd, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
-        VkBufferImageCopy region{};
-        region.imageSubresource = {image.aspect(), 0, 0, d.layers};
-        region.imageExtent = {d.width, d.height, 1};
-        vkCmdCopyBufferToImage(cmd, staging, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-        transition(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        vkCmdCopyBufferToImage(cmd, staging, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(regions.size()),
+                               regions.data());
+        transition(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     });
+}
+
+void uploadImage(Context& context, const Image& image, const void* pixels, VkDeviceSize bytes) {
+    if (image.desc().mip_levels != 1) throw std::runtime_error("uploadImage: use uploadImageLevels for mipmapped images");
+    const auto* p = static_cast<const unsigned char*>(pixels);
+    uploadImageLevels(context, image, {std::vector<unsigned char>(p, p + bytes)});
 }
 
 std::vector<unsigned char> readbackImage(Context& context, const Image& image, VkImageLayout layout) {

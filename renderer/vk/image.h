@@ -50,6 +50,8 @@ void transition(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, V
 // Uploads mip 0 of every layer (tightly packed, layer after layer) and leaves the image in
 // SHADER_READ_ONLY_OPTIMAL. The image needs TRANSFER_DST usage.
 void uploadImage(Context& context, const Image& image, const void* pixels, VkDeviceSize bytes);
+// The same for every mip level: levels[k] holds level k (all layers, tightly packed).
+void uploadImageLevels(Context& context, const Image& image, const std::vector<std::vector<unsigned char>>& levels);
 
 // Reads mip 0, layer 0 back as tightly packed pixels; the image must be in `layout`
 // and is left there. The image needs TRANSFER_SRC usage.

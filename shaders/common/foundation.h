@@ -26,5 +26,11 @@ struct TestCardPush {
     float aspect; // width / height
 };
 
+// test/sample_film_lut.comp: samples both film tables at (thickness, cos theta, lod) queries
+struct SampleFilmLutPush {
+    vec4 lut_info; // as gpu::filmLutUv takes
+    uint count;
+};
+
 BUBBLE_GPU_END
 #endif

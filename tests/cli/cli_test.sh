@@ -67,5 +67,40 @@ expect 0 "no display found; rendering headless into out/" -- env -u DISPLAY -u W
 check "default render landed in out/" test -s "$SCRATCH/out/frame_0000.png"
 expect 0 "vk.empty_dispatch_us" -- "$BUBBLE" bench --json --filter vk.empty
 
+# bubble film: CSV shape and values.
+csv=$("$BUBBLE" film reflectance --thickness-nm 0,103.383458646617,250 --cos-theta 1,0.5 --wavelength-nm 550,600,650 2>&1)
+check "reflectance header" test "$(head -1 <<<"$csv")" = "thickness_nm,cos_theta,wavelength_nm,R"
+check "reflectance rows: 3 x 2 x 3" test "$(tail -n +2 <<<"$csv" | wc -l)" -eq 18
+check "reflectance order: thickness, cos, wavelength" test "$(sed -n 2,4p <<<"$csv" | cut -d, -f1-3 | tr '\n' ' ')" = "0,1,550 0,1,600 0,1,650 "
+check "black film reflects nothing" test "$(sed -n 2p <<<"$csv" | cut -d, -f4)" = "0"
+# 550 / (4 * 1.33) nm at normal incidence: the quarter-wave maximum 4r^2/(1+r^2)^2 = 0.0771126 (r = -0.33/2.33)
+check "quarter-wave maximum" awk -F, 'NR==8 { exit !($3 == 550 && $4 > 0.0771125 && $4 < 0.0771127) }' <<<"$csv"
+rgb=$("$BUBBLE" film rgb --thickness-nm 0:1000:250 --cos-theta 1,0.5 --illuminant A 2>&1)
+check "rgb header" test "$(head -1 <<<"$rgb")" = "thickness_nm,cos_theta,r,g,b"
+check "rgb rows: 5 x 2" test "$(tail -n +2 <<<"$rgb" | wc -l)" -eq 10
+check "rgb keeps out-of-gamut values negative" bash -c "grep -q ',-' <<<'$("$BUBBLE" film rgb --thickness-nm 250 --cos-theta 1)'"
+expect 0 "wrote .*lut.png" -- "$BUBBLE" film lut --out "$SCRATCH/lut.exr" --plot "$SCRATCH/lut.png" --thickness-samples 256 --angle-samples 16
+check "lut exr has both tables" bash -c "oiiotool --info -v '$SCRATCH/lut.exr' | grep -q 'environment.B' && oiiotool --info -v '$SCRATCH/lut.exr' | grep -q '256 x   16'"
+check "lut plot written" test -s "$SCRATCH/lut.png"
+# bubble film: bad input names the argument, exit status 2.
+expect 2 "--thickness-nm: -5 is outside" -- "$BUBBLE" film reflectance --thickness-nm -5 --cos-theta 1 --wavelength-nm 500
+expect 2 "--cos-theta: 1.5 is outside \[0, 1\]" -- "$BUBBLE" film reflectance --thickness-nm 5 --cos-theta 1.5 --wavelength-nm 500
+expect 2 "--cos-theta: -0.1 is outside" -- "$BUBBLE" film rgb --thickness-nm 5 --cos-theta -0.1
+expect 2 "--wavelength-nm: 900 is outside" -- "$BUBBLE" film reflectance --thickness-nm 5 --cos-theta 1 --wavelength-nm 900
+expect 2 "--illuminant: unknown illuminant 'D66'.*D65" -- "$BUBBLE" film rgb --thickness-nm 5 --cos-theta 1 --illuminant D66
+printf '380 1\n500 lots\n780 1\n' >"$SCRATCH/bad.spd"
+expect 2 "--illuminant: .*bad.spd:2: power 'lots' is not a number" -- "$BUBBLE" film rgb --thickness-nm 5 --cos-theta 1 --illuminant "$SCRATCH/bad.spd"
+printf '380 1\n780 2\n' >"$SCRATCH/good.spd"
+expect 0 "thickness_nm,cos_theta,r,g,b" -- "$BUBBLE" film rgb --thickness-nm 5 --cos-theta 1 --illuminant "$SCRATCH/good.spd"
+expect 2 "--thickness-nm: empty item in list '1,,2'" -- "$BUBBLE" film rgb --thickness-nm 1,,2 --cos-theta 1
+expect 2 "--cos-theta: 'abc' is not a number" -- "$BUBBLE" film rgb --thickness-nm 1 --cos-theta abc
+expect 2 "--thickness-nm: '1:2' is not START:STOP:STEP" -- "$BUBBLE" film rgb --thickness-nm 1:2 --cos-theta 1
+expect 2 "--thickness-nm: step must be positive" -- "$BUBBLE" film rgb --thickness-nm 1:2:0 --cos-theta 1
+expect 2 "--wavelength-nm is required" -- "$BUBBLE" film reflectance --thickness-nm 1 --cos-theta 1
+expect 2 "--ior: 0.5 is outside" -- "$BUBBLE" film reflectance --thickness-nm 1 --cos-theta 1 --wavelength-nm 500 --ior 0.5
+expect 2 "--out: .* must end in .exr" -- "$BUBBLE" film lut --out "$SCRATCH/lut.png"
+expect 2 "unknown film command 'colour'" -- "$BUBBLE" film colour
+expect 0 "film.lut_bake_ms" -- "$BUBBLE" bench --json --filter film.
+
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]
