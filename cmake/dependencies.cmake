@@ -18,5 +18,19 @@ foreach(_dir IN LISTS _oiio_includes)
 endforeach()
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
 
+find_package(TinyGLTF CONFIG REQUIRED)
+
+# OpenSubdiv's exported targets name static libraries Debian does not ship: declare our own.
+find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/version.h REQUIRED)
+find_library(OPENSUBDIV_CPU_LIBRARY osdCPU REQUIRED)
+find_library(OPENSUBDIV_GPU_LIBRARY osdGPU REQUIRED)
+add_library(OpenSubdiv::osdCPU SHARED IMPORTED)
+set_target_properties(OpenSubdiv::osdCPU PROPERTIES IMPORTED_LOCATION ${OPENSUBDIV_CPU_LIBRARY}
+                      INTERFACE_INCLUDE_DIRECTORIES ${OPENSUBDIV_INCLUDE_DIR})
+add_library(OpenSubdiv::osdGPU SHARED IMPORTED)
+set_target_properties(OpenSubdiv::osdGPU PROPERTIES IMPORTED_LOCATION ${OPENSUBDIV_GPU_LIBRARY}
+                      INTERFACE_INCLUDE_DIRECTORIES ${OPENSUBDIV_INCLUDE_DIR}
+                      INTERFACE_LINK_LIBRARIES OpenSubdiv::osdCPU)
+
 # Spectral data (CIE colour matching functions, illuminants) from Debian's colord-data.
 set(BUBBLE_COLORD_DIR "/usr/share/colord" CACHE PATH "Where colord-data keeps its CGATS files")

@@ -1,6 +1,9 @@
 # GLSL sources are named name.stage.glsl and compile to ${CMAKE_BINARY_DIR}/shaders/<path>/name.stage.spv.
 # glslangValidator writes a depfile, so editing an included header rebuilds its includers.
 set(BUBBLE_SHADER_OUTPUT_DIR ${CMAKE_BINARY_DIR}/shaders)
+set(BUBBLE_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+
+
 
 function(bubble_compile_shaders target)
   set(outputs "")
@@ -15,9 +18,10 @@ function(bubble_compile_shaders target)
       OUTPUT ${out}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
       COMMAND Vulkan::glslangValidator -V --target-env vulkan1.3 -S ${stage} -g
-              -I${CMAKE_SOURCE_DIR}/shaders --depfile ${out}.d
+              -I${CMAKE_SOURCE_DIR}/shaders -I${BUBBLE_GENERATED_DIR} --depfile ${out}.d
               -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${src}
       MAIN_DEPENDENCY ${src}
+      DEPENDS ${BUBBLE_GENERATED_DIR}/osd_patch_basis.glsl
       DEPFILE ${out}.d
       COMMENT "GLSL ${rel}"
       VERBATIM)

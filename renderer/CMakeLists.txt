@@ -11,6 +11,12 @@ add_library(bubble_core STATIC
   film/spectrum.cpp
   film/colorimetry.cpp
   film/film_lut.cpp
+  scene/gltf_loader.cpp
+  scene/base_mesh.cpp
+  subdiv/limit_surface.cpp
+  subdiv/limit_surface_gpu.cpp
+  subdiv/patch_atlas.cpp
+  subdiv/subdivision_surface.cpp
   render/image_output.cpp
   render/film_plot.cpp
   render/film_textures.cpp
@@ -18,13 +24,14 @@ add_library(bubble_core STATIC
 )
 # The table bake's inner loops are written to vectorise.
 set_source_files_properties(film/film_lut.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")
-target_include_directories(bubble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/shaders)
+target_include_directories(bubble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/shaders ${BUBBLE_GENERATED_DIR})
 target_compile_definitions(bubble_core
   PUBLIC BUBBLE_COLORD_DIR="${BUBBLE_COLORD_DIR}"
   PRIVATE BUBBLE_BUILD_SHADER_DIR="${BUBBLE_SHADER_OUTPUT_DIR}")
 target_compile_options(bubble_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 target_link_libraries(bubble_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
-                                         OpenImageIO::OpenImageIO Threads::Threads)
+                                         OpenImageIO::OpenImageIO Threads::Threads
+                                         TinyGLTF::TinyGLTF OpenSubdiv::osdCPU)
 add_dependencies(bubble_core bubble_shaders)
 
 # The command-line parser on its own, so unit tests can use it without the window system.
@@ -38,6 +45,7 @@ add_executable(bubble
   app/render.cpp
   app/view.cpp
   app/film.cpp
+  app/mesh.cpp
 )
 target_compile_definitions(bubble PRIVATE BUBBLE_VERSION="${PROJECT_VERSION}")
 target_compile_options(bubble PRIVATE -Wall -Wextra -Wno-missing-field-initializers)

@@ -15,6 +15,7 @@ int runBench(const Arguments& args);
 int runView(const Arguments& args);
 int runRender(const Arguments& args);
 int runFilm(const Arguments& args);
+int runMesh(const Arguments& args);
 
 // True when a window system is reachable (DISPLAY or WAYLAND_DISPLAY set).
 bool displayAvailable();

@@ -1,5 +1,6 @@
 // bubble: soap-bubble film flow and thin-film colour on Vulkan.
 #include "app/commands.h"
+#include "scene/input_error.h"
 #include "vk/check.h"
 
 #include <cstdio>
@@ -24,6 +25,7 @@ struct Subcommand {
 const Subcommand kSubcommands[] = {
     {"view", "interactive viewer in a window (default when a display is present)", runView},
     {"render", "render frames headless into image files", runRender},
+    {"mesh", "load a glTF base mesh: JSON summary, limit surface as OBJ", runMesh},
     {"film", "thin-film reflectance, colours and lookup tables (reflectance, rgb, lut)", runFilm},
     {"info", "Vulkan device, driver, limits and library versions", runInfo},
     {"bench", "benchmarks: medians after warm-up, as a table or JSON", runBench},
@@ -69,6 +71,9 @@ int main(int argc, char** argv) {
     try {
         return dispatch(argc, argv);
     } catch (const UsageError& e) {
+        std::fprintf(stderr, "bubble: error: %s\n", e.what());
+        return kExitUsage;
+    } catch (const InputError& e) {
         std::fprintf(stderr, "bubble: error: %s\n", e.what());
         return kExitUsage;
     } catch (const vk::NoDeviceError& e) {

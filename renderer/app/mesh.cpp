@@ -1,0 +1,119 @@
+// `bubble mesh FILE`: what a glTF base mesh becomes, as JSON, and optionally the limit surface.
+#include "app/commands.h"
+#include "subdiv/limit_surface_gpu.h"
+#include "subdiv/subdivision_surface.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+namespace bubble {
+
+namespace {
+
+const CommandSpec kMeshSpec{
+    "mesh",
+    "FILE [--obj OUT.obj] [--tessellation N]",
+    "Load a glTF base mesh (.gltf or .glb) and print a JSON summary of what bubble makes of it:\n"
+    "counts before the uniform Catmull-Clark step (faces, quads, triangles, ngons), and of the\n"
+    "all-quad cage the fluid runs on (patches, boundary and non-manifold edges, extraordinary\n"
+    "vertices, components, Euler characteristic).",
+    {
+        {"--obj", "OUT.obj", "also write the limit surface, tessellated on the GPU, as Wavefront OBJ"},
+        {"--tessellation", "N", "quads per patch side in the OBJ (default 8)"},
+        {"--isolation", "N", "adaptive refinement depth (default 3)"},
+    },
+    1};
+
+// Triangles of the tessellated limit surface, written atomically.
+void writeObj(const std::string& path, const std::vector<LimitPoint>& points, int patches, int n) {
+    namespace fs = std::filesystem;
+    const fs::path target(path);
+    if (target.has_parent_path()) fs::create_directories(target.parent_path());
+    const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(getpid()));
+    {
+        std::ofstream out(temp);
+        if (!out) throw std::runtime_error(path + ": cannot write");
+        out << "# bubble: Catmull-Clark limit surface, " << patches << " patches, " << n << "x" << n << " quads each\n";
+        for (const auto& p : points) out << "v " << p.position.x << " " << p.position.y << " " << p.position.z << "\n";
+        for (const auto& p : points) {
+            const glm::dvec3 nn = p.normal();
+            out << "vn " << nn.x << " " << nn.y << " " << nn.z << "\n";
+        }
+        const int side = n + 1;
+        for (int patch = 0; patch < patches; ++patch)
+            for (int j = 0; j < n; ++j)
+                for (int i = 0; i < n; ++i) {
+                    const int a = patch * side * side + j * side + i + 1; // OBJ counts from 1
+                    const int b = a + 1, c = a + side + 1, d = a + side;
+                    out << "f " << a << "//" << a << " " << b << "//" << b << " " << c << "//" << c << " " << d << "//" << d << "\n";
+                }
+        if (!out.flush()) {
+            fs::remove(temp);
+            throw std::runtime_error(path + ": write failed");
+        }
+    }
+    fs::rename(temp, target);
+}
+
+} // namespace
+
+int runMesh(const Arguments& arguments) {
+    const ParsedArgs args = parseArgs(kMeshSpec, arguments);
+    if (args.has("--help")) {
+        std::fputs(helpText(kMeshSpec).c_str(), stdout);
+        return kExitOk;
+    }
+    if (args.positionals().empty()) throw UsageError("mesh: a glTF FILE is required");
+    const std::string path = args.positionals()[0];
+    const int tessellation = int(args.integer("--tessellation", 8, 1, 256));
+    SurfaceOptions options;
+    options.isolation_level = int(args.integer("--isolation", 3, 1, 10));
+
+    const PolygonSoup soup = loadGltf(path);
+    const BaseMesh base = buildBaseMesh(soup, path);
+    const QuadCage cage = makeQuadCage(base, path); // rejects non-manifold meshes with their first bad edge
+    std::vector<std::vector<uint32_t>> faces;
+    for (const auto& q : cage.quads) faces.push_back({q[0], q[1], q[2], q[3]});
+    const MeshTopology topology = analyseTopology(cage.positions.size(), faces);
+
+    nlohmann::json summary = {
+        {"file", path},
+        {"vertices", base.positions.size()},
+        {"faces", base.faces.size()},
+        {"quads", base.quads},
+        {"triangles", base.triangles},
+        {"ngons", base.ngons},
+        {"refined_to_quads", cage.refined},
+        {"patches", cage.quads.size()},
+        {"boundary_edges", topology.boundary_edges},
+        {"non_manifold_edges", topology.non_manifold_edges},
+        {"extraordinary_vertices", topology.extraordinary_vertices},
+        {"components", topology.components},
+        {"euler_characteristic", topology.euler_characteristic},
+        {"gltf_meshes", soup.meshes},
+        {"gltf_primitives", soup.primitives},
+    };
+    if (auto obj = args.get("--obj")) {
+        LimitSurface surface(cage.positions, cage.quads, path, options);
+        vk::Context context(contextOptions(args));
+        GpuLimitEvaluator evaluator(context, surface);
+        std::vector<SurfaceSample> samples;
+        for (int p = 0; p < surface.patchCount(); ++p)
+            for (int j = 0; j <= tessellation; ++j)
+                for (int i = 0; i <= tessellation; ++i)
+                    samples.push_back({p, float(i) / tessellation, float(j) / tessellation});
+        const LimitSampleSet set(context, surface, samples);
+        const auto points = evaluator.evaluate(set);
+        requireNoValidationErrors(context);
+        writeObj(*obj, points, surface.patchCount(), tessellation);
+        summary["obj"] = *obj;
+    }
+    std::printf("%s\n", summary.dump(2).c_str());
+    return kExitOk;
+}
+
+} // namespace bubble

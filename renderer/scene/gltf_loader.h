@@ -1,0 +1,31 @@
+#pragma once
+// glTF 2.0 (.gltf with external or data-URI buffers, and .glb) to a polygon soup in world
+// space. Every index and byte range is checked before data is read: tinygltf itself does not.
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace bubble {
+
+struct SoupFace {
+    std::vector<uint32_t> corners; // indices into positions, counter-clockwise
+    bool from_triangulation;       // a triangle an exporter made: may pair up into a quad
+};
+
+struct PolygonSoup {
+    std::vector<glm::dvec3> positions; // world space (node transforms applied)
+    std::vector<SoupFace> faces;
+    int meshes = 0;     // mesh instances placed by nodes
+    int primitives = 0;
+};
+
+// Throws InputError naming the file and the glTF object on any problem.
+PolygonSoup loadGltf(const std::string& path);
+// The same from bytes in memory (the fuzz target's entry); `name` is used in messages and
+// `base_dir` resolves external buffers.
+PolygonSoup loadGltfFromMemory(const std::string& name, const unsigned char* data, size_t size,
+                               const std::string& base_dir);
+
+} // namespace bubble

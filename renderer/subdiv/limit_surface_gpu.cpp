@@ -1,0 +1,101 @@
+#include "subdiv/limit_surface_gpu.h"
+
+#include "vk/check.h"
+#include "vk/context.h"
+#include "vk/pipeline.h"
+
+namespace bubble {
+
+namespace {
+std::vector<glm::vec4> toFloat4(const std::vector<glm::dvec3>& points) {
+    std::vector<glm::vec4> out(points.size());
+    for (size_t i = 0; i < points.size(); ++i) out[i] = glm::vec4(glm::vec3(points[i]), 1.0f);
+    return out;
+}
+} // namespace
+
+LimitSampleSet::LimitSampleSet(vk::Context& context, const LimitSurface& surface,
+                               const std::vector<SurfaceSample>& samples)
+    : count_(uint32_t(samples.size())) {
+    std::vector<gpu::LimitSampleRecord> records(samples.size());
+    for (size_t i = 0; i < samples.size(); ++i) {
+        const PatchLocation at = surface.locate(samples[i].patch, samples[i].u, samples[i].v);
+        records[i] = {at.patch_type, at.param0, at.param1, at.cv_offset, samples[i].u, samples[i].v, 0, 0};
+    }
+    records_ = vk::makeBuffer(context, records, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    results_ = vk::Buffer(context, std::max<VkDeviceSize>(1, samples.size()) * 3 * sizeof(glm::vec4),
+                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                          vk::MemoryUse::GpuOnly);
+}
+
+GpuLimitEvaluator::GpuLimitEvaluator(vk::Context& context, const LimitSurface& surface) : context_(context) {
+    const VkDevice device = context.device();
+    updatePoints(surface);
+    cv_indices_ = vk::makeBuffer(context, surface.patchControlVertexIndices(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    const auto stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    set_layout_ = vk::makeDescriptorSetLayout(device, {vk::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage),
+                                                       vk::binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage),
+                                                       vk::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage),
+                                                       vk::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage)});
+    layout_ = vk::makePipelineLayout(context, {set_layout_}, sizeof(gpu::LimitSurfacePush), stage);
+    const auto shader = vk::loadShader(device, "subdiv/limit_surface.comp");
+    pipeline_ = vk::makeComputePipeline(device, layout_, shader);
+    // Sets are written per record() from a pool reset each time: evaluation is not per frame.
+    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * 16};
+    VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    info.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+    info.maxSets = 16;
+    info.poolSizeCount = 1;
+    info.pPoolSizes = &size;
+    VkDescriptorPool pool;
+    VK_CHECK(vkCreateDescriptorPool(device, &info, nullptr, &pool));
+    pool_ = vk::DescriptorPool(device, pool);
+}
+
+void GpuLimitEvaluator::updatePoints(const LimitSurface& surface) {
+    const auto points = toFloat4(surface.patchPoints());
+    if (points_.size() == points.size() * sizeof(glm::vec4)) vk::upload(context_, points_, points.data(), points_.size());
+    else points_ = vk::makeBuffer(context_, points, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+}
+
+void GpuLimitEvaluator::record(VkCommandBuffer cmd, const LimitSampleSet& samples) {
+    if (samples.size() == 0) return;
+    const VkDevice device = context_.device();
+    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    alloc.descriptorPool = pool_;
+    alloc.descriptorSetCount = 1;
+    VkDescriptorSetLayout layout = set_layout_;
+    alloc.pSetLayouts = &layout;
+    VkDescriptorSet set;
+    VK_CHECK(vkResetDescriptorPool(device, pool_, 0));
+    VK_CHECK(vkAllocateDescriptorSets(device, &alloc, &set));
+    vk::writeBufferDescriptor(device, set, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, points_.descriptor());
+    vk::writeBufferDescriptor(device, set, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cv_indices_.descriptor());
+    vk::writeBufferDescriptor(device, set, 2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, samples.records().descriptor());
+    vk::writeBufferDescriptor(device, set, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, samples.results().descriptor());
+    const gpu::LimitSurfacePush push{samples.size()};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 0, nullptr);
+    vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+    vkCmdDispatch(cmd, (samples.size() + BUBBLE_LIMIT_WORKGROUP - 1) / BUBBLE_LIMIT_WORKGROUP, 1, 1);
+    VkMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    barrier.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    barrier.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    barrier.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    barrier.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.memoryBarrierCount = 1;
+    dep.pMemoryBarriers = &barrier;
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+std::vector<LimitPoint> GpuLimitEvaluator::evaluate(const LimitSampleSet& samples) {
+    context_.submitOnce([&](VkCommandBuffer cmd) { record(cmd, samples); });
+    const auto raw = vk::downloadVector<glm::vec4>(context_, samples.results());
+    std::vector<LimitPoint> out(samples.size());
+    for (size_t i = 0; i < out.size(); ++i)
+        out[i] = {glm::dvec3(raw[3 * i]), glm::dvec3(raw[3 * i + 1]), glm::dvec3(raw[3 * i + 2])};
+    return out;
+}
+
+} // namespace bubble

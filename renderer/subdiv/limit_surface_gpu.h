@@ -1,0 +1,57 @@
+#pragma once
+// The limit surface evaluated on the GPU: OpenSubdiv's patch-basis GLSL in a compute shader,
+// fed with the patch points and control-vertex indices of a LimitSurface. The same interface
+// as LimitSurface::evaluate, over a whole set of samples at once.
+#include "subdiv/limit_surface.h"
+#include "vk/buffer.h"
+
+#include "common/subdiv.h"
+
+namespace bubble {
+
+namespace vk {
+class Context;
+}
+
+struct SurfaceSample {
+    int patch;
+    float u, v;
+};
+
+// A fixed set of samples (e.g. the fluid's cell centres or the render tessellation), located
+// in the patch table once; results land in `results()`: position, dP/du, dP/dv per sample.
+class LimitSampleSet {
+public:
+    LimitSampleSet(vk::Context& context, const LimitSurface& surface, const std::vector<SurfaceSample>& samples);
+    uint32_t size() const { return count_; }
+    const vk::Buffer& records() const { return records_; }
+    const vk::Buffer& results() const { return results_; }
+
+private:
+    uint32_t count_;
+    vk::Buffer records_;
+    vk::Buffer results_;
+};
+
+class GpuLimitEvaluator {
+public:
+    GpuLimitEvaluator(vk::Context& context, const LimitSurface& surface);
+    // Uploads the patch points again after the cage moved (LimitSurface::setCagePositions).
+    void updatePoints(const LimitSurface& surface);
+    // Records the evaluation of `samples` (and a barrier making the results visible to later
+    // shader reads and transfers).
+    void record(VkCommandBuffer cmd, const LimitSampleSet& samples);
+    // Convenience: evaluates now and reads the results back.
+    std::vector<LimitPoint> evaluate(const LimitSampleSet& samples);
+
+private:
+    vk::Context& context_;
+    vk::Buffer points_;
+    vk::Buffer cv_indices_;
+    vk::DescriptorSetLayout set_layout_;
+    vk::PipelineLayout layout_;
+    vk::Pipeline pipeline_;
+    vk::DescriptorPool pool_;
+};
+
+} // namespace bubble
