@@ -1,4 +1,5 @@
 include(GoogleTest)
+add_compile_definitions(BUBBLE_SCENES_DIR="${CMAKE_SOURCE_DIR}/scenes")
 
 # Every test runs with the validation layer on; a GPU test fails on any validation error.
 set(BUBBLE_TEST_ENV "BUBBLE_VALIDATE=1" "BUBBLE_SHADER_DIR=${BUBBLE_SHADER_OUTPUT_DIR}")
@@ -7,6 +8,7 @@ add_executable(bubble_unit_tests
   unit/cli_test.cpp
   unit/image_output_test.cpp
   unit/film_test.cpp
+  unit/mesh_test.cpp
 )
 target_include_directories(bubble_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_unit_tests PRIVATE bubble_core bubble_cli GTest::gtest_main)
@@ -15,6 +17,7 @@ gtest_discover_tests(bubble_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRO
 add_executable(bubble_gpu_tests
   gpu/vk_core_test.cpp
   gpu/film_lut_gpu_test.cpp
+  gpu/limit_surface_gpu_test.cpp
 )
 target_include_directories(bubble_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_gpu_tests PRIVATE bubble_core GTest::gtest_main)
@@ -22,6 +25,8 @@ gtest_discover_tests(bubble_gpu_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRON
 
 # The real binary on good and bad input.
 add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:bubble>)
+add_test(NAME cli.broken_gltf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/broken_gltf_test.sh $<TARGET_FILE:bubble>
+         ${CMAKE_SOURCE_DIR}/scenes)
 # The viewer in a real X window (Xvfb), its presented frames checked in a screenshot.
 add_test(NAME window.xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh $<TARGET_FILE:bubble>)
-set_tests_properties(cli.end_to_end window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(cli.end_to_end cli.broken_gltf window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)

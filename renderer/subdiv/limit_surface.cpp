@@ -101,7 +101,8 @@ void LimitSurface::setCagePositions(const std::vector<glm::dvec3>& positions) {
         primvar.Interpolate(level, src, dst);
         src = dst;
     }
-    if (local) osd_->patches->ComputeLocalPointValues(points.data(), points.data() + refined);
+    // ComputeLocalPointValues() assumes float stencils; ours are double (SetPatchPrecision).
+    if (local) osd_->patches->GetLocalPointStencilTable<double>()->UpdateValues(points.data(), points.data() + refined);
     points_.resize(points.size());
     for (size_t i = 0; i < points.size(); ++i) points_[i] = points[i].p;
 }
@@ -127,7 +128,9 @@ PatchLocation LimitSurface::locate(int patch, double u, double v) const {
     if (!handle) throw std::out_of_range("LimitSurface::locate: no patch at the sample");
     const Far::PatchParam param = osd_->patches->GetPatchParam(*handle);
     const Far::PatchDescriptor desc = osd_->patches->GetPatchArrayDescriptor(handle->arrayIndex);
-    return {int(desc.GetType()), param.field0, param.field1, int(handle->vertIndex), desc.GetNumControlVertices()};
+    // The handle's vertIndex is relative to its patch array: take the offset in the whole table.
+    const int offset = int(&osd_->patches->GetPatchVertices(*handle)[0] - &osd_->patches->GetPatchControlVerticesTable()[0]);
+    return {int(desc.GetType()), param.field0, param.field1, offset, desc.GetNumControlVertices()};
 }
 
 QuadCage makeQuadCage(const BaseMesh& mesh, const std::string& name) {

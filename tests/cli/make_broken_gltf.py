@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""Writes broken variants of scenes/cube.gltf into OUT_DIR and prints, per file, a line
+`name<TAB>regex` with what `bubble mesh` must say about it (exit status 2)."""
+import base64
+import copy
+import json
+import struct
+import sys
+from pathlib import Path
+
+scenes = Path(sys.argv[1])
+out = Path(sys.argv[2])
+out.mkdir(parents=True, exist_ok=True)
+cube = json.loads((scenes / "cube.gltf").read_text())
+blob = bytearray(base64.b64decode(cube["buffers"][0]["uri"].split(",", 1)[1]))
+
+
+def emit(name, expect, doc=None, raw=None, blob_override=None):
+    path = out / name
+    if raw is not None:
+        path.write_bytes(raw)
+    else:
+        d = copy.deepcopy(doc)
+        if blob_override is not None:
+            d["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(bytes(blob_override)).decode()
+            d["buffers"][0]["byteLength"] = len(blob_override)
+        path.write_text(json.dumps(d))
+    print(f"{name}\t{expect}")
+
+
+def variant(mutate):
+    d = copy.deepcopy(cube)
+    mutate(d)
+    return d
+
+
+prim = lambda d: d["meshes"][0]["primitives"][0]
+pos_acc = cube["meshes"][0]["primitives"][0]["attributes"]["POSITION"]
+idx_acc = cube["meshes"][0]["primitives"][0]["indices"]
+idx_view = cube["accessors"][idx_acc]["bufferView"]
+
+emit("not_json.gltf", r"not a readable glTF file", raw=b"{ this is not json")
+emit("empty.gltf", r"the file is empty", raw=b"")
+emit("bad_glb.glb", r"not a readable glTF file", raw=b"glTF\x02\x00\x00\x00\x10\x00\x00\x00garbage!")
+emit("truncated.glb", r"not a readable glTF file", raw=(scenes / "cube.glb").read_bytes()[:200])
+emit("missing_buffer.gltf", r"not a readable glTF file",
+     variant(lambda d: d["buffers"][0].update(uri="no_such_file.bin")))
+emit("accessor_index.gltf", r"meshes\[0\]\.primitives\[0\]\.attributes\.POSITION: accessor 99 does not exist",
+     variant(lambda d: prim(d)["attributes"].update(POSITION=99)))
+emit("bufferview_index.gltf", rf"accessors\[{pos_acc}\]: bufferView 42 does not exist",
+     variant(lambda d: d["accessors"][pos_acc].update(bufferView=42)))
+emit("accessor_past_view.gltf", rf"accessors\[{pos_acc}\]: reads past the end of bufferViews",
+     variant(lambda d: d["accessors"][pos_acc].update(count=d["accessors"][pos_acc]["count"] + 5)))
+emit("huge_count.gltf", rf"accessors\[{pos_acc}\]: reads past the end",
+     variant(lambda d: d["accessors"][pos_acc].update(count=2**62)))
+emit("view_past_buffer.gltf", r"bufferViews\[[0-9]+\]: bytes .* run past the end of buffer 0",
+     variant(lambda d: d["bufferViews"][idx_view].update(byteLength=10**6)))
+emit("wrong_type.gltf", rf"accessors\[{pos_acc}\]: type VEC2 cannot be used",
+     variant(lambda d: d["accessors"][pos_acc].update(type="VEC2")))
+emit("wrong_component.gltf", rf"accessors\[{idx_acc}\]: component type 5126 cannot be used",
+     variant(lambda d: d["accessors"][idx_acc].update(componentType=5126)))
+emit("bad_stride.gltf", r"byteStride 8 does not fit 12-byte elements",
+     variant(lambda d: d["bufferViews"][d["accessors"][pos_acc]["bufferView"]].update(byteStride=8)))
+emit("misaligned.gltf", rf"accessors\[{pos_acc}\]: byteOffset 2 is not aligned",
+     variant(lambda d: d["accessors"][pos_acc].update(byteOffset=2)))
+emit("no_position.gltf", r"meshes\[0\]\.primitives\[0\]: has no POSITION attribute",
+     variant(lambda d: prim(d)["attributes"].pop("POSITION")))
+emit("points.gltf", r"meshes\[0\]\.primitives\[0\]: mode 0 \(points or lines\) is not a surface",
+     variant(lambda d: prim(d).update(mode=0)))
+emit("lines.gltf", r"mode 1 \(points or lines\)", variant(lambda d: prim(d).update(mode=1)))
+emit("node_mesh.gltf", r"nodes\[0\]: mesh 3 does not exist", variant(lambda d: d["nodes"][0].update(mesh=3)))
+emit("node_cycle.gltf", r"nodes\[0\]: is reached twice", variant(lambda d: d["nodes"][0].update(children=[0])))
+emit("bad_scene.gltf", r"default scene 4 does not exist", variant(lambda d: d.update(scene=4)))
+
+# Data-level problems: edit the buffer itself.
+view = cube["bufferViews"][cube["accessors"][pos_acc]["bufferView"]]
+nan_blob = bytearray(blob)
+struct.pack_into("<f", nan_blob, view["byteOffset"] + 12 * 5 + 4, float("nan"))
+emit("nan_position.gltf", r"attributes\.POSITION: vertex 5 is not finite", cube, blob_override=nan_blob)
+iview = cube["bufferViews"][idx_view]
+bad_index = bytearray(blob)
+struct.pack_into("<H", bad_index, iview["byteOffset"] + 2 * 7, 812)
+emit("index_range.gltf", r"meshes\[0\]\.primitives\[0\]\.indices: index 812 out of range for 24 vertices", cube,
+     blob_override=bad_index)
+degenerate = bytearray(blob)
+struct.pack_into("<HHH", degenerate, iview["byteOffset"], 0, 0, 1)
+emit("degenerate.gltf", r"triangle 0 is degenerate", cube, blob_override=degenerate)
+repeated = bytearray(blob)
+first = struct.unpack_from("<HHH", repeated, iview["byteOffset"])
+struct.pack_into("<HHH", repeated, iview["byteOffset"] + 6, first[1], first[2], first[0])
+emit("repeated.gltf", r"triangle 1 repeats an earlier triangle", cube, blob_override=repeated)
+emit("whole_triangles.gltf", r"indices do not make whole triangles",
+     variant(lambda d: d["accessors"][idx_acc].update(count=d["accessors"][idx_acc]["count"] - 1)))
+
+
+def book(d):
+    """A third face on one edge of the cube: a non-manifold edge."""
+    d["meshes"].append({"primitives": [{"attributes": {"POSITION": pos_acc}, "indices": idx_acc, "mode": 4}]})
+    d["nodes"].append({"mesh": 1, "rotation": [0.0, 0.0, 0.7071068, 0.7071068], "translation": [0.0, 2.0, 0.0]})
+    d["scenes"][0]["nodes"].append(1)
+
+
+emit("non_manifold.gltf", r"the surface is not a manifold", variant(book))
