@@ -12,6 +12,12 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 option(BUBBLE_BUILD_TESTS "Build the test suite" ON)
+option(BUBBLE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BUBBLE_FUZZ "Build the glTF loader fuzz target (clang with libFuzzer)" OFF)
+if(BUBBLE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/dependencies.cmake)
 include(cmake/shaders.cmake)

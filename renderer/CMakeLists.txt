@@ -1,3 +1,17 @@
+# bubble_geometry: glTF loading, base meshes, the CPU limit surface and patch atlas. No Vulkan,
+# so the sanitizer build and the fuzz target compile just this.
+add_library(bubble_geometry STATIC
+  scene/gltf_loader.cpp
+  scene/base_mesh.cpp
+  scene/gltf_writer.cpp
+  subdiv/limit_surface.cpp
+  subdiv/patch_atlas.cpp
+  subdiv/subdivision_surface.cpp
+)
+target_include_directories(bubble_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(bubble_geometry PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+target_link_libraries(bubble_geometry PUBLIC glm::glm TinyGLTF::TinyGLTF OpenSubdiv::osdCPU nlohmann_json::nlohmann_json)
+
 # bubble_core: everything but the app, so tests and the headless path never link the window system.
 add_library(bubble_core STATIC
   vk/check.cpp
@@ -11,12 +25,7 @@ add_library(bubble_core STATIC
   film/spectrum.cpp
   film/colorimetry.cpp
   film/film_lut.cpp
-  scene/gltf_loader.cpp
-  scene/base_mesh.cpp
-  subdiv/limit_surface.cpp
   subdiv/limit_surface_gpu.cpp
-  subdiv/patch_atlas.cpp
-  subdiv/subdivision_surface.cpp
   render/image_output.cpp
   render/film_plot.cpp
   render/film_textures.cpp
@@ -31,7 +40,7 @@ target_compile_definitions(bubble_core
 target_compile_options(bubble_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 target_link_libraries(bubble_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
                                          OpenImageIO::OpenImageIO Threads::Threads
-                                         TinyGLTF::TinyGLTF OpenSubdiv::osdCPU)
+                                         bubble_geometry)
 add_dependencies(bubble_core bubble_shaders)
 
 # The command-line parser on its own, so unit tests can use it without the window system.

@@ -8,11 +8,22 @@ add_executable(bubble_unit_tests
   unit/cli_test.cpp
   unit/image_output_test.cpp
   unit/film_test.cpp
-  unit/mesh_test.cpp
 )
 target_include_directories(bubble_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_unit_tests PRIVATE bubble_core bubble_cli GTest::gtest_main)
 gtest_discover_tests(bubble_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" LABELS cpu)
+
+# The loader and surface tests on their own: the sanitizer build compiles only these.
+add_executable(bubble_loader_tests unit/mesh_test.cpp)
+target_link_libraries(bubble_loader_tests PRIVATE bubble_geometry GTest::gtest_main)
+gtest_discover_tests(bubble_loader_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
+
+if(BUBBLE_FUZZ)
+  add_executable(bubble_gltf_fuzz fuzz/gltf_loader_fuzz.cpp)
+  target_compile_options(bubble_gltf_fuzz PRIVATE -fsanitize=fuzzer)
+  target_link_options(bubble_gltf_fuzz PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(bubble_gltf_fuzz PRIVATE bubble_geometry)
+endif()
 
 add_executable(bubble_gpu_tests
   gpu/vk_core_test.cpp
@@ -27,6 +38,10 @@ gtest_discover_tests(bubble_gpu_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRON
 add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:bubble>)
 add_test(NAME cli.broken_gltf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/broken_gltf_test.sh $<TARGET_FILE:bubble>
          ${CMAKE_SOURCE_DIR}/scenes)
+# The loader tests under ASan+UBSan, and the loader fuzzed for a while, in a build of their own.
+add_test(NAME loader.sanitized_and_fuzzed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitized_loader_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitized)
+set_tests_properties(loader.sanitized_and_fuzzed PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 # The viewer in a real X window (Xvfb), its presented frames checked in a screenshot.
 add_test(NAME window.xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh $<TARGET_FILE:bubble>)
 set_tests_properties(cli.end_to_end cli.broken_gltf window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)

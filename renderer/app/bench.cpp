@@ -3,6 +3,8 @@
 
 #include "app/commands.h"
 #include "film/film_lut.h"
+#include "scene/gltf_writer.h"
+#include "subdiv/subdivision_surface.h"
 #include "vk/buffer.h"
 #include "vk/check.h"
 #include "vk/frames.h"
@@ -14,6 +16,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <unistd.h>
 
 namespace bubble {
 
@@ -95,6 +99,23 @@ std::vector<BenchFigure> filmTables(vk::Context&) {
     return {{"film.lut_bake_ms", bake_ms, "ms", 11}};
 }
 
+// Load, validate, weld, recover quads and build the patch table for a 10,000-face mesh.
+std::vector<BenchFigure> meshBuild(vk::Context&) {
+    std::vector<glm::vec3> positions;
+    std::vector<uint32_t> indices;
+    makeTorusMesh(125, 80, positions, indices); // 10,000 quads as 20,000 triangles
+    const auto path = std::filesystem::temp_directory_path() / ("bubble_bench_" + std::to_string(getpid()) + ".glb");
+    writeGlb(path.string(), positions, indices);
+    const double ms = medianOf(1, 5, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        const SubdivisionSurface surface = loadSubdivisionSurface(path.string());
+        if (surface.limit.patchCount() != 10000) throw std::runtime_error("mesh benchmark: wrong patch count");
+        return secondsSince(start) * 1e3;
+    });
+    std::filesystem::remove(path);
+    return {{"mesh.build_ms.10k_faces", ms, "ms", 5}};
+}
+
 } // namespace
 
 double medianOf(int warmup, int runs, const std::function<double()>& sample) {
@@ -108,7 +129,8 @@ double medianOf(int warmup, int runs, const std::function<double()>& sample) {
 
 std::vector<BenchGroup> allBenchmarks() {
     return {{{"vk.empty_dispatch_us", "vk.submit_wait_us", "vk.readback_1280x720_ms"}, deviceCosts},
-            {{"film.lut_bake_ms"}, filmTables}};
+            {{"film.lut_bake_ms"}, filmTables},
+            {{"mesh.build_ms.10k_faces"}, meshBuild}};
 }
 
 int runBench(const Arguments& arguments) {

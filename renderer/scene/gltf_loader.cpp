@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -80,9 +81,12 @@ public:
         // Last byte read: offset + stride * (count - 1) + element, computed without overflow.
         if (a.byteOffset > v.byteLength || a.count - 1 > (v.byteLength - a.byteOffset) / stride ||
             a.byteOffset + stride * (a.count - 1) + element > v.byteLength) {
-            const double need = double(a.byteOffset) + double(stride) * double(a.count - 1) + double(element);
-            fail(name, "reads past the end of " + view_name + " (needs " + std::to_string(uint64_t(need)) +
-                           " bytes, has " + std::to_string(v.byteLength) + ")");
+            // In floating point: a hostile count overflows any integer type.
+            char need[64];
+            std::snprintf(need, sizeof need, "%.0f",
+                          double(a.byteOffset) + double(stride) * double(a.count - 1) + double(element));
+            fail(name, "reads past the end of " + view_name + " (needs " + need + " bytes, has " +
+                           std::to_string(v.byteLength) + ")");
         }
         return {model_.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset, stride, a.count,
                 a.componentType, int(components)};

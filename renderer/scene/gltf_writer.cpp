@@ -1,0 +1,70 @@
+#include "scene/gltf_writer.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+namespace bubble {
+
+void writeGlb(const std::string& path, const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices) {
+    const size_t position_bytes = positions.size() * sizeof(glm::vec3);
+    const size_t index_bytes = indices.size() * sizeof(uint32_t);
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const auto& p : positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    const nlohmann::json doc = {
+        {"asset", {{"version", "2.0"}, {"generator", "bubble"}}},
+        {"buffers", {{{"byteLength", position_bytes + index_bytes}}}},
+        {"bufferViews",
+         {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", position_bytes}, {"target", 34962}},
+          {{"buffer", 0}, {"byteOffset", position_bytes}, {"byteLength", index_bytes}, {"target", 34963}}}},
+        {"accessors",
+         {{{"bufferView", 0}, {"componentType", 5126}, {"count", positions.size()}, {"type", "VEC3"},
+           {"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}},
+          {{"bufferView", 1}, {"componentType", 5125}, {"count", indices.size()}, {"type", "SCALAR"}}}},
+        {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}, {"mode", 4}}}}}}},
+        {"nodes", {{{"mesh", 0}}}},
+        {"scenes", {{{"nodes", {0}}}}},
+        {"scene", 0},
+    };
+    std::string json = doc.dump();
+    json.resize((json.size() + 3) & ~size_t(3), ' ');
+    std::string bin(position_bytes + index_bytes, '\0');
+    std::memcpy(bin.data(), positions.data(), position_bytes);
+    std::memcpy(bin.data() + position_bytes, indices.data(), index_bytes);
+    bin.resize((bin.size() + 3) & ~size_t(3), '\0');
+    auto u32 = [](std::ofstream& out, uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+    std::ofstream out(path, std::ios::binary);
+    if (!out) throw std::runtime_error(path + ": cannot write");
+    u32(out, 0x46546C67); // "glTF"
+    u32(out, 2);
+    u32(out, uint32_t(12 + 8 + json.size() + 8 + bin.size()));
+    u32(out, uint32_t(json.size()));
+    u32(out, 0x4E4F534A); // JSON
+    out.write(json.data(), std::streamsize(json.size()));
+    u32(out, uint32_t(bin.size()));
+    u32(out, 0x004E4942); // BIN
+    out.write(bin.data(), std::streamsize(bin.size()));
+    if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+void makeTorusMesh(int around, int tube, std::vector<glm::vec3>& positions, std::vector<uint32_t>& indices) {
+    positions.clear();
+    indices.clear();
+    for (int i = 0; i < around; ++i)
+        for (int j = 0; j < tube; ++j) {
+            const double u = 2 * M_PI * i / around, v = 2 * M_PI * j / tube;
+            positions.push_back(glm::vec3((1 + 0.4 * std::cos(v)) * std::cos(u), 0.4 * std::sin(v),
+                                          (1 + 0.4 * std::cos(v)) * std::sin(u)));
+        }
+    auto at = [&](int i, int j) { return uint32_t((i % around) * tube + (j % tube)); };
+    for (int i = 0; i < around; ++i)
+        for (int j = 0; j < tube; ++j) {
+            const uint32_t a = at(i, j), b = at(i, j + 1), c = at(i + 1, j + 1), d = at(i + 1, j);
+            indices.insert(indices.end(), {a, b, c, a, c, d});
+        }
+}
+
+} // namespace bubble

@@ -1,0 +1,17 @@
+#pragma once
+// A minimal .glb writer for generated meshes (benchmarks, tests): one triangle-list
+// primitive with float positions and 32-bit indices.
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace bubble {
+
+void writeGlb(const std::string& path, const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices);
+
+// A torus of `around` x `tube` quads, triangulated in pairs: a closed genus-1 test mesh.
+void makeTorusMesh(int around, int tube, std::vector<glm::vec3>& positions, std::vector<uint32_t>& indices);
+
+} // namespace bubble
