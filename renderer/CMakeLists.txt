@@ -26,6 +26,9 @@ add_library(bubble_core STATIC
   film/colorimetry.cpp
   film/film_lut.cpp
   subdiv/limit_surface_gpu.cpp
+  fluid/fluid_grid.cpp
+  fluid/fluid_state.cpp
+  fluid/cpu_solver.cpp
   render/image_output.cpp
   render/film_plot.cpp
   render/film_textures.cpp

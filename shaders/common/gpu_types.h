@@ -6,7 +6,7 @@
 #ifdef __cplusplus
 #include <cstdint>
 #include <glm/glm.hpp>
-#define BUBBLE_GPU_BEGIN namespace bubble::gpu { using uint = uint32_t; using glm::vec2; using glm::vec4; using glm::mat4; using glm::uvec4; using glm::clamp;
+#define BUBBLE_GPU_BEGIN namespace bubble::gpu { using uint = uint32_t; using glm::vec2; using glm::vec3; using glm::vec4; using glm::ivec2; using glm::ivec3; using glm::mat4; using glm::uvec4; using glm::clamp;
 #define BUBBLE_GPU_END }
 #define BUBBLE_CONST constexpr
 #else

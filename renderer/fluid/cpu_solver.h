@@ -1,0 +1,40 @@
+#pragma once
+// The CPU reference: the same passes as the GPU solver, the same kernel code, one thread.
+#include "fluid/fluid_solver.h"
+
+#include <memory>
+
+namespace bubble {
+
+class CpuFluidSolver : public FluidSolver {
+public:
+    CpuFluidSolver(const FluidGrid& grid, const FluidParams& params);
+    ~CpuFluidSolver() override;
+    void setState(const FluidState& state) override;
+    FluidState state() override;
+    StepReport step(const StepInput& input) override;
+    void runPass(FluidPass pass, const StepInput& input) override;
+    std::pair<double, double> divergenceBeforeAfter() override;
+
+    struct Kernels;
+
+private:
+    const FluidGrid& grid_;
+    FluidParams params_;
+    FluidState state_;
+    std::vector<glm::vec4> scratch_a_, scratch_b_, before_projection_;
+    std::vector<float> rhs_;
+    std::unique_ptr<Kernels> k_;
+    StepReport report_;
+
+    void fillGhosts(std::vector<glm::vec4>& cells);
+    void fillPressureGhosts();
+    void forces(const gpu::FluidPush& push);
+    void advect(const gpu::FluidPush& push);
+    void diffuse(const gpu::FluidPush& push);
+    void project(const gpu::FluidPush& push);
+    void drain(const gpu::FluidPush& push, float kappa);
+    void correctVolume(const gpu::FluidPush& push);
+};
+
+} // namespace bubble

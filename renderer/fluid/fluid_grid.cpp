@@ -1,0 +1,203 @@
+#include "fluid/fluid_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+namespace bubble {
+
+uint32_t packTransform(const FrameTransform& t) {
+    auto bits = [](int v) { return uint32_t(v + 1) & 3u; };
+    return bits(t.m[0].x) | bits(t.m[0].y) << 2 | bits(t.m[1].x) << 4 | bits(t.m[1].y) << 6 | bits(t.t.x) << 8 |
+           bits(t.t.y) << 10;
+}
+
+size_t FluidGrid::geometryBytes() const {
+    return (cell_pos.size() + cell_inv.size() + cell_pu.size() + cell_pv.size() + face_u.size() + face_v.size()) *
+               sizeof(glm::vec4) +
+           corner.size() * sizeof(float) + edges.size() * sizeof(glm::uvec4) +
+           ghosts.size() * sizeof(gpu::GhostEntry) + sources.size() * sizeof(gpu::GhostSource);
+}
+
+namespace {
+
+struct Metric {
+    double sqrt_g, inv11, inv12, inv22;
+};
+
+Metric metricOf(const LimitPoint& p) {
+    const double g11 = glm::dot(p.du, p.du), g12 = glm::dot(p.du, p.dv), g22 = glm::dot(p.dv, p.dv);
+    const double det = g11 * g22 - g12 * g12;
+    if (!(det > 0)) throw std::runtime_error("fluid grid: degenerate metric on the limit surface");
+    return {std::sqrt(det), g22 / det, -g12 / det, g11 / det};
+}
+
+// sqrt(g) g^{a b} (gravity . P_b): the drainage direction's a-component through a face.
+double drainComponent(const LimitPoint& p, const Metric& m, glm::dvec3 gravity, int a) {
+    const double g1 = glm::dot(gravity, p.du), g2 = glm::dot(gravity, p.dv);
+    return m.sqrt_g * (a == 0 ? m.inv11 * g1 + m.inv12 * g2 : m.inv12 * g1 + m.inv22 * g2);
+}
+
+const glm::imat2x2 kMirrorU(glm::ivec2(-1, 0), glm::ivec2(0, 1)); // negates u^1
+const glm::imat2x2 kMirrorV(glm::ivec2(1, 0), glm::ivec2(0, -1));
+
+} // namespace
+
+FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction) {
+    if (n < 4 || n % 2 != 0 || n > 1024) throw std::invalid_argument("fluid resolution must be even, 4 to 1024");
+    FluidGrid g;
+    g.n = n;
+    g.patches = uint32_t(surface.limit.patchCount());
+    g.gravity_direction = glm::normalize(gravity_direction);
+    const size_t cells = g.cellCount();
+    g.cell_pos.assign(cells, glm::vec4(0));
+    g.cell_inv.assign(cells, glm::vec4(0));
+    g.cell_pu.assign(cells, glm::vec4(0));
+    g.cell_pv.assign(cells, glm::vec4(0));
+    g.face_u.assign(cells, glm::vec4(0));
+    g.face_v.assign(cells, glm::vec4(0));
+    g.corner.assign(cells, 0.0f);
+    const PatchAtlas& atlas = surface.atlas;
+    const double h = 1.0 / n;
+
+    // Geometry per patch, on all cores.
+    std::vector<double> patch_area(g.patches, 0.0);
+    auto fillPatch = [&](int p) {
+        for (int y = -1; y <= int(n); ++y)
+            for (int x = -1; x <= int(n); ++x) {
+                const uint32_t i = g.index(p, x, y);
+                const bool interior = x >= 0 && y >= 0 && x < int(n) && y < int(n);
+                if (interior) {
+                    const LimitPoint c = surface.limit.evaluate(p, (x + 0.5) * h, (y + 0.5) * h);
+                    const Metric m = metricOf(c);
+                    g.cell_pos[i] = glm::vec4(glm::vec3(c.position), float(m.sqrt_g));
+                    g.cell_inv[i] = glm::vec4(float(m.inv11), float(m.inv12), float(m.inv22), 0.0f);
+                    g.cell_pu[i] = glm::vec4(glm::vec3(c.du), 0.0f);
+                    g.cell_pv[i] = glm::vec4(glm::vec3(c.dv), 0.0f);
+                    patch_area[p] += m.sqrt_g * h * h;
+                }
+                if (x >= 0 && x <= int(n) && y >= 0 && y < int(n)) { // left face of cell (x, y)
+                    const LimitPoint f = surface.limit.evaluate(p, x * h, (y + 0.5) * h);
+                    const Metric m = metricOf(f);
+                    const bool wall = (x == 0 && atlas.edges[p][3].boundary()) || (x == int(n) && atlas.edges[p][1].boundary());
+                    g.face_u[i] = glm::vec4(wall ? 0.0f : float(m.sqrt_g * m.inv11), float(m.sqrt_g),
+                                            wall ? 0.0f : float(drainComponent(f, m, g.gravity_direction, 0)), 0.0f);
+                }
+                if (y >= 0 && y <= int(n) && x >= 0 && x < int(n)) { // bottom face
+                    const LimitPoint f = surface.limit.evaluate(p, (x + 0.5) * h, y * h);
+                    const Metric m = metricOf(f);
+                    const bool wall = (y == 0 && atlas.edges[p][0].boundary()) || (y == int(n) && atlas.edges[p][2].boundary());
+                    g.face_v[i] = glm::vec4(wall ? 0.0f : float(m.sqrt_g * m.inv22), float(m.sqrt_g),
+                                            wall ? 0.0f : float(drainComponent(f, m, g.gravity_direction, 1)), 0.0f);
+                }
+                if (x >= 0 && x <= int(n) && y >= 0 && y <= int(n)) { // bottom-left corner
+                    // Zero at the patch's own corners (their ghosts are averages) and on walls,
+                    // so the mixed term never reaches through either.
+                    const bool patch_corner = (x == 0 || x == int(n)) && (y == 0 || y == int(n));
+                    const bool wall = (x == 0 && atlas.edges[p][3].boundary()) || (x == int(n) && atlas.edges[p][1].boundary()) ||
+                                      (y == 0 && atlas.edges[p][0].boundary()) || (y == int(n) && atlas.edges[p][2].boundary());
+                    if (!patch_corner && !wall) {
+                        const LimitPoint c = surface.limit.evaluate(p, x * h, y * h);
+                        const Metric m = metricOf(c);
+                        g.corner[i] = float(m.sqrt_g * m.inv12);
+                    }
+                }
+            }
+    };
+    const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), g.patches));
+    std::vector<std::thread> workers;
+    for (unsigned t = 0; t < threads; ++t)
+        workers.emplace_back([&, t] {
+            for (uint32_t p = t; p < g.patches; p += threads) fillPatch(int(p));
+        });
+    for (auto& w : workers) w.join();
+    for (double a : patch_area) g.area += a;
+
+    // Edges for the advection's traces.
+    g.edges.resize(g.patches);
+    for (uint32_t p = 0; p < g.patches; ++p)
+        for (int k = 0; k < 4; ++k) {
+            const PatchEdge& e = atlas.edges[p][k];
+            g.edges[p][k] = e.boundary() ? 0u : (uint32_t(e.neighbour + 1) | packTransform(e.to_neighbour) << 20);
+        }
+
+    // Ghost gather table. Edge ghosts copy one cell (the lattice maps onto itself), or mirror
+    // the interior cell across a wall; corner ghosts average as the vertex allows.
+    std::vector<std::vector<gpu::GhostSource>> edge_sources(g.cellCount());
+    auto edgeGhost = [&](int p, int x, int y, int k) {
+        const PatchEdge& e = atlas.edges[p][k];
+        std::vector<gpu::GhostSource> out;
+        if (e.boundary()) {
+            const int sx = std::clamp(x, 0, int(n) - 1), sy = std::clamp(y, 0, int(n) - 1);
+            FrameTransform mirror;
+            mirror.m = (k == 1 || k == 3) ? kMirrorU : kMirrorV;
+            out.push_back({g.index(p, sx, sy), packTransform(mirror)});
+        } else {
+            const glm::dvec2 c = e.to_neighbour.point(glm::dvec2((x + 0.5) * h, (y + 0.5) * h));
+            const int qx = int(std::floor(c.x * n)), qy = int(std::floor(c.y * n));
+            if (qx < 0 || qy < 0 || qx >= int(n) || qy >= int(n)) throw std::logic_error("ghost maps outside its neighbour");
+            out.push_back({g.index(e.neighbour, qx, qy), packTransform(e.to_neighbour.inverse())});
+        }
+        return out;
+    };
+    for (uint32_t p = 0; p < g.patches; ++p) {
+        const int N = int(n);
+        for (int t = 0; t < N; ++t) {
+            const int coords[4][2] = {{t, -1}, {N, t}, {t, N}, {-1, t}};
+            for (int k = 0; k < 4; ++k)
+                edge_sources[g.index(int(p), coords[k][0], coords[k][1])] = edgeGhost(int(p), coords[k][0], coords[k][1], k);
+        }
+    }
+    auto cornerCell = [&](int q, int k) { // the cell of patch q touching its corner k
+        const int N = int(n) - 1;
+        const int xy[4][2] = {{0, 0}, {N, 0}, {N, N}, {0, N}};
+        return g.index(q, xy[k][0], xy[k][1]);
+    };
+    for (uint32_t p = 0; p < g.patches; ++p) {
+        const int N = int(n);
+        const int ghost_xy[4][2] = {{-1, -1}, {N, -1}, {N, N}, {-1, N}};
+        // The two edge ghosts beside each corner ghost.
+        const int beside[4][2][2] = {{{0, -1}, {-1, 0}}, {{N - 1, -1}, {N, 0}}, {{N - 1, N}, {N, N - 1}}, {{0, N}, {-1, N - 1}}};
+        for (int k = 0; k < 4; ++k) {
+            const PatchCorner& c = atlas.corners[p][k];
+            std::vector<gpu::GhostSource> src;
+            if (!c.boundary && c.valence >= 4) {
+                // The patches not beside this one, reached along the shorter way round; their
+                // frames relate to ours through the composed edge transforms.
+                const int v = c.valence;
+                for (int j = 2; j <= v - 2; ++j) {
+                    FrameTransform to_q; // ours -> ring[j]'s
+                    if (j <= v / 2) {
+                        for (int s = 0; s < j; ++s) {
+                            const auto [rp, rk] = c.ring[size_t(s)];
+                            to_q = to_q.then(atlas.edges[rp][rk].to_neighbour);
+                        }
+                    } else {
+                        for (int s = v; s > j; --s) {
+                            const auto [rp, rk] = c.ring[size_t(s % v)];
+                            to_q = to_q.then(atlas.edges[rp][(rk + 3) % 4].to_neighbour);
+                        }
+                    }
+                    const auto [q, qk] = c.ring[size_t(j)];
+                    src.push_back({cornerCell(q, qk), packTransform(to_q.inverse())});
+                }
+            } else {
+                // Valence 3 and boundary vertices: the mean of the two edge ghosts beside it.
+                for (const auto& b : beside[k]) {
+                    const auto& e = edge_sources[g.index(int(p), b[0], b[1])];
+                    src.insert(src.end(), e.begin(), e.end());
+                }
+            }
+            edge_sources[g.index(int(p), ghost_xy[k][0], ghost_xy[k][1])] = src;
+        }
+    }
+    for (uint32_t i = 0; i < edge_sources.size(); ++i) {
+        if (edge_sources[i].empty()) continue;
+        g.ghosts.push_back({i, uint32_t(g.sources.size()), uint32_t(edge_sources[i].size()), 0});
+        g.sources.insert(g.sources.end(), edge_sources[i].begin(), edge_sources[i].end());
+    }
+    return g;
+}
+
+} // namespace bubble

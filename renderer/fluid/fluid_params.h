@@ -1,0 +1,27 @@
+#pragma once
+// Everything that sets up and drives the surface flow. Units: lengths in scene units, time in
+// seconds, thickness in nanometres.
+#include <cstdint>
+
+namespace bubble {
+
+struct FluidParams {
+    uint32_t resolution = 64;   // cells per patch side (even)
+    double dt = 1.0 / 60.0;
+    double viscosity = 2e-4;    // kinematic, scene units^2 / s (implicit)
+    double thickness_diffusion = 1e-4; // scene units^2 / s
+    int diffusion_iterations = 4;      // Jacobi sweeps of the implicit diffusion
+    double gravity = 1.0;       // scene units / s^2, along -y
+    double buoyancy = 0.5;      // force per unit relative thickness excess, per unit gravity
+    double drainage = 0.02;     // h^3 lubrication flux scale, scene units / s at the mean thickness
+    double evaporation = 0.0;   // nm / s
+    double residual = 1e-3;     // relative residual of the pressure solve
+    int max_pressure_iterations = 200;
+    double sor_omega = 1.8;
+    double thickness_min_nm = 200.0; // initial thickness range
+    double thickness_max_nm = 900.0;
+    uint64_t seed = 1;
+    bool seed_faithful = false; // thickness as a passive density: no drainage, no buoyancy
+};
+
+} // namespace bubble

@@ -1,0 +1,118 @@
+// The surface flow's scheme, written once for the GLSL kernels and the C++ reference.
+//
+// Layout: every patch has an N x N cell-centred grid with a one-cell ghost ring, stride
+// S = N + 2, C = S * S cells per patch, all patches in one array. Cell (x, y), x and y in
+// [-1, N], of patch p has index p * C + (y + 1) * S + (x + 1). Parameter space of a patch is
+// [0,1]^2, cell size 1/N. The state is a vec4 per cell: (u^1, u^2, h, dye): the velocity's
+// components in the patch's own (u, v) frame, film thickness in nm, and a passive dye.
+//
+// The includer defines accessors before including the kernel section (BUBBLE_FLUID_KERNELS):
+//   STATE(i) / STATE_OUT(i)  vec4 state in / out      PRESSURE(i) / RHS(i) / AUX(i)  floats
+//   CELL_POS(i) (xyz, sqrt g)  CELL_INV(i) (g^11, g^12, g^22, -)  CELL_PU(i), CELL_PV(i)
+//   FACE_U(i), FACE_V(i)  (a = sqrt g g^aa, sqrt g, drain coefficient, -)  CORNER(i) float
+//   EDGES(p) uvec4: per edge, neighbour + 1 (0: boundary) in bits 0..19, transform in 20..31
+#ifndef BUBBLE_COMMON_FLUID_H
+#define BUBBLE_COMMON_FLUID_H
+#include "gpu_types.h"
+
+#define BUBBLE_FLUID_WORKGROUP 64
+#define BUBBLE_FLUID_MAX_SPLATS 2
+
+BUBBLE_GPU_BEGIN
+
+// 128 bytes: lavapipe's push-constant limit.
+struct FluidPush {
+    vec4 gravity;        // world gravity direction (xyz, unit), magnitude in w (m/s^2)
+    vec4 splat_pos[BUBBLE_FLUID_MAX_SPLATS];   // world centre (xyz), radius (w)
+    vec4 splat_force[BUBBLE_FLUID_MAX_SPLATS]; // world force per unit mass (xyz)
+    vec4 kappa_dt;       // implicit diffusion per component: (viscosity, viscosity, thickness, dye) * dt
+    uint n;              // cells per patch side
+    uint patches;
+    uint splat_count;
+    uint mode;           // pass-specific: sweep colour 0..3, reduction kind, ...
+    float dt;
+    float h_reference;   // mean thickness (buoyancy reference), nm
+    float buoyancy;      // force per unit relative thickness excess, per unit gravity
+    float coefficient;   // pass-specific: SOR omega, drainage kappa, evaporation nm/s, tolerance
+};
+
+// A ghost cell and where its value comes from: `count` sources starting at `first`.
+struct GhostEntry {
+    uint ghost;
+    uint first;
+    uint count;
+    uint pad;
+};
+
+// A source cell and the signed permutation (packed 2 bits per entry, +1) that takes its
+// vector components into the ghost's frame.
+struct GhostSource {
+    uint cell;
+    uint transform;
+};
+
+// Indirect dispatch arguments for the pressure sweeps, and solver figures, kept on the GPU.
+struct SolverControl {
+    uint groups_x;       // 0 once the solve has converged: later sweeps do nothing
+    uint groups_y;
+    uint groups_z;
+    uint iterations;     // sweeps done this step
+    float residual;      // relative residual at the last check
+    float rhs_norm2;     // |b|^2
+    float volume;        // film volume measured before the correction
+    float scale;         // volume correction factor applied
+    float volume_target; // what the volume must be
+    uint sweep_groups;   // workgroups of one colour sweep
+    uint max_iterations;
+    float tolerance;
+};
+
+BUBBLE_GPU_END
+
+#ifdef __cplusplus
+namespace bubble::gpu {
+#endif
+
+BUBBLE_CONST uint kEdgeBoundary = 0u;
+
+// Signed permutation m (columns m0, m1) from its packed form: entries + 1 in 2 bits each.
+#ifdef __cplusplus
+inline
+#endif
+ivec2 transformColumn(uint code, uint column) {
+    uint bits = code >> (4u * column);
+    return ivec2(int(bits & 3u) - 1, int((bits >> 2u) & 3u) - 1);
+}
+
+// Translation part of an edge transform (bits 8..11): entries + 1 in 2 bits each.
+#ifdef __cplusplus
+inline
+#endif
+vec2 transformOffset(uint code) {
+    return vec2(float(int((code >> 8u) & 3u) - 1), float(int((code >> 10u) & 3u) - 1));
+}
+
+#ifdef __cplusplus
+inline
+#endif
+vec2 applyTransform(uint code, vec2 v) {
+    ivec2 c0 = transformColumn(code, 0u);
+    ivec2 c1 = transformColumn(code, 1u);
+    return vec2(float(c0.x) * v.x + float(c1.x) * v.y, float(c0.y) * v.x + float(c1.y) * v.y);
+}
+
+// The inverse of a signed permutation is its transpose.
+#ifdef __cplusplus
+inline
+#endif
+vec2 applyTransformInverse(uint code, vec2 v) {
+    ivec2 c0 = transformColumn(code, 0u);
+    ivec2 c1 = transformColumn(code, 1u);
+    return vec2(float(c0.x) * v.x + float(c0.y) * v.y, float(c1.x) * v.x + float(c1.y) * v.y);
+}
+
+#ifdef __cplusplus
+} // namespace bubble::gpu
+#endif
+
+#endif // BUBBLE_COMMON_FLUID_H

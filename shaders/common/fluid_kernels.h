@@ -1,0 +1,226 @@
+// The kernels of one time step, shared verbatim by the GLSL passes and the C++ reference
+// (see fluid.h for the layout and the accessors the includer defines). Each function does the
+// work of one cell (or one ghost entry) so both sides run the same arithmetic.
+//
+// Operators are in flux form. The Laplace-Beltrami operator comes from the quadratic form
+//   E(f) = 1/2 sum_u-faces a11 (df)^2 + 1/2 sum_v-faces a22 (df)^2 + sum_corners a12 Du Dv
+// (a = sqrt(g) g^ab at faces and corners, Du and Dv the corner's averaged differences), so its
+// matrix A = dE/df is symmetric; L f = -N^2 (A f) / sqrt(g).
+
+
+int fluidStride(uint n) { return int(n) + 2; }
+int fluidCellsPerPatch(uint n) { return (int(n) + 2) * (int(n) + 2); }
+int fluidIndex(uint n, int pid, int x, int y) {
+    return pid * fluidCellsPerPatch(n) + (y + 1) * fluidStride(n) + (x + 1);
+}
+
+// ---- ghost cells --------------------------------------------------------------------------
+
+vec4 ghostValue(GhostEntry e) {
+    vec4 sum = vec4(0.0f);
+    for (uint k = 0u; k < e.count; ++k) {
+        GhostSource s = GHOST_SOURCE(e.first + k);
+        vec4 v = STATE(s.cell);
+        vec2 uv = applyTransform(s.transform, vec2(v.x, v.y));
+        sum += vec4(uv.x, uv.y, v.z, v.w);
+    }
+    return sum / float(e.count);
+}
+
+float ghostScalar(GhostEntry e) {
+    float sum = 0.0f;
+    for (uint k = 0u; k < e.count; ++k) sum += PRESSURE(GHOST_SOURCE(e.first + k).cell);
+    return sum / float(e.count);
+}
+
+// ---- the symmetric Laplace-Beltrami stencil -------------------------------------------------
+
+// (A f)_i for the field read by FIELD(i), of type FIELD_T (float or vec4).
+FIELD_T applyLaplacianForm(uint n, int i) {
+    int s = fluidStride(n);
+    FIELD_T f = FIELD(i);
+    FIELD_T fl = FIELD(i - 1), fr = FIELD(i + 1), fb = FIELD(i - s), ft = FIELD(i + s);
+    FIELD_T fbl = FIELD(i - s - 1), fbr = FIELD(i - s + 1), ftl = FIELD(i + s - 1), ftr = FIELD(i + s + 1);
+    FIELD_T result = FACE_U(i).x * (f - fl) + FACE_U(i + 1).x * (f - fr) + FACE_V(i).x * (f - fb) +
+                     FACE_V(i + s).x * (f - ft);
+    // Corners: bottom-left (this cell is up-right of it), bottom-right, top-left, top-right.
+    // Du, Dv at each: differences averaged over the corner's four cells;
+    // d(Du Dv)/df_i = Dv dDu/df_i + Du dDv/df_i with dDu/df_i, dDv/df_i = +-1/2 by side.
+    FIELD_T du_bl = 0.5f * ((f - fl) + (fb - fbl)), dv_bl = 0.5f * ((f - fb) + (fl - fbl));
+    FIELD_T du_br = 0.5f * ((fr - f) + (fbr - fb)), dv_br = 0.5f * ((fr - fbr) + (f - fb));
+    FIELD_T du_tl = 0.5f * ((ft - ftl) + (f - fl)), dv_tl = 0.5f * ((ftl - fl) + (ft - f));
+    FIELD_T du_tr = 0.5f * ((ftr - ft) + (fr - f)), dv_tr = 0.5f * ((ftr - fr) + (ft - f));
+    result += CORNER(i) * 0.5f * (dv_bl + du_bl) + CORNER(i + 1) * 0.5f * (du_br - dv_br) +
+              CORNER(i + s) * 0.5f * (dv_tl - du_tl) - CORNER(i + s + 1) * 0.5f * (dv_tr + du_tr);
+    return result;
+}
+
+// A_ii of the same form.
+float laplacianDiagonal(uint n, int i) {
+    int s = fluidStride(n);
+    return FACE_U(i).x + FACE_U(i + 1).x + FACE_V(i).x + FACE_V(i + s).x +
+           0.5f * (CORNER(i) - CORNER(i + 1) - CORNER(i + s) + CORNER(i + s + 1));
+}
+
+// One Jacobi sweep of implicit diffusion (I + c A) x = b, c = kappa dt N^2 / sqrt(g), with b
+// from FIELD_B and x from FIELD.
+FIELD_T diffuseJacobi(uint n, FIELD_T kappa_dt, int i) {
+    FIELD_T c = kappa_dt * (float(n) * float(n) / CELL_POS(i).w);
+    float d = laplacianDiagonal(n, i);
+    return (FIELD_B(i) + c * (d * FIELD(i) - applyLaplacianForm(n, i))) / (1.0f + c * d);
+}
+
+#ifndef BUBBLE_FIELD_VEC4
+// Successive over-relaxation of A p = b at one cell (cells of one colour are never neighbours,
+// so a colour's cells update independently).
+float pressureSor(uint n, float omega, int i) {
+    return PRESSURE(i) + omega * (RHS(i) - applyLaplacianForm(n, i)) / laplacianDiagonal(n, i);
+}
+#endif
+
+// ---- forces -------------------------------------------------------------------------------
+
+// Contravariant components of a world vector's tangential part: u^a = g^ab (w . P_b).
+vec2 raiseIndex(int i, vec3 w) {
+    vec4 inv = CELL_INV(i);
+    float w1 = dot(w, vec3(CELL_PU(i))), w2 = dot(w, vec3(CELL_PV(i)));
+    return vec2(inv.x * w1 + inv.y * w2, inv.y * w1 + inv.z * w2);
+}
+
+vec4 addForces(FluidPush pc, int i) {
+    vec4 s = STATE(i);
+    vec3 position = vec3(CELL_POS(i));
+    vec2 force = vec2(0.0f);
+    // Thicker film is heavier: pulled along gravity against thinner (a buoyancy force, not a
+    // pure gradient, so the projection does not remove it).
+    if (pc.h_reference > 0.0f) {
+        float excess = (s.z - pc.h_reference) / pc.h_reference;
+        force += raiseIndex(i, vec3(pc.gravity) * (pc.gravity.w * pc.buoyancy * excess));
+    }
+    for (uint k = 0u; k < pc.splat_count; ++k) {
+        vec3 d = position - vec3(pc.splat_pos[k]);
+        float r = pc.splat_pos[k].w;
+        float w = exp(-dot(d, d) / (r * r));
+        force += raiseIndex(i, vec3(pc.splat_force[k]) * w);
+    }
+    return vec4(s.x + pc.dt * force.x, s.y + pc.dt * force.y, s.z, s.w);
+}
+
+// ---- advection ----------------------------------------------------------------------------
+
+// Bilinear sample of the state at parameter point p of `pid` (p within the ghost band).
+vec4 sampleState(uint n, int pid, vec2 p) {
+    float fn = float(n);
+    vec2 g = clamp(p * fn - vec2(0.5f), vec2(-1.0f), vec2(fn));
+    vec2 g0 = min(floor(g), vec2(fn - 1.0f));
+    vec2 t = g - g0;
+    int x0 = int(g0.x), y0 = int(g0.y);
+    int i = fluidIndex(n, pid, x0, y0);
+    int s = fluidStride(n);
+    return mix(mix(STATE(i), STATE(i + 1), t.x), mix(STATE(i + s), STATE(i + s + 1), t.x), t.y);
+}
+
+// The state at parameter point p of `pid`, following the atlas when p has left the pid:
+// coordinates and vector components are carried into the neighbour's frame and back.
+vec4 sampleAcrossPatches(uint n, int pid, vec2 p) {
+    float band = 0.5f / float(n);
+    vec2 outside = max(max(-p, p - vec2(1.0f)), vec2(0.0f));
+    if (max(outside.x, outside.y) <= band) return sampleState(n, pid, p);
+    // The edge crossed: the axis with the larger excursion.
+    int edge = outside.x >= outside.y ? (p.x < 0.0f ? 3 : 1) : (p.y < 0.0f ? 0 : 2);
+    uint packed = EDGES(pid)[edge];
+    uint neighbour = packed & 0xfffffu;
+    if (neighbour == kEdgeBoundary) return sampleState(n, pid, clamp(p, vec2(-band), vec2(1.0f + band)));
+    uint code = packed >> 20u;
+    vec2 q = applyTransform(code, p) + transformOffset(code);
+    vec4 v = sampleState(n, int(neighbour) - 1, clamp(q, vec2(-band), vec2(1.0f + band)));
+    vec2 uv = applyTransformInverse(code, vec2(v.x, v.y));
+    return vec4(uv.x, uv.y, v.z, v.w);
+}
+
+// Semi-Lagrangian: trace back from the cell centre along the velocity (midpoint rule).
+vec4 advect(uint n, float dt, int pid, int x, int y) {
+    int i = fluidIndex(n, pid, x, y);
+    vec4 here = STATE(i);
+    vec2 p = (vec2(float(x), float(y)) + vec2(0.5f)) / float(n);
+    vec2 mid = p - 0.5f * dt * vec2(here.x, here.y);
+    vec4 at_mid = sampleAcrossPatches(n, pid, mid);
+    vec2 back = p - dt * vec2(at_mid.x, at_mid.y);
+    return sampleAcrossPatches(n, pid, back);
+}
+
+// ---- projection ---------------------------------------------------------------------------
+
+// Face flux sqrt(g) u^a on the left (u) or bottom (v) face of cell i, from the two cells' mean.
+float faceFluxU(int i) { return FACE_U(i).y * 0.5f * (STATE(i - 1).x + STATE(i).x); }
+float faceFluxV(int i, int s) { return FACE_V(i).y * 0.5f * (STATE(i - s).y + STATE(i).y); }
+
+// Outward sum of face fluxes of cell i (N / sqrt(g) times this is the divergence).
+float netFlux(uint n, int i) {
+    int s = fluidStride(n);
+    return faceFluxU(i + 1) - faceFluxU(i) + faceFluxV(i + s, s) - faceFluxV(i, s);
+}
+
+// The pressure-gradient flux through the left (u) face of cell i, consistent with A:
+// F = a11 (p_R - p_L) + 1/2 (a12 Dv) at the face's two end corners.
+float pressureFluxU(uint n, int i) {
+    int s = fluidStride(n);
+    float dv_bottom = 0.5f * ((PRESSURE(i - 1) - PRESSURE(i - s - 1)) + (PRESSURE(i) - PRESSURE(i - s)));
+    float dv_top = 0.5f * ((PRESSURE(i + s - 1) - PRESSURE(i - 1)) + (PRESSURE(i + s) - PRESSURE(i)));
+    return FACE_U(i).x * (PRESSURE(i) - PRESSURE(i - 1)) + 0.5f * (CORNER(i) * dv_bottom + CORNER(i + s) * dv_top);
+}
+
+float pressureFluxV(uint n, int i) {
+    int s = fluidStride(n);
+    float du_left = 0.5f * ((PRESSURE(i - s) - PRESSURE(i - s - 1)) + (PRESSURE(i) - PRESSURE(i - 1)));
+    float du_right = 0.5f * ((PRESSURE(i - s + 1) - PRESSURE(i - s)) + (PRESSURE(i + 1) - PRESSURE(i)));
+    return FACE_V(i).x * (PRESSURE(i) - PRESSURE(i - s)) + 0.5f * (CORNER(i) * du_left + CORNER(i + 1) * du_right);
+}
+
+// Velocity after the projection: each face flux loses N times the pressure flux, and the cell
+// takes the mean of its two faces' velocities per component.
+vec4 subtractGradient(uint n, int pid, int x, int y) {
+    int i = fluidIndex(n, pid, x, y);
+    int s = fluidStride(n);
+    float fn = float(n);
+    float ul = (faceFluxU(i) - fn * pressureFluxU(n, i)) / FACE_U(i).y;
+    float ur = (faceFluxU(i + 1) - fn * pressureFluxU(n, i + 1)) / FACE_U(i + 1).y;
+    float vb = (faceFluxV(i, s) - fn * pressureFluxV(n, i)) / FACE_V(i).y;
+    float vt = (faceFluxV(i + s, s) - fn * pressureFluxV(n, i + s)) / FACE_V(i + s).y;
+    vec4 here = STATE(i);
+    return vec4(0.5f * (ul + ur), 0.5f * (vb + vt), here.z, here.w);
+}
+
+// Divergence of the projected face fluxes: N / sqrt(g) * net flux after the subtraction.
+float projectedDivergence(uint n, int i) {
+    int s = fluidStride(n);
+    float fn = float(n);
+    float net = netFlux(n, i) - fn * (pressureFluxU(n, i + 1) - pressureFluxU(n, i) + pressureFluxV(n, i + s) -
+                                      pressureFluxV(n, i));
+    return fn * net / CELL_POS(i).w;
+}
+
+// ---- drainage -----------------------------------------------------------------------------
+
+// Lubrication drainage: volume flux kappa h^3 along gravity through each face, upwinded, so
+// the update is conservative: what leaves one cell enters its neighbour.
+float drainFluxU(float kappa, int i) {
+    float d = FACE_U(i).z;
+    float h = d > 0.0f ? STATE(i - 1).z : STATE(i).z;
+    return kappa * h * h * h * d;
+}
+
+float drainFluxV(float kappa, int i, int s) {
+    float d = FACE_V(i).z;
+    float h = d > 0.0f ? STATE(i - s).z : STATE(i).z;
+    return kappa * h * h * h * d;
+}
+
+vec4 drain(uint n, float dt, float kappa, int pid, int x, int y) {
+    int i = fluidIndex(n, pid, x, y);
+    int s = fluidStride(n);
+    vec4 here = STATE(i);
+    float out_flux = drainFluxU(kappa, i + 1) - drainFluxU(kappa, i) + drainFluxV(kappa, i + s, s) - drainFluxV(kappa, i, s);
+    float h = max(here.z - dt * float(n) * out_flux / CELL_POS(i).w, 0.0f);
+    return vec4(here.x, here.y, h, here.w);
+}

@@ -1,0 +1,10 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Every ghost cell of the pressure from its sources (a scalar: no transform), in place.
+#include "bindings.h"
+void main() {
+    uint k = gl_GlobalInvocationID.x;
+    if (k >= pc.mode) return;
+    GhostEntry e = ghosts[k];
+    pressure[e.ghost] = ghostScalar(e);
+}

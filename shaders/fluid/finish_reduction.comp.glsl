@@ -1,0 +1,34 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// One workgroup sums the partials and acts on the total (mode): 0 stores |b|^2 and arms the
+// pressure sweeps; 1 checks the residual and stops the sweeps once it is below tolerance;
+// 2 sets the volume correction factor; 3 sets the volume target (after evaporation).
+#include "bindings.h"
+void main() {
+    uint t = gl_LocalInvocationID.x;
+    float sum = 0.0;
+    for (uint k = t; k < pc.patches; k += BUBBLE_FLUID_WORKGROUP) sum += partials[k]; // patches: partial count
+    bubble_reduce[t] = sum;
+    barrier();
+    for (uint stride = BUBBLE_FLUID_WORKGROUP / 2u; stride > 0u; stride >>= 1u) {
+        if (t < stride) bubble_reduce[t] += bubble_reduce[t + stride];
+        barrier();
+    }
+    if (t != 0u) return;
+    float total = bubble_reduce[0];
+    if (pc.mode == 0u) {
+        control.rhs_norm2 = total;
+        control.iterations = 0u;
+        control.residual = total > 0.0 ? 1.0 : 0.0;
+        control.groups_x = total > 0.0 ? control.sweep_groups : 0u;
+    } else if (pc.mode == 1u) {
+        control.residual = control.rhs_norm2 > 0.0 ? sqrt(total / control.rhs_norm2) : 0.0;
+        bool done = control.residual <= control.tolerance || control.iterations >= control.max_iterations;
+        control.groups_x = done ? 0u : control.sweep_groups;
+    } else if (pc.mode == 2u) {
+        control.volume = total;
+        control.scale = total > 0.0 ? control.volume_target / total : 1.0;
+    } else {
+        control.volume_target = total;
+    }
+}

@@ -1,0 +1,10 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// |b - A p|^2 per workgroup.
+#include "bindings.h"
+void main() {
+    int i = interiorIndex(gl_GlobalInvocationID.x);
+    float r = 0.0;
+    if (i >= 0) r = RHS(i) - applyLaplacianForm(pc.n, i);
+    reduceToPartials(r * r);
+}
