@@ -29,6 +29,7 @@ add_library(bubble_core STATIC
   fluid/fluid_grid.cpp
   fluid/fluid_state.cpp
   fluid/cpu_solver.cpp
+  fluid/gpu_solver.cpp
   render/image_output.cpp
   render/film_plot.cpp
   render/film_textures.cpp

@@ -29,6 +29,7 @@ add_executable(bubble_gpu_tests
   gpu/vk_core_test.cpp
   gpu/film_lut_gpu_test.cpp
   gpu/limit_surface_gpu_test.cpp
+  gpu/fluid_gpu_test.cpp
 )
 target_include_directories(bubble_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_gpu_tests PRIVATE bubble_core GTest::gtest_main)

@@ -178,7 +178,7 @@ void CpuFluidSolver::project(const FluidPush& push) {
         });
         return b2 > 0 ? std::sqrt(r2 / b2) : 0.0;
     };
-    // Chunks of 8 iterations (4 colours, then the pressure ghosts), the residual checked after
+    // Chunks of 8 iterations (4 colours, the pressure ghosts after each), the residual checked after
     // each chunk, as the GPU does with its indirect dispatches.
     fillPressureGhosts();
     bool done = b2 <= 0;
@@ -193,8 +193,8 @@ void CpuFluidSolver::project(const FluidPush& push) {
                             const int i = int(grid_.index(int(p), x, y));
                             state_.pressure[size_t(i)] = k_->scalar.pressureSor(grid_.n, float(params_.sor_omega), i);
                         }
+                fillPressureGhosts();
             }
-            fillPressureGhosts();
             ++report_.pressure_iterations;
         }
         report_.residual = residual();
@@ -253,14 +253,20 @@ StepReport CpuFluidSolver::step(const StepInput& input) {
     return report_;
 }
 
-std::pair<double, double> CpuFluidSolver::divergenceBeforeAfter() {
-    k_->bind(grid_, before_projection_.data(), nullptr, state_.pressure.data(), rhs_.data());
+std::pair<double, double> measureDivergence(const FluidGrid& grid, const std::vector<glm::vec4>& before_projection,
+                                            const std::vector<float>& pressure) {
+    ScalarKernels k;
+    k.a = {&grid, before_projection.data(), nullptr, pressure.data(), nullptr};
     double before = 0, after = 0;
-    forEachInterior(grid_, [&](int, int, int, int i) {
-        before = std::max(before, double(std::abs(float(grid_.n) * k_->scalar.netFlux(grid_.n, i) / grid_.cell_pos[size_t(i)].w)));
-        after = std::max(after, double(std::abs(k_->scalar.projectedDivergence(grid_.n, i))));
+    forEachInterior(grid, [&](int, int, int, int i) {
+        before = std::max(before, double(std::abs(float(grid.n) * k.netFlux(grid.n, i) / grid.cell_pos[size_t(i)].w)));
+        after = std::max(after, double(std::abs(k.projectedDivergence(grid.n, i))));
     });
     return {before, after};
+}
+
+std::pair<double, double> CpuFluidSolver::divergenceBeforeAfter() {
+    return measureDivergence(grid_, before_projection_, state_.pressure);
 }
 
 } // namespace bubble

@@ -6,6 +6,11 @@
 
 namespace bubble {
 
+// Max |div| over interior cells of a velocity before its projection, and of the projected face
+// fluxes after it (with the solve's pressure), both from the shared kernels.
+std::pair<double, double> measureDivergence(const FluidGrid& grid, const std::vector<glm::vec4>& before_projection,
+                                            const std::vector<float>& pressure);
+
 class CpuFluidSolver : public FluidSolver {
 public:
     CpuFluidSolver(const FluidGrid& grid, const FluidParams& params);

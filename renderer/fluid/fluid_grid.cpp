@@ -91,17 +91,12 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
                     g.face_v[i] = glm::vec4(wall ? 0.0f : float(m.sqrt_g * m.inv22), float(m.sqrt_g),
                                             wall ? 0.0f : float(drainComponent(f, m, g.gravity_direction, 1)), 0.0f);
                 }
-                if (x >= 0 && x <= int(n) && y >= 0 && y <= int(n)) { // bottom-left corner
-                    // Zero at the patch's own corners (their ghosts are averages) and on walls,
-                    // so the mixed term never reaches through either.
-                    const bool patch_corner = (x == 0 || x == int(n)) && (y == 0 || y == int(n));
-                    const bool wall = (x == 0 && atlas.edges[p][3].boundary()) || (x == int(n) && atlas.edges[p][1].boundary()) ||
-                                      (y == 0 && atlas.edges[p][0].boundary()) || (y == int(n) && atlas.edges[p][2].boundary());
-                    if (!patch_corner && !wall) {
-                        const LimitPoint c = surface.limit.evaluate(p, x * h, y * h);
-                        const Metric m = metricOf(c);
-                        g.corner[i] = float(m.sqrt_g * m.inv12);
-                    }
+                if (x > 0 && x < int(n) && y > 0 && y < int(n)) { // bottom-left corner
+                    // Only inside the patch: on its perimeter the two patches' frames would each
+                    // weigh the mixed term their own way, and the operator would lose symmetry.
+                    const LimitPoint c = surface.limit.evaluate(p, x * h, y * h);
+                    const Metric m = metricOf(c);
+                    g.corner[i] = float(m.sqrt_g * m.inv12);
                 }
             }
     };
@@ -113,6 +108,33 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
         });
     for (auto& w : workers) w.join();
     for (double a : patch_area) g.area += a;
+
+    // A face on a patch edge is computed by both patches (Gregory end caps are only nearly
+    // tangent-continuous): make both use one value, so fluxes cancel exactly and the operator
+    // stays symmetric. Flux coefficients are odd under the change of outward direction.
+    auto faceAt = [&](int p, int k, int s) -> glm::vec4& {
+        const int N = int(n);
+        switch (k) {
+        case 0: return g.face_v[g.index(p, s, 0)];
+        case 1: return g.face_u[g.index(p, N, s)];
+        case 2: return g.face_v[g.index(p, N - 1 - s, N)];
+        default: return g.face_u[g.index(p, 0, N - 1 - s)];
+        }
+    };
+    auto outwardSign = [](int k) { return (k == 1 || k == 2) ? 1.0f : -1.0f; };
+    for (int p = 0; p < int(g.patches); ++p)
+        for (int k = 0; k < 4; ++k) {
+            const PatchEdge& e = atlas.edges[p][k];
+            if (e.boundary() || std::pair{e.neighbour, e.neighbour_edge} < std::pair{p, k}) continue;
+            for (int t = 0; t < int(n); ++t) {
+                glm::vec4& a = faceAt(p, k, t);
+                glm::vec4& b = faceAt(e.neighbour, e.neighbour_edge, int(n) - 1 - t);
+                const float coefficient = 0.5f * (a.x + b.x), sqrt_g = 0.5f * (a.y + b.y);
+                const float outward = 0.5f * (a.z * outwardSign(k) - b.z * outwardSign(e.neighbour_edge));
+                a = glm::vec4(coefficient, sqrt_g, outward * outwardSign(k), 0.0f);
+                b = glm::vec4(coefficient, sqrt_g, -outward * outwardSign(e.neighbour_edge), 0.0f);
+            }
+        }
 
     // Edges for the advection's traces.
     g.edges.resize(g.patches);

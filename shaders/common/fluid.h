@@ -51,20 +51,23 @@ struct GhostSource {
     uint transform;
 };
 
-// Indirect dispatch arguments for the pressure sweeps, and solver figures, kept on the GPU.
+// Indirect dispatch arguments for the pressure iterations, and solver figures, on the GPU.
+// Once the solve converges the arguments drop to zero groups: later sweeps do nothing.
 struct SolverControl {
-    uint groups_x;       // 0 once the solve has converged: later sweeps do nothing
-    uint groups_y;
-    uint groups_z;
-    uint iterations;     // sweeps done this step
+    uint sweep_args[3];  // one colour of SOR
+    uint ghost_args[3];  // the pressure ghost fill
+    uint count_args[3];  // the iteration counter (one group)
+    uint iterations;     // pressure iterations done this step
     float residual;      // relative residual at the last check
     float rhs_norm2;     // |b|^2
-    float volume;        // film volume measured before the correction
-    float scale;         // volume correction factor applied
+    float volume;        // film volume before the correction
+    float scale;         // volume correction factor
     float volume_target; // what the volume must be
-    uint sweep_groups;   // workgroups of one colour sweep
+    uint sweep_groups;
+    uint ghost_groups;
     uint max_iterations;
     float tolerance;
+    uint pad;
 };
 
 BUBBLE_GPU_END

@@ -16,15 +16,20 @@ void main() {
     }
     if (t != 0u) return;
     float total = bubble_reduce[0];
-    if (pc.mode == 0u) {
-        control.rhs_norm2 = total;
-        control.iterations = 0u;
-        control.residual = total > 0.0 ? 1.0 : 0.0;
-        control.groups_x = total > 0.0 ? control.sweep_groups : 0u;
-    } else if (pc.mode == 1u) {
-        control.residual = control.rhs_norm2 > 0.0 ? sqrt(total / control.rhs_norm2) : 0.0;
-        bool done = control.residual <= control.tolerance || control.iterations >= control.max_iterations;
-        control.groups_x = done ? 0u : control.sweep_groups;
+    if (pc.mode == 0u || pc.mode == 1u) {
+        bool done;
+        if (pc.mode == 0u) {
+            control.rhs_norm2 = total;
+            control.iterations = 0u;
+            control.residual = total > 0.0 ? 1.0 : 0.0;
+            done = !(total > 0.0);
+        } else {
+            control.residual = control.rhs_norm2 > 0.0 ? sqrt(total / control.rhs_norm2) : 0.0;
+            done = control.residual <= control.tolerance || control.iterations >= control.max_iterations;
+        }
+        control.sweep_args[0] = done ? 0u : control.sweep_groups;
+        control.ghost_args[0] = done ? 0u : control.ghost_groups;
+        control.count_args[0] = done ? 0u : 1u;
     } else if (pc.mode == 2u) {
         control.volume = total;
         control.scale = total > 0.0 ? control.volume_target / total : 1.0;

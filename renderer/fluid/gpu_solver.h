@@ -1,0 +1,79 @@
+#pragma once
+// The surface flow on the GPU: the passes of fluid_kernels.h as compute pipelines over one
+// descriptor layout, the pressure solve's convergence decided on the GPU (indirect dispatch),
+// GPU timestamps per step.
+#include "fluid/fluid_solver.h"
+#include "vk/buffer.h"
+#include "vk/frames.h"
+
+#include <map>
+#include <tuple>
+
+namespace bubble {
+
+namespace vk {
+class Context;
+}
+
+class GpuFluidSolver : public FluidSolver {
+public:
+    GpuFluidSolver(vk::Context& context, const FluidGrid& grid, const FluidParams& params);
+    ~GpuFluidSolver() override;
+    void setState(const FluidState& state) override;
+    FluidState state() override;
+    StepReport step(const StepInput& input) override;
+    void runPass(FluidPass pass, const StepInput& input) override;
+    std::pair<double, double> divergenceBeforeAfter() override;
+
+    // Records one step into `cmd` (the viewer's frame); the result is in currentState().
+    void recordStep(VkCommandBuffer cmd, const StepInput& input);
+    const vk::Buffer& currentState() const { return state_[current_]; }
+    // GPU time of the last step() (timestamps), milliseconds.
+    double lastStepMilliseconds() const { return last_ms_; }
+    size_t gpuBytes() const;
+    const FluidParams& params() const { return params_; }
+    void setParams(const FluidParams& params) { params_ = params; }
+
+private:
+    enum Pipe { kGhosts, kGhostsScalar, kForces, kAdvect, kDiffuse, kDivergence, kSor, kResidual, kVolume,
+                kFinish, kCount, kSubtract, kDrain, kApplyVolume, kPipeCount };
+
+    VkDescriptorSet set(int in, int out, int b);
+    void dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const gpu::FluidPush& push, uint32_t groups);
+    void dispatchIndirect(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const gpu::FluidPush& push, VkDeviceSize offset);
+    void barrier(VkCommandBuffer cmd);
+    uint32_t interiorGroups() const;
+    int spare(std::initializer_list<int> used) const;
+
+    void recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& push);
+    void recordForces(VkCommandBuffer cmd, const gpu::FluidPush& push);
+    void recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& push);
+    void recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push);
+    void recordProject(VkCommandBuffer cmd, const gpu::FluidPush& push);
+    void recordDrain(VkCommandBuffer cmd, const gpu::FluidPush& push, float kappa);
+    void recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& push);
+    gpu::FluidPush pushFor(const StepInput& input, float* drain_kappa);
+
+    vk::Context& context_;
+    const FluidGrid& grid_;
+    FluidParams params_;
+    double volume_target_ = 0; // host copy, for the buoyancy reference
+    uint64_t steps_ = 0;
+    double time_ = 0;
+
+    static constexpr int kStateBuffers = 5;
+    vk::Buffer state_[kStateBuffers];
+    int current_ = 0;
+    int before_projection_ = -1;
+    vk::Buffer pressure_, rhs_, cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, corner_, edges_,
+        ghosts_, sources_, partials_, control_;
+    vk::DescriptorSetLayout set_layout_;
+    vk::PipelineLayout layout_;
+    vk::Pipeline pipelines_[kPipeCount];
+    vk::DescriptorPool pool_;
+    std::map<std::tuple<int, int, int>, VkDescriptorSet> sets_;
+    vk::GpuTimer timer_;
+    double last_ms_ = 0;
+};
+
+} // namespace bubble
