@@ -59,7 +59,9 @@ add_executable(bubble
   app/view.cpp
   app/film.cpp
   app/mesh.cpp
+  app/simulate.cpp
 )
-target_compile_definitions(bubble PRIVATE BUBBLE_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(bubble PRIVATE BUBBLE_VERSION="${PROJECT_VERSION}"
+                                         BUBBLE_DEFAULT_SCENE="${CMAKE_SOURCE_DIR}/scenes/cube.gltf")
 target_compile_options(bubble PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 target_link_libraries(bubble PRIVATE bubble_core bubble_cli glfw)

@@ -71,10 +71,14 @@ FIELD_T diffuseJacobi(uint n, FIELD_T kappa_dt, int i) {
 }
 
 #ifndef BUBBLE_FIELD_VEC4
-// Successive over-relaxation of A p = b at one cell (cells of one colour are never neighbours,
-// so a colour's cells update independently).
-float pressureSor(uint n, float omega, int i) {
-    return PRESSURE(i) + omega * (RHS(i) - applyLaplacianForm(n, i)) / laplacianDiagonal(n, i);
+// Successive over-relaxation of A p = b at cell (x, y). Cells of one colour are never
+// neighbours inside a patch, but across a patch edge (frames rotate) they can be: there the two
+// update together, like Jacobi, and over-relaxing would diverge, so the patch's rim relaxes
+// with omega = 1.
+float pressureSor(uint n, float omega, int x, int y, int i) {
+    bool rim = x == 0 || y == 0 || x == int(n) - 1 || y == int(n) - 1;
+    float w = rim ? 1.0f : omega;
+    return PRESSURE(i) + w * (RHS(i) - applyLaplacianForm(n, i)) / laplacianDiagonal(n, i);
 }
 #endif
 
@@ -111,6 +115,7 @@ vec4 addForces(FluidPush pc, int i) {
 // Bilinear sample of the state at parameter point p of `pid` (p within the ghost band).
 vec4 sampleState(uint n, int pid, vec2 p) {
     float fn = float(n);
+    if (!(p.x == p.x) || !(p.y == p.y)) p = vec2(0.5f); // a NaN trace must not index memory
     vec2 g = clamp(p * fn - vec2(0.5f), vec2(-1.0f), vec2(fn));
     vec2 g0 = min(floor(g), vec2(fn - 1.0f));
     vec2 t = g - g0;
@@ -203,24 +208,31 @@ float projectedDivergence(uint n, int i) {
 // ---- drainage -----------------------------------------------------------------------------
 
 // Lubrication drainage: volume flux kappa h^3 along gravity through each face, upwinded, so
-// the update is conservative: what leaves one cell enters its neighbour.
-float drainFluxU(float kappa, int i) {
-    float d = FACE_U(i).z;
-    float h = d > 0.0f ? STATE(i - 1).z : STATE(i).z;
-    return kappa * h * h * h * d;
+// the update is conservative: what leaves one cell enters its neighbour. The flux is capped so
+// no face takes more than a quarter of the upwind cell's film in one step (thick film
+// collecting at the bottom drains fastest; uncapped, the explicit update would blow up).
+float limitedDrainFlux(uint n, float dt, float kappa, float h, float d, float sqrt_g) {
+    float flux = kappa * h * h * h * d;
+    float cap = 0.25f * h * sqrt_g / (float(n) * dt);
+    return clamp(flux, -cap, cap);
 }
 
-float drainFluxV(float kappa, int i, int s) {
-    float d = FACE_V(i).z;
-    float h = d > 0.0f ? STATE(i - s).z : STATE(i).z;
-    return kappa * h * h * h * d;
+float drainFluxU(uint n, float dt, float kappa, int i) {
+    vec4 f = FACE_U(i);
+    return limitedDrainFlux(n, dt, kappa, f.z > 0.0f ? STATE(i - 1).z : STATE(i).z, f.z, f.y);
+}
+
+float drainFluxV(uint n, float dt, float kappa, int i, int s) {
+    vec4 f = FACE_V(i);
+    return limitedDrainFlux(n, dt, kappa, f.z > 0.0f ? STATE(i - s).z : STATE(i).z, f.z, f.y);
 }
 
 vec4 drain(uint n, float dt, float kappa, int pid, int x, int y) {
     int i = fluidIndex(n, pid, x, y);
     int s = fluidStride(n);
     vec4 here = STATE(i);
-    float out_flux = drainFluxU(kappa, i + 1) - drainFluxU(kappa, i) + drainFluxV(kappa, i + s, s) - drainFluxV(kappa, i, s);
+    float out_flux = drainFluxU(n, dt, kappa, i + 1) - drainFluxU(n, dt, kappa, i) + drainFluxV(n, dt, kappa, i + s, s) -
+                     drainFluxV(n, dt, kappa, i, s);
     float h = max(here.z - dt * float(n) * out_flux / CELL_POS(i).w, 0.0f);
     return vec4(here.x, here.y, h, here.w);
 }

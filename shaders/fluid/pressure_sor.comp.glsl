@@ -10,5 +10,5 @@ void main() {
     uint pid = k / per_patch, r = k % per_patch;
     int x = int(2u * (r % half_n) + (pc.mode & 1u)), y = int(2u * (r / half_n) + (pc.mode >> 1u));
     int i = fluidIndex(pc.n, int(pid), x, y);
-    pressure[i] = pressureSor(pc.n, pc.coefficient, i);
+    pressure[i] = pressureSor(pc.n, pc.coefficient, x, y, i);
 }

@@ -74,5 +74,52 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
     }
 }
 
+// Each pass alone, from the same stirred state on both sides.
+class FluidPassGpu : public GpuTest, public ::testing::WithParamInterface<FluidPass> {};
+
+TEST_P(FluidPassGpu, MatchesCpu) {
+    const Scene s = load("icosahedron.gltf", 16); // extraordinary corners, a refined cage
+    FluidParams params;
+    params.resolution = 16;
+    params.drainage = 0.2;
+    params.evaporation = 60.0;
+    CpuFluidSolver cpu(s.grid, params);
+    for (int i = 0; i < 3; ++i) cpu.step(stir()); // a state with flow in it
+    const FluidState start = cpu.state();
+    GpuFluidSolver gpu(context(), s.grid, params);
+    gpu.setState(start);
+    cpu.runPass(GetParam(), stir());
+    gpu.runPass(GetParam(), stir());
+    const Difference d = compare(s.grid, cpu.state(), gpu.state());
+    const Difference moved = compare(s.grid, start, gpu.state());
+    std::printf("pass %d: velocity %.2g thickness %.2g dye %.2g (the pass changed them by %.2g %.2g %.2g)\n",
+                int(GetParam()), d.velocity, d.thickness, d.dye, moved.velocity, moved.thickness, moved.dye);
+    if (GetParam() != FluidPass::Ghosts) EXPECT_GT(std::max({moved.velocity, moved.thickness, moved.dye}), 1e-4);
+    EXPECT_LT(d.velocity, 1e-5);
+    EXPECT_LT(d.thickness, 1e-5);
+    EXPECT_LT(d.dye, 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
+                         ::testing::Values(FluidPass::Ghosts, FluidPass::Forces, FluidPass::Advect, FluidPass::Diffuse,
+                                           FluidPass::Project, FluidPass::Drain, FluidPass::Volume));
+
+TEST_F(GpuTest, FluidOnTheTorusAndTheOpenFilmMatchesCpu) {
+    for (const char* name : {"torus.gltf", "ring_film.gltf"}) {
+        const Scene s = load(name, 16);
+        FluidParams params;
+        params.resolution = 16;
+        CpuFluidSolver cpu(s.grid, params);
+        GpuFluidSolver gpu(context(), s.grid, params);
+        for (int step = 0; step < 5; ++step) {
+            cpu.step(stir());
+            gpu.step(stir());
+        }
+        const Difference d = compare(s.grid, cpu.state(), gpu.state());
+        EXPECT_LT(d.velocity, 1e-5) << name;
+        EXPECT_LT(d.thickness, 1e-5) << name;
+    }
+}
+
 } // namespace
 } // namespace bubble

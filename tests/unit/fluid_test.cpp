@@ -1,0 +1,266 @@
+// The surface flow's physics on the CPU reference: rest stays rest, volume is conserved,
+// gravity drains the top, the projection meets its residual and keeps a rigid rotation, smooth
+// fields stay smooth across patch edges, and checkpoints resume exactly.
+#include "fluid/cpu_solver.h"
+#include "scene/input_error.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <cstring>
+#include <fstream>
+#include <unistd.h>
+
+namespace bubble {
+namespace {
+
+struct Scene {
+    SubdivisionSurface surface;
+    FluidGrid grid;
+};
+
+std::unique_ptr<Scene> load(const char* name, uint32_t n) {
+    auto s = std::make_unique<Scene>(Scene{loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/" + name), {}});
+    s->grid = buildFluidGrid(s->surface, n);
+    return s;
+}
+
+FluidParams still(uint32_t n) {
+    FluidParams p;
+    p.resolution = n;
+    p.gravity = 0;
+    p.buoyancy = 0;
+    p.drainage = 0;
+    p.viscosity = 0;
+    p.thickness_diffusion = 0;
+    return p;
+}
+
+template <typename F> void forInterior(const FluidGrid& g, F&& f) {
+    for (uint32_t p = 0; p < g.patches; ++p)
+        for (int y = 0; y < int(g.n); ++y)
+            for (int x = 0; x < int(g.n); ++x) f(g.index(int(p), x, y));
+}
+
+StepInput stirAt(glm::vec3 where, glm::vec3 force) {
+    StepInput in;
+    in.splats.push_back({where, 0.5f, force});
+    return in;
+}
+
+TEST(Fluid, ZeroVelocityLeavesEveryFieldUnchanged) {
+    const auto s = load("cube.gltf", 16);
+    CpuFluidSolver solver(s->grid, still(16));
+    const FluidState before = solver.state();
+    for (int i = 0; i < 10; ++i) {
+        const StepReport r = solver.step({});
+        EXPECT_EQ(r.pressure_iterations, 0);
+    }
+    const FluidState after = solver.state();
+    forInterior(s->grid, [&](uint32_t i) {
+        for (int k = 0; k < 4; ++k) ASSERT_NEAR(after.cells[i][k], before.cells[i][k], 1e-6f * std::max(1.0f, std::abs(before.cells[i][k])));
+    });
+}
+
+TEST(Fluid, FilmVolumeIsConservedOver1000Steps) {
+    const auto s = load("cube.gltf", 16);
+    FluidParams p;
+    p.resolution = 16;
+    p.drainage = 0.2; // strong drainage and stirring: the worst case for conservation
+    CpuFluidSolver solver(s->grid, p);
+    const double v0 = filmVolume(s->grid, solver.state().cells);
+    for (int i = 0; i < 1000; ++i) solver.step(i % 100 < 20 ? stirAt({0.7f, 0.2f, 0.3f}, {0, 4, -3}) : StepInput{});
+    const FluidState end = solver.state();
+    const double v1 = filmVolume(s->grid, end.cells);
+    EXPECT_NEAR(v1 / v0, 1.0, 1e-3);
+    double hmin = 1e30;
+    forInterior(s->grid, [&](uint32_t i) { hmin = std::min(hmin, double(end.cells[i].z)); });
+    EXPECT_GE(hmin, 0.0);
+}
+
+TEST(Fluid, GravityThinsTheTop) {
+    const auto s = load("cube.gltf", 16);
+    FluidParams p;
+    p.resolution = 16;
+    p.drainage = 0.3;
+    CpuFluidSolver solver(s->grid, p);
+    auto caps = [&](const FluidState& st) {
+        double top = 0, top_a = 0, bottom = 0, bottom_a = 0;
+        forInterior(s->grid, [&](uint32_t i) {
+            const double y = s->grid.cell_pos[i].y, a = s->grid.cell_pos[i].w, h = st.cells[i].z;
+            if (y > 0.6) top += h * a, top_a += a;
+            if (y < -0.6) bottom += h * a, bottom_a += a;
+        });
+        return std::pair{top / top_a, bottom / bottom_a};
+    };
+    const auto [top0, bottom0] = caps(solver.state());
+    for (int i = 0; i < 150; ++i) solver.step({});
+    const auto [top1, bottom1] = caps(solver.state());
+    EXPECT_LT(top1, bottom1);
+    EXPECT_LT(top1, top0);
+    EXPECT_GT(bottom1, bottom0);
+}
+
+TEST(Fluid, SeedFaithfulModeCarriesThicknessPassively) {
+    const auto s = load("cube.gltf", 16);
+    FluidParams p;
+    p.resolution = 16;
+    p.seed_faithful = true;
+    p.thickness_diffusion = 0;
+    CpuFluidSolver solver(s->grid, p);
+    const FluidState before = solver.state();
+    for (int i = 0; i < 20; ++i) solver.step({});
+    // No stirring, no buoyancy, no drainage: nothing moves.
+    const FluidState after = solver.state();
+    forInterior(s->grid, [&](uint32_t i) { ASSERT_NEAR(after.cells[i].z, before.cells[i].z, 1e-3f); });
+}
+
+TEST(Fluid, ProjectionMeetsItsResidual) {
+    const auto s = load("cube.gltf", 32);
+    FluidParams p = still(32);
+    p.residual = 1e-4;
+    p.max_pressure_iterations = 2000;
+    CpuFluidSolver solver(s->grid, p);
+    solver.runPass(FluidPass::Forces, stirAt({0.8f, 0.3f, 0.2f}, {0, 30, -20}));
+    solver.runPass(FluidPass::Project, {});
+    const auto [before, after] = solver.divergenceBeforeAfter();
+    ASSERT_GT(before, 0.0);
+    // The projected fluxes' divergence is -N^2 r / sqrt(g): the residual, cell by cell.
+    EXPECT_LT(after / before, 20 * p.residual) << before << " -> " << after;
+}
+
+// A velocity field of the surface's rotation about the y axis, in each patch's frame.
+void setRotation(const FluidGrid& g, FluidState& st) {
+    forInterior(g, [&](uint32_t i) {
+        const glm::vec3 p(g.cell_pos[i]);
+        const glm::vec3 w = glm::cross(glm::vec3(0, 1, 0), p);
+        const glm::vec4 inv = g.cell_inv[i];
+        const float w1 = glm::dot(w, glm::vec3(g.cell_pu[i])), w2 = glm::dot(w, glm::vec3(g.cell_pv[i]));
+        st.cells[i].x = inv.x * w1 + inv.y * w2;
+        st.cells[i].y = inv.y * w1 + inv.z * w2;
+    });
+}
+
+TEST(Fluid, ProjectionKeepsARigidRotationOfARoundBubble) {
+    const auto s = load("bubble.gltf", 32);
+    CpuFluidSolver solver(s->grid, still(32));
+    FluidState st = solver.state();
+    setRotation(s->grid, st);
+    solver.setState(st);
+    solver.runPass(FluidPass::Project, {});
+    const FluidState after = solver.state();
+    double change = 0, norm = 0;
+    forInterior(s->grid, [&](uint32_t i) {
+        const glm::vec2 a(st.cells[i]), b(after.cells[i]);
+        change += glm::dot(a - b, a - b);
+        norm += glm::dot(a, a);
+    });
+    EXPECT_LT(std::sqrt(change / norm), 0.03); // a Killing field is divergence-free
+}
+
+// Largest jump between a cell and its neighbour across the patch edge, against the largest
+// jump between neighbours inside patches.
+std::pair<double, double> jumps(const FluidGrid& g, const FluidState& st) {
+    double inside = 0, across = 0;
+    for (uint32_t p = 0; p < g.patches; ++p)
+        for (int y = 0; y < int(g.n); ++y)
+            for (int x = 0; x < int(g.n); ++x) {
+                const float h = st.cells[g.index(int(p), x, y)].z;
+                const float r = st.cells[g.index(int(p), x + 1, y)].z, t = st.cells[g.index(int(p), x, y + 1)].z;
+                const double jr = std::abs(h - r), jt = std::abs(h - t);
+                (x + 1 == int(g.n) ? across : inside) = std::max(x + 1 == int(g.n) ? across : inside, jr);
+                (y + 1 == int(g.n) ? across : inside) = std::max(y + 1 == int(g.n) ? across : inside, jt);
+            }
+    return {inside, across};
+}
+
+class SmoothAcrossEdges : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SmoothAcrossEdges, NoSeamAfterAdvection) {
+    const auto s = load(GetParam(), 16);
+    FluidParams p = still(16);
+    CpuFluidSolver solver(s->grid, p);
+    FluidState st = solver.state();
+    forInterior(s->grid, [&](uint32_t i) {
+        const glm::vec3 w(s->grid.cell_pos[i]);
+        st.cells[i].z = 500.0f + 200.0f * w.x + 100.0f * w.z; // smooth in space
+    });
+    setRotation(s->grid, st);
+    solver.setState(st);
+    for (int i = 0; i < 20; ++i) solver.step({});
+    const FluidState end = solver.state(); // ghosts filled: (x + 1 == N) reads the neighbour
+    const auto [inside, across] = jumps(s->grid, end);
+    EXPECT_LT(across, 2.0 * inside) << "inside " << inside << ", across " << across;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, SmoothAcrossEdges, ::testing::Values("cube.gltf", "torus.gltf"));
+
+class Checkpoints : public ::testing::Test {
+protected:
+    std::string path(const char* name) {
+        auto p = std::filesystem::temp_directory_path() / ("bubble_" + std::to_string(::getpid()) + "_" + name);
+        files_.push_back(p);
+        return p.string();
+    }
+    void TearDown() override {
+        for (const auto& f : files_) std::filesystem::remove(f);
+    }
+    std::vector<std::filesystem::path> files_;
+};
+
+TEST_F(Checkpoints, ResumingGivesTheSameStateAsRunningStraightThrough) {
+    const auto s = load("cube.gltf", 16);
+    FluidParams p;
+    p.resolution = 16;
+    const CheckpointInfo info{s->grid.patches, s->grid.n, p.seed};
+    CpuFluidSolver straight(s->grid, p);
+    for (int i = 0; i < 20; ++i) straight.step({});
+    CpuFluidSolver first(s->grid, p);
+    for (int i = 0; i < 10; ++i) first.step({});
+    saveFluidState(path("half.bin"), first.state(), info);
+    CpuFluidSolver second(s->grid, p);
+    second.setState(loadFluidState(path("half.bin"), info));
+    for (int i = 0; i < 10; ++i) second.step({});
+    const FluidState a = straight.state(), b = second.state();
+    EXPECT_EQ(b.steps, 20u);
+    EXPECT_EQ(0, std::memcmp(a.cells.data(), b.cells.data(), a.cells.size() * sizeof(glm::vec4)));
+}
+
+TEST_F(Checkpoints, BrokenFilesAreClearErrors) {
+    const auto s = load("cube.gltf", 16);
+    const CheckpointInfo info{s->grid.patches, s->grid.n, 1};
+    CpuFluidSolver solver(s->grid, still(16));
+    const std::string good = path("good.bin");
+    saveFluidState(good, solver.state(), info);
+    auto expectError = [&](const std::string& file, const std::string& fragment, const CheckpointInfo& want) {
+        try {
+            loadFluidState(file, want);
+            ADD_FAILURE() << "no error for " << fragment;
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+        }
+    };
+    expectError(path("missing.bin"), "cannot open", info);
+    expectError(good, "checkpoint is for 6 patches at 16 cells, the scene has 6 patches at 32", {info.patches, 32, 1});
+    std::string bytes;
+    {
+        std::ifstream in(good, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    auto variant = [&](const char* name, std::string data) {
+        const std::string f = path(name);
+        std::ofstream(f, std::ios::binary) << data;
+        return f;
+    };
+    expectError(variant("truncated.bin", bytes.substr(0, bytes.size() / 2)), "truncated", info);
+    std::string flipped = bytes;
+    flipped[flipped.size() - 100] ^= 0x40;
+    expectError(variant("flipped.bin", flipped), "checksum", info);
+    expectError(variant("text.bin", "hello, not a checkpoint"), "not a bubble flow checkpoint", info);
+    std::string version = bytes;
+    version[8] = 9;
+    expectError(variant("version.bin", version), "version 9", info);
+}
+
+} // namespace
+} // namespace bubble
