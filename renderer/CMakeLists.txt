@@ -33,6 +33,8 @@ add_library(bubble_core STATIC
   render/image_output.cpp
   render/film_plot.cpp
   render/film_textures.cpp
+  render/camera.cpp
+  render/bubble_renderer.cpp
   render/test_card.cpp
 )
 # The table bake's inner loops are written to vectorise.

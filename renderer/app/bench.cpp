@@ -3,6 +3,8 @@
 
 #include "app/commands.h"
 #include "film/film_lut.h"
+#include "fluid/cpu_solver.h"
+#include "fluid/gpu_solver.h"
 #include "scene/gltf_writer.h"
 #include "subdiv/subdivision_surface.h"
 #include "vk/buffer.h"
@@ -116,6 +118,36 @@ std::vector<BenchFigure> meshBuild(vk::Context&) {
     return {{"mesh.build_ms.10k_faces", ms, "ms", 5}};
 }
 
+// Steps per second of the surface flow on the cube, GPU and CPU reference in the same run.
+std::vector<BenchFigure> simulateRates(vk::Context& context) {
+    std::vector<BenchFigure> figures;
+    const SubdivisionSurface surface = loadSubdivisionSurface(BUBBLE_DEFAULT_SCENE);
+    for (uint32_t n : {32u, 64u, 128u, 256u}) {
+        const FluidGrid grid = buildFluidGrid(surface, n);
+        FluidParams params;
+        params.resolution = n;
+        const int runs = n <= 64 ? 11 : 3;
+        GpuFluidSolver gpu(context, grid, params);
+        for (int i = 0; i < 3; ++i) gpu.step({}); // past the start-up transient
+        const double gpu_ms = medianOf(1, runs, [&] {
+            gpu.step({});
+            return gpu.lastStepMilliseconds();
+        });
+        const std::string name = "simulate.steps_per_s.cube." + std::to_string(n);
+        figures.push_back({name, 1000.0 / gpu_ms, "steps/s", runs});
+        figures.push_back({"simulate.gpu_memory_mb.cube." + std::to_string(n), gpu.gpuBytes() / 1048576.0, "MiB", 1});
+        CpuFluidSolver cpu(grid, params);
+        for (int i = 0; i < 3; ++i) cpu.step({});
+        const double cpu_ms = medianOf(0, runs, [&] {
+            const auto start = std::chrono::steady_clock::now();
+            cpu.step({});
+            return secondsSince(start) * 1e3;
+        });
+        figures.push_back({name + ".cpu_reference", 1000.0 / cpu_ms, "steps/s", runs});
+    }
+    return figures;
+}
+
 } // namespace
 
 double medianOf(int warmup, int runs, const std::function<double()>& sample) {
@@ -130,7 +162,9 @@ double medianOf(int warmup, int runs, const std::function<double()>& sample) {
 std::vector<BenchGroup> allBenchmarks() {
     return {{{"vk.empty_dispatch_us", "vk.submit_wait_us", "vk.readback_1280x720_ms"}, deviceCosts},
             {{"film.lut_bake_ms"}, filmTables},
-            {{"mesh.build_ms.10k_faces"}, meshBuild}};
+            {{"mesh.build_ms.10k_faces"}, meshBuild},
+            {{"simulate.steps_per_s.cube.64", "simulate.steps_per_s.cube.64.cpu_reference", "simulate.gpu_memory_mb.cube.64"},
+             simulateRates}};
 }
 
 int runBench(const Arguments& arguments) {

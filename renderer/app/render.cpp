@@ -1,11 +1,16 @@
-// `bubble render`: frames drawn offscreen, read back and written as PNG or EXR files.
+// `bubble render`: frames of the bubble drawn offscreen, read back and written as PNG or EXR.
 #include "app/commands.h"
+#include "film/film_lut.h"
+#include "fluid/gpu_solver.h"
+#include "render/bubble_renderer.h"
 #include "render/image_output.h"
-#include "render/test_card.h"
-#include "vk/image.h"
 
+#include <Imath/half.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <unistd.h>
 
 namespace bubble {
@@ -14,17 +19,26 @@ namespace {
 
 const CommandSpec kRenderSpec{
     "render",
-    "[options]",
-    "Render frames headless (no window, no display needed) into image files.\n"
-    "Until the bubble pass lands this draws the foundation's test card.",
+    "[SCENE] [options]",
+    "Render frames of the bubble headless (no window, no display needed) into image files.\n"
+    "SCENE is a glTF file (default scenes/cube.gltf). PNG frames are tone mapped and sRGB-encoded;\n"
+    "EXR frames keep the linear HDR radiance.",
     {
         {"--frames", "N", "number of frames (default 1)"},
         {"--size", "WxH", "image size (default 1280x720)"},
         {"--out", "PATTERN", "output file; %04d takes the frame number (default out/frame_%04d.png)"},
-        {"--png-bits", "8|16", "PNG bit depth (default 8); EXR is always half float, linear"},
-        {"--orbit", "DEGREES", "turn over the whole sequence (default 90)"},
+        {"--steps-per-frame", "K", "flow steps between frames (default 1)"},
+        {"--prewarm", "K", "flow steps before the first frame (default 30)"},
+        {"--resolution", "N", "fluid cells per patch side (default 32 here, to stay quick on a CPU device)"},
+        {"--seed", "S", "seed of the initial thickness (default 1)"},
+        {"--orbit", "DEGREES", "camera turns this much over the sequence (default 0)"},
+        {"--exposure", "E", "exposure before the tone map (default 1)"},
+        {"--tessellation", "N", "quads per patch side (default 16)"},
+        {"--debug-view", "NAME", "shaded (default), thickness, velocity, patches or kr"},
+        {"--png-bits", "8|16", "PNG bit depth (default 8)"},
+        {"--video", "FILE.mp4", "also encode the frames with ffmpeg (PNG frames only)"},
     },
-    0};
+    1};
 
 std::string framePath(const std::string& pattern, int frame) {
     if (pattern.find('%') == std::string::npos) return pattern;
@@ -46,7 +60,17 @@ void checkPattern(const std::string& pattern, int frames) {
         throw UsageError("--out: '" + pattern + "' must contain one %d (or %04d) and no other %");
 }
 
+uint32_t debugView(const std::string& name) {
+    const char* names[] = {"shaded", "thickness", "velocity", "patches", "kr"};
+    for (uint32_t k = 0; k < 5; ++k)
+        if (name == names[k]) return k;
+    throw UsageError("--debug-view: '" + name + "' is not shaded, thickness, velocity, patches or kr");
+}
+
+bool haveFfmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
+
 } // namespace
+
 
 int runRender(const Arguments& arguments) {
     const ParsedArgs args = parseArgs(kRenderSpec, arguments);
@@ -62,27 +86,77 @@ int runRender(const Arguments& arguments) {
     ImageWriteOptions write_options;
     write_options.png_bits = int(args.integer("--png-bits", 8, 8, 16));
     if (write_options.png_bits != 8 && write_options.png_bits != 16) throw UsageError("--png-bits: must be 8 or 16");
-    const double orbit = args.number("--orbit", 90.0);
+    const long steps_per_frame = args.integer("--steps-per-frame", 1, 0, 100000);
+    const long prewarm = args.integer("--prewarm", 30, 0, 1000000);
+    const double orbit = args.number("--orbit", 0.0);
+    const auto video = args.get("--video");
+    const bool exr = pattern.size() > 4 && pattern.substr(pattern.size() - 4) == ".exr";
+    if (video && exr) throw UsageError("--video: needs PNG frames, not EXR");
+    if (video && !haveFfmpeg()) throw std::runtime_error("--video: ffmpeg is not installed (Debian package ffmpeg)");
+    FluidParams params;
+    params.resolution = uint32_t(args.integer("--resolution", 32, 16, 512));
+    if (params.resolution % 2) throw UsageError("--resolution: must be even");
+    params.seed = uint64_t(args.integer("--seed", 1, 0, 1L << 62));
+    RenderSettings settings;
+    settings.exposure = float(args.number("--exposure", 1.0));
+    settings.tessellation = uint32_t(args.integer("--tessellation", 16, 1, 128));
+    settings.debug_view = debugView(args.getOr("--debug-view", "shaded"));
+    const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
 
+    const SubdivisionSurface surface = loadSubdivisionSurface(scene);
+    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     vk::Context context(contextOptions(args));
-    vk::OffscreenTarget target(context, uint32_t(width), uint32_t(height));
-    TestCard card(context, target.color().desc().format, target.depth().desc().format);
-    const bool progress = isatty(STDERR_FILENO);
-    for (int frame = 0; frame < frames; ++frame) {
-        const double t = frames > 1 ? double(frame) / (frames - 1) : 0.0;
-        const float angle = float(orbit * t * M_PI / 180.0);
+    GpuFluidSolver solver(context, grid, params);
+    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
+    const VkFormat display_format = VK_FORMAT_R16G16B16A16_SFLOAT; // display-referred, sRGB-encoded on write
+    BubbleRenderer renderer(context, surface.limit, luts, display_format, settings);
+    vk::OffscreenTarget output(context, uint32_t(width), uint32_t(height), display_format);
+    glm::vec3 centre;
+    float radius;
+    boundingSphere(renderer.vertices(), centre, radius);
+    OrbitCamera camera = frameSphere(centre, radius);
+    camera.fov_y *= std::max(1.0f, float(height) / float(width)); // portrait: keep it in frame
+
+    if (prewarm > 0)
         context.submitOnce([&](VkCommandBuffer cmd) {
-            const float clear[4] = {0, 0, 0, 1};
-            target.beginRendering(cmd, clear);
-            card.draw(cmd, angle, float(width) / float(height));
-            target.endRendering(cmd);
+            for (long s = 0; s < prewarm; ++s) solver.recordStep(cmd, {});
+        });
+    const bool progress = isatty(STDERR_FILENO);
+    const auto start = std::chrono::steady_clock::now();
+    const float base_yaw = camera.yaw;
+    for (int frame = 0; frame < frames; ++frame) {
+        camera.yaw = base_yaw + float(orbit * M_PI / 180.0 * (frames > 1 ? double(frame) / frames : 0.0));
+        context.submitOnce([&](VkCommandBuffer cmd) {
+            for (long s = 0; s < (frame == 0 ? 0 : steps_per_frame); ++s) solver.recordStep(cmd, {});
+            renderer.record(cmd, solver.currentState(), grid.n, camera, output.color().get(), output.color().view(),
+                            {uint32_t(width), uint32_t(height)});
+            vk::transition(cmd, output.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
         });
         const std::string path = framePath(pattern, frame);
-        writeImage(path, width, height, target.readbackRgba(context), write_options);
-        if (progress) std::fprintf(stderr, "\rbubble: frame %d/%d", frame + 1, frames);
+        if (exr) {
+            const auto bytes = vk::readbackImage(context, renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+            std::vector<float> rgba(size_t(width) * height * 4);
+            const auto* h = reinterpret_cast<const Imath::half*>(bytes.data());
+            for (size_t i = 0; i < rgba.size(); ++i) rgba[i] = float(h[i]);
+            writeImage(path, width, height, rgba, write_options);
+        } else {
+            writeImage(path, width, height, output.readbackRgba(context), write_options);
+        }
         requireNoValidationErrors(context);
+        if (progress) {
+            const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const double eta = elapsed / (frame + 1) * (frames - frame - 1);
+            const int filled = int(30.0 * (frame + 1) / frames);
+            std::fprintf(stderr, "\r[%s%s] frame %d/%d, ETA %.0f s ", std::string(size_t(filled), '#').c_str(),
+                         std::string(size_t(30 - filled), '.').c_str(), frame + 1, frames, eta);
+        }
     }
     if (progress) std::fprintf(stderr, "\n");
+    if (video) {
+        const std::string command = "ffmpeg -loglevel error -y -framerate 30 -i '" + pattern + "' -c:v libx264 -pix_fmt yuv420p '" +
+                                    *video + "'";
+        if (std::system(command.c_str()) != 0) throw std::runtime_error("--video: ffmpeg failed to encode " + *video);
+    }
     std::printf("wrote %d frame(s) to %s\n", frames, pattern.c_str());
     return kExitOk;
 }

@@ -1,0 +1,226 @@
+#include "render/bubble_renderer.h"
+
+#include "vk/check.h"
+#include "vk/context.h"
+#include "vk/pipeline.h"
+
+#include <cstring>
+
+namespace bubble {
+
+namespace {
+constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent, bool clear) {
+    VkRenderingAttachmentInfo c{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    c.imageView = color;
+    c.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    c.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    c.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    VkRenderingAttachmentInfo d{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    d.imageView = depth;
+    d.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    d.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    d.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    d.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    info.renderArea = {{0, 0}, extent};
+    info.layerCount = 1;
+    info.colorAttachmentCount = 1;
+    info.pColorAttachments = &c;
+    info.pDepthAttachment = depth ? &d : nullptr;
+    vkCmdBeginRendering(cmd, &info);
+    VkViewport viewport{0, 0, float(extent.width), float(extent.height), 0, 1};
+    VkRect2D scissor{{0, 0}, extent};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+} // namespace
+
+BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface, const FilmLuts& luts,
+                               VkFormat output_format, const RenderSettings& settings)
+    : context_(context), settings_(settings), film_(context, luts),
+      lut_texels_per_nm_(float((luts.params.thickness_samples - 1) / luts.params.max_thickness_nm)) {
+    const VkDevice device = context.device();
+    const uint32_t max_sets = 16;
+    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * max_sets},
+                                          {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 3 * max_sets}};
+    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pool_info.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+    pool_info.maxSets = max_sets;
+    pool_info.poolSizeCount = 2;
+    pool_info.pPoolSizes = sizes;
+    VkDescriptorPool pool;
+    VK_CHECK(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool));
+    pool_ = vk::DescriptorPool(device, pool);
+    evaluator_ = std::make_unique<GpuLimitEvaluator>(context, surface);
+    updateSurface(surface);
+    const uint32_t t = settings_.tessellation, side = t + 1;
+    for (int p = 0; p < surface.patchCount(); ++p)
+        for (uint32_t j = 0; j < t; ++j)
+            for (uint32_t i = 0; i < t; ++i) {
+                const uint32_t a = uint32_t(p) * side * side + j * side + i, b = a + 1, c = a + side + 1, d = a + side;
+                indices_.insert(indices_.end(), {a, b, c, a, c, d});
+            }
+    index_buffer_ = vk::makeBuffer(context, indices_, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    hdr_sampler_ = vk::makeSampler(device, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, 0.0f);
+
+    const auto fs = VK_SHADER_STAGE_FRAGMENT_BIT, vs = VK_SHADER_STAGE_VERTEX_BIT;
+    bubble_layout_ = vk::makeDescriptorSetLayout(
+        device, {vk::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fs),
+                 vk::binding(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
+                 vk::binding(2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
+                 vk::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs)});
+    tonemap_layout_ = vk::makeDescriptorSetLayout(device, {vk::binding(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs)});
+    bubble_pipeline_layout_ = vk::makePipelineLayout(context, {bubble_layout_}, sizeof(gpu::BubblePush), vs | fs);
+    sky_layout_ = vk::makePipelineLayout(context, {}, sizeof(gpu::SkyPush), fs);
+    tonemap_pipeline_layout_ = vk::makePipelineLayout(context, {tonemap_layout_}, sizeof(gpu::TonemapPush), fs);
+
+    const auto fullscreen = vk::loadShader(device, "render/fullscreen.vert");
+    const auto sky_frag = vk::loadShader(device, "render/sky.frag");
+    const auto bubble_vert = vk::loadShader(device, "render/bubble.vert");
+    const auto bubble_frag = vk::loadShader(device, "render/bubble.frag");
+    const auto tonemap_frag = vk::loadShader(device, "render/tonemap.frag");
+
+    vk::GraphicsPipelineDesc sky;
+    sky.layout = sky_layout_;
+    sky.vertex = fullscreen;
+    sky.fragment = sky_frag;
+    sky.color_format = kHdrFormat;
+    sky.depth_format = kDepthFormat;
+    sky_ = vk::makeGraphicsPipeline(device, sky);
+
+    vk::GraphicsPipelineDesc film;
+    film.layout = bubble_pipeline_layout_;
+    film.vertex = bubble_vert;
+    film.fragment = bubble_frag;
+    film.color_format = kHdrFormat;
+    film.depth_format = kDepthFormat;
+    film.depth_test = true;
+    film.depth_write = false; // a transparent film: each side blends over what is behind it
+    film.blend = {};
+    film.blend.blendEnable = VK_TRUE;
+    film.blend.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
+    film.blend.dstColorBlendFactor = VK_BLEND_FACTOR_SRC1_COLOR; // per-channel transmittance
+    film.blend.colorBlendOp = VK_BLEND_OP_ADD;
+    film.blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    film.blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
+    film.blend.alphaBlendOp = VK_BLEND_OP_ADD;
+    film.blend.colorWriteMask = 0xf;
+    film.cull = VK_CULL_MODE_FRONT_BIT; // far side first
+    far_side_ = vk::makeGraphicsPipeline(device, film);
+    film.cull = VK_CULL_MODE_BACK_BIT;
+    near_side_ = vk::makeGraphicsPipeline(device, film);
+
+    vk::GraphicsPipelineDesc tonemap;
+    tonemap.layout = tonemap_pipeline_layout_;
+    tonemap.vertex = fullscreen;
+    tonemap.fragment = tonemap_frag;
+    tonemap.color_format = output_format;
+    tonemap_ = vk::makeGraphicsPipeline(device, tonemap);
+
+}
+
+BubbleRenderer::~BubbleRenderer() = default;
+
+void BubbleRenderer::updateSurface(const LimitSurface& surface) {
+    const uint32_t t = settings_.tessellation;
+    std::vector<SurfaceSample> samples;
+    for (int p = 0; p < surface.patchCount(); ++p)
+        for (uint32_t j = 0; j <= t; ++j)
+            for (uint32_t i = 0; i <= t; ++i) samples.push_back({p, float(i) / t, float(j) / t});
+    evaluator_->updatePoints(surface);
+    samples_ = std::make_unique<LimitSampleSet>(context_, surface, samples);
+    const auto points = evaluator_->evaluate(*samples_);
+    vertices_.clear();
+    for (const auto& p : points) vertices_.push_back(glm::vec3(p.position));
+    bubble_sets_.clear();
+    vkResetDescriptorPool(context_.device(), pool_, 0);
+    tonemap_set_ = VK_NULL_HANDLE;
+}
+
+VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state) {
+    if (auto it = bubble_sets_.find(fluid_state.get()); it != bubble_sets_.end()) return it->second;
+    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    alloc.descriptorPool = pool_;
+    alloc.descriptorSetCount = 1;
+    VkDescriptorSetLayout layout = bubble_layout_;
+    alloc.pSetLayouts = &layout;
+    VkDescriptorSet set;
+    VK_CHECK(vkAllocateDescriptorSets(context_.device(), &alloc, &set));
+    const VkDevice device = context_.device();
+    const auto read_only = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    vk::writeBufferDescriptor(device, set, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fluid_state.descriptor());
+    vk::writeImageDescriptor(device, set, 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, film_.highlight().view(),
+                             film_.sampler(), read_only);
+    vk::writeImageDescriptor(device, set, 2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, film_.environment().view(),
+                             film_.sampler(), read_only);
+    vk::writeBufferDescriptor(device, set, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, samples_->results().descriptor());
+    bubble_sets_[fluid_state.get()] = set;
+    return set;
+}
+
+void BubbleRenderer::ensureTarget(VkExtent2D extent) {
+    if (target_ && target_->width() == extent.width && target_->height() == extent.height) return;
+    context_.waitIdle(); // the old target may still be in use by a frame in flight
+    target_ = std::make_unique<vk::OffscreenTarget>(context_, extent.width, extent.height, kHdrFormat, kDepthFormat);
+    if (tonemap_set_) vkFreeDescriptorSets(context_.device(), pool_, 1, &tonemap_set_);
+    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    alloc.descriptorPool = pool_;
+    alloc.descriptorSetCount = 1;
+    VkDescriptorSetLayout layout = tonemap_layout_;
+    alloc.pSetLayouts = &layout;
+    VK_CHECK(vkAllocateDescriptorSets(context_.device(), &alloc, &tonemap_set_));
+    vk::writeImageDescriptor(context_.device(), tonemap_set_, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                             target_->color().view(), hdr_sampler_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+}
+
+void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, uint32_t fluid_n,
+                            const OrbitCamera& camera, VkImage output_image, VkImageView output_view, VkExtent2D extent) {
+    ensureTarget(extent);
+    const float aspect = float(extent.width) / float(extent.height);
+    const glm::mat4 view_proj = camera.projection(aspect) * camera.view();
+    const glm::vec3 eye = camera.position();
+    const VkDescriptorSet set = bubbleSet(fluid_state);
+
+    vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    vk::transition(cmd, target_->depth(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+    beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, true);
+    gpu::SkyPush sky{glm::inverse(view_proj), glm::vec4(eye, 1.0f), glm::vec4(settings_.sun_direction, settings_.sun_radiance)};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_);
+    vkCmdPushConstants(cmd, sky_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof sky, &sky);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+
+    gpu::BubblePush push{};
+    push.view_proj = view_proj;
+    push.camera = glm::vec4(eye, 1.0f);
+    push.sun = glm::vec4(settings_.sun_direction, settings_.sun_radiance);
+    push.lut_info = glm::vec4(film_.info().x, film_.info().y, film_.info().z, lut_texels_per_nm_);
+    push.n = fluid_n;
+    push.tess = settings_.tessellation;
+    push.debug = settings_.debug_view;
+    push.thickness_scale = 1.0f;
+    vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
+    for (VkPipeline side : {far_side_.get(), near_side_.get()}) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, side);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bubble_pipeline_layout_, 0, 1, &set, 0, nullptr);
+        vkCmdPushConstants(cmd, bubble_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof push, &push);
+        vkCmdDrawIndexed(cmd, uint32_t(indices_.size()), 1, 0, 0, 0);
+    }
+    vkCmdEndRendering(cmd);
+
+    vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    vk::transition(cmd, output_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    beginRendering(cmd, output_view, VK_NULL_HANDLE, extent, false);
+    gpu::TonemapPush tonemap{settings_.exposure, 0u};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_pipeline_layout_, 0, 1, &tonemap_set_, 0, nullptr);
+    vkCmdPushConstants(cmd, tonemap_pipeline_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof tonemap, &tonemap);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdEndRendering(cmd);
+}
+
+} // namespace bubble

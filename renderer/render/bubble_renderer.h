@@ -1,0 +1,70 @@
+#pragma once
+// The bubble pass: sky, then the film's far side, then its near side, into an HDR target with
+// dual-source blending (L = L_t (1 - k_r) + L_r k_r per channel), then exposure and a filmic tone
+// map into the output. The film is the limit surface tessellated on the GPU, its thickness read
+// from the fluid grids.
+#include "render/camera.h"
+#include "render/film_textures.h"
+#include "subdiv/limit_surface_gpu.h"
+#include "vk/image.h"
+
+#include "common/render.h"
+
+#include <map>
+#include <memory>
+
+namespace bubble {
+
+struct RenderSettings {
+    uint32_t tessellation = 16; // quads per patch side
+    float exposure = 1.0f;
+    glm::vec3 sun_direction = glm::normalize(glm::vec3(0.4f, 0.75f, 0.55f));
+    float sun_radiance = 1.0f;
+    uint32_t debug_view = 0;    // BubblePush::debug
+};
+
+class BubbleRenderer {
+public:
+    BubbleRenderer(vk::Context& context, const LimitSurface& surface, const FilmLuts& luts, VkFormat output_format,
+                   const RenderSettings& settings = {});
+    ~BubbleRenderer();
+
+    // Records the frame into `output_view` (in COLOR_ATTACHMENT_OPTIMAL afterwards; its previous
+    // contents are discarded). `fluid_state` is the solver's current state buffer.
+    void record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, uint32_t fluid_n, const OrbitCamera& camera,
+                VkImage output_image, VkImageView output_view, VkExtent2D extent);
+    // The HDR (scene-referred, linear) image of the last frame, in SHADER_READ_ONLY_OPTIMAL.
+    const vk::Image& hdr() const { return target_->color(); }
+
+    RenderSettings& settings() { return settings_; }
+    // Re-evaluates the tessellation after the cage moved.
+    void updateSurface(const LimitSurface& surface);
+    // The tessellated surface (for picking): positions per vertex, and triangles.
+    const std::vector<glm::vec3>& vertices() const { return vertices_; }
+    const std::vector<uint32_t>& indices() const { return indices_; }
+    uint32_t tessellation() const { return settings_.tessellation; }
+
+private:
+    void ensureTarget(VkExtent2D extent);
+    VkDescriptorSet bubbleSet(const vk::Buffer& fluid_state);
+
+    vk::Context& context_;
+    RenderSettings settings_;
+    FilmTextures film_;
+    float lut_texels_per_nm_;
+    std::unique_ptr<GpuLimitEvaluator> evaluator_;
+    std::unique_ptr<LimitSampleSet> samples_;
+    vk::Buffer index_buffer_;
+    std::vector<glm::vec3> vertices_;
+    std::vector<uint32_t> indices_;
+    std::unique_ptr<vk::OffscreenTarget> target_;
+    vk::Sampler hdr_sampler_;
+    vk::DescriptorSetLayout bubble_layout_, tonemap_layout_;
+    vk::PipelineLayout bubble_pipeline_layout_, sky_layout_, tonemap_pipeline_layout_;
+    vk::Pipeline sky_, far_side_, near_side_, tonemap_;
+    vk::DescriptorPool pool_;
+    std::map<VkBuffer, VkDescriptorSet> bubble_sets_;
+    VkDescriptorSet tonemap_set_ = VK_NULL_HANDLE;
+};
+
+} // namespace bubble

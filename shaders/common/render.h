@@ -1,0 +1,32 @@
+// Layouts of the render passes (sky, bubble film, tone map), shared by C++ and GLSL.
+#ifndef BUBBLE_COMMON_RENDER_H
+#define BUBBLE_COMMON_RENDER_H
+#include "gpu_types.h"
+
+BUBBLE_GPU_BEGIN
+
+// 128 bytes.
+struct BubblePush {
+    mat4 view_proj;
+    vec4 camera;    // world position, w: exposure (sky pass) / unused
+    vec4 sun;       // direction towards the sun (xyz), radiance scale (w)
+    vec4 lut_info;  // film tables: W, H, max thickness nm, texels per nm (for the prefilter)
+    uint n;         // fluid cells per patch side
+    uint tess;      // quads per patch side of the tessellation
+    uint debug;     // 0 shaded, 1 thickness, 2 velocity, 3 patches, 4 k_r
+    float thickness_scale; // multiplies the fluid's thickness (1)
+};
+
+struct SkyPush {
+    mat4 inverse_view_proj;
+    vec4 camera;
+    vec4 sun;
+};
+
+struct TonemapPush {
+    float exposure;
+    uint mode; // 0 filmic (ACES fit), 1 clamp
+};
+
+BUBBLE_GPU_END
+#endif

@@ -1,0 +1,64 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "common/render.h"
+#include "common/film_lut.h"
+#include "environment.h"
+
+// The film: L = L_t (1 - k_r) + L_r k_r per channel. The framebuffer holds L_t (what lies
+// behind); dual-source blending multiplies it by the second output, the transmittance.
+// L_r: the environment in the mirror direction times the per-channel k_r, plus the sun's
+// spectral highlight from its table.
+layout(set = 0, binding = 0) readonly buffer State { vec4 state[]; };
+layout(set = 0, binding = 1) uniform sampler2D highlight_lut;
+layout(set = 0, binding = 2) uniform sampler2D environment_lut;
+layout(push_constant) uniform Push { BubblePush pc; };
+layout(location = 0) in vec3 world;
+layout(location = 1) in vec3 normal_in;
+layout(location = 2) in vec2 uv;
+layout(location = 3) flat in int patch_id;
+layout(location = 0, index = 0) out vec4 radiance;
+layout(location = 0, index = 1) out vec4 transmittance;
+
+// Bilinear fluid state from the grid (the ghost ring makes it seamless across patches), and
+// the thickness gradient in the patch's (u, v).
+vec4 fluidAt(int p, vec2 at, out vec2 dh_duv) {
+    float fn = float(pc.n);
+    uint stride = pc.n + 2u;
+    vec2 g = clamp(at * fn - 0.5, vec2(-1.0), vec2(fn));
+    vec2 g0 = min(floor(g), vec2(fn - 1.0));
+    vec2 t = g - g0;
+    uint i = uint(p) * stride * stride + uint(g0.y + 1.0) * stride + uint(g0.x + 1.0);
+    vec4 s00 = state[i], s10 = state[i + 1u], s01 = state[i + stride], s11 = state[i + stride + 1u];
+    dh_duv = fn * vec2(mix(s10.z - s00.z, s11.z - s01.z, t.y), mix(s01.z - s00.z, s11.z - s10.z, t.x));
+    return mix(mix(s00, s10, t.x), mix(s01, s11, t.x), t.y);
+}
+
+vec3 hue(float t) { return clamp(abs(fract(t + vec3(0.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0); }
+
+void main() {
+    vec3 n = normalize(normal_in);
+    if (!gl_FrontFacing) n = -n; // the inside of the film seen from within
+    vec3 view = normalize(pc.camera.xyz - world);
+    float cos_theta = clamp(dot(n, view), 0.0, 1.0);
+    vec2 dh_duv;
+    vec4 fluid = fluidAt(patch_id, uv, dh_duv);
+    float h = max(fluid.z * pc.thickness_scale, 0.0);
+    // Prefilter along thickness: the level whose texels span the thickness one pixel covers.
+    // The footprint comes from the derivatives of the interpolated uv (valid in helper lanes)
+    // and the grid's gradient, not from derivatives of data read per pixel.
+    vec2 duv = fwidth(uv);
+    float footprint_nm = (abs(dh_duv.x) * duv.x + abs(dh_duv.y) * duv.y) * pc.thickness_scale;
+    float lod = log2(max(footprint_nm * pc.lut_info.w, 1.0));
+    vec2 lut_uv = filmLutUv(h, cos_theta, pc.lut_info);
+    vec3 kr = textureLod(environment_lut, lut_uv, lod).rgb;
+    vec3 reflected = reflect(-view, n);
+    vec3 env = environmentRadiance(reflected, pc.sun.xyz, 0.0);
+    float lobe = pow(max(dot(reflected, pc.sun.xyz), 0.0), 400.0) * 400.0 * pc.sun.w;
+    vec3 highlight = textureLod(highlight_lut, lut_uv, lod).rgb * lobe;
+    radiance = vec4(env * kr + highlight, 1.0);
+    transmittance = vec4(1.0 - kr, 1.0);
+    if (pc.debug == 1u) { radiance = vec4(hue(h / 1500.0) * 0.8, 1.0); transmittance = vec4(0.0); }
+    if (pc.debug == 2u) { radiance = vec4(abs(fluid.xy) * 4.0, 0.0, 1.0); transmittance = vec4(0.0); }
+    if (pc.debug == 3u) { radiance = vec4(hue(float(patch_id) * 0.618), 1.0); transmittance = vec4(0.0); }
+    if (pc.debug == 4u) { radiance = vec4(kr * 4.0, 1.0); transmittance = vec4(0.0); }
+}

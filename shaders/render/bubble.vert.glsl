@@ -1,0 +1,24 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "common/render.h"
+
+// The limit surface, tessellated: vertex k of patch p sits at (i, j) / tess; its position and
+// derivatives come from the GPU limit evaluation (three vec4 per vertex).
+layout(set = 0, binding = 3) readonly buffer Limit { vec4 limit[]; };
+layout(push_constant) uniform Push { BubblePush pc; };
+layout(location = 0) out vec3 world;
+layout(location = 1) out vec3 normal;
+layout(location = 2) out vec2 uv;
+layout(location = 3) flat out int patch_id;
+
+void main() {
+    uint side = pc.tess + 1u;
+    uint k = uint(gl_VertexIndex);
+    uint p = k / (side * side), r = k % (side * side);
+    vec3 position = limit[3u * k].xyz;
+    normal = normalize(cross(limit[3u * k + 1u].xyz, limit[3u * k + 2u].xyz));
+    world = position;
+    uv = vec2(float(r % side), float(r / side)) / float(pc.tess);
+    patch_id = int(p);
+    gl_Position = pc.view_proj * vec4(position, 1.0);
+}

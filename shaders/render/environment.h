@@ -1,0 +1,20 @@
+// The built-in procedural environment: sky, sun, a tiled ground and a ring of dark pillars at
+// the horizon (something for the bubble to reflect). Radiance in linear sRGB.
+vec3 environmentRadiance(vec3 d, vec3 sun, float sun_scale) {
+    d = normalize(d);
+    vec3 zenith = vec3(0.35, 0.62, 1.6), horizon = vec3(1.9, 1.8, 1.65);
+    vec3 sky = mix(horizon, zenith, pow(clamp(d.y, 0.0, 1.0), 0.45));
+    float s = dot(d, sun);
+    sky += sun_scale * (60.0 * smoothstep(0.99985, 0.99995, s) + 0.25 * pow(max(s, 0.0), 64.0));
+    float azimuth = atan(d.z, d.x);
+    if (d.y > 0.0 && d.y < 0.18 + 0.06 * sin(azimuth * 3.0) && fract(azimuth * 2.5) < 0.18)
+        sky = vec3(0.03, 0.03, 0.035) + 0.2 * horizon * d.y;
+    if (d.y < 0.0) {
+        vec2 p = d.xz / max(-d.y, 0.02) * 1.5;
+        // Tiles shrink towards the horizon: fade their contrast out before they alias.
+        float checker = mix(0.5, mod(floor(p.x) + floor(p.y), 2.0), smoothstep(0.03, 0.35, -d.y));
+        vec3 ground = mix(vec3(0.025, 0.025, 0.03), vec3(0.09, 0.08, 0.07), checker);
+        sky = mix(ground, horizon * 0.3, pow(1.0 + d.y, 40.0));
+    }
+    return sky;
+}

@@ -1,0 +1,14 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "common/render.h"
+#include "environment.h"
+
+layout(push_constant) uniform Push { SkyPush pc; };
+layout(location = 0) in vec2 uv;
+layout(location = 0) out vec4 color;
+
+void main() {
+    vec4 far = pc.inverse_view_proj * vec4(uv * 2.0 - 1.0, 1.0, 1.0);
+    vec3 dir = far.xyz / far.w - pc.camera.xyz;
+    color = vec4(environmentRadiance(dir, pc.sun.xyz, pc.sun.w), 1.0);
+}
