@@ -35,7 +35,6 @@ add_library(bubble_core STATIC
   render/film_textures.cpp
   render/camera.cpp
   render/bubble_renderer.cpp
-  render/test_card.cpp
 )
 # The table bake's inner loops are written to vectorise.
 set_source_files_properties(film/film_lut.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")

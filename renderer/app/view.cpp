@@ -1,15 +1,18 @@
 // `bubble view`: the interactive viewer in a GLFW window.
 #include "app/commands.h"
-#include "render/test_card.h"
+#include "film/film_lut.h"
+#include "fluid/gpu_solver.h"
+#include "render/bubble_renderer.h"
+#include "render/image_output.h"
 #include "vk/check.h"
 #include "vk/frames.h"
-#include "vk/image.h"
 #include "vk/swapchain.h"
 
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -20,20 +23,23 @@ namespace {
 
 const CommandSpec kViewSpec{
     "view",
-    "[options]",
-    "Open the interactive viewer. Until the bubble pass lands it shows the foundation's test card.\n"
-    "Keys: space pauses, Esc or Q quits.",
+    "[SCENE] [options]",
+    "Open the interactive viewer on SCENE (default scenes/cube.gltf).\n"
+    "Mouse: left-drag stirs the film where it is grabbed, right-drag orbits, middle-drag pans,\n"
+    "the wheel zooms. Keys: space pauses, R resets the flow, S saves a screenshot (out/),\n"
+    "1-5 show shaded, thickness, velocity, patches, k_r; Esc or Q quits.",
     {
         {"--size", "WxH", "initial window size (default 1280x720)"},
-        {"--frames", "N", "quit after N frames (for scripted runs)"},
+        {"--frames", "N", "quit after N frames (scripted runs)"},
+        {"--screenshot", "FILE.png", "with --frames: save the last frame there before quitting"},
+        {"--resolution", "N", "fluid cells per patch side (default 64 on a GPU, 32 on a CPU device)"},
+        {"--exposure", "E", "exposure (default 1)"},
     },
-    0};
+    1};
 
 struct GlfwSession {
     GlfwSession() {
-        glfwSetErrorCallback([](int code, const char* text) {
-            std::fprintf(stderr, "bubble: glfw error %d: %s\n", code, text);
-        });
+        glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "bubble: glfw error %d: %s\n", code, text); });
         if (!glfwInit()) throw std::runtime_error("cannot initialise GLFW (is a display reachable?)");
         if (!glfwVulkanSupported()) {
             glfwTerminate();
@@ -43,10 +49,46 @@ struct GlfwSession {
     ~GlfwSession() { glfwTerminate(); }
 };
 
-struct ViewerState {
-    bool paused = false;
-    bool resized = false;
+struct ViewerInput {
+    bool paused = false, resized = false, reset = false, screenshot = false;
+    uint32_t debug_view = 0;
+    double scroll = 0;
 };
+
+// Ray against the tessellated surface (Moller-Trumbore); the nearest hit's distance, or < 0.
+float pick(const std::vector<glm::vec3>& v, const std::vector<uint32_t>& idx, glm::vec3 o, glm::vec3 d) {
+    float best = -1;
+    for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+        const glm::vec3 a = v[idx[t]], e1 = v[idx[t + 1]] - a, e2 = v[idx[t + 2]] - a;
+        const glm::vec3 p = glm::cross(d, e2);
+        const float det = glm::dot(e1, p);
+        if (std::abs(det) < 1e-12f) continue;
+        const glm::vec3 s = o - a;
+        const float u = glm::dot(s, p) / det;
+        if (u < 0 || u > 1) continue;
+        const glm::vec3 q = glm::cross(s, e1);
+        const float w = glm::dot(d, q) / det;
+        if (w < 0 || u + w > 1) continue;
+        const float dist = glm::dot(e2, q) / det;
+        if (dist > 0 && (best < 0 || dist < best)) best = dist;
+    }
+    return best;
+}
+
+// The current state drawn offscreen and written as a PNG.
+void saveScreenshot(vk::Context& context, const vk::Buffer& state, uint32_t n, const LimitSurface& surface,
+                    const FilmLuts& luts, const RenderSettings& settings, const OrbitCamera& camera, VkExtent2D extent,
+                    const std::string& path) {
+    BubbleRenderer renderer(context, surface, luts, VK_FORMAT_R16G16B16A16_SFLOAT, settings);
+    vk::OffscreenTarget target(context, extent.width, extent.height);
+    context.submitOnce([&](VkCommandBuffer cmd) {
+        renderer.record(cmd, state, n, camera, target.color().get(), target.color().view(), extent);
+        vk::transition(cmd, target.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    });
+    writeImage(path, int(extent.width), int(extent.height), target.readbackRgba(context));
+    std::printf("view: saved %s\n", path.c_str());
+    std::fflush(stdout);
+}
 
 } // namespace
 
@@ -65,6 +107,10 @@ int runView(const Arguments& arguments) {
     int width = 1280, height = 720;
     if (auto size = args.get("--size")) parseSize("--size", *size, width, height);
     const long max_frames = args.integer("--frames", 0, 0, 100000000);
+    const auto screenshot_path = args.get("--screenshot");
+    if (screenshot_path && max_frames == 0) throw UsageError("--screenshot needs --frames N");
+    const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
+    const SubdivisionSurface surface = loadSubdivisionSurface(scene);
 
     GlfwSession glfw;
     vk::ContextOptions options = contextOptions(args);
@@ -75,32 +121,52 @@ int runView(const Arguments& arguments) {
     for (uint32_t i = 0; i < extension_count; ++i) options.instance_extensions.emplace_back(extensions[i]);
     vk::Context context(options);
 
+    FluidParams params;
+    const bool cpu_device = context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
+    params.resolution = uint32_t(args.integer("--resolution", cpu_device ? 32 : 64, 16, 512));
+    if (params.resolution % 2) throw UsageError("--resolution: must be even");
+    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    GpuFluidSolver solver(context, grid, params);
+    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
+
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
     std::unique_ptr<GLFWwindow, void (*)(GLFWwindow*)> window(
         glfwCreateWindow(width, height, "bubble", nullptr, nullptr), glfwDestroyWindow);
     if (!window) throw std::runtime_error("cannot create the viewer window");
-    ViewerState state;
-    glfwSetWindowUserPointer(window.get(), &state);
+    ViewerInput input;
+    glfwSetWindowUserPointer(window.get(), &input);
     glfwSetFramebufferSizeCallback(window.get(), [](GLFWwindow* w, int, int) {
-        static_cast<ViewerState*>(glfwGetWindowUserPointer(w))->resized = true;
+        static_cast<ViewerInput*>(glfwGetWindowUserPointer(w))->resized = true;
+    });
+    glfwSetScrollCallback(window.get(), [](GLFWwindow* w, double, double dy) {
+        static_cast<ViewerInput*>(glfwGetWindowUserPointer(w))->scroll += dy;
     });
     glfwSetKeyCallback(window.get(), [](GLFWwindow* w, int key, int, int action, int) {
         if (action != GLFW_PRESS) return;
-        auto* s = static_cast<ViewerState*>(glfwGetWindowUserPointer(w));
-        if (key == GLFW_KEY_SPACE) s->paused = !s->paused;
+        auto* in = static_cast<ViewerInput*>(glfwGetWindowUserPointer(w));
+        if (key == GLFW_KEY_SPACE) in->paused = !in->paused;
+        if (key == GLFW_KEY_R) in->reset = true;
+        if (key == GLFW_KEY_S) in->screenshot = true;
+        if (key >= GLFW_KEY_1 && key <= GLFW_KEY_5) in->debug_view = uint32_t(key - GLFW_KEY_1);
         if (key == GLFW_KEY_ESCAPE || key == GLFW_KEY_Q) glfwSetWindowShouldClose(w, GLFW_TRUE);
     });
 
-    VkSurfaceKHR surface;
-    VK_CHECK(glfwCreateWindowSurface(context.instance(), window.get(), nullptr, &surface));
+    VkSurfaceKHR surface_khr;
+    VK_CHECK(glfwCreateWindowSurface(context.instance(), window.get(), nullptr, &surface_khr));
     auto framebufferExtent = [&] {
         int w = 0, h = 0;
         glfwGetFramebufferSize(window.get(), &w, &h);
         return VkExtent2D{uint32_t(w), uint32_t(h)};
     };
-    vk::Swapchain swapchain(context, surface, framebufferExtent());
-    TestCard card(context, swapchain.format(), VK_FORMAT_UNDEFINED);
+    vk::Swapchain swapchain(context, surface_khr, framebufferExtent());
+    RenderSettings settings;
+    settings.exposure = float(args.number("--exposure", 1.0));
+    BubbleRenderer renderer(context, surface.limit, luts, swapchain.format(), settings);
+    glm::vec3 centre;
+    float radius;
+    boundingSphere(renderer.vertices(), centre, radius);
+    OrbitCamera camera = frameSphere(centre, radius);
     vk::FrameRing frames(context, 2);
     std::vector<vk::Semaphore> acquired;
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i) {
@@ -112,24 +178,60 @@ int runView(const Arguments& arguments) {
 
     using Clock = std::chrono::steady_clock;
     auto last = Clock::now();
-    float angle = 0.0f;
+    double frame_ms = 0, last_x = 0, last_y = 0;
+    glfwGetCursorPos(window.get(), &last_x, &last_y);
     long presented = 0;
+    int screenshots = 0;
     bool needs_recreate = false;
     while (!glfwWindowShouldClose(window.get()) && (max_frames == 0 || presented < max_frames)) {
         glfwPollEvents();
-        if (state.resized || needs_recreate) {
+        if (input.resized || needs_recreate) {
             const VkExtent2D extent = framebufferExtent();
             if (extent.width == 0 || extent.height == 0) {
                 glfwWaitEvents(); // minimised: nothing to draw into
                 continue;
             }
             swapchain.recreate(extent);
-            state.resized = needs_recreate = false;
+            input.resized = needs_recreate = false;
         }
-        const auto now = Clock::now();
-        const float dt = std::chrono::duration<float>(now - last).count();
-        last = now;
-        if (!state.paused) angle += dt * 0.8f;
+        // Mouse: orbit, pan, zoom, stir.
+        double mx, my;
+        glfwGetCursorPos(window.get(), &mx, &my);
+        const float dx = float(mx - last_x), dy = float(my - last_y);
+        last_x = mx, last_y = my;
+        const VkExtent2D extent = swapchain.extent();
+        const float aspect = float(extent.width) / float(extent.height);
+        StepInput step_input;
+        if (glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
+            camera.yaw += dx * 0.008f;
+            camera.pitch = std::clamp(camera.pitch + dy * 0.008f, -1.5f, 1.5f);
+        }
+        if (glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS) {
+            const glm::mat4 v = camera.view();
+            const glm::vec3 right(v[0][0], v[1][0], v[2][0]), up(v[0][1], v[1][1], v[2][1]);
+            camera.target += (-dx * right + dy * up) * (camera.distance * 0.0015f);
+        }
+        if (input.scroll != 0) {
+            camera.distance *= std::pow(0.9f, float(input.scroll));
+            input.scroll = 0;
+        }
+        if (glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS && (dx != 0 || dy != 0)) {
+            glm::vec3 origin, direction;
+            camera.ray(float(mx) / extent.width, float(my) / extent.height, aspect, origin, direction);
+            const float t = pick(renderer.vertices(), renderer.indices(), origin, direction);
+            if (t > 0) {
+                const glm::mat4 v = camera.view();
+                const glm::vec3 right(v[0][0], v[1][0], v[2][0]), up(v[0][1], v[1][1], v[2][1]);
+                const glm::vec3 drag = (dx * right - dy * up) * (40.0f * radius / float(extent.height));
+                step_input.splats.push_back({origin + t * direction, 0.18f * radius, drag / std::max(float(params.dt), 1e-3f)});
+            }
+        }
+        if (input.reset) {
+            frames.waitAll();
+            solver.setState(initialFluidState(grid, params));
+            input.reset = false;
+        }
+        renderer.settings().debug_view = input.debug_view;
 
         VkCommandBuffer cmd = frames.begin();
         VkSemaphore acquire_sem = acquired[frames.slot()];
@@ -139,37 +241,36 @@ int runView(const Arguments& arguments) {
             needs_recreate = true;
             continue;
         }
-        const VkExtent2D extent = swapchain.extent();
-        vk::transition(cmd, swapchain.image(image), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                       VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-        VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        color.imageView = swapchain.view(image);
-        color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-        VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        rendering.renderArea = {{0, 0}, extent};
-        rendering.layerCount = 1;
-        rendering.colorAttachmentCount = 1;
-        rendering.pColorAttachments = &color;
-        vkCmdBeginRendering(cmd, &rendering);
-        VkViewport viewport{0, 0, float(extent.width), float(extent.height), 0, 1};
-        VkRect2D scissor{{0, 0}, extent};
-        vkCmdSetViewport(cmd, 0, 1, &viewport);
-        vkCmdSetScissor(cmd, 0, 1, &scissor);
-        card.draw(cmd, angle, float(extent.width) / float(extent.height));
-        vkCmdEndRendering(cmd);
-        vk::transition(cmd, swapchain.image(image), VK_IMAGE_ASPECT_COLOR_BIT,
-                       VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
-        frames.submit(acquire_sem, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                      swapchain.renderFinished(image));
+        if (!input.paused) solver.recordStep(cmd, step_input);
+        renderer.record(cmd, solver.currentState(), grid.n, camera, swapchain.image(image), swapchain.view(image), extent);
+        vk::transition(cmd, swapchain.image(image), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                       VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
+        frames.submit(acquire_sem, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, swapchain.renderFinished(image));
         if (swapchain.present(image) == vk::Swapchain::Status::OutOfDate) needs_recreate = true;
         ++presented;
+        requireNoValidationErrors(context);
+
+        const auto now = Clock::now();
+        frame_ms = 0.9 * frame_ms + 0.1 * std::chrono::duration<double, std::milli>(now - last).count();
+        last = now;
+        if (presented % 10 == 0) {
+            char title[160];
+            std::snprintf(title, sizeof title, "bubble - %s - %.1f ms/frame - sim %.2f s%s", scene.c_str(), frame_ms,
+                          solver.time(), input.paused ? " (paused)" : "");
+            glfwSetWindowTitle(window.get(), title);
+        }
         if (presented == 10) {
             std::printf("view: presented %ld frames at %ux%u\n", presented, extent.width, extent.height);
             std::fflush(stdout);
         }
-        requireNoValidationErrors(context);
+        if (input.screenshot || (screenshot_path && presented == max_frames)) {
+            frames.waitAll();
+            const std::string path = screenshot_path && presented == max_frames
+                                         ? *screenshot_path
+                                         : "out/screenshot_" + std::to_string(screenshots++) + ".png";
+            saveScreenshot(context, solver.currentState(), grid.n, surface.limit, luts, renderer.settings(), camera, extent, path);
+            input.screenshot = false;
+        }
     }
     frames.waitAll();
     std::printf("view: presented %ld frames\n", presented);

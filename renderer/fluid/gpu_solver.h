@@ -30,6 +30,7 @@ public:
     const vk::Buffer& currentState() const { return state_[current_]; }
     // GPU time of the last step() (timestamps), milliseconds.
     double lastStepMilliseconds() const { return last_ms_; }
+    double time() const { return time_; }
     size_t gpuBytes() const;
     const FluidParams& params() const { return params_; }
     void setParams(const FluidParams& params) { params_ = params; }

@@ -18,14 +18,6 @@ struct SolidPush {
     vec4 color;
 };
 
-// render/test_card: a background gradient and a turning RGB triangle
-struct TestCardPush {
-    vec4 sky_top;
-    vec4 sky_bottom;
-    float angle;  // radians
-    float aspect; // width / height
-};
-
 // test/sample_film_lut.comp: samples both film tables at (thickness, cos theta, lod) queries
 struct SampleFilmLutPush {
     vec4 lut_info; // as gpu::filmLutUv takes

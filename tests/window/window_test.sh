@@ -51,38 +51,56 @@ expect_pixel() { # expect_pixel FILE X Y R G B TOLERANCE WHAT
     fi
 }
 
-"$BUBBLE" view --validate --size 800x600 >"$SCRATCH/viewer.log" 2>&1 &
+(cd "$SCRATCH" && exec "$BUBBLE" view --validate --size 800x600) >"$SCRATCH/viewer.log" 2>&1 &
 VIEWER_PID=$!
-if ! wait_for_line "$SCRATCH/viewer.log" "presented 10 frames at 800x600" 60; then
+if ! wait_for_line "$SCRATCH/viewer.log" "presented 10 frames at 800x600" 120; then
     echo "FAIL: the viewer did not present frames"; cat "$SCRATCH/viewer.log"; exit 1
 fi
 passed=$((passed + 1))
 screenshot "$SCRATCH/shot1.png"
-# Without a window manager the window sits at the origin. The triangle's centroid mixes red,
-# green and blue equally (linear 1/3 -> sRGB 156) whatever its angle; the top-left corner is sky.
-expect_pixel "$SCRATCH/shot1.png" 400 300 156 156 156 6 "triangle centre"
-expect_pixel "$SCRATCH/shot1.png" 3 3 124 160 218 10 "sky at the top"
+# Without a window manager the window sits at the origin: bright sky above the horizon, the
+# dark tiled ground below it, the bubble in the middle (its colours vary), black outside.
+brightness() { "$CONVERT" "$1" -crop "$4x$4+$2+$3" -colorspace gray -format "%[fx:int(255*mean)]" info:; }
+spread() { "$CONVERT" "$1" -crop "$4x$4+$2+$3" -format "%[fx:int(255*standard_deviation)]" info:; }
+expect_range() { # expect_range VALUE LOW HIGH WHAT
+    if (($1 >= $2 && $1 <= $3)); then passed=$((passed + 1)); else
+        failed=$((failed + 1)); echo "FAIL: $4: $1 not in [$2, $3]"; fi
+}
+expect_range "$(brightness "$SCRATCH/shot1.png" 20 20 40)" 200 255 "sky at the top"
+expect_range "$(brightness "$SCRATCH/shot1.png" 20 540 40)" 10 130 "ground at the bottom"
+expect_range "$(spread "$SCRATCH/shot1.png" 330 230 140)" 12 255 "structure in the bubble"
 expect_pixel "$SCRATCH/shot1.png" 1000 650 0 0 0 0 "outside the window"
 
+# Stir with a real drag across the bubble; the viewer keeps going.
+xdotool mousemove 380 300 mousedown 1 mousemove 420 280 sleep 0.3 mousemove 460 260 sleep 0.3 mousemove 500 250 mouseup 1
 # Resize from outside, as a window manager would: the swapchain must follow.
-window=$(xdotool search --sync --name '^bubble$' | head -1)
+window=$(xdotool search --sync --name '^bubble' | head -1)
 xdotool windowsize "$window" 400 300
-sleep 2
+sleep 3
 screenshot "$SCRATCH/shot2.png"
-expect_pixel "$SCRATCH/shot2.png" 200 150 156 156 156 6 "triangle centre after resize"
+expect_range "$(brightness "$SCRATCH/shot2.png" 10 10 20)" 200 255 "sky after resize"
+expect_range "$(brightness "$SCRATCH/shot2.png" 10 270 20)" 10 130 "ground after resize"
 expect_pixel "$SCRATCH/shot2.png" 600 450 0 0 0 0 "the old area is gone after resize"
 
-# Quit with a key; the viewer exits cleanly.
+# S saves a screenshot; Q quits cleanly.
+xdotool key --window "$window" s
+wait_for_line "$SCRATCH/viewer.log" "saved out/screenshot_0.png" 60 && [[ -s "$SCRATCH/out/screenshot_0.png" ]] &&
+    passed=$((passed + 1)) ||
+    { failed=$((failed + 1)); echo "FAIL: S saved no screenshot"; }
 xdotool key --window "$window" q
-for _ in $(seq 1 100); do kill -0 "$VIEWER_PID" 2>/dev/null || break; sleep 0.1; done
+for _ in $(seq 1 200); do kill -0 "$VIEWER_PID" 2>/dev/null || break; sleep 0.1; done
 if wait "$VIEWER_PID"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAIL: the viewer did not exit cleanly on Q"; fi
+    failed=$((failed + 1)); echo "FAIL: the viewer did not exit cleanly on Q"; cat "$SCRATCH/viewer.log"; fi
 VIEWER_PID=
 if grep -q "validation error" "$SCRATCH/viewer.log"; then
     failed=$((failed + 1)); echo "FAIL: validation errors:"; cat "$SCRATCH/viewer.log"
 else passed=$((passed + 1)); fi
 
+# Scripted: --frames N --screenshot FILE renders the same view offscreen.
+"$BUBBLE" view --validate --size 320x240 --frames 5 --screenshot "$SCRATCH/scripted.png" >/dev/null 2>&1 &&
+    [[ -s "$SCRATCH/scripted.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: --screenshot"; }
+
 # Keep the screenshots where people can look at them.
-if [[ -n ${BUBBLE_TEST_ARTIFACTS:-} ]]; then mkdir -p "$BUBBLE_TEST_ARTIFACTS" && cp "$SCRATCH"/shot*.png "$BUBBLE_TEST_ARTIFACTS/"; fi
+if [[ -n ${BUBBLE_TEST_ARTIFACTS:-} ]]; then mkdir -p "$BUBBLE_TEST_ARTIFACTS" && cp "$SCRATCH"/*.png "$BUBBLE_TEST_ARTIFACTS/"; fi
 echo "$passed passed, $failed failed"
 ((failed == 0))
