@@ -1,5 +1,6 @@
 include(GoogleTest)
-add_compile_definitions(BUBBLE_SCENES_DIR="${CMAKE_SOURCE_DIR}/scenes")
+add_compile_definitions(BUBBLE_SCENES_DIR="${CMAKE_SOURCE_DIR}/scenes" BUBBLE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+                        BUBBLE_ARTIFACT_DIR="${CMAKE_BINARY_DIR}/test-artifacts")
 
 # Every test runs with the validation layer on; a GPU test fails on any validation error.
 set(BUBBLE_TEST_ENV "BUBBLE_VALIDATE=1" "BUBBLE_SHADER_DIR=${BUBBLE_SHADER_OUTPUT_DIR}")
@@ -31,6 +32,7 @@ add_executable(bubble_gpu_tests
   gpu/film_lut_gpu_test.cpp
   gpu/limit_surface_gpu_test.cpp
   gpu/fluid_gpu_test.cpp
+  gpu/render_test.cpp
 )
 target_include_directories(bubble_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_gpu_tests PRIVATE bubble_core GTest::gtest_main)

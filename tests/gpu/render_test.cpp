@@ -1,0 +1,136 @@
+// The bubble pass on lavapipe: golden images of two scenes (fixed seed and steps, a tolerance,
+// actual and diff images written on failure; scripts/approve_goldens.sh accepts new ones), and
+// physics to pixel: a uniform film renders the reflectance the film tables predict.
+#include "support/gpu_fixture.h"
+
+#include "fluid/gpu_solver.h"
+#include "render/bubble_renderer.h"
+#include "render/image_output.h"
+
+#include <Imath/half.h>
+#include <OpenImageIO/imageio.h>
+
+#include <filesystem>
+
+namespace bubble {
+namespace {
+
+using testing::GpuTest;
+namespace fs = std::filesystem;
+
+struct Frame {
+    int width, height;
+    std::vector<float> rgba; // display-referred (PNG) or HDR, linear
+};
+
+Frame renderScene(vk::Context& context, const char* scene, RenderSettings settings,
+                  const std::function<void(OrbitCamera&)>& adjust_camera,
+                  const std::function<void(const FluidGrid&, FluidState&)>& edit, bool hdr) {
+    const SubdivisionSurface surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/" + scene);
+    FluidParams params;
+    params.resolution = 16;
+    params.seed = 7;
+    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    GpuFluidSolver solver(context, grid, params);
+    if (edit) {
+        FluidState state = solver.state();
+        edit(grid, state);
+        solver.setState(state);
+    } else {
+        for (int i = 0; i < 10; ++i) solver.step({});
+    }
+    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
+    settings.tessellation = 12;
+    BubbleRenderer renderer(context, surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, settings);
+    glm::vec3 centre;
+    float radius;
+    boundingSphere(renderer.vertices(), centre, radius);
+    OrbitCamera camera = frameSphere(centre, radius);
+    if (adjust_camera) adjust_camera(camera);
+    const uint32_t w = 320, h = 240;
+    vk::OffscreenTarget target(context, w, h);
+    context.submitOnce([&](VkCommandBuffer cmd) {
+        renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {w, h});
+        vk::transition(cmd, target.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    });
+    Frame f{int(w), int(h), {}};
+    if (hdr) {
+        const auto bytes = vk::readbackImage(context, renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        const auto* halves = reinterpret_cast<const Imath::half*>(bytes.data());
+        f.rgba.resize(size_t(w) * h * 4);
+        for (size_t i = 0; i < f.rgba.size(); ++i) f.rgba[i] = float(halves[i]);
+    } else {
+        f.rgba = target.readbackRgba(context);
+    }
+    return f;
+}
+
+// Compares 8-bit sRGB values with a golden PNG: a pixel is bad when a channel differs by more
+// than `threshold`; at most `max_bad` of the pixels may be.
+void compareWithGolden(const Frame& frame, const std::string& name, int threshold = 10, double max_bad = 0.005) {
+    const fs::path golden = fs::path(BUBBLE_GOLDEN_DIR) / (name + ".png");
+    const fs::path artifacts = fs::path(BUBBLE_ARTIFACT_DIR) / "golden";
+    fs::create_directories(artifacts);
+    const fs::path actual = artifacts / (name + ".actual.png");
+    writeImage(actual.string(), frame.width, frame.height, frame.rgba);
+    auto in = OIIO::ImageInput::open(golden.string());
+    ASSERT_TRUE(in) << "no golden image " << golden << "; look at " << actual
+                    << " and run scripts/approve_goldens.sh to accept it";
+    const auto& spec = in->spec();
+    ASSERT_EQ(spec.width, frame.width);
+    ASSERT_EQ(spec.height, frame.height);
+    std::vector<uint8_t> expected(size_t(spec.width) * spec.height * 4), got(expected.size());
+    in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, expected.data());
+    {
+        auto again = OIIO::ImageInput::open(actual.string());
+        again->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, got.data());
+    }
+    size_t bad = 0;
+    std::vector<float> diff(expected.size());
+    for (size_t p = 0; p < expected.size() / 4; ++p) {
+        int worst = 0;
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(expected[p * 4 + c]) - int(got[p * 4 + c])));
+        bad += worst > threshold;
+        for (int c = 0; c < 3; ++c) diff[p * 4 + c] = std::min(1.0f, float(worst) / 32.0f);
+        diff[p * 4 + 3] = 1.0f;
+    }
+    const double share = double(bad) / double(expected.size() / 4);
+    if (share > max_bad) writeImage((artifacts / (name + ".diff.png")).string(), frame.width, frame.height, diff);
+    EXPECT_LE(share, max_bad) << name << ": " << bad << " pixels differ by more than " << threshold << "; see " << actual;
+    if (share <= max_bad) fs::remove(actual);
+}
+
+TEST_F(GpuTest, GoldenCube) { compareWithGolden(renderScene(context(), "cube.gltf", {}, nullptr, nullptr, false), "cube"); }
+
+TEST_F(GpuTest, GoldenRingFilm) {
+    // An open film is mostly see-through: the thickness view shows its geometry and flow.
+    RenderSettings thickness_view;
+    thickness_view.debug_view = 1;
+    auto facing = [](OrbitCamera& c) { c.yaw = 1.25f; }; // nearer the film's normal (+z)
+    compareWithGolden(renderScene(context(), "ring_film.gltf", thickness_view, facing, nullptr, false), "ring_film");
+}
+
+TEST_F(GpuTest, UniformFilmRendersTheReflectanceTheTablesPredict) {
+    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
+    for (float thickness : {150.0f, 400.0f, 700.0f}) {
+        RenderSettings settings;
+        settings.debug_view = 4; // 4 k_r per channel, opaque
+        // Looking straight at the cube's +z face: the image centre sees the film at normal incidence.
+        auto head_on = [](OrbitCamera& c) {
+            c.yaw = float(M_PI / 2);
+            c.pitch = 0;
+        };
+        const Frame f = renderScene(context(), "cube.gltf", settings, head_on,
+                                    [&](const FluidGrid&, FluidState& s) {
+                                        for (auto& c : s.cells) c = glm::vec4(0, 0, thickness, 0);
+                                    },
+                                    true);
+        const size_t centre = (size_t(f.height / 2) * f.width + f.width / 2) * 4;
+        const Rgb expected = luts.lookup(FilmTable::Environment, thickness, 1.0);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(f.rgba[centre + c], 4.0 * expected[c], 4.0 * 2e-3) << thickness << " nm, channel " << c;
+    }
+}
+
+} // namespace
+} // namespace bubble
