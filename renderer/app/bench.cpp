@@ -4,6 +4,7 @@
 #include "app/commands.h"
 #include "film/film_lut.h"
 #include "fluid/cpu_solver.h"
+#include "render/bubble_renderer.h"
 #include "fluid/gpu_solver.h"
 #include "scene/gltf_writer.h"
 #include "subdiv/subdivision_surface.h"
@@ -19,6 +20,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace bubble {
@@ -148,6 +151,64 @@ std::vector<BenchFigure> simulateRates(vk::Context& context) {
     return figures;
 }
 
+// The bubble pass alone (GPU timestamps), the viewer's loop (one flow step and a frame, wall
+// clock), and the peak resident memory of a `bubble render` run.
+std::vector<BenchFigure> renderCosts(vk::Context& context) {
+    std::vector<BenchFigure> figures;
+    const SubdivisionSurface surface = loadSubdivisionSurface(BUBBLE_DEFAULT_SCENE);
+    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
+    FluidParams params;
+    params.resolution = 64;
+    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    GpuFluidSolver solver(context, grid, params);
+    BubbleRenderer renderer(context, surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT);
+    glm::vec3 centre;
+    float radius;
+    boundingSphere(renderer.vertices(), centre, radius);
+    const OrbitCamera camera = frameSphere(centre, radius);
+    vk::GpuTimer timer(context, 2);
+    {
+        vk::OffscreenTarget target(context, 1280, 720);
+        const double ms = medianOf(2, 11, [&] {
+            context.submitOnce([&](VkCommandBuffer cmd) {
+                timer.reset(cmd);
+                timer.write(cmd, 0);
+                renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
+                timer.write(cmd, 1);
+            });
+            const auto t = timer.read(2);
+            return timer.milliseconds(t[0], t[1]);
+        });
+        figures.push_back({"render.frame_ms.cube.1280x720", ms, "ms", 11});
+    }
+    {
+        vk::OffscreenTarget target(context, 960, 540);
+        const double ms = medianOf(1, 5, [&] {
+            const auto start = std::chrono::steady_clock::now();
+            context.submitOnce([&](VkCommandBuffer cmd) {
+                solver.recordStep(cmd, {});
+                renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {960, 540});
+            });
+            return secondsSince(start) * 1e3;
+        });
+        figures.push_back({"view.fps.cube.960x540", 1000.0 / ms, "fps", 5});
+    }
+    // A child `bubble render`: its peak RSS from wait4.
+    const auto out = std::filesystem::temp_directory_path() / ("bubble_bench_" + std::to_string(getpid()) + ".png");
+    const pid_t child = fork();
+    if (child == 0) {
+        if (!freopen("/dev/null", "w", stdout)) _exit(127);
+        execl("/proc/self/exe", "bubble", "render", "--size", "1280x720", "--out", out.c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    int status = 0;
+    struct rusage usage {};
+    if (child > 0 && wait4(child, &status, 0, &usage) == child && WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        figures.push_back({"render.peak_rss_mb", usage.ru_maxrss / 1024.0, "MiB", 1});
+    std::filesystem::remove(out);
+    return figures;
+}
+
 } // namespace
 
 double medianOf(int warmup, int runs, const std::function<double()>& sample) {
@@ -164,7 +225,8 @@ std::vector<BenchGroup> allBenchmarks() {
             {{"film.lut_bake_ms"}, filmTables},
             {{"mesh.build_ms.10k_faces"}, meshBuild},
             {{"simulate.steps_per_s.cube.64", "simulate.steps_per_s.cube.64.cpu_reference", "simulate.gpu_memory_mb.cube.64"},
-             simulateRates}};
+             simulateRates},
+            {{"render.frame_ms.cube.1280x720", "view.fps.cube.960x540", "render.peak_rss_mb"}, renderCosts}};
 }
 
 int runBench(const Arguments& arguments) {

@@ -102,5 +102,32 @@ expect 2 "--out: .* must end in .exr" -- "$BUBBLE" film lut --out "$SCRATCH/lut.
 expect 2 "unknown film command 'colour'" -- "$BUBBLE" film colour
 expect 0 "film.lut_bake_ms" -- "$BUBBLE" bench --json --filter film.
 
+# bubble simulate: statistics, checkpoints that resume exactly, bad input.
+expect 0 '"volume_end"' -- "$BUBBLE" simulate --steps 6 --resolution 16 --stats "$SCRATCH/stats.json"
+for key in steps volume_start volume_end thickness_min_nm thickness_mean_nm thickness_max_nm divergence_max nonfinite ms_per_step_median; do
+    check "stats has $key" grep -q "\"$key\"" "$SCRATCH/stats.json"
+done
+check "no non-finite values" grep -q '"nonfinite": 0' "$SCRATCH/stats.json"
+"$BUBBLE" simulate --steps 8 --resolution 16 --seed 3 --save-state "$SCRATCH/straight.bin" >/dev/null 2>&1
+"$BUBBLE" simulate --steps 4 --resolution 16 --seed 3 --save-state "$SCRATCH/half.bin" >/dev/null 2>&1
+"$BUBBLE" simulate --steps 4 --resolution 16 --seed 3 --load-state "$SCRATCH/half.bin" --save-state "$SCRATCH/resumed.bin" >/dev/null 2>&1
+check "resumed run equals the straight one" cmp -s "$SCRATCH/straight.bin" "$SCRATCH/resumed.bin"
+expect 0 '"solver": "cpu"' -- "$BUBBLE" simulate --steps 2 --resolution 16 --cpu
+expect 2 "--steps N is required" -- "$BUBBLE" simulate
+expect 2 "--resolution: must be even" -- "$BUBBLE" simulate --steps 1 --resolution 17
+expect 2 "--drainage: must be a finite number >= 0" -- "$BUBBLE" simulate --steps 1 --drainage -1
+printf 'not a checkpoint at all' >"$SCRATCH/bad.bin"
+expect 2 "bad.bin: not a bubble flow checkpoint" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/bad.bin"
+expect 2 "checkpoint is for 6 patches at 16 cells, the scene has 6 patches at 32" -- \
+    "$BUBBLE" simulate --steps 1 --resolution 32 --load-state "$SCRATCH/half.bin"
+expect 2 "half.bin: checkpoint is for 6 patches at 16 cells, the scene has 96 patches" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/half.bin" "$(dirname "$0")/../../scenes/torus.gltf"
+# bubble render: the bubble, headless, with debug views and an orbit.
+expect 0 "wrote 2 frame" -- "$BUBBLE" render --frames 2 --size 64x48 --prewarm 2 --orbit 30 --debug-view patches --out "$SCRATCH/d_%d.png"
+expect 2 "--debug-view: 'sparkle' is not" -- "$BUBBLE" render --debug-view sparkle
+expect 2 "--video: needs PNG frames" -- "$BUBBLE" render --out "$SCRATCH/x.exr" --video "$SCRATCH/x.mp4"
+if ! command -v ffmpeg >/dev/null; then
+    expect 1 "--video: ffmpeg is not installed" -- "$BUBBLE" render --size 32x32 --video "$SCRATCH/x.mp4" --out "$SCRATCH/v_%04d.png"
+fi
+
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]
