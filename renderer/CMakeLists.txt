@@ -10,6 +10,7 @@ add_library(bubble_geometry STATIC
 )
 target_include_directories(bubble_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(bubble_geometry PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+target_include_directories(bubble_geometry PUBLIC ${CMAKE_SOURCE_DIR}/shaders)
 target_link_libraries(bubble_geometry PUBLIC glm::glm TinyGLTF::TinyGLTF OpenSubdiv::osdCPU nlohmann_json::nlohmann_json)
 
 # bubble_core: everything but the app, so tests and the headless path never link the window system.

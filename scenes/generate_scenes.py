@@ -139,9 +139,31 @@ def grid_sphere(path, n=3, seed=1):
                     q = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1))
                     quads.append(q if sign > 0 else q[::-1])
     b = Builder()
+    # The scene format: a film material (KHR_materials_iridescence), a camera, a sun
+    # (KHR_lights_punctual) and bubble's settings in the scene's extras.
+    b.gltf["materials"] = [{"name": "soap film", "extensions": {"KHR_materials_iridescence": {
+        "iridescenceFactor": 1.0, "iridescenceIor": 1.34,
+        "iridescenceThicknessMinimum": 250.0, "iridescenceThicknessMaximum": 1100.0}}}]
+    b.gltf["extensionsUsed"] = ["KHR_materials_iridescence", "KHR_lights_punctual"]
+    b.gltf["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional", "intensity": 1.5}]}}
+    b.gltf["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.7, "znear": 0.05}}]
     prim = {"attributes": {"POSITION": b.positions(points)},
-            "indices": b.indices(quads_to_triangles(quads, "alternate", random.Random(seed))), "mode": 4}
+            "indices": b.indices(quads_to_triangles(quads, "alternate", random.Random(seed))), "mode": 4,
+            "material": 0}
     b.node(b.mesh("bubble", [prim]), scale=[1.2, 1.2, 1.2])
+    # Camera 4.5 units out along +z, a little above, looking at the bubble.
+    tilt = math.radians(-8)
+    b.gltf["nodes"].append({"camera": 0, "translation": [0.0, 0.6, 4.5],
+                            "rotation": [math.sin(tilt / 2), 0.0, 0.0, math.cos(tilt / 2)]})
+    b.gltf["scenes"][0]["nodes"].append(len(b.gltf["nodes"]) - 1)
+    # Sun from the upper left behind the camera: the light points along its local -z.
+    q = (-0.3, 0.3, 0.0, 0.905)
+    n = math.sqrt(sum(c * c for c in q))
+    b.gltf["nodes"].append({"rotation": [c / n for c in q], "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    b.gltf["scenes"][0]["nodes"].append(len(b.gltf["nodes"]) - 1)
+    b.gltf["scenes"][0]["extras"] = {"bubble": {"resolution": 32, "viscosity": 0.0002, "gravity": 1.0,
+                                                "drainage": 0.03, "evaporation": 0.0, "dt": 0.0166667, "seed": 5,
+                                                "exposure": 1.1}}
     b.write_gltf(path)
 
 

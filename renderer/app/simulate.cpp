@@ -3,6 +3,7 @@
 #include "fluid/cpu_solver.h"
 #include "fluid/gpu_solver.h"
 #include "scene/input_error.h"
+#include "scene/scene_settings.h"
 
 #include <nlohmann/json.hpp>
 
@@ -90,7 +91,9 @@ int runSimulate(const Arguments& arguments) {
     if (!args.has("--steps")) throw UsageError("--steps N is required");
     const long steps = args.integer("--steps", 0, 0, 100000000);
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
-    const FluidParams params = fluidParamsFromArgs(args, FluidParams{});
+    const SceneSettings settings = loadSceneSettings(scene);
+    for (const auto& w : settings.warnings) std::fprintf(stderr, "bubble: warning: %s\n", w.c_str());
+    const FluidParams params = fluidParamsFromArgs(args, settings.fluid);
 
     const SubdivisionSurface surface = loadSubdivisionSurface(scene);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);

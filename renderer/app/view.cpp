@@ -4,6 +4,7 @@
 #include "fluid/gpu_solver.h"
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
+#include "scene/scene_settings.h"
 #include "vk/check.h"
 #include "vk/frames.h"
 #include "vk/swapchain.h"
@@ -111,6 +112,8 @@ int runView(const Arguments& arguments) {
     if (screenshot_path && max_frames == 0) throw UsageError("--screenshot needs --frames N");
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SubdivisionSurface surface = loadSubdivisionSurface(scene);
+    const SceneSettings scene_settings = loadSceneSettings(scene);
+    for (const auto& w : scene_settings.warnings) std::fprintf(stderr, "bubble: warning: %s\n", w.c_str());
 
     GlfwSession glfw;
     vk::ContextOptions options = contextOptions(args);
@@ -121,13 +124,16 @@ int runView(const Arguments& arguments) {
     for (uint32_t i = 0; i < extension_count; ++i) options.instance_extensions.emplace_back(extensions[i]);
     vk::Context context(options);
 
-    FluidParams params;
+    FluidParams params = scene_settings.fluid;
     const bool cpu_device = context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
-    params.resolution = uint32_t(args.integer("--resolution", cpu_device ? 32 : 64, 16, 512));
+    const long default_resolution = scene_settings.has_resolution ? long(params.resolution) : (cpu_device ? 32 : 64);
+    params.resolution = uint32_t(args.integer("--resolution", default_resolution, 16, 512));
     if (params.resolution % 2) throw UsageError("--resolution: must be even");
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     GpuFluidSolver solver(context, grid, params);
-    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
+    FilmLutParams lut_params;
+    lut_params.ior = scene_settings.film_ior;
+    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"), lut_params);
 
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
@@ -161,12 +167,16 @@ int runView(const Arguments& arguments) {
     };
     vk::Swapchain swapchain(context, surface_khr, framebufferExtent());
     RenderSettings settings;
-    settings.exposure = float(args.number("--exposure", 1.0));
+    settings.exposure = float(args.number("--exposure", scene_settings.exposure));
+    if (scene_settings.sun_direction) settings.sun_direction = *scene_settings.sun_direction;
+    settings.sun_radiance = scene_settings.sun_intensity;
     BubbleRenderer renderer(context, surface.limit, luts, swapchain.format(), settings);
     glm::vec3 centre;
     float radius;
     boundingSphere(renderer.vertices(), centre, radius);
-    OrbitCamera camera = frameSphere(centre, radius);
+    OrbitCamera camera = scene_settings.camera ? cameraLookingFrom(scene_settings.camera->position, scene_settings.camera->forward,
+                                                                   scene_settings.camera->yfov, centre)
+                                               : frameSphere(centre, radius);
     vk::FrameRing frames(context, 2);
     std::vector<vk::Semaphore> acquired;
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i) {

@@ -2,6 +2,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace bubble {
@@ -31,6 +32,17 @@ OrbitCamera frameSphere(glm::vec3 centre, float radius) {
     OrbitCamera c;
     c.target = centre;
     c.distance = radius / std::sin(c.fov_y * 0.5f) * 1.15f;
+    return c;
+}
+
+OrbitCamera cameraLookingFrom(glm::vec3 position, glm::vec3 forward, float yfov, glm::vec3 centre) {
+    OrbitCamera c;
+    c.fov_y = yfov;
+    c.distance = std::max(glm::dot(centre - position, forward), 1e-3f);
+    c.target = position + c.distance * forward;
+    const glm::vec3 back = -forward;
+    c.pitch = std::asin(std::clamp(back.y, -1.0f, 1.0f));
+    c.yaw = std::atan2(back.z, back.x);
     return c;
 }
 

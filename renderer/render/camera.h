@@ -23,6 +23,9 @@ struct OrbitCamera {
 
 // Frames a bounding sphere.
 OrbitCamera frameSphere(glm::vec3 centre, float radius);
+// A camera at `position` looking along `forward` (unit), orbiting the point nearest `centre`
+// on its line of sight.
+OrbitCamera cameraLookingFrom(glm::vec3 position, glm::vec3 forward, float yfov, glm::vec3 centre);
 // The bounding sphere of points (the box's centre and half diagonal).
 void boundingSphere(const std::vector<glm::vec3>& points, glm::vec3& centre, float& radius);
 
