@@ -74,6 +74,11 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
     }
 }
 
+std::string passName(const ::testing::TestParamInfo<FluidPass>& info) {
+    static const char* const names[] = {"Ghosts", "Forces", "Advect", "Diffuse", "Project", "Drain", "Volume"};
+    return names[int(info.param)];
+}
+
 // Each pass alone, from the same stirred state on both sides.
 class FluidPassGpu : public GpuTest, public ::testing::WithParamInterface<FluidPass> {};
 
@@ -102,7 +107,8 @@ TEST_P(FluidPassGpu, MatchesCpu) {
 
 INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
                          ::testing::Values(FluidPass::Ghosts, FluidPass::Forces, FluidPass::Advect, FluidPass::Diffuse,
-                                           FluidPass::Project, FluidPass::Drain, FluidPass::Volume));
+                                           FluidPass::Project, FluidPass::Drain, FluidPass::Volume),
+                         passName);
 
 TEST_F(GpuTest, FluidOnTheTorusAndTheOpenFilmMatchesCpu) {
     for (const char* name : {"torus.gltf", "ring_film.gltf"}) {
