@@ -62,6 +62,7 @@ add_executable(bubble
   app/film.cpp
   app/mesh.cpp
   app/simulate.cpp
+  app/scene_setup.cpp
 )
 target_compile_definitions(bubble PRIVATE BUBBLE_VERSION="${PROJECT_VERSION}"
                                          BUBBLE_DEFAULT_SCENE="${CMAKE_SOURCE_DIR}/scenes/cube.gltf")

@@ -4,7 +4,7 @@
 #include "fluid/gpu_solver.h"
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
-#include "scene/scene_settings.h"
+#include "app/scene_setup.h"
 
 #include <Imath/half.h>
 
@@ -95,16 +95,14 @@ int runRender(const Arguments& arguments) {
     if (video && exr) throw UsageError("--video: needs PNG frames, not EXR");
     if (video && !haveFfmpeg()) throw std::runtime_error("--video: ffmpeg is not installed (Debian package ffmpeg)");
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
-    const SceneSettings scene_settings = loadSceneSettings(scene);
-    for (const auto& w : scene_settings.warnings) std::fprintf(stderr, "bubble: warning: %s\n", w.c_str());
+    const SceneSettings scene_settings = loadSceneSettingsWithWarnings(scene);
     FluidParams params = scene_settings.fluid;
     params.resolution = uint32_t(args.integer("--resolution", scene_settings.has_resolution ? params.resolution : 32, 16, 512));
     if (params.resolution % 2) throw UsageError("--resolution: must be even");
     params.seed = uint64_t(args.integer("--seed", long(params.seed), 0, 1L << 62));
     RenderSettings settings;
+    applySceneLighting(scene_settings, settings);
     settings.exposure = float(args.number("--exposure", scene_settings.exposure));
-    if (scene_settings.sun_direction) settings.sun_direction = *scene_settings.sun_direction;
-    settings.sun_radiance = scene_settings.sun_intensity;
     settings.tessellation = uint32_t(args.integer("--tessellation", 16, 1, 128));
     settings.debug_view = debugView(args.getOr("--debug-view", "shaded"));
 
@@ -112,18 +110,11 @@ int runRender(const Arguments& arguments) {
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     vk::Context context(contextOptions(args));
     GpuFluidSolver solver(context, grid, params);
-    FilmLutParams lut_params;
-    lut_params.ior = scene_settings.film_ior;
-    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"), lut_params);
+    const FilmLuts luts = sceneFilmLuts(scene_settings);
     const VkFormat display_format = VK_FORMAT_R16G16B16A16_SFLOAT; // display-referred, sRGB-encoded on write
     BubbleRenderer renderer(context, surface.limit, luts, display_format, settings);
     vk::OffscreenTarget output(context, uint32_t(width), uint32_t(height), display_format);
-    glm::vec3 centre;
-    float radius;
-    boundingSphere(renderer.vertices(), centre, radius);
-    OrbitCamera camera = scene_settings.camera ? cameraLookingFrom(scene_settings.camera->position, scene_settings.camera->forward,
-                                                                   scene_settings.camera->yfov, centre)
-                                               : frameSphere(centre, radius);
+    OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
     if (!scene_settings.camera) camera.fov_y *= std::max(1.0f, float(height) / float(width)); // portrait: keep it in frame
 
     if (prewarm > 0)

@@ -4,7 +4,7 @@
 #include "fluid/gpu_solver.h"
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
-#include "scene/scene_settings.h"
+#include "app/scene_setup.h"
 #include "vk/check.h"
 #include "vk/frames.h"
 #include "vk/swapchain.h"
@@ -112,8 +112,7 @@ int runView(const Arguments& arguments) {
     if (screenshot_path && max_frames == 0) throw UsageError("--screenshot needs --frames N");
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SubdivisionSurface surface = loadSubdivisionSurface(scene);
-    const SceneSettings scene_settings = loadSceneSettings(scene);
-    for (const auto& w : scene_settings.warnings) std::fprintf(stderr, "bubble: warning: %s\n", w.c_str());
+    const SceneSettings scene_settings = loadSceneSettingsWithWarnings(scene);
 
     GlfwSession glfw;
     vk::ContextOptions options = contextOptions(args);
@@ -131,9 +130,7 @@ int runView(const Arguments& arguments) {
     if (params.resolution % 2) throw UsageError("--resolution: must be even");
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     GpuFluidSolver solver(context, grid, params);
-    FilmLutParams lut_params;
-    lut_params.ior = scene_settings.film_ior;
-    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"), lut_params);
+    const FilmLuts luts = sceneFilmLuts(scene_settings);
 
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
@@ -167,16 +164,13 @@ int runView(const Arguments& arguments) {
     };
     vk::Swapchain swapchain(context, surface_khr, framebufferExtent());
     RenderSettings settings;
+    applySceneLighting(scene_settings, settings);
     settings.exposure = float(args.number("--exposure", scene_settings.exposure));
-    if (scene_settings.sun_direction) settings.sun_direction = *scene_settings.sun_direction;
-    settings.sun_radiance = scene_settings.sun_intensity;
     BubbleRenderer renderer(context, surface.limit, luts, swapchain.format(), settings);
+    OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
     glm::vec3 centre;
-    float radius;
+    float radius; // sizes the stirring splat
     boundingSphere(renderer.vertices(), centre, radius);
-    OrbitCamera camera = scene_settings.camera ? cameraLookingFrom(scene_settings.camera->position, scene_settings.camera->forward,
-                                                                   scene_settings.camera->yfov, centre)
-                                               : frameSphere(centre, radius);
     vk::FrameRing frames(context, 2);
     std::vector<vk::Semaphore> acquired;
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i) {

@@ -102,13 +102,7 @@ int GpuFluidSolver::spare(std::initializer_list<int> used) const {
 VkDescriptorSet GpuFluidSolver::set(int in, int out, int b) {
     const auto key = std::make_tuple(in, out, b);
     if (auto it = sets_.find(key); it != sets_.end()) return it->second;
-    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = pool_;
-    alloc.descriptorSetCount = 1;
-    VkDescriptorSetLayout layout = set_layout_;
-    alloc.pSetLayouts = &layout;
-    VkDescriptorSet s;
-    VK_CHECK(vkAllocateDescriptorSets(context_.device(), &alloc, &s));
+    const VkDescriptorSet s = vk::allocateDescriptorSet(context_.device(), pool_, set_layout_);
     const vk::Buffer* buffers[kBindings] = {&state_[in], &state_[out], &pressure_, &rhs_, &cell_pos_, &cell_inv_,
                                             &cell_pu_, &cell_pv_, &face_u_, &face_v_, &corner_, &edges_,
                                             &ghosts_, &sources_, &partials_, &control_, &state_[b]};
@@ -119,19 +113,14 @@ VkDescriptorSet GpuFluidSolver::set(int in, int out, int b) {
 }
 
 void GpuFluidSolver::barrier(VkCommandBuffer cmd) {
-    VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    b.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT;
-    b.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    b.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT |
-                     VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
-                     VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
-    b.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
-                      VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT |
-                      VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(cmd, &dep);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT |
+                          VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
+                          VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
+                          VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT |
+                          VK_ACCESS_2_TRANSFER_WRITE_BIT);
 }
 
 void GpuFluidSolver::dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet s, const gpu::FluidPush& push,

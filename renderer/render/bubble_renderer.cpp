@@ -142,14 +142,8 @@ void BubbleRenderer::updateSurface(const LimitSurface& surface) {
 
 VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state) {
     if (auto it = bubble_sets_.find(fluid_state.get()); it != bubble_sets_.end()) return it->second;
-    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = pool_;
-    alloc.descriptorSetCount = 1;
-    VkDescriptorSetLayout layout = bubble_layout_;
-    alloc.pSetLayouts = &layout;
-    VkDescriptorSet set;
-    VK_CHECK(vkAllocateDescriptorSets(context_.device(), &alloc, &set));
     const VkDevice device = context_.device();
+    const VkDescriptorSet set = vk::allocateDescriptorSet(device, pool_, bubble_layout_);
     const auto read_only = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     vk::writeBufferDescriptor(device, set, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fluid_state.descriptor());
     vk::writeImageDescriptor(device, set, 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, film_.highlight().view(),
@@ -166,12 +160,7 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
     context_.waitIdle(); // the old target may still be in use by a frame in flight
     target_ = std::make_unique<vk::OffscreenTarget>(context_, extent.width, extent.height, kHdrFormat, kDepthFormat);
     if (tonemap_set_) vkFreeDescriptorSets(context_.device(), pool_, 1, &tonemap_set_);
-    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = pool_;
-    alloc.descriptorSetCount = 1;
-    VkDescriptorSetLayout layout = tonemap_layout_;
-    alloc.pSetLayouts = &layout;
-    VK_CHECK(vkAllocateDescriptorSets(context_.device(), &alloc, &tonemap_set_));
+    tonemap_set_ = vk::allocateDescriptorSet(context_.device(), pool_, tonemap_layout_);
     vk::writeImageDescriptor(context_.device(), tonemap_set_, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                              target_->color().view(), hdr_sampler_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }

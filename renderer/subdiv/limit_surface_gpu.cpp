@@ -61,14 +61,8 @@ void GpuLimitEvaluator::updatePoints(const LimitSurface& surface) {
 void GpuLimitEvaluator::record(VkCommandBuffer cmd, const LimitSampleSet& samples) {
     if (samples.size() == 0) return;
     const VkDevice device = context_.device();
-    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = pool_;
-    alloc.descriptorSetCount = 1;
-    VkDescriptorSetLayout layout = set_layout_;
-    alloc.pSetLayouts = &layout;
-    VkDescriptorSet set;
     VK_CHECK(vkResetDescriptorPool(device, pool_, 0));
-    VK_CHECK(vkAllocateDescriptorSets(device, &alloc, &set));
+    const VkDescriptorSet set = vk::allocateDescriptorSet(device, pool_, set_layout_);
     vk::writeBufferDescriptor(device, set, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, points_.descriptor());
     vk::writeBufferDescriptor(device, set, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cv_indices_.descriptor());
     vk::writeBufferDescriptor(device, set, 2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, samples.records().descriptor());
@@ -78,15 +72,8 @@ void GpuLimitEvaluator::record(VkCommandBuffer cmd, const LimitSampleSet& sample
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 0, nullptr);
     vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
     vkCmdDispatch(cmd, (samples.size() + BUBBLE_LIMIT_WORKGROUP - 1) / BUBBLE_LIMIT_WORKGROUP, 1, 1);
-    VkMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    barrier.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    barrier.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-    barrier.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    barrier.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &barrier;
-    vkCmdPipelineBarrier2(cmd, &dep);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
 }
 
 std::vector<LimitPoint> GpuLimitEvaluator::evaluate(const LimitSampleSet& samples) {

@@ -33,14 +33,32 @@ Buffer::Buffer(Context& context, VkDeviceSize size, VkBufferUsageFlags usage, Me
         preferred = VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
         break;
     }
+    memory_ = allocateMemory(context, requirements, required, preferred);
+    VK_CHECK(vkBindBufferMemory(device, raw, memory_, 0));
+    if (use != MemoryUse::GpuOnly) VK_CHECK(vkMapMemory(device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+}
+
+Memory allocateMemory(Context& context, const VkMemoryRequirements& requirements, VkMemoryPropertyFlags required,
+                      VkMemoryPropertyFlags preferred) {
     VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     alloc.allocationSize = requirements.size;
     alloc.memoryTypeIndex = context.findMemoryType(requirements.memoryTypeBits, required, preferred);
     VkDeviceMemory memory;
-    VK_CHECK(vkAllocateMemory(device, &alloc, nullptr, &memory));
-    memory_ = Memory(device, memory);
-    VK_CHECK(vkBindBufferMemory(device, raw, memory, 0));
-    if (use != MemoryUse::GpuOnly) VK_CHECK(vkMapMemory(device, memory, 0, VK_WHOLE_SIZE, 0, &mapped_));
+    VK_CHECK(vkAllocateMemory(context.device(), &alloc, nullptr, &memory));
+    return Memory(context.device(), memory);
+}
+
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                   VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
+    VkMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    barrier.srcStageMask = src_stage;
+    barrier.srcAccessMask = src_access;
+    barrier.dstStageMask = dst_stage;
+    barrier.dstAccessMask = dst_access;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.memoryBarrierCount = 1;
+    dep.pMemoryBarriers = &barrier;
+    vkCmdPipelineBarrier2(cmd, &dep);
 }
 
 void upload(Context& context, const Buffer& dst, const void* data, VkDeviceSize size,
@@ -63,15 +81,8 @@ void download(Context& context, const Buffer& src, void* data, VkDeviceSize size
     if (size == 0) return;
     Buffer staging(context, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
     context.submitOnce([&](VkCommandBuffer cmd) {
-        VkMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-        barrier.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-        barrier.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
-        barrier.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-        barrier.dstAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
-        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        dep.memoryBarrierCount = 1;
-        dep.pMemoryBarriers = &barrier;
-        vkCmdPipelineBarrier2(cmd, &dep);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                      VK_ACCESS_2_TRANSFER_READ_BIT);
         VkBufferCopy region{offset, 0, size};
         vkCmdCopyBuffer(cmd, src, staging, 1, &region);
     });

@@ -34,6 +34,14 @@ private:
     void* mapped_ = nullptr;
 };
 
+// Device memory of a type with `required` properties (and `preferred` ones where possible).
+Memory allocateMemory(Context& context, const VkMemoryRequirements& requirements, VkMemoryPropertyFlags required,
+                      VkMemoryPropertyFlags preferred);
+
+// A global memory dependency: writes of `src` stages made visible to `dst` stages.
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                   VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
+
 // Copies host data into `dst` (any memory use) through a staging buffer.
 void upload(Context& context, const Buffer& dst, const void* data, VkDeviceSize size,
             VkDeviceSize offset = 0);

@@ -66,14 +66,8 @@ Image::Image(Context& context, const ImageDesc& desc) : desc_(desc) {
 
     VkMemoryRequirements requirements;
     vkGetImageMemoryRequirements(device, raw, &requirements);
-    VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    alloc.allocationSize = requirements.size;
-    alloc.memoryTypeIndex = context.findMemoryType(requirements.memoryTypeBits, 0,
-                                                   VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    VkDeviceMemory memory;
-    VK_CHECK(vkAllocateMemory(device, &alloc, nullptr, &memory));
-    memory_ = Memory(device, memory);
-    VK_CHECK(vkBindImageMemory(device, raw, memory, 0));
+    memory_ = allocateMemory(context, requirements, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    VK_CHECK(vkBindImageMemory(device, raw, memory_, 0));
 
     VkImageViewCreateInfo view_info{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     view_info.image = raw;

@@ -199,14 +199,18 @@ DescriptorAllocator::DescriptorAllocator(VkDevice device, uint32_t max_sets,
     pool_ = DescriptorPool(device, pool);
 }
 
-VkDescriptorSet DescriptorAllocator::allocate(VkDescriptorSetLayout layout) {
+VkDescriptorSet allocateDescriptorSet(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout) {
     VkDescriptorSetAllocateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    info.descriptorPool = pool_;
+    info.descriptorPool = pool;
     info.descriptorSetCount = 1;
     info.pSetLayouts = &layout;
     VkDescriptorSet set;
-    VK_CHECK(vkAllocateDescriptorSets(device_, &info, &set));
+    VK_CHECK(vkAllocateDescriptorSets(device, &info, &set));
     return set;
+}
+
+VkDescriptorSet DescriptorAllocator::allocate(VkDescriptorSetLayout layout) {
+    return allocateDescriptorSet(device_, pool_, layout);
 }
 
 void writeBufferDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,

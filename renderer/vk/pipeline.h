@@ -57,6 +57,8 @@ struct GraphicsPipelineDesc {
 
 Pipeline makeGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& desc);
 
+VkDescriptorSet allocateDescriptorSet(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout);
+
 // A pool sized for `max_sets` sets of the given mix of descriptors; sets live as long as it.
 class DescriptorAllocator {
 public:
