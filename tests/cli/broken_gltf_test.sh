@@ -11,6 +11,14 @@ failed=0
 while IFS=$'\t' read -r name pattern; do
     output=$(timeout 30 "$BUBBLE" mesh "$SCRATCH/$name" --obj "$SCRATCH/$name.obj" 2>&1)
     rc=$?
+    if [[ $pattern == OK ]]; then # a good variant: the same cube as scenes/cube.gltf
+        if [[ $rc -eq 0 ]] && grep -q '"quads": 6' <<<"$output" && grep -q '"vertices": 8' <<<"$output"; then
+            passed=$((passed + 1))
+        else
+            failed=$((failed + 1)); echo "FAIL: $name should load as the cube: $output"
+        fi
+        continue
+    fi
     if [[ $rc -eq 2 ]] && grep -qE -- "^bubble: error: $SCRATCH/$name: .*$pattern" <<<"$output" && [[ ! -e "$SCRATCH/$name.obj" ]]; then
         passed=$((passed + 1))
     else

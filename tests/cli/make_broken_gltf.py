@@ -101,3 +101,21 @@ def book(d):
 
 
 emit("non_manifold.gltf", r"the surface is not a manifold", variant(book))
+
+# Good variants (expect "OK"): the same cube with 8-bit indices, and with no indices at all.
+view_pos = cube["bufferViews"][cube["accessors"][pos_acc]["bufferView"]]
+iview = cube["bufferViews"][idx_view]
+count = cube["accessors"][idx_acc]["count"]
+indices = struct.unpack_from(f"<{count}H", blob, iview["byteOffset"])
+u8 = bytearray(blob) + bytes(indices)
+d = copy.deepcopy(cube)
+d["bufferViews"].append({"buffer": 0, "byteOffset": len(blob), "byteLength": count})
+d["accessors"][idx_acc].update(bufferView=len(d["bufferViews"]) - 1, componentType=5121)
+emit("u8_indices.gltf", "OK", d, blob_override=u8)
+points = [struct.unpack_from("<3f", blob, view_pos["byteOffset"] + 12 * i) for i in indices]
+flat = b"".join(struct.pack("<3f", *p) for p in points)
+d = copy.deepcopy(cube)
+d["bufferViews"] = [{"buffer": 0, "byteOffset": 0, "byteLength": len(flat)}]
+d["accessors"] = [{"bufferView": 0, "componentType": 5126, "count": len(points), "type": "VEC3"}]
+d["meshes"][0]["primitives"][0] = {"attributes": {"POSITION": 0}, "mode": 4}
+emit("non_indexed.gltf", "OK", d, blob_override=bytearray(flat))
