@@ -35,6 +35,7 @@ add_library(bubble_core STATIC
   render/film_plot.cpp
   render/film_textures.cpp
   render/camera.cpp
+  render/environment_map.cpp
   render/bubble_renderer.cpp
 )
 # The table bake's inner loops are written to vectorise.

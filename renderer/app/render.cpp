@@ -33,6 +33,7 @@ const CommandSpec kRenderSpec{
         {"--resolution", "N", "fluid cells per patch side (default 32 here, to stay quick on a CPU device)"},
         {"--seed", "S", "seed of the initial thickness (default 1)"},
         {"--orbit", "DEGREES", "camera turns this much over the sequence (default 0)"},
+        {"--environment", "IMAGE", "equirectangular HDR image (.hdr, .exr) for sky and reflections (default: built-in sky)"},
         {"--exposure", "E", "exposure before the tone map (default 1)"},
         {"--tessellation", "N", "quads per patch side (default 16)"},
         {"--debug-view", "NAME", "shaded (default), thickness, velocity, patches or kr"},
@@ -112,7 +113,8 @@ int runRender(const Arguments& arguments) {
     GpuFluidSolver solver(context, grid, params);
     const FilmLuts luts = sceneFilmLuts(scene_settings);
     const VkFormat display_format = VK_FORMAT_R16G16B16A16_SFLOAT; // display-referred, sRGB-encoded on write
-    BubbleRenderer renderer(context, surface.limit, luts, display_format, settings);
+    BubbleRenderer renderer(context, surface.limit, luts, display_format, settings,
+                            args.getOr("--environment", scene_settings.environment));
     vk::OffscreenTarget output(context, uint32_t(width), uint32_t(height), display_format);
     OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
     if (!scene_settings.camera) camera.fov_y *= std::max(1.0f, float(height) / float(width)); // portrait: keep it in frame

@@ -34,6 +34,7 @@ const CommandSpec kViewSpec{
         {"--frames", "N", "quit after N frames (scripted runs)"},
         {"--screenshot", "FILE.png", "with --frames: save the last frame there before quitting"},
         {"--resolution", "N", "fluid cells per patch side (default 64 on a GPU, 32 on a CPU device)"},
+        {"--environment", "IMAGE", "equirectangular HDR image (.hdr, .exr) for sky and reflections (default: built-in sky)"},
         {"--exposure", "E", "exposure (default 1)"},
     },
     1};
@@ -78,9 +79,9 @@ float pick(const std::vector<glm::vec3>& v, const std::vector<uint32_t>& idx, gl
 
 // The current state drawn offscreen and written as a PNG.
 void saveScreenshot(vk::Context& context, const vk::Buffer& state, uint32_t n, const LimitSurface& surface,
-                    const FilmLuts& luts, const RenderSettings& settings, const OrbitCamera& camera, VkExtent2D extent,
-                    const std::string& path) {
-    BubbleRenderer renderer(context, surface, luts, VK_FORMAT_R16G16B16A16_SFLOAT, settings);
+                    const FilmLuts& luts, const RenderSettings& settings, const std::string& environment,
+                    const OrbitCamera& camera, VkExtent2D extent, const std::string& path) {
+    BubbleRenderer renderer(context, surface, luts, VK_FORMAT_R16G16B16A16_SFLOAT, settings, environment);
     vk::OffscreenTarget target(context, extent.width, extent.height);
     context.submitOnce([&](VkCommandBuffer cmd) {
         renderer.record(cmd, state, n, camera, target.color().get(), target.color().view(), extent);
@@ -166,7 +167,8 @@ int runView(const Arguments& arguments) {
     RenderSettings settings;
     applySceneLighting(scene_settings, settings);
     settings.exposure = float(args.number("--exposure", scene_settings.exposure));
-    BubbleRenderer renderer(context, surface.limit, luts, swapchain.format(), settings);
+    const std::string environment = args.getOr("--environment", scene_settings.environment);
+    BubbleRenderer renderer(context, surface.limit, luts, swapchain.format(), settings, environment);
     OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
     glm::vec3 centre;
     float radius; // sizes the stirring splat
@@ -272,7 +274,8 @@ int runView(const Arguments& arguments) {
             const std::string path = screenshot_path && presented == max_frames
                                          ? *screenshot_path
                                          : "out/screenshot_" + std::to_string(screenshots++) + ".png";
-            saveScreenshot(context, solver.currentState(), grid.n, surface.limit, luts, renderer.settings(), camera, extent, path);
+            saveScreenshot(context, solver.currentState(), grid.n, surface.limit, luts, renderer.settings(), environment, camera,
+                           extent, path);
             input.screenshot = false;
         }
     }

@@ -39,13 +39,15 @@ void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, V
 } // namespace
 
 BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface, const FilmLuts& luts,
-                               VkFormat output_format, const RenderSettings& settings)
+                               VkFormat output_format, const RenderSettings& settings, const std::string& environment)
     : context_(context), settings_(settings), film_(context, luts),
+      environment_(environment.empty() ? std::make_unique<EnvironmentMap>(context)
+                                       : std::make_unique<EnvironmentMap>(context, environment)),
       lut_texels_per_nm_(float((luts.params.thickness_samples - 1) / luts.params.max_thickness_nm)) {
     const VkDevice device = context.device();
     const uint32_t max_sets = 16;
     const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * max_sets},
-                                          {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 3 * max_sets}};
+                                          {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * max_sets}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
     pool_info.maxSets = max_sets;
@@ -71,10 +73,11 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
         device, {vk::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fs),
                  vk::binding(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
                  vk::binding(2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
-                 vk::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs)});
+                 vk::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs),
+                 vk::binding(4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs)});
     tonemap_layout_ = vk::makeDescriptorSetLayout(device, {vk::binding(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs)});
     bubble_pipeline_layout_ = vk::makePipelineLayout(context, {bubble_layout_}, sizeof(gpu::BubblePush), vs | fs);
-    sky_layout_ = vk::makePipelineLayout(context, {}, sizeof(gpu::SkyPush), fs);
+    sky_layout_ = vk::makePipelineLayout(context, {bubble_layout_}, sizeof(gpu::SkyPush), fs);
     tonemap_pipeline_layout_ = vk::makePipelineLayout(context, {tonemap_layout_}, sizeof(gpu::TonemapPush), fs);
 
     const auto fullscreen = vk::loadShader(device, "render/fullscreen.vert");
@@ -151,6 +154,8 @@ VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state) {
     vk::writeImageDescriptor(device, set, 2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, film_.environment().view(),
                              film_.sampler(), read_only);
     vk::writeBufferDescriptor(device, set, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, samples_->results().descriptor());
+    vk::writeImageDescriptor(device, set, 4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, environment_->cube().view(),
+                             environment_->sampler(), read_only);
     bubble_sets_[fluid_state.get()] = set;
     return set;
 }
@@ -176,8 +181,10 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     vk::transition(cmd, target_->depth(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
     beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, true);
-    gpu::SkyPush sky{glm::inverse(view_proj), glm::vec4(eye, 1.0f), glm::vec4(settings_.sun_direction, settings_.sun_radiance)};
+    gpu::SkyPush sky{glm::inverse(view_proj), glm::vec4(eye, 1.0f), glm::vec4(settings_.sun_direction, settings_.sun_radiance),
+                     environment_->loaded() ? 1u : 0u};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_layout_, 0, 1, &set, 0, nullptr);
     vkCmdPushConstants(cmd, sky_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof sky, &sky);
     vkCmdDraw(cmd, 3, 1, 0, 0);
 
@@ -188,7 +195,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     push.lut_info = glm::vec4(film_.info().x, film_.info().y, film_.info().z, lut_texels_per_nm_);
     push.n = fluid_n;
     push.tess = settings_.tessellation;
-    push.debug = settings_.debug_view;
+    push.debug = settings_.debug_view | (environment_->loaded() ? gpu::kUseEnvironmentMap : 0u);
     push.thickness_scale = 1.0f;
     vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
     for (VkPipeline side : {far_side_.get(), near_side_.get()}) {

@@ -4,6 +4,7 @@
 // map into the output. The film is the limit surface tessellated on the GPU, its thickness read
 // from the fluid grids.
 #include "render/camera.h"
+#include "render/environment_map.h"
 #include "render/film_textures.h"
 #include "subdiv/limit_surface_gpu.h"
 #include "vk/image.h"
@@ -25,8 +26,10 @@ struct RenderSettings {
 
 class BubbleRenderer {
 public:
+    // `environment`: an equirectangular image for the background and reflections; empty: the
+    // built-in procedural sky.
     BubbleRenderer(vk::Context& context, const LimitSurface& surface, const FilmLuts& luts, VkFormat output_format,
-                   const RenderSettings& settings = {});
+                   const RenderSettings& settings = {}, const std::string& environment = {});
     ~BubbleRenderer();
 
     // Records the frame into `output_view` (in COLOR_ATTACHMENT_OPTIMAL afterwards; its previous
@@ -51,6 +54,7 @@ private:
     vk::Context& context_;
     RenderSettings settings_;
     FilmTextures film_;
+    std::unique_ptr<EnvironmentMap> environment_;
     float lut_texels_per_nm_;
     std::unique_ptr<GpuLimitEvaluator> evaluator_;
     std::unique_ptr<LimitSampleSet> samples_;

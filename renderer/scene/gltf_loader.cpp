@@ -425,6 +425,12 @@ SceneSettings loadSceneSettings(const std::string& path) {
                 else if (key == "dt") f.dt = number(v, where, 1e-5, 1);
                 else if (key == "seed") f.seed = uint64_t(number(v, where, 0, 9e15));
                 else if (key == "exposure") s.exposure = float(number(v, where, 1e-3, 1e3));
+                else if (key == "environment") {
+                    if (!v.IsString() || v.Get<std::string>().empty()) check.fail(where, "must be an image file name");
+                    const std::filesystem::path image(v.Get<std::string>());
+                    s.environment = image.is_absolute() ? image.string()
+                                                        : (std::filesystem::path(path).parent_path() / image).string();
+                }
                 else if (key == "thickness_min_nm") f.thickness_min_nm = number(v, where, 0, 1e5);
                 else if (key == "thickness_max_nm") f.thickness_max_nm = number(v, where, 0, 1e5);
                 else s.warnings.push_back(path + ": " + where + " is not a bubble setting (ignored)");

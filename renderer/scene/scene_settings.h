@@ -26,6 +26,7 @@ struct SceneSettings {
     double film_ior = 1.33;
     FluidParams fluid;      // thickness range from the iridescence material, the rest from extras
     float exposure = 1.0f;
+    std::string environment;     // equirectangular image, resolved against the scene's folder
     bool has_resolution = false; // the file chose the fluid resolution
     std::vector<std::string> warnings; // unknown keys
 };

@@ -13,7 +13,7 @@ struct BubblePush {
     vec4 lut_info;  // film tables: W, H, max thickness nm, texels per nm (for the prefilter)
     uint n;         // fluid cells per patch side
     uint tess;      // quads per patch side of the tessellation
-    uint debug;     // 0 shaded, 1 thickness, 2 velocity, 3 patches, 4 k_r
+    uint debug;     // bits 0-7: 0 shaded, 1 thickness, 2 velocity, 3 patches, 4 k_r; bit 8: environment map
     float thickness_scale; // multiplies the fluid's thickness (1)
 };
 
@@ -21,7 +21,10 @@ struct SkyPush {
     mat4 inverse_view_proj;
     vec4 camera;
     vec4 sun;
+    uint use_map; // 1: the environment cube map, 0: the procedural sky
 };
+
+BUBBLE_CONST uint kUseEnvironmentMap = 256u;
 
 struct TonemapPush {
     float exposure;

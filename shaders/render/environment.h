@@ -18,3 +18,9 @@ vec3 environmentRadiance(vec3 d, vec3 sun, float sun_scale) {
     }
     return sky;
 }
+
+// The scene's environment: the cube map made from its image when it has one, else the sky above.
+layout(set = 0, binding = 4) uniform samplerCube environment_map;
+vec3 sceneEnvironment(vec3 d, vec3 sun, float sun_scale, bool use_map) {
+    return use_map ? textureLod(environment_map, d, 0.0).rgb : environmentRadiance(d, sun, sun_scale);
+}

@@ -6,6 +6,7 @@
 #include "fluid/gpu_solver.h"
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
+#include "scene/input_error.h"
 
 #include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
@@ -130,6 +131,42 @@ TEST_F(GpuTest, UniformFilmRendersTheReflectanceTheTablesPredict) {
         for (int c = 0; c < 3; ++c)
             EXPECT_NEAR(f.rgba[centre + c], 4.0 * expected[c], 4.0 * 2e-3) << thickness << " nm, channel " << c;
     }
+}
+
+TEST_F(GpuTest, EquirectangularEnvironmentIsTheBackground) {
+    // Upper hemisphere red, lower blue: the sky above the horizon must come out red.
+    const fs::path image = fs::path(BUBBLE_ARTIFACT_DIR) / "env_test.exr";
+    fs::create_directories(image.parent_path());
+    const int w = 64, h = 32;
+    std::vector<float> rgba(size_t(w) * h * 4);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float* p = &rgba[(size_t(y) * w + x) * 4];
+            p[0] = y < h / 2 ? 0.8f : 0.0f, p[1] = 0.0f, p[2] = y < h / 2 ? 0.0f : 0.8f, p[3] = 1.0f;
+        }
+    writeImage(image.string(), w, h, rgba);
+    const SubdivisionSurface surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/cube.gltf");
+    const FluidGrid grid = buildFluidGrid(surface, 16);
+    GpuFluidSolver solver(context(), grid, FluidParams{});
+    BubbleRenderer renderer(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, {},
+                            image.string());
+    OrbitCamera camera = frameSphere(glm::vec3(0), 1.0f);
+    camera.pitch = 0;
+    vk::OffscreenTarget target(context(), 64, 64);
+    context().submitOnce([&](VkCommandBuffer cmd) {
+        renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {64, 64});
+        vk::transition(cmd, target.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    });
+    const auto px = target.readbackRgba(context());
+    const float* top = &px[(2 * 64 + 2) * 4];
+    const float* bottom = &px[(61 * 64 + 2) * 4];
+    EXPECT_GT(top[0], 0.3f);
+    EXPECT_LT(top[2], 0.05f);
+    EXPECT_GT(bottom[2], 0.3f);
+    EXPECT_LT(bottom[0], 0.05f);
+    EXPECT_THROW(BubbleRenderer(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, {},
+                                "/no/such/sky.hdr"),
+                 InputError);
 }
 
 } // namespace

@@ -1,0 +1,104 @@
+#include "render/environment_map.h"
+
+#include "scene/input_error.h"
+#include "vk/context.h"
+#include "vk/pipeline.h"
+
+#include <Imath/half.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace bubble {
+
+glm::vec3 cubeFaceDirection(int face, float x, float y, uint32_t size) {
+    const float a = 2.0f * (x + 0.5f) / float(size) - 1.0f, b = 2.0f * (y + 0.5f) / float(size) - 1.0f;
+    switch (face) {
+    case 0: return glm::normalize(glm::vec3(1, -b, -a));
+    case 1: return glm::normalize(glm::vec3(-1, -b, a));
+    case 2: return glm::normalize(glm::vec3(a, 1, b));
+    case 3: return glm::normalize(glm::vec3(a, -1, -b));
+    case 4: return glm::normalize(glm::vec3(a, -b, 1));
+    default: return glm::normalize(glm::vec3(-a, -b, -1));
+    }
+}
+
+EnvironmentMap::EnvironmentMap(vk::Context& context, const std::string& path, uint32_t face_size) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw InputError(path + ": cannot read the environment image: " + OIIO::geterror());
+    const OIIO::ImageSpec spec = in->spec();
+    if (spec.width < 4 || spec.height < 2 || std::abs(spec.width - 2 * spec.height) > 1)
+        throw InputError(path + ": an equirectangular environment must be twice as wide as high, not " +
+                         std::to_string(spec.width) + "x" + std::to_string(spec.height));
+    std::vector<float> pixels(size_t(spec.width) * spec.height * 3);
+    if (!in->read_image(0, 0, 0, std::min(3, spec.nchannels), OIIO::TypeDesc::FLOAT, pixels.data(), 3 * sizeof(float)))
+        throw InputError(path + ": cannot read the environment image: " + in->geterror());
+    if (spec.nchannels < 3)
+        for (size_t i = 0; i < size_t(spec.width) * spec.height; ++i) pixels[i * 3 + 1] = pixels[i * 3 + 2] = pixels[i * 3];
+    const uint32_t size = face_size ? face_size : std::clamp(uint32_t(spec.width) / 4, 16u, 512u);
+    auto texel = [&](int x, int y) {
+        x = (x % spec.width + spec.width) % spec.width;
+        y = std::clamp(y, 0, spec.height - 1);
+        const float* p = &pixels[(size_t(y) * spec.width + x) * 3];
+        return glm::vec3(p[0], p[1], p[2]);
+    };
+    std::vector<std::vector<float>> faces(6, std::vector<float>(size_t(size) * size * 4));
+    for (int f = 0; f < 6; ++f)
+        for (uint32_t y = 0; y < size; ++y)
+            for (uint32_t x = 0; x < size; ++x) {
+                const glm::vec3 d = cubeFaceDirection(f, float(x), float(y), size);
+                // Longitude from +x towards +z, latitude from +y: the usual equirect layout.
+                const float u = (std::atan2(d.z, d.x) / float(2 * M_PI) + 0.5f) * spec.width - 0.5f;
+                const float v = std::acos(std::clamp(d.y, -1.0f, 1.0f)) / float(M_PI) * spec.height - 0.5f;
+                const int x0 = int(std::floor(u)), y0 = int(std::floor(v));
+                const float tx = u - x0, ty = v - y0;
+                const glm::vec3 c = glm::mix(glm::mix(texel(x0, y0), texel(x0 + 1, y0), tx),
+                                             glm::mix(texel(x0, y0 + 1), texel(x0 + 1, y0 + 1), tx), ty);
+                float* out = &faces[f][(size_t(y) * size + x) * 4];
+                out[0] = c.r, out[1] = c.g, out[2] = c.b, out[3] = 1.0f;
+            }
+    upload(context, faces, size);
+    loaded_ = true;
+}
+
+EnvironmentMap::EnvironmentMap(vk::Context& context) {
+    upload(context, std::vector<std::vector<float>>(6, std::vector<float>{0, 0, 0, 1}), 1);
+}
+
+void EnvironmentMap::upload(vk::Context& context, const std::vector<std::vector<float>>& faces, uint32_t size) {
+    uint32_t levels = 1;
+    while ((size >> levels) > 0) ++levels;
+    vk::ImageDesc desc{size, size, 6, levels};
+    desc.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+    desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    desc.view_type = VK_IMAGE_VIEW_TYPE_CUBE;
+    desc.flags = VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT;
+    cube_ = vk::Image(context, desc);
+    // Mip chain: 2x2 box averages per face, packed face after face per level, as half floats.
+    std::vector<std::vector<float>> level = faces;
+    std::vector<std::vector<unsigned char>> bytes;
+    for (uint32_t l = 0, s = size; l < levels; ++l, s = std::max(1u, s / 2)) {
+        std::vector<unsigned char> packed(size_t(s) * s * 6 * 4 * sizeof(Imath::half));
+        auto* h = reinterpret_cast<Imath::half*>(packed.data());
+        for (int f = 0; f < 6; ++f)
+            for (size_t i = 0; i < size_t(s) * s * 4; ++i) h[size_t(f) * s * s * 4 + i] = Imath::half(level[f][i]);
+        bytes.push_back(std::move(packed));
+        const uint32_t n = std::max(1u, s / 2);
+        for (int f = 0; f < 6 && s > 1; ++f) {
+            std::vector<float> next(size_t(n) * n * 4);
+            for (uint32_t y = 0; y < n; ++y)
+                for (uint32_t x = 0; x < n; ++x)
+                    for (int c = 0; c < 4; ++c)
+                        next[(size_t(y) * n + x) * 4 + c] =
+                            0.25f * (level[f][((2 * y) * s + 2 * x) * 4 + c] + level[f][((2 * y) * s + 2 * x + 1) * 4 + c] +
+                                     level[f][((2 * y + 1) * s + 2 * x) * 4 + c] + level[f][((2 * y + 1) * s + 2 * x + 1) * 4 + c]);
+            level[f] = std::move(next);
+        }
+    }
+    vk::uploadImageLevels(context, cube_, bytes);
+    sampler_ = vk::makeSampler(context.device(), VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
+}
+
+} // namespace bubble

@@ -1,0 +1,33 @@
+#pragma once
+// An environment from an equirectangular HDR image (.hdr, .exr, anything OpenImageIO reads),
+// turned into a mip-mapped cube map for the background and the film's reflections.
+#include "vk/image.h"
+
+#include <glm/glm.hpp>
+
+#include <string>
+
+namespace bubble {
+
+class EnvironmentMap {
+public:
+    // Throws InputError naming the file when it cannot be read or is not 2:1.
+    EnvironmentMap(vk::Context& context, const std::string& path, uint32_t face_size = 0);
+    // A 1x1 black placeholder: the procedural sky is used instead.
+    explicit EnvironmentMap(vk::Context& context);
+
+    const vk::Image& cube() const { return cube_; }
+    VkSampler sampler() const { return sampler_; }
+    bool loaded() const { return loaded_; }
+
+private:
+    void upload(vk::Context& context, const std::vector<std::vector<float>>& faces, uint32_t size);
+    vk::Image cube_;
+    vk::Sampler sampler_;
+    bool loaded_ = false;
+};
+
+// The direction through texel (x, y) of cube face `face` (Vulkan's +X, -X, +Y, -Y, +Z, -Z order).
+glm::vec3 cubeFaceDirection(int face, float x, float y, uint32_t size);
+
+} // namespace bubble
