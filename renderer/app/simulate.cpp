@@ -35,6 +35,7 @@ const CommandSpec kSimulateSpec{
         {"--evaporation", "E", "evaporation, nm/s (default 0)"},
         {"--viscosity", "V", "kinematic viscosity, scene units^2/s (default 2e-4)"},
         {"--residual", "R", "relative residual of the pressure solve (default 1e-3)"},
+        {"--maccormack", "", "MacCormack advection with a limiter (sharper bands)"},
         {"--seed-faithful", "", "thickness as a passive density (no drainage, no buoyancy), as the seed paper"},
         {"--save-state", "FILE", "write a checkpoint after the last step"},
         {"--load-state", "FILE", "resume from a checkpoint"},
@@ -79,6 +80,7 @@ FluidParams fluidParamsFromArgs(const ParsedArgs& args, FluidParams p) {
         if (!(value >= 0 && std::isfinite(value))) throw UsageError(std::string(name) + ": must be a finite number >= 0");
     if (!(p.residual > 0 && p.residual < 1)) throw UsageError("--residual: must be in (0, 1)");
     if (args.has("--seed-faithful")) p.seed_faithful = true;
+    if (args.has("--maccormack")) p.maccormack = true;
     return p;
 }
 

@@ -20,12 +20,14 @@ struct KernelArrays {
     const FluidGrid* grid = nullptr;
     const vec4* state = nullptr;
     const vec4* state_b = nullptr;
+    const vec4* state_c = nullptr;
     const float* pressure = nullptr;
     const float* rhs = nullptr;
 };
 
 #define STATE(i) a.state[i]
 #define STATE_B(i) a.state_b[i]
+#define STATE_C(i) a.state_c[i]
 #define PRESSURE(i) a.pressure[i]
 #define RHS(i) a.rhs[i]
 #define CELL_POS(i) a.grid->cell_pos[i]
@@ -66,7 +68,7 @@ struct CpuFluidSolver::Kernels {
     ScalarKernels scalar;
     VectorKernels vector;
     void bind(const FluidGrid& g, const vec4* state, const vec4* state_b, const float* pressure, const float* rhs) {
-        scalar.a = vector.a = {&g, state, state_b, pressure, rhs};
+        scalar.a = vector.a = {&g, state, state_b, nullptr, pressure, rhs};
     }
 };
 
@@ -138,6 +140,16 @@ void CpuFluidSolver::advect(const FluidPush& push) {
     fillGhosts(state_.cells);
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
     forEachInterior(grid_, [&](int p, int x, int y, int i) { scratch_a_[size_t(i)] = k_->scalar.advect(grid_.n, push.dt, p, x, y); });
+    if (params_.maccormack) {
+        fillGhosts(scratch_a_); // hat, stepped back into scratch_b_
+        k_->bind(grid_, scratch_a_.data(), nullptr, nullptr, nullptr);
+        forEachInterior(grid_, [&](int p, int x, int y, int i) { scratch_b_[size_t(i)] = k_->scalar.advect(grid_.n, -push.dt, p, x, y); });
+        std::vector<vec4> corrected(state_.cells.size(), vec4(0));
+        k_->bind(grid_, state_.cells.data(), scratch_a_.data(), nullptr, nullptr);
+        k_->scalar.a.state_c = scratch_b_.data();
+        forEachInterior(grid_, [&](int, int, int, int i) { corrected[size_t(i)] = k_->scalar.maccormackCorrect(grid_.n, i); });
+        scratch_a_ = std::move(corrected);
+    }
     std::swap(state_.cells, scratch_a_);
 }
 
@@ -256,7 +268,7 @@ StepReport CpuFluidSolver::step(const StepInput& input) {
 std::pair<double, double> measureDivergence(const FluidGrid& grid, const std::vector<glm::vec4>& before_projection,
                                             const std::vector<float>& pressure) {
     ScalarKernels k;
-    k.a = {&grid, before_projection.data(), nullptr, pressure.data(), nullptr};
+    k.a = {&grid, before_projection.data(), nullptr, nullptr, pressure.data(), nullptr};
     double before = 0, after = 0;
     forEachInterior(grid, [&](int, int, int, int i) {
         before = std::max(before, double(std::abs(float(grid.n) * k.netFlux(grid.n, i) / grid.cell_pos[size_t(i)].w)));

@@ -22,6 +22,7 @@ struct FluidParams {
     double thickness_max_nm = 900.0;
     uint64_t seed = 1;
     bool seed_faithful = false; // thickness as a passive density: no drainage, no buoyancy
+    bool maccormack = false;    // MacCormack advection with a limiter: sharper bands
 };
 
 } // namespace bubble

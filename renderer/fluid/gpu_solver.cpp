@@ -17,9 +17,9 @@ constexpr const char* kShaders[] = {
     "fluid/fill_ghosts.comp", "fluid/fill_ghosts_scalar.comp", "fluid/add_forces.comp", "fluid/advect.comp",
     "fluid/diffuse.comp", "fluid/divergence.comp", "fluid/pressure_sor.comp", "fluid/residual.comp",
     "fluid/volume.comp", "fluid/finish_reduction.comp", "fluid/count_sweep.comp", "fluid/subtract_gradient.comp",
-    "fluid/drain.comp", "fluid/apply_volume.comp"};
+    "fluid/drain.comp", "fluid/apply_volume.comp", "fluid/maccormack.comp"};
 
-constexpr uint32_t kBindings = 17;
+constexpr uint32_t kBindings = 18;
 constexpr uint32_t groupsFor(size_t items) { return uint32_t((items + BUBBLE_FLUID_WORKGROUP - 1) / BUBBLE_FLUID_WORKGROUP); }
 
 template <typename T> vk::Buffer storage(vk::Context& context, const std::vector<T>& data) {
@@ -68,7 +68,7 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
         const auto shader = vk::loadShader(device, kShaders[p]);
         pipelines_[p] = vk::makeComputePipeline(device, layout_, shader);
     }
-    const uint32_t max_sets = 64;
+    const uint32_t max_sets = 128;
     VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings * max_sets};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = max_sets;
@@ -99,13 +99,14 @@ int GpuFluidSolver::spare(std::initializer_list<int> used) const {
     throw std::logic_error("GpuFluidSolver: no spare state buffer");
 }
 
-VkDescriptorSet GpuFluidSolver::set(int in, int out, int b) {
-    const auto key = std::make_tuple(in, out, b);
+VkDescriptorSet GpuFluidSolver::set(int in, int out, int b, int c) {
+    if (c < 0) c = b;
+    const auto key = std::make_tuple(in, out, b, c);
     if (auto it = sets_.find(key); it != sets_.end()) return it->second;
     const VkDescriptorSet s = vk::allocateDescriptorSet(context_.device(), pool_, set_layout_);
     const vk::Buffer* buffers[kBindings] = {&state_[in], &state_[out], &pressure_, &rhs_, &cell_pos_, &cell_inv_,
                                             &cell_pu_, &cell_pv_, &face_u_, &face_v_, &corner_, &edges_,
-                                            &ghosts_, &sources_, &partials_, &control_, &state_[b]};
+                                            &ghosts_, &sources_, &partials_, &control_, &state_[b], &state_[c]};
     for (uint32_t k = 0; k < kBindings; ++k)
         vk::writeBufferDescriptor(context_.device(), s, k, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers[k]->descriptor());
     sets_[key] = s;
@@ -156,6 +157,17 @@ void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& pus
     recordGhosts(cmd, current_, push);
     const int out = spare({current_});
     dispatch(cmd, kAdvect, set(current_, out, out), push, interiorGroups());
+    if (params_.maccormack) {
+        recordGhosts(cmd, out, push);
+        gpu::FluidPush back = push;
+        back.dt = -push.dt;
+        const int tilde = spare({current_, out});
+        dispatch(cmd, kAdvect, set(out, tilde, tilde), back, interiorGroups());
+        const int corrected = spare({current_, out, tilde});
+        dispatch(cmd, kMacCormack, set(current_, corrected, out, tilde), push, interiorGroups());
+        current_ = corrected;
+        return;
+    }
     current_ = out;
 }
 

@@ -37,9 +37,9 @@ public:
 
 private:
     enum Pipe { kGhosts, kGhostsScalar, kForces, kAdvect, kDiffuse, kDivergence, kSor, kResidual, kVolume,
-                kFinish, kCount, kSubtract, kDrain, kApplyVolume, kPipeCount };
+                kFinish, kCount, kSubtract, kDrain, kApplyVolume, kMacCormack, kPipeCount };
 
-    VkDescriptorSet set(int in, int out, int b);
+    VkDescriptorSet set(int in, int out, int b, int c = -1);
     void dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const gpu::FluidPush& push, uint32_t groups);
     void dispatchIndirect(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const gpu::FluidPush& push, VkDeviceSize offset);
     void barrier(VkCommandBuffer cmd);
@@ -72,7 +72,7 @@ private:
     vk::PipelineLayout layout_;
     vk::Pipeline pipelines_[kPipeCount];
     vk::DescriptorPool pool_;
-    std::map<std::tuple<int, int, int>, VkDescriptorSet> sets_;
+    std::map<std::tuple<int, int, int, int>, VkDescriptorSet> sets_;
     vk::GpuTimer timer_;
     double last_ms_ = 0;
 };

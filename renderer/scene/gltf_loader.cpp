@@ -425,7 +425,10 @@ SceneSettings loadSceneSettings(const std::string& path) {
                 else if (key == "dt") f.dt = number(v, where, 1e-5, 1);
                 else if (key == "seed") f.seed = uint64_t(number(v, where, 0, 9e15));
                 else if (key == "exposure") s.exposure = float(number(v, where, 1e-3, 1e3));
-                else if (key == "environment") {
+                else if (key == "maccormack") {
+                    if (!v.IsBool()) check.fail(where, "must be true or false");
+                    f.maccormack = v.Get<bool>();
+                } else if (key == "environment") {
                     if (!v.IsString() || v.Get<std::string>().empty()) check.fail(where, "must be an image file name");
                     const std::filesystem::path image(v.Get<std::string>());
                     s.environment = image.is_absolute() ? image.string()

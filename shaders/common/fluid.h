@@ -7,7 +7,7 @@
 // components in the patch's own (u, v) frame, film thickness in nm, and a passive dye.
 //
 // The includer defines accessors before including the kernel section (BUBBLE_FLUID_KERNELS):
-//   STATE(i) / STATE_OUT(i)  vec4 state in / out      PRESSURE(i) / RHS(i) / AUX(i)  floats
+//   STATE(i), STATE_B(i), STATE_C(i)  vec4 states read   PRESSURE(i) / RHS(i)  floats
 //   CELL_POS(i) (xyz, sqrt g)  CELL_INV(i) (g^11, g^12, g^22, -)  CELL_PU(i), CELL_PV(i)
 //   FACE_U(i), FACE_V(i)  (a = sqrt g g^aa, sqrt g, drain coefficient, -)  CORNER(i) float
 //   EDGES(p) uvec4: per edge, neighbour + 1 (0: boundary) in bits 0..19, transform in 20..31

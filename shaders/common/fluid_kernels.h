@@ -154,6 +154,23 @@ vec4 advect(uint n, float dt, int pid, int x, int y) {
     return sampleAcrossPatches(n, pid, back);
 }
 
+// MacCormack's correction of a semi-Lagrangian step: with hat = the forward step of the
+// original STATE (in STATE_B) and tilde = hat stepped back (in STATE_C), take
+// hat + (original - tilde) / 2, limited to the range of hat's 3 x 3 neighbourhood so it makes
+// no new extrema (thickness never undershoots, bands stay sharp).
+vec4 maccormackCorrect(uint n, int i) {
+    int s = fluidStride(n);
+    vec4 hat = STATE_B(i);
+    vec4 lo = hat, hi = hat;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            vec4 v = STATE_B(i + dy * s + dx);
+            lo = min(lo, v);
+            hi = max(hi, v);
+        }
+    return clamp(hat + 0.5f * (STATE(i) - STATE_C(i)), lo, hi);
+}
+
 // ---- projection ---------------------------------------------------------------------------
 
 // Face flux sqrt(g) u^a on the left (u) or bottom (v) face of cell i, from the two cells' mean.

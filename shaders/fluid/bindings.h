@@ -21,11 +21,13 @@ layout(set = 0, binding = 13) readonly buffer Sources { GhostSource sources[]; }
 layout(set = 0, binding = 14) buffer Partials { float partials[]; };
 layout(set = 0, binding = 15) buffer Control { SolverControl control; };
 layout(set = 0, binding = 16) readonly buffer StateB { vec4 state_b[]; };
+layout(set = 0, binding = 17) readonly buffer StateC { vec4 state_c[]; };
 
 layout(push_constant) uniform Push { FluidPush pc; };
 
 #define STATE(i) state_in[i]
 #define STATE_B(i) state_b[i]
+#define STATE_C(i) state_c[i]
 #define PRESSURE(i) pressure[i]
 #define RHS(i) rhs[i]
 #define CELL_POS(i) cell_pos[i]

@@ -110,6 +110,23 @@ INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
                                            FluidPass::Project, FluidPass::Drain, FluidPass::Volume),
                          passName);
 
+TEST_F(GpuTest, MacCormackAdvectionMatchesCpu) {
+    const Scene s = load("cube.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    params.maccormack = true;
+    CpuFluidSolver cpu(s.grid, params);
+    GpuFluidSolver gpu(context(), s.grid, params);
+    for (int step = 0; step < 5; ++step) {
+        cpu.step(stir());
+        gpu.step(stir());
+    }
+    const Difference d = compare(s.grid, cpu.state(), gpu.state());
+    EXPECT_LT(d.velocity, 1e-5);
+    EXPECT_LT(d.thickness, 1e-5);
+    EXPECT_LT(d.dye, 1e-5);
+}
+
 TEST_F(GpuTest, FluidOnTheTorusAndTheOpenFilmMatchesCpu) {
     for (const char* name : {"torus.gltf", "ring_film.gltf"}) {
         const Scene s = load(name, 16);

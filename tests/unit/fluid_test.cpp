@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <tuple>
 #include <cstring>
 #include <fstream>
 #include <unistd.h>
@@ -194,6 +197,38 @@ TEST_P(SmoothAcrossEdges, NoSeamAfterAdvection) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, SmoothAcrossEdges, ::testing::Values("cube.gltf", "torus.gltf"));
+
+TEST(Fluid, MacCormackKeepsBandsSharperWithoutNewExtrema) {
+    const auto s = load("cube.gltf", 32);
+    auto run = [&](bool maccormack) {
+        FluidParams p = still(32);
+        p.maccormack = maccormack;
+        CpuFluidSolver solver(s->grid, p);
+        FluidState st = solver.state();
+        forInterior(s->grid, [&](uint32_t i) {
+            st.cells[i].w = std::sin(8.0f * s->grid.cell_pos[i].x) > 0 ? 1.0f : 0.0f; // sharp dye bands
+        });
+        setRotation(s->grid, st);
+        solver.setState(st);
+        for (int i = 0; i < 90; ++i) solver.step({});
+        const FluidState end = solver.state();
+        double lo = 1e30, hi = -1e30, variation = 0;
+        forInterior(s->grid, [&](uint32_t i) {
+            lo = std::min(lo, double(end.cells[i].w));
+            hi = std::max(hi, double(end.cells[i].w));
+            variation += std::abs(end.cells[i].w - end.cells[i + 1].w); // total variation along u
+        });
+        return std::tuple{lo, hi, variation};
+    };
+    const auto [lo_sl, hi_sl, tv_sl] = run(false);
+    const auto [lo_mc, hi_mc, tv_mc] = run(true);
+    EXPECT_GE(lo_mc, -1e-6);
+    EXPECT_LE(hi_mc, 1.0 + 1e-6);
+    std::printf("total variation: semi-Lagrangian %.1f, MacCormack %.1f\n", tv_sl, tv_mc);
+    EXPECT_GT(tv_mc, 1.08 * tv_sl) << "semi-Lagrangian " << tv_sl << ", MacCormack " << tv_mc;
+    (void)lo_sl;
+    (void)hi_sl;
+}
 
 class Checkpoints : public ::testing::Test {
 protected:

@@ -1,0 +1,8 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// MacCormack correction: original (binding 0), forward step (16), forward-then-back (17).
+#include "bindings.h"
+void main() {
+    int i = interiorIndex(gl_GlobalInvocationID.x);
+    if (i >= 0) state_out[i] = maccormackCorrect(pc.n, i);
+}
