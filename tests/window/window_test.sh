@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The viewer in a real X window under Xvfb: it presents frames, a screenshot of the X screen
-# shows the test card, and after the window is resized the swapchain follows.
+# shows the bubble (sky above, ground below, structure in between), the swapchain follows a
+# resize, a mouse drag stirs, and S and Q work.
 set -u
 BUBBLE=${1:?usage: window_test.sh PATH_TO_BUBBLE}
 # ImageMagick's own convert (some machines put a stand-in earlier on PATH).
