@@ -32,8 +32,6 @@ public:
     double lastStepMilliseconds() const { return last_ms_; }
     double time() const { return time_; }
     size_t gpuBytes() const;
-    const FluidParams& params() const { return params_; }
-    void setParams(const FluidParams& params) { params_ = params; }
 
 private:
     enum Pipe { kGhosts, kGhostsScalar, kForces, kAdvect, kDiffuse, kDivergence, kSor, kResidual, kVolume,
