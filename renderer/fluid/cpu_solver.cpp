@@ -203,7 +203,7 @@ void CpuFluidSolver::project(const FluidPush& push) {
                         for (int xx = 0; xx < half; ++xx) {
                             const int x = 2 * xx + int(colour & 1u), y = 2 * yy + int(colour >> 1u);
                             const int i = int(grid_.index(int(p), x, y));
-                            state_.pressure[size_t(i)] = k_->scalar.pressureSor(grid_.n, float(params_.sor_omega), x, y, i);
+                            state_.pressure[size_t(i)] = k_->scalar.pressureSor(grid_.n, float(sorOmega(params_, grid_.n)), x, y, i);
                         }
                 fillPressureGhosts();
             }

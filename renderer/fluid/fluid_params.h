@@ -1,6 +1,7 @@
 #pragma once
 // Everything that sets up and drives the surface flow. Units: lengths in scene units, time in
 // seconds, thickness in nanometres.
+#include <cmath>
 #include <cstdint>
 
 namespace bubble {
@@ -17,12 +18,17 @@ struct FluidParams {
     double evaporation = 0.0;   // nm / s
     double residual = 1e-3;     // relative residual of the pressure solve
     int max_pressure_iterations = 200;
-    double sor_omega = 1.8;
+    double sor_omega = 0;       // 0: 2 / (1 + sin(pi / 2N)), near optimal for a few patches
     double thickness_min_nm = 200.0; // initial thickness range
     double thickness_max_nm = 900.0;
     uint64_t seed = 1;
     bool seed_faithful = false; // thickness as a passive density: no drainage, no buoyancy
     bool maccormack = false;    // MacCormack advection with a limiter: sharper bands
 };
+
+// The SOR relaxation factor the solvers use on grids of n cells per side.
+inline double sorOmega(const FluidParams& p, uint32_t n) {
+    return p.sor_omega > 0 ? p.sor_omega : 2.0 / (1.0 + std::sin(3.14159265358979323846 / (2.0 * n)));
+}
 
 } // namespace bubble

@@ -199,7 +199,7 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& ba
     ghosts.mode = uint32_t(grid_.ghosts.size());
     dispatch(cmd, kGhostsScalar, s, ghosts, groupsFor(grid_.ghosts.size()));
     gpu::FluidPush sor = base;
-    sor.coefficient = float(params_.sor_omega);
+    sor.coefficient = float(sorOmega(params_, grid_.n));
     const int chunks = (params_.max_pressure_iterations + 7) / 8;
     for (int chunk = 0; chunk < chunks; ++chunk) {
         for (int it = 0; it < 8; ++it) {
