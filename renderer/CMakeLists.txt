@@ -2,6 +2,8 @@
 # so the sanitizer build and the fuzz target compile just this.
 add_library(bubble_geometry STATIC
   scene/gltf_loader.cpp
+  scene/gltf_model.cpp
+  scene/scene_settings.cpp
   scene/base_mesh.cpp
   scene/gltf_writer.cpp
   subdiv/limit_surface.cpp
