@@ -68,6 +68,7 @@ add_executable(bubble
   app/scene_setup.cpp
 )
 target_compile_definitions(bubble PRIVATE BUBBLE_VERSION="${PROJECT_VERSION}"
-                                         BUBBLE_DEFAULT_SCENE="${CMAKE_SOURCE_DIR}/scenes/cube.gltf")
+                                         BUBBLE_DEFAULT_SCENE="${CMAKE_SOURCE_DIR}/scenes/cube.gltf"
+                                         BUBBLE_TINYGLTF_VERSION="${TinyGLTF_VERSION}")
 target_compile_options(bubble PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 target_link_libraries(bubble PRIVATE bubble_core bubble_cli glfw)

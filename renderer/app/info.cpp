@@ -5,6 +5,7 @@
 #include <OpenImageIO/oiioversion.h>
 #include <glm/detail/setup.hpp>
 #include <nlohmann/json.hpp>
+#include <opensubdiv/version.h>
 
 #include <cstdio>
 
@@ -67,6 +68,8 @@ int runInfo(const Arguments& arguments) {
     std::printf("  OpenImageIO      %s\n", OIIO_VERSION_STRING);
     std::printf("  nlohmann-json    %d.%d.%d\n", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
                 NLOHMANN_JSON_VERSION_PATCH);
+    std::printf("  OpenSubdiv       %d.%d.%d\n", OPENSUBDIV_VERSION_MAJOR, OPENSUBDIV_VERSION_MINOR, OPENSUBDIV_VERSION_PATCH);
+    std::printf("  tinygltf         %s\n", BUBBLE_TINYGLTF_VERSION);
     return kExitOk;
 }
 
