@@ -3,9 +3,8 @@
 // Semi-Lagrangian advection of velocity, thickness and dye, across pid edges.
 #include "bindings.h"
 void main() {
-    uint k = gl_GlobalInvocationID.x;
-    int i = interiorIndex(k);
+    int i = interiorIndex(gl_GlobalInvocationID.x);
     if (i < 0) return;
-    uint per_patch = pc.n * pc.n, r = k % per_patch;
-    state_out[i] = advect(pc.n, pc.dt, int(k / per_patch), int(r % pc.n), int(r / pc.n));
+    ivec3 c = interiorCoords(gl_GlobalInvocationID.x);
+    state_out[i] = advect(pc.n, pc.dt, c.x, c.y, c.z);
 }

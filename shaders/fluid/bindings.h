@@ -54,6 +54,12 @@ int interiorIndex(uint k) {
     return fluidIndex(pc.n, int(pid), int(r % pc.n), int(r / pc.n));
 }
 
+// Interior cell number k as (patch, x, y).
+ivec3 interiorCoords(uint k) {
+    uint per_patch = pc.n * pc.n, r = k % per_patch;
+    return ivec3(int(k / per_patch), int(r % pc.n), int(r / pc.n));
+}
+
 // Sum of `value` over the workgroup into partials[group] (tree in shared memory).
 shared float bubble_reduce[BUBBLE_FLUID_WORKGROUP];
 void reduceToPartials(float value) {

@@ -3,9 +3,8 @@
 // Face fluxes minus the pressure flux, averaged back to the cells.
 #include "bindings.h"
 void main() {
-    uint k = gl_GlobalInvocationID.x;
-    int i = interiorIndex(k);
+    int i = interiorIndex(gl_GlobalInvocationID.x);
     if (i < 0) return;
-    uint per_patch = pc.n * pc.n, r = k % per_patch;
-    state_out[i] = subtractGradient(pc.n, int(k / per_patch), int(r % pc.n), int(r / pc.n));
+    ivec3 c = interiorCoords(gl_GlobalInvocationID.x);
+    state_out[i] = subtractGradient(pc.n, c.x, c.y, c.z);
 }
