@@ -125,7 +125,7 @@ vec4 sampleState(uint n, int pid, vec2 p) {
     return mix(mix(STATE(i), STATE(i + 1), t.x), mix(STATE(i + s), STATE(i + s + 1), t.x), t.y);
 }
 
-// The state at parameter point p of `pid`, following the atlas when p has left the pid:
+// The state at parameter point p of `pid`, following the atlas when p has left the patch:
 // coordinates and vector components are carried into the neighbour's frame and back.
 vec4 sampleAcrossPatches(uint n, int pid, vec2 p) {
     float band = 0.5f / float(n);

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Semi-Lagrangian advection of velocity, thickness and dye, across pid edges.
+// Semi-Lagrangian advection of velocity, thickness and dye, across patch edges.
 #include "bindings.h"
 void main() {
     int i = interiorIndex(gl_GlobalInvocationID.x);
