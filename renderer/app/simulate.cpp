@@ -125,7 +125,7 @@ int runSimulate(const Arguments& arguments) {
         const StepReport report = solver->step({});
         const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         step_ms.push_back(gpu ? gpu->lastStepMilliseconds() : wall_ms);
-        iterations += report.pressure_iterations;
+        iterations += report.pressure_cycles;
         if (progress && (s % 10 == 0 || s + 1 == steps)) std::fprintf(stderr, "\rbubble: step %ld/%ld", s + 1, steps);
     }
     if (progress) std::fprintf(stderr, "\n");
@@ -164,7 +164,7 @@ int runSimulate(const Arguments& arguments) {
         {"divergence_max", div_before > 0 ? div_after / div_before : 0.0},
         {"divergence_before_projection", div_before},
         {"divergence_after_projection", div_after},
-        {"pressure_iterations_mean", steps > 0 ? iterations / double(steps) : 0.0},
+        {"pressure_cycles_mean", steps > 0 ? iterations / double(steps) : 0.0},
         {"nonfinite", nonfinite},
         {"ms_per_step_median", median(step_ms)},
         {"gpu_memory_bytes", gpu ? gpu->gpuBytes() : size_t(0)},

@@ -15,7 +15,8 @@ using glm::min;
 using glm::mix;
 
 // The shared kernels compiled as C++: the accessors read the grid and the solver's arrays.
-// Two instantiations of the Laplacian: on the pressure (float) and on the state (vec4).
+// Two instantiations of the Laplacian: on the pressure (float, with the multigrid kernels)
+// and on the state (vec4).
 struct KernelArrays {
     const FluidGrid* grid = nullptr;
     const vec4* state = nullptr;
@@ -23,6 +24,7 @@ struct KernelArrays {
     const vec4* state_c = nullptr;
     const float* pressure = nullptr;
     const float* rhs = nullptr;
+    const float* pressure_out = nullptr; // read by the coarsest solve's odd sweeps
 };
 
 #define STATE(i) a.state[i]
@@ -36,20 +38,25 @@ struct KernelArrays {
 #define CELL_PV(i) a.grid->cell_pv[i]
 #define FACE_U(i) a.grid->face_u[i]
 #define FACE_V(i) a.grid->face_v[i]
-#define CORNER(i) a.grid->corner[i]
+#define COEF(i) a.grid->coef[i]
 #define EDGES(p) a.grid->edges[p]
+#define GHOST_ENTRY(k) a.grid->ghosts[k]
 #define GHOST_SOURCE(k) a.grid->sources[k]
 
 struct ScalarKernels {
     KernelArrays a;
-#define FIELD(i) a.pressure[i]
+    bool mg_flip = false;
+#define FIELD(i) (mg_flip ? a.pressure_out[i] : a.pressure[i])
 #define FIELD_B(i) a.rhs[i]
 #define FIELD_T float
 #include "common/fluid_kernels.h"
+#include "common/multigrid_kernels.h"
 #undef FIELD
 #undef FIELD_B
 #undef FIELD_T
 };
+
+using MultigridItem = ScalarKernels::MultigridItem;
 
 struct VectorKernels {
     KernelArrays a;
@@ -68,7 +75,7 @@ struct CpuFluidSolver::Kernels {
     ScalarKernels scalar;
     VectorKernels vector;
     void bind(const FluidGrid& g, const vec4* state, const vec4* state_b, const float* pressure, const float* rhs) {
-        scalar.a = vector.a = {&g, state, state_b, nullptr, pressure, rhs};
+        scalar.a = vector.a = {&g, state, state_b, nullptr, pressure, rhs, nullptr};
     }
 };
 
@@ -97,6 +104,22 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
     return c;
 }
 
+gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, int other) {
+    const GridLevel& l = grid.levels.at(size_t(level));
+    gpu::MultigridPush m{};
+    m.n = l.n;
+    m.patches = grid.patches;
+    m.base = l.base;
+    m.ghost_first = l.ghost_first;
+    if (other >= 0) {
+        m.other_n = grid.levels.at(size_t(other)).n;
+        m.other_base = grid.levels.at(size_t(other)).base;
+    }
+    m.sweeps = grid.coarse_sweeps;
+    m.omega = float(params.smoother_weight);
+    return m;
+}
+
 CpuFluidSolver::CpuFluidSolver(const FluidGrid& grid, const FluidParams& params)
     : grid_(grid), params_(params), k_(std::make_unique<Kernels>()) {
     setState(initialFluidState(grid, params));
@@ -109,19 +132,74 @@ void CpuFluidSolver::setState(const FluidState& state) {
     scratch_a_.assign(state.cells.size(), vec4(0));
     scratch_b_ = scratch_a_;
     before_projection_ = scratch_a_;
-    rhs_.assign(state.cells.size(), 0.0f);
+    rhs_.assign(grid_.allLevelsCellCount(), 0.0f);
+    pressure_a_.assign(grid_.allLevelsCellCount(), 0.0f);
+    pressure_b_ = pressure_a_;
 }
 
 FluidState CpuFluidSolver::state() { return state_; }
 
 void CpuFluidSolver::fillGhosts(std::vector<vec4>& cells) {
-    k_->bind(grid_, cells.data(), nullptr, state_.pressure.data(), rhs_.data());
-    for (const auto& e : grid_.ghosts) cells[e.ghost] = k_->scalar.ghostValue(e);
+    k_->bind(grid_, cells.data(), nullptr, nullptr, nullptr);
+    for (size_t k = 0; k < grid_.ghostCount(); ++k) cells[grid_.ghosts[k].ghost] = k_->scalar.ghostValue(grid_.ghosts[k]);
 }
 
-void CpuFluidSolver::fillPressureGhosts() {
-    k_->bind(grid_, nullptr, nullptr, state_.pressure.data(), rhs_.data());
-    for (const auto& e : grid_.ghosts) state_.pressure[e.ghost] = k_->scalar.ghostScalar(e);
+// A multigrid pass over one level, as the GPU runs it: every item's target gets the mean of
+// value(source, item) over its sources, written to `out`.
+template <typename F> void forEachLevelItem(ScalarKernels& k, const MultigridPush& m, float* out, F&& value) {
+    const uint rows = multigridRows(m.n);
+    for (uint p = 0; p < m.patches; ++p)
+        for (uint y = 0; y < rows; ++y)
+            for (uint x = 0; x < m.n; ++x) {
+                const MultigridItem item = k.multigridItem(m, x, y, p);
+                if (item.count == 0) continue;
+                float sum = 0.0f;
+                for (uint s = 0; s < item.count; ++s) sum += value(k.multigridSource(item, s), item);
+                out[item.target] = sum / float(item.count);
+            }
+}
+
+// One V-cycle on pressure_a_ (level 0 holds the iterate, rhs_ level 0 the right-hand side);
+// the passes and the buffers they read and write are the GPU's (gpu_solver.cpp).
+void CpuFluidSolver::vCycle() {
+    ScalarKernels& k = k_->scalar;
+    const int levels = int(grid_.levels.size());
+    float* a = pressure_a_.data();
+    float* b = pressure_b_.data();
+    auto bind = [&](float* in) { k_->bind(grid_, nullptr, nullptr, in, rhs_.data()); };
+    auto smooth = [&](int level, float* in, float* out) {
+        const MultigridPush m = multigridPush(grid_, params_, level, -1);
+        bind(in);
+        forEachLevelItem(k, m, out, [&](int c, const MultigridItem&) { return k.multigridSmooth(m.n, m.omega, c); });
+    };
+    smooth(0, a, b);
+    smooth(0, b, a);
+    for (int level = 1; level < levels; ++level) {
+        const MultigridPush m = multigridPush(grid_, params_, level, level - 1);
+        bind(a);
+        forEachLevelItem(k, m, b, [&](int c, const MultigridItem& item) {
+            const float r = k.restrictedResidual(m, c);
+            if (item.first == kMultigridSelf) rhs_[size_t(c)] = r;
+            return m.omega * r * grid_.coef[size_t(c)].w;
+        });
+        if (level < levels - 1) smooth(level, b, a);
+    }
+    {
+        const MultigridPush m = multigridPush(grid_, params_, levels - 1, -1);
+        bind(a);
+        k.a.pressure_out = b;
+        for (uint sweep = 0; sweep < m.sweeps; ++sweep) {
+            k.mg_flip = (sweep & 1u) == 0u;
+            forEachLevelItem(k, m, k.mg_flip ? a : b, [&](int c, const MultigridItem&) { return k.multigridSmooth(m.n, m.omega, c); });
+        }
+        k.mg_flip = false;
+    }
+    for (int level = levels - 2; level >= 0; --level) {
+        const MultigridPush m = multigridPush(grid_, params_, level, level + 1);
+        bind(a);
+        forEachLevelItem(k, m, b, [&](int j, const MultigridItem&) { return a[j] + k.prolongedCorrection(m, j); });
+        smooth(level, b, a);
+    }
 }
 
 template <typename F> void forEachInterior(const FluidGrid& g, F&& f) {
@@ -168,50 +246,43 @@ void CpuFluidSolver::diffuse(const FluidPush& push) {
     if (x != &state_.cells) std::swap(state_.cells, *x);
 }
 
-void CpuFluidSolver::project(const FluidPush& push) {
+void CpuFluidSolver::project() {
     fillGhosts(state_.cells);
     before_projection_ = state_.cells;
-    k_->bind(grid_, state_.cells.data(), nullptr, state_.pressure.data(), rhs_.data());
+    k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
     double b2 = 0;
     forEachInterior(grid_, [&](int, int, int, int i) {
         const float b = -k_->scalar.netFlux(grid_.n, i) / float(grid_.n);
         rhs_[size_t(i)] = b;
         b2 += double(b) * b;
     });
-    report_.pressure_iterations = 0;
-    report_.residual = b2 > 0 ? 1.0 : 0.0;
-    const int half = int(grid_.n / 2);
+    // The previous step's pressure is the first guess; its ghosts filled once, then every
+    // multigrid pass keeps them current.
+    std::copy(state_.pressure.begin(), state_.pressure.end(), pressure_a_.begin());
+    k_->bind(grid_, nullptr, nullptr, pressure_a_.data(), rhs_.data());
+    for (size_t k = 0; k < grid_.ghostCount(); ++k) pressure_a_[grid_.ghosts[k].ghost] = k_->scalar.ghostScalar(grid_.ghosts[k]);
     auto residual = [&] {
-        k_->bind(grid_, nullptr, nullptr, state_.pressure.data(), rhs_.data());
+        k_->bind(grid_, nullptr, nullptr, pressure_a_.data(), rhs_.data());
         double r2 = 0;
         forEachInterior(grid_, [&](int, int, int, int i) {
-            const float r = rhs_[size_t(i)] - k_->scalar.applyLaplacianForm(grid_.n, i);
+            const float r = k_->scalar.multigridResidual(grid_.n, i);
             r2 += double(r) * r;
         });
-        return b2 > 0 ? std::sqrt(r2 / b2) : 0.0;
+        return std::sqrt(r2 / b2);
     };
-    // Chunks of 8 iterations (4 colours, the pressure ghosts after each), the residual checked after
-    // each chunk, as the GPU does with its indirect dispatches.
-    fillPressureGhosts();
-    bool done = b2 <= 0;
-    while (!done) {
-        for (int it = 0; it < 8; ++it) {
-            for (uint colour = 0; colour < 4; ++colour) {
-                k_->bind(grid_, nullptr, nullptr, state_.pressure.data(), rhs_.data());
-                for (uint32_t p = 0; p < grid_.patches; ++p)
-                    for (int yy = 0; yy < half; ++yy)
-                        for (int xx = 0; xx < half; ++xx) {
-                            const int x = 2 * xx + int(colour & 1u), y = 2 * yy + int(colour >> 1u);
-                            const int i = int(grid_.index(int(p), x, y));
-                            state_.pressure[size_t(i)] = k_->scalar.pressureSor(grid_.n, float(sorOmega(params_, grid_.n)), x, y, i);
-                        }
-                fillPressureGhosts();
-            }
-            ++report_.pressure_iterations;
-        }
+    // V-cycles until the relative residual or the cap, checked before the first and after
+    // each, as the GPU does with its indirect dispatches.
+    report_.pressure_cycles = 0;
+    report_.residual = 0;
+    if (b2 > 0) {
         report_.residual = residual();
-        done = report_.residual <= params_.residual || report_.pressure_iterations >= params_.max_pressure_iterations;
+        while (report_.residual > params_.residual && report_.pressure_cycles < params_.max_pressure_cycles) {
+            vCycle();
+            ++report_.pressure_cycles;
+            report_.residual = residual();
+        }
     }
+    std::copy(pressure_a_.begin(), pressure_a_.begin() + ptrdiff_t(state_.pressure.size()), state_.pressure.begin());
     k_->bind(grid_, state_.cells.data(), nullptr, state_.pressure.data(), rhs_.data());
     forEachInterior(grid_, [&](int p, int x, int y, int i) { scratch_a_[size_t(i)] = k_->scalar.subtractGradient(grid_.n, p, x, y); });
     std::swap(state_.cells, scratch_a_);
@@ -244,7 +315,7 @@ void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
     case FluidPass::Forces: forces(c.push); break;
     case FluidPass::Advect: advect(c.push); break;
     case FluidPass::Diffuse: diffuse(c.push); break;
-    case FluidPass::Project: project(c.push); break;
+    case FluidPass::Project: project(); break;
     case FluidPass::Drain: drain(c.push, c.drain_kappa); break;
     case FluidPass::Volume: correctVolume(c.push); break;
     }
@@ -256,7 +327,7 @@ StepReport CpuFluidSolver::step(const StepInput& input) {
     forces(c.push);
     advect(c.push);
     diffuse(c.push);
-    project(c.push);
+    project();
     drain(c.push, c.drain_kappa);
     correctVolume(c.push);
     fillGhosts(state_.cells);

@@ -28,16 +28,16 @@ private:
     FluidParams params_;
     FluidState state_;
     std::vector<glm::vec4> scratch_a_, scratch_b_, before_projection_;
-    std::vector<float> rhs_;
+    std::vector<float> rhs_, pressure_a_, pressure_b_; // every multigrid level
     std::unique_ptr<Kernels> k_;
     StepReport report_;
 
     void fillGhosts(std::vector<glm::vec4>& cells);
-    void fillPressureGhosts();
+    void vCycle();
     void forces(const gpu::FluidPush& push);
     void advect(const gpu::FluidPush& push);
     void diffuse(const gpu::FluidPush& push);
-    void project(const gpu::FluidPush& push);
+    void project();
     void drain(const gpu::FluidPush& push, float kappa);
     void correctVolume(const gpu::FluidPush& push);
 };

@@ -16,7 +16,7 @@ uint32_t packTransform(const FrameTransform& t) {
 size_t FluidGrid::geometryBytes() const {
     return (cell_pos.size() + cell_inv.size() + cell_pu.size() + cell_pv.size() + face_u.size() + face_v.size()) *
                sizeof(glm::vec4) +
-           corner.size() * sizeof(float) + edges.size() * sizeof(glm::uvec4) +
+           coef.size() * sizeof(glm::vec4) + edges.size() * sizeof(glm::uvec4) +
            ghosts.size() * sizeof(gpu::GhostEntry) + sources.size() * sizeof(gpu::GhostSource);
 }
 
@@ -42,10 +42,8 @@ double drainComponent(const LimitPoint& p, const Metric& m, glm::dvec3 gravity, 
 const glm::imat2x2 kMirrorU(glm::ivec2(-1, 0), glm::ivec2(0, 1)); // negates u^1
 const glm::imat2x2 kMirrorV(glm::ivec2(1, 0), glm::ivec2(0, -1));
 
-} // namespace
-
-FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction) {
-    if (n < 4 || n % 2 != 0 || n > 1024) throw std::invalid_argument("fluid resolution must be even, 4 to 1024");
+// One level: metric, stencil coefficients and ghost table of an n x n grid per patch.
+FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction) {
     FluidGrid g;
     g.n = n;
     g.patches = uint32_t(surface.limit.patchCount());
@@ -57,7 +55,7 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
     g.cell_pv.assign(cells, glm::vec4(0));
     g.face_u.assign(cells, glm::vec4(0));
     g.face_v.assign(cells, glm::vec4(0));
-    g.corner.assign(cells, 0.0f);
+    std::vector<float> corner(cells, 0.0f);
     const PatchAtlas& atlas = surface.atlas;
     const double h = 1.0 / n;
 
@@ -96,7 +94,7 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
                     // weigh the mixed term their own way, and the operator would lose symmetry.
                     const LimitPoint c = surface.limit.evaluate(p, x * h, y * h);
                     const Metric m = metricOf(c);
-                    g.corner[i] = float(m.sqrt_g * m.inv12);
+                    corner[i] = float(m.sqrt_g * m.inv12);
                 }
             }
     };
@@ -135,6 +133,18 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
                 b = glm::vec4(coefficient, sqrt_g, -outward * outwardSign(e.neighbour_edge), 0.0f);
             }
         }
+
+    g.coef.assign(cells, glm::vec4(0));
+    const uint32_t s = g.stride();
+    for (uint32_t i = 0; i < cells; ++i) g.coef[i] = glm::vec4(g.face_u[i].x, g.face_v[i].x, corner[i], 0.0f);
+    for (uint32_t p = 0; p < g.patches; ++p)
+        for (int y = 0; y < int(n); ++y)
+            for (int x = 0; x < int(n); ++x) {
+                const uint32_t i = g.index(int(p), x, y);
+                const float diagonal = g.face_u[i].x + g.face_u[i + 1].x + g.face_v[i].x + g.face_v[i + s].x +
+                                       0.5f * (corner[i] - corner[i + 1] - corner[i + s] + corner[i + s + 1]);
+                g.coef[i].w = diagonal > 0.0f ? 1.0f / diagonal : 0.0f; // 0: a cell with no neighbours
+            }
 
     // Edges for the advection's traces.
     g.edges.resize(g.patches);
@@ -219,6 +229,40 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
         g.ghosts.push_back({i, uint32_t(g.sources.size()), uint32_t(edge_sources[i].size()), 0});
         g.sources.insert(g.sources.end(), edge_sources[i].begin(), edge_sources[i].end());
     }
+    // The multigrid passes find a patch's ghosts by position: 4n + 4 per patch, in patch order.
+    if (g.ghosts.size() != size_t(g.patches) * (4 * n + 4)) throw std::logic_error("fluid grid: incomplete ghost ring");
+    return g;
+}
+
+} // namespace
+
+FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction) {
+    if (n < 4 || n % 2 != 0 || n > 1024) throw std::invalid_argument("fluid resolution must be even, 4 to 1024");
+    FluidGrid g = buildLevel(surface, n, gravity_direction);
+    g.levels.push_back({n, 0, 0, uint32_t(g.ghosts.size())});
+    // Coarser levels, each cell the union of four: the pressure's multigrid. Their operators
+    // are built afresh from the metric at their own cells and faces.
+    for (uint32_t m = n / 2; m >= 1 && g.levels.back().n % 2 == 0; m /= 2) {
+        const FluidGrid coarse = buildLevel(surface, m, gravity_direction);
+        const GridLevel level{m, uint32_t(g.coef.size()), uint32_t(g.ghosts.size()), uint32_t(coarse.ghosts.size())};
+        g.levels.push_back(level);
+        g.coef.insert(g.coef.end(), coarse.coef.begin(), coarse.coef.end());
+        const uint32_t first_source = uint32_t(g.sources.size());
+        for (gpu::GhostEntry e : coarse.ghosts) {
+            e.ghost += level.base;
+            e.first += first_source;
+            g.ghosts.push_back(e);
+        }
+        for (gpu::GhostSource src : coarse.sources) {
+            src.cell += level.base;
+            g.sources.push_back(src);
+        }
+    }
+    // Enough Jacobi sweeps to carry the coarsest level's smoothest error across the surface
+    // (their count grows with its cells squared), odd so the result lands where the V-cycle
+    // reads it.
+    const uint32_t coarse_cells = g.patches * g.levels.back().n * g.levels.back().n;
+    g.coarse_sweeps = std::clamp(2u * coarse_cells, 15u, 511u) | 1u;
     return g;
 }
 

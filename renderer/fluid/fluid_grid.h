@@ -1,7 +1,8 @@
 #pragma once
 // The fluid's grids on the patch atlas: per cell and per face the metric from the limit
-// surface derivatives, and the ghost-cell gather table that couples the patches. The same
-// arrays feed the CPU reference and the GPU passes (layout in shaders/common/fluid.h).
+// surface derivatives, and the ghost-cell gather table that couples the patches; below the
+// grid, ever coarser levels for the pressure's multigrid solve. The same arrays feed the CPU
+// reference and the GPU passes (layout in shaders/common/fluid.h).
 #include "subdiv/subdivision_surface.h"
 
 #include "common/fluid.h"
@@ -9,6 +10,15 @@
 #include <vector>
 
 namespace bubble {
+
+// One level of the multigrid hierarchy: its cells start at `base` in the concatenated arrays
+// (coef, the pressure), its ghost entries at `ghost_first`.
+struct GridLevel {
+    uint32_t n = 0;
+    uint32_t base = 0;
+    uint32_t ghost_first = 0;
+    uint32_t ghost_count = 0;
+};
 
 struct FluidGrid {
     uint32_t n = 0;       // cells per patch side
@@ -21,16 +31,26 @@ struct FluidGrid {
     std::vector<glm::vec4> cell_pv;  // dP/dv
     std::vector<glm::vec4> face_u;   // left face of each cell: sqrt g g^11, sqrt g, drain, -
     std::vector<glm::vec4> face_v;   // bottom face: sqrt g g^22, sqrt g, drain, -
-    std::vector<float> corner;       // bottom-left corner: sqrt g g^12 (0 on walls and patch corners)
     std::vector<glm::uvec4> edges;   // per patch: neighbour + 1 and frame transform per edge
+    double area = 0;                 // of the whole surface
+
+    // Every level, this grid first (level 0), then each half as fine down to an odd size.
+    std::vector<GridLevel> levels;
+    // Per cell of every level, the Laplace-Beltrami stencil: sqrt g g^11 on the left face,
+    // sqrt g g^22 on the bottom face, sqrt g g^12 at the bottom-left corner (0 on the patch
+    // perimeter), and the diagonal A_ii.
+    std::vector<glm::vec4> coef;
+    // Ghost gather table of every level (level 0's entries first), indices into all levels.
     std::vector<gpu::GhostEntry> ghosts;
     std::vector<gpu::GhostSource> sources;
-    double area = 0;                 // of the whole surface
+    uint32_t coarse_sweeps = 0; // Jacobi sweeps that solve the coarsest level
 
     uint32_t stride() const { return n + 2; }
     uint32_t cellsPerPatch() const { return stride() * stride(); }
     size_t cellCount() const { return size_t(patches) * cellsPerPatch(); }
     size_t interiorCount() const { return size_t(patches) * n * n; }
+    size_t ghostCount() const { return levels.empty() ? ghosts.size() : levels[0].ghost_count; }
+    size_t allLevelsCellCount() const { return coef.size(); }
     uint32_t index(int patch, int x, int y) const {
         return uint32_t(patch) * cellsPerPatch() + uint32_t(y + 1) * stride() + uint32_t(x + 1);
     }
@@ -38,7 +58,7 @@ struct FluidGrid {
     size_t geometryBytes() const;
 };
 
-// `n` must be even (the pressure sweeps colour cells two apart) and at least 4.
+// `n` must be even (the multigrid halves it at least once) and at least 4.
 FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n,
                          glm::dvec3 gravity_direction = glm::dvec3(0, -1, 0));
 

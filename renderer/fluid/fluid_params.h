@@ -1,7 +1,6 @@
 #pragma once
 // Everything that sets up and drives the surface flow. Units: lengths in scene units, time in
 // seconds, thickness in nanometres.
-#include <cmath>
 #include <cstdint>
 
 namespace bubble {
@@ -17,18 +16,13 @@ struct FluidParams {
     double drainage = 0.02;     // h^3 lubrication flux scale, scene units / s at the mean thickness
     double evaporation = 0.0;   // nm / s
     double residual = 1e-3;     // relative residual of the pressure solve
-    int max_pressure_iterations = 200;
-    double sor_omega = 0;       // 0: 2 / (1 + sin(pi / 2N)), near optimal for a few patches
+    int max_pressure_cycles = 20;       // multigrid V-cycles per step, at most
+    double smoother_weight = 0.8;       // damped Jacobi in the V-cycle
     double thickness_min_nm = 200.0; // initial thickness range
     double thickness_max_nm = 900.0;
     uint64_t seed = 1;
     bool seed_faithful = false; // thickness as a passive density: no drainage, no buoyancy
     bool maccormack = false;    // MacCormack advection with a limiter: sharper bands
 };
-
-// The SOR relaxation factor the solvers use on grids of n cells per side.
-inline double sorOmega(const FluidParams& p, uint32_t n) {
-    return p.sor_omega > 0 ? p.sor_omega : 2.0 / (1.0 + std::sin(3.14159265358979323846 / (2.0 * n)));
-}
 
 } // namespace bubble

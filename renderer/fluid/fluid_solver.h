@@ -19,7 +19,7 @@ struct StepInput {
 };
 
 struct StepReport {
-    int pressure_iterations = 0;
+    int pressure_cycles = 0;  // multigrid V-cycles
     double residual = 0;      // relative, of the last pressure solve
     double volume_before_correction = 0;
 };
@@ -48,5 +48,8 @@ struct PassCoefficients {
 };
 PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& params, const FluidState& state,
                                   const StepInput& input);
+
+// The push constants of a multigrid pass on `level`, reading `other` besides (-1: none).
+gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, int other);
 
 } // namespace bubble

@@ -15,12 +15,14 @@ namespace {
 
 constexpr const char* kShaders[] = {
     "fluid/fill_ghosts.comp", "fluid/fill_ghosts_scalar.comp", "fluid/add_forces.comp", "fluid/advect.comp",
-    "fluid/diffuse.comp", "fluid/divergence.comp", "fluid/pressure_sor.comp", "fluid/residual.comp",
-    "fluid/volume.comp", "fluid/finish_reduction.comp", "fluid/count_sweep.comp", "fluid/subtract_gradient.comp",
-    "fluid/drain.comp", "fluid/apply_volume.comp", "fluid/maccormack.comp"};
+    "fluid/diffuse.comp", "fluid/divergence.comp", "fluid/residual.comp", "fluid/volume.comp",
+    "fluid/finish_reduction.comp", "fluid/subtract_gradient.comp", "fluid/drain.comp", "fluid/apply_volume.comp",
+    "fluid/maccormack.comp", "fluid/multigrid_smooth.comp", "fluid/multigrid_restrict.comp",
+    "fluid/multigrid_prolong.comp", "fluid/multigrid_coarsest.comp"};
 
-constexpr uint32_t kBindings = 18;
+constexpr uint32_t kBindings = 19;
 constexpr uint32_t groupsFor(size_t items) { return uint32_t((items + BUBBLE_FLUID_WORKGROUP - 1) / BUBBLE_FLUID_WORKGROUP); }
+constexpr uint32_t tilesFor(uint32_t cells) { return (cells + BUBBLE_FLUID_TILE - 1) / BUBBLE_FLUID_TILE; }
 
 template <typename T> vk::Buffer storage(vk::Context& context, const std::vector<T>& data) {
     if (data.empty()) {
@@ -38,19 +40,25 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
     const VkDeviceSize cells = grid.cellCount();
     const auto usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     for (auto& b : state_) b = vk::Buffer(context, cells * sizeof(glm::vec4), usage, vk::MemoryUse::GpuOnly);
-    pressure_ = vk::Buffer(context, cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
-    rhs_ = vk::Buffer(context, cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    const VkDeviceSize level_cells = grid.allLevelsCellCount();
+    pressure_ = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    pressure_b_ = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    rhs_ = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    // Coarse levels' right-hand sides come from restriction; their ghosts stay zero.
+    context.submitOnce([&](VkCommandBuffer cmd) {
+        for (const vk::Buffer* b : {&pressure_, &pressure_b_, &rhs_}) vkCmdFillBuffer(cmd, *b, 0, VK_WHOLE_SIZE, 0);
+    });
     cell_pos_ = storage(context, grid.cell_pos);
     cell_inv_ = storage(context, grid.cell_inv);
     cell_pu_ = storage(context, grid.cell_pu);
     cell_pv_ = storage(context, grid.cell_pv);
     face_u_ = storage(context, grid.face_u);
     face_v_ = storage(context, grid.face_v);
-    corner_ = storage(context, grid.corner);
+    coef_ = storage(context, grid.coef);
     edges_ = storage(context, grid.edges);
     ghosts_ = storage(context, grid.ghosts);
     sources_ = storage(context, grid.sources);
-    partials_ = vk::Buffer(context, std::max<VkDeviceSize>(interiorGroups(), 1) * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    partials_ = vk::Buffer(context, partialCount() * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     control_ = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                           vk::MemoryUse::GpuOnly);
 
@@ -85,13 +93,18 @@ GpuFluidSolver::~GpuFluidSolver() = default;
 size_t GpuFluidSolver::gpuBytes() const {
     size_t bytes = 0;
     for (const auto& b : state_) bytes += b.size();
-    for (const vk::Buffer* b : {&pressure_, &rhs_, &cell_pos_, &cell_inv_, &cell_pu_, &cell_pv_, &face_u_, &face_v_,
-                                &corner_, &edges_, &ghosts_, &sources_, &partials_, &control_})
+    for (const vk::Buffer* b : {&pressure_, &pressure_b_, &rhs_, &cell_pos_, &cell_inv_, &cell_pu_, &cell_pv_, &face_u_,
+                                &face_v_, &coef_, &edges_, &ghosts_, &sources_, &partials_, &control_})
         bytes += b->size();
     return bytes;
 }
 
-uint32_t GpuFluidSolver::interiorGroups() const { return groupsFor(grid_.interiorCount()); }
+glm::uvec3 GpuFluidSolver::interiorGroups() const { return {tilesFor(grid_.n), tilesFor(grid_.n), grid_.patches}; }
+
+uint32_t GpuFluidSolver::partialCount() const {
+    const glm::uvec3 g = interiorGroups();
+    return g.x * g.y * g.z;
+}
 
 int GpuFluidSolver::spare(std::initializer_list<int> used) const {
     for (int b = 0; b < kStateBuffers; ++b)
@@ -99,14 +112,17 @@ int GpuFluidSolver::spare(std::initializer_list<int> used) const {
     throw std::logic_error("GpuFluidSolver: no spare state buffer");
 }
 
-VkDescriptorSet GpuFluidSolver::set(int in, int out, int b, int c) {
+VkDescriptorSet GpuFluidSolver::set(int in, int out, int b, int c, bool flip_pressure) {
     if (c < 0) c = b;
-    const auto key = std::make_tuple(in, out, b, c);
+    const auto key = std::make_tuple(in, out, b, c, flip_pressure);
     if (auto it = sets_.find(key); it != sets_.end()) return it->second;
     const VkDescriptorSet s = vk::allocateDescriptorSet(context_.device(), pool_, set_layout_);
-    const vk::Buffer* buffers[kBindings] = {&state_[in], &state_[out], &pressure_, &rhs_, &cell_pos_, &cell_inv_,
-                                            &cell_pu_, &cell_pv_, &face_u_, &face_v_, &corner_, &edges_,
-                                            &ghosts_, &sources_, &partials_, &control_, &state_[b], &state_[c]};
+    const vk::Buffer* pressure_in = flip_pressure ? &pressure_b_ : &pressure_;
+    const vk::Buffer* pressure_out = flip_pressure ? &pressure_ : &pressure_b_;
+    const vk::Buffer* buffers[kBindings] = {&state_[in], &state_[out], pressure_in, &rhs_, &cell_pos_, &cell_inv_,
+                                            &cell_pu_, &cell_pv_, &face_u_, &face_v_, &coef_, &edges_,
+                                            &ghosts_, &sources_, &partials_, &control_, &state_[b], &state_[c],
+                                            pressure_out};
     for (uint32_t k = 0; k < kBindings; ++k)
         vk::writeBufferDescriptor(context_.device(), s, k, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers[k]->descriptor());
     sets_[key] = s;
@@ -124,28 +140,30 @@ void GpuFluidSolver::barrier(VkCommandBuffer cmd) {
                           VK_ACCESS_2_TRANSFER_WRITE_BIT);
 }
 
-void GpuFluidSolver::dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet s, const gpu::FluidPush& push,
-                              uint32_t groups) {
+void GpuFluidSolver::bind(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet s, const void* push, uint32_t push_size) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[pipe]);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &s, 0, nullptr);
-    vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
-    vkCmdDispatch(cmd, std::max(groups, 1u), 1, 1);
+    vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, push_size, push);
+}
+
+void GpuFluidSolver::dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet s, const gpu::FluidPush& push,
+                              glm::uvec3 groups) {
+    bind(cmd, pipe, s, &push, sizeof push);
+    vkCmdDispatch(cmd, std::max(groups.x, 1u), std::max(groups.y, 1u), std::max(groups.z, 1u));
     barrier(cmd);
 }
 
-void GpuFluidSolver::dispatchIndirect(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet s, const gpu::FluidPush& push,
-                                      VkDeviceSize offset) {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[pipe]);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &s, 0, nullptr);
-    vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+void GpuFluidSolver::dispatchIndirect(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet s, const void* push,
+                                      uint32_t push_size, VkDeviceSize offset) {
+    bind(cmd, pipe, s, push, push_size);
     vkCmdDispatchIndirect(cmd, control_, offset);
     barrier(cmd);
 }
 
 void GpuFluidSolver::recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& base) {
     gpu::FluidPush push = base;
-    push.mode = uint32_t(grid_.ghosts.size());
-    dispatch(cmd, kGhosts, set(buffer, buffer, buffer), push, groupsFor(grid_.ghosts.size()));
+    push.mode = uint32_t(grid_.ghostCount());
+    dispatch(cmd, kGhosts, set(buffer, buffer, buffer), push, glm::uvec3(groupsFor(grid_.ghostCount()), 1, 1));
 }
 
 void GpuFluidSolver::recordForces(VkCommandBuffer cmd, const gpu::FluidPush& push) {
@@ -189,37 +207,50 @@ void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& pu
 void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& base) {
     recordGhosts(cmd, current_, base);
     const VkDescriptorSet s = set(current_, current_, current_);
-    gpu::FluidPush push = base;
-    dispatch(cmd, kDivergence, s, push, interiorGroups());
+    const VkDescriptorSet flipped = set(current_, current_, current_, -1, true);
+    dispatch(cmd, kDivergence, s, base, interiorGroups());
     gpu::FluidPush finish = base;
-    finish.patches = interiorGroups(); // the finishing pass counts partials
+    finish.patches = partialCount(); // the finishing pass counts partials
     finish.mode = 0;
-    dispatch(cmd, kFinish, s, finish, 1);
+    dispatch(cmd, kFinish, s, finish, glm::uvec3(1));
+    // The previous step's pressure is the first guess; its ghosts filled once, then every
+    // multigrid pass keeps them current.
     gpu::FluidPush ghosts = base;
-    ghosts.mode = uint32_t(grid_.ghosts.size());
-    dispatch(cmd, kGhostsScalar, s, ghosts, groupsFor(grid_.ghosts.size()));
-    gpu::FluidPush sor = base;
-    sor.coefficient = float(sorOmega(params_, grid_.n));
-    const int chunks = (params_.max_pressure_iterations + 7) / 8;
-    for (int chunk = 0; chunk < chunks; ++chunk) {
-        for (int it = 0; it < 8; ++it) {
-            // Ghosts after every colour: across patch edges too, each update sees its neighbours' latest.
-            for (uint32_t colour = 0; colour < 4; ++colour) {
-                sor.mode = colour;
-                dispatchIndirect(cmd, kSor, s, sor, offsetof(gpu::SolverControl, sweep_args));
-                dispatchIndirect(cmd, kGhostsScalar, s, ghosts, offsetof(gpu::SolverControl, ghost_args));
-            }
-            dispatchIndirect(cmd, kCount, s, base, offsetof(gpu::SolverControl, count_args));
+    ghosts.mode = uint32_t(grid_.ghostCount());
+    dispatch(cmd, kGhostsScalar, s, ghosts, glm::uvec3(groupsFor(grid_.ghostCount()), 1, 1));
+    finish.mode = 1;
+    auto checkResidual = [&] {
+        dispatchIndirect(cmd, kResidual, s, &base, sizeof base, offsetof(gpu::SolverControl, residual_args));
+        dispatchIndirect(cmd, kFinish, s, &finish, sizeof finish, offsetof(gpu::SolverControl, single_args));
+    };
+    auto levelPass = [&](Pipe pipe, VkDescriptorSet set, int level, int other) {
+        const gpu::MultigridPush m = multigridPush(grid_, params_, level, other);
+        dispatchIndirect(cmd, pipe, set, &m, sizeof m, offsetof(gpu::SolverControl, level_args) + 12 * size_t(level));
+    };
+    // A V-cycle (cpu_solver.cpp's vCycle, pass for pass): pressure_ holds each level's
+    // iterate between stages, pressure_b_ what a pass writes before the next reads it back.
+    const int levels = int(grid_.levels.size());
+    checkResidual();
+    for (int cycle = 0; cycle < params_.max_pressure_cycles; ++cycle) {
+        levelPass(kSmooth, s, 0, -1);
+        levelPass(kSmooth, flipped, 0, -1);
+        for (int level = 1; level < levels; ++level) {
+            levelPass(kRestrict, s, level, level - 1);
+            if (level < levels - 1) levelPass(kSmooth, flipped, level, -1);
         }
-        dispatch(cmd, kResidual, s, push, interiorGroups());
-        finish.mode = 1;
-        dispatch(cmd, kFinish, s, finish, 1);
+        const gpu::MultigridPush coarsest = multigridPush(grid_, params_, levels - 1, -1);
+        dispatchIndirect(cmd, kCoarsest, s, &coarsest, sizeof coarsest, offsetof(gpu::SolverControl, single_args));
+        for (int level = levels - 2; level >= 0; --level) {
+            levelPass(kProlong, s, level, level + 1);
+            levelPass(kSmooth, flipped, level, -1);
+        }
+        checkResidual();
     }
     before_projection_ = spare({current_});
     VkBufferCopy region{0, 0, state_[current_].size()};
     vkCmdCopyBuffer(cmd, state_[current_], state_[before_projection_], 1, &region);
     const int out = spare({current_, before_projection_});
-    dispatch(cmd, kSubtract, set(current_, out, out), push, interiorGroups());
+    dispatch(cmd, kSubtract, set(current_, out, out), base, interiorGroups());
     current_ = out;
 }
 
@@ -237,16 +268,16 @@ void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& bas
     const VkDescriptorSet s = set(current_, current_, current_);
     dispatch(cmd, kVolume, s, base, interiorGroups());
     gpu::FluidPush finish = base;
-    finish.patches = interiorGroups();
+    finish.patches = partialCount();
     finish.mode = 2;
-    dispatch(cmd, kFinish, s, finish, 1);
+    dispatch(cmd, kFinish, s, finish, glm::uvec3(1));
     gpu::FluidPush apply = base;
     apply.coefficient = float(params_.evaporation);
     dispatch(cmd, kApplyVolume, s, apply, interiorGroups());
     if (params_.evaporation > 0) {
         dispatch(cmd, kVolume, s, base, interiorGroups());
         finish.mode = 3;
-        dispatch(cmd, kFinish, s, finish, 1);
+        dispatch(cmd, kFinish, s, finish, glm::uvec3(1));
     }
 }
 
@@ -309,17 +340,25 @@ void GpuFluidSolver::setState(const FluidState& state) {
     current_ = 0;
     before_projection_ = -1;
     vk::upload(context_, state_[current_], state.cells.data(), state.cells.size() * sizeof(glm::vec4));
+    if (state.pressure.size() != grid_.cellCount()) throw std::invalid_argument("GpuFluidSolver::setState: wrong pressure size");
     vk::upload(context_, pressure_, state.pressure.data(), state.pressure.size() * sizeof(float));
     volume_target_ = state.volume_target;
     steps_ = state.steps;
     time_ = state.time;
     gpu::SolverControl control{};
-    control.sweep_groups = std::max(1u, groupsFor(size_t(grid_.patches) * (grid_.n / 2) * (grid_.n / 2)));
-    control.ghost_groups = std::max(1u, groupsFor(grid_.ghosts.size()));
-    control.sweep_args[1] = control.sweep_args[2] = 1;
-    control.ghost_args[1] = control.ghost_args[2] = 1;
-    control.count_args[1] = control.count_args[2] = 1;
-    control.max_iterations = uint32_t(params_.max_pressure_iterations);
+    if (grid_.levels.size() > BUBBLE_FLUID_MAX_LEVELS) throw std::logic_error("GpuFluidSolver: too many grid levels");
+    control.levels = uint32_t(grid_.levels.size());
+    for (size_t l = 0; l < grid_.levels.size(); ++l) {
+        const GridLevel& level = grid_.levels[l];
+        control.level_groups[l] = tilesFor(level.n);
+        control.level_args[3 * l + 1] = tilesFor(gpu::multigridRows(level.n));
+        control.level_args[3 * l + 2] = grid_.patches;
+    }
+    control.residual_groups = interiorGroups().x;
+    control.residual_args[1] = interiorGroups().y;
+    control.residual_args[2] = interiorGroups().z;
+    control.single_args[1] = control.single_args[2] = 1;
+    control.max_iterations = uint32_t(params_.max_pressure_cycles);
     control.tolerance = float(params_.residual);
     control.volume_target = float(state.volume_target);
     control.scale = 1.0f;
@@ -329,7 +368,7 @@ void GpuFluidSolver::setState(const FluidState& state) {
 FluidState GpuFluidSolver::state() {
     FluidState s;
     s.cells = vk::downloadVector<glm::vec4>(context_, state_[current_]);
-    s.pressure = vk::downloadVector<float>(context_, pressure_);
+    s.pressure = levelZeroPressure();
     s.volume_target = volume_target_;
     s.steps = steps_;
     s.time = time_;
@@ -340,7 +379,13 @@ std::pair<double, double> GpuFluidSolver::divergenceBeforeAfter() {
     if (before_projection_ < 0) return {0.0, 0.0};
     // The same kernels on the CPU, over the GPU's buffers.
     return measureDivergence(grid_, vk::downloadVector<glm::vec4>(context_, state_[before_projection_]),
-                             vk::downloadVector<float>(context_, pressure_));
+                             levelZeroPressure());
+}
+
+std::vector<float> GpuFluidSolver::levelZeroPressure() {
+    std::vector<float> pressure(grid_.cellCount());
+    vk::download(context_, pressure_, pressure.data(), pressure.size() * sizeof(float));
+    return pressure;
 }
 
 } // namespace bubble

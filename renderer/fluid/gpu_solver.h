@@ -34,14 +34,19 @@ public:
     size_t gpuBytes() const;
 
 private:
-    enum Pipe { kGhosts, kGhostsScalar, kForces, kAdvect, kDiffuse, kDivergence, kSor, kResidual, kVolume,
-                kFinish, kCount, kSubtract, kDrain, kApplyVolume, kMacCormack, kPipeCount };
+    enum Pipe { kGhosts, kGhostsScalar, kForces, kAdvect, kDiffuse, kDivergence, kResidual, kVolume, kFinish,
+                kSubtract, kDrain, kApplyVolume, kMacCormack, kSmooth, kRestrict, kProlong, kCoarsest, kPipeCount };
 
-    VkDescriptorSet set(int in, int out, int b, int c = -1);
-    void dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const gpu::FluidPush& push, uint32_t groups);
-    void dispatchIndirect(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const gpu::FluidPush& push, VkDeviceSize offset);
+    // State buffers in, out, b and c; flip_pressure swaps the two pressure buffers.
+    VkDescriptorSet set(int in, int out, int b, int c = -1, bool flip_pressure = false);
+    void bind(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const void* push, uint32_t push_size);
+    void dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const gpu::FluidPush& push, glm::uvec3 groups);
+    void dispatchIndirect(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const void* push, uint32_t push_size,
+                          VkDeviceSize offset);
+    std::vector<float> levelZeroPressure();
     void barrier(VkCommandBuffer cmd);
-    uint32_t interiorGroups() const;
+    glm::uvec3 interiorGroups() const; // a pass over the interior cells, 8 x 8 tiles per patch
+    uint32_t partialCount() const;      // the workgroups of such a pass
     int spare(std::initializer_list<int> used) const;
 
     void recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& push);
@@ -64,13 +69,14 @@ private:
     vk::Buffer state_[kStateBuffers];
     int current_ = 0;
     int before_projection_ = -1;
-    vk::Buffer pressure_, rhs_, cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, corner_, edges_,
+    // pressure_, pressure_b_ and rhs_ hold every multigrid level.
+    vk::Buffer pressure_, pressure_b_, rhs_, cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, coef_, edges_,
         ghosts_, sources_, partials_, control_;
     vk::DescriptorSetLayout set_layout_;
     vk::PipelineLayout layout_;
     vk::Pipeline pipelines_[kPipeCount];
     vk::DescriptorPool pool_;
-    std::map<std::tuple<int, int, int, int>, VkDescriptorSet> sets_;
+    std::map<std::tuple<int, int, int, int, bool>, VkDescriptorSet> sets_;
     vk::GpuTimer timer_;
     double last_ms_ = 0;
 };

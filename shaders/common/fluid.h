@@ -9,14 +9,22 @@
 // The includer defines accessors before including the kernel section (BUBBLE_FLUID_KERNELS):
 //   STATE(i), STATE_B(i), STATE_C(i)  vec4 states read   PRESSURE(i) / RHS(i)  floats
 //   CELL_POS(i) (xyz, sqrt g)  CELL_INV(i) (g^11, g^12, g^22, -)  CELL_PU(i), CELL_PV(i)
-//   FACE_U(i), FACE_V(i)  (a = sqrt g g^aa, sqrt g, drain coefficient, -)  CORNER(i) float
+//   FACE_U(i), FACE_V(i)  (a = sqrt g g^aa, sqrt g, drain coefficient, -)
+//   COEF(i) (a11 of the left face, a22 of the bottom face, a12 of the bottom-left corner, 1 / A_ii)
 //   EDGES(p) uvec4: per edge, neighbour + 1 (0: boundary) in bits 0..19, transform in 20..31
+//
+// The pressure's multigrid levels follow the grid in the COEF and pressure arrays, each laid
+// out like the grid with its own N (see FluidGrid::levels).
 #ifndef BUBBLE_COMMON_FLUID_H
 #define BUBBLE_COMMON_FLUID_H
 #include "gpu_types.h"
 
+// Workgroups are 8 x 8 tiles of one patch (x, y, patch: no integer division, which CPU
+// drivers such as lavapipe run lane by lane); 1-D passes number their 64 invocations.
+#define BUBBLE_FLUID_TILE 8
 #define BUBBLE_FLUID_WORKGROUP 64
 #define BUBBLE_FLUID_MAX_SPLATS 2
+#define BUBBLE_FLUID_MAX_LEVELS 12
 
 BUBBLE_GPU_BEGIN
 
@@ -36,6 +44,23 @@ struct FluidPush {
     float coefficient;   // pass-specific: SOR omega, drainage kappa, evaporation nm/s, tolerance
 };
 
+// The multigrid passes' push constants: the level they work on and its finer or coarser
+// neighbour.
+struct MultigridPush {
+    uint n;            // cells per patch side of this level
+    uint patches;
+    uint base;         // its first cell in the concatenated arrays
+    uint ghost_first;  // its ghost entries, 4n + 4 per patch
+    uint other_n;      // the level read besides: the finer (restriction) or coarser (prolongation)
+    uint other_base;
+    uint sweeps;       // Jacobi sweeps of the coarsest level's solve
+    float omega;       // Jacobi weight
+    uint pad0;
+    uint pad1;
+    uint pad2;
+    uint pad3;
+};
+
 // A ghost cell and where its value comes from: `count` sources starting at `first`.
 struct GhostEntry {
     uint ghost;
@@ -51,23 +76,23 @@ struct GhostSource {
     uint transform;
 };
 
-// Indirect dispatch arguments for the pressure iterations, and solver figures, on the GPU.
-// Once the solve converges the arguments drop to zero groups: later sweeps do nothing.
+// Indirect dispatch arguments for the pressure's V-cycles, and solver figures, on the GPU.
+// Once the solve converges the arguments drop to zero groups: later cycles do nothing.
 struct SolverControl {
-    uint sweep_args[3];  // one colour of SOR
-    uint ghost_args[3];  // the pressure ghost fill
-    uint count_args[3];  // the iteration counter (one group)
-    uint iterations;     // pressure iterations done this step
+    uint level_args[3 * BUBBLE_FLUID_MAX_LEVELS]; // a pass over one level's cells and ghosts
+    uint residual_args[3];  // the residual over the finest level
+    uint single_args[3];    // one group: the residual check, the coarsest solve
+    uint level_groups[BUBBLE_FLUID_MAX_LEVELS];
+    uint residual_groups;
+    uint levels;
+    uint iterations;     // V-cycles done this step
     float residual;      // relative residual at the last check
     float rhs_norm2;     // |b|^2
     float volume;        // film volume before the correction
     float scale;         // volume correction factor
     float volume_target; // what the volume must be
-    uint sweep_groups;
-    uint ghost_groups;
     uint max_iterations;
     float tolerance;
-    uint pad;
 };
 
 BUBBLE_GPU_END
@@ -77,6 +102,7 @@ namespace bubble::gpu {
 #endif
 
 BUBBLE_CONST uint kEdgeBoundary = 0u;
+BUBBLE_CONST uint kMultigridSelf = 0xffffffffu; // a multigrid item that is its own source
 
 // Signed permutation m (columns m0, m1) from its packed form: entries + 1 in 2 bits each.
 #ifdef __cplusplus
@@ -113,6 +139,13 @@ vec2 applyTransformInverse(uint code, vec2 v) {
     ivec2 c1 = transformColumn(code, 1u);
     return vec2(float(c0.x) * v.x + float(c0.y) * v.y, float(c1.x) * v.x + float(c1.y) * v.y);
 }
+
+// Rows per patch of a multigrid level pass: n of interior cells, then the patch's 4n + 4
+// ghost entries (the table keeps them in patch order), n to a row.
+#ifdef __cplusplus
+inline
+#endif
+uint multigridRows(uint n) { return n + (4u * n + 4u + n - 1u) / n; }
 
 #ifdef __cplusplus
 } // namespace bubble::gpu

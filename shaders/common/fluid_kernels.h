@@ -1,12 +1,7 @@
 // The kernels of one time step, shared verbatim by the GLSL passes and the C++ reference
 // (see fluid.h for the layout and the accessors the includer defines). Each function does the
-// work of one cell (or one ghost entry) so both sides run the same arithmetic.
-//
-// Operators are in flux form. The Laplace-Beltrami operator comes from the quadratic form
-//   E(f) = 1/2 sum_u-faces a11 (df)^2 + 1/2 sum_v-faces a22 (df)^2 + sum_corners a12 Du Dv
-// (a = sqrt(g) g^ab at faces and corners, Du and Dv the corner's averaged differences), so its
-// matrix A = dE/df is symmetric; L f = -N^2 (A f) / sqrt(g).
-
+// work of one cell (or one ghost entry) so both sides run the same arithmetic. Operators are
+// in flux form (laplacian.h).
 
 int fluidStride(uint n) { return int(n) + 2; }
 int fluidCellsPerPatch(uint n) { return (int(n) + 2) * (int(n) + 2); }
@@ -33,54 +28,16 @@ float ghostScalar(GhostEntry e) {
     return sum / float(e.count);
 }
 
-// ---- the symmetric Laplace-Beltrami stencil -------------------------------------------------
-
-// (A f)_i for the field read by FIELD(i), of type FIELD_T (float or vec4).
-FIELD_T applyLaplacianForm(uint n, int i) {
-    int s = fluidStride(n);
-    FIELD_T f = FIELD(i);
-    FIELD_T fl = FIELD(i - 1), fr = FIELD(i + 1), fb = FIELD(i - s), ft = FIELD(i + s);
-    FIELD_T fbl = FIELD(i - s - 1), fbr = FIELD(i - s + 1), ftl = FIELD(i + s - 1), ftr = FIELD(i + s + 1);
-    FIELD_T result = FACE_U(i).x * (f - fl) + FACE_U(i + 1).x * (f - fr) + FACE_V(i).x * (f - fb) +
-                     FACE_V(i + s).x * (f - ft);
-    // Corners: bottom-left (this cell is up-right of it), bottom-right, top-left, top-right.
-    // Du, Dv at each: differences averaged over the corner's four cells;
-    // d(Du Dv)/df_i = Dv dDu/df_i + Du dDv/df_i with dDu/df_i, dDv/df_i = +-1/2 by side.
-    FIELD_T du_bl = 0.5f * ((f - fl) + (fb - fbl)), dv_bl = 0.5f * ((f - fb) + (fl - fbl));
-    FIELD_T du_br = 0.5f * ((fr - f) + (fbr - fb)), dv_br = 0.5f * ((fr - fbr) + (f - fb));
-    FIELD_T du_tl = 0.5f * ((ft - ftl) + (f - fl)), dv_tl = 0.5f * ((ftl - fl) + (ft - f));
-    FIELD_T du_tr = 0.5f * ((ftr - ft) + (fr - f)), dv_tr = 0.5f * ((ftr - fr) + (ft - f));
-    result += CORNER(i) * 0.5f * (dv_bl + du_bl) + CORNER(i + 1) * 0.5f * (du_br - dv_br) +
-              CORNER(i + s) * 0.5f * (dv_tl - du_tl) - CORNER(i + s + 1) * 0.5f * (dv_tr + du_tr);
-    return result;
-}
-
-// A_ii of the same form.
-float laplacianDiagonal(uint n, int i) {
-    int s = fluidStride(n);
-    return FACE_U(i).x + FACE_U(i + 1).x + FACE_V(i).x + FACE_V(i + s).x +
-           0.5f * (CORNER(i) - CORNER(i + 1) - CORNER(i + s) + CORNER(i + s + 1));
-}
+#include "common/laplacian.h"
 
 // One Jacobi sweep of implicit diffusion (I + c A) x = b, c = kappa dt N^2 / sqrt(g), with b
 // from FIELD_B and x from FIELD.
 FIELD_T diffuseJacobi(uint n, FIELD_T kappa_dt, int i) {
     FIELD_T c = kappa_dt * (float(n) * float(n) / CELL_POS(i).w);
-    float d = laplacianDiagonal(n, i);
+    float d = 1.0f / COEF(i).w;
     return (FIELD_B(i) + c * (d * FIELD(i) - applyLaplacianForm(n, i))) / (1.0f + c * d);
 }
 
-#ifndef BUBBLE_FIELD_VEC4
-// Successive over-relaxation of A p = b at cell (x, y). Cells of one colour are never
-// neighbours inside a patch, but across a patch edge (frames rotate) they can be: there the two
-// update together, like Jacobi, and over-relaxing would diverge, so the patch's rim relaxes
-// with omega = 1.
-float pressureSor(uint n, float omega, int x, int y, int i) {
-    bool rim = x == 0 || y == 0 || x == int(n) - 1 || y == int(n) - 1;
-    float w = rim ? 1.0f : omega;
-    return PRESSURE(i) + w * (RHS(i) - applyLaplacianForm(n, i)) / laplacianDiagonal(n, i);
-}
-#endif
 
 // ---- forces -------------------------------------------------------------------------------
 
@@ -189,14 +146,14 @@ float pressureFluxU(uint n, int i) {
     int s = fluidStride(n);
     float dv_bottom = 0.5f * ((PRESSURE(i - 1) - PRESSURE(i - s - 1)) + (PRESSURE(i) - PRESSURE(i - s)));
     float dv_top = 0.5f * ((PRESSURE(i + s - 1) - PRESSURE(i - 1)) + (PRESSURE(i + s) - PRESSURE(i)));
-    return FACE_U(i).x * (PRESSURE(i) - PRESSURE(i - 1)) + 0.5f * (CORNER(i) * dv_bottom + CORNER(i + s) * dv_top);
+    return COEF(i).x * (PRESSURE(i) - PRESSURE(i - 1)) + 0.5f * (COEF(i).z * dv_bottom + COEF(i + s).z * dv_top);
 }
 
 float pressureFluxV(uint n, int i) {
     int s = fluidStride(n);
     float du_left = 0.5f * ((PRESSURE(i - s) - PRESSURE(i - s - 1)) + (PRESSURE(i) - PRESSURE(i - 1)));
     float du_right = 0.5f * ((PRESSURE(i - s + 1) - PRESSURE(i - s)) + (PRESSURE(i + 1) - PRESSURE(i)));
-    return FACE_V(i).x * (PRESSURE(i) - PRESSURE(i - s)) + 0.5f * (CORNER(i) * du_left + CORNER(i + 1) * du_right);
+    return COEF(i).y * (PRESSURE(i) - PRESSURE(i - s)) + 0.5f * (COEF(i).z * du_left + COEF(i + 1).z * du_right);
 }
 
 // Velocity after the projection: each face flux loses N times the pressure flux, and the cell

@@ -3,6 +3,6 @@
 // Stirring splats and the thickness-dependent gravity force, in place.
 #include "bindings.h"
 void main() {
-    int i = interiorIndex(gl_GlobalInvocationID.x);
+    int i = interiorIndex();
     if (i >= 0) state_in[i] = addForces(pc, i);
 }

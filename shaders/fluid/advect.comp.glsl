@@ -3,8 +3,8 @@
 // Semi-Lagrangian advection of velocity, thickness and dye, across patch edges.
 #include "bindings.h"
 void main() {
-    int i = interiorIndex(gl_GlobalInvocationID.x);
+    int i = interiorIndex();
     if (i < 0) return;
-    ivec3 c = interiorCoords(gl_GlobalInvocationID.x);
+    ivec3 c = interiorCoords();
     state_out[i] = advect(pc.n, pc.dt, c.x, c.y, c.z);
 }

@@ -3,7 +3,7 @@
 // Thickness times the volume correction, then evaporation (coefficient, nm/s), never negative.
 #include "bindings.h"
 void main() {
-    int i = interiorIndex(gl_GlobalInvocationID.x);
+    int i = interiorIndex();
     if (i < 0) return;
     vec4 s = state_in[i];
     s.z = max(s.z * control.scale - pc.coefficient * pc.dt, 0.0);

@@ -1,8 +1,9 @@
 // Buffers of every fluid pass (one descriptor set layout for all of them) and the accessors
-// common/fluid_kernels.h reads through.
+// common/fluid_kernels.h reads through. The multigrid passes define BUBBLE_MULTIGRID first:
+// their push constants differ, and they get common/multigrid_kernels.h.
 #include "common/fluid.h"
 
-layout(local_size_x = BUBBLE_FLUID_WORKGROUP) in;
+layout(local_size_x = BUBBLE_FLUID_TILE, local_size_y = BUBBLE_FLUID_TILE) in;
 
 layout(set = 0, binding = 0) buffer StateIn { vec4 state_in[]; };
 layout(set = 0, binding = 1) writeonly buffer StateOut { vec4 state_out[]; };
@@ -14,7 +15,7 @@ layout(set = 0, binding = 6) readonly buffer CellPu { vec4 cell_pu[]; };
 layout(set = 0, binding = 7) readonly buffer CellPv { vec4 cell_pv[]; };
 layout(set = 0, binding = 8) readonly buffer FaceU { vec4 face_u[]; };
 layout(set = 0, binding = 9) readonly buffer FaceV { vec4 face_v[]; };
-layout(set = 0, binding = 10) readonly buffer Corner { float corner[]; };
+layout(set = 0, binding = 10) readonly buffer Coef { vec4 coef[]; };
 layout(set = 0, binding = 11) readonly buffer Edges { uvec4 edges[]; };
 layout(set = 0, binding = 12) readonly buffer Ghosts { GhostEntry ghosts[]; };
 layout(set = 0, binding = 13) readonly buffer Sources { GhostSource sources[]; };
@@ -22,8 +23,18 @@ layout(set = 0, binding = 14) buffer Partials { float partials[]; };
 layout(set = 0, binding = 15) buffer Control { SolverControl control; };
 layout(set = 0, binding = 16) readonly buffer StateB { vec4 state_b[]; };
 layout(set = 0, binding = 17) readonly buffer StateC { vec4 state_c[]; };
+layout(set = 0, binding = 18) buffer PressureOut { float pressure_out[]; };
 
+#ifdef BUBBLE_MULTIGRID
+layout(push_constant) uniform Push { MultigridPush mg; };
+// The coarsest solve alternates between the two pressure buffers.
+bool mg_flip = false;
+#define FIELD(i) (mg_flip ? pressure_out[i] : pressure[i])
+#define FIELD_B(i) rhs[i]
+#define FIELD_T float
+#else
 layout(push_constant) uniform Push { FluidPush pc; };
+#endif
 
 #define STATE(i) state_in[i]
 #define STATE_B(i) state_b[i]
@@ -36,8 +47,9 @@ layout(push_constant) uniform Push { FluidPush pc; };
 #define CELL_PV(i) cell_pv[i]
 #define FACE_U(i) face_u[i]
 #define FACE_V(i) face_v[i]
-#define CORNER(i) corner[i]
+#define COEF(i) coef[i]
 #define EDGES(p) edges[p]
+#define GHOST_ENTRY(k) ghosts[k]
 #define GHOST_SOURCE(k) sources[k]
 #ifndef FIELD
 #define FIELD(i) pressure[i]
@@ -46,29 +58,36 @@ layout(push_constant) uniform Push { FluidPush pc; };
 #endif
 #include "common/fluid_kernels.h"
 
-// Interior cell number k of a dispatch over all interior cells: its index, or -1 past the end.
-int interiorIndex(uint k) {
-    uint per_patch = pc.n * pc.n;
-    if (k >= per_patch * pc.patches) return -1;
-    uint pid = k / per_patch, r = k % per_patch;
-    return fluidIndex(pc.n, int(pid), int(r % pc.n), int(r / pc.n));
+// A 1-D dispatch (ghost entries): this invocation's number.
+uint flatInvocation() { return gl_WorkGroupID.x * BUBBLE_FLUID_WORKGROUP + gl_LocalInvocationIndex; }
+
+#ifdef BUBBLE_MULTIGRID
+#include "common/multigrid_kernels.h"
+#else
+
+// A dispatch over the interior cells has invocation (x, y, patch): this one's cell as
+// (patch, x, y), and its index (-1 past the patch's edge).
+ivec3 interiorCoords() {
+    return ivec3(int(gl_GlobalInvocationID.z), int(gl_GlobalInvocationID.x), int(gl_GlobalInvocationID.y));
 }
 
-// Interior cell number k as (patch, x, y).
-ivec3 interiorCoords(uint k) {
-    uint per_patch = pc.n * pc.n, r = k % per_patch;
-    return ivec3(int(k / per_patch), int(r % pc.n), int(r / pc.n));
+int interiorIndex() {
+    if (gl_GlobalInvocationID.x >= pc.n || gl_GlobalInvocationID.y >= pc.n) return -1;
+    ivec3 c = interiorCoords();
+    return fluidIndex(pc.n, c.x, c.y, c.z);
 }
+#endif
 
 // Sum of `value` over the workgroup into partials[group] (tree in shared memory).
 shared float bubble_reduce[BUBBLE_FLUID_WORKGROUP];
 void reduceToPartials(float value) {
-    uint t = gl_LocalInvocationID.x;
+    uint t = gl_LocalInvocationIndex;
     bubble_reduce[t] = value;
     barrier();
     for (uint stride = BUBBLE_FLUID_WORKGROUP / 2u; stride > 0u; stride >>= 1u) {
         if (t < stride) bubble_reduce[t] += bubble_reduce[t + stride];
         barrier();
     }
-    if (t == 0u) partials[gl_WorkGroupID.x] = bubble_reduce[0];
+    if (t == 0u) partials[gl_WorkGroupID.x + gl_NumWorkGroups.x * (gl_WorkGroupID.y + gl_NumWorkGroups.y * gl_WorkGroupID.z)] =
+        bubble_reduce[0];
 }

@@ -7,6 +7,6 @@
 #define BUBBLE_FIELD_VEC4
 #include "bindings.h"
 void main() {
-    int i = interiorIndex(gl_GlobalInvocationID.x);
+    int i = interiorIndex();
     if (i >= 0) state_out[i] = diffuseJacobi(pc.n, pc.kappa_dt, i);
 }

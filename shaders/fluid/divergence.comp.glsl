@@ -3,7 +3,7 @@
 // The Poisson right-hand side b = -(net face flux) / N, and |b|^2 per workgroup.
 #include "bindings.h"
 void main() {
-    int i = interiorIndex(gl_GlobalInvocationID.x);
+    int i = interiorIndex();
     float b = 0.0;
     if (i >= 0) {
         b = -netFlux(pc.n, i) / float(pc.n);

@@ -3,7 +3,7 @@
 // Every ghost cell from its sources (transformed vector components), in place.
 #include "bindings.h"
 void main() {
-    uint k = gl_GlobalInvocationID.x;
+    uint k = flatInvocation();
     if (k >= pc.mode) return; // mode: number of ghost entries
     GhostEntry e = ghosts[k];
     state_in[e.ghost] = ghostValue(e);

@@ -3,7 +3,7 @@
 // Every ghost cell of the pressure from its sources (a scalar: no transform), in place.
 #include "bindings.h"
 void main() {
-    uint k = gl_GlobalInvocationID.x;
+    uint k = flatInvocation();
     if (k >= pc.mode) return;
     GhostEntry e = ghosts[k];
     pressure[e.ghost] = ghostScalar(e);

@@ -1,11 +1,18 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // One workgroup sums the partials and acts on the total (mode): 0 stores |b|^2 and arms the
-// pressure sweeps; 1 checks the residual and stops the sweeps once it is below tolerance;
+// pressure's V-cycles; 1 checks the residual and stops the cycles once it is below tolerance;
 // 2 sets the volume correction factor; 3 sets the volume target (after evaporation).
 #include "bindings.h"
+
+void armPressureCycles(bool done) {
+    for (uint l = 0u; l < control.levels; ++l) control.level_args[3u * l] = done ? 0u : control.level_groups[l];
+    control.residual_args[0] = done ? 0u : control.residual_groups;
+    control.single_args[0] = done ? 0u : 1u;
+}
+
 void main() {
-    uint t = gl_LocalInvocationID.x;
+    uint t = gl_LocalInvocationIndex;
     float sum = 0.0;
     for (uint k = t; k < pc.patches; k += BUBBLE_FLUID_WORKGROUP) sum += partials[k]; // patches: partial count
     bubble_reduce[t] = sum;
@@ -27,9 +34,7 @@ void main() {
             control.residual = control.rhs_norm2 > 0.0 ? sqrt(total / control.rhs_norm2) : 0.0;
             done = control.residual <= control.tolerance || control.iterations >= control.max_iterations;
         }
-        control.sweep_args[0] = done ? 0u : control.sweep_groups;
-        control.ghost_args[0] = done ? 0u : control.ghost_groups;
-        control.count_args[0] = done ? 0u : 1u;
+        armPressureCycles(done);
     } else if (pc.mode == 2u) {
         control.volume = total;
         control.scale = total > 0.0 ? control.volume_target / total : 1.0;

@@ -3,6 +3,6 @@
 // MacCormack correction: original (binding 0), forward step (16), forward-then-back (17).
 #include "bindings.h"
 void main() {
-    int i = interiorIndex(gl_GlobalInvocationID.x);
+    int i = interiorIndex();
     if (i >= 0) state_out[i] = maccormackCorrect(pc.n, i);
 }

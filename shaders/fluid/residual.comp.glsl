@@ -3,7 +3,7 @@
 // |b - A p|^2 per workgroup.
 #include "bindings.h"
 void main() {
-    int i = interiorIndex(gl_GlobalInvocationID.x);
+    int i = interiorIndex();
     float r = 0.0;
     if (i >= 0) r = RHS(i) - applyLaplacianForm(pc.n, i);
     reduceToPartials(r * r);

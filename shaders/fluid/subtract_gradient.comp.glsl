@@ -3,8 +3,8 @@
 // Face fluxes minus the pressure flux, averaged back to the cells.
 #include "bindings.h"
 void main() {
-    int i = interiorIndex(gl_GlobalInvocationID.x);
+    int i = interiorIndex();
     if (i < 0) return;
-    ivec3 c = interiorCoords(gl_GlobalInvocationID.x);
+    ivec3 c = interiorCoords();
     state_out[i] = subtractGradient(pc.n, c.x, c.y, c.z);
 }

@@ -67,8 +67,8 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
         const StepReport rg = gpu.step(in);
         const Difference d = compare(s.grid, cpu.state(), gpu.state());
         std::printf("step %d: velocity %.2g thickness %.2g dye %.2g (iterations cpu %d gpu %d)\n", step, d.velocity,
-                    d.thickness, d.dye, rc.pressure_iterations, rg.pressure_iterations);
-        EXPECT_EQ(rc.pressure_iterations, rg.pressure_iterations);
+                    d.thickness, d.dye, rc.pressure_cycles, rg.pressure_cycles);
+        EXPECT_EQ(rc.pressure_cycles, rg.pressure_cycles);
         EXPECT_LT(d.velocity, 1e-5);
         EXPECT_LT(d.thickness, 1e-5);
     }
@@ -127,16 +127,19 @@ TEST_F(GpuTest, MacCormackAdvectionMatchesCpu) {
     EXPECT_LT(d.dye, 1e-5);
 }
 
-TEST_F(GpuTest, FluidOnTheTorusAndTheOpenFilmMatchesCpu) {
-    for (const char* name : {"torus.gltf", "ring_film.gltf"}) {
-        const Scene s = load(name, 16);
+// Other topologies and multigrid depths: a torus, an open film with walls, 54 patches with
+// valence-3 and -5 vertices, and a size that coarsens to 3 x 3 (not to 1).
+TEST_F(GpuTest, FluidOnOtherSurfacesMatchesCpu) {
+    for (const auto [name, n] : {std::pair{"torus.gltf", 16u}, {"ring_film.gltf", 16u}, {"bubble.gltf", 16u}, {"cube.gltf", 24u}}) {
+        const Scene s = load(name, n);
         FluidParams params;
-        params.resolution = 16;
+        params.resolution = n;
         CpuFluidSolver cpu(s.grid, params);
         GpuFluidSolver gpu(context(), s.grid, params);
         for (int step = 0; step < 5; ++step) {
-            cpu.step(stir());
-            gpu.step(stir());
+            const StepReport rc = cpu.step(stir());
+            const StepReport rg = gpu.step(stir());
+            EXPECT_EQ(rc.pressure_cycles, rg.pressure_cycles) << name;
         }
         const Difference d = compare(s.grid, cpu.state(), gpu.state());
         EXPECT_LT(d.velocity, 1e-5) << name;

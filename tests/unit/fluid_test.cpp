@@ -57,7 +57,7 @@ TEST(Fluid, ZeroVelocityLeavesEveryFieldUnchanged) {
     const FluidState before = solver.state();
     for (int i = 0; i < 10; ++i) {
         const StepReport r = solver.step({});
-        EXPECT_EQ(r.pressure_iterations, 0);
+        EXPECT_EQ(r.pressure_cycles, 0);
     }
     const FluidState after = solver.state();
     forInterior(s->grid, [&](uint32_t i) {
@@ -122,7 +122,7 @@ TEST(Fluid, ProjectionMeetsItsResidual) {
     const auto s = load("cube.gltf", 32);
     FluidParams p = still(32);
     p.residual = 1e-4;
-    p.max_pressure_iterations = 2000;
+    p.max_pressure_cycles = 100;
     CpuFluidSolver solver(s->grid, p);
     solver.runPass(FluidPass::Forces, stirAt({0.8f, 0.3f, 0.2f}, {0, 30, -20}));
     solver.runPass(FluidPass::Project, {});
@@ -131,6 +131,34 @@ TEST(Fluid, ProjectionMeetsItsResidual) {
     // The projected fluxes' divergence is -N^2 r / sqrt(g): the residual, cell by cell.
     EXPECT_LT(after / before, 20 * p.residual) << before << " -> " << after;
 }
+
+// The multigrid V-cycle cuts the residual by a steady factor on every kind of surface: a
+// closed one of few patches, one of many patches with valence-3 and -5 vertices (where SOR
+// used to stall at 3%), a torus (its long thin patches are anisotropic, which point smoothers
+// handle worst) and an open film with walls. From a zero guess, about 0.3 per cycle.
+class MultigridConvergence : public ::testing::TestWithParam<std::tuple<const char*, uint32_t, int>> {};
+
+TEST_P(MultigridConvergence, EachCycleCutsTheResidualSteadily) {
+    const auto [name, n, max_cycles] = GetParam();
+    const auto s = load(name, n);
+    EXPECT_EQ(s->grid.levels.back().n % 2, 1u); // coarsened as far as the size allows
+    FluidParams p = still(n);
+    p.residual = 1e-3;
+    p.max_pressure_cycles = 20;
+    CpuFluidSolver solver(s->grid, p);
+    glm::vec3 centre(0);
+    for (uint32_t k = 0; k < s->grid.interiorCount(); k += 97) centre = glm::vec3(s->grid.cell_pos[s->grid.index(0, 0, 0) + k]);
+    StepInput stir = stirAt(centre, {0, 30, -20});
+    const StepReport r = solver.step(stir);
+    std::printf("%s at %u: %d cycles to %.2e\n", name, n, r.pressure_cycles, r.residual);
+    EXPECT_LE(r.residual, p.residual);
+    EXPECT_LE(r.pressure_cycles, max_cycles);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, MultigridConvergence,
+                         ::testing::Values(std::make_tuple("cube.gltf", 64u, 6), std::make_tuple("bubble.gltf", 32u, 6),
+                                           std::make_tuple("torus.gltf", 32u, 10),
+                                           std::make_tuple("ring_film.gltf", 48u, 5)));
 
 // A velocity field of the surface's rotation about the y axis, in each patch's frame.
 void setRotation(const FluidGrid& g, FluidState& st) {

@@ -1,0 +1,78 @@
+// The pressure's multigrid V-cycle, shared by the GLSL passes and the C++ reference; included
+// after fluid_kernels.h, with FIELD(i) the pressure iterate the pass reads and GHOST_ENTRY(k)
+// the ghost table.
+//
+// Damped Jacobi smooths (every cell reads only the last iterate, so the result does not
+// depend on the order cells run in); the residual goes to the next coarser level as the sum
+// over each 2 x 2 block (A and b are integrals over cells), and corrections come back
+// bilinearly. A pass covers its level's interior cells and then its ghost entries: a ghost
+// computes again what its sources get and takes their mean, so ghosts are current after
+// every pass without a fill pass of their own.
+
+// What one invocation of a level pass writes: `target`, from `count` source cells (the
+// target itself when `first` is kMultigridSelf, fluid.h).
+struct MultigridItem {
+    int target;
+    uint first;
+    uint count;
+};
+
+// A level pass runs (x, y, patch) over n columns and multigridRows(n) rows per patch (fluid.h).
+MultigridItem multigridItem(MultigridPush m, uint x, uint y, uint p) {
+    MultigridItem item;
+    item.target = -1;
+    item.first = kMultigridSelf;
+    item.count = 0u;
+    if (x >= m.n || p >= m.patches) return item;
+    if (y < m.n) {
+        item.target = int(m.base) + fluidIndex(m.n, int(p), int(x), int(y));
+        item.count = 1u;
+    } else {
+        uint k = (y - m.n) * m.n + x, ring = 4u * m.n + 4u;
+        if (k < ring) {
+            GhostEntry e = GHOST_ENTRY(m.ghost_first + p * ring + k);
+            item.target = int(e.ghost);
+            item.first = e.first;
+            item.count = e.count;
+        }
+    }
+    return item;
+}
+
+int multigridSource(MultigridItem item, uint s) {
+    return item.first == kMultigridSelf ? item.target : int(GHOST_SOURCE(item.first + s).cell);
+}
+
+// (patch, x, y) of the interior cell at index i of a level.
+ivec3 multigridCoords(uint n, uint base, int i) {
+    int local = i - int(base);
+    int per_patch = fluidCellsPerPatch(n), s = fluidStride(n);
+    int r = local % per_patch;
+    return ivec3(local / per_patch, r % s - 1, r / s - 1);
+}
+
+float multigridResidual(uint n, int i) { return RHS(i) - applyLaplacianForm(n, i); }
+
+// One damped Jacobi update of cell i (a cell without neighbours, 1 / A_ii = 0, keeps its value).
+float multigridSmooth(uint n, float omega, int i) {
+    return FIELD(i) + omega * multigridResidual(n, i) * COEF(i).w;
+}
+
+// The residual of the finer level (other_n, other_base) summed over coarse cell c's four cells.
+float restrictedResidual(MultigridPush m, int c) {
+    ivec3 q = multigridCoords(m.n, m.base, c);
+    int j = int(m.other_base) + fluidIndex(m.other_n, q.x, 2 * q.y, 2 * q.z);
+    int s = fluidStride(m.other_n);
+    return multigridResidual(m.other_n, j) + multigridResidual(m.other_n, j + 1) + multigridResidual(m.other_n, j + s) +
+           multigridResidual(m.other_n, j + s + 1);
+}
+
+// The coarser level's correction (other_n, other_base) at fine cell j: bilinear between the
+// centres of the coarse cell holding j and its three nearest neighbours (ghosts at the rim).
+float prolongedCorrection(MultigridPush m, int j) {
+    ivec3 q = multigridCoords(m.n, m.base, j);
+    int dx = (q.y & 1) == 1 ? 1 : -1, dy = (q.z & 1) == 1 ? 1 : -1;
+    int c = int(m.other_base) + fluidIndex(m.other_n, q.x, q.y / 2, q.z / 2);
+    int s = fluidStride(m.other_n);
+    return 0.5625f * FIELD(c) + 0.1875f * (FIELD(c + dx) + FIELD(c + dy * s)) + 0.0625f * FIELD(c + dx + dy * s);
+}
