@@ -165,6 +165,8 @@ int runSimulate(const Arguments& arguments) {
         {"divergence_before_projection", div_before},
         {"divergence_after_projection", div_after},
         {"pressure_cycles_mean", steps > 0 ? iterations / double(steps) : 0.0},
+        {"multigrid_levels", grid.levels.size()},
+        {"diffusion_sweeps", diffusionSweeps(grid, params)},
         {"nonfinite", nonfinite},
         {"ms_per_step_median", median(step_ms)},
         {"gpu_memory_bytes", gpu ? gpu->gpuBytes() : size_t(0)},

@@ -79,9 +79,21 @@ struct CpuFluidSolver::Kernels {
     }
 };
 
+// Jacobi on (I + c A) x = b from x = b contracts the error by rho = max c A_ii / (1 + c A_ii)
+// per sweep (the off-diagonal row sum is A_ii); the first guess is off by the diffusion's own
+// change: the sweeps that bring rho^k below 1e-3 leave 0.1% of that change.
+int diffusionSweeps(const FluidGrid& grid, const FluidParams& params) {
+    const double kappa = std::max(params.viscosity, params.thickness_diffusion) * params.dt;
+    if (kappa <= 0 || params.max_diffusion_sweeps <= 0) return 0;
+    const double rho = kappa * grid.diffusion_stiffness / (1.0 + kappa * grid.diffusion_stiffness);
+    const int sweeps = int(std::ceil(std::log(1e-3) / std::log(rho)));
+    return std::clamp(sweeps, 1, params.max_diffusion_sweeps);
+}
+
 PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& params, const FluidState& state,
                                   const StepInput& input) {
     PassCoefficients c;
+    c.diffusion_sweeps = diffusionSweeps(grid, params);
     FluidPush& p = c.push;
     p.gravity = vec4(glm::vec3(grid.gravity_direction), float(params.gravity));
     p.n = grid.n;
@@ -209,7 +221,6 @@ template <typename F> void forEachInterior(const FluidGrid& g, F&& f) {
 }
 
 void CpuFluidSolver::forces(const FluidPush& push) {
-    fillGhosts(state_.cells);
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
     forEachInterior(grid_, [&](int, int, int, int i) { state_.cells[size_t(i)] = k_->scalar.addForces(push, i); });
 }
@@ -231,13 +242,13 @@ void CpuFluidSolver::advect(const FluidPush& push) {
     std::swap(state_.cells, scratch_a_);
 }
 
-void CpuFluidSolver::diffuse(const FluidPush& push) {
-    if (params_.diffusion_iterations <= 0 || (push.kappa_dt == vec4(0.0f))) return;
+void CpuFluidSolver::diffuse(const FluidPush& push, int sweeps) {
+    if (sweeps <= 0 || (push.kappa_dt == vec4(0.0f))) return;
     fillGhosts(state_.cells);
     scratch_b_ = state_.cells; // b
     std::vector<vec4>* x = &state_.cells;
     std::vector<vec4>* y = &scratch_a_;
-    for (int it = 0; it < params_.diffusion_iterations; ++it) {
+    for (int it = 0; it < sweeps; ++it) {
         if (it > 0) fillGhosts(*x);
         k_->bind(grid_, x->data(), scratch_b_.data(), nullptr, nullptr);
         forEachInterior(grid_, [&](int, int, int, int i) { (*y)[size_t(i)] = k_->vector.diffuseJacobi(grid_.n, push.kappa_dt, i); });
@@ -314,7 +325,7 @@ void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
     case FluidPass::Ghosts: fillGhosts(state_.cells); break;
     case FluidPass::Forces: forces(c.push); break;
     case FluidPass::Advect: advect(c.push); break;
-    case FluidPass::Diffuse: diffuse(c.push); break;
+    case FluidPass::Diffuse: diffuse(c.push, c.diffusion_sweeps); break;
     case FluidPass::Project: project(); break;
     case FluidPass::Drain: drain(c.push, c.drain_kappa); break;
     case FluidPass::Volume: correctVolume(c.push); break;
@@ -326,7 +337,7 @@ StepReport CpuFluidSolver::step(const StepInput& input) {
     const PassCoefficients c = passCoefficients(grid_, params_, state_, input);
     forces(c.push);
     advect(c.push);
-    diffuse(c.push);
+    diffuse(c.push, c.diffusion_sweeps);
     project();
     drain(c.push, c.drain_kappa);
     correctVolume(c.push);

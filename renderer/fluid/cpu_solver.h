@@ -36,7 +36,7 @@ private:
     void vCycle();
     void forces(const gpu::FluidPush& push);
     void advect(const gpu::FluidPush& push);
-    void diffuse(const gpu::FluidPush& push);
+    void diffuse(const gpu::FluidPush& push, int sweeps);
     void project();
     void drain(const gpu::FluidPush& push, float kappa);
     void correctVolume(const gpu::FluidPush& push);

@@ -44,6 +44,7 @@ struct FluidGrid {
     std::vector<gpu::GhostEntry> ghosts;
     std::vector<gpu::GhostSource> sources;
     uint32_t coarse_sweeps = 0; // Jacobi sweeps that solve the coarsest level
+    double diffusion_stiffness = 0; // max of N^2 A_ii / sqrt g: implicit diffusion's c A_ii per kappa dt
 
     uint32_t stride() const { return n + 2; }
     uint32_t cellsPerPatch() const { return stride() * stride(); }

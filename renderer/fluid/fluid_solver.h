@@ -45,9 +45,13 @@ public:
 struct PassCoefficients {
     gpu::FluidPush push{};
     float drain_kappa = 0;
+    int diffusion_sweeps = 0; // enough for the error bound of diffusionSweeps
 };
 PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& params, const FluidState& state,
                                   const StepInput& input);
+
+// Jacobi sweeps of the implicit diffusion on this grid with these parameters.
+int diffusionSweeps(const FluidGrid& grid, const FluidParams& params);
 
 // The push constants of a multigrid pass on `level`, reading `other` besides (-1: none).
 gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, int other);

@@ -58,7 +58,7 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
     edges_ = storage(context, grid.edges);
     ghosts_ = storage(context, grid.ghosts);
     sources_ = storage(context, grid.sources);
-    partials_ = vk::Buffer(context, partialCount() * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    partials_ = vk::Buffer(context, 2 * partialCount() * sizeof(float), usage, vk::MemoryUse::GpuOnly); // two sums
     control_ = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                           vk::MemoryUse::GpuOnly);
 
@@ -167,7 +167,6 @@ void GpuFluidSolver::recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::Fl
 }
 
 void GpuFluidSolver::recordForces(VkCommandBuffer cmd, const gpu::FluidPush& push) {
-    recordGhosts(cmd, current_, push);
     dispatch(cmd, kForces, set(current_, current_, current_), push, interiorGroups());
 }
 
@@ -189,13 +188,13 @@ void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& pus
     current_ = out;
 }
 
-void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push) {
-    if (params_.diffusion_iterations <= 0 || push.kappa_dt == glm::vec4(0.0f)) return;
+void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push, int sweeps) {
+    if (sweeps <= 0 || push.kappa_dt == glm::vec4(0.0f)) return;
     recordGhosts(cmd, current_, push);
     const int b = current_;
     const int t1 = spare({b}), t2 = spare({b, t1});
     int x = b, y = t1;
-    for (int it = 0; it < params_.diffusion_iterations; ++it) {
+    for (int it = 0; it < sweeps; ++it) {
         if (it > 0) recordGhosts(cmd, x, push);
         dispatch(cmd, kDiffuse, set(x, y, b), push, interiorGroups());
         x = y;
@@ -208,16 +207,16 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& ba
     recordGhosts(cmd, current_, base);
     const VkDescriptorSet s = set(current_, current_, current_);
     const VkDescriptorSet flipped = set(current_, current_, current_, -1, true);
+    // The previous step's pressure is the first guess; its ghosts filled once, then every
+    // multigrid pass keeps them current. The divergence pass measures its residual too.
+    gpu::FluidPush ghosts = base;
+    ghosts.mode = uint32_t(grid_.ghostCount());
+    dispatch(cmd, kGhostsScalar, s, ghosts, glm::uvec3(groupsFor(grid_.ghostCount()), 1, 1));
     dispatch(cmd, kDivergence, s, base, interiorGroups());
     gpu::FluidPush finish = base;
     finish.patches = partialCount(); // the finishing pass counts partials
     finish.mode = 0;
     dispatch(cmd, kFinish, s, finish, glm::uvec3(1));
-    // The previous step's pressure is the first guess; its ghosts filled once, then every
-    // multigrid pass keeps them current.
-    gpu::FluidPush ghosts = base;
-    ghosts.mode = uint32_t(grid_.ghostCount());
-    dispatch(cmd, kGhostsScalar, s, ghosts, glm::uvec3(groupsFor(grid_.ghostCount()), 1, 1));
     finish.mode = 1;
     auto checkResidual = [&] {
         dispatchIndirect(cmd, kResidual, s, &base, sizeof base, offsetof(gpu::SolverControl, residual_args));
@@ -230,7 +229,6 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& ba
     // A V-cycle (cpu_solver.cpp's vCycle, pass for pass): pressure_ holds each level's
     // iterate between stages, pressure_b_ what a pass writes before the next reads it back.
     const int levels = int(grid_.levels.size());
-    checkResidual();
     for (int cycle = 0; cycle < params_.max_pressure_cycles; ++cycle) {
         levelPass(kSmooth, s, 0, -1);
         levelPass(kSmooth, flipped, 0, -1);
@@ -254,19 +252,20 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& ba
     current_ = out;
 }
 
-void GpuFluidSolver::recordDrain(VkCommandBuffer cmd, const gpu::FluidPush& base, float kappa) {
-    if (kappa <= 0) return;
+bool GpuFluidSolver::recordDrain(VkCommandBuffer cmd, const gpu::FluidPush& base, float kappa) {
+    if (kappa <= 0) return false;
     recordGhosts(cmd, current_, base);
     gpu::FluidPush push = base;
     push.coefficient = kappa;
     const int out = spare({current_, before_projection_});
     dispatch(cmd, kDrain, set(current_, out, out), push, interiorGroups());
     current_ = out;
+    return true;
 }
 
-void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& base) {
+void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& base, bool volume_summed) {
     const VkDescriptorSet s = set(current_, current_, current_);
-    dispatch(cmd, kVolume, s, base, interiorGroups());
+    if (!volume_summed) dispatch(cmd, kVolume, s, base, interiorGroups());
     gpu::FluidPush finish = base;
     finish.patches = partialCount();
     finish.mode = 2;
@@ -281,23 +280,20 @@ void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& bas
     }
 }
 
-gpu::FluidPush GpuFluidSolver::pushFor(const StepInput& input, float* drain_kappa) {
+PassCoefficients GpuFluidSolver::coefficientsFor(const StepInput& input) const {
     FluidState host;
     host.volume_target = volume_target_;
-    const PassCoefficients c = passCoefficients(grid_, params_, host, input);
-    if (drain_kappa) *drain_kappa = c.drain_kappa;
-    return c.push;
+    return passCoefficients(grid_, params_, host, input);
 }
 
 void GpuFluidSolver::recordStep(VkCommandBuffer cmd, const StepInput& input) {
-    float kappa = 0;
-    const gpu::FluidPush push = pushFor(input, &kappa);
+    const PassCoefficients c = coefficientsFor(input);
+    const gpu::FluidPush& push = c.push;
     recordForces(cmd, push);
     recordAdvect(cmd, push);
-    recordDiffuse(cmd, push);
+    recordDiffuse(cmd, push, c.diffusion_sweeps);
     recordProject(cmd, push);
-    recordDrain(cmd, push, kappa);
-    recordVolume(cmd, push);
+    recordVolume(cmd, push, recordDrain(cmd, push, c.drain_kappa));
     recordGhosts(cmd, current_, push);
     steps_ += 1;
     time_ += params_.dt;
@@ -319,17 +315,17 @@ StepReport GpuFluidSolver::step(const StepInput& input) {
 }
 
 void GpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
-    float kappa = 0;
-    const gpu::FluidPush push = pushFor(input, &kappa);
+    const PassCoefficients c = coefficientsFor(input);
+    const gpu::FluidPush& push = c.push;
     context_.submitOnce([&](VkCommandBuffer cmd) {
         switch (pass) {
         case FluidPass::Ghosts: break;
         case FluidPass::Forces: recordForces(cmd, push); break;
         case FluidPass::Advect: recordAdvect(cmd, push); break;
-        case FluidPass::Diffuse: recordDiffuse(cmd, push); break;
+        case FluidPass::Diffuse: recordDiffuse(cmd, push, c.diffusion_sweeps); break;
         case FluidPass::Project: recordProject(cmd, push); break;
-        case FluidPass::Drain: recordDrain(cmd, push, kappa); break;
-        case FluidPass::Volume: recordVolume(cmd, push); break;
+        case FluidPass::Drain: recordDrain(cmd, push, c.drain_kappa); break;
+        case FluidPass::Volume: recordVolume(cmd, push, false); break;
         }
         recordGhosts(cmd, current_, push);
     });

@@ -52,11 +52,12 @@ private:
     void recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& push);
     void recordForces(VkCommandBuffer cmd, const gpu::FluidPush& push);
     void recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& push);
-    void recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push);
+    void recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push, int sweeps);
     void recordProject(VkCommandBuffer cmd, const gpu::FluidPush& push);
-    void recordDrain(VkCommandBuffer cmd, const gpu::FluidPush& push, float kappa);
-    void recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& push);
-    gpu::FluidPush pushFor(const StepInput& input, float* drain_kappa);
+    // Drainage sums the film volume as it goes (true when it ran), so the correction need not.
+    bool recordDrain(VkCommandBuffer cmd, const gpu::FluidPush& push, float kappa);
+    void recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& push, bool volume_summed);
+    PassCoefficients coefficientsFor(const StepInput& input) const;
 
     vk::Context& context_;
     const FluidGrid& grid_;

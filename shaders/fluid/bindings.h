@@ -78,9 +78,10 @@ int interiorIndex() {
 }
 #endif
 
-// Sum of `value` over the workgroup into partials[group] (tree in shared memory).
-shared float bubble_reduce[BUBBLE_FLUID_WORKGROUP];
-void reduceToPartials(float value) {
+// Sums of the two values over the workgroup into partials[group] and partials[groups +
+// group] (tree in shared memory).
+shared vec2 bubble_reduce[BUBBLE_FLUID_WORKGROUP];
+void reduceToPartials(vec2 value) {
     uint t = gl_LocalInvocationIndex;
     bubble_reduce[t] = value;
     barrier();
@@ -88,6 +89,15 @@ void reduceToPartials(float value) {
         if (t < stride) bubble_reduce[t] += bubble_reduce[t + stride];
         barrier();
     }
-    if (t == 0u) partials[gl_WorkGroupID.x + gl_NumWorkGroups.x * (gl_WorkGroupID.y + gl_NumWorkGroups.y * gl_WorkGroupID.z)] =
-        bubble_reduce[0];
+    uint groups = gl_NumWorkGroups.x * gl_NumWorkGroups.y * gl_NumWorkGroups.z;
+    uint group = gl_WorkGroupID.x + gl_NumWorkGroups.x * (gl_WorkGroupID.y + gl_NumWorkGroups.y * gl_WorkGroupID.z);
+    if (t == 0u) {
+        partials[group] = bubble_reduce[0].x;
+        partials[groups + group] = bubble_reduce[0].y;
+    }
 }
+
+#ifndef BUBBLE_MULTIGRID
+// Film volume in cell i: h sqrt(g) / N^2 (the cell's area).
+float cellVolume(vec4 state, int i) { return state.z * cell_pos[i].w / float(pc.n * pc.n); }
+#endif

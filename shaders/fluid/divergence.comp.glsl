@@ -1,13 +1,16 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// The Poisson right-hand side b = -(net face flux) / N, and |b|^2 per workgroup.
+// The Poisson right-hand side b = -(net face flux) / N, and per workgroup |b|^2 and the
+// residual |b - A p|^2 of the first guess (the last step's pressure, its ghosts filled).
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
-    float b = 0.0;
+    vec2 squares = vec2(0.0);
     if (i >= 0) {
-        b = -netFlux(pc.n, i) / float(pc.n);
+        float b = -netFlux(pc.n, i) / float(pc.n);
         rhs[i] = b;
+        float r = b - applyLaplacianForm(pc.n, i);
+        squares = vec2(b * b, r * r);
     }
-    reduceToPartials(b * b);
+    reduceToPartials(squares);
 }

@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// One workgroup sums the partials and acts on the total (mode): 0 stores |b|^2 and arms the
-// pressure's V-cycles; 1 checks the residual and stops the cycles once it is below tolerance;
+// One workgroup sums the partials and acts on the totals (mode): 0 stores |b|^2 and arms the
+// pressure's V-cycles unless the first guess meets the tolerance; 1 checks the residual and
+// stops the cycles once it is below tolerance;
 // 2 sets the volume correction factor; 3 sets the volume target (after evaporation).
 #include "bindings.h"
 
@@ -13,8 +14,9 @@ void armPressureCycles(bool done) {
 
 void main() {
     uint t = gl_LocalInvocationIndex;
-    float sum = 0.0;
-    for (uint k = t; k < pc.patches; k += BUBBLE_FLUID_WORKGROUP) sum += partials[k]; // patches: partial count
+    vec2 sum = vec2(0.0);
+    uint count = pc.patches; // here: how many partials
+    for (uint k = t; k < count; k += BUBBLE_FLUID_WORKGROUP) sum += vec2(partials[k], partials[count + k]);
     bubble_reduce[t] = sum;
     barrier();
     for (uint stride = BUBBLE_FLUID_WORKGROUP / 2u; stride > 0u; stride >>= 1u) {
@@ -22,19 +24,16 @@ void main() {
         barrier();
     }
     if (t != 0u) return;
-    float total = bubble_reduce[0];
+    float total = bubble_reduce[0].x;
     if (pc.mode == 0u || pc.mode == 1u) {
-        bool done;
         if (pc.mode == 0u) {
             control.rhs_norm2 = total;
             control.iterations = 0u;
-            control.residual = total > 0.0 ? 1.0 : 0.0;
-            done = !(total > 0.0);
-        } else {
-            control.residual = control.rhs_norm2 > 0.0 ? sqrt(total / control.rhs_norm2) : 0.0;
-            done = control.residual <= control.tolerance || control.iterations >= control.max_iterations;
+            total = bubble_reduce[0].y; // the first guess's residual
         }
-        armPressureCycles(done);
+        control.residual = control.rhs_norm2 > 0.0 ? sqrt(total / control.rhs_norm2) : 0.0;
+        armPressureCycles(!(control.rhs_norm2 > 0.0) || control.residual <= control.tolerance ||
+                          control.iterations >= control.max_iterations);
     } else if (pc.mode == 2u) {
         control.volume = total;
         control.scale = total > 0.0 ? control.volume_target / total : 1.0;

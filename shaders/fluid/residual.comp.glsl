@@ -6,5 +6,5 @@ void main() {
     int i = interiorIndex();
     float r = 0.0;
     if (i >= 0) r = RHS(i) - applyLaplacianForm(pc.n, i);
-    reduceToPartials(r * r);
+    reduceToPartials(vec2(r * r, 0.0));
 }
