@@ -20,6 +20,15 @@ set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRE
 
 find_package(TinyGLTF CONFIG REQUIRED)
 
+# Dear ImGui (libimgui-dev): a static library with its GLFW and Vulkan backends built in;
+# it uses stb (libstb-dev) for its font atlas.
+find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
+find_library(IMGUI_LIBRARY libimgui.a imgui REQUIRED)
+add_library(ImGui::ImGui STATIC IMPORTED)
+set_target_properties(ImGui::ImGui PROPERTIES IMPORTED_LOCATION ${IMGUI_LIBRARY}
+                      INTERFACE_INCLUDE_DIRECTORIES ${IMGUI_INCLUDE_DIR}
+                      INTERFACE_LINK_LIBRARIES "glfw;Vulkan::Vulkan;stb")
+
 # OpenSubdiv's exported targets name static libraries Debian does not ship: declare our own.
 find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/version.h REQUIRED)
 find_library(OPENSUBDIV_CPU_LIBRARY osdCPU REQUIRED)

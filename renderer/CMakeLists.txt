@@ -62,6 +62,7 @@ add_executable(bubble
   app/bench.cpp
   app/render.cpp
   app/view.cpp
+  app/viewer_panel.cpp
   app/film.cpp
   app/mesh.cpp
   app/simulate.cpp
@@ -71,4 +72,4 @@ target_compile_definitions(bubble PRIVATE BUBBLE_VERSION="${PROJECT_VERSION}"
                                          BUBBLE_DEFAULT_SCENE="${CMAKE_SOURCE_DIR}/scenes/cube.gltf"
                                          BUBBLE_TINYGLTF_VERSION="${TinyGLTF_VERSION}")
 target_compile_options(bubble PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
-target_link_libraries(bubble PRIVATE bubble_core bubble_cli glfw)
+target_link_libraries(bubble PRIVATE bubble_core bubble_cli glfw ImGui::ImGui)

@@ -1,5 +1,6 @@
 // `bubble view`: the interactive viewer in a GLFW window.
 #include "app/commands.h"
+#include "app/viewer_panel.h"
 #include "film/film_lut.h"
 #include "fluid/gpu_solver.h"
 #include "render/bubble_renderer.h"
@@ -28,7 +29,7 @@ const CommandSpec kViewSpec{
     "Open the interactive viewer on SCENE (default scenes/cube.gltf).\n"
     "Mouse: left-drag stirs the film where it is grabbed, right-drag orbits, middle-drag pans,\n"
     "the wheel zooms. Keys: space pauses, R resets the flow, S saves a screenshot (out/),\n"
-    "1-5 show shaded, thickness, velocity, patches, k_r; Esc or Q quits.",
+    "1-5 show shaded, thickness, velocity, patches, k_r; H hides the parameter panel; Esc or Q quits.",
     {
         {"--size", "WxH", "initial window size (default 1280x720)"},
         {"--frames", "N", "quit after N frames (scripted runs)"},
@@ -53,8 +54,9 @@ struct GlfwSession {
 
 struct ViewerInput {
     bool paused = false, resized = false, reset = false, screenshot = false;
-    uint32_t debug_view = 0;
+    int debug_view = -1; // a view key pressed this frame
     double scroll = 0;
+    ViewerPanel* panel = nullptr;
 };
 
 // Ray against the tessellated surface (Moller-Trumbore); the nearest hit's distance, or < 0.
@@ -143,16 +145,19 @@ int runView(const Arguments& arguments) {
     glfwSetFramebufferSizeCallback(window.get(), [](GLFWwindow* w, int, int) {
         static_cast<ViewerInput*>(glfwGetWindowUserPointer(w))->resized = true;
     });
+    // Installed before the panel's, which chains to them; the panel keeps what it uses.
     glfwSetScrollCallback(window.get(), [](GLFWwindow* w, double, double dy) {
-        static_cast<ViewerInput*>(glfwGetWindowUserPointer(w))->scroll += dy;
+        auto* in = static_cast<ViewerInput*>(glfwGetWindowUserPointer(w));
+        if (!(in->panel && in->panel->wantsMouse())) in->scroll += dy;
     });
     glfwSetKeyCallback(window.get(), [](GLFWwindow* w, int key, int, int action, int) {
-        if (action != GLFW_PRESS) return;
         auto* in = static_cast<ViewerInput*>(glfwGetWindowUserPointer(w));
+        if (action != GLFW_PRESS || (in->panel && in->panel->wantsKeyboard())) return;
         if (key == GLFW_KEY_SPACE) in->paused = !in->paused;
         if (key == GLFW_KEY_R) in->reset = true;
         if (key == GLFW_KEY_S) in->screenshot = true;
-        if (key >= GLFW_KEY_1 && key <= GLFW_KEY_5) in->debug_view = uint32_t(key - GLFW_KEY_1);
+        if (key == GLFW_KEY_H && in->panel) in->panel->visible = !in->panel->visible;
+        if (key >= GLFW_KEY_1 && key <= GLFW_KEY_5) in->debug_view = key - GLFW_KEY_1;
         if (key == GLFW_KEY_ESCAPE || key == GLFW_KEY_Q) glfwSetWindowShouldClose(w, GLFW_TRUE);
     });
 
@@ -173,6 +178,8 @@ int runView(const Arguments& arguments) {
     glm::vec3 centre;
     float radius; // sizes the stirring splat
     boundingSphere(renderer.vertices(), centre, radius);
+    ViewerPanel panel(context, window.get(), swapchain);
+    input.panel = &panel;
     vk::FrameRing frames(context, 2);
     std::vector<vk::Semaphore> acquired;
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i) {
@@ -208,11 +215,12 @@ int runView(const Arguments& arguments) {
         const VkExtent2D extent = swapchain.extent();
         const float aspect = float(extent.width) / float(extent.height);
         StepInput step_input;
-        if (glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
+        const bool mouse_free = !panel.wantsMouse();
+        if (mouse_free && glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
             camera.yaw += dx * 0.008f;
             camera.pitch = std::clamp(camera.pitch + dy * 0.008f, -1.5f, 1.5f);
         }
-        if (glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS) {
+        if (mouse_free && glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS) {
             const glm::mat4 v = camera.view();
             const glm::vec3 right(v[0][0], v[1][0], v[2][0]), up(v[0][1], v[1][1], v[2][1]);
             camera.target += (-dx * right + dy * up) * (camera.distance * 0.0015f);
@@ -221,7 +229,7 @@ int runView(const Arguments& arguments) {
             camera.distance *= std::pow(0.9f, float(input.scroll));
             input.scroll = 0;
         }
-        if (glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS && (dx != 0 || dy != 0)) {
+        if (mouse_free && glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS && (dx != 0 || dy != 0)) {
             glm::vec3 origin, direction;
             camera.ray(float(mx) / extent.width, float(my) / extent.height, aspect, origin, direction);
             const float t = pick(renderer.vertices(), renderer.indices(), origin, direction);
@@ -232,12 +240,16 @@ int runView(const Arguments& arguments) {
                 step_input.splats.push_back({origin + t * direction, 0.18f * radius, drag / std::max(float(params.dt), 1e-3f)});
             }
         }
-        if (input.reset) {
+        if (input.debug_view >= 0) renderer.settings().debug_view = uint32_t(input.debug_view);
+        input.debug_view = -1;
+        const PanelStatus status{frame_ms, solver.time(), grid.n, grid.patches};
+        const PanelRequests requests = panel.build(params, renderer.settings(), input.paused, status);
+        if (requests.flow_changed) solver.setParams(params);
+        if (input.reset || requests.reset) {
             frames.waitAll();
             solver.setState(initialFluidState(grid, params));
             input.reset = false;
         }
-        renderer.settings().debug_view = input.debug_view;
 
         VkCommandBuffer cmd = frames.begin();
         VkSemaphore acquire_sem = acquired[frames.slot()];
@@ -249,6 +261,7 @@ int runView(const Arguments& arguments) {
         }
         if (!input.paused) solver.recordStep(cmd, step_input);
         renderer.record(cmd, solver.currentState(), grid.n, camera, swapchain.image(image), swapchain.view(image), extent);
+        panel.record(cmd, swapchain, image);
         vk::transition(cmd, swapchain.image(image), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                        VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
         frames.submit(acquire_sem, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, swapchain.renderFinished(image));

@@ -25,6 +25,9 @@ public:
     void runPass(FluidPass pass, const StepInput& input) override;
     std::pair<double, double> divergenceBeforeAfter() override;
 
+    // New physical parameters (viscosity, gravity, drainage, ...) from the next step on; the
+    // grid's resolution stays.
+    void setParams(const FluidParams& params) { params_ = params; }
     // Records one step into `cmd` (the viewer's frame); the result is in currentState().
     void recordStep(VkCommandBuffer cmd, const StepInput& input);
     const vk::Buffer& currentState() const { return state_[current_]; }
@@ -45,7 +48,7 @@ private:
                           VkDeviceSize offset);
     std::vector<float> levelZeroPressure();
     void barrier(VkCommandBuffer cmd);
-    glm::uvec3 interiorGroups() const; // a pass over the interior cells, 8 x 8 tiles per patch
+    glm::uvec3 interiorGroups() const; // a pass over the interior cells
     uint32_t partialCount() const;      // the workgroups of such a pass
     int spare(std::initializer_list<int> used) const;
 

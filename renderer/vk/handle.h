@@ -52,5 +52,7 @@ using QueryPool = DeviceHandle<VkQueryPool, vkDestroyQueryPool>;
 using RawBuffer = DeviceHandle<VkBuffer, vkDestroyBuffer>;
 using RawImage = DeviceHandle<VkImage, vkDestroyImage>;
 using Memory = DeviceHandle<VkDeviceMemory, vkFreeMemory>;
+using RenderPass = DeviceHandle<VkRenderPass, vkDestroyRenderPass>;
+using Framebuffer = DeviceHandle<VkFramebuffer, vkDestroyFramebuffer>;
 
 } // namespace bubble::vk

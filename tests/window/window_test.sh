@@ -83,6 +83,20 @@ expect_range "$(brightness "$SCRATCH/shot2.png" 10 10 20)" 200 255 "sky after re
 expect_range "$(brightness "$SCRATCH/shot2.png" 10 270 20)" 10 130 "ground after resize"
 expect_pixel "$SCRATCH/shot2.png" 600 450 0 0 0 0 "the old area is gone after resize"
 
+# The parameter panel sits at the top right: its "paused" box pauses the flow (the title
+# says so), and H hides the panel.
+screenshot "$SCRATCH/panel_shown.png"
+xdotool mousemove 122 78 click 1
+for _ in $(seq 1 100); do xdotool getwindowname "$window" | grep -q "(paused)" && break; sleep 0.1; done
+xdotool getwindowname "$window" | grep -q "(paused)" && passed=$((passed + 1)) ||
+    { failed=$((failed + 1)); echo "FAIL: the panel's paused box did not pause: $(xdotool getwindowname "$window")"; }
+xdotool key --window "$window" h
+sleep 2
+screenshot "$SCRATCH/panel_hidden.png"
+panel_change=$("$CONVERT" "$SCRATCH/panel_shown.png" "$SCRATCH/panel_hidden.png" -crop 200x100+180+90 -compose difference \
+    -composite -colorspace gray -format "%[fx:int(255*mean)]" info:)
+expect_range "$panel_change" 8 255 "H hides the panel"
+
 # S saves a screenshot; Q quits cleanly.
 xdotool key --window "$window" s
 wait_for_line "$SCRATCH/viewer.log" "saved out/screenshot_0.png" 60 && [[ -s "$SCRATCH/out/screenshot_0.png" ]] &&
