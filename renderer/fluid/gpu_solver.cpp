@@ -22,11 +22,7 @@ constexpr const char* kShaders[] = {
 
 constexpr uint32_t kBindings = 19;
 constexpr uint32_t groupsFor(size_t items) { return uint32_t((items + BUBBLE_FLUID_WORKGROUP - 1) / BUBBLE_FLUID_WORKGROUP); }
-constexpr uint32_t divideUp(uint32_t a, uint32_t b) { return (a + b - 1) / b; }
-// Workgroups of a pass over `columns` x `rows` per patch (fluid.h: invocations run strips).
-glm::uvec3 groupsOver(uint32_t columns, uint32_t rows, uint32_t patches) {
-    return {divideUp(columns, BUBBLE_FLUID_GROUP_X), divideUp(rows, BUBBLE_FLUID_GROUP_Y * BUBBLE_FLUID_STRIP), patches};
-}
+constexpr uint32_t tilesFor(uint32_t cells) { return (cells + BUBBLE_FLUID_TILE - 1) / BUBBLE_FLUID_TILE; }
 
 template <typename T> vk::Buffer storage(vk::Context& context, const std::vector<T>& data) {
     if (data.empty()) {
@@ -103,7 +99,7 @@ size_t GpuFluidSolver::gpuBytes() const {
     return bytes;
 }
 
-glm::uvec3 GpuFluidSolver::interiorGroups() const { return groupsOver(grid_.n, grid_.n, grid_.patches); }
+glm::uvec3 GpuFluidSolver::interiorGroups() const { return {tilesFor(grid_.n), tilesFor(grid_.n), grid_.patches}; }
 
 uint32_t GpuFluidSolver::partialCount() const {
     const glm::uvec3 g = interiorGroups();
@@ -350,10 +346,9 @@ void GpuFluidSolver::setState(const FluidState& state) {
     control.levels = uint32_t(grid_.levels.size());
     for (size_t l = 0; l < grid_.levels.size(); ++l) {
         const GridLevel& level = grid_.levels[l];
-        const glm::uvec3 groups = groupsOver(level.n, gpu::multigridRows(level.n), grid_.patches);
-        control.level_groups[l] = groups.x;
-        control.level_args[3 * l + 1] = groups.y;
-        control.level_args[3 * l + 2] = groups.z;
+        control.level_groups[l] = tilesFor(level.n);
+        control.level_args[3 * l + 1] = tilesFor(gpu::multigridRows(level.n));
+        control.level_args[3 * l + 2] = grid_.patches;
     }
     control.residual_groups = interiorGroups().x;
     control.residual_args[1] = interiorGroups().y;

@@ -48,7 +48,7 @@ private:
                           VkDeviceSize offset);
     std::vector<float> levelZeroPressure();
     void barrier(VkCommandBuffer cmd);
-    glm::uvec3 interiorGroups() const; // a pass over the interior cells
+    glm::uvec3 interiorGroups() const; // a pass over the interior cells, 8 x 8 tiles per patch
     uint32_t partialCount() const;      // the workgroups of such a pass
     int spare(std::initializer_list<int> used) const;
 

@@ -19,13 +19,9 @@
 #define BUBBLE_COMMON_FLUID_H
 #include "gpu_types.h"
 
-// Passes over cells run invocations (x, strip, patch): one column of BUBBLE_FLUID_STRIP rows
-// each (CPU drivers such as lavapipe pay per invocation more than per cell; no integer
-// division either, which they run lane by lane). Workgroups are 16 columns x 4 strips of one
-// patch; 1-D passes number their 64 invocations.
-#define BUBBLE_FLUID_GROUP_X 16
-#define BUBBLE_FLUID_GROUP_Y 4
-#define BUBBLE_FLUID_STRIP 8
+// Workgroups are 8 x 8 tiles of one patch (x, y, patch: no integer division, which CPU
+// drivers such as lavapipe run lane by lane); 1-D passes number their 64 invocations.
+#define BUBBLE_FLUID_TILE 8
 #define BUBBLE_FLUID_WORKGROUP 64
 #define BUBBLE_FLUID_MAX_SPLATS 2
 #define BUBBLE_FLUID_MAX_LEVELS 12

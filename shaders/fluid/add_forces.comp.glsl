@@ -3,8 +3,6 @@
 // Stirring splats and the thickness-dependent gravity force, in place.
 #include "bindings.h"
 void main() {
-    for (uint r = 0u; r < BUBBLE_FLUID_STRIP; ++r) {
-        int i = interiorIndex(r);
-        if (i >= 0) state_in[i] = addForces(pc, i);
-    }
+    int i = interiorIndex();
+    if (i >= 0) state_in[i] = addForces(pc, i);
 }

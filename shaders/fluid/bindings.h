@@ -3,7 +3,7 @@
 // their push constants differ, and they get common/multigrid_kernels.h.
 #include "common/fluid.h"
 
-layout(local_size_x = BUBBLE_FLUID_GROUP_X, local_size_y = BUBBLE_FLUID_GROUP_Y) in;
+layout(local_size_x = BUBBLE_FLUID_TILE, local_size_y = BUBBLE_FLUID_TILE) in;
 
 layout(set = 0, binding = 0) buffer StateIn { vec4 state_in[]; };
 layout(set = 0, binding = 1) writeonly buffer StateOut { vec4 state_out[]; };
@@ -63,24 +63,17 @@ uint flatInvocation() { return gl_WorkGroupID.x * BUBBLE_FLUID_WORKGROUP + gl_Lo
 
 #ifdef BUBBLE_MULTIGRID
 #include "common/multigrid_kernels.h"
-
-// Row r of this invocation's strip of a level pass.
-MultigridItem stripItem(uint r) {
-    return multigridItem(mg, gl_GlobalInvocationID.x, gl_GlobalInvocationID.y * BUBBLE_FLUID_STRIP + r,
-                         gl_GlobalInvocationID.z);
-}
 #else
 
-// A dispatch over the interior cells has invocations (x, strip, patch): the cell in row r of
-// this one's strip as (patch, x, y), and its index (-1 past the patch's edge).
-ivec3 interiorCoords(uint r) {
-    return ivec3(int(gl_GlobalInvocationID.z), int(gl_GlobalInvocationID.x),
-                 int(gl_GlobalInvocationID.y * BUBBLE_FLUID_STRIP + r));
+// A dispatch over the interior cells has invocation (x, y, patch): this one's cell as
+// (patch, x, y), and its index (-1 past the patch's edge).
+ivec3 interiorCoords() {
+    return ivec3(int(gl_GlobalInvocationID.z), int(gl_GlobalInvocationID.x), int(gl_GlobalInvocationID.y));
 }
 
-int interiorIndex(uint r) {
-    ivec3 c = interiorCoords(r);
-    if (c.y >= int(pc.n) || c.z >= int(pc.n)) return -1;
+int interiorIndex() {
+    if (gl_GlobalInvocationID.x >= pc.n || gl_GlobalInvocationID.y >= pc.n) return -1;
+    ivec3 c = interiorCoords();
     return fluidIndex(pc.n, c.x, c.y, c.z);
 }
 #endif

@@ -7,8 +7,6 @@
 #define BUBBLE_FIELD_VEC4
 #include "bindings.h"
 void main() {
-    for (uint r = 0u; r < BUBBLE_FLUID_STRIP; ++r) {
-        int i = interiorIndex(r);
-        if (i >= 0) state_out[i] = diffuseJacobi(pc.n, pc.kappa_dt, i);
-    }
+    int i = interiorIndex();
+    if (i >= 0) state_out[i] = diffuseJacobi(pc.n, pc.kappa_dt, i);
 }

@@ -4,14 +4,13 @@
 // residual |b - A p|^2 of the first guess (the last step's pressure, its ghosts filled).
 #include "bindings.h"
 void main() {
+    int i = interiorIndex();
     vec2 squares = vec2(0.0);
-    for (uint r = 0u; r < BUBBLE_FLUID_STRIP; ++r) {
-        int i = interiorIndex(r);
-        if (i < 0) continue;
+    if (i >= 0) {
         float b = -netFlux(pc.n, i) / float(pc.n);
         rhs[i] = b;
-        float residual = b - applyLaplacianForm(pc.n, i);
-        squares += vec2(b * b, residual * residual);
+        float r = b - applyLaplacianForm(pc.n, i);
+        squares = vec2(b * b, r * r);
     }
     reduceToPartials(squares);
 }

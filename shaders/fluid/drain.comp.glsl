@@ -4,14 +4,13 @@
 // volume after it per workgroup, for the volume correction.
 #include "bindings.h"
 void main() {
+    int i = interiorIndex();
     float volume = 0.0;
-    for (uint r = 0u; r < BUBBLE_FLUID_STRIP; ++r) {
-        int i = interiorIndex(r);
-        if (i < 0) continue;
-        ivec3 c = interiorCoords(r);
+    if (i >= 0) {
+        ivec3 c = interiorCoords();
         vec4 drained = drain(pc.n, pc.dt, pc.coefficient, c.x, c.y, c.z);
         state_out[i] = drained;
-        volume += cellVolume(drained, i);
+        volume = cellVolume(drained, i);
     }
     reduceToPartials(vec2(volume, 0.0));
 }

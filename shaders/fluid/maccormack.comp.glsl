@@ -3,8 +3,6 @@
 // MacCormack correction: original (binding 0), forward step (16), forward-then-back (17).
 #include "bindings.h"
 void main() {
-    for (uint r = 0u; r < BUBBLE_FLUID_STRIP; ++r) {
-        int i = interiorIndex(r);
-        if (i >= 0) state_out[i] = maccormackCorrect(pc.n, i);
-    }
+    int i = interiorIndex();
+    if (i >= 0) state_out[i] = maccormackCorrect(pc.n, i);
 }

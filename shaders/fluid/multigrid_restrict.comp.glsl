@@ -5,16 +5,14 @@
 #define BUBBLE_MULTIGRID
 #include "bindings.h"
 void main() {
-    for (uint r = 0u; r < BUBBLE_FLUID_STRIP; ++r) {
-        MultigridItem item = stripItem(r);
-        if (item.count == 0u) continue;
-        float sum = 0.0;
-        for (uint s = 0u; s < item.count; ++s) {
-            int c = multigridSource(item, s);
-            float residual = restrictedResidual(mg, c);
-            if (item.first == kMultigridSelf) rhs[c] = residual;
-            sum += mg.omega * residual * COEF(c).w;
-        }
-        pressure_out[item.target] = sum / float(item.count);
+    MultigridItem item = multigridItem(mg, gl_GlobalInvocationID.x, gl_GlobalInvocationID.y, gl_GlobalInvocationID.z);
+    if (item.count == 0u) return;
+    float sum = 0.0;
+    for (uint s = 0u; s < item.count; ++s) {
+        int c = multigridSource(item, s);
+        float r = restrictedResidual(mg, c);
+        if (item.first == kMultigridSelf) rhs[c] = r;
+        sum += mg.omega * r * COEF(c).w;
     }
+    pressure_out[item.target] = sum / float(item.count);
 }

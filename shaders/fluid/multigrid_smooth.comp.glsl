@@ -4,11 +4,9 @@
 #define BUBBLE_MULTIGRID
 #include "bindings.h"
 void main() {
-    for (uint r = 0u; r < BUBBLE_FLUID_STRIP; ++r) {
-        MultigridItem item = stripItem(r);
-        if (item.count == 0u) continue;
-        float sum = 0.0;
-        for (uint s = 0u; s < item.count; ++s) sum += multigridSmooth(mg.n, mg.omega, multigridSource(item, s));
-        pressure_out[item.target] = sum / float(item.count);
-    }
+    MultigridItem item = multigridItem(mg, gl_GlobalInvocationID.x, gl_GlobalInvocationID.y, gl_GlobalInvocationID.z);
+    if (item.count == 0u) return;
+    float sum = 0.0;
+    for (uint s = 0u; s < item.count; ++s) sum += multigridSmooth(mg.n, mg.omega, multigridSource(item, s));
+    pressure_out[item.target] = sum / float(item.count);
 }

@@ -3,12 +3,8 @@
 // |b - A p|^2 per workgroup.
 #include "bindings.h"
 void main() {
-    float sum = 0.0;
-    for (uint r = 0u; r < BUBBLE_FLUID_STRIP; ++r) {
-        int i = interiorIndex(r);
-        if (i < 0) continue;
-        float residual = RHS(i) - applyLaplacianForm(pc.n, i);
-        sum += residual * residual;
-    }
-    reduceToPartials(vec2(sum, 0.0));
+    int i = interiorIndex();
+    float r = 0.0;
+    if (i >= 0) r = RHS(i) - applyLaplacianForm(pc.n, i);
+    reduceToPartials(vec2(r * r, 0.0));
 }

@@ -3,10 +3,6 @@
 // Film volume per workgroup (when no drainage pass has summed it).
 #include "bindings.h"
 void main() {
-    float volume = 0.0;
-    for (uint r = 0u; r < BUBBLE_FLUID_STRIP; ++r) {
-        int i = interiorIndex(r);
-        if (i >= 0) volume += cellVolume(state_in[i], i);
-    }
-    reduceToPartials(vec2(volume, 0.0));
+    int i = interiorIndex();
+    reduceToPartials(vec2(i >= 0 ? cellVolume(state_in[i], i) : 0.0, 0.0));
 }
