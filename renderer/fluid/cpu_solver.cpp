@@ -257,7 +257,7 @@ void CpuFluidSolver::diffuse(const FluidPush& push, int sweeps) {
     if (x != &state_.cells) std::swap(state_.cells, *x);
 }
 
-void CpuFluidSolver::project() {
+void CpuFluidSolver::project(const FluidPush& push, float drain_kappa) {
     fillGhosts(state_.cells);
     before_projection_ = state_.cells;
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
@@ -295,15 +295,9 @@ void CpuFluidSolver::project() {
     }
     std::copy(pressure_a_.begin(), pressure_a_.begin() + ptrdiff_t(state_.pressure.size()), state_.pressure.begin());
     k_->bind(grid_, state_.cells.data(), nullptr, state_.pressure.data(), rhs_.data());
-    forEachInterior(grid_, [&](int p, int x, int y, int i) { scratch_a_[size_t(i)] = k_->scalar.subtractGradient(grid_.n, p, x, y); });
-    std::swap(state_.cells, scratch_a_);
-}
-
-void CpuFluidSolver::drain(const FluidPush& push, float kappa) {
-    if (kappa <= 0) return;
-    fillGhosts(state_.cells);
-    k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
-    forEachInterior(grid_, [&](int p, int x, int y, int i) { scratch_a_[size_t(i)] = k_->scalar.drain(grid_.n, push.dt, kappa, p, x, y); });
+    forEachInterior(grid_, [&](int p, int x, int y, int i) {
+        scratch_a_[size_t(i)] = k_->scalar.projectAndDrain(grid_.n, push.dt, drain_kappa, p, x, y);
+    });
     std::swap(state_.cells, scratch_a_);
 }
 
@@ -326,8 +320,7 @@ void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
     case FluidPass::Forces: forces(c.push); break;
     case FluidPass::Advect: advect(c.push); break;
     case FluidPass::Diffuse: diffuse(c.push, c.diffusion_sweeps); break;
-    case FluidPass::Project: project(); break;
-    case FluidPass::Drain: drain(c.push, c.drain_kappa); break;
+    case FluidPass::Project: project(c.push, c.drain_kappa); break;
     case FluidPass::Volume: correctVolume(c.push); break;
     }
     fillGhosts(state_.cells);
@@ -338,8 +331,7 @@ StepReport CpuFluidSolver::step(const StepInput& input) {
     forces(c.push);
     advect(c.push);
     diffuse(c.push, c.diffusion_sweeps);
-    project();
-    drain(c.push, c.drain_kappa);
+    project(c.push, c.drain_kappa);
     correctVolume(c.push);
     fillGhosts(state_.cells);
     state_.steps += 1;

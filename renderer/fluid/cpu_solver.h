@@ -37,8 +37,7 @@ private:
     void forces(const gpu::FluidPush& push);
     void advect(const gpu::FluidPush& push);
     void diffuse(const gpu::FluidPush& push, int sweeps);
-    void project();
-    void drain(const gpu::FluidPush& push, float kappa);
+    void project(const gpu::FluidPush& push, float drain_kappa); // and the drainage
     void correctVolume(const gpu::FluidPush& push);
 };
 

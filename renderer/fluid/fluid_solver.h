@@ -24,8 +24,9 @@ struct StepReport {
     double volume_before_correction = 0;
 };
 
-// The passes of one step, for tests that check them one by one.
-enum class FluidPass { Ghosts, Forces, Advect, Diffuse, Project, Drain, Volume };
+// The passes of one step, for tests that check them one by one. Project also drains the
+// film: drainage reads only thickness, which the projection leaves alone, so one pass does both.
+enum class FluidPass { Ghosts, Forces, Advect, Diffuse, Project, Volume };
 
 class FluidSolver {
 public:

@@ -16,7 +16,7 @@ namespace {
 constexpr const char* kShaders[] = {
     "fluid/fill_ghosts.comp", "fluid/fill_ghosts_scalar.comp", "fluid/add_forces.comp", "fluid/advect.comp",
     "fluid/diffuse.comp", "fluid/divergence.comp", "fluid/residual.comp", "fluid/volume.comp",
-    "fluid/finish_reduction.comp", "fluid/subtract_gradient.comp", "fluid/drain.comp", "fluid/apply_volume.comp",
+    "fluid/finish_reduction.comp", "fluid/subtract_gradient.comp", "fluid/apply_volume.comp",
     "fluid/maccormack.comp", "fluid/multigrid_smooth.comp", "fluid/multigrid_restrict.comp",
     "fluid/multigrid_prolong.comp", "fluid/multigrid_coarsest.comp"};
 
@@ -203,7 +203,7 @@ void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& pu
     current_ = x;
 }
 
-void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& base) {
+void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& base, float drain_kappa) {
     recordGhosts(cmd, current_, base);
     const VkDescriptorSet s = set(current_, current_, current_);
     const VkDescriptorSet flipped = set(current_, current_, current_, -1, true);
@@ -248,19 +248,10 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& ba
     VkBufferCopy region{0, 0, state_[current_].size()};
     vkCmdCopyBuffer(cmd, state_[current_], state_[before_projection_], 1, &region);
     const int out = spare({current_, before_projection_});
-    dispatch(cmd, kSubtract, set(current_, out, out), base, interiorGroups());
+    gpu::FluidPush drain = base;
+    drain.coefficient = drain_kappa;
+    dispatch(cmd, kSubtract, set(current_, out, out), drain, interiorGroups());
     current_ = out;
-}
-
-bool GpuFluidSolver::recordDrain(VkCommandBuffer cmd, const gpu::FluidPush& base, float kappa) {
-    if (kappa <= 0) return false;
-    recordGhosts(cmd, current_, base);
-    gpu::FluidPush push = base;
-    push.coefficient = kappa;
-    const int out = spare({current_, before_projection_});
-    dispatch(cmd, kDrain, set(current_, out, out), push, interiorGroups());
-    current_ = out;
-    return true;
 }
 
 void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& base, bool volume_summed) {
@@ -292,8 +283,8 @@ void GpuFluidSolver::recordStep(VkCommandBuffer cmd, const StepInput& input) {
     recordForces(cmd, push);
     recordAdvect(cmd, push);
     recordDiffuse(cmd, push, c.diffusion_sweeps);
-    recordProject(cmd, push);
-    recordVolume(cmd, push, recordDrain(cmd, push, c.drain_kappa));
+    recordProject(cmd, push, c.drain_kappa);
+    recordVolume(cmd, push, true);
     recordGhosts(cmd, current_, push);
     steps_ += 1;
     time_ += params_.dt;
@@ -323,8 +314,7 @@ void GpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
         case FluidPass::Forces: recordForces(cmd, push); break;
         case FluidPass::Advect: recordAdvect(cmd, push); break;
         case FluidPass::Diffuse: recordDiffuse(cmd, push, c.diffusion_sweeps); break;
-        case FluidPass::Project: recordProject(cmd, push); break;
-        case FluidPass::Drain: recordDrain(cmd, push, c.drain_kappa); break;
+        case FluidPass::Project: recordProject(cmd, push, c.drain_kappa); break;
         case FluidPass::Volume: recordVolume(cmd, push, false); break;
         }
         recordGhosts(cmd, current_, push);

@@ -38,7 +38,7 @@ public:
 
 private:
     enum Pipe { kGhosts, kGhostsScalar, kForces, kAdvect, kDiffuse, kDivergence, kResidual, kVolume, kFinish,
-                kSubtract, kDrain, kApplyVolume, kMacCormack, kSmooth, kRestrict, kProlong, kCoarsest, kPipeCount };
+                kSubtract, kApplyVolume, kMacCormack, kSmooth, kRestrict, kProlong, kCoarsest, kPipeCount };
 
     // State buffers in, out, b and c; flip_pressure swaps the two pressure buffers.
     VkDescriptorSet set(int in, int out, int b, int c = -1, bool flip_pressure = false);
@@ -56,9 +56,9 @@ private:
     void recordForces(VkCommandBuffer cmd, const gpu::FluidPush& push);
     void recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& push);
     void recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push, int sweeps);
-    void recordProject(VkCommandBuffer cmd, const gpu::FluidPush& push);
-    // Drainage sums the film volume as it goes (true when it ran), so the correction need not.
-    bool recordDrain(VkCommandBuffer cmd, const gpu::FluidPush& push, float kappa);
+    // The projection, then the drainage and the film volume's sum in its last pass.
+    void recordProject(VkCommandBuffer cmd, const gpu::FluidPush& push, float drain_kappa);
+    // volume_summed: the projection's last pass has summed the film volume already.
     void recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& push, bool volume_summed);
     PassCoefficients coefficientsFor(const StepInput& input) const;
 

@@ -201,12 +201,16 @@ float drainFluxV(uint n, float dt, float kappa, int i, int s) {
     return limitedDrainFlux(n, dt, kappa, f.z > 0.0f ? STATE(i - s).z : STATE(i).z, f.z, f.y);
 }
 
-vec4 drain(uint n, float dt, float kappa, int pid, int x, int y) {
-    int i = fluidIndex(n, pid, x, y);
+float drainedThickness(uint n, float dt, float kappa, int i) {
     int s = fluidStride(n);
-    vec4 here = STATE(i);
     float out_flux = drainFluxU(n, dt, kappa, i + 1) - drainFluxU(n, dt, kappa, i) + drainFluxV(n, dt, kappa, i + s, s) -
                      drainFluxV(n, dt, kappa, i, s);
-    float h = max(here.z - dt * float(n) * out_flux / CELL_POS(i).w, 0.0f);
-    return vec4(here.x, here.y, h, here.w);
+    return max(STATE(i).z - dt * float(n) * out_flux / CELL_POS(i).w, 0.0f);
+}
+
+// The end of the projection and the drainage in one pass (the drainage reads only thickness,
+// which the projection leaves alone): projected velocity, drained thickness.
+vec4 projectAndDrain(uint n, float dt, float kappa, int pid, int x, int y) {
+    vec4 v = subtractGradient(n, pid, x, y);
+    return vec4(v.x, v.y, drainedThickness(n, dt, kappa, fluidIndex(n, pid, x, y)), v.w);
 }

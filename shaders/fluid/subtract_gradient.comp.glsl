@@ -1,10 +1,16 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Face fluxes minus the pressure flux, averaged back to the cells.
+// Face fluxes minus the pressure flux, averaged back to the cells, and the drainage of
+// thickness (coefficient = kappa; 0: none); sums the film volume after it per workgroup.
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
-    if (i < 0) return;
-    ivec3 c = interiorCoords();
-    state_out[i] = subtractGradient(pc.n, c.x, c.y, c.z);
+    float volume = 0.0;
+    if (i >= 0) {
+        ivec3 c = interiorCoords();
+        vec4 projected = projectAndDrain(pc.n, pc.dt, pc.coefficient, c.x, c.y, c.z);
+        state_out[i] = projected;
+        volume = cellVolume(projected, i);
+    }
+    reduceToPartials(vec2(volume, 0.0));
 }

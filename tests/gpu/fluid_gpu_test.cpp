@@ -75,7 +75,7 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
 }
 
 std::string passName(const ::testing::TestParamInfo<FluidPass>& info) {
-    static const char* const names[] = {"Ghosts", "Forces", "Advect", "Diffuse", "Project", "Drain", "Volume"};
+    static const char* const names[] = {"Ghosts", "Forces", "Advect", "Diffuse", "Project", "Volume"};
     return names[int(info.param)];
 }
 
@@ -107,7 +107,7 @@ TEST_P(FluidPassGpu, MatchesCpu) {
 
 INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
                          ::testing::Values(FluidPass::Ghosts, FluidPass::Forces, FluidPass::Advect, FluidPass::Diffuse,
-                                           FluidPass::Project, FluidPass::Drain, FluidPass::Volume),
+                                           FluidPass::Project, FluidPass::Volume),
                          passName);
 
 TEST_F(GpuTest, MacCormackAdvectionMatchesCpu) {
