@@ -267,9 +267,11 @@ void CpuFluidSolver::project(const FluidPush& push, float drain_kappa) {
         rhs_[size_t(i)] = b;
         b2 += double(b) * b;
     });
-    // The previous step's pressure is the first guess; its ghosts filled once, then every
-    // multigrid pass keeps them current.
-    std::copy(state_.pressure.begin(), state_.pressure.end(), pressure_a_.begin());
+    // The first guess extrapolates the last two solves (ghosts included: they are copies); its
+    // ghosts filled once more, then every multigrid pass keeps them current.
+    for (size_t i = 0; i < state_.pressure.size(); ++i)
+        pressure_a_[i] = k_->scalar.extrapolatedPressure(state_.pressure[i], state_.pressure_previous[i]);
+    state_.pressure_previous = state_.pressure;
     k_->bind(grid_, nullptr, nullptr, pressure_a_.data(), rhs_.data());
     for (size_t k = 0; k < grid_.ghostCount(); ++k) pressure_a_[grid_.ghosts[k].ghost] = k_->scalar.ghostScalar(grid_.ghosts[k]);
     auto residual = [&] {

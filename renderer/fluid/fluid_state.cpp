@@ -41,12 +41,18 @@ double valueNoise(glm::dvec3 p, uint64_t seed) {
 }
 
 constexpr char kMagic[8] = {'B', 'U', 'B', 'F', 'L', 'O', 'W', '\0'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2; // 2: the previous pressure too
 
 uint64_t checksum(const void* data, size_t bytes, uint64_t h = 1469598103934665603ull) {
     const auto* p = static_cast<const unsigned char*>(data);
     for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull; // FNV-1a
     return h;
+}
+
+uint64_t payloadChecksum(const FluidState& s) {
+    uint64_t h = checksum(s.cells.data(), s.cells.size() * sizeof(glm::vec4));
+    h = checksum(s.pressure.data(), s.pressure.size() * sizeof(float), h);
+    return checksum(s.pressure_previous.data(), s.pressure_previous.size() * sizeof(float), h);
 }
 
 struct Header {
@@ -63,6 +69,7 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params) {
     FluidState s;
     s.cells.assign(grid.cellCount(), glm::vec4(0.0f));
     s.pressure.assign(grid.cellCount(), 0.0f);
+    s.pressure_previous = s.pressure;
     for (uint32_t p = 0; p < grid.patches; ++p)
         for (int y = 0; y < int(grid.n); ++y)
             for (int x = 0; x < int(grid.n); ++x) {
@@ -101,8 +108,8 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     h.volume_target = state.volume_target;
     h.cell_count = state.cells.size();
     h.pressure_count = state.pressure.size();
-    h.payload_checksum = checksum(state.pressure.data(), state.pressure.size() * sizeof(float),
-                                  checksum(state.cells.data(), state.cells.size() * sizeof(glm::vec4)));
+    if (state.pressure_previous.size() != state.pressure.size()) throw std::logic_error("saveFluidState: pressure sizes differ");
+    h.payload_checksum = payloadChecksum(state);
     namespace fs = std::filesystem;
     const fs::path target(path);
     if (target.has_parent_path()) fs::create_directories(target.parent_path());
@@ -112,6 +119,8 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
         out.write(reinterpret_cast<const char*>(&h), sizeof h);
         out.write(reinterpret_cast<const char*>(state.cells.data()), std::streamsize(state.cells.size() * sizeof(glm::vec4)));
         out.write(reinterpret_cast<const char*>(state.pressure.data()), std::streamsize(state.pressure.size() * sizeof(float)));
+        out.write(reinterpret_cast<const char*>(state.pressure_previous.data()),
+                  std::streamsize(state.pressure_previous.size() * sizeof(float)));
         if (!out.flush()) {
             std::error_code ec;
             fs::remove(temp, ec);
@@ -139,15 +148,16 @@ FluidState loadFluidState(const std::string& path, const CheckpointInfo& expecte
     FluidState s;
     s.cells.resize(cells);
     s.pressure.resize(cells);
+    s.pressure_previous.resize(cells);
     s.steps = h.steps;
     s.time = h.time;
     s.volume_target = h.volume_target;
     if (!in.read(reinterpret_cast<char*>(s.cells.data()), std::streamsize(cells * sizeof(glm::vec4))) ||
-        !in.read(reinterpret_cast<char*>(s.pressure.data()), std::streamsize(cells * sizeof(float))))
+        !in.read(reinterpret_cast<char*>(s.pressure.data()), std::streamsize(cells * sizeof(float))) ||
+        !in.read(reinterpret_cast<char*>(s.pressure_previous.data()), std::streamsize(cells * sizeof(float))))
         throw InputError(path + ": checkpoint is truncated");
     if (in.peek() != std::char_traits<char>::eof()) throw InputError(path + ": checkpoint has trailing bytes");
-    const uint64_t sum = checksum(s.pressure.data(), cells * sizeof(float), checksum(s.cells.data(), cells * sizeof(glm::vec4)));
-    if (sum != h.payload_checksum) throw InputError(path + ": checkpoint checksum does not match (corrupt file)");
+    if (payloadChecksum(s) != h.payload_checksum) throw InputError(path + ": checkpoint checksum does not match (corrupt file)");
     for (const auto& c : s.cells)
         if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w))
             throw InputError(path + ": checkpoint holds non-finite values");

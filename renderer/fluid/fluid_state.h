@@ -11,7 +11,8 @@ namespace bubble {
 
 struct FluidState {
     std::vector<glm::vec4> cells;  // (u^1, u^2, h, dye) per cell, ghosts included
-    std::vector<float> pressure;   // the last solve's pressure (warm start)
+    std::vector<float> pressure;   // the last solve's pressure
+    std::vector<float> pressure_previous; // the one before: the next solve starts from 2 p - p_previous
     double volume_target = 0;      // what the volume correction keeps
     uint64_t steps = 0;
     double time = 0;

@@ -18,9 +18,9 @@ constexpr const char* kShaders[] = {
     "fluid/diffuse.comp", "fluid/divergence.comp", "fluid/residual.comp", "fluid/volume.comp",
     "fluid/finish_reduction.comp", "fluid/subtract_gradient.comp", "fluid/apply_volume.comp",
     "fluid/maccormack.comp", "fluid/multigrid_smooth.comp", "fluid/multigrid_restrict.comp",
-    "fluid/multigrid_prolong.comp", "fluid/multigrid_coarsest.comp"};
+    "fluid/multigrid_prolong.comp", "fluid/multigrid_coarsest.comp", "fluid/extrapolate_pressure.comp"};
 
-constexpr uint32_t kBindings = 19;
+constexpr uint32_t kBindings = 20;
 constexpr uint32_t groupsFor(size_t items) { return uint32_t((items + BUBBLE_FLUID_WORKGROUP - 1) / BUBBLE_FLUID_WORKGROUP); }
 constexpr uint32_t tilesFor(uint32_t cells) { return (cells + BUBBLE_FLUID_TILE - 1) / BUBBLE_FLUID_TILE; }
 
@@ -44,6 +44,7 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
     pressure_ = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     pressure_b_ = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     rhs_ = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    pressure_previous_ = vk::Buffer(context, cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     // Coarse levels' right-hand sides come from restriction; their ghosts stay zero.
     context.submitOnce([&](VkCommandBuffer cmd) {
         for (const vk::Buffer* b : {&pressure_, &pressure_b_, &rhs_}) vkCmdFillBuffer(cmd, *b, 0, VK_WHOLE_SIZE, 0);
@@ -93,7 +94,7 @@ GpuFluidSolver::~GpuFluidSolver() = default;
 size_t GpuFluidSolver::gpuBytes() const {
     size_t bytes = 0;
     for (const auto& b : state_) bytes += b.size();
-    for (const vk::Buffer* b : {&pressure_, &pressure_b_, &rhs_, &cell_pos_, &cell_inv_, &cell_pu_, &cell_pv_, &face_u_,
+    for (const vk::Buffer* b : {&pressure_, &pressure_b_, &pressure_previous_, &rhs_, &cell_pos_, &cell_inv_, &cell_pu_, &cell_pv_, &face_u_,
                                 &face_v_, &coef_, &edges_, &ghosts_, &sources_, &partials_, &control_})
         bytes += b->size();
     return bytes;
@@ -122,7 +123,7 @@ VkDescriptorSet GpuFluidSolver::set(int in, int out, int b, int c, bool flip_pre
     const vk::Buffer* buffers[kBindings] = {&state_[in], &state_[out], pressure_in, &rhs_, &cell_pos_, &cell_inv_,
                                             &cell_pu_, &cell_pv_, &face_u_, &face_v_, &coef_, &edges_,
                                             &ghosts_, &sources_, &partials_, &control_, &state_[b], &state_[c],
-                                            pressure_out};
+                                            pressure_out, &pressure_previous_};
     for (uint32_t k = 0; k < kBindings; ++k)
         vk::writeBufferDescriptor(context_.device(), s, k, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers[k]->descriptor());
     sets_[key] = s;
@@ -207,8 +208,11 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& ba
     recordGhosts(cmd, current_, base);
     const VkDescriptorSet s = set(current_, current_, current_);
     const VkDescriptorSet flipped = set(current_, current_, current_, -1, true);
-    // The previous step's pressure is the first guess; its ghosts filled once, then every
+    // The first guess extrapolates the last two solves; its ghosts filled once more, then every
     // multigrid pass keeps them current. The divergence pass measures its residual too.
+    gpu::FluidPush extrapolate = base;
+    extrapolate.mode = uint32_t(grid_.cellCount());
+    dispatch(cmd, kExtrapolate, s, extrapolate, glm::uvec3(groupsFor(grid_.cellCount()), 1, 1));
     gpu::FluidPush ghosts = base;
     ghosts.mode = uint32_t(grid_.ghostCount());
     dispatch(cmd, kGhostsScalar, s, ghosts, glm::uvec3(groupsFor(grid_.ghostCount()), 1, 1));
@@ -327,7 +331,10 @@ void GpuFluidSolver::setState(const FluidState& state) {
     before_projection_ = -1;
     vk::upload(context_, state_[current_], state.cells.data(), state.cells.size() * sizeof(glm::vec4));
     if (state.pressure.size() != grid_.cellCount()) throw std::invalid_argument("GpuFluidSolver::setState: wrong pressure size");
+    if (state.pressure_previous.size() != state.pressure.size())
+        throw std::invalid_argument("GpuFluidSolver::setState: wrong previous pressure size");
     vk::upload(context_, pressure_, state.pressure.data(), state.pressure.size() * sizeof(float));
+    vk::upload(context_, pressure_previous_, state.pressure_previous.data(), state.pressure_previous.size() * sizeof(float));
     volume_target_ = state.volume_target;
     steps_ = state.steps;
     time_ = state.time;
@@ -355,6 +362,7 @@ FluidState GpuFluidSolver::state() {
     FluidState s;
     s.cells = vk::downloadVector<glm::vec4>(context_, state_[current_]);
     s.pressure = levelZeroPressure();
+    s.pressure_previous = vk::downloadVector<float>(context_, pressure_previous_);
     s.volume_target = volume_target_;
     s.steps = steps_;
     s.time = time_;

@@ -38,7 +38,7 @@ public:
 
 private:
     enum Pipe { kGhosts, kGhostsScalar, kForces, kAdvect, kDiffuse, kDivergence, kResidual, kVolume, kFinish,
-                kSubtract, kApplyVolume, kMacCormack, kSmooth, kRestrict, kProlong, kCoarsest, kPipeCount };
+                kSubtract, kApplyVolume, kMacCormack, kSmooth, kRestrict, kProlong, kCoarsest, kExtrapolate, kPipeCount };
 
     // State buffers in, out, b and c; flip_pressure swaps the two pressure buffers.
     VkDescriptorSet set(int in, int out, int b, int c = -1, bool flip_pressure = false);
@@ -74,7 +74,7 @@ private:
     int current_ = 0;
     int before_projection_ = -1;
     // pressure_, pressure_b_ and rhs_ hold every multigrid level.
-    vk::Buffer pressure_, pressure_b_, rhs_, cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, coef_, edges_,
+    vk::Buffer pressure_, pressure_b_, pressure_previous_, rhs_, cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, coef_, edges_,
         ghosts_, sources_, partials_, control_;
     vk::DescriptorSetLayout set_layout_;
     vk::PipelineLayout layout_;

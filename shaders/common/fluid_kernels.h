@@ -156,6 +156,10 @@ float pressureFluxV(uint n, int i) {
     return COEF(i).y * (PRESSURE(i) - PRESSURE(i - s)) + 0.5f * (COEF(i).z * du_left + COEF(i + 1).z * du_right);
 }
 
+// The pressure solve's first guess from the last two solves (linear in time: 2 p - p_previous;
+// exact in float, whatever the rounding mode of 2 p).
+float extrapolatedPressure(float p, float previous) { return 2.0f * p - previous; }
+
 // Velocity after the projection: each face flux loses N times the pressure flux, and the cell
 // takes the mean of its two faces' velocities per component.
 vec4 subtractGradient(uint n, int pid, int x, int y) {

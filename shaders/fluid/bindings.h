@@ -24,6 +24,7 @@ layout(set = 0, binding = 15) buffer Control { SolverControl control; };
 layout(set = 0, binding = 16) readonly buffer StateB { vec4 state_b[]; };
 layout(set = 0, binding = 17) readonly buffer StateC { vec4 state_c[]; };
 layout(set = 0, binding = 18) buffer PressureOut { float pressure_out[]; };
+layout(set = 0, binding = 19) buffer PressurePrevious { float pressure_previous[]; };
 
 #ifdef BUBBLE_MULTIGRID
 layout(push_constant) uniform Push { MultigridPush mg; };
