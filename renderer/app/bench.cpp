@@ -186,7 +186,7 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
         const double ms = medianOf(1, 5, [&] {
             const auto start = std::chrono::steady_clock::now();
             context.submitOnce([&](VkCommandBuffer cmd) {
-                solver.recordStep(cmd, {});
+                solver.recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles); // as the viewer does
                 renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {960, 540});
             });
             return secondsSince(start) * 1e3;

@@ -259,7 +259,7 @@ int runView(const Arguments& arguments) {
             needs_recreate = true;
             continue;
         }
-        if (!input.paused) solver.recordStep(cmd, step_input);
+        if (!input.paused) solver.recordStep(cmd, step_input, GpuFluidSolver::kInteractiveCycles);
         renderer.record(cmd, solver.currentState(), grid.n, camera, swapchain.image(image), swapchain.view(image), extent);
         panel.record(cmd, swapchain, image);
         vk::transition(cmd, swapchain.image(image), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,

@@ -60,8 +60,9 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
     ghosts_ = storage(context, grid.ghosts);
     sources_ = storage(context, grid.sources);
     partials_ = vk::Buffer(context, 2 * partialCount() * sizeof(float), usage, vk::MemoryUse::GpuOnly); // two sums
+    // Host-visible: step() reads whether the pressure solve goes on.
     control_ = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
-                          vk::MemoryUse::GpuOnly);
+                          vk::MemoryUse::Readback);
 
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (uint32_t b = 0; b < kBindings; ++b)
@@ -204,10 +205,9 @@ void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& pu
     current_ = x;
 }
 
-void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& base, float drain_kappa) {
+void GpuFluidSolver::recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPush& base) {
     recordGhosts(cmd, current_, base);
     const VkDescriptorSet s = set(current_, current_, current_);
-    const VkDescriptorSet flipped = set(current_, current_, current_, -1, true);
     // The first guess extrapolates the last two solves; its ghosts filled once more, then every
     // multigrid pass keeps them current. The divergence pass measures its residual too.
     gpu::FluidPush extrapolate = base;
@@ -221,11 +221,14 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& ba
     finish.patches = partialCount(); // the finishing pass counts partials
     finish.mode = 0;
     dispatch(cmd, kFinish, s, finish, glm::uvec3(1));
+}
+
+void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& base, int cycles) {
+    const VkDescriptorSet s = set(current_, current_, current_);
+    const VkDescriptorSet flipped = set(current_, current_, current_, -1, true);
+    gpu::FluidPush finish = base;
+    finish.patches = partialCount();
     finish.mode = 1;
-    auto checkResidual = [&] {
-        dispatchIndirect(cmd, kResidual, s, &base, sizeof base, offsetof(gpu::SolverControl, residual_args));
-        dispatchIndirect(cmd, kFinish, s, &finish, sizeof finish, offsetof(gpu::SolverControl, single_args));
-    };
     auto levelPass = [&](Pipe pipe, VkDescriptorSet set, int level, int other) {
         const gpu::MultigridPush m = multigridPush(grid_, params_, level, other);
         dispatchIndirect(cmd, pipe, set, &m, sizeof m, offsetof(gpu::SolverControl, level_args) + 12 * size_t(level));
@@ -233,7 +236,7 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& ba
     // A V-cycle (cpu_solver.cpp's vCycle, pass for pass): pressure_ holds each level's
     // iterate between stages, pressure_b_ what a pass writes before the next reads it back.
     const int levels = int(grid_.levels.size());
-    for (int cycle = 0; cycle < params_.max_pressure_cycles; ++cycle) {
+    for (int cycle = 0; cycle < cycles; ++cycle) {
         levelPass(kSmooth, s, 0, -1);
         levelPass(kSmooth, flipped, 0, -1);
         for (int level = 1; level < levels; ++level) {
@@ -246,8 +249,12 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& ba
             levelPass(kProlong, s, level, level + 1);
             levelPass(kSmooth, flipped, level, -1);
         }
-        checkResidual();
+        dispatchIndirect(cmd, kResidual, s, &base, sizeof base, offsetof(gpu::SolverControl, residual_args));
+        dispatchIndirect(cmd, kFinish, s, &finish, sizeof finish, offsetof(gpu::SolverControl, single_args));
     }
+}
+
+void GpuFluidSolver::recordProjectEnd(VkCommandBuffer cmd, const gpu::FluidPush& base, float drain_kappa) {
     before_projection_ = spare({current_});
     VkBufferCopy region{0, 0, state_[current_].size()};
     vkCmdCopyBuffer(cmd, state_[current_], state_[before_projection_], 1, &region);
@@ -256,6 +263,12 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& ba
     drain.coefficient = drain_kappa;
     dispatch(cmd, kSubtract, set(current_, out, out), drain, interiorGroups());
     current_ = out;
+}
+
+void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& base, float drain_kappa, int cycles) {
+    recordProjectStart(cmd, base);
+    recordCycles(cmd, base, cycles);
+    recordProjectEnd(cmd, base, drain_kappa);
 }
 
 void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& base, bool volume_summed) {
@@ -281,32 +294,57 @@ PassCoefficients GpuFluidSolver::coefficientsFor(const StepInput& input) const {
     return passCoefficients(grid_, params_, host, input);
 }
 
-void GpuFluidSolver::recordStep(VkCommandBuffer cmd, const StepInput& input) {
+void GpuFluidSolver::recordStep(VkCommandBuffer cmd, const StepInput& input, int max_cycles) {
     const PassCoefficients c = coefficientsFor(input);
-    const gpu::FluidPush& push = c.push;
-    recordForces(cmd, push);
-    recordAdvect(cmd, push);
-    recordDiffuse(cmd, push, c.diffusion_sweeps);
-    recordProject(cmd, push, c.drain_kappa);
-    recordVolume(cmd, push, true);
-    recordGhosts(cmd, current_, push);
+    recordBeforeProjection(cmd, c);
+    recordProject(cmd, c.push, c.drain_kappa, max_cycles < 0 ? params_.max_pressure_cycles : max_cycles);
+    recordAfterProjection(cmd, c);
+}
+
+void GpuFluidSolver::recordBeforeProjection(VkCommandBuffer cmd, const PassCoefficients& c) {
+    recordForces(cmd, c.push);
+    recordAdvect(cmd, c.push);
+    recordDiffuse(cmd, c.push, c.diffusion_sweeps);
+}
+
+void GpuFluidSolver::recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c) {
+    recordVolume(cmd, c.push, true);
+    recordGhosts(cmd, current_, c.push);
     steps_ += 1;
     time_ += params_.dt;
 }
 
 StepReport GpuFluidSolver::step(const StepInput& input) {
+    // One V-cycle a submission while the GPU says the solve goes on (the control buffer is
+    // host-visible): no cycles recorded in vain, whose empty dispatches cost on CPU drivers.
+    const PassCoefficients c = coefficientsFor(input);
+    const auto* control = static_cast<const gpu::SolverControl*>(control_.mapped());
+    auto hostReads = [](VkCommandBuffer cmd) {
+        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    };
     context_.submitOnce([&](VkCommandBuffer cmd) {
         timer_.reset(cmd);
         timer_.write(cmd, 0);
-        recordStep(cmd, input);
+        recordBeforeProjection(cmd, c);
+        recordProjectStart(cmd, c.push);
+        hostReads(cmd);
+    });
+    while (control->single_args[0] != 0) // armed: above the tolerance and below the cap
+        context_.submitOnce([&](VkCommandBuffer cmd) {
+            recordCycles(cmd, c.push, 1);
+            hostReads(cmd);
+        });
+    context_.submitOnce([&](VkCommandBuffer cmd) {
+        recordProjectEnd(cmd, c.push, c.drain_kappa);
+        recordAfterProjection(cmd, c);
         timer_.write(cmd, 1);
+        hostReads(cmd);
     });
     const auto t = timer_.read(2);
     last_ms_ = timer_.milliseconds(t[0], t[1]);
-    gpu::SolverControl control{};
-    vk::download(context_, control_, &control, sizeof control);
-    if (params_.evaporation > 0) volume_target_ = control.volume_target;
-    return {int(control.iterations), double(control.residual), double(control.volume)};
+    if (params_.evaporation > 0) volume_target_ = control->volume_target;
+    return {int(control->iterations), double(control->residual), double(control->volume)};
 }
 
 void GpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
@@ -318,7 +356,7 @@ void GpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
         case FluidPass::Forces: recordForces(cmd, push); break;
         case FluidPass::Advect: recordAdvect(cmd, push); break;
         case FluidPass::Diffuse: recordDiffuse(cmd, push, c.diffusion_sweeps); break;
-        case FluidPass::Project: recordProject(cmd, push, c.drain_kappa); break;
+        case FluidPass::Project: recordProject(cmd, push, c.drain_kappa, params_.max_pressure_cycles); break;
         case FluidPass::Volume: recordVolume(cmd, push, false); break;
         }
         recordGhosts(cmd, current_, push);

@@ -28,8 +28,12 @@ public:
     // New physical parameters (viscosity, gravity, drainage, ...) from the next step on; the
     // grid's resolution stays.
     void setParams(const FluidParams& params) { params_ = params; }
-    // Records one step into `cmd` (the viewer's frame); the result is in currentState().
-    void recordStep(VkCommandBuffer cmd, const StepInput& input);
+    // Records one step into `cmd` (a frame's); the result is in currentState(). The pressure
+    // solve records max_cycles V-cycles (-1: the parameters' cap); the GPU skips those it does
+    // not need, but each skipped one still costs its dispatches' overhead, so the viewer asks
+    // for fewer (the next frame's solve goes on from where this one stopped).
+    void recordStep(VkCommandBuffer cmd, const StepInput& input, int max_cycles = -1);
+    static constexpr int kInteractiveCycles = 4; // what the viewer records per frame
     const vk::Buffer& currentState() const { return state_[current_]; }
     // GPU time of the last step() (timestamps), milliseconds.
     double lastStepMilliseconds() const { return last_ms_; }
@@ -56,8 +60,14 @@ private:
     void recordForces(VkCommandBuffer cmd, const gpu::FluidPush& push);
     void recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& push);
     void recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push, int sweeps);
-    // The projection, then the drainage and the film volume's sum in its last pass.
-    void recordProject(VkCommandBuffer cmd, const gpu::FluidPush& push, float drain_kappa);
+    void recordBeforeProjection(VkCommandBuffer cmd, const PassCoefficients& c);
+    void recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c);
+    // The projection: its start (first guess, right-hand side, armed V-cycles), V-cycles, and
+    // its end (the gradient subtracted; with it the drainage and the film volume's sum).
+    void recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPush& push);
+    void recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& push, int cycles);
+    void recordProjectEnd(VkCommandBuffer cmd, const gpu::FluidPush& push, float drain_kappa);
+    void recordProject(VkCommandBuffer cmd, const gpu::FluidPush& push, float drain_kappa, int cycles);
     // volume_summed: the projection's last pass has summed the film volume already.
     void recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& push, bool volume_summed);
     PassCoefficients coefficientsFor(const StepInput& input) const;
