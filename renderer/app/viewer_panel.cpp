@@ -2,6 +2,7 @@
 
 #include "vk/check.h"
 #include "vk/context.h"
+#include "vk/pipeline.h"
 #include "vk/swapchain.h"
 
 #define GLFW_INCLUDE_VULKAN
@@ -77,15 +78,8 @@ bool slider(const char* label, double& value, float low, float high, const char*
 
 ViewerPanel::ViewerPanel(vk::Context& context, GLFWwindow* window, const vk::Swapchain& swapchain) : context_(context) {
     const VkDevice device = context.device();
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 8};
-    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
-    pool_info.maxSets = 8;
-    pool_info.poolSizeCount = 1;
-    pool_info.pPoolSizes = &size;
-    VkDescriptorPool pool;
-    VK_CHECK(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool));
-    pool_ = vk::DescriptorPool(device, pool);
+    pool_ = vk::makeDescriptorPool(device, 8, {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 8}},
+                                   VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT);
     render_pass_ = makeOverlayPass(device, swapchain.format());
 
     IMGUI_CHECKVERSION();

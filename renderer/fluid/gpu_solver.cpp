@@ -79,14 +79,7 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
         pipelines_[p] = vk::makeComputePipeline(device, layout_, shader);
     }
     const uint32_t max_sets = 128;
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings * max_sets};
-    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = max_sets;
-    pool_info.poolSizeCount = 1;
-    pool_info.pPoolSizes = &size;
-    VkDescriptorPool pool;
-    VK_CHECK(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool));
-    pool_ = vk::DescriptorPool(device, pool);
+    pool_ = vk::makeDescriptorPool(device, max_sets, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings * max_sets}});
     setState(initialFluidState(grid, params));
 }
 

@@ -46,16 +46,10 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
       lut_texels_per_nm_(float((luts.params.thickness_samples - 1) / luts.params.max_thickness_nm)) {
     const VkDevice device = context.device();
     const uint32_t max_sets = 16;
-    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * max_sets},
-                                          {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * max_sets}};
-    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
-    pool_info.maxSets = max_sets;
-    pool_info.poolSizeCount = 2;
-    pool_info.pPoolSizes = sizes;
-    VkDescriptorPool pool;
-    VK_CHECK(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool));
-    pool_ = vk::DescriptorPool(device, pool);
+    pool_ = vk::makeDescriptorPool(device, max_sets,
+                                   {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * max_sets},
+                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * max_sets}},
+                                   VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT);
     evaluator_ = std::make_unique<GpuLimitEvaluator>(context, surface);
     updateSurface(surface);
     const uint32_t t = settings_.tessellation, side = t + 1;

@@ -41,15 +41,8 @@ GpuLimitEvaluator::GpuLimitEvaluator(vk::Context& context, const LimitSurface& s
     const auto shader = vk::loadShader(device, "subdiv/limit_surface.comp");
     pipeline_ = vk::makeComputePipeline(device, layout_, shader);
     // Sets are written per record() from a pool reset each time: evaluation is not per frame.
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * 16};
-    VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    info.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
-    info.maxSets = 16;
-    info.poolSizeCount = 1;
-    info.pPoolSizes = &size;
-    VkDescriptorPool pool;
-    VK_CHECK(vkCreateDescriptorPool(device, &info, nullptr, &pool));
-    pool_ = vk::DescriptorPool(device, pool);
+    pool_ = vk::makeDescriptorPool(device, 16, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * 16}},
+                                   VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT);
 }
 
 void GpuLimitEvaluator::updatePoints(const LimitSurface& surface) {

@@ -187,17 +187,21 @@ Pipeline makeGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& desc)
     return Pipeline(device, pipeline);
 }
 
-DescriptorAllocator::DescriptorAllocator(VkDevice device, uint32_t max_sets,
-                                         std::initializer_list<VkDescriptorPoolSize> sizes)
-    : device_(device) {
+DescriptorPool makeDescriptorPool(VkDevice device, uint32_t max_sets, std::initializer_list<VkDescriptorPoolSize> sizes,
+                                  VkDescriptorPoolCreateFlags flags) {
     VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    info.flags = flags;
     info.maxSets = max_sets;
     info.poolSizeCount = uint32_t(sizes.size());
     info.pPoolSizes = sizes.begin();
     VkDescriptorPool pool;
     VK_CHECK(vkCreateDescriptorPool(device, &info, nullptr, &pool));
-    pool_ = DescriptorPool(device, pool);
+    return DescriptorPool(device, pool);
 }
+
+DescriptorAllocator::DescriptorAllocator(VkDevice device, uint32_t max_sets,
+                                         std::initializer_list<VkDescriptorPoolSize> sizes)
+    : device_(device), pool_(makeDescriptorPool(device, max_sets, sizes)) {}
 
 VkDescriptorSet allocateDescriptorSet(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout) {
     VkDescriptorSetAllocateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};

@@ -57,6 +57,8 @@ struct GraphicsPipelineDesc {
 
 Pipeline makeGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& desc);
 
+DescriptorPool makeDescriptorPool(VkDevice device, uint32_t max_sets, std::initializer_list<VkDescriptorPoolSize> sizes,
+                                  VkDescriptorPoolCreateFlags flags = 0);
 VkDescriptorSet allocateDescriptorSet(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout);
 
 // A pool sized for `max_sets` sets of the given mix of descriptors; sets live as long as it.
