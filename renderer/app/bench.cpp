@@ -147,6 +147,17 @@ std::vector<BenchFigure> simulateRates(vk::Context& context) {
             return secondsSince(start) * 1e3;
         });
         figures.push_back({name + ".cpu_reference", 1000.0 / cpu_ms, "steps/s", runs});
+        if (n == 64) {
+            // Stirred all along, as in the viewer while the mouse drags: the pressure solve works
+            // harder than in the film's own slow flow.
+            StepInput stir;
+            stir.splats.push_back({glm::vec3(grid.cell_pos[grid.index(0, int(n / 2), int(n / 2))]), 0.3f, {0.0f, 20.0f, 10.0f}});
+            const double stirred_ms = medianOf(3, runs, [&] {
+                gpu.step(stir);
+                return gpu.lastStepMilliseconds();
+            });
+            figures.push_back({name + ".stirred", 1000.0 / stirred_ms, "steps/s", runs});
+        }
     }
     return figures;
 }

@@ -119,17 +119,15 @@ int runRender(const Arguments& arguments) {
     OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
     if (!scene_settings.camera) camera.fov_y *= std::max(1.0f, float(height) / float(width)); // portrait: keep it in frame
 
-    if (prewarm > 0)
-        context.submitOnce([&](VkCommandBuffer cmd) {
-            for (long s = 0; s < prewarm; ++s) solver.recordStep(cmd, {});
-        });
+    // step() submits the pressure solve's V-cycles one at a time while they are needed.
+    for (long s = 0; s < prewarm; ++s) solver.step({});
     const bool progress = isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
     const float base_yaw = camera.yaw;
     for (int frame = 0; frame < frames; ++frame) {
         camera.yaw = base_yaw + float(orbit * M_PI / 180.0 * (frames > 1 ? double(frame) / frames : 0.0));
+        for (long s = 0; s < (frame == 0 ? 0 : steps_per_frame); ++s) solver.step({});
         context.submitOnce([&](VkCommandBuffer cmd) {
-            for (long s = 0; s < (frame == 0 ? 0 : steps_per_frame); ++s) solver.recordStep(cmd, {});
             renderer.record(cmd, solver.currentState(), grid.n, camera, output.color().get(), output.color().view(),
                             {uint32_t(width), uint32_t(height)});
             vk::transition(cmd, output.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
