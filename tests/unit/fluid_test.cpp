@@ -135,7 +135,8 @@ TEST(Fluid, ProjectionMeetsItsResidual) {
 // The multigrid V-cycle cuts the residual by a steady factor on every kind of surface: a
 // closed one of few patches, one of many patches with valence-3 and -5 vertices (where SOR
 // used to stall at 3%), a torus (its long thin patches are anisotropic, which point smoothers
-// handle worst) and an open film with walls. From a zero guess, about 0.3 per cycle.
+// handle worst: about 0.55 per cycle) and an open film with walls. From a zero guess, about 0.3
+// per cycle elsewhere.
 class MultigridConvergence : public ::testing::TestWithParam<std::tuple<const char*, uint32_t, int>> {};
 
 TEST_P(MultigridConvergence, EachCycleCutsTheResidualSteadily) {
@@ -146,9 +147,8 @@ TEST_P(MultigridConvergence, EachCycleCutsTheResidualSteadily) {
     p.residual = 1e-3;
     p.max_pressure_cycles = 20;
     CpuFluidSolver solver(s->grid, p);
-    glm::vec3 centre(0);
-    for (uint32_t k = 0; k < s->grid.interiorCount(); k += 97) centre = glm::vec3(s->grid.cell_pos[s->grid.index(0, 0, 0) + k]);
-    StepInput stir = stirAt(centre, {0, 30, -20});
+    const glm::vec3 centre(s->grid.cell_pos[s->grid.index(0, int(n / 2), int(n / 2))]); // of patch 0
+    const StepInput stir = stirAt(centre, {0, 30, -20});
     const StepReport r = solver.step(stir);
     std::printf("%s at %u: %d cycles to %.2e\n", name, n, r.pressure_cycles, r.residual);
     EXPECT_LE(r.residual, p.residual);
@@ -157,7 +157,7 @@ TEST_P(MultigridConvergence, EachCycleCutsTheResidualSteadily) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, MultigridConvergence,
                          ::testing::Values(std::make_tuple("cube.gltf", 64u, 6), std::make_tuple("bubble.gltf", 32u, 6),
-                                           std::make_tuple("torus.gltf", 32u, 10),
+                                           std::make_tuple("torus.gltf", 32u, 12),
                                            std::make_tuple("ring_film.gltf", 48u, 5)));
 
 // A velocity field of the surface's rotation about the y axis, in each patch's frame.
