@@ -166,7 +166,7 @@ int runSimulate(const Arguments& arguments) {
         {"divergence_after_projection", div_after},
         {"pressure_cycles_mean", steps > 0 ? iterations / double(steps) : 0.0},
         {"multigrid_levels", grid.levels.size()},
-        {"diffusion_sweeps", diffusionSweeps(grid, params)},
+        {"diffusion_sweeps", diffusionWeights(grid, params).size()},
         {"nonfinite", nonfinite},
         {"ms_per_step_median", median(step_ms)},
         {"gpu_memory_bytes", gpu ? gpu->gpuBytes() : size_t(0)},

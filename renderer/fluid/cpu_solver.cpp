@@ -63,11 +63,13 @@ struct VectorKernels {
 #define BUBBLE_FIELD_VEC4
 #define FIELD(i) a.state[i]
 #define FIELD_B(i) a.state_b[i]
+#define FIELD_C(i) a.state_c[i]
 #define FIELD_T vec4
 #include "common/fluid_kernels.h"
 #undef FIELD
 #undef FIELD_B
 #undef FIELD_T
+#undef FIELD_C
 #undef BUBBLE_FIELD_VEC4
 };
 
@@ -79,21 +81,34 @@ struct CpuFluidSolver::Kernels {
     }
 };
 
-// Jacobi on (I + c A) x = b from x = b contracts the error by rho = max c A_ii / (1 + c A_ii)
-// per sweep (the off-diagonal row sum is A_ii); the first guess is off by the diffusion's own
-// change: the sweeps that bring rho^k below 1e-3 leave 0.1% of that change.
-int diffusionSweeps(const FluidGrid& grid, const FluidParams& params) {
+// Jacobi on (I + c A) x = b contracts the error by at most rho = max c S_i / (1 + c A_ii) per
+// sweep (Gershgorin; S_i the row's off-diagonal sum), bounded here by
+// [k / (1 + k)] * spread with k the largest c A_ii. Chebyshev acceleration of it (weights
+// w_1 = 1, w_2 = 2 / (2 - rho^2), w_k+1 = 4 / (4 - rho^2 w_k)) leaves 2 r^k / (1 + r^2k) of the
+// first guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2)); the first guess (x = b)
+// is off by the diffusion's own change, and the sweeps stop once `diffusion_tolerance` of it
+// is left.
+std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params) {
     const double kappa = std::max(params.viscosity, params.thickness_diffusion) * params.dt;
-    if (kappa <= 0 || params.max_diffusion_sweeps <= 0) return 0;
-    const double rho = kappa * grid.diffusion_stiffness / (1.0 + kappa * grid.diffusion_stiffness);
-    const int sweeps = int(std::ceil(std::log(1e-3) / std::log(rho)));
-    return std::clamp(sweeps, 1, params.max_diffusion_sweeps);
+    if (kappa <= 0 || params.max_diffusion_sweeps <= 0) return {};
+    const double k = kappa * grid.diffusion_stiffness;
+    const double rho = std::min(0.99, k / (1.0 + k) * grid.diffusion_spread);
+    const double r = rho / (1.0 + std::sqrt(1.0 - rho * rho));
+    std::vector<float> weights{1.0f};
+    double w = 1.0;
+    for (int sweeps = 1; sweeps < params.max_diffusion_sweeps; ++sweeps) {
+        const double left = 2.0 * std::pow(r, sweeps) / (1.0 + std::pow(r, 2 * sweeps));
+        if (left <= params.diffusion_tolerance) break;
+        w = sweeps == 1 ? 2.0 / (2.0 - rho * rho) : 4.0 / (4.0 - rho * rho * w);
+        weights.push_back(float(w));
+    }
+    return weights;
 }
 
 PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& params, const FluidState& state,
                                   const StepInput& input) {
     PassCoefficients c;
-    c.diffusion_sweeps = diffusionSweeps(grid, params);
+    c.diffusion_weights = diffusionWeights(grid, params);
     FluidPush& p = c.push;
     p.gravity = vec4(glm::vec3(grid.gravity_direction), float(params.gravity));
     p.n = grid.n;
@@ -242,19 +257,22 @@ void CpuFluidSolver::advect(const FluidPush& push) {
     std::swap(state_.cells, scratch_a_);
 }
 
-void CpuFluidSolver::diffuse(const FluidPush& push, int sweeps) {
-    if (sweeps <= 0 || (push.kappa_dt == vec4(0.0f))) return;
+void CpuFluidSolver::diffuse(const FluidPush& push, const std::vector<float>& weights) {
+    if (weights.empty() || (push.kappa_dt == vec4(0.0f))) return;
     fillGhosts(state_.cells);
-    scratch_b_ = state_.cells; // b
-    std::vector<vec4>* x = &state_.cells;
-    std::vector<vec4>* y = &scratch_a_;
-    for (int it = 0; it < sweeps; ++it) {
-        if (it > 0) fillGhosts(*x);
-        k_->bind(grid_, x->data(), scratch_b_.data(), nullptr, nullptr);
-        forEachInterior(grid_, [&](int, int, int, int i) { (*y)[size_t(i)] = k_->vector.diffuseJacobi(grid_.n, push.kappa_dt, i); });
-        std::swap(x, y);
+    const std::vector<vec4> b = state_.cells;
+    std::vector<vec4> older = b, x = b, next(b.size(), vec4(0)); // x_k-1, x_k, x_k+1
+    for (size_t sweep = 0; sweep < weights.size(); ++sweep) {
+        if (sweep > 0) fillGhosts(x);
+        k_->bind(grid_, x.data(), b.data(), nullptr, nullptr);
+        k_->vector.a.state_c = older.data();
+        forEachInterior(grid_, [&](int, int, int, int i) {
+            next[size_t(i)] = k_->vector.diffuseChebyshev(grid_.n, push.kappa_dt, weights[sweep], i);
+        });
+        std::swap(older, x);
+        std::swap(x, next);
     }
-    if (x != &state_.cells) std::swap(state_.cells, *x);
+    state_.cells = std::move(x);
 }
 
 void CpuFluidSolver::project(const FluidPush& push, float drain_kappa) {
@@ -321,7 +339,7 @@ void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
     case FluidPass::Ghosts: fillGhosts(state_.cells); break;
     case FluidPass::Forces: forces(c.push); break;
     case FluidPass::Advect: advect(c.push); break;
-    case FluidPass::Diffuse: diffuse(c.push, c.diffusion_sweeps); break;
+    case FluidPass::Diffuse: diffuse(c.push, c.diffusion_weights); break;
     case FluidPass::Project: project(c.push, c.drain_kappa); break;
     case FluidPass::Volume: correctVolume(c.push); break;
     }
@@ -332,7 +350,7 @@ StepReport CpuFluidSolver::step(const StepInput& input) {
     const PassCoefficients c = passCoefficients(grid_, params_, state_, input);
     forces(c.push);
     advect(c.push);
-    diffuse(c.push, c.diffusion_sweeps);
+    diffuse(c.push, c.diffusion_weights);
     project(c.push, c.drain_kappa);
     correctVolume(c.push);
     fillGhosts(state_.cells);

@@ -36,7 +36,7 @@ private:
     void vCycle();
     void forces(const gpu::FluidPush& push);
     void advect(const gpu::FluidPush& push);
-    void diffuse(const gpu::FluidPush& push, int sweeps);
+    void diffuse(const gpu::FluidPush& push, const std::vector<float>& weights);
     void project(const gpu::FluidPush& push, float drain_kappa); // and the drainage
     void correctVolume(const gpu::FluidPush& push);
 };

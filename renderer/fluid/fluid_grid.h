@@ -44,7 +44,10 @@ struct FluidGrid {
     std::vector<gpu::GhostEntry> ghosts;
     std::vector<gpu::GhostSource> sources;
     uint32_t coarse_sweeps = 0; // Jacobi sweeps that solve the coarsest level
-    double diffusion_stiffness = 0; // max of N^2 A_ii / sqrt g: implicit diffusion's c A_ii per kappa dt
+    // For the implicit diffusion's sweep plan: the max of N^2 A_ii / sqrt g (c A_ii per kappa dt),
+    // and the max of sum_j |A_ij| / A_ii over j != i (1 without the corner terms).
+    double diffusion_stiffness = 0;
+    double diffusion_spread = 1;
 
     uint32_t stride() const { return n + 2; }
     uint32_t cellsPerPatch() const { return stride() * stride(); }

@@ -10,7 +10,8 @@ struct FluidParams {
     double dt = 1.0 / 60.0;
     double viscosity = 2e-4;    // kinematic, scene units^2 / s (implicit)
     double thickness_diffusion = 1e-4; // scene units^2 / s
-    int max_diffusion_sweeps = 8;      // Jacobi sweeps of the implicit diffusion, at most
+    int max_diffusion_sweeps = 12;     // sweeps of the implicit diffusion, at most
+    double diffusion_tolerance = 1e-3; // their error bound, relative to the diffusion's change
     double gravity = 1.0;       // scene units / s^2, along -y
     double buoyancy = 0.5;      // force per unit relative thickness excess, per unit gravity
     double drainage = 0.02;     // h^3 lubrication flux scale, scene units / s at the mean thickness

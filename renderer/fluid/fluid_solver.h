@@ -46,13 +46,14 @@ public:
 struct PassCoefficients {
     gpu::FluidPush push{};
     float drain_kappa = 0;
-    int diffusion_sweeps = 0; // enough for the error bound of diffusionSweeps
+    std::vector<float> diffusion_weights; // per sweep of the implicit diffusion (diffusionWeights)
 };
 PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& params, const FluidState& state,
                                   const StepInput& input);
 
-// Jacobi sweeps of the implicit diffusion on this grid with these parameters.
-int diffusionSweeps(const FluidGrid& grid, const FluidParams& params);
+// The implicit diffusion's Chebyshev-accelerated Jacobi sweeps on this grid with these
+// parameters: one weight per sweep (the first 1, plain Jacobi).
+std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params);
 
 // The push constants of a multigrid pass on `level`, reading `other` besides (-1: none).
 gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, int other);

@@ -183,17 +183,20 @@ void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& pus
     current_ = out;
 }
 
-void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push, int sweeps) {
-    if (sweeps <= 0 || push.kappa_dt == glm::vec4(0.0f)) return;
-    recordGhosts(cmd, current_, push);
+void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& base, const std::vector<float>& weights) {
+    if (weights.empty() || base.kappa_dt == glm::vec4(0.0f)) return;
+    recordGhosts(cmd, current_, base);
+    // b stays; x_k-1, x_k and x_k+1 rotate through three other buffers (x_0 = b).
     const int b = current_;
-    const int t1 = spare({b}), t2 = spare({b, t1});
-    int x = b, y = t1;
-    for (int it = 0; it < sweeps; ++it) {
-        if (it > 0) recordGhosts(cmd, x, push);
-        dispatch(cmd, kDiffuse, set(x, y, b), push, interiorGroups());
-        x = y;
-        y = (y == t1) ? t2 : t1;
+    int older = b, x = b, next = spare({b});
+    for (size_t sweep = 0; sweep < weights.size(); ++sweep) {
+        if (sweep > 0) recordGhosts(cmd, x, base);
+        gpu::FluidPush push = base;
+        push.coefficient = weights[sweep];
+        dispatch(cmd, kDiffuse, set(x, next, b, older), push, interiorGroups());
+        older = x;
+        x = next;
+        next = spare({b, older, x});
     }
     current_ = x;
 }
@@ -297,7 +300,7 @@ void GpuFluidSolver::recordStep(VkCommandBuffer cmd, const StepInput& input, int
 void GpuFluidSolver::recordBeforeProjection(VkCommandBuffer cmd, const PassCoefficients& c) {
     recordForces(cmd, c.push);
     recordAdvect(cmd, c.push);
-    recordDiffuse(cmd, c.push, c.diffusion_sweeps);
+    recordDiffuse(cmd, c.push, c.diffusion_weights);
 }
 
 void GpuFluidSolver::recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c) {
@@ -348,7 +351,7 @@ void GpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
         case FluidPass::Ghosts: break;
         case FluidPass::Forces: recordForces(cmd, push); break;
         case FluidPass::Advect: recordAdvect(cmd, push); break;
-        case FluidPass::Diffuse: recordDiffuse(cmd, push, c.diffusion_sweeps); break;
+        case FluidPass::Diffuse: recordDiffuse(cmd, push, c.diffusion_weights); break;
         case FluidPass::Project: recordProject(cmd, push, c.drain_kappa, params_.max_pressure_cycles); break;
         case FluidPass::Volume: recordVolume(cmd, push, false); break;
         }

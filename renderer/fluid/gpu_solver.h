@@ -59,7 +59,7 @@ private:
     void recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& push);
     void recordForces(VkCommandBuffer cmd, const gpu::FluidPush& push);
     void recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& push);
-    void recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push, int sweeps);
+    void recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push, const std::vector<float>& weights);
     void recordBeforeProjection(VkCommandBuffer cmd, const PassCoefficients& c);
     void recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c);
     // The projection: its start (first guess, right-hand side, armed V-cycles), V-cycles, and

@@ -38,6 +38,17 @@ FIELD_T diffuseJacobi(uint n, FIELD_T kappa_dt, int i) {
     return (FIELD_B(i) + c * (d * FIELD(i) - applyLaplacianForm(n, i))) / (1.0f + c * d);
 }
 
+#ifdef BUBBLE_FIELD_VEC4
+// The same sweep with Chebyshev acceleration: omega (J(x_k) - x_k-1) + x_k-1, x_k-1 from
+// FIELD_C (omega = 1: the plain Jacobi sweep).
+FIELD_T diffuseChebyshev(uint n, FIELD_T kappa_dt, float omega, int i) {
+    FIELD_T jacobi = diffuseJacobi(n, kappa_dt, i);
+    if (omega == 1.0f) return jacobi;
+    FIELD_T older = FIELD_C(i);
+    return omega * (jacobi - older) + older;
+}
+#endif
+
 
 // ---- forces -------------------------------------------------------------------------------
 

@@ -1,12 +1,14 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// One Jacobi sweep of implicit diffusion for all four components.
+// One Chebyshev-accelerated Jacobi sweep of implicit diffusion for all four components: x_k in
+// binding 0, b in 16, x_k-1 in 17, the sweep's weight in `coefficient`.
 #define FIELD(i) state_in[i]
 #define FIELD_B(i) state_b[i]
+#define FIELD_C(i) state_c[i]
 #define FIELD_T vec4
 #define BUBBLE_FIELD_VEC4
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
-    if (i >= 0) state_out[i] = diffuseJacobi(pc.n, pc.kappa_dt, i);
+    if (i >= 0) state_out[i] = diffuseChebyshev(pc.n, pc.kappa_dt, pc.coefficient, i);
 }

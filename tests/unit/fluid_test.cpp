@@ -172,6 +172,39 @@ void setRotation(const FluidGrid& g, FluidState& st) {
     });
 }
 
+// The implicit diffusion's Chebyshev sweeps stop within their bound: against a solve a million
+// times tighter, what is left is under the tolerance of the diffusion's own change.
+TEST(Fluid, DiffusionSweepsMeetTheirBound) {
+    for (uint32_t n : {32u, 64u}) {
+        const auto s = load("cube.gltf", n);
+        FluidParams p = still(n);
+        p.viscosity = 2e-3; // stiff: several sweeps even at 32
+        p.thickness_diffusion = 1e-3;
+        FluidParams tight = p;
+        tight.diffusion_tolerance = 1e-9;
+        tight.max_diffusion_sweeps = 400;
+        ASSERT_LT(diffusionWeights(s->grid, p).size(), diffusionWeights(s->grid, tight).size());
+        CpuFluidSolver a(s->grid, p), b(s->grid, tight);
+        FluidState start = a.state();
+        setRotation(s->grid, start);
+        a.setState(start);
+        b.setState(start);
+        a.runPass(FluidPass::Diffuse, {});
+        b.runPass(FluidPass::Diffuse, {});
+        const FluidState x = a.state(), reference = b.state();
+        double error = 0, change = 0;
+        forInterior(s->grid, [&](uint32_t i) {
+            const glm::vec4 e = x.cells[i] - reference.cells[i], c = reference.cells[i] - start.cells[i];
+            error += glm::dot(e, e);
+            change += glm::dot(c, c);
+        });
+        ASSERT_GT(change, 0.0);
+        std::printf("n %u: %zu sweeps leave %.2e of the change\n", n, diffusionWeights(s->grid, p).size(),
+                    std::sqrt(error / change));
+        EXPECT_LT(std::sqrt(error / change), p.diffusion_tolerance) << n;
+    }
+}
+
 TEST(Fluid, ProjectionKeepsARigidRotationOfARoundBubble) {
     const auto s = load("bubble.gltf", 32);
     CpuFluidSolver solver(s->grid, still(32));
