@@ -246,9 +246,9 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
     if (n < 4 || n % 2 != 0 || n > 1024) throw std::invalid_argument("fluid resolution must be even, 4 to 1024");
     FluidGrid g = buildLevel(surface, n, gravity_direction);
     g.levels.push_back({n, 0, 0, uint32_t(g.ghosts.size())});
-    // Coarser levels, each cell the union of four: the pressure's multigrid. Their operators
-    // are built afresh from the metric at their own cells and faces.
-    for (uint32_t m = n / 2; m >= 1 && g.levels.back().n % 2 == 0; m /= 2) {
+    // Coarser levels down to one cell a patch, ceil(n / 2) cells a side each: the pressure's
+    // multigrid. Their operators are built afresh from the metric at their own cells and faces.
+    for (uint32_t m = (n + 1) / 2; g.levels.back().n > 1; m = (m + 1) / 2) {
         const FluidGrid coarse = buildLevel(surface, m, gravity_direction);
         const GridLevel level{m, uint32_t(g.coef.size()), uint32_t(g.ghosts.size()), uint32_t(coarse.ghosts.size())};
         g.levels.push_back(level);
@@ -264,11 +264,10 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
             g.sources.push_back(src);
         }
     }
-    // Enough Jacobi sweeps to carry the coarsest level's smoothest error across the surface
-    // (their count grows with its cells squared), odd so the result lands where the V-cycle
-    // reads it.
-    const uint32_t coarse_cells = g.patches * g.levels.back().n * g.levels.back().n;
-    g.coarse_sweeps = std::clamp(2u * coarse_cells, 15u, 511u) | 1u;
+    // Enough Jacobi sweeps on the coarsest level (one cell a patch) to carry its smoothest error
+    // across the surface (their count grows with the patches), odd so the result lands where
+    // the V-cycle reads it.
+    g.coarse_sweeps = std::clamp(2u * g.patches, 15u, 511u) | 1u;
     return g;
 }
 

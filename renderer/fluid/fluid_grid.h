@@ -34,7 +34,7 @@ struct FluidGrid {
     std::vector<glm::uvec4> edges;   // per patch: neighbour + 1 and frame transform per edge
     double area = 0;                 // of the whole surface
 
-    // Every level, this grid first (level 0), then each half as fine down to an odd size.
+    // Every level, this grid first (level 0), then ceil(n / 2) cells a side each, down to 1.
     std::vector<GridLevel> levels;
     // Per cell of every level, the Laplace-Beltrami stencil: sqrt g g^11 on the left face,
     // sqrt g g^22 on the bottom face, sqrt g g^12 at the bottom-left corner (0 on the patch
@@ -62,7 +62,7 @@ struct FluidGrid {
     size_t geometryBytes() const;
 };
 
-// `n` must be even (the multigrid halves it at least once) and at least 4.
+// `n` must be even and at least 4.
 FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n,
                          glm::dvec3 gravity_direction = glm::dvec3(0, -1, 0));
 

@@ -4,8 +4,8 @@
 //
 // Damped Jacobi smooths (every cell reads only the last iterate, so the result does not
 // depend on the order cells run in); the residual goes to the next coarser level as the sum
-// over each 2 x 2 block (A and b are integrals over cells), and corrections come back
-// bilinearly. A pass covers its level's interior cells and then its ghost entries: a ghost
+// over the cells each coarse cell holds (A and b are integrals over cells), and corrections
+// come back bilinearly. A pass covers its level's interior cells and then its ghost entries: a ghost
 // computes again what its sources get and takes their mean, so ghosts are current after
 // every pass without a fill pass of their own.
 
@@ -58,21 +58,37 @@ float multigridSmooth(uint n, float omega, int i) {
     return FIELD(i) + omega * multigridResidual(n, i) * COEF(i).w;
 }
 
-// The residual of the finer level (other_n, other_base) summed over coarse cell c's four cells.
+// Levels need not halve exactly: a coarser level has ceil(n / 2) cells a side, and a fine
+// cell belongs to the coarse cell that holds its centre, coarse X for fine x when
+// 2 X n_fine <= (2 x + 1) n_coarse < 2 (X + 1) n_fine: x in 2X - 1 .. 2X + 1 (two of them when n
+// halves exactly).
+bool multigridOwns(uint n_coarse, uint n_fine, int coarse, int fine) {
+    int a = 2 * coarse * int(n_fine), b = (2 * fine + 1) * int(n_coarse);
+    return fine >= 0 && fine < int(n_fine) && a <= b && b < a + 2 * int(n_fine);
+}
+
+// The residual of the finer level (other_n, other_base) summed over the cells coarse cell c holds.
 float restrictedResidual(MultigridPush m, int c) {
     ivec3 q = multigridCoords(m.n, m.base, c);
-    int j = int(m.other_base) + fluidIndex(m.other_n, q.x, 2 * q.y, 2 * q.z);
-    int s = fluidStride(m.other_n);
-    return multigridResidual(m.other_n, j) + multigridResidual(m.other_n, j + 1) + multigridResidual(m.other_n, j + s) +
-           multigridResidual(m.other_n, j + s + 1);
+    float sum = 0.0f;
+    for (int y = 2 * q.z - 1; y <= 2 * q.z + 1; ++y) {
+        if (!multigridOwns(m.n, m.other_n, q.z, y)) continue;
+        for (int x = 2 * q.y - 1; x <= 2 * q.y + 1; ++x)
+            if (multigridOwns(m.n, m.other_n, q.y, x))
+                sum += multigridResidual(m.other_n, int(m.other_base) + fluidIndex(m.other_n, q.x, x, y));
+    }
+    return sum;
 }
 
 // The coarser level's correction (other_n, other_base) at fine cell j: bilinear between the
-// centres of the coarse cell holding j and its three nearest neighbours (ghosts at the rim).
+// four coarse cell centres around j's centre (ghosts at the rim).
 float prolongedCorrection(MultigridPush m, int j) {
     ivec3 q = multigridCoords(m.n, m.base, j);
-    int dx = (q.y & 1) == 1 ? 1 : -1, dy = (q.z & 1) == 1 ? 1 : -1;
-    int c = int(m.other_base) + fluidIndex(m.other_n, q.x, q.y / 2, q.z / 2);
+    float scale = float(m.other_n) / float(m.n);
+    vec2 at = (vec2(float(q.y), float(q.z)) + vec2(0.5f)) * scale - vec2(0.5f); // coarse cell coordinates
+    vec2 corner = floor(at);
+    vec2 t = at - corner;
+    int c = int(m.other_base) + fluidIndex(m.other_n, q.x, int(corner.x), int(corner.y));
     int s = fluidStride(m.other_n);
-    return 0.5625f * FIELD(c) + 0.1875f * (FIELD(c + dx) + FIELD(c + dy * s)) + 0.0625f * FIELD(c + dx + dy * s);
+    return mix(mix(FIELD(c), FIELD(c + 1), t.x), mix(FIELD(c + s), FIELD(c + s + 1), t.x), t.y);
 }

@@ -128,9 +128,9 @@ TEST_F(GpuTest, MacCormackAdvectionMatchesCpu) {
 }
 
 // Other topologies and multigrid depths: a torus, an open film with walls, 54 patches with
-// valence-3 and -5 vertices, and a size that coarsens to 3 x 3 (not to 1).
+// valence-3 and -5 vertices, and sizes that do not halve exactly (18, 9, 5, 3, 2, 1).
 TEST_F(GpuTest, FluidOnOtherSurfacesMatchesCpu) {
-    for (const auto [name, n] : {std::pair{"torus.gltf", 16u}, {"ring_film.gltf", 16u}, {"bubble.gltf", 16u}, {"cube.gltf", 24u}}) {
+    for (const auto [name, n] : {std::pair{"torus.gltf", 16u}, {"ring_film.gltf", 16u}, {"bubble.gltf", 16u}, {"cube.gltf", 18u}}) {
         const Scene s = load(name, n);
         FluidParams params;
         params.resolution = n;

@@ -142,7 +142,7 @@ class MultigridConvergence : public ::testing::TestWithParam<std::tuple<const ch
 TEST_P(MultigridConvergence, EachCycleCutsTheResidualSteadily) {
     const auto [name, n, max_cycles] = GetParam();
     const auto s = load(name, n);
-    EXPECT_EQ(s->grid.levels.back().n % 2, 1u); // coarsened as far as the size allows
+    EXPECT_EQ(s->grid.levels.back().n, 1u); // coarsened to one cell a patch
     FluidParams p = still(n);
     p.residual = 1e-3;
     p.max_pressure_cycles = 20;
@@ -158,7 +158,8 @@ TEST_P(MultigridConvergence, EachCycleCutsTheResidualSteadily) {
 INSTANTIATE_TEST_SUITE_P(Scenes, MultigridConvergence,
                          ::testing::Values(std::make_tuple("cube.gltf", 64u, 6), std::make_tuple("bubble.gltf", 32u, 6),
                                            std::make_tuple("torus.gltf", 32u, 12),
-                                           std::make_tuple("ring_film.gltf", 48u, 5)));
+                                           std::make_tuple("ring_film.gltf", 48u, 6),
+                                           std::make_tuple("cube.gltf", 50u, 7))); // 50, 25, 13, 7, 4, 2, 1
 
 // A velocity field of the surface's rotation about the y axis, in each patch's frame.
 void setRotation(const FluidGrid& g, FluidState& st) {
