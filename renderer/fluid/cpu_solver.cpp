@@ -235,15 +235,13 @@ template <typename F> void forEachInterior(const FluidGrid& g, F&& f) {
             for (int x = 0; x < int(g.n); ++x) f(int(p), x, y, int(g.index(int(p), x, y)));
 }
 
-void CpuFluidSolver::forces(const FluidPush& push) {
-    k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
-    forEachInterior(grid_, [&](int, int, int, int i) { state_.cells[size_t(i)] = k_->scalar.addForces(push, i); });
-}
-
 void CpuFluidSolver::advect(const FluidPush& push) {
     fillGhosts(state_.cells);
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
-    forEachInterior(grid_, [&](int p, int x, int y, int i) { scratch_a_[size_t(i)] = k_->scalar.advect(grid_.n, push.dt, p, x, y); });
+    forEachInterior(grid_, [&](int p, int x, int y, int i) {
+        const vec4 advected = k_->scalar.advect(grid_.n, push.dt, p, x, y);
+        scratch_a_[size_t(i)] = params_.maccormack ? advected : k_->scalar.addForces(push, advected, i);
+    });
     if (params_.maccormack) {
         fillGhosts(scratch_a_); // hat, stepped back into scratch_b_
         k_->bind(grid_, scratch_a_.data(), nullptr, nullptr, nullptr);
@@ -251,7 +249,9 @@ void CpuFluidSolver::advect(const FluidPush& push) {
         std::vector<vec4> corrected(state_.cells.size(), vec4(0));
         k_->bind(grid_, state_.cells.data(), scratch_a_.data(), nullptr, nullptr);
         k_->scalar.a.state_c = scratch_b_.data();
-        forEachInterior(grid_, [&](int, int, int, int i) { corrected[size_t(i)] = k_->scalar.maccormackCorrect(grid_.n, i); });
+        forEachInterior(grid_, [&](int, int, int, int i) {
+            corrected[size_t(i)] = k_->scalar.addForces(push, k_->scalar.maccormackCorrect(grid_.n, i), i);
+        });
         scratch_a_ = std::move(corrected);
     }
     std::swap(state_.cells, scratch_a_);
@@ -337,7 +337,6 @@ void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
     const PassCoefficients c = passCoefficients(grid_, params_, state_, input);
     switch (pass) {
     case FluidPass::Ghosts: fillGhosts(state_.cells); break;
-    case FluidPass::Forces: forces(c.push); break;
     case FluidPass::Advect: advect(c.push); break;
     case FluidPass::Diffuse: diffuse(c.push, c.diffusion_weights); break;
     case FluidPass::Project: project(c.push, c.drain_kappa); break;
@@ -348,7 +347,6 @@ void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
 
 StepReport CpuFluidSolver::step(const StepInput& input) {
     const PassCoefficients c = passCoefficients(grid_, params_, state_, input);
-    forces(c.push);
     advect(c.push);
     diffuse(c.push, c.diffusion_weights);
     project(c.push, c.drain_kappa);

@@ -34,8 +34,7 @@ private:
 
     void fillGhosts(std::vector<glm::vec4>& cells);
     void vCycle();
-    void forces(const gpu::FluidPush& push);
-    void advect(const gpu::FluidPush& push);
+    void advect(const gpu::FluidPush& push); // and the forces
     void diffuse(const gpu::FluidPush& push, const std::vector<float>& weights);
     void project(const gpu::FluidPush& push, float drain_kappa); // and the drainage
     void correctVolume(const gpu::FluidPush& push);

@@ -24,9 +24,10 @@ struct StepReport {
     double volume_before_correction = 0;
 };
 
-// The passes of one step, for tests that check them one by one. Project also drains the
-// film: drainage reads only thickness, which the projection leaves alone, so one pass does both.
-enum class FluidPass { Ghosts, Forces, Advect, Diffuse, Project, Volume };
+// The passes of one step, for tests that check them one by one. Advect also applies the forces
+// (stirring, buoyancy) to what it has carried; Project also drains the film (drainage reads only
+// thickness, which the projection leaves alone).
+enum class FluidPass { Ghosts, Advect, Diffuse, Project, Volume };
 
 class FluidSolver {
 public:

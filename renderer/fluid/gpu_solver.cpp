@@ -14,7 +14,7 @@ namespace bubble {
 namespace {
 
 constexpr const char* kShaders[] = {
-    "fluid/fill_ghosts.comp", "fluid/fill_ghosts_scalar.comp", "fluid/add_forces.comp", "fluid/advect.comp",
+    "fluid/fill_ghosts.comp", "fluid/fill_ghosts_scalar.comp", "fluid/advect.comp",
     "fluid/diffuse.comp", "fluid/divergence.comp", "fluid/residual.comp", "fluid/volume.comp",
     "fluid/finish_reduction.comp", "fluid/subtract_gradient.comp", "fluid/apply_volume.comp",
     "fluid/maccormack.comp", "fluid/multigrid_smooth.comp", "fluid/multigrid_restrict.comp",
@@ -161,13 +161,11 @@ void GpuFluidSolver::recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::Fl
     dispatch(cmd, kGhosts, set(buffer, buffer, buffer), push, glm::uvec3(groupsFor(grid_.ghostCount()), 1, 1));
 }
 
-void GpuFluidSolver::recordForces(VkCommandBuffer cmd, const gpu::FluidPush& push) {
-    dispatch(cmd, kForces, set(current_, current_, current_), push, interiorGroups());
-}
-
-void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& push) {
-    recordGhosts(cmd, current_, push);
+void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& base) {
+    recordGhosts(cmd, current_, base);
     const int out = spare({current_});
+    gpu::FluidPush push = base;
+    push.mode = params_.maccormack ? 0 : 1; // forces now, or after MacCormack's correction
     dispatch(cmd, kAdvect, set(current_, out, out), push, interiorGroups());
     if (params_.maccormack) {
         recordGhosts(cmd, out, push);
@@ -298,7 +296,6 @@ void GpuFluidSolver::recordStep(VkCommandBuffer cmd, const StepInput& input, int
 }
 
 void GpuFluidSolver::recordBeforeProjection(VkCommandBuffer cmd, const PassCoefficients& c) {
-    recordForces(cmd, c.push);
     recordAdvect(cmd, c.push);
     recordDiffuse(cmd, c.push, c.diffusion_weights);
 }
@@ -349,7 +346,6 @@ void GpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
     context_.submitOnce([&](VkCommandBuffer cmd) {
         switch (pass) {
         case FluidPass::Ghosts: break;
-        case FluidPass::Forces: recordForces(cmd, push); break;
         case FluidPass::Advect: recordAdvect(cmd, push); break;
         case FluidPass::Diffuse: recordDiffuse(cmd, push, c.diffusion_weights); break;
         case FluidPass::Project: recordProject(cmd, push, c.drain_kappa, params_.max_pressure_cycles); break;

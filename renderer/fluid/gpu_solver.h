@@ -41,7 +41,7 @@ public:
     size_t gpuBytes() const;
 
 private:
-    enum Pipe { kGhosts, kGhostsScalar, kForces, kAdvect, kDiffuse, kDivergence, kResidual, kVolume, kFinish,
+    enum Pipe { kGhosts, kGhostsScalar, kAdvect, kDiffuse, kDivergence, kResidual, kVolume, kFinish,
                 kSubtract, kApplyVolume, kMacCormack, kSmooth, kRestrict, kProlong, kCoarsest, kExtrapolate, kPipeCount };
 
     // State buffers in, out, b and c; flip_pressure swaps the two pressure buffers.
@@ -57,8 +57,7 @@ private:
     int spare(std::initializer_list<int> used) const;
 
     void recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& push);
-    void recordForces(VkCommandBuffer cmd, const gpu::FluidPush& push);
-    void recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& push);
+    void recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& push); // and the forces
     void recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push, const std::vector<float>& weights);
     void recordBeforeProjection(VkCommandBuffer cmd, const PassCoefficients& c);
     void recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c);

@@ -37,7 +37,7 @@ struct FluidPush {
     uint n;              // cells per patch side
     uint patches;
     uint splat_count;
-    uint mode;           // pass-specific: sweep colour 0..3, reduction kind, ...
+    uint mode;           // pass-specific: reduction kind, forces on or off, entry count, ...
     float dt;
     float h_reference;   // mean thickness (buoyancy reference), nm
     float buoyancy;      // force per unit relative thickness excess, per unit gravity

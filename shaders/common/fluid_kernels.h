@@ -59,8 +59,8 @@ vec2 raiseIndex(int i, vec3 w) {
     return vec2(inv.x * w1 + inv.y * w2, inv.y * w1 + inv.z * w2);
 }
 
-vec4 addForces(FluidPush pc, int i) {
-    vec4 s = STATE(i);
+// State s of cell i after the step's forces.
+vec4 addForces(FluidPush pc, vec4 s, int i) {
     vec3 position = vec3(CELL_POS(i));
     vec2 force = vec2(0.0f);
     // Thicker film is heavier: pulled along gravity against thinner (a buoyancy force, not a

@@ -75,7 +75,7 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
 }
 
 std::string passName(const ::testing::TestParamInfo<FluidPass>& info) {
-    static const char* const names[] = {"Ghosts", "Forces", "Advect", "Diffuse", "Project", "Volume"};
+    static const char* const names[] = {"Ghosts", "Advect", "Diffuse", "Project", "Volume"};
     return names[int(info.param)];
 }
 
@@ -106,7 +106,7 @@ TEST_P(FluidPassGpu, MatchesCpu) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
-                         ::testing::Values(FluidPass::Ghosts, FluidPass::Forces, FluidPass::Advect, FluidPass::Diffuse,
+                         ::testing::Values(FluidPass::Ghosts, FluidPass::Advect, FluidPass::Diffuse,
                                            FluidPass::Project, FluidPass::Volume),
                          passName);
 

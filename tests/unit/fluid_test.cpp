@@ -124,7 +124,7 @@ TEST(Fluid, ProjectionMeetsItsResidual) {
     p.residual = 1e-4;
     p.max_pressure_cycles = 100;
     CpuFluidSolver solver(s->grid, p);
-    solver.runPass(FluidPass::Forces, stirAt({0.8f, 0.3f, 0.2f}, {0, 30, -20}));
+    solver.runPass(FluidPass::Advect, stirAt({0.8f, 0.3f, 0.2f}, {0, 30, -20})); // and the forces
     solver.runPass(FluidPass::Project, {});
     const auto [before, after] = solver.divergenceBeforeAfter();
     ASSERT_GT(before, 0.0);
