@@ -194,7 +194,8 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
     }
     {
         vk::OffscreenTarget target(context, 960, 540);
-        const double ms = medianOf(1, 5, [&] {
+        // Past the flow's start-up (its first solves start from nothing): the viewer's own pace.
+        const double ms = medianOf(10, 11, [&] {
             const auto start = std::chrono::steady_clock::now();
             context.submitOnce([&](VkCommandBuffer cmd) {
                 solver.recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles); // as the viewer does
@@ -202,7 +203,7 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
             });
             return secondsSince(start) * 1e3;
         });
-        figures.push_back({"view.fps.cube.960x540", 1000.0 / ms, "fps", 5});
+        figures.push_back({"view.fps.cube.960x540", 1000.0 / ms, "fps", 11});
     }
     // A child `bubble render`: its peak RSS from wait4.
     const auto out = std::filesystem::temp_directory_path() / ("bubble_bench_" + std::to_string(getpid()) + ".png");
