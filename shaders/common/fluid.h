@@ -41,7 +41,7 @@ struct FluidPush {
     float dt;
     float h_reference;   // mean thickness (buoyancy reference), nm
     float buoyancy;      // force per unit relative thickness excess, per unit gravity
-    float coefficient;   // pass-specific: SOR omega, drainage kappa, evaporation nm/s, tolerance
+    float coefficient;   // pass-specific: diffusion sweep weight, drainage kappa, evaporation nm/s
 };
 
 // The multigrid passes' push constants: the level they work on and its finer or coarser
