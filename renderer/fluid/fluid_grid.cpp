@@ -236,7 +236,7 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
         g.sources.insert(g.sources.end(), edge_sources[i].begin(), edge_sources[i].end());
     }
     // The multigrid passes find a patch's ghosts by position: 4n + 4 per patch, in patch order.
-    if (g.ghosts.size() != size_t(g.patches) * (4 * n + 4)) throw std::logic_error("fluid grid: incomplete ghost ring");
+    if (g.ghosts.size() != g.ghostCount()) throw std::logic_error("fluid grid: incomplete ghost ring");
     return g;
 }
 
@@ -245,12 +245,12 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
 FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction) {
     if (n < 4 || n % 2 != 0 || n > 1024) throw std::invalid_argument("fluid resolution must be even, 4 to 1024");
     FluidGrid g = buildLevel(surface, n, gravity_direction);
-    g.levels.push_back({n, 0, 0, uint32_t(g.ghosts.size())});
+    g.levels.push_back({n, 0, 0});
     // Coarser levels down to one cell a patch, ceil(n / 2) cells a side each: the pressure's
     // multigrid. Their operators are built afresh from the metric at their own cells and faces.
     for (uint32_t m = (n + 1) / 2; g.levels.back().n > 1; m = (m + 1) / 2) {
         const FluidGrid coarse = buildLevel(surface, m, gravity_direction);
-        const GridLevel level{m, uint32_t(g.coef.size()), uint32_t(g.ghosts.size()), uint32_t(coarse.ghosts.size())};
+        const GridLevel level{m, uint32_t(g.coef.size()), uint32_t(g.ghosts.size())};
         g.levels.push_back(level);
         g.coef.insert(g.coef.end(), coarse.coef.begin(), coarse.coef.end());
         const uint32_t first_source = uint32_t(g.sources.size());

@@ -12,12 +12,11 @@
 namespace bubble {
 
 // One level of the multigrid hierarchy: its cells start at `base` in the concatenated arrays
-// (coef, the pressure), its ghost entries at `ghost_first`.
+// (coef, the pressure), its ghost entries (4n + 4 per patch) at `ghost_first`.
 struct GridLevel {
     uint32_t n = 0;
     uint32_t base = 0;
     uint32_t ghost_first = 0;
-    uint32_t ghost_count = 0;
 };
 
 struct FluidGrid {
@@ -53,7 +52,7 @@ struct FluidGrid {
     uint32_t cellsPerPatch() const { return stride() * stride(); }
     size_t cellCount() const { return size_t(patches) * cellsPerPatch(); }
     size_t interiorCount() const { return size_t(patches) * n * n; }
-    size_t ghostCount() const { return levels.empty() ? ghosts.size() : levels[0].ghost_count; }
+    size_t ghostCount() const { return size_t(patches) * (4 * n + 4); } // level 0 entries, first in `ghosts`
     size_t allLevelsCellCount() const { return coef.size(); }
     uint32_t index(int patch, int x, int y) const {
         return uint32_t(patch) * cellsPerPatch() + uint32_t(y + 1) * stride() + uint32_t(x + 1);

@@ -8,10 +8,7 @@
 BUBBLE_GPU_BEGIN
 
 // info = (W, H, max_thickness_nm, unused)
-#ifdef __cplusplus
-inline
-#endif
-vec2 filmLutUv(float thickness_nm, float cos_theta, vec4 info) {
+BUBBLE_INLINE vec2 filmLutUv(float thickness_nm, float cos_theta, vec4 info) {
     float u = clamp(thickness_nm / info.z, 0.0f, 1.0f) * (info.x - 1.0f) + 0.5f;
     float v = clamp(cos_theta, 0.0f, 1.0f) * (info.y - 1.0f) + 0.5f;
     return vec2(u / info.x, v / info.y);

@@ -55,10 +55,6 @@ struct MultigridPush {
     uint other_base;
     uint sweeps;       // Jacobi sweeps of the coarsest level's solve
     float omega;       // Jacobi weight
-    uint pad0;
-    uint pad1;
-    uint pad2;
-    uint pad3;
 };
 
 // A ghost cell and where its value comes from: `count` sources starting at `first`.
@@ -105,36 +101,24 @@ BUBBLE_CONST uint kEdgeBoundary = 0u;
 BUBBLE_CONST uint kMultigridSelf = 0xffffffffu; // a multigrid item that is its own source
 
 // Signed permutation m (columns m0, m1) from its packed form: entries + 1 in 2 bits each.
-#ifdef __cplusplus
-inline
-#endif
-ivec2 transformColumn(uint code, uint column) {
+BUBBLE_INLINE ivec2 transformColumn(uint code, uint column) {
     uint bits = code >> (4u * column);
     return ivec2(int(bits & 3u) - 1, int((bits >> 2u) & 3u) - 1);
 }
 
 // Translation part of an edge transform (bits 8..11): entries + 1 in 2 bits each.
-#ifdef __cplusplus
-inline
-#endif
-vec2 transformOffset(uint code) {
+BUBBLE_INLINE vec2 transformOffset(uint code) {
     return vec2(float(int((code >> 8u) & 3u) - 1), float(int((code >> 10u) & 3u) - 1));
 }
 
-#ifdef __cplusplus
-inline
-#endif
-vec2 applyTransform(uint code, vec2 v) {
+BUBBLE_INLINE vec2 applyTransform(uint code, vec2 v) {
     ivec2 c0 = transformColumn(code, 0u);
     ivec2 c1 = transformColumn(code, 1u);
     return vec2(float(c0.x) * v.x + float(c1.x) * v.y, float(c0.y) * v.x + float(c1.y) * v.y);
 }
 
 // The inverse of a signed permutation is its transpose.
-#ifdef __cplusplus
-inline
-#endif
-vec2 applyTransformInverse(uint code, vec2 v) {
+BUBBLE_INLINE vec2 applyTransformInverse(uint code, vec2 v) {
     ivec2 c0 = transformColumn(code, 0u);
     ivec2 c1 = transformColumn(code, 1u);
     return vec2(float(c0.x) * v.x + float(c0.y) * v.y, float(c1.x) * v.x + float(c1.y) * v.y);
@@ -142,10 +126,7 @@ vec2 applyTransformInverse(uint code, vec2 v) {
 
 // Rows per patch of a multigrid level pass: n of interior cells, then the patch's 4n + 4
 // ghost entries (the table keeps them in patch order), n to a row.
-#ifdef __cplusplus
-inline
-#endif
-uint multigridRows(uint n) { return n + (4u * n + 4u + n - 1u) / n; }
+BUBBLE_INLINE uint multigridRows(uint n) { return n + (4u * n + 4u + n - 1u) / n; }
 
 #ifdef __cplusplus
 } // namespace bubble::gpu

@@ -9,10 +9,12 @@
 #define BUBBLE_GPU_BEGIN namespace bubble::gpu { using uint = uint32_t; using glm::vec2; using glm::vec3; using glm::vec4; using glm::ivec2; using glm::ivec3; using glm::mat4; using glm::uvec4; using glm::clamp;
 #define BUBBLE_GPU_END }
 #define BUBBLE_CONST constexpr
+#define BUBBLE_INLINE inline // a function both languages compile, in a header
 #else
 #define BUBBLE_GPU_BEGIN
 #define BUBBLE_GPU_END
 #define BUBBLE_CONST const
+#define BUBBLE_INLINE
 #endif
 
 #endif
