@@ -157,8 +157,7 @@ CpuFluidSolver::~CpuFluidSolver() = default;
 void CpuFluidSolver::setState(const FluidState& state) {
     state_ = state;
     scratch_a_.assign(state.cells.size(), vec4(0));
-    scratch_b_ = scratch_a_;
-    before_projection_ = scratch_a_;
+    scratch_b_ = scratch_c_ = before_projection_ = scratch_a_;
     rhs_.assign(grid_.allLevelsCellCount(), 0.0f);
     pressure_a_.assign(grid_.allLevelsCellCount(), 0.0f);
     pressure_b_ = pressure_a_;
@@ -246,13 +245,13 @@ void CpuFluidSolver::advect(const FluidPush& push) {
         fillGhosts(scratch_a_); // hat, stepped back into scratch_b_
         k_->bind(grid_, scratch_a_.data(), nullptr, nullptr, nullptr);
         forEachInterior(grid_, [&](int p, int x, int y, int i) { scratch_b_[size_t(i)] = k_->scalar.advect(grid_.n, -push.dt, p, x, y); });
-        std::vector<vec4> corrected(state_.cells.size(), vec4(0));
+        // In place over the original: the correction reads it only at the cell it writes.
         k_->bind(grid_, state_.cells.data(), scratch_a_.data(), nullptr, nullptr);
         k_->scalar.a.state_c = scratch_b_.data();
         forEachInterior(grid_, [&](int, int, int, int i) {
-            corrected[size_t(i)] = k_->scalar.addForces(push, k_->scalar.maccormackCorrect(grid_.n, i), i);
+            state_.cells[size_t(i)] = k_->scalar.addForces(push, k_->scalar.maccormackCorrect(grid_.n, i), i);
         });
-        scratch_a_ = std::move(corrected);
+        return;
     }
     std::swap(state_.cells, scratch_a_);
 }
@@ -260,19 +259,25 @@ void CpuFluidSolver::advect(const FluidPush& push) {
 void CpuFluidSolver::diffuse(const FluidPush& push, const std::vector<float>& weights) {
     if (weights.empty() || (push.kappa_dt == vec4(0.0f))) return;
     fillGhosts(state_.cells);
-    const std::vector<vec4> b = state_.cells;
-    std::vector<vec4> older = b, x = b, next(b.size(), vec4(0)); // x_k-1, x_k, x_k+1
+    // b stays in scratch_b_; x_k-1, x_k and x_k+1 rotate through the other three (x_0 = b), as
+    // the GPU's buffers do.
+    scratch_b_ = state_.cells;
+    std::vector<vec4>* pool[] = {&scratch_a_, &scratch_c_, &state_.cells};
+    std::vector<vec4>* older = &scratch_b_;
+    std::vector<vec4>* x = &scratch_b_;
+    std::vector<vec4>* next = pool[0];
     for (size_t sweep = 0; sweep < weights.size(); ++sweep) {
-        if (sweep > 0) fillGhosts(x);
-        k_->bind(grid_, x.data(), b.data(), nullptr, nullptr);
-        k_->vector.a.state_c = older.data();
+        if (sweep > 0) fillGhosts(*x);
+        k_->bind(grid_, x->data(), scratch_b_.data(), nullptr, nullptr);
+        k_->vector.a.state_c = older->data();
         forEachInterior(grid_, [&](int, int, int, int i) {
-            next[size_t(i)] = k_->vector.diffuseChebyshev(grid_.n, push.kappa_dt, weights[sweep], i);
+            (*next)[size_t(i)] = k_->vector.diffuseChebyshev(grid_.n, push.kappa_dt, weights[sweep], i);
         });
-        std::swap(older, x);
-        std::swap(x, next);
+        older = x;
+        x = next;
+        next = *std::find_if(std::begin(pool), std::end(pool), [&](auto* v) { return v != older && v != x; });
     }
-    state_.cells = std::move(x);
+    if (x != &state_.cells) std::swap(state_.cells, *x);
 }
 
 void CpuFluidSolver::project(const FluidPush& push, float drain_kappa) {

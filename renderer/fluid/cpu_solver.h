@@ -27,7 +27,7 @@ private:
     const FluidGrid& grid_;
     FluidParams params_;
     FluidState state_;
-    std::vector<glm::vec4> scratch_a_, scratch_b_, before_projection_;
+    std::vector<glm::vec4> scratch_a_, scratch_b_, scratch_c_, before_projection_;
     std::vector<float> rhs_, pressure_a_, pressure_b_; // every multigrid level
     std::unique_ptr<Kernels> k_;
     StepReport report_;
