@@ -20,16 +20,21 @@ constexpr const char* kShaders[] = {
     "fluid/maccormack.comp", "fluid/multigrid_smooth.comp", "fluid/multigrid_restrict.comp",
     "fluid/multigrid_prolong.comp", "fluid/multigrid_coarsest.comp", "fluid/extrapolate_pressure.comp"};
 
-constexpr uint32_t kBindings = 20;
+// Storage buffers first, then the uniform texel buffers the stencils read (bindings.h).
+constexpr uint32_t kStorageBindings = 11;
+constexpr uint32_t kTexelBindings = 12;
+constexpr uint32_t kBindings = kStorageBindings + kTexelBindings;
 constexpr uint32_t groupsFor(size_t items) { return uint32_t((items + BUBBLE_FLUID_WORKGROUP - 1) / BUBBLE_FLUID_WORKGROUP); }
 constexpr uint32_t tilesFor(uint32_t cells) { return (cells + BUBBLE_FLUID_TILE - 1) / BUBBLE_FLUID_TILE; }
+
+constexpr VkBufferUsageFlags kFluidBufferUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
 
 template <typename T> vk::Buffer storage(vk::Context& context, const std::vector<T>& data) {
     if (data.empty()) {
         const std::vector<T> one(1);
-        return vk::makeBuffer(context, one, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        return vk::makeBuffer(context, one, kFluidBufferUsage);
     }
-    return vk::makeBuffer(context, data, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    return vk::makeBuffer(context, data, kFluidBufferUsage);
 }
 
 } // namespace
@@ -38,7 +43,7 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
     : context_(context), grid_(grid), params_(params), timer_(context, 2) {
     const VkDevice device = context.device();
     const VkDeviceSize cells = grid.cellCount();
-    const auto usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    const auto usage = kFluidBufferUsage;
     for (auto& b : state_) b = vk::Buffer(context, cells * sizeof(glm::vec4), usage, vk::MemoryUse::GpuOnly);
     const VkDeviceSize level_cells = grid.allLevelsCellCount();
     pressure_ = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
@@ -64,9 +69,19 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
     control_ = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                           vk::MemoryUse::Readback);
 
+    for (int b = 0; b < kStateBuffers; ++b) state_views_[b] = vk::makeBufferView(device, state_[b], VK_FORMAT_R32G32B32A32_SFLOAT);
+    auto scalarView = [&](const vk::Buffer& b) { return vk::makeBufferView(device, b, VK_FORMAT_R32_SFLOAT); };
+    auto vectorView = [&](const vk::Buffer& b) { return vk::makeBufferView(device, b, VK_FORMAT_R32G32B32A32_SFLOAT); };
+    pressure_view_ = scalarView(pressure_);
+    pressure_b_view_ = scalarView(pressure_b_);
+    rhs_view_ = scalarView(rhs_);
+    const vk::Buffer* grid_arrays[] = {&cell_pos_, &cell_inv_, &cell_pu_, &cell_pv_, &face_u_, &face_v_, &coef_};
+    for (size_t k = 0; k < std::size(grid_arrays); ++k) grid_views_[k] = vectorView(*grid_arrays[k]);
+
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (uint32_t b = 0; b < kBindings; ++b)
-        bindings.push_back(vk::binding(b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT));
+        bindings.push_back(vk::binding(b, b < kStorageBindings ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER : VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                       VK_SHADER_STAGE_COMPUTE_BIT));
     VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     info.bindingCount = kBindings;
     info.pBindings = bindings.data();
@@ -79,7 +94,8 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
         pipelines_[p] = vk::makeComputePipeline(device, layout_, shader);
     }
     const uint32_t max_sets = 128;
-    pool_ = vk::makeDescriptorPool(device, max_sets, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings * max_sets}});
+    pool_ = vk::makeDescriptorPool(device, max_sets, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStorageBindings * max_sets},
+                                                      {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kTexelBindings * max_sets}});
     setState(initialFluidState(grid, params));
 }
 
@@ -114,12 +130,19 @@ VkDescriptorSet GpuFluidSolver::set(int in, int out, int b, int c, bool flip_pre
     const VkDescriptorSet s = vk::allocateDescriptorSet(context_.device(), pool_, set_layout_);
     const vk::Buffer* pressure_in = flip_pressure ? &pressure_b_ : &pressure_;
     const vk::Buffer* pressure_out = flip_pressure ? &pressure_ : &pressure_b_;
-    const vk::Buffer* buffers[kBindings] = {&state_[in], &state_[out], pressure_in, &rhs_, &cell_pos_, &cell_inv_,
-                                            &cell_pu_, &cell_pv_, &face_u_, &face_v_, &coef_, &edges_,
-                                            &ghosts_, &sources_, &partials_, &control_, &state_[b], &state_[c],
-                                            pressure_out, &pressure_previous_};
-    for (uint32_t k = 0; k < kBindings; ++k)
+    const vk::Buffer* buffers[kStorageBindings] = {&state_[in], &state_[out], pressure_in, &rhs_, pressure_out,
+                                                   &pressure_previous_, &edges_, &ghosts_, &sources_, &partials_, &control_};
+    for (uint32_t k = 0; k < kStorageBindings; ++k)
         vk::writeBufferDescriptor(context_.device(), s, k, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers[k]->descriptor());
+    const VkBufferView pass_views[] = {state_views_[in], state_views_[b], state_views_[c],
+                                       flip_pressure ? pressure_b_view_ : pressure_view_, rhs_view_};
+    static_assert(std::size(pass_views) + kGridViews == kTexelBindings);
+    uint32_t binding = kStorageBindings;
+    auto writeView = [&](VkBufferView view) {
+        vk::writeTexelBufferDescriptor(context_.device(), s, binding++, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, view);
+    };
+    for (VkBufferView view : pass_views) writeView(view);
+    for (const vk::BufferView& view : grid_views_) writeView(view);
     sets_[key] = s;
     return s;
 }
@@ -130,7 +153,7 @@ void GpuFluidSolver::barrier(VkCommandBuffer cmd) {
                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT |
                           VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
                           VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT |
                           VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT |
                           VK_ACCESS_2_TRANSFER_WRITE_BIT);
 }

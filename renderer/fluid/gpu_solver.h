@@ -85,6 +85,9 @@ private:
     // pressure_, pressure_b_ and rhs_ hold every multigrid level.
     vk::Buffer pressure_, pressure_b_, pressure_previous_, rhs_, cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, coef_, edges_,
         ghosts_, sources_, partials_, control_;
+    vk::BufferView state_views_[kStateBuffers], pressure_view_, pressure_b_view_, rhs_view_;
+    static constexpr size_t kGridViews = 7; // cell_pos_ .. coef_, in binding order
+    vk::BufferView grid_views_[kGridViews];
     vk::DescriptorSetLayout set_layout_;
     vk::PipelineLayout layout_;
     vk::Pipeline pipelines_[kPipeCount];

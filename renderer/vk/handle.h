@@ -54,5 +54,6 @@ using RawImage = DeviceHandle<VkImage, vkDestroyImage>;
 using Memory = DeviceHandle<VkDeviceMemory, vkFreeMemory>;
 using RenderPass = DeviceHandle<VkRenderPass, vkDestroyRenderPass>;
 using Framebuffer = DeviceHandle<VkFramebuffer, vkDestroyFramebuffer>;
+using BufferView = DeviceHandle<VkBufferView, vkDestroyBufferView>;
 
 } // namespace bubble::vk

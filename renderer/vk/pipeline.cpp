@@ -228,6 +228,28 @@ void writeBufferDescriptor(VkDevice device, VkDescriptorSet set, uint32_t bindin
     vkUpdateDescriptorSets(device, 1, &write, 0, nullptr);
 }
 
+void writeTexelBufferDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
+                                VkBufferView view) {
+    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    write.dstSet = set;
+    write.dstBinding = binding;
+    write.descriptorCount = 1;
+    write.descriptorType = type;
+    write.pTexelBufferView = &view;
+    vkUpdateDescriptorSets(device, 1, &write, 0, nullptr);
+}
+
+BufferView makeBufferView(VkDevice device, VkBuffer buffer, VkFormat format) {
+    VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+    info.buffer = buffer;
+    info.format = format;
+    info.offset = 0;
+    info.range = VK_WHOLE_SIZE;
+    VkBufferView view;
+    VK_CHECK(vkCreateBufferView(device, &info, nullptr, &view));
+    return BufferView(device, view);
+}
+
 void writeImageDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
                           VkImageView view, VkSampler sampler, VkImageLayout layout) {
     VkDescriptorImageInfo info{sampler, view, layout};

@@ -74,6 +74,11 @@ private:
 
 void writeBufferDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
                            VkDescriptorBufferInfo info);
+// A texel buffer descriptor (uniform or storage texel buffer) for `view`.
+void writeTexelBufferDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
+                                VkBufferView view);
+// A view of the whole of `buffer` as texels of `format`.
+BufferView makeBufferView(VkDevice device, VkBuffer buffer, VkFormat format);
 void writeImageDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
                           VkImageView view, VkSampler sampler, VkImageLayout layout);
 

@@ -5,57 +5,69 @@
 
 layout(local_size_x = BUBBLE_FLUID_TILE, local_size_y = BUBBLE_FLUID_TILE) in;
 
+// What passes write, or update in place: storage buffers.
 layout(set = 0, binding = 0) buffer StateIn { vec4 state_in[]; };
 layout(set = 0, binding = 1) writeonly buffer StateOut { vec4 state_out[]; };
 layout(set = 0, binding = 2) buffer Pressure { float pressure[]; };
 layout(set = 0, binding = 3) buffer Rhs { float rhs[]; };
-layout(set = 0, binding = 4) readonly buffer CellPos { vec4 cell_pos[]; };
-layout(set = 0, binding = 5) readonly buffer CellInv { vec4 cell_inv[]; };
-layout(set = 0, binding = 6) readonly buffer CellPu { vec4 cell_pu[]; };
-layout(set = 0, binding = 7) readonly buffer CellPv { vec4 cell_pv[]; };
-layout(set = 0, binding = 8) readonly buffer FaceU { vec4 face_u[]; };
-layout(set = 0, binding = 9) readonly buffer FaceV { vec4 face_v[]; };
-layout(set = 0, binding = 10) readonly buffer Coef { vec4 coef[]; };
-layout(set = 0, binding = 11) readonly buffer Edges { uvec4 edges[]; };
-layout(set = 0, binding = 12) readonly buffer Ghosts { GhostEntry ghosts[]; };
-layout(set = 0, binding = 13) readonly buffer Sources { GhostSource sources[]; };
-layout(set = 0, binding = 14) buffer Partials { float partials[]; };
-layout(set = 0, binding = 15) buffer Control { SolverControl control; };
-layout(set = 0, binding = 16) readonly buffer StateB { vec4 state_b[]; };
-layout(set = 0, binding = 17) readonly buffer StateC { vec4 state_c[]; };
-layout(set = 0, binding = 18) buffer PressureOut { float pressure_out[]; };
-layout(set = 0, binding = 19) buffer PressurePrevious { float pressure_previous[]; };
+layout(set = 0, binding = 4) buffer PressureOut { float pressure_out[]; };
+layout(set = 0, binding = 5) buffer PressurePrevious { float pressure_previous[]; };
+layout(set = 0, binding = 6) readonly buffer Edges { uvec4 edges[]; };
+layout(set = 0, binding = 7) readonly buffer Ghosts { GhostEntry ghosts[]; };
+layout(set = 0, binding = 8) readonly buffer Sources { GhostSource sources[]; };
+layout(set = 0, binding = 9) buffer Partials { float partials[]; };
+layout(set = 0, binding = 10) buffer Control { SolverControl control; };
+// What stencils read: uniform texel buffers (the state and pressure ones view the storage
+// buffers above). lavapipe fetches a texel for all lanes of an invocation group at once,
+// where a storage-buffer load runs lane by lane: about 2-3x less time per stencil pass. A
+// pass may read cells through these and write others through the storage bindings, never
+// the same cells.
+layout(set = 0, binding = 11) uniform samplerBuffer t_state_in;
+layout(set = 0, binding = 12) uniform samplerBuffer t_state_b;
+layout(set = 0, binding = 13) uniform samplerBuffer t_state_c;
+layout(set = 0, binding = 14) uniform samplerBuffer t_pressure;
+layout(set = 0, binding = 15) uniform samplerBuffer t_rhs;
+layout(set = 0, binding = 16) uniform samplerBuffer t_cell_pos;
+layout(set = 0, binding = 17) uniform samplerBuffer t_cell_inv;
+layout(set = 0, binding = 18) uniform samplerBuffer t_cell_pu;
+layout(set = 0, binding = 19) uniform samplerBuffer t_cell_pv;
+layout(set = 0, binding = 20) uniform samplerBuffer t_face_u;
+layout(set = 0, binding = 21) uniform samplerBuffer t_face_v;
+layout(set = 0, binding = 22) uniform samplerBuffer t_coef;
 
 #ifdef BUBBLE_MULTIGRID
 layout(push_constant) uniform Push { MultigridPush mg; };
-// The coarsest solve alternates between the two pressure buffers.
+#ifdef BUBBLE_MULTIGRID_COARSEST
+// The coarsest solve alternates between the two pressure buffers within one dispatch, so it
+// reads them as storage buffers.
 bool mg_flip = false;
 #define FIELD(i) (mg_flip ? pressure_out[i] : pressure[i])
-#define FIELD_B(i) rhs[i]
-#define FIELD_T float
+#endif
 #else
 layout(push_constant) uniform Push { FluidPush pc; };
 #endif
 
-#define STATE(i) state_in[i]
-#define STATE_B(i) state_b[i]
-#define STATE_C(i) state_c[i]
-#define PRESSURE(i) pressure[i]
-#define RHS(i) rhs[i]
-#define CELL_POS(i) cell_pos[i]
-#define CELL_INV(i) cell_inv[i]
-#define CELL_PU(i) cell_pu[i]
-#define CELL_PV(i) cell_pv[i]
-#define FACE_U(i) face_u[i]
-#define FACE_V(i) face_v[i]
-#define COEF(i) coef[i]
+#define STATE(i) texelFetch(t_state_in, int(i))
+#define STATE_B(i) texelFetch(t_state_b, int(i))
+#define STATE_C(i) texelFetch(t_state_c, int(i))
+#define PRESSURE(i) texelFetch(t_pressure, int(i)).x
+#define RHS(i) texelFetch(t_rhs, int(i)).x
+#define CELL_POS(i) texelFetch(t_cell_pos, int(i))
+#define CELL_INV(i) texelFetch(t_cell_inv, int(i))
+#define CELL_PU(i) texelFetch(t_cell_pu, int(i))
+#define CELL_PV(i) texelFetch(t_cell_pv, int(i))
+#define FACE_U(i) texelFetch(t_face_u, int(i))
+#define FACE_V(i) texelFetch(t_face_v, int(i))
+#define COEF(i) texelFetch(t_coef, int(i))
 #define EDGES(p) edges[p]
 #define GHOST_ENTRY(k) ghosts[k]
 #define GHOST_SOURCE(k) sources[k]
-#ifndef FIELD
-#define FIELD(i) pressure[i]
-#define FIELD_B(i) rhs[i]
+#ifndef FIELD_T // the pressure, unless the pass names another field
 #define FIELD_T float
+#define FIELD_B(i) RHS(i)
+#endif
+#ifndef FIELD
+#define FIELD(i) PRESSURE(i)
 #endif
 #include "common/fluid_kernels.h"
 
@@ -100,5 +112,5 @@ void reduceToPartials(vec2 value) {
 
 #ifndef BUBBLE_MULTIGRID
 // Film volume in cell i: h sqrt(g) / N^2 (the cell's area).
-float cellVolume(vec4 state, int i) { return state.z * cell_pos[i].w / float(pc.n * pc.n); }
+float cellVolume(vec4 state, int i) { return state.z * CELL_POS(i).w / float(pc.n * pc.n); }
 #endif

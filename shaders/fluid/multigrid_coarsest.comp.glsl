@@ -3,6 +3,7 @@
 // The coarsest level solved by `sweeps` (odd) Jacobi sweeps in one workgroup, starting from
 // pressure_out (the restriction's result) and ending in pressure; then counts the V-cycle.
 #define BUBBLE_MULTIGRID
+#define BUBBLE_MULTIGRID_COARSEST
 #include "bindings.h"
 void main() {
     uint per_patch = mg.n * multigridRows(mg.n);
