@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 
 namespace bubble {
 
@@ -37,10 +39,22 @@ template <typename T> vk::Buffer storage(vk::Context& context, const std::vector
     return vk::makeBuffer(context, data, kFluidBufferUsage);
 }
 
+// The reductions add within subgroups first (bindings.h).
+void requireSubgroupArithmetic(const vk::Context& context) {
+    VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+    VkPhysicalDeviceProperties2 properties{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &subgroup};
+    vkGetPhysicalDeviceProperties2(context.physicalDevice(), &properties);
+    if (!(subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) ||
+        !(subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT))
+        throw std::runtime_error(std::string("the surface flow needs subgroup arithmetic in compute shaders, which ") +
+                                 context.properties().deviceName + " does not offer");
+}
+
 } // namespace
 
 GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, const FluidParams& params)
     : context_(context), grid_(grid), params_(params), timer_(context, 2) {
+    requireSubgroupArithmetic(context);
     const VkDevice device = context.device();
     const VkDeviceSize cells = grid.cellCount();
     const auto usage = kFluidBufferUsage;

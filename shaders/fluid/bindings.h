@@ -1,6 +1,7 @@
 // Buffers of every fluid pass (one descriptor set layout for all of them) and the accessors
 // common/fluid_kernels.h reads through. The multigrid passes define BUBBLE_MULTIGRID first:
 // their push constants differ, and they get common/multigrid_kernels.h.
+#extension GL_KHR_shader_subgroup_arithmetic : require
 #include "common/fluid.h"
 
 layout(local_size_x = BUBBLE_FLUID_TILE, local_size_y = BUBBLE_FLUID_TILE) in;
@@ -92,22 +93,19 @@ int interiorIndex() {
 #endif
 
 // Sums of the two values over the workgroup into partials[group] and partials[groups +
-// group] (tree in shared memory).
+// group]: within each subgroup first (no barrier), then over the subgroups' sums.
 shared vec2 bubble_reduce[BUBBLE_FLUID_WORKGROUP];
 void reduceToPartials(vec2 value) {
-    uint t = gl_LocalInvocationIndex;
-    bubble_reduce[t] = value;
+    vec2 sum = subgroupAdd(value);
+    if (subgroupElect()) bubble_reduce[gl_SubgroupID] = sum;
     barrier();
-    for (uint stride = BUBBLE_FLUID_WORKGROUP / 2u; stride > 0u; stride >>= 1u) {
-        if (t < stride) bubble_reduce[t] += bubble_reduce[t + stride];
-        barrier();
-    }
+    if (gl_LocalInvocationIndex != 0u) return;
+    sum = vec2(0.0);
+    for (uint k = 0u; k < gl_NumSubgroups; ++k) sum += bubble_reduce[k];
     uint groups = gl_NumWorkGroups.x * gl_NumWorkGroups.y * gl_NumWorkGroups.z;
     uint group = gl_WorkGroupID.x + gl_NumWorkGroups.x * (gl_WorkGroupID.y + gl_NumWorkGroups.y * gl_WorkGroupID.z);
-    if (t == 0u) {
-        partials[group] = bubble_reduce[0].x;
-        partials[groups + group] = bubble_reduce[0].y;
-    }
+    partials[group] = sum.x;
+    partials[groups + group] = sum.y;
 }
 
 #ifndef BUBBLE_MULTIGRID
