@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <string>
 #include <stdexcept>
 #include <string>
 
@@ -23,8 +24,8 @@ constexpr const char* kShaders[] = {
     "fluid/multigrid_prolong.comp", "fluid/multigrid_coarsest.comp", "fluid/extrapolate_pressure.comp"};
 
 // Storage buffers first, then the uniform texel buffers the stencils read (bindings.h).
-constexpr uint32_t kStorageBindings = 11;
-constexpr uint32_t kTexelBindings = 12;
+constexpr uint32_t kStorageBindings = 8;
+constexpr uint32_t kTexelBindings = 15;
 constexpr uint32_t kBindings = kStorageBindings + kTexelBindings;
 constexpr uint32_t groupsFor(size_t items) { return uint32_t((items + BUBBLE_FLUID_WORKGROUP - 1) / BUBBLE_FLUID_WORKGROUP); }
 constexpr uint32_t tilesFor(uint32_t cells) { return (cells + BUBBLE_FLUID_TILE - 1) / BUBBLE_FLUID_TILE; }
@@ -38,6 +39,9 @@ template <typename T> vk::Buffer storage(vk::Context& context, const std::vector
     }
     return vk::makeBuffer(context, data, kFluidBufferUsage);
 }
+
+// The ghost tables are read as unsigned texels of these sizes.
+static_assert(sizeof(gpu::GhostEntry) == 4 * sizeof(uint32_t) && sizeof(gpu::GhostSource) == 2 * sizeof(uint32_t));
 
 // The reductions add within subgroups first (bindings.h).
 void requireSubgroupArithmetic(const vk::Context& context) {
@@ -91,6 +95,9 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
     rhs_view_ = scalarView(rhs_);
     const vk::Buffer* grid_arrays[] = {&cell_pos_, &cell_inv_, &cell_pu_, &cell_pv_, &face_u_, &face_v_, &coef_};
     for (size_t k = 0; k < std::size(grid_arrays); ++k) grid_views_[k] = vectorView(*grid_arrays[k]);
+    grid_views_[7] = vk::makeBufferView(device, edges_, VK_FORMAT_R32G32B32A32_UINT);
+    grid_views_[8] = vk::makeBufferView(device, ghosts_, VK_FORMAT_R32G32B32A32_UINT);
+    grid_views_[9] = vk::makeBufferView(device, sources_, VK_FORMAT_R32G32_UINT);
 
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (uint32_t b = 0; b < kBindings; ++b)
@@ -145,7 +152,7 @@ VkDescriptorSet GpuFluidSolver::set(int in, int out, int b, int c, bool flip_pre
     const vk::Buffer* pressure_in = flip_pressure ? &pressure_b_ : &pressure_;
     const vk::Buffer* pressure_out = flip_pressure ? &pressure_ : &pressure_b_;
     const vk::Buffer* buffers[kStorageBindings] = {&state_[in], &state_[out], pressure_in, &rhs_, pressure_out,
-                                                   &pressure_previous_, &edges_, &ghosts_, &sources_, &partials_, &control_};
+                                                   &pressure_previous_, &partials_, &control_};
     for (uint32_t k = 0; k < kStorageBindings; ++k)
         vk::writeBufferDescriptor(context_.device(), s, k, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers[k]->descriptor());
     const VkBufferView pass_views[] = {state_views_[in], state_views_[b], state_views_[c],
@@ -192,14 +199,20 @@ void GpuFluidSolver::dispatchIndirect(VkCommandBuffer cmd, Pipe pipe, VkDescript
     barrier(cmd);
 }
 
+void GpuFluidSolver::setCurrent(int buffer) {
+    current_ = buffer;
+    current_ghosts_filled_ = false;
+}
+
 void GpuFluidSolver::recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& base) {
+    if (buffer == current_) current_ghosts_filled_ = true;
     gpu::FluidPush push = base;
     push.mode = uint32_t(grid_.ghostCount());
     dispatch(cmd, kGhosts, set(buffer, buffer, buffer), push, glm::uvec3(groupsFor(grid_.ghostCount()), 1, 1));
 }
 
 void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& base) {
-    recordGhosts(cmd, current_, base);
+    if (!current_ghosts_filled_) recordGhosts(cmd, current_, base); // the last step ends with them filled
     const int out = spare({current_});
     gpu::FluidPush push = base;
     push.mode = params_.maccormack ? 0 : 1; // forces now, or after MacCormack's correction
@@ -212,10 +225,10 @@ void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& bas
         dispatch(cmd, kAdvect, set(out, tilde, tilde), back, interiorGroups());
         const int corrected = spare({current_, out, tilde});
         dispatch(cmd, kMacCormack, set(current_, corrected, out, tilde), push, interiorGroups());
-        current_ = corrected;
+        setCurrent(corrected);
         return;
     }
-    current_ = out;
+    setCurrent(out);
 }
 
 void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& base, const std::vector<float>& weights) {
@@ -233,7 +246,7 @@ void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& ba
         x = next;
         next = spare({b, older, x});
     }
-    current_ = x;
+    setCurrent(x);
 }
 
 void GpuFluidSolver::recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPush& base) {
@@ -293,7 +306,7 @@ void GpuFluidSolver::recordProjectEnd(VkCommandBuffer cmd, const gpu::FluidPush&
     gpu::FluidPush drain = base;
     drain.coefficient = drain_kappa;
     dispatch(cmd, kSubtract, set(current_, out, out), drain, interiorGroups());
-    current_ = out;
+    setCurrent(out);
 }
 
 void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& base, float drain_kappa, int cycles) {
@@ -312,6 +325,7 @@ void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& bas
     gpu::FluidPush apply = base;
     apply.coefficient = float(params_.evaporation);
     dispatch(cmd, kApplyVolume, s, apply, interiorGroups());
+    current_ghosts_filled_ = false;
     if (params_.evaporation > 0) {
         dispatch(cmd, kVolume, s, base, interiorGroups());
         finish.mode = 3;
@@ -394,7 +408,7 @@ void GpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
 
 void GpuFluidSolver::setState(const FluidState& state) {
     if (state.cells.size() != grid_.cellCount()) throw std::invalid_argument("GpuFluidSolver::setState: wrong size");
-    current_ = 0;
+    setCurrent(0);
     before_projection_ = -1;
     vk::upload(context_, state_[current_], state.cells.data(), state.cells.size() * sizeof(glm::vec4));
     if (state.pressure.size() != grid_.cellCount()) throw std::invalid_argument("GpuFluidSolver::setState: wrong pressure size");

@@ -81,12 +81,14 @@ private:
     static constexpr int kStateBuffers = 5;
     vk::Buffer state_[kStateBuffers];
     int current_ = 0;
+    bool current_ghosts_filled_ = false; // state_[current_]'s ghost cells are up to date
+    void setCurrent(int buffer);         // a pass's result becomes the state, its ghosts stale
     int before_projection_ = -1;
     // pressure_, pressure_b_ and rhs_ hold every multigrid level.
     vk::Buffer pressure_, pressure_b_, pressure_previous_, rhs_, cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, coef_, edges_,
         ghosts_, sources_, partials_, control_;
     vk::BufferView state_views_[kStateBuffers], pressure_view_, pressure_b_view_, rhs_view_;
-    static constexpr size_t kGridViews = 7; // cell_pos_ .. coef_, in binding order
+    static constexpr size_t kGridViews = 10; // cell_pos_ .. coef_, edges_, ghosts_, sources_: binding order
     vk::BufferView grid_views_[kGridViews];
     vk::DescriptorSetLayout set_layout_;
     vk::PipelineLayout layout_;

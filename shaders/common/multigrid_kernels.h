@@ -43,12 +43,24 @@ int multigridSource(MultigridItem item, uint s) {
     return item.first == kMultigridSelf ? item.target : int(GHOST_SOURCE(item.first + s).cell);
 }
 
+// (a / b, a % b) for a >= 0, b > 0. GLSL divides through a float reciprocal, corrected by
+// one either way (exact while a / b is far below 2^24): CPU drivers divide integers lane by
+// lane.
+ivec2 quotientRemainder(int a, int b) {
+#ifdef __cplusplus
+    return ivec2(a / b, a % b);
+#else
+    int q = int(float(a) / float(b));
+    q += int((q + 1) * b <= a) - int(q * b > a);
+    return ivec2(q, a - q * b);
+#endif
+}
+
 // (patch, x, y) of the interior cell at index i of a level.
 ivec3 multigridCoords(uint n, uint base, int i) {
-    int local = i - int(base);
-    int per_patch = fluidCellsPerPatch(n), s = fluidStride(n);
-    int r = local % per_patch;
-    return ivec3(local / per_patch, r % s - 1, r / s - 1);
+    ivec2 patch_cell = quotientRemainder(i - int(base), fluidCellsPerPatch(n));
+    ivec2 row_column = quotientRemainder(patch_cell.y, fluidStride(n));
+    return ivec3(patch_cell.x, row_column.y - 1, row_column.x - 1);
 }
 
 float multigridResidual(uint n, int i) { return RHS(i) - applyLaplacianForm(n, i); }
@@ -71,6 +83,11 @@ bool multigridOwns(uint n_coarse, uint n_fine, int coarse, int fine) {
 float restrictedResidual(MultigridPush m, int c) {
     ivec3 q = multigridCoords(m.n, m.base, c);
     float sum = 0.0f;
+    if (m.other_n == 2u * m.n) { // halved exactly: the 2 x 2 block (the same cells the test below picks)
+        int fine = int(m.other_base) + fluidIndex(m.other_n, q.x, 2 * q.y, 2 * q.z), s = fluidStride(m.other_n);
+        return multigridResidual(m.other_n, fine) + multigridResidual(m.other_n, fine + 1) +
+               multigridResidual(m.other_n, fine + s) + multigridResidual(m.other_n, fine + s + 1);
+    }
     for (int y = 2 * q.z - 1; y <= 2 * q.z + 1; ++y) {
         if (!multigridOwns(m.n, m.other_n, q.z, y)) continue;
         for (int x = 2 * q.y - 1; x <= 2 * q.y + 1; ++x)

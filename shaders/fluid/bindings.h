@@ -13,28 +13,28 @@ layout(set = 0, binding = 2) buffer Pressure { float pressure[]; };
 layout(set = 0, binding = 3) buffer Rhs { float rhs[]; };
 layout(set = 0, binding = 4) buffer PressureOut { float pressure_out[]; };
 layout(set = 0, binding = 5) buffer PressurePrevious { float pressure_previous[]; };
-layout(set = 0, binding = 6) readonly buffer Edges { uvec4 edges[]; };
-layout(set = 0, binding = 7) readonly buffer Ghosts { GhostEntry ghosts[]; };
-layout(set = 0, binding = 8) readonly buffer Sources { GhostSource sources[]; };
-layout(set = 0, binding = 9) buffer Partials { float partials[]; };
-layout(set = 0, binding = 10) buffer Control { SolverControl control; };
+layout(set = 0, binding = 6) buffer Partials { float partials[]; };
+layout(set = 0, binding = 7) buffer Control { SolverControl control; };
 // What stencils read: uniform texel buffers (the state and pressure ones view the storage
 // buffers above). lavapipe fetches a texel for all lanes of an invocation group at once,
 // where a storage-buffer load runs lane by lane: about 2-3x less time per stencil pass. A
 // pass may read cells through these and write others through the storage bindings, never
 // the same cells.
-layout(set = 0, binding = 11) uniform samplerBuffer t_state_in;
-layout(set = 0, binding = 12) uniform samplerBuffer t_state_b;
-layout(set = 0, binding = 13) uniform samplerBuffer t_state_c;
-layout(set = 0, binding = 14) uniform samplerBuffer t_pressure;
-layout(set = 0, binding = 15) uniform samplerBuffer t_rhs;
-layout(set = 0, binding = 16) uniform samplerBuffer t_cell_pos;
-layout(set = 0, binding = 17) uniform samplerBuffer t_cell_inv;
-layout(set = 0, binding = 18) uniform samplerBuffer t_cell_pu;
-layout(set = 0, binding = 19) uniform samplerBuffer t_cell_pv;
-layout(set = 0, binding = 20) uniform samplerBuffer t_face_u;
-layout(set = 0, binding = 21) uniform samplerBuffer t_face_v;
-layout(set = 0, binding = 22) uniform samplerBuffer t_coef;
+layout(set = 0, binding = 8) uniform samplerBuffer t_state_in;
+layout(set = 0, binding = 9) uniform samplerBuffer t_state_b;
+layout(set = 0, binding = 10) uniform samplerBuffer t_state_c;
+layout(set = 0, binding = 11) uniform samplerBuffer t_pressure;
+layout(set = 0, binding = 12) uniform samplerBuffer t_rhs;
+layout(set = 0, binding = 13) uniform samplerBuffer t_cell_pos;
+layout(set = 0, binding = 14) uniform samplerBuffer t_cell_inv;
+layout(set = 0, binding = 15) uniform samplerBuffer t_cell_pu;
+layout(set = 0, binding = 16) uniform samplerBuffer t_cell_pv;
+layout(set = 0, binding = 17) uniform samplerBuffer t_face_u;
+layout(set = 0, binding = 18) uniform samplerBuffer t_face_v;
+layout(set = 0, binding = 19) uniform samplerBuffer t_coef;
+layout(set = 0, binding = 20) uniform usamplerBuffer t_edges;
+layout(set = 0, binding = 21) uniform usamplerBuffer t_ghosts;
+layout(set = 0, binding = 22) uniform usamplerBuffer t_sources;
 
 #ifdef BUBBLE_MULTIGRID
 layout(push_constant) uniform Push { MultigridPush mg; };
@@ -60,9 +60,9 @@ layout(push_constant) uniform Push { FluidPush pc; };
 #define FACE_U(i) texelFetch(t_face_u, int(i))
 #define FACE_V(i) texelFetch(t_face_v, int(i))
 #define COEF(i) texelFetch(t_coef, int(i))
-#define EDGES(p) edges[p]
-#define GHOST_ENTRY(k) ghosts[k]
-#define GHOST_SOURCE(k) sources[k]
+#define EDGES(p) texelFetch(t_edges, int(p))
+#define GHOST_ENTRY(k) ghostEntry(texelFetch(t_ghosts, int(k)))
+#define GHOST_SOURCE(k) ghostSource(texelFetch(t_sources, int(k)).xy)
 #ifndef FIELD_T // the pressure, unless the pass names another field
 #define FIELD_T float
 #define FIELD_B(i) RHS(i)
@@ -70,6 +70,8 @@ layout(push_constant) uniform Push { FluidPush pc; };
 #ifndef FIELD
 #define FIELD(i) PRESSURE(i)
 #endif
+GhostEntry ghostEntry(uvec4 e) { return GhostEntry(e.x, e.y, e.z, e.w); }
+GhostSource ghostSource(uvec2 s) { return GhostSource(s.x, s.y); }
 #include "common/fluid_kernels.h"
 
 // A 1-D dispatch (ghost entries): this invocation's number.
