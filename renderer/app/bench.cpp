@@ -129,10 +129,10 @@ std::vector<BenchFigure> simulateRates(vk::Context& context) {
         const FluidGrid grid = buildFluidGrid(surface, n);
         FluidParams params;
         params.resolution = n;
-        const int runs = n <= 64 ? 11 : 3;
+        const int runs = n <= 64 ? 31 : n <= 128 ? 5 : 3;
+        const int warmup = n <= 64 ? 20 : 3; // past the start-up transient
         GpuFluidSolver gpu(context, grid, params);
-        for (int i = 0; i < 3; ++i) gpu.step({}); // past the start-up transient
-        const double gpu_ms = medianOf(1, runs, [&] {
+        const double gpu_ms = medianOf(warmup, runs, [&] {
             gpu.step({});
             return gpu.lastStepMilliseconds();
         });
@@ -140,8 +140,7 @@ std::vector<BenchFigure> simulateRates(vk::Context& context) {
         figures.push_back({name, 1000.0 / gpu_ms, "steps/s", runs});
         figures.push_back({"simulate.gpu_memory_mb.cube." + std::to_string(n), gpu.gpuBytes() / 1048576.0, "MiB", 1});
         CpuFluidSolver cpu(grid, params);
-        for (int i = 0; i < 3; ++i) cpu.step({});
-        const double cpu_ms = medianOf(0, runs, [&] {
+        const double cpu_ms = medianOf(warmup, runs, [&] {
             const auto start = std::chrono::steady_clock::now();
             cpu.step({});
             return secondsSince(start) * 1e3;
