@@ -23,8 +23,7 @@ struct KernelArrays {
     const vec4* state_b = nullptr;
     const vec4* state_c = nullptr;
     const float* pressure = nullptr;
-    const float* rhs = nullptr;
-    const float* pressure_out = nullptr; // read by the coarsest solve's odd sweeps
+    float* rhs = nullptr; // restrictions write coarse levels' right-hand sides
 };
 
 #define STATE(i) a.state[i]
@@ -45,12 +44,13 @@ struct KernelArrays {
 
 struct ScalarKernels {
     KernelArrays a;
-    bool mg_flip = false;
-#define FIELD(i) (mg_flip ? a.pressure_out[i] : a.pressure[i])
+#define FIELD(i) a.pressure[i]
 #define FIELD_B(i) a.rhs[i]
 #define FIELD_T float
+#define WRITE_RHS(i, value) a.rhs[i] = (value)
 #include "common/fluid_kernels.h"
 #include "common/multigrid_kernels.h"
+#undef WRITE_RHS
 #undef FIELD
 #undef FIELD_B
 #undef FIELD_T
@@ -76,8 +76,8 @@ struct VectorKernels {
 struct CpuFluidSolver::Kernels {
     ScalarKernels scalar;
     VectorKernels vector;
-    void bind(const FluidGrid& g, const vec4* state, const vec4* state_b, const float* pressure, const float* rhs) {
-        scalar.a = vector.a = {&g, state, state_b, nullptr, pressure, rhs, nullptr};
+    void bind(const FluidGrid& g, const vec4* state, const vec4* state_b, const float* pressure, float* rhs) {
+        scalar.a = vector.a = {&g, state, state_b, nullptr, pressure, rhs};
     }
 };
 
@@ -131,16 +131,18 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
     return c;
 }
 
-gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, int other) {
+gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, uint32_t kind) {
     const GridLevel& l = grid.levels.at(size_t(level));
     gpu::MultigridPush m{};
     m.n = l.n;
     m.patches = grid.patches;
     m.base = l.base;
     m.ghost_first = l.ghost_first;
-    if (other >= 0) {
-        m.other_n = grid.levels.at(size_t(other)).n;
-        m.other_base = grid.levels.at(size_t(other)).base;
+    m.level = uint32_t(level);
+    if (kind != kMultigridSmooth) { // the finer level restricts, the coarser prolongs
+        const GridLevel& other = grid.levels.at(size_t(kind == kMultigridRestrict ? level - 1 : level + 1));
+        m.other_n = other.n;
+        m.other_base = other.base;
     }
     m.sweeps = grid.coarse_sweeps;
     m.omega = float(params.smoother_weight);
@@ -170,18 +172,15 @@ void CpuFluidSolver::fillGhosts(std::vector<vec4>& cells) {
     for (size_t k = 0; k < grid_.ghostCount(); ++k) cells[grid_.ghosts[k].ghost] = k_->scalar.ghostValue(grid_.ghosts[k]);
 }
 
-// A multigrid pass over one level, as the GPU runs it: every item's target gets the mean of
-// value(source, item) over its sources, written to `out`.
-template <typename F> void forEachLevelItem(ScalarKernels& k, const MultigridPush& m, float* out, F&& value) {
+// A multigrid pass over one level, as the GPU runs it: every item's target gets the mean over
+// its sources of what the pass computes there, written to `out`.
+void levelPass(ScalarKernels& k, uint32_t kind, const MultigridPush& m, float* out) {
     const uint rows = multigridRows(m.n);
     for (uint p = 0; p < m.patches; ++p)
         for (uint y = 0; y < rows; ++y)
             for (uint x = 0; x < m.n; ++x) {
                 const MultigridItem item = k.multigridItem(m, x, y, p);
-                if (item.count == 0) continue;
-                float sum = 0.0f;
-                for (uint s = 0; s < item.count; ++s) sum += value(k.multigridSource(item, s), item);
-                out[item.target] = sum / float(item.count);
+                if (item.count > 0) out[item.target] = k.multigridItemValue(kind, m, item);
             }
 }
 
@@ -192,39 +191,24 @@ void CpuFluidSolver::vCycle() {
     const int levels = int(grid_.levels.size());
     float* a = pressure_a_.data();
     float* b = pressure_b_.data();
-    auto bind = [&](float* in) { k_->bind(grid_, nullptr, nullptr, in, rhs_.data()); };
-    auto smooth = [&](int level, float* in, float* out) {
-        const MultigridPush m = multigridPush(grid_, params_, level, -1);
-        bind(in);
-        forEachLevelItem(k, m, out, [&](int c, const MultigridItem&) { return k.multigridSmooth(m.n, m.omega, c); });
+    // Reads `in`, writes `out`.
+    auto pass = [&](int level, uint32_t kind, float* in, float* out) {
+        k_->bind(grid_, nullptr, nullptr, in, rhs_.data());
+        levelPass(k, kind, multigridPush(grid_, params_, level, kind), out);
     };
-    smooth(0, a, b);
-    smooth(0, b, a);
+    pass(0, kMultigridSmooth, a, b);
+    pass(0, kMultigridSmooth, b, a);
     for (int level = 1; level < levels; ++level) {
-        const MultigridPush m = multigridPush(grid_, params_, level, level - 1);
-        bind(a);
-        forEachLevelItem(k, m, b, [&](int c, const MultigridItem& item) {
-            const float r = k.restrictedResidual(m, c);
-            if (item.first == kMultigridSelf) rhs_[size_t(c)] = r;
-            return m.omega * r * grid_.coef[size_t(c)].w;
-        });
-        if (level < levels - 1) smooth(level, b, a);
+        pass(level, kMultigridRestrict, a, b);
+        if (level < levels - 1) pass(level, kMultigridSmooth, b, a);
     }
-    {
-        const MultigridPush m = multigridPush(grid_, params_, levels - 1, -1);
-        bind(a);
-        k.a.pressure_out = b;
-        for (uint sweep = 0; sweep < m.sweeps; ++sweep) {
-            k.mg_flip = (sweep & 1u) == 0u;
-            forEachLevelItem(k, m, k.mg_flip ? a : b, [&](int c, const MultigridItem&) { return k.multigridSmooth(m.n, m.omega, c); });
-        }
-        k.mg_flip = false;
-    }
+    // The coarsest level: an odd number of sweeps, from b back to a.
+    for (uint sweep = 0; sweep < grid_.coarse_sweeps; ++sweep)
+        if (sweep % 2 == 0) pass(levels - 1, kMultigridSmooth, b, a);
+        else pass(levels - 1, kMultigridSmooth, a, b);
     for (int level = levels - 2; level >= 0; --level) {
-        const MultigridPush m = multigridPush(grid_, params_, level, level + 1);
-        bind(a);
-        forEachLevelItem(k, m, b, [&](int j, const MultigridItem&) { return a[j] + k.prolongedCorrection(m, j); });
-        smooth(level, b, a);
+        pass(level, kMultigridProlong, a, b);
+        pass(level, kMultigridSmooth, b, a);
     }
 }
 

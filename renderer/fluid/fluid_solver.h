@@ -56,7 +56,8 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
 // parameters: one weight per sweep (the first 1, plain Jacobi).
 std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params);
 
-// The push constants of a multigrid pass on `level`, reading `other` besides (-1: none).
-gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, int other);
+// The push constants of a multigrid pass of `kind` (kMultigridSmooth, ...) on `level`; a
+// restriction reads the finer level besides, a prolongation the coarser.
+gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, uint32_t kind);
 
 } // namespace bubble

@@ -20,8 +20,11 @@ constexpr const char* kShaders[] = {
     "fluid/fill_ghosts.comp", "fluid/fill_ghosts_scalar.comp", "fluid/advect.comp",
     "fluid/diffuse.comp", "fluid/divergence.comp", "fluid/residual.comp", "fluid/volume.comp",
     "fluid/finish_reduction.comp", "fluid/subtract_gradient.comp", "fluid/apply_volume.comp",
-    "fluid/maccormack.comp", "fluid/multigrid_smooth.comp", "fluid/multigrid_restrict.comp",
-    "fluid/multigrid_prolong.comp", "fluid/multigrid_coarsest.comp", "fluid/extrapolate_pressure.comp"};
+    "fluid/maccormack.comp", "fluid/multigrid_level.comp", "fluid/multigrid_level.comp", "fluid/multigrid_level.comp",
+    "fluid/multigrid_coarse_cycle.comp", "fluid/extrapolate_pressure.comp"};
+// A level whose passes have at most this many items (cells and ghosts) runs within the coarse
+// cycle's one workgroup: on CPU drivers a dispatch's fixed cost outweighs so little work.
+constexpr uint32_t kCoarseCycleItems = 1024;
 
 // Storage buffers first, then the uniform texel buffers the stencils read (bindings.h).
 constexpr uint32_t kStorageBindings = 8;
@@ -112,11 +115,21 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
     layout_ = vk::makePipelineLayout(context, {set_layout_}, sizeof(gpu::FluidPush), VK_SHADER_STAGE_COMPUTE_BIT);
     for (int p = 0; p < kPipeCount; ++p) {
         const auto shader = vk::loadShader(device, kShaders[p]);
-        pipelines_[p] = vk::makeComputePipeline(device, layout_, shader);
+        vk::SpecializationConstants pass_kind; // multigrid_level.comp's kind of pass
+        pass_kind.add(0, uint32_t(p == kRestrict ? gpu::kMultigridRestrict : p == kProlong ? gpu::kMultigridProlong : gpu::kMultigridSmooth));
+        pipelines_[p] = vk::makeComputePipeline(device, layout_, shader, &pass_kind);
     }
     const uint32_t max_sets = 128;
     pool_ = vk::makeDescriptorPool(device, max_sets, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStorageBindings * max_sets},
                                                       {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kTexelBindings * max_sets}});
+    const int levels = int(grid.levels.size());
+    if (levels < 2) throw std::logic_error("GpuFluidSolver: the pressure solve needs two grid levels at least");
+    coarse_cycle_level_ = levels - 1;
+    while (coarse_cycle_level_ > 1) {
+        const uint32_t n = grid.levels[size_t(coarse_cycle_level_ - 1)].n;
+        if (n * gpu::multigridRows(n) * grid.patches > kCoarseCycleItems) break;
+        coarse_cycle_level_ -= 1;
+    }
     setState(initialFluidState(grid, params));
 }
 
@@ -273,25 +286,26 @@ void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& bas
     gpu::FluidPush finish = base;
     finish.patches = partialCount();
     finish.mode = 1;
-    auto levelPass = [&](Pipe pipe, VkDescriptorSet set, int level, int other) {
-        const gpu::MultigridPush m = multigridPush(grid_, params_, level, other);
+    auto levelPass = [&](VkDescriptorSet set, int level, uint32_t kind) {
+        const gpu::MultigridPush m = multigridPush(grid_, params_, level, kind);
+        const Pipe pipe = kind == gpu::kMultigridSmooth ? kSmooth : kind == gpu::kMultigridRestrict ? kRestrict : kProlong;
         dispatchIndirect(cmd, pipe, set, &m, sizeof m, offsetof(gpu::SolverControl, level_args) + 12 * size_t(level));
     };
     // A V-cycle (cpu_solver.cpp's vCycle, pass for pass): pressure_ holds each level's
     // iterate between stages, pressure_b_ what a pass writes before the next reads it back.
-    const int levels = int(grid_.levels.size());
+    const int coarse = coarse_cycle_level_;
+    const gpu::MultigridPush coarse_cycle = multigridPush(grid_, params_, coarse, gpu::kMultigridRestrict);
     for (int cycle = 0; cycle < cycles; ++cycle) {
-        levelPass(kSmooth, s, 0, -1);
-        levelPass(kSmooth, flipped, 0, -1);
-        for (int level = 1; level < levels; ++level) {
-            levelPass(kRestrict, s, level, level - 1);
-            if (level < levels - 1) levelPass(kSmooth, flipped, level, -1);
+        levelPass(s, 0, gpu::kMultigridSmooth);
+        levelPass(flipped, 0, gpu::kMultigridSmooth);
+        for (int level = 1; level < coarse; ++level) {
+            levelPass(s, level, gpu::kMultigridRestrict);
+            levelPass(flipped, level, gpu::kMultigridSmooth);
         }
-        const gpu::MultigridPush coarsest = multigridPush(grid_, params_, levels - 1, -1);
-        dispatchIndirect(cmd, kCoarsest, s, &coarsest, sizeof coarsest, offsetof(gpu::SolverControl, single_args));
-        for (int level = levels - 2; level >= 0; --level) {
-            levelPass(kProlong, s, level, level + 1);
-            levelPass(kSmooth, flipped, level, -1);
+        dispatchIndirect(cmd, kCoarseCycle, s, &coarse_cycle, sizeof coarse_cycle, offsetof(gpu::SolverControl, single_args));
+        for (int level = coarse - 1; level >= 0; --level) {
+            levelPass(s, level, gpu::kMultigridProlong);
+            levelPass(flipped, level, gpu::kMultigridSmooth);
         }
         dispatchIndirect(cmd, kResidual, s, &base, sizeof base, offsetof(gpu::SolverControl, residual_args));
         dispatchIndirect(cmd, kFinish, s, &finish, sizeof finish, offsetof(gpu::SolverControl, single_args));
@@ -427,6 +441,7 @@ void GpuFluidSolver::setState(const FluidState& state) {
         control.level_groups[l] = tilesFor(level.n);
         control.level_args[3 * l + 1] = tilesFor(gpu::multigridRows(level.n));
         control.level_args[3 * l + 2] = grid_.patches;
+        control.level_layout[l] = {level.n, level.base, level.ghost_first, 0};
     }
     control.residual_groups = interiorGroups().x;
     control.residual_args[1] = interiorGroups().y;

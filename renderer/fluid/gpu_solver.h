@@ -42,7 +42,7 @@ public:
 
 private:
     enum Pipe { kGhosts, kGhostsScalar, kAdvect, kDiffuse, kDivergence, kResidual, kVolume, kFinish,
-                kSubtract, kApplyVolume, kMacCormack, kSmooth, kRestrict, kProlong, kCoarsest, kExtrapolate, kPipeCount };
+                kSubtract, kApplyVolume, kMacCormack, kSmooth, kRestrict, kProlong, kCoarseCycle, kExtrapolate, kPipeCount };
 
     // State buffers in, out, b and c; flip_pressure swaps the two pressure buffers.
     VkDescriptorSet set(int in, int out, int b, int c = -1, bool flip_pressure = false);
@@ -80,6 +80,7 @@ private:
 
     static constexpr int kStateBuffers = 5;
     vk::Buffer state_[kStateBuffers];
+    int coarse_cycle_level_ = 1; // the V-cycle's passes from this level down run in one workgroup
     int current_ = 0;
     bool current_ghosts_filled_ = false; // state_[current_]'s ghost cells are up to date
     void setCurrent(int buffer);         // a pass's result becomes the state, its ghosts stale

@@ -55,6 +55,16 @@ struct MultigridPush {
     uint other_base;
     uint sweeps;       // Jacobi sweeps of the coarsest level's solve
     float omega;       // Jacobi weight
+    uint level;        // this level's number (0: the grid)
+};
+
+// Where a level lies in the concatenated arrays (the coarse cycle builds its passes' pushes
+// from these).
+struct LevelLayout {
+    uint n;
+    uint base;
+    uint ghost_first;
+    uint pad;
 };
 
 // A ghost cell and where its value comes from: `count` sources starting at `first`.
@@ -79,6 +89,7 @@ struct SolverControl {
     uint residual_args[3];  // the residual over the finest level
     uint single_args[3];    // one group: the residual check, the coarsest solve
     uint level_groups[BUBBLE_FLUID_MAX_LEVELS];
+    LevelLayout level_layout[BUBBLE_FLUID_MAX_LEVELS];
     uint residual_groups;
     uint levels;
     uint iterations;     // V-cycles done this step
@@ -99,6 +110,10 @@ namespace bubble::gpu {
 
 BUBBLE_CONST uint kEdgeBoundary = 0u;
 BUBBLE_CONST uint kMultigridSelf = 0xffffffffu; // a multigrid item that is its own source
+// What a multigrid level pass computes.
+BUBBLE_CONST uint kMultigridSmooth = 0u;   // one damped Jacobi sweep
+BUBBLE_CONST uint kMultigridRestrict = 1u; // the finer level's residual as right-hand side, and the first sweep from zero
+BUBBLE_CONST uint kMultigridProlong = 2u;  // the iterate plus the coarser level's correction
 
 // Signed permutation m (columns m0, m1) from its packed form: entries + 1 in 2 bits each.
 BUBBLE_INLINE ivec2 transformColumn(uint code, uint column) {

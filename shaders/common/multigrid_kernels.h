@@ -109,3 +109,24 @@ float prolongedCorrection(MultigridPush m, int j) {
     int s = fluidStride(m.other_n);
     return mix(mix(FIELD(c), FIELD(c + 1), t.x), mix(FIELD(c + s), FIELD(c + s + 1), t.x), t.y);
 }
+
+// What a level pass of `kind` computes at source cell c of an item (a restriction also
+// stores the residual there as the level's right-hand side). The GLSL passes give `kind` as a
+// constant, so only its branch is compiled: CPU drivers run both sides of a branch they cannot
+// prove uniform.
+float multigridSourceValue(uint kind, MultigridPush m, MultigridItem item, int c) {
+    if (kind == kMultigridSmooth) return multigridSmooth(m.n, m.omega, c);
+    if (kind == kMultigridRestrict) {
+        float r = restrictedResidual(m, c);
+        if (item.first == kMultigridSelf) WRITE_RHS(c, r);
+        return m.omega * r * COEF(c).w;
+    }
+    return FIELD(c) + prolongedCorrection(m, c);
+}
+
+// What a level pass writes to an item's target: the mean over its sources.
+float multigridItemValue(uint kind, MultigridPush m, MultigridItem item) {
+    float sum = 0.0f;
+    for (uint s = 0u; s < item.count; ++s) sum += multigridSourceValue(kind, m, item, multigridSource(item, s));
+    return sum / float(item.count);
+}

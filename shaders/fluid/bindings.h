@@ -38,12 +38,14 @@ layout(set = 0, binding = 22) uniform usamplerBuffer t_sources;
 
 #ifdef BUBBLE_MULTIGRID
 layout(push_constant) uniform Push { MultigridPush mg; };
-#ifdef BUBBLE_MULTIGRID_COARSEST
-// The coarsest solve alternates between the two pressure buffers within one dispatch, so it
-// reads them as storage buffers.
+#ifdef BUBBLE_MULTIGRID_IN_ONE_WORKGROUP
+// Passes follow each other within the dispatch, alternating between the two pressure buffers
+// and writing right-hand sides, so they read what they wrote through the storage bindings.
 bool mg_flip = false;
 #define FIELD(i) (mg_flip ? pressure_out[i] : pressure[i])
+#define RHS(i) rhs[i]
 #endif
+#define WRITE_RHS(i, value) rhs[i] = (value)
 #else
 layout(push_constant) uniform Push { FluidPush pc; };
 #endif
@@ -52,7 +54,9 @@ layout(push_constant) uniform Push { FluidPush pc; };
 #define STATE_B(i) texelFetch(t_state_b, int(i))
 #define STATE_C(i) texelFetch(t_state_c, int(i))
 #define PRESSURE(i) texelFetch(t_pressure, int(i)).x
+#ifndef RHS
 #define RHS(i) texelFetch(t_rhs, int(i)).x
+#endif
 #define CELL_POS(i) texelFetch(t_cell_pos, int(i))
 #define CELL_INV(i) texelFetch(t_cell_inv, int(i))
 #define CELL_PU(i) texelFetch(t_cell_pu, int(i))
