@@ -365,9 +365,15 @@ void GpuFluidSolver::recordBeforeProjection(VkCommandBuffer cmd, const PassCoeff
     recordDiffuse(cmd, c.push, c.diffusion_weights);
 }
 
+void GpuFluidSolver::recordHostReads(VkCommandBuffer cmd) {
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+}
+
 void GpuFluidSolver::recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c) {
     recordVolume(cmd, c.push, true);
     recordGhosts(cmd, current_, c.push);
+    recordHostReads(cmd); // the control buffer's figures
     steps_ += 1;
     time_ += params_.dt;
 }
@@ -377,27 +383,22 @@ StepReport GpuFluidSolver::step(const StepInput& input) {
     // host-visible): no cycles recorded in vain, whose empty dispatches cost on CPU drivers.
     const PassCoefficients c = coefficientsFor(input);
     const auto* control = static_cast<const gpu::SolverControl*>(control_.mapped());
-    auto hostReads = [](VkCommandBuffer cmd) {
-        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                          VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-    };
     context_.submitOnce([&](VkCommandBuffer cmd) {
         timer_.reset(cmd);
         timer_.write(cmd, 0);
         recordBeforeProjection(cmd, c);
         recordProjectStart(cmd, c.push);
-        hostReads(cmd);
+        recordHostReads(cmd);
     });
     while (control->single_args[0] != 0) // armed: above the tolerance and below the cap
         context_.submitOnce([&](VkCommandBuffer cmd) {
             recordCycles(cmd, c.push, 1);
-            hostReads(cmd);
+            recordHostReads(cmd);
         });
     context_.submitOnce([&](VkCommandBuffer cmd) {
         recordProjectEnd(cmd, c.push, c.drain_kappa);
         recordAfterProjection(cmd, c);
         timer_.write(cmd, 1);
-        hostReads(cmd);
     });
     const auto t = timer_.read(2);
     last_ms_ = timer_.milliseconds(t[0], t[1]);
@@ -450,6 +451,7 @@ void GpuFluidSolver::setState(const FluidState& state) {
     control.max_iterations = uint32_t(params_.max_pressure_cycles);
     control.tolerance = float(params_.residual);
     control.volume_target = float(state.volume_target);
+    control.film_area = float(grid_.area);
     control.scale = 1.0f;
     vk::upload(context_, control_, &control, sizeof control);
 }
@@ -459,6 +461,8 @@ FluidState GpuFluidSolver::state() {
     s.cells = vk::downloadVector<glm::vec4>(context_, state_[current_]);
     s.pressure = levelZeroPressure();
     s.pressure_previous = vk::downloadVector<float>(context_, pressure_previous_);
+    // Steps recorded by recordStep (all done now) leave the host's copy of the target behind.
+    if (params_.evaporation > 0) volume_target_ = static_cast<const gpu::SolverControl*>(control_.mapped())->volume_target;
     s.volume_target = volume_target_;
     s.steps = steps_;
     s.time = time_;

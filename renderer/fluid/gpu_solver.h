@@ -52,6 +52,7 @@ private:
                           VkDeviceSize offset);
     std::vector<float> levelZeroPressure();
     void barrier(VkCommandBuffer cmd);
+    void recordHostReads(VkCommandBuffer cmd); // shader writes made visible to the host
     glm::uvec3 interiorGroups() const; // a pass over the interior cells, 8 x 8 tiles per patch
     uint32_t partialCount() const;      // the workgroups of such a pass
     int spare(std::initializer_list<int> used) const;

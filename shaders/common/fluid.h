@@ -98,6 +98,7 @@ struct SolverControl {
     float volume;        // film volume before the correction
     float scale;         // volume correction factor
     float volume_target; // what the volume must be
+    float film_area;     // the surface's area (volume_target / film_area: the mean thickness)
     uint max_iterations;
     float tolerance;
 };

@@ -8,5 +8,7 @@ void main() {
     if (i < 0) return;
     ivec3 c = interiorCoords();
     vec4 advected = advect(pc.n, pc.dt, c.x, c.y, c.z);
-    state_out[i] = pc.mode == 1u ? addForces(pc, advected, i) : advected;
+    FluidPush forces = pc;
+    forces.h_reference = currentMeanThickness();
+    state_out[i] = pc.mode == 1u ? addForces(forces, advected, i) : advected;
 }

@@ -115,6 +115,14 @@ void reduceToPartials(vec2 value) {
 }
 
 #ifndef BUBBLE_MULTIGRID
+// The mean thickness now, where the push has h_reference (0: no buoyancy, the seed-faithful
+// mode). The host sets the push from the volume target it knows, which lags behind
+// evaporation when steps are recorded ahead of their results (the viewer); the GPU's own
+// target does not.
+float currentMeanThickness() {
+    return pc.h_reference > 0.0 ? control.volume_target / control.film_area : 0.0;
+}
+
 // Film volume in cell i: h sqrt(g) / N^2 (the cell's area).
 float cellVolume(vec4 state, int i) { return state.z * CELL_POS(i).w / float(pc.n * pc.n); }
 #endif

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // One Chebyshev-accelerated Jacobi sweep of implicit diffusion for all four components: x_k in
-// binding 0, b in 16, x_k-1 in 17, the sweep's weight in `coefficient`.
+// state_in, b in state_b, x_k-1 in state_c, the sweep's weight in `coefficient`.
 #define FIELD(i) texelFetch(t_state_in, int(i))
 #define FIELD_B(i) texelFetch(t_state_b, int(i))
 #define FIELD_C(i) texelFetch(t_state_c, int(i))

@@ -8,7 +8,9 @@ void main() {
     float volume = 0.0;
     if (i >= 0) {
         ivec3 c = interiorCoords();
-        vec4 projected = projectAndDrain(pc.n, pc.dt, pc.coefficient, c.x, c.y, c.z);
+        // kappa goes as 1 / h_mean^2 (passCoefficients): from the push's mean to the current one.
+        float h_ratio = pc.h_reference > 0.0 ? pc.h_reference / currentMeanThickness() : 1.0;
+        vec4 projected = projectAndDrain(pc.n, pc.dt, pc.coefficient * h_ratio * h_ratio, c.x, c.y, c.z);
         state_out[i] = projected;
         volume = cellVolume(projected, i);
     }

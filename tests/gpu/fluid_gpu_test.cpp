@@ -110,6 +110,29 @@ INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
                                            FluidPass::Project, FluidPass::Volume),
                          passName);
 
+// Steps recorded ahead of their results, as the viewer records them, while evaporation lowers
+// the film volume: the buoyancy reference and the drainage follow the GPU's own volume target
+// (the host's copy stays at the start), so they match the CPU's steps.
+TEST_F(GpuTest, RecordedStepsFollowEvaporationAsCpuDoes) {
+    const Scene s = load("cube.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    params.evaporation = 300.0; // nm/s: the mean thickness drops by a tenth within 20 steps
+    CpuFluidSolver cpu(s.grid, params);
+    GpuFluidSolver gpu(context(), s.grid, params);
+    const double volume_start = cpu.state().volume_target;
+    for (int step = 0; step < 20; ++step) {
+        cpu.step(stir());
+        context().submitOnce([&](VkCommandBuffer cmd) { gpu.recordStep(cmd, stir()); });
+    }
+    EXPECT_LT(cpu.state().volume_target, 0.9 * volume_start);
+    EXPECT_NEAR(gpu.state().volume_target, cpu.state().volume_target, 1e-5 * volume_start);
+    const Difference d = compare(s.grid, cpu.state(), gpu.state());
+    std::printf("recorded steps: velocity %.2g thickness %.2g\n", d.velocity, d.thickness);
+    EXPECT_LT(d.velocity, 1e-4);
+    EXPECT_LT(d.thickness, 1e-5);
+}
+
 TEST_F(GpuTest, MacCormackAdvectionMatchesCpu) {
     const Scene s = load("cube.gltf", 16);
     FluidParams params;
