@@ -313,10 +313,8 @@ void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& bas
 }
 
 void GpuFluidSolver::recordProjectEnd(VkCommandBuffer cmd, const gpu::FluidPush& base, float drain_kappa) {
-    before_projection_ = spare({current_});
-    VkBufferCopy region{0, 0, state_[current_].size()};
-    vkCmdCopyBuffer(cmd, state_[current_], state_[before_projection_], 1, &region);
-    const int out = spare({current_, before_projection_});
+    before_projection_ = current_; // left as it is until the next step's passes
+    const int out = spare({current_});
     gpu::FluidPush drain = base;
     drain.coefficient = drain_kappa;
     dispatch(cmd, kSubtract, set(current_, out, out), drain, interiorGroups());

@@ -85,7 +85,7 @@ private:
     int current_ = 0;
     bool current_ghosts_filled_ = false; // state_[current_]'s ghost cells are up to date
     void setCurrent(int buffer);         // a pass's result becomes the state, its ghosts stale
-    int before_projection_ = -1;
+    int before_projection_ = -1; // the last projection's input, for divergenceBeforeAfter()
     // pressure_, pressure_b_ and rhs_ hold every multigrid level.
     vk::Buffer pressure_, pressure_b_, pressure_previous_, rhs_, cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, coef_, edges_,
         ghosts_, sources_, partials_, control_;
