@@ -217,24 +217,28 @@ VkDescriptorSet DescriptorAllocator::allocate(VkDescriptorSetLayout layout) {
     return allocateDescriptorSet(device_, pool_, layout);
 }
 
-void writeBufferDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
-                           VkDescriptorBufferInfo info) {
+namespace {
+// One descriptor of `set`; the caller fills in what it points at.
+VkWriteDescriptorSet descriptorWrite(VkDescriptorSet set, uint32_t binding, VkDescriptorType type) {
     VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     write.dstSet = set;
     write.dstBinding = binding;
     write.descriptorCount = 1;
     write.descriptorType = type;
+    return write;
+}
+} // namespace
+
+void writeBufferDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
+                           VkDescriptorBufferInfo info) {
+    VkWriteDescriptorSet write = descriptorWrite(set, binding, type);
     write.pBufferInfo = &info;
     vkUpdateDescriptorSets(device, 1, &write, 0, nullptr);
 }
 
 void writeTexelBufferDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
                                 VkBufferView view) {
-    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = set;
-    write.dstBinding = binding;
-    write.descriptorCount = 1;
-    write.descriptorType = type;
+    VkWriteDescriptorSet write = descriptorWrite(set, binding, type);
     write.pTexelBufferView = &view;
     vkUpdateDescriptorSets(device, 1, &write, 0, nullptr);
 }
@@ -253,11 +257,7 @@ BufferView makeBufferView(VkDevice device, VkBuffer buffer, VkFormat format) {
 void writeImageDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
                           VkImageView view, VkSampler sampler, VkImageLayout layout) {
     VkDescriptorImageInfo info{sampler, view, layout};
-    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = set;
-    write.dstBinding = binding;
-    write.descriptorCount = 1;
-    write.descriptorType = type;
+    VkWriteDescriptorSet write = descriptorWrite(set, binding, type);
     write.pImageInfo = &info;
     vkUpdateDescriptorSets(device, 1, &write, 0, nullptr);
 }
