@@ -98,16 +98,25 @@ vec4 sampleState(uint n, int pid, vec2 p) {
 vec4 sampleAcrossPatches(uint n, int pid, vec2 p) {
     float band = 0.5f / float(n);
     vec2 outside = max(max(-p, p - vec2(1.0f)), vec2(0.0f));
-    if (max(outside.x, outside.y) <= band) return sampleState(n, pid, p);
-    // The edge crossed: the axis with the larger excursion.
-    int edge = outside.x >= outside.y ? (p.x < 0.0f ? 3 : 1) : (p.y < 0.0f ? 0 : 2);
-    uint packed = EDGES(pid)[edge];
-    uint neighbour = packed & 0xfffffu;
-    if (neighbour == kEdgeBoundary) return sampleState(n, pid, clamp(p, vec2(-band), vec2(1.0f + band)));
-    uint code = packed >> 20u;
-    vec2 q = applyTransform(code, p) + transformOffset(code);
-    vec4 v = sampleState(n, int(neighbour) - 1, clamp(q, vec2(-band), vec2(1.0f + band)));
-    vec2 uv = applyTransformInverse(code, vec2(v.x, v.y));
+    // Where to sample: this patch (within its ghost band, or clamped to it at a wall), or the
+    // neighbour across the edge crossed (the axis with the larger excursion) in the
+    // neighbour's frame. One sample either way: CPU drivers run both sides of a branch.
+    int source = pid;
+    uint code = 0u;
+    bool crossed = false;
+    if (!(max(outside.x, outside.y) <= band)) {
+        int edge = outside.x >= outside.y ? (p.x < 0.0f ? 3 : 1) : (p.y < 0.0f ? 0 : 2);
+        uint packed = EDGES(pid)[edge];
+        uint neighbour = packed & 0xfffffu;
+        if (neighbour != kEdgeBoundary) {
+            crossed = true;
+            code = packed >> 20u;
+            source = int(neighbour) - 1;
+            p = applyTransform(code, p) + transformOffset(code);
+        }
+    }
+    vec4 v = sampleState(n, source, clamp(p, vec2(-band), vec2(1.0f + band)));
+    vec2 uv = crossed ? applyTransformInverse(code, vec2(v.x, v.y)) : vec2(v.x, v.y);
     return vec4(uv.x, uv.y, v.z, v.w);
 }
 

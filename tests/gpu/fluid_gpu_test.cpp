@@ -38,6 +38,20 @@ Difference compare(const FluidGrid& g, const FluidState& a, const FluidState& b)
     return d;
 }
 
+// Max |a - b| over the grid's ghost cells (all four components), relative to the largest
+// magnitude. (The ghost table's first ghostCount() entries are the grid's; coarser multigrid
+// levels follow.)
+double ghostDifference(const FluidGrid& g, const FluidState& a, const FluidState& b) {
+    double scale = 1e-30, d = 0;
+    for (size_t k = 0; k < g.ghostCount(); ++k)
+        for (int c = 0; c < 4; ++c) {
+            const gpu::GhostEntry& e = g.ghosts[k];
+            scale = std::max(scale, double(std::abs(a.cells[e.ghost][c])));
+            d = std::max(d, double(std::abs(a.cells[e.ghost][c] - b.cells[e.ghost][c])));
+        }
+    return d / scale;
+}
+
 struct Scene {
     SubdivisionSurface surface;
     FluidGrid grid;
@@ -65,10 +79,12 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
         const StepInput in = step < 5 ? stir() : StepInput{};
         const StepReport rc = cpu.step(in);
         const StepReport rg = gpu.step(in);
-        const Difference d = compare(s.grid, cpu.state(), gpu.state());
+        const FluidState c = cpu.state(), g = gpu.state();
+        const Difference d = compare(s.grid, c, g);
         std::printf("step %d: velocity %.2g thickness %.2g dye %.2g (iterations cpu %d gpu %d)\n", step, d.velocity,
                     d.thickness, d.dye, rc.pressure_cycles, rg.pressure_cycles);
         EXPECT_EQ(rc.pressure_cycles, rg.pressure_cycles);
+        EXPECT_LT(ghostDifference(s.grid, c, g), 1e-5); // the GPU's passes write the ghosts themselves
         EXPECT_LT(d.velocity, 1e-5);
         EXPECT_LT(d.thickness, 1e-5);
     }
