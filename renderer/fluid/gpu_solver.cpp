@@ -20,11 +20,13 @@ constexpr const char* kShaders[] = {
     "fluid/fill_ghosts.comp", "fluid/fill_ghosts_scalar.comp", "fluid/advect.comp",
     "fluid/diffuse.comp", "fluid/divergence.comp", "fluid/residual.comp", "fluid/volume.comp",
     "fluid/finish_reduction.comp", "fluid/subtract_gradient.comp", "fluid/apply_volume.comp",
-    "fluid/maccormack.comp", "fluid/multigrid_level.comp", "fluid/multigrid_level.comp", "fluid/multigrid_level.comp",
-    "fluid/multigrid_coarse_cycle.comp", "fluid/extrapolate_pressure.comp"};
+    "fluid/maccormack.comp", "fluid/multigrid_coarse_cycle.comp", "fluid/extrapolate_pressure.comp"};
 // A level whose passes have at most this many items (cells and ghosts) runs within the coarse
 // cycle's one workgroup: on CPU drivers a dispatch's fixed cost outweighs so little work.
 constexpr uint32_t kCoarseCycleItems = 1024;
+// A level pass known to run covers a level this many cells a side or more in two dispatches:
+// the interior cells alone run about twice as fast as mixed with ghost entries.
+constexpr uint32_t kSplitLevelCells = 32;
 
 // Storage buffers first, then the uniform texel buffers the stencils read (bindings.h).
 constexpr uint32_t kStorageBindings = 8;
@@ -113,12 +115,15 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
     VK_CHECK(vkCreateDescriptorSetLayout(device, &info, nullptr, &raw_layout));
     set_layout_ = vk::DescriptorSetLayout(device, raw_layout);
     layout_ = vk::makePipelineLayout(context, {set_layout_}, sizeof(gpu::FluidPush), VK_SHADER_STAGE_COMPUTE_BIT);
-    for (int p = 0; p < kPipeCount; ++p) {
-        const auto shader = vk::loadShader(device, kShaders[p]);
-        vk::SpecializationConstants pass_kind; // multigrid_level.comp's kind of pass
-        pass_kind.add(0, uint32_t(p == kRestrict ? gpu::kMultigridRestrict : p == kProlong ? gpu::kMultigridProlong : gpu::kMultigridSmooth));
-        pipelines_[p] = vk::makeComputePipeline(device, layout_, shader, &pass_kind);
-    }
+    for (int p = 0; p < kLevelPasses; ++p) pipelines_[p] = vk::makeComputePipeline(device, layout_, vk::loadShader(device, kShaders[p]));
+    static_assert(std::size(kShaders) == kLevelPasses);
+    const auto level_shader = vk::loadShader(device, "fluid/multigrid_level.comp");
+    for (uint32_t part : {gpu::kLevelWhole, gpu::kLevelInterior, gpu::kLevelGhosts})
+        for (uint32_t kind : {gpu::kMultigridSmooth, gpu::kMultigridRestrict, gpu::kMultigridProlong}) {
+            vk::SpecializationConstants constants;
+            constants.add(0, kind).add(1, part);
+            pipelines_[levelPipe(kind, part)] = vk::makeComputePipeline(device, layout_, level_shader, &constants);
+        }
     const uint32_t max_sets = 128;
     pool_ = vk::makeDescriptorPool(device, max_sets, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStorageBindings * max_sets},
                                                       {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kTexelBindings * max_sets}});
@@ -200,7 +205,12 @@ void GpuFluidSolver::bind(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet s, con
 
 void GpuFluidSolver::dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet s, const gpu::FluidPush& push,
                               glm::uvec3 groups) {
-    bind(cmd, pipe, s, &push, sizeof push);
+    dispatch(cmd, pipe, s, &push, sizeof push, groups);
+}
+
+void GpuFluidSolver::dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet s, const void* push, uint32_t push_size,
+                              glm::uvec3 groups) {
+    bind(cmd, pipe, s, push, push_size);
     vkCmdDispatch(cmd, std::max(groups.x, 1u), std::max(groups.y, 1u), std::max(groups.z, 1u));
     barrier(cmd);
 }
@@ -280,7 +290,7 @@ void GpuFluidSolver::recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPus
     dispatch(cmd, kFinish, s, finish, glm::uvec3(1));
 }
 
-void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& base, int cycles) {
+void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& base, int cycles, bool armed) {
     const VkDescriptorSet s = set(current_, current_, current_);
     const VkDescriptorSet flipped = set(current_, current_, current_, -1, true);
     gpu::FluidPush finish = base;
@@ -288,8 +298,13 @@ void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& bas
     finish.mode = 1;
     auto levelPass = [&](VkDescriptorSet set, int level, uint32_t kind) {
         const gpu::MultigridPush m = multigridPush(grid_, params_, level, kind);
-        const Pipe pipe = kind == gpu::kMultigridSmooth ? kSmooth : kind == gpu::kMultigridRestrict ? kRestrict : kProlong;
-        dispatchIndirect(cmd, pipe, set, &m, sizeof m, offsetof(gpu::SolverControl, level_args) + 12 * size_t(level));
+        if (armed && m.n >= kSplitLevelCells) {
+            dispatch(cmd, levelPipe(kind, gpu::kLevelInterior), set, &m, sizeof m, {tilesFor(m.n), tilesFor(m.n), m.patches});
+            dispatch(cmd, levelPipe(kind, gpu::kLevelGhosts), set, &m, sizeof m, {groupsFor(m.patches * (4 * m.n + 4)), 1, 1});
+            return;
+        }
+        dispatchIndirect(cmd, levelPipe(kind, gpu::kLevelWhole), set, &m, sizeof m,
+                         offsetof(gpu::SolverControl, level_args) + 12 * size_t(level));
     };
     // A V-cycle (cpu_solver.cpp's vCycle, pass for pass): pressure_ holds each level's
     // iterate between stages, pressure_b_ what a pass writes before the next reads it back.
@@ -323,7 +338,7 @@ void GpuFluidSolver::recordProjectEnd(VkCommandBuffer cmd, const gpu::FluidPush&
 
 void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& base, float drain_kappa, int cycles) {
     recordProjectStart(cmd, base);
-    recordCycles(cmd, base, cycles);
+    recordCycles(cmd, base, cycles, false);
     recordProjectEnd(cmd, base, drain_kappa);
 }
 
@@ -390,7 +405,7 @@ StepReport GpuFluidSolver::step(const StepInput& input) {
     });
     while (control->single_args[0] != 0) // armed: above the tolerance and below the cap
         context_.submitOnce([&](VkCommandBuffer cmd) {
-            recordCycles(cmd, c.push, 1);
+            recordCycles(cmd, c.push, 1, true);
             recordHostReads(cmd);
         });
     context_.submitOnce([&](VkCommandBuffer cmd) {

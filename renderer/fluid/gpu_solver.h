@@ -42,12 +42,17 @@ public:
 
 private:
     enum Pipe { kGhosts, kGhostsScalar, kAdvect, kDiffuse, kDivergence, kResidual, kVolume, kFinish,
-                kSubtract, kApplyVolume, kMacCormack, kSmooth, kRestrict, kProlong, kCoarseCycle, kExtrapolate, kPipeCount };
+                kSubtract, kApplyVolume, kMacCormack, kCoarseCycle, kExtrapolate,
+                kLevelPasses, // multigrid_level.comp: 3 kinds x 3 parts, levelPipe()
+                kPipeCount = kLevelPasses + 9 };
+    static Pipe levelPipe(uint32_t kind, uint32_t part) { return Pipe(kLevelPasses + 3 * part + kind); }
 
     // State buffers in, out, b and c; flip_pressure swaps the two pressure buffers.
     VkDescriptorSet set(int in, int out, int b, int c = -1, bool flip_pressure = false);
     void bind(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const void* push, uint32_t push_size);
     void dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const gpu::FluidPush& push, glm::uvec3 groups);
+    void dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const void* push, uint32_t push_size,
+                  glm::uvec3 groups);
     void dispatchIndirect(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const void* push, uint32_t push_size,
                           VkDeviceSize offset);
     std::vector<float> levelZeroPressure();
@@ -65,7 +70,9 @@ private:
     // The projection: its start (first guess, right-hand side, armed V-cycles), V-cycles, and
     // its end (the gradient subtracted; with it the drainage and the film volume's sum).
     void recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPush& push);
-    void recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& push, int cycles);
+    // armed: the caller knows these cycles run (step() checks before each), so the passes need
+    // not be gated by the GPU's convergence check.
+    void recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& push, int cycles, bool armed);
     void recordProjectEnd(VkCommandBuffer cmd, const gpu::FluidPush& push, float drain_kappa);
     void recordProject(VkCommandBuffer cmd, const gpu::FluidPush& push, float drain_kappa, int cycles);
     // volume_summed: the projection's last pass has summed the film volume already.

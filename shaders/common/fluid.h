@@ -115,6 +115,10 @@ BUBBLE_CONST uint kMultigridSelf = 0xffffffffu; // a multigrid item that is its 
 BUBBLE_CONST uint kMultigridSmooth = 0u;   // one damped Jacobi sweep
 BUBBLE_CONST uint kMultigridRestrict = 1u; // the finer level's residual as right-hand side, and the first sweep from zero
 BUBBLE_CONST uint kMultigridProlong = 2u;  // the iterate plus the coarser level's correction
+// What part of a level a multigrid pass covers.
+BUBBLE_CONST uint kLevelWhole = 0u;    // interior cells and ghost entries
+BUBBLE_CONST uint kLevelInterior = 1u; // interior cells
+BUBBLE_CONST uint kLevelGhosts = 2u;   // ghost entries
 
 // Signed permutation m (columns m0, m1) from its packed form: entries + 1 in 2 bits each.
 BUBBLE_INLINE ivec2 transformColumn(uint code, uint column) {

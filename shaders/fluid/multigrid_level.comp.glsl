@@ -1,11 +1,25 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// One multigrid pass over a level, pressure -> pressure_out, its ghosts included; a pipeline
-// per kind of pass (smooth, restrict or prolong, fluid.h).
+// One multigrid pass over a level, pressure -> pressure_out: a pipeline per kind of pass
+// (smooth, restrict or prolong) and per part of the level it covers (fluid.h): all of it
+// (interior cells, then ghost entries, over passRows(n) rows), or its interior cells alone
+// (straight-line code, which CPU drivers run about twice as fast), or its ghost entries alone.
 #define BUBBLE_MULTIGRID
 #include "bindings.h"
 layout(constant_id = 0) const uint kPassKind = kMultigridSmooth;
+layout(constant_id = 1) const uint kPassPart = kLevelWhole;
 void main() {
-    MultigridItem item = multigridItem(mg, gl_GlobalInvocationID.x, gl_GlobalInvocationID.y, gl_GlobalInvocationID.z);
-    if (item.count > 0u) pressure_out[item.target] = multigridItemValue(kPassKind, mg, item);
+    if (kPassPart == kLevelInterior) {
+        if (gl_GlobalInvocationID.x >= mg.n || gl_GlobalInvocationID.y >= mg.n) return;
+        int i = int(mg.base) + fluidIndex(mg.n, int(gl_GlobalInvocationID.z), int(gl_GlobalInvocationID.x), int(gl_GlobalInvocationID.y));
+        pressure_out[i] = multigridSourceValue(kPassKind, mg, MultigridItem(i, kMultigridSelf, 1u), i);
+    } else if (kPassPart == kLevelGhosts) {
+        uint k = flatInvocation();
+        if (k >= mg.patches * (4u * mg.n + 4u)) return;
+        GhostEntry e = GHOST_ENTRY(mg.ghost_first + k);
+        pressure_out[e.ghost] = multigridItemValue(kPassKind, mg, MultigridItem(int(e.ghost), e.first, e.count));
+    } else {
+        MultigridItem item = multigridItem(mg, gl_GlobalInvocationID.x, gl_GlobalInvocationID.y, gl_GlobalInvocationID.z);
+        if (item.count > 0u) pressure_out[item.target] = multigridItemValue(kPassKind, mg, item);
+    }
 }
