@@ -73,27 +73,25 @@ float multigridSmooth(uint n, float omega, int i) {
 // Levels need not halve exactly: a coarser level has ceil(n / 2) cells a side, and a fine
 // cell belongs to the coarse cell that holds its centre, coarse X for fine x when
 // 2 X n_fine <= (2 x + 1) n_coarse < 2 (X + 1) n_fine: x in 2X - 1 .. 2X + 1 (two of them when n
-// halves exactly).
-bool multigridOwns(uint n_coarse, uint n_fine, int coarse, int fine) {
-    int a = 2 * coarse * int(n_fine), b = (2 * fine + 1) * int(n_coarse);
-    return fine >= 0 && fine < int(n_fine) && a <= b && b < a + 2 * int(n_fine);
+// halves exactly). ownedFineRange gives those of one axis, [first, last], solved from the
+// condition rather than tested candidate by candidate (CPU drivers would compute the residuals
+// of all nine candidates).
+ivec2 ownedFineRange(uint n_coarse, uint n_fine, int coarse) {
+    int nc = int(n_coarse), nf = int(n_fine);
+    int low = 2 * coarse * nf - nc;            // (2 x + 1) nc >= 2 X nf
+    int high = 2 * (coarse + 1) * nf - 1 - nc; // (2 x + 1) nc < 2 (X + 1) nf
+    int first = low <= 0 ? 0 : quotientRemainder(low + 2 * nc - 1, 2 * nc).x;
+    return ivec2(first, min(quotientRemainder(high, 2 * nc).x, nf - 1));
 }
 
 // The residual of the finer level (other_n, other_base) summed over the cells coarse cell c holds.
 float restrictedResidual(MultigridPush m, int c) {
     ivec3 q = multigridCoords(m.n, m.base, c);
+    ivec2 xs = ownedFineRange(m.n, m.other_n, q.y), ys = ownedFineRange(m.n, m.other_n, q.z);
     float sum = 0.0f;
-    if (m.other_n == 2u * m.n) { // halved exactly: the 2 x 2 block (the same cells the test below picks)
-        int fine = int(m.other_base) + fluidIndex(m.other_n, q.x, 2 * q.y, 2 * q.z), s = fluidStride(m.other_n);
-        return multigridResidual(m.other_n, fine) + multigridResidual(m.other_n, fine + 1) +
-               multigridResidual(m.other_n, fine + s) + multigridResidual(m.other_n, fine + s + 1);
-    }
-    for (int y = 2 * q.z - 1; y <= 2 * q.z + 1; ++y) {
-        if (!multigridOwns(m.n, m.other_n, q.z, y)) continue;
-        for (int x = 2 * q.y - 1; x <= 2 * q.y + 1; ++x)
-            if (multigridOwns(m.n, m.other_n, q.y, x))
-                sum += multigridResidual(m.other_n, int(m.other_base) + fluidIndex(m.other_n, q.x, x, y));
-    }
+    for (int y = ys.x; y <= ys.y; ++y)
+        for (int x = xs.x; x <= xs.y; ++x)
+            sum += multigridResidual(m.other_n, int(m.other_base) + fluidIndex(m.other_n, q.x, x, y));
     return sum;
 }
 
