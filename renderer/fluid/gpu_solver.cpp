@@ -8,9 +8,9 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <string>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace bubble {
 
@@ -24,8 +24,9 @@ constexpr const char* kShaders[] = {
 // A level whose passes have at most this many items (cells and ghosts) runs within the coarse
 // cycle's one workgroup: on CPU drivers a dispatch's fixed cost outweighs so little work.
 constexpr uint32_t kCoarseCycleItems = 1024;
-// A level pass known to run covers a level this many cells a side or more in two dispatches:
-// the interior cells alone run about twice as fast as mixed with ghost entries.
+// A level pass known to run covers a level this many cells a side or more in two dispatches,
+// interior cells and ghost entries: CPU drivers run a kernel that mixes them (a branch) on
+// both paths for every cell.
 constexpr uint32_t kSplitLevelCells = 32;
 
 // Storage buffers first, then the uniform texel buffers the stencils read (bindings.h).
@@ -92,17 +93,16 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
     control_ = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                           vk::MemoryUse::Readback);
 
-    for (int b = 0; b < kStateBuffers; ++b) state_views_[b] = vk::makeBufferView(device, state_[b], VK_FORMAT_R32G32B32A32_SFLOAT);
-    auto scalarView = [&](const vk::Buffer& b) { return vk::makeBufferView(device, b, VK_FORMAT_R32_SFLOAT); };
-    auto vectorView = [&](const vk::Buffer& b) { return vk::makeBufferView(device, b, VK_FORMAT_R32G32B32A32_SFLOAT); };
-    pressure_view_ = scalarView(pressure_);
-    pressure_b_view_ = scalarView(pressure_b_);
-    rhs_view_ = scalarView(rhs_);
-    const vk::Buffer* grid_arrays[] = {&cell_pos_, &cell_inv_, &cell_pu_, &cell_pv_, &face_u_, &face_v_, &coef_};
-    for (size_t k = 0; k < std::size(grid_arrays); ++k) grid_views_[k] = vectorView(*grid_arrays[k]);
-    grid_views_[7] = vk::makeBufferView(device, edges_, VK_FORMAT_R32G32B32A32_UINT);
-    grid_views_[8] = vk::makeBufferView(device, ghosts_, VK_FORMAT_R32G32B32A32_UINT);
-    grid_views_[9] = vk::makeBufferView(device, sources_, VK_FORMAT_R32G32_UINT);
+    constexpr VkFormat kVector = VK_FORMAT_R32G32B32A32_SFLOAT, kScalar = VK_FORMAT_R32_SFLOAT;
+    for (int b = 0; b < kStateBuffers; ++b) state_views_[b] = vk::makeBufferView(device, state_[b], kVector);
+    pressure_view_ = vk::makeBufferView(device, pressure_, kScalar);
+    pressure_b_view_ = vk::makeBufferView(device, pressure_b_, kScalar);
+    rhs_view_ = vk::makeBufferView(device, rhs_, kScalar);
+    const std::pair<const vk::Buffer*, VkFormat> grid_arrays[kGridViews] = {
+        {&cell_pos_, kVector}, {&cell_inv_, kVector}, {&cell_pu_, kVector}, {&cell_pv_, kVector}, {&face_u_, kVector},
+        {&face_v_, kVector}, {&coef_, kVector}, {&edges_, VK_FORMAT_R32G32B32A32_UINT},
+        {&ghosts_, VK_FORMAT_R32G32B32A32_UINT}, {&sources_, VK_FORMAT_R32G32_UINT}};
+    for (size_t k = 0; k < kGridViews; ++k) grid_views_[k] = vk::makeBufferView(device, *grid_arrays[k].first, grid_arrays[k].second);
 
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (uint32_t b = 0; b < kBindings; ++b)

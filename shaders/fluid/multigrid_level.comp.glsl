@@ -2,8 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // One multigrid pass over a level, pressure -> pressure_out: a pipeline per kind of pass
 // (smooth, restrict or prolong) and per part of the level it covers (fluid.h): all of it
-// (interior cells, then ghost entries, over passRows(n) rows), or its interior cells alone
-// (straight-line code, which CPU drivers run about twice as fast), or its ghost entries alone.
+// (interior cells, then ghost entries, over multigridRows(n) rows), or its interior cells alone
+// (straight-line code: CPU drivers run both sides of a branch), or its ghost entries alone.
 #define BUBBLE_MULTIGRID
 #include "bindings.h"
 layout(constant_id = 0) const uint kPassKind = kMultigridSmooth;
