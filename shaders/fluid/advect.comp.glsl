@@ -8,7 +8,5 @@ void main() {
     if (i < 0) return;
     ivec3 c = interiorCoords();
     vec4 advected = advect(pc.n, pc.dt, c.x, c.y, c.z);
-    FluidPush forces = pc;
-    forces.h_reference = currentMeanThickness();
-    state_out[i] = pc.mode == 1u ? addForces(forces, advected, i) : advected;
+    state_out[i] = pc.mode == 1u ? addForces(forcesPush(), advected, i) : advected;
 }

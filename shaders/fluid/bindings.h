@@ -123,6 +123,13 @@ float currentMeanThickness() {
     return pc.h_reference > 0.0 ? control.volume_target / control.film_area : 0.0;
 }
 
+// The push as addForces wants it: with the current mean thickness as buoyancy reference.
+FluidPush forcesPush() {
+    FluidPush p = pc;
+    p.h_reference = currentMeanThickness();
+    return p;
+}
+
 // Film volume in cell i: h sqrt(g) / N^2 (the cell's area).
 float cellVolume(vec4 state, int i) { return state.z * CELL_POS(i).w / float(pc.n * pc.n); }
 #endif

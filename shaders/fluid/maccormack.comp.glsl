@@ -5,7 +5,5 @@
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
-    FluidPush forces = pc;
-    forces.h_reference = currentMeanThickness();
-    if (i >= 0) state_out[i] = addForces(forces, maccormackCorrect(pc.n, i), i);
+    if (i >= 0) state_out[i] = addForces(forcesPush(), maccormackCorrect(pc.n, i), i);
 }

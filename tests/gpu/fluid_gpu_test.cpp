@@ -84,7 +84,7 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
         std::printf("step %d: velocity %.2g thickness %.2g dye %.2g (iterations cpu %d gpu %d)\n", step, d.velocity,
                     d.thickness, d.dye, rc.pressure_cycles, rg.pressure_cycles);
         EXPECT_EQ(rc.pressure_cycles, rg.pressure_cycles);
-        EXPECT_LT(ghostDifference(s.grid, c, g), 1e-5); // the GPU's passes write the ghosts themselves
+        EXPECT_LT(ghostDifference(s.grid, c, g), 1e-5); // the ghosts the next step starts from
         EXPECT_LT(d.velocity, 1e-5);
         EXPECT_LT(d.thickness, 1e-5);
     }
