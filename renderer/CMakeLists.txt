@@ -1,6 +1,7 @@
 # bubble_geometry: glTF loading, base meshes, the CPU limit surface and patch atlas. No Vulkan,
 # so the sanitizer build and the fuzz target compile just this.
 add_library(bubble_geometry STATIC
+  base/atomic_file.cpp
   scene/gltf_loader.cpp
   scene/gltf_model.cpp
   scene/scene_settings.cpp

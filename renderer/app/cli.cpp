@@ -1,4 +1,5 @@
 #include "app/cli.h"
+#include "scene/setting_ranges.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -48,6 +49,16 @@ long ParsedArgs::integer(const std::string& name, long fallback, long min, long 
     if (value < min || value > max)
         throw UsageError(name + ": " + *text + " is outside [" + std::to_string(min) + ", " +
                          std::to_string(max) + "]");
+    return value;
+}
+
+double ParsedArgs::setting(const std::string& key, double fallback) const {
+    std::string flag = "--" + key;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    const double value = number(flag, fallback);
+    if (!has(flag)) return value;
+    const std::string problem = settingProblem(settingRange(key), value);
+    if (!problem.empty()) throw UsageError(flag + ": " + problem);
     return value;
 }
 

@@ -46,6 +46,9 @@ public:
     std::string getOr(const std::string& name, const std::string& fallback) const;
     double number(const std::string& name, double fallback) const;
     long integer(const std::string& name, long fallback, long min, long max) const;
+    // A setting of scene/setting_ranges.h given as its flag (`key` "thickness_min_nm" is
+    // --thickness-min-nm), checked against the range a scene file's key gets.
+    double setting(const std::string& key, double fallback) const;
     const std::vector<std::string>& positionals() const { return positionals_; }
 
 private:

@@ -3,6 +3,7 @@
 #include "scene/input_error.h"
 #include "vk/check.h"
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -69,6 +70,9 @@ int dispatch(int argc, char** argv) {
 
 int main(int argc, char** argv) {
     using namespace bubble;
+    // Past a file-size limit, a write should fail (and be reported, the partial file removed)
+    // rather than kill the process with the temporary file left behind.
+    std::signal(SIGXFSZ, SIG_IGN);
     try {
         return dispatch(argc, argv);
     } catch (const UsageError& e) {

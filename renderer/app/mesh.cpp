@@ -1,14 +1,14 @@
 // `bubble mesh FILE`: what a glTF base mesh becomes, as JSON, and optionally the limit surface.
 #include "app/commands.h"
+#include "base/atomic_file.h"
 #include "subdiv/limit_surface_gpu.h"
 #include "subdiv/subdivision_surface.h"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <unistd.h>
+#include <sstream>
 
 namespace bubble {
 
@@ -28,35 +28,33 @@ const CommandSpec kMeshSpec{
     },
     1};
 
-// Triangles of the tessellated limit surface, written atomically.
+// Quads of the tessellated limit surface, written atomically.
 void writeObj(const std::string& path, const std::vector<LimitPoint>& points, int patches, int n) {
-    namespace fs = std::filesystem;
-    const fs::path target(path);
-    if (target.has_parent_path()) fs::create_directories(target.parent_path());
-    const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(getpid()));
-    {
-        std::ofstream out(temp);
-        if (!out) throw std::runtime_error(path + ": cannot write");
-        out << "# bubble: Catmull-Clark limit surface, " << patches << " patches, " << n << "x" << n << " quads each\n";
-        for (const auto& p : points) out << "v " << p.position.x << " " << p.position.y << " " << p.position.z << "\n";
-        for (const auto& p : points) {
-            const glm::dvec3 nn = p.normal();
-            out << "vn " << nn.x << " " << nn.y << " " << nn.z << "\n";
+    std::ostringstream out;
+    out << "# bubble: Catmull-Clark limit surface, " << patches << " patches, " << n << "x" << n << " quads each\n";
+    for (const auto& p : points) out << "v " << p.position.x << " " << p.position.y << " " << p.position.z << "\n";
+    const int side = n + 1;
+    for (size_t k = 0; k < points.size(); ++k) {
+        glm::dvec3 nn;
+        if (!points[k].tryNormal(nn)) {
+            // Degenerate tangents (a corner at a high-valence vertex): the normal of the
+            // tessellation around the point, from one-sided differences at the patch's border.
+            const int patch_start = int(k) / (side * side) * side * side, i = int(k) % side, j = int(k) / side % side;
+            auto at = [&](int x, int y) { return points[size_t(patch_start + std::clamp(y, 0, n) * side + std::clamp(x, 0, n))].position; };
+            const glm::dvec3 a = at(i + 1, j) - at(i - 1, j), b = at(i, j + 1) - at(i, j - 1);
+            LimitPoint around{points[k].position, a, b};
+            if (!around.tryNormal(nn)) nn = glm::dvec3(0, 0, 1);
         }
-        const int side = n + 1;
-        for (int patch = 0; patch < patches; ++patch)
-            for (int j = 0; j < n; ++j)
-                for (int i = 0; i < n; ++i) {
-                    const int a = patch * side * side + j * side + i + 1; // OBJ counts from 1
-                    const int b = a + 1, c = a + side + 1, d = a + side;
-                    out << "f " << a << "//" << a << " " << b << "//" << b << " " << c << "//" << c << " " << d << "//" << d << "\n";
-                }
-        if (!out.flush()) {
-            fs::remove(temp);
-            throw std::runtime_error(path + ": write failed");
-        }
+        out << "vn " << nn.x << " " << nn.y << " " << nn.z << "\n";
     }
-    fs::rename(temp, target);
+    for (int patch = 0; patch < patches; ++patch)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const int a = patch * side * side + j * side + i + 1; // OBJ counts from 1
+                const int b = a + 1, c = a + side + 1, d = a + side;
+                out << "f " << a << "//" << a << " " << b << "//" << b << " " << c << "//" << c << " " << d << "//" << d << "\n";
+            }
+    writeFileAtomically(path, out.str());
 }
 
 } // namespace

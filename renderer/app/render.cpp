@@ -39,6 +39,7 @@ const CommandSpec kRenderSpec{
         {"--debug-view", "NAME", "shaded (default), thickness, velocity, patches or kr"},
         {"--png-bits", "8|16", "PNG bit depth (default 8)"},
         {"--video", "FILE.mp4", "also encode the frames with ffmpeg (PNG frames only)"},
+        kAllowOutsideUrisOption,
     },
     1};
 
@@ -90,24 +91,24 @@ int runRender(const Arguments& arguments) {
     if (write_options.png_bits != 8 && write_options.png_bits != 16) throw UsageError("--png-bits: must be 8 or 16");
     const long steps_per_frame = args.integer("--steps-per-frame", 1, 0, 100000);
     const long prewarm = args.integer("--prewarm", 30, 0, 1000000);
-    const double orbit = args.number("--orbit", 0.0);
+    const double orbit = args.setting("orbit", 0.0);
     const auto video = args.get("--video");
     const bool exr = pattern.size() > 4 && pattern.substr(pattern.size() - 4) == ".exr";
     if (video && exr) throw UsageError("--video: needs PNG frames, not EXR");
     if (video && !haveFfmpeg()) throw std::runtime_error("--video: ffmpeg is not installed (Debian package ffmpeg)");
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
-    const SceneSettings scene_settings = loadSceneSettingsWithWarnings(scene);
+    const SceneFile scene_file = loadSceneWithWarnings(scene, args);
+    const SceneSettings& scene_settings = scene_file.settings;
     FluidParams params = scene_settings.fluid;
-    params.resolution = uint32_t(args.integer("--resolution", scene_settings.has_resolution ? params.resolution : 32, 16, 512));
-    if (params.resolution % 2) throw UsageError("--resolution: must be even");
-    params.seed = uint64_t(args.integer("--seed", long(params.seed), 0, 1L << 62));
+    params.resolution = uint32_t(args.setting("resolution", scene_settings.has_resolution ? params.resolution : 32));
+    params.seed = uint64_t(args.setting("seed", double(params.seed)));
     RenderSettings settings;
     applySceneLighting(scene_settings, settings);
-    settings.exposure = float(args.number("--exposure", scene_settings.exposure));
+    settings.exposure = float(args.setting("exposure", scene_settings.exposure));
     settings.tessellation = uint32_t(args.integer("--tessellation", 16, 1, 128));
     settings.debug_view = debugView(args.getOr("--debug-view", "shaded"));
 
-    const SubdivisionSurface surface = loadSubdivisionSurface(scene);
+    const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     vk::Context context(contextOptions(args));
     GpuFluidSolver solver(context, grid, params);

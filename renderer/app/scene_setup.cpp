@@ -4,10 +4,15 @@
 
 namespace bubble {
 
-SceneSettings loadSceneSettingsWithWarnings(const std::string& scene) {
-    SceneSettings settings = loadSceneSettings(scene);
-    for (const auto& w : settings.warnings) std::fprintf(stderr, "bubble: warning: %s\n", w.c_str());
-    return settings;
+const OptionSpec kAllowOutsideUrisOption{"--allow-outside-uris", "",
+                                          "let the scene read buffers and images outside its folder"};
+
+SceneFile loadSceneWithWarnings(const std::string& scene, const ParsedArgs& args) {
+    GltfReadOptions options;
+    options.allow_outside_uris = args.has("--allow-outside-uris");
+    SceneFile file = loadSceneFile(scene, options);
+    for (const auto& w : file.settings.warnings) std::fprintf(stderr, "bubble: warning: %s\n", w.c_str());
+    return file;
 }
 
 FilmLuts sceneFilmLuts(const SceneSettings& scene) {

@@ -2,8 +2,9 @@
 #include "app/commands.h"
 #include "fluid/cpu_solver.h"
 #include "fluid/gpu_solver.h"
+#include "base/atomic_file.h"
 #include "scene/input_error.h"
-#include "scene/scene_settings.h"
+#include "app/scene_setup.h"
 
 #include <nlohmann/json.hpp>
 
@@ -40,6 +41,7 @@ const CommandSpec kSimulateSpec{
         {"--save-state", "FILE", "write a checkpoint after the last step"},
         {"--load-state", "FILE", "resume from a checkpoint"},
         {"--cpu", "", "run the CPU reference instead of the GPU"},
+        kAllowOutsideUrisOption,
     },
     1};
 
@@ -49,36 +51,17 @@ double median(std::vector<double> v) {
     return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-void writeJsonAtomically(const std::string& path, const nlohmann::json& json) {
-    namespace fs = std::filesystem;
-    const fs::path target(path);
-    if (target.has_parent_path()) fs::create_directories(target.parent_path());
-    const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(getpid()));
-    {
-        std::ofstream out(temp);
-        out << json.dump(2) << "\n";
-        if (!out.flush()) throw std::runtime_error(path + ": cannot write");
-    }
-    fs::rename(temp, target);
-}
-
 } // namespace
 
 FluidParams fluidParamsFromArgs(const ParsedArgs& args, FluidParams p) {
-    p.resolution = uint32_t(args.integer("--resolution", long(p.resolution), 16, 512));
-    if (p.resolution % 2) throw UsageError("--resolution: must be even, got " + std::to_string(p.resolution));
-    p.dt = args.number("--dt", p.dt);
-    if (!(p.dt > 0 && p.dt <= 1)) throw UsageError("--dt: must be in (0, 1] seconds");
-    p.seed = uint64_t(args.integer("--seed", long(p.seed), 0, 1L << 62));
-    p.gravity = args.number("--gravity", p.gravity);
-    p.drainage = args.number("--drainage", p.drainage);
-    p.evaporation = args.number("--evaporation", p.evaporation);
-    p.viscosity = args.number("--viscosity", p.viscosity);
-    p.residual = args.number("--residual", p.residual);
-    for (const auto& [name, value] : {std::pair{"--gravity", p.gravity}, {"--drainage", p.drainage},
-                                      {"--evaporation", p.evaporation}, {"--viscosity", p.viscosity}})
-        if (!(value >= 0 && std::isfinite(value))) throw UsageError(std::string(name) + ": must be a finite number >= 0");
-    if (!(p.residual > 0 && p.residual < 1)) throw UsageError("--residual: must be in (0, 1)");
+    p.resolution = uint32_t(args.setting("resolution", p.resolution));
+    p.dt = args.setting("dt", p.dt);
+    p.seed = uint64_t(args.setting("seed", double(p.seed)));
+    p.gravity = args.setting("gravity", p.gravity);
+    p.drainage = args.setting("drainage", p.drainage);
+    p.evaporation = args.setting("evaporation", p.evaporation);
+    p.viscosity = args.setting("viscosity", p.viscosity);
+    p.residual = args.setting("residual", p.residual);
     if (args.has("--seed-faithful")) p.seed_faithful = true;
     if (args.has("--maccormack")) p.maccormack = true;
     return p;
@@ -93,13 +76,12 @@ int runSimulate(const Arguments& arguments) {
     if (!args.has("--steps")) throw UsageError("--steps N is required");
     const long steps = args.integer("--steps", 0, 0, 100000000);
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
-    const SceneSettings settings = loadSceneSettings(scene);
-    for (const auto& w : settings.warnings) std::fprintf(stderr, "bubble: warning: %s\n", w.c_str());
-    const FluidParams params = fluidParamsFromArgs(args, settings.fluid);
+    const SceneFile scene_file = loadSceneWithWarnings(scene, args);
+    const FluidParams params = fluidParamsFromArgs(args, scene_file.settings.fluid);
 
-    const SubdivisionSurface surface = loadSubdivisionSurface(scene);
+    const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
-    const CheckpointInfo info{grid.patches, grid.n, params.seed};
+    const CheckpointInfo info = checkpointInfo(grid, params);
     FluidState start = args.has("--load-state") ? loadFluidState(*args.get("--load-state"), info)
                                                 : initialFluidState(grid, params);
 
@@ -171,7 +153,7 @@ int runSimulate(const Arguments& arguments) {
         {"ms_per_step_median", median(step_ms)},
         {"gpu_memory_bytes", gpu ? gpu->gpuBytes() : size_t(0)},
     };
-    if (auto path = args.get("--stats")) writeJsonAtomically(*path, stats);
+    if (auto path = args.get("--stats")) writeFileAtomically(*path, stats.dump(2) + "\n");
     if (auto path = args.get("--save-state")) {
         if (nonfinite == 0) saveFluidState(*path, end, info);
     }

@@ -37,6 +37,7 @@ const CommandSpec kViewSpec{
         {"--resolution", "N", "fluid cells per patch side (default 64 on a GPU, 32 on a CPU device)"},
         {"--environment", "IMAGE", "equirectangular HDR image (.hdr, .exr) for sky and reflections (default: built-in sky)"},
         {"--exposure", "E", "exposure (default 1)"},
+        kAllowOutsideUrisOption,
     },
     1};
 
@@ -110,12 +111,13 @@ int runView(const Arguments& arguments) {
     }
     int width = 1280, height = 720;
     if (auto size = args.get("--size")) parseSize("--size", *size, width, height);
-    const long max_frames = args.integer("--frames", 0, 0, 100000000);
+    const long max_frames = args.integer("--frames", 0, 1, 100000000); // absent: until the window closes
     const auto screenshot_path = args.get("--screenshot");
     if (screenshot_path && max_frames == 0) throw UsageError("--screenshot needs --frames N");
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
-    const SubdivisionSurface surface = loadSubdivisionSurface(scene);
-    const SceneSettings scene_settings = loadSceneSettingsWithWarnings(scene);
+    const SceneFile scene_file = loadSceneWithWarnings(scene, args);
+    const SceneSettings& scene_settings = scene_file.settings;
+    const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
 
     GlfwSession glfw;
     vk::ContextOptions options = contextOptions(args);
@@ -129,8 +131,7 @@ int runView(const Arguments& arguments) {
     FluidParams params = scene_settings.fluid;
     const bool cpu_device = context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
     const long default_resolution = scene_settings.has_resolution ? long(params.resolution) : (cpu_device ? 32 : 64);
-    params.resolution = uint32_t(args.integer("--resolution", default_resolution, 16, 512));
-    if (params.resolution % 2) throw UsageError("--resolution: must be even");
+    params.resolution = uint32_t(args.setting("resolution", double(default_resolution)));
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     GpuFluidSolver solver(context, grid, params);
     const FilmLuts luts = sceneFilmLuts(scene_settings);
@@ -171,7 +172,7 @@ int runView(const Arguments& arguments) {
     vk::Swapchain swapchain(context, surface_khr, framebufferExtent());
     RenderSettings settings;
     applySceneLighting(scene_settings, settings);
-    settings.exposure = float(args.number("--exposure", scene_settings.exposure));
+    settings.exposure = float(args.setting("exposure", scene_settings.exposure));
     const std::string environment = args.getOr("--environment", scene_settings.environment);
     BubbleRenderer renderer(context, surface.limit, luts, swapchain.format(), settings, environment);
     OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());

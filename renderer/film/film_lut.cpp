@@ -1,5 +1,7 @@
 #include "film/film_lut.h"
 
+#include "base/parallel_for.h"
+
 #include <algorithm>
 #include <memory>
 #include <cmath>
@@ -141,15 +143,10 @@ FilmLuts bakeFilmLuts(const Colorimetry& colorimetry, const FilmLutParams& param
 
     const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
     const auto bakeRow = avx2 ? bakeRowAvx2 : bakeRowBaseline;
-    const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), unsigned(base.height)));
-    std::vector<std::thread> workers;
-    for (unsigned t = 0; t < threads; ++t)
-        workers.emplace_back([&, t] {
-            for (int row = int(t); row < base.height; row += int(threads))
-                bakeRow(*weights, params, luts.cosThetaAt(row), &base.highlight[base.texel(row, 0)],
-                        &base.environment[base.texel(row, 0)]);
-        });
-    for (auto& w : workers) w.join();
+    parallelFor(size_t(base.height), [&](size_t row) {
+        bakeRow(*weights, params, luts.cosThetaAt(int(row)), &base.highlight[base.texel(int(row), 0)],
+                &base.environment[base.texel(int(row), 0)]);
+    });
 
     luts.levels.push_back(std::move(base));
     while (luts.levels.back().width > 1 || luts.levels.back().height > 1) {

@@ -1,5 +1,7 @@
 #include "fluid/fluid_grid.h"
 
+#include "base/parallel_for.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -29,7 +31,7 @@ struct Metric {
 Metric metricOf(const LimitPoint& p) {
     const double g11 = glm::dot(p.du, p.du), g12 = glm::dot(p.du, p.dv), g22 = glm::dot(p.dv, p.dv);
     const double det = g11 * g22 - g12 * g12;
-    if (!(det > 0)) throw std::runtime_error("fluid grid: degenerate metric on the limit surface");
+    if (!(det > 0)) throw std::runtime_error("fluid grid: the limit surface is degenerate (parallel tangents)");
     return {std::sqrt(det), g22 / det, -g12 / det, g11 / det};
 }
 
@@ -98,13 +100,7 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
                 }
             }
     };
-    const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), g.patches));
-    std::vector<std::thread> workers;
-    for (unsigned t = 0; t < threads; ++t)
-        workers.emplace_back([&, t] {
-            for (uint32_t p = t; p < g.patches; p += threads) fillPatch(int(p));
-        });
-    for (auto& w : workers) w.join();
+    parallelFor(g.patches, [&](size_t p) { fillPatch(int(p)); });
     for (double a : patch_area) g.area += a;
 
     // A face on a patch edge is computed by both patches (Gregory end caps are only nearly

@@ -1,12 +1,13 @@
 #include "fluid/fluid_state.h"
 
+#include "base/atomic_file.h"
 #include "scene/input_error.h"
 
 #include <cmath>
+#include <cstdio>
+#include <iterator>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 namespace bubble {
 
@@ -41,7 +42,7 @@ double valueNoise(glm::dvec3 p, uint64_t seed) {
 }
 
 constexpr char kMagic[8] = {'B', 'U', 'B', 'F', 'L', 'O', 'W', '\0'};
-constexpr uint32_t kVersion = 2; // 2: the previous pressure too
+constexpr uint32_t kVersion = 3; // 3: whole-file checksum, geometry fingerprint, physics settings
 
 uint64_t checksum(const void* data, size_t bytes, uint64_t h = 1469598103934665603ull) {
     const auto* p = static_cast<const unsigned char*>(data);
@@ -49,19 +50,45 @@ uint64_t checksum(const void* data, size_t bytes, uint64_t h = 14695981039346656
     return h;
 }
 
-uint64_t payloadChecksum(const FluidState& s) {
-    uint64_t h = checksum(s.cells.data(), s.cells.size() * sizeof(glm::vec4));
-    h = checksum(s.pressure.data(), s.pressure.size() * sizeof(float), h);
-    return checksum(s.pressure_previous.data(), s.pressure_previous.size() * sizeof(float), h);
-}
+// The physics settings a checkpoint records, named as on the command line.
+struct PhysicsSetting {
+    const char* name;
+    double FluidParams::*value;
+};
+constexpr PhysicsSetting kPhysicsSettings[] = {
+    {"--dt", &FluidParams::dt},
+    {"--viscosity", &FluidParams::viscosity},
+    {"the thickness diffusion", &FluidParams::thickness_diffusion},
+    {"--gravity", &FluidParams::gravity},
+    {"the buoyancy", &FluidParams::buoyancy},
+    {"--drainage", &FluidParams::drainage},
+    {"--evaporation", &FluidParams::evaporation},
+};
+constexpr size_t kPhysicsCount = std::size(kPhysicsSettings);
 
 struct Header {
     char magic[8];
-    uint32_t version, patches, resolution, reserved;
+    uint32_t version, patches, resolution, flags; // flags: 1 seed-faithful, 2 MacCormack
     uint64_t seed, steps;
-    double time, volume_target;
-    uint64_t cell_count, pressure_count, payload_checksum;
+    double time, volume_target, film_area;
+    uint64_t geometry_fingerprint;
+    double physics[kPhysicsCount];
+    uint64_t cell_count, pressure_count;
+    uint64_t file_checksum; // FNV-1a of the whole file with this field zero
 };
+
+uint32_t physicsFlags(const FluidParams& p) { return (p.seed_faithful ? 1u : 0u) | (p.maccormack ? 2u : 0u); }
+
+std::string number(double x) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.9g", x);
+    return text;
+}
+
+uint64_t fileChecksum(Header header, const std::string& payload) {
+    header.file_checksum = 0;
+    return checksum(payload.data(), payload.size(), checksum(&header, sizeof header));
+}
 
 } // namespace
 
@@ -96,55 +123,83 @@ double filmVolume(const FluidGrid& grid, const std::vector<glm::vec4>& cells) {
     return v;
 }
 
+CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params) {
+    CheckpointInfo info;
+    info.patches = grid.patches;
+    info.resolution = grid.n;
+    info.seed = params.seed;
+    info.geometry_fingerprint = checksum(grid.cell_pos.data(), grid.cell_pos.size() * sizeof(glm::vec4));
+    info.film_area = grid.area;
+    info.physics = params;
+    return info;
+}
+
 void saveFluidState(const std::string& path, const FluidState& state, const CheckpointInfo& info) {
+    if (state.pressure_previous.size() != state.pressure.size()) throw std::logic_error("saveFluidState: pressure sizes differ");
     Header h{};
     std::memcpy(h.magic, kMagic, 8);
     h.version = kVersion;
     h.patches = info.patches;
     h.resolution = info.resolution;
+    h.flags = physicsFlags(info.physics);
     h.seed = info.seed;
     h.steps = state.steps;
     h.time = state.time;
     h.volume_target = state.volume_target;
+    h.film_area = info.film_area;
+    h.geometry_fingerprint = info.geometry_fingerprint;
+    for (size_t k = 0; k < kPhysicsCount; ++k) h.physics[k] = info.physics.*kPhysicsSettings[k].value;
     h.cell_count = state.cells.size();
     h.pressure_count = state.pressure.size();
-    if (state.pressure_previous.size() != state.pressure.size()) throw std::logic_error("saveFluidState: pressure sizes differ");
-    h.payload_checksum = payloadChecksum(state);
-    namespace fs = std::filesystem;
-    const fs::path target(path);
-    if (target.has_parent_path()) fs::create_directories(target.parent_path());
-    const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(getpid()));
-    {
-        std::ofstream out(temp, std::ios::binary);
-        out.write(reinterpret_cast<const char*>(&h), sizeof h);
-        out.write(reinterpret_cast<const char*>(state.cells.data()), std::streamsize(state.cells.size() * sizeof(glm::vec4)));
-        out.write(reinterpret_cast<const char*>(state.pressure.data()), std::streamsize(state.pressure.size() * sizeof(float)));
-        out.write(reinterpret_cast<const char*>(state.pressure_previous.data()),
-                  std::streamsize(state.pressure_previous.size() * sizeof(float)));
-        if (!out.flush()) {
-            std::error_code ec;
-            fs::remove(temp, ec);
-            throw std::runtime_error(path + ": cannot write the checkpoint");
-        }
-    }
-    fs::rename(temp, target);
+    std::string payload;
+    auto append = [&](const auto& v) { payload.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0])); };
+    append(state.cells);
+    append(state.pressure);
+    append(state.pressure_previous);
+    h.file_checksum = fileChecksum(h, payload);
+    writeFileAtomically(path, std::string(reinterpret_cast<const char*>(&h), sizeof h) + payload);
 }
 
-FluidState loadFluidState(const std::string& path, const CheckpointInfo& expected) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot open the checkpoint");
+FluidState parseFluidState(const std::string& path, const std::string& bytes, const CheckpointInfo& expected) {
+    auto fail = [&](const std::string& what) -> void { throw InputError(path + ": " + what); };
     Header h{};
-    if (!in.read(reinterpret_cast<char*>(&h), sizeof h) || std::memcmp(h.magic, kMagic, 8) != 0)
-        throw InputError(path + ": not a bubble flow checkpoint");
+    if (bytes.size() < sizeof h || std::memcmp(bytes.data(), kMagic, 8) != 0) fail("not a bubble flow checkpoint");
+    std::memcpy(&h, bytes.data(), sizeof h);
     if (h.version != kVersion)
-        throw InputError(path + ": checkpoint version " + std::to_string(h.version) + ", this bubble reads version " +
-                         std::to_string(kVersion));
-    if (h.patches != expected.patches || h.resolution != expected.resolution)
-        throw InputError(path + ": checkpoint is for " + std::to_string(h.patches) + " patches at " +
-                         std::to_string(h.resolution) + " cells, the scene has " + std::to_string(expected.patches) +
-                         " patches at " + std::to_string(expected.resolution));
+        fail("checkpoint version " + std::to_string(h.version) + ", this bubble reads version " + std::to_string(kVersion));
+    if (h.resolution < 4 || h.resolution > 1024 || h.patches == 0 || h.patches > (1u << 24))
+        fail("checkpoint grid of " + std::to_string(h.patches) + " patches at " + std::to_string(h.resolution) +
+             " cells is out of range (corrupt file)");
     const size_t cells = size_t(h.patches) * (h.resolution + 2) * (h.resolution + 2);
-    if (h.cell_count != cells || h.pressure_count != cells) throw InputError(path + ": checkpoint sizes are inconsistent");
+    if (h.cell_count != cells || h.pressure_count != cells) fail("checkpoint sizes are inconsistent");
+    const std::string payload = bytes.substr(sizeof h);
+    const size_t payload_bytes = cells * (sizeof(glm::vec4) + 2 * sizeof(float));
+    if (payload.size() < payload_bytes) fail("checkpoint is truncated");
+    if (payload.size() > payload_bytes) fail("checkpoint has trailing bytes");
+    if (fileChecksum(h, payload) != h.file_checksum) fail("checkpoint checksum does not match (corrupt file)");
+    // The checksum holds: what follows finds a file written by another scene or setting, or by
+    // a bubble with a bug, never a flipped bit.
+    if (h.patches != expected.patches || h.resolution != expected.resolution)
+        fail("checkpoint is for " + std::to_string(h.patches) + " patches at " + std::to_string(h.resolution) +
+             " cells, the scene has " + std::to_string(expected.patches) + " patches at " + std::to_string(expected.resolution));
+    if (h.geometry_fingerprint != expected.geometry_fingerprint)
+        fail("checkpoint was written for other geometry (film area " + number(h.film_area) + ", this scene's " +
+             number(expected.film_area) + "): another mesh, or the same one moved, scaled or edited");
+    if (h.seed != expected.seed)
+        fail("checkpoint was written with --seed " + std::to_string(h.seed) + ", this run has " + std::to_string(expected.seed));
+    for (size_t k = 0; k < kPhysicsCount; ++k) {
+        const double want = expected.physics.*kPhysicsSettings[k].value;
+        if (h.physics[k] != want)
+            fail(std::string("checkpoint was written with ") + kPhysicsSettings[k].name + " " + number(h.physics[k]) +
+                 ", this run has " + number(want));
+    }
+    if (h.flags != physicsFlags(expected.physics))
+        fail(std::string("checkpoint was written ") + (h.flags & 1 ? "with" : "without") + " --seed-faithful and " +
+             (h.flags & 2 ? "with" : "without") + " --maccormack; this run differs");
+    if (!(std::isfinite(h.time) && h.time >= 0 && h.time < 1e12)) fail("checkpoint time " + number(h.time) + " s is not a valid time");
+    if (h.steps > (uint64_t(1) << 40)) fail("checkpoint step count " + std::to_string(h.steps) + " is out of range");
+    if (!(std::isfinite(h.volume_target) && h.volume_target > 0 && h.volume_target < 1e30))
+        fail("checkpoint film volume " + number(h.volume_target) + " is not a positive volume");
     FluidState s;
     s.cells.resize(cells);
     s.pressure.resize(cells);
@@ -152,16 +207,31 @@ FluidState loadFluidState(const std::string& path, const CheckpointInfo& expecte
     s.steps = h.steps;
     s.time = h.time;
     s.volume_target = h.volume_target;
-    if (!in.read(reinterpret_cast<char*>(s.cells.data()), std::streamsize(cells * sizeof(glm::vec4))) ||
-        !in.read(reinterpret_cast<char*>(s.pressure.data()), std::streamsize(cells * sizeof(float))) ||
-        !in.read(reinterpret_cast<char*>(s.pressure_previous.data()), std::streamsize(cells * sizeof(float))))
-        throw InputError(path + ": checkpoint is truncated");
-    if (in.peek() != std::char_traits<char>::eof()) throw InputError(path + ": checkpoint has trailing bytes");
-    if (payloadChecksum(s) != h.payload_checksum) throw InputError(path + ": checkpoint checksum does not match (corrupt file)");
+    const char* p = payload.data();
+    std::memcpy(s.cells.data(), p, cells * sizeof(glm::vec4));
+    std::memcpy(s.pressure.data(), p + cells * sizeof(glm::vec4), cells * sizeof(float));
+    std::memcpy(s.pressure_previous.data(), p + cells * (sizeof(glm::vec4) + sizeof(float)), cells * sizeof(float));
     for (const auto& c : s.cells)
         if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w))
-            throw InputError(path + ": checkpoint holds non-finite values");
+            fail("checkpoint holds non-finite values");
+    for (size_t i = 0; i < cells; ++i)
+        if (!std::isfinite(s.pressure[i]) || !std::isfinite(s.pressure_previous[i])) fail("checkpoint holds non-finite values");
     return s;
+}
+
+FluidState loadFluidState(const std::string& path, const CheckpointInfo& expected) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path + ": cannot open the checkpoint");
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    if (size < 0) throw InputError(path + ": cannot read the checkpoint (not a regular file?)");
+    // Refuse before reading what no grid could fill: 1024 cells a side on 100k patches.
+    const uint64_t limit = uint64_t(24) << 32; // 96 GiB: larger than any grid bubble builds here
+    if (uint64_t(size) > limit) throw InputError(path + ": checkpoint is too large to be one");
+    in.seekg(0);
+    std::string bytes(size_t(size), '\0');
+    if (!in.read(bytes.data(), size)) throw InputError(path + ": cannot read the checkpoint");
+    return parseFluidState(path, bytes, expected);
 }
 
 } // namespace bubble

@@ -25,14 +25,23 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params);
 // Film volume: sum of h sqrt(g) / N^2 over interior cells (nm x scene area).
 double filmVolume(const FluidGrid& grid, const std::vector<glm::vec4>& cells);
 
+// What a checkpoint must match to be resumed: the grid, the geometry it was built on (a
+// fingerprint of every cell's world position and area, so the same mesh moved, scaled or
+// edited is refused) and the physics settings that shape the flow.
 struct CheckpointInfo {
-    uint32_t patches, resolution;
-    uint64_t seed;
+    uint32_t patches = 0, resolution = 0;
+    uint64_t seed = 0;
+    uint64_t geometry_fingerprint = 0;
+    double film_area = 0;
+    FluidParams physics;
 };
+CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params);
 
-// Throws InputError naming the file for anything that does not match (magic, version, sizes,
-// checksum, a different grid).
+// The whole file is covered by a checksum and every header value is range-checked; throws
+// InputError naming the file and what differs (grid, geometry, a physics setting) or is wrong.
 void saveFluidState(const std::string& path, const FluidState& state, const CheckpointInfo& info);
 FluidState loadFluidState(const std::string& path, const CheckpointInfo& expected);
+// The same from bytes in memory (the fuzz target's entry).
+FluidState parseFluidState(const std::string& name, const std::string& bytes, const CheckpointInfo& expected);
 
 } // namespace bubble

@@ -1,5 +1,8 @@
 #include "render/image_output.h"
 
+#include "base/atomic_file.h"
+
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -7,7 +10,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace bubble {
 
@@ -24,31 +26,18 @@ std::string lowerExtension(const std::string& path) {
     return ext;
 }
 
+// Encodes the image in memory (the format from `path`'s extension), then writes it with
+// writeFileAtomically: OIIO's PNG writer does not report a failed write itself.
 void writeWithOiio(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc pixel_type,
                    const void* pixels) {
-    auto out = OIIO::ImageOutput::create(path);
+    std::vector<unsigned char> encoded;
+    OIIO::Filesystem::IOVecOutput memory(encoded);
+    auto out = OIIO::ImageOutput::create(path, &memory);
     if (!out) throw std::runtime_error(path + ": cannot create image writer: " + OIIO::geterror());
+    if (!out->supports("ioproxy")) throw std::logic_error(path + ": the image writer cannot encode into memory");
     if (!out->open(path, spec) || !out->write_image(pixel_type, pixels) || !out->close())
-        throw std::runtime_error(path + ": cannot write image: " + out->geterror());
-}
-
-namespace fs = std::filesystem;
-
-// Calls write(temp) with a temporary path beside `path` (same extension, so OIIO picks the
-// same format), then renames it into place: readers never see a half-written file.
-template <typename Write> void writeAtomically(const std::string& path, Write&& write) {
-    const fs::path target(path);
-    if (target.has_parent_path()) fs::create_directories(target.parent_path());
-    const fs::path temp = target.parent_path() / ("." + target.stem().string() + ".tmp" +
-                                                  std::to_string(getpid()) + target.extension().string());
-    try {
-        write(temp.string());
-        fs::rename(temp, target);
-    } catch (...) {
-        std::error_code ec;
-        fs::remove(temp, ec);
-        throw;
-    }
+        throw std::runtime_error(path + ": cannot encode the image: " + out->geterror());
+    writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 } // namespace
@@ -63,11 +52,11 @@ void writeImage(const std::string& path, int width, int height, const std::vecto
         throw std::runtime_error(path + ": unsupported image type '" + ext + "' (use .png or .exr)");
     if (ext == ".png" && options.png_bits != 8 && options.png_bits != 16)
         throw std::runtime_error(path + ": PNG bit depth must be 8 or 16");
-    writeAtomically(path, [&](const std::string& temp) {
+    {
         if (ext == ".exr") {
             OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::HALF);
             spec.attribute("compression", "zip");
-            writeWithOiio(temp, spec, OIIO::TypeDesc::FLOAT, rgba.data());
+            writeWithOiio(path, spec, OIIO::TypeDesc::FLOAT, rgba.data());
             return;
         }
         const bool wide = options.png_bits == 16;
@@ -83,9 +72,9 @@ void writeImage(const std::string& path, int width, int height, const std::vecto
         OIIO::ImageSpec spec(width, height, 4, wide ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
         spec.attribute("oiio:ColorSpace", "sRGB");
         spec.attribute("oiio:UnassociatedAlpha", 1); // straight alpha, as PNG stores it
-        writeWithOiio(temp, spec, spec.format,
+        writeWithOiio(path, spec, spec.format,
                       wide ? static_cast<const void*>(wide_pixels.data()) : narrow_pixels.data());
-    });
+    }
 }
 
 void writeExrChannels(const std::string& path, int width, int height, const std::vector<std::string>& channels,
@@ -93,13 +82,11 @@ void writeExrChannels(const std::string& path, int width, int height, const std:
     if (lowerExtension(path) != ".exr") throw std::runtime_error(path + ": expected an .exr file name");
     if (pixels.size() != size_t(width) * height * channels.size())
         throw std::runtime_error(path + ": pixel buffer does not match the channels");
-    writeAtomically(path, [&](const std::string& temp) {
-        OIIO::ImageSpec spec(width, height, int(channels.size()), OIIO::TypeDesc::HALF);
-        spec.channelnames = channels;
-        spec.attribute("compression", "zip");
-        for (const auto& [key, value] : metadata) spec.attribute(key, value);
-        writeWithOiio(temp, spec, OIIO::TypeDesc::FLOAT, pixels.data());
-    });
+    OIIO::ImageSpec spec(width, height, int(channels.size()), OIIO::TypeDesc::HALF);
+    spec.channelnames = channels;
+    spec.attribute("compression", "zip");
+    for (const auto& [key, value] : metadata) spec.attribute(key, value);
+    writeWithOiio(path, spec, OIIO::TypeDesc::FLOAT, pixels.data());
 }
 
 } // namespace bubble

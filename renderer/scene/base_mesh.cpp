@@ -5,6 +5,7 @@
 #include <glm/gtx/norm.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 #include <unordered_map>
@@ -100,6 +101,15 @@ BaseMesh buildBaseMesh(const PolygonSoup& soup, const std::string& name, const W
     for (const auto& p : soup.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
     const double diagonal = glm::length(hi - lo);
     if (!(diagonal > 0)) throw InputError(name + ": the mesh has no extent (all vertices coincide)");
+    // The flow and the GPU work in single precision: a mesh far smaller or larger than that
+    // resolves, or far from the origin for its size, loses its shape.
+    const double reach = std::max(glm::length(lo), glm::length(hi));
+    if (!(diagonal >= 1e-4 && diagonal <= 1e5) || reach > 1e4 * diagonal) {
+        char what[160];
+        std::snprintf(what, sizeof what, "the mesh is %.3g scene units across and reaches %.3g from the origin", diagonal, reach);
+        throw InputError(name + ": " + what + "; bubble takes meshes 1e-4 to 1e5 units across, within 1e4 sizes of the "
+                                              "origin (scale or move it in the exporter)");
+    }
 
     BaseMesh mesh;
     const std::vector<uint32_t> remap = weldVertices(soup.positions, options.relative_tolerance * diagonal, mesh.positions);
@@ -114,6 +124,14 @@ BaseMesh buildBaseMesh(const PolygonSoup& soup, const std::string& name, const W
                 if (corners[i] == corners[j])
                     throw InputError(name + ": face " + std::to_string(f) +
                                      " collapses when seam vertices are welded (two corners at one point)");
+        // Newell's vector area: zero when the corners are collinear (or the polygon folds flat).
+        glm::dvec3 area(0.0);
+        for (size_t i = 0; i < corners.size(); ++i)
+            area += glm::cross(mesh.positions[corners[i]], mesh.positions[corners[(i + 1) % corners.size()]]);
+        if (!(glm::length(area) > 1e-10 * diagonal * diagonal))
+            throw InputError(name + ": face " + std::to_string(f) + " (vertices " + std::to_string(soup.faces[f].corners[0]) +
+                             ", " + std::to_string(soup.faces[f].corners[1]) + ", " + std::to_string(soup.faces[f].corners[2]) +
+                             (corners.size() > 3 ? ", ..." : "") + ") has no area: its corners are collinear");
         if (soup.faces[f].from_triangulation) triangles.push_back(std::move(corners));
         else kept.push_back(std::move(corners));
     }

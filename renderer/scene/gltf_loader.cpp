@@ -132,25 +132,15 @@ private:
     PolygonSoup& soup_;
 };
 
-PolygonSoup buildSoup(const std::string& file, const tinygltf::Model& model) {
+} // namespace
+
+PolygonSoup gltf::buildSoup(const std::string& file, const tinygltf::Model& model) {
     Validator check(file, model);
     PolygonSoup soup;
     SoupBuilder builder(check, model, soup);
 
     // Walk the scene graph from the roots, with transforms; a cycle or a node reached twice is an error.
-    std::vector<int> roots;
-    if (!model.scenes.empty()) {
-        const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
-        if (size_t(scene) >= model.scenes.size()) check.fail("scene", "default scene " + std::to_string(scene) + " does not exist");
-        roots = model.scenes[size_t(scene)].nodes;
-    } else {
-        std::vector<bool> is_child(model.nodes.size(), false);
-        for (const auto& n : model.nodes)
-            for (int c : n.children)
-                if (c >= 0 && size_t(c) < model.nodes.size()) is_child[size_t(c)] = true;
-        for (size_t i = 0; i < model.nodes.size(); ++i)
-            if (!is_child[i]) roots.push_back(int(i));
-    }
+    const std::vector<int> roots = gltf::rootNodes(check, model);
     std::vector<int> visits(model.nodes.size(), 0);
     struct Item { int node; glm::dmat4 parent; };
     std::vector<Item> stack;
@@ -175,17 +165,13 @@ PolygonSoup buildSoup(const std::string& file, const tinygltf::Model& model) {
     return soup;
 }
 
-PolygonSoup loadWith(const std::string& name, const std::string& base_dir, const unsigned char* data, size_t size) {
-    return buildSoup(name, gltf::readModel(name, base_dir, data, size));
-}
-
-} // namespace
-
 PolygonSoup loadGltfFromMemory(const std::string& name, const unsigned char* data, size_t size,
-                               const std::string& base_dir) {
-    return loadWith(name, base_dir, data, size);
+                               const std::string& base_dir, const GltfReadOptions& options) {
+    return gltf::buildSoup(name, gltf::readModel(name, base_dir, data, size, options));
 }
 
-PolygonSoup loadGltf(const std::string& path) { return buildSoup(path, gltf::readModelFile(path)); }
+PolygonSoup loadGltf(const std::string& path, const GltfReadOptions& options) {
+    return gltf::buildSoup(path, gltf::readModelFile(path, options));
+}
 
 } // namespace bubble

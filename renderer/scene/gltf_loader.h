@@ -21,11 +21,18 @@ struct PolygonSoup {
     int primitives = 0;
 };
 
+// What a glTF file may make bubble read. A scene is often someone else's file: its buffer
+// and image URIs stay inside the scene's folder unless allowed otherwise.
+struct GltfReadOptions {
+    bool allow_outside_uris = false;
+    uint64_t max_file_bytes = uint64_t(2) << 30; // the scene file and each file it names
+};
+
 // Throws InputError naming the file and the glTF object on any problem.
-PolygonSoup loadGltf(const std::string& path);
+PolygonSoup loadGltf(const std::string& path, const GltfReadOptions& options = {});
 // The same from bytes in memory (the fuzz target's entry); `name` is used in messages and
 // `base_dir` resolves external buffers.
 PolygonSoup loadGltfFromMemory(const std::string& name, const unsigned char* data, size_t size,
-                               const std::string& base_dir);
+                               const std::string& base_dir, const GltfReadOptions& options = {});
 
 } // namespace bubble

@@ -50,9 +50,62 @@ glm::dmat4 localTransform(const Validator& check, const tinygltf::Node& node, co
     return m;
 }
 
-tinygltf::Model readModel(const std::string& name, const std::string& base_dir, const unsigned char* data, size_t size) {
+namespace {
+
+// tinygltf's file access, made safe: no shell expansion of names, no directories or devices,
+// no file larger than the limit, nothing outside the scene's folder unless allowed.
+struct FileAccess {
+    std::filesystem::path base_dir;
+    GltfReadOptions options;
+};
+
+bool fileExists(const std::string& path, void*) {
+    std::error_code ec;
+    return std::filesystem::exists(path, ec);
+}
+
+std::string expandNothing(const std::string& path, void*) { return path; }
+
+bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    namespace fs = std::filesystem;
+    const auto& access = *static_cast<const FileAccess*>(user);
+    std::error_code ec;
+    auto refuse = [&](const std::string& why) {
+        if (err) *err += "'" + path + "' " + why + "\n";
+        return false;
+    };
+    const fs::path file = fs::weakly_canonical(fs::path(path), ec);
+    if (ec) return refuse("cannot be resolved: " + ec.message());
+    if (!access.options.allow_outside_uris) {
+        const fs::path base = fs::weakly_canonical(access.base_dir, ec);
+        const fs::path relative = file.lexically_relative(base);
+        if (ec || relative.empty() || *relative.begin() == "..")
+            return refuse("lies outside the scene's folder " + base.string() +
+                          " (an absolute or ../ URI; --allow-outside-uris permits it)");
+    }
+    if (!fs::is_regular_file(file, ec)) return refuse("is not a regular file");
+    const uintmax_t size = fs::file_size(file, ec);
+    if (ec) return refuse("cannot be read: " + ec.message());
+    if (size > access.options.max_file_bytes)
+        return refuse("is " + std::to_string(size) + " bytes, over the limit of " +
+                      std::to_string(access.options.max_file_bytes));
+    std::ifstream in(file, std::ios::binary);
+    out->resize(size_t(size));
+    if (!in || !in.read(reinterpret_cast<char*>(out->data()), std::streamsize(size))) return refuse("cannot be read");
+    return true;
+}
+
+bool writeNothing(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+
+} // namespace
+
+tinygltf::Model readModel(const std::string& name, const std::string& base_dir, const unsigned char* data, size_t size,
+                          const GltfReadOptions& options) {
+    FileAccess access{base_dir, options};
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skipImage, nullptr);
+    loader.SetFsCallbacks({fileExists, expandNothing, readWholeFile, writeNothing, &access});
+    loader.SetStoreOriginalJSONForExtrasAndExtensions(true); // tinygltf drops null values: the settings reader checks
     tinygltf::Model model;
     std::string err, warn;
     const bool is_glb = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
@@ -66,20 +119,47 @@ tinygltf::Model readModel(const std::string& name, const std::string& base_dir, 
     return model;
 }
 
-tinygltf::Model readModelFile(const std::string& path) {
+tinygltf::Model readModelFile(const std::string& path, const GltfReadOptions& options) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (!fs::exists(status)) throw InputError(path + ": no such file");
+    if (fs::is_directory(status)) throw InputError(path + ": is a directory, not a glTF file");
+    if (!fs::is_regular_file(status)) throw InputError(path + ": is not a regular file (a device or a pipe?)");
+    const uintmax_t size = fs::file_size(path, ec);
+    if (ec) throw InputError(path + ": cannot read the file: " + ec.message());
+    if (size > options.max_file_bytes)
+        throw InputError(path + ": the file is " + std::to_string(size) + " bytes, over the limit of " +
+                         std::to_string(options.max_file_bytes));
+    if (size == 0) throw InputError(path + ": the file is empty");
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot open the file");
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (bytes.empty()) throw InputError(path + ": the file is empty");
-    const std::string base_dir = std::filesystem::path(path).parent_path().string();
-    return readModel(path, base_dir.empty() ? "." : base_dir, bytes.data(), bytes.size());
+    std::vector<unsigned char> bytes(static_cast<size_t>(size));
+    if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
+        throw InputError(path + ": cannot open the file");
+    const std::string base_dir = fs::path(path).parent_path().string();
+    return readModel(path, base_dir.empty() ? "." : base_dir, bytes.data(), bytes.size(), options);
+}
+
+std::vector<int> rootNodes(const Validator& check, const tinygltf::Model& model) {
+    if (!model.scenes.empty()) {
+        const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
+        if (size_t(scene) >= model.scenes.size())
+            check.fail("scene", "default scene " + std::to_string(scene) + " does not exist");
+        return model.scenes[size_t(scene)].nodes;
+    }
+    std::vector<bool> is_child(model.nodes.size(), false);
+    for (const auto& n : model.nodes)
+        for (int c : n.children)
+            if (c >= 0 && size_t(c) < model.nodes.size()) is_child[size_t(c)] = true;
+    std::vector<int> roots;
+    for (size_t i = 0; i < model.nodes.size(); ++i)
+        if (!is_child[i]) roots.push_back(int(i));
+    return roots;
 }
 
 std::vector<std::pair<int, glm::dmat4>> worldTransforms(const Validator& check, const tinygltf::Model& model) {
-    std::vector<int> roots;
-    if (!model.scenes.empty()) roots = model.scenes[size_t(std::max(model.defaultScene, 0))].nodes;
     std::vector<std::pair<int, glm::dmat4>> out, stack;
-    for (int r : roots) stack.push_back({r, glm::dmat4(1.0)});
+    for (int r : rootNodes(check, model)) stack.push_back({r, glm::dmat4(1.0)});
     while (!stack.empty() && out.size() <= model.nodes.size()) {
         auto [node, parent] = stack.back();
         stack.pop_back();

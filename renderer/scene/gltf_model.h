@@ -1,6 +1,7 @@
 #pragma once
 // The glTF model as tinygltf reads it, with the checks every reader of it needs: shared by the
 // geometry loader and the scene-settings reader (internal to renderer/scene/).
+#include "scene/gltf_loader.h"
 #include "scene/input_error.h"
 
 #include <tiny_gltf.h>
@@ -105,8 +106,16 @@ private:
 // A node's local matrix (matrix, or translation * rotation * scale), every entry finite.
 glm::dmat4 localTransform(const Validator& check, const tinygltf::Node& node, const std::string& where);
 
-tinygltf::Model readModel(const std::string& name, const std::string& base_dir, const unsigned char* data, size_t size);
-tinygltf::Model readModelFile(const std::string& path);
+// External files resolve against `base_dir` and, unless allowed, must stay inside it.
+tinygltf::Model readModel(const std::string& name, const std::string& base_dir, const unsigned char* data, size_t size,
+                          const GltfReadOptions& options);
+tinygltf::Model readModelFile(const std::string& path, const GltfReadOptions& options);
+
+// The geometry of a model already read: every index and byte range checked.
+PolygonSoup buildSoup(const std::string& file, const tinygltf::Model& model);
+
+// The scene's root nodes (the default scene's, else every node that is no one's child).
+std::vector<int> rootNodes(const Validator& check, const tinygltf::Model& model);
 
 // World transforms of every node reached from the scene's roots.
 std::vector<std::pair<int, glm::dmat4>> worldTransforms(const Validator& check, const tinygltf::Model& model);

@@ -1,10 +1,11 @@
 #include "scene/gltf_writer.h"
 
+#include "base/atomic_file.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <stdexcept>
 
 namespace bubble {
@@ -35,19 +36,18 @@ void writeGlb(const std::string& path, const std::vector<glm::vec3>& positions, 
     std::memcpy(bin.data(), positions.data(), position_bytes);
     std::memcpy(bin.data() + position_bytes, indices.data(), index_bytes);
     bin.resize((bin.size() + 3) & ~size_t(3), '\0');
-    auto u32 = [](std::ofstream& out, uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
-    std::ofstream out(path, std::ios::binary);
-    if (!out) throw std::runtime_error(path + ": cannot write");
-    u32(out, 0x46546C67); // "glTF"
-    u32(out, 2);
-    u32(out, uint32_t(12 + 8 + json.size() + 8 + bin.size()));
-    u32(out, uint32_t(json.size()));
-    u32(out, 0x4E4F534A); // JSON
-    out.write(json.data(), std::streamsize(json.size()));
-    u32(out, uint32_t(bin.size()));
-    u32(out, 0x004E4942); // BIN
-    out.write(bin.data(), std::streamsize(bin.size()));
-    if (!out) throw std::runtime_error(path + ": write failed");
+    std::string out;
+    auto u32 = [&out](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+    u32(0x46546C67); // "glTF"
+    u32(2);
+    u32(uint32_t(12 + 8 + json.size() + 8 + bin.size()));
+    u32(uint32_t(json.size()));
+    u32(0x4E4F534A); // JSON
+    out += json;
+    u32(uint32_t(bin.size()));
+    u32(0x004E4942); // BIN
+    out += bin;
+    writeFileAtomically(path, out);
 }
 
 void makeTorusMesh(int around, int tube, std::vector<glm::vec3>& positions, std::vector<uint32_t>& indices) {

@@ -1,14 +1,21 @@
 #include "scene/scene_settings.h"
 
 #include "scene/gltf_model.h"
+#include "scene/setting_ranges.h"
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <filesystem>
 
 namespace bubble {
 
-SceneSettings loadSceneSettings(const std::string& path) {
-    const tinygltf::Model model = gltf::readModelFile(path);
+namespace {
+
+// `path` names the file in messages and resolves the environment image.
+SceneSettings readSettings(const std::string& path, const tinygltf::Model& model) {
     gltf::Validator check(path, model);
     SceneSettings s;
     for (const auto& [node, world] : gltf::worldTransforms(check, model)) {
@@ -16,9 +23,13 @@ SceneSettings loadSceneSettings(const std::string& path) {
         if (!s.camera && n.camera >= 0 && size_t(n.camera) < model.cameras.size() &&
             model.cameras[size_t(n.camera)].type == "perspective") {
             const glm::dvec3 position(world * glm::dvec4(0, 0, 0, 1));
-            const glm::dvec3 forward = glm::normalize(glm::dvec3(world * glm::dvec4(0, 0, -1, 0)));
+            const glm::dvec3 view_axis(world * glm::dvec4(0, 0, -1, 0));
+            if (!(glm::length(view_axis) > 1e-12))
+                check.fail("nodes[" + std::to_string(node) + "]", "the camera's transform has no view direction (a scale of 0?)");
+            const glm::dvec3 forward = glm::normalize(view_axis);
             const double yfov = model.cameras[size_t(n.camera)].perspective.yfov;
-            if (!(yfov > 0 && yfov < 3.1)) check.fail("cameras[" + std::to_string(n.camera) + "]", "yfov must be in (0, pi)");
+            if (!(yfov > 0 && yfov < 3.1))
+                check.fail("cameras[" + std::to_string(n.camera) + "]", "yfov must be in (0, 3.1) radians, got " + std::to_string(yfov));
             s.camera = SceneCamera{glm::vec3(position), glm::vec3(forward), float(yfov)};
         }
         const auto light = n.extensions.find("KHR_lights_punctual");
@@ -27,17 +38,35 @@ SceneSettings loadSceneSettings(const std::string& path) {
             if (index < 0 || size_t(index) >= model.lights.size())
                 check.fail("nodes[" + std::to_string(node) + "]", "light " + std::to_string(index) + " does not exist");
             if (model.lights[size_t(index)].type == "directional") {
-                s.sun_direction = glm::vec3(-glm::normalize(glm::dvec3(world * glm::dvec4(0, 0, -1, 0))));
-                s.sun_intensity = float(model.lights[size_t(index)].intensity);
+                const glm::dvec3 axis(world * glm::dvec4(0, 0, -1, 0));
+                if (!(glm::length(axis) > 1e-12))
+                    check.fail("nodes[" + std::to_string(node) + "]", "the light's transform has no direction (a scale of 0?)");
+                const double intensity = model.lights[size_t(index)].intensity;
+                if (!(intensity >= 0 && intensity <= 1e6))
+                    check.fail("lights[" + std::to_string(index) + "]", "intensity " + std::to_string(intensity) +
+                                                                         " is outside [0, 1e6]");
+                s.sun_direction = glm::vec3(-glm::normalize(axis));
+                s.sun_intensity = float(intensity);
             }
         }
     }
+    // Extensions bubble draws correctly; a file that requires any other cannot be shown as meant.
+    const char* kUnderstood[] = {"KHR_lights_punctual", "KHR_materials_iridescence", "FB_ngon_encoding"};
+    for (const std::string& required : model.extensionsRequired)
+        if (std::find(std::begin(kUnderstood), std::end(kUnderstood), required) == std::end(kUnderstood))
+            check.fail("extensionsRequired", "bubble does not support the required extension " + required);
     auto number = [&](const tinygltf::Value& v, const std::string& where, double lo, double hi) {
         if (!v.IsNumber()) check.fail(where, "must be a number");
         const double x = v.GetNumberAsDouble();
         if (!(x >= lo && x <= hi))
             check.fail(where, std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
         return x;
+    };
+    auto setting = [&](const tinygltf::Value& v, const std::string& where, const char* key) {
+        if (!v.IsNumber()) check.fail(where, "must be a number");
+        const std::string problem = settingProblem(settingRange(key), v.GetNumberAsDouble());
+        if (!problem.empty()) check.fail(where, problem);
+        return v.GetNumberAsDouble();
     };
     for (size_t m = 0; m < model.materials.size(); ++m) {
         const auto ext = model.materials[m].extensions.find("KHR_materials_iridescence");
@@ -55,7 +84,15 @@ SceneSettings loadSceneSettings(const std::string& path) {
         break;
     }
     if (!model.scenes.empty()) {
-        const tinygltf::Value& extras = model.scenes[size_t(std::max(model.defaultScene, 0))].extras;
+        const tinygltf::Scene& scene = model.scenes[size_t(std::max(model.defaultScene, 0))]; // index checked by buildSoup
+        // tinygltf leaves out null values (and objects left empty by that): find them in the original JSON.
+        const auto original = nlohmann::json::parse(scene.extras_json_string, nullptr, false);
+        if (original.is_object() && original.contains("bubble")) {
+            if (!original["bubble"].is_object()) check.fail("scene.extras.bubble", "must be an object");
+            for (const auto& [key, value] : original["bubble"].items())
+                if (value.is_null()) check.fail("scene.extras.bubble." + key, "is null; give a value or leave the key out");
+        }
+        const tinygltf::Value& extras = scene.extras;
         if (extras.IsObject() && extras.Has("bubble")) {
             const tinygltf::Value& b = extras.Get("bubble");
             if (!b.IsObject()) check.fail("scene.extras.bubble", "must be an object");
@@ -64,17 +101,15 @@ SceneSettings loadSceneSettings(const std::string& path) {
                 const tinygltf::Value& v = b.Get(key);
                 FluidParams& f = s.fluid;
                 if (key == "resolution") {
-                    const double r = number(v, where, 16, 512);
-                    if (std::fmod(r, 2.0) != 0) check.fail(where, "must be an even integer");
-                    f.resolution = uint32_t(r);
+                    f.resolution = uint32_t(setting(v, where, "resolution"));
                     s.has_resolution = true;
-                } else if (key == "viscosity") f.viscosity = number(v, where, 0, 1);
-                else if (key == "gravity") f.gravity = number(v, where, 0, 100);
-                else if (key == "drainage") f.drainage = number(v, where, 0, 10);
-                else if (key == "evaporation") f.evaporation = number(v, where, 0, 1e4);
-                else if (key == "dt") f.dt = number(v, where, 1e-5, 1);
-                else if (key == "seed") f.seed = uint64_t(number(v, where, 0, 9e15));
-                else if (key == "exposure") s.exposure = float(number(v, where, 1e-3, 1e3));
+                } else if (key == "viscosity") f.viscosity = setting(v, where, "viscosity");
+                else if (key == "gravity") f.gravity = setting(v, where, "gravity");
+                else if (key == "drainage") f.drainage = setting(v, where, "drainage");
+                else if (key == "evaporation") f.evaporation = setting(v, where, "evaporation");
+                else if (key == "dt") f.dt = setting(v, where, "dt");
+                else if (key == "seed") f.seed = uint64_t(setting(v, where, "seed"));
+                else if (key == "exposure") s.exposure = float(setting(v, where, "exposure"));
                 else if (key == "maccormack") {
                     if (!v.IsBool()) check.fail(where, "must be true or false");
                     f.maccormack = v.Get<bool>();
@@ -84,13 +119,31 @@ SceneSettings loadSceneSettings(const std::string& path) {
                     s.environment = image.is_absolute() ? image.string()
                                                         : (std::filesystem::path(path).parent_path() / image).string();
                 }
-                else if (key == "thickness_min_nm") f.thickness_min_nm = number(v, where, 0, 1e5);
-                else if (key == "thickness_max_nm") f.thickness_max_nm = number(v, where, 0, 1e5);
+                else if (key == "thickness_min_nm") f.thickness_min_nm = setting(v, where, "thickness_min_nm");
+                else if (key == "thickness_max_nm") f.thickness_max_nm = setting(v, where, "thickness_max_nm");
                 else s.warnings.push_back(path + ": " + where + " is not a bubble setting (ignored)");
             }
+            if (s.fluid.thickness_min_nm > s.fluid.thickness_max_nm)
+                check.fail("scene.extras.bubble", "thickness_min_nm " + std::to_string(s.fluid.thickness_min_nm) +
+                                                      " is above thickness_max_nm " + std::to_string(s.fluid.thickness_max_nm));
         }
     }
     return s;
+}
+
+} // namespace
+
+SceneFile loadSceneFile(const std::string& path, const GltfReadOptions& options) {
+    const tinygltf::Model model = gltf::readModelFile(path, options);
+    PolygonSoup soup = gltf::buildSoup(path, model); // validates the scene graph first
+    return {std::move(soup), readSettings(path, model)};
+}
+
+SceneFile sceneFileFromMemory(const std::string& name, const unsigned char* data, size_t size,
+                              const std::string& base_dir, const GltfReadOptions& options) {
+    const tinygltf::Model model = gltf::readModel(name, base_dir, data, size, options);
+    PolygonSoup soup = gltf::buildSoup(name, model);
+    return {std::move(soup), readSettings(name, model)};
 }
 
 } // namespace bubble

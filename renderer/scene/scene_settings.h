@@ -4,6 +4,7 @@
 // iridescenceIor, thickness minimum and maximum) and bubble's own settings in the scene's
 // extras under the key "bubble". Everything is optional with defaults.
 #include "fluid/fluid_params.h"
+#include "scene/gltf_loader.h"
 
 #include <glm/glm.hpp>
 
@@ -31,7 +32,16 @@ struct SceneSettings {
     std::vector<std::string> warnings; // unknown keys
 };
 
-// Throws InputError naming the file and key on a bad value.
-SceneSettings loadSceneSettings(const std::string& path);
+// A scene file read once: its geometry and its settings from the same validated model.
+struct SceneFile {
+    PolygonSoup soup;
+    SceneSettings settings;
+};
+
+// Throws InputError naming the file and the object or key on anything wrong.
+SceneFile loadSceneFile(const std::string& path, const GltfReadOptions& options = {});
+// The same from bytes in memory (the fuzz target's entry).
+SceneFile sceneFileFromMemory(const std::string& name, const unsigned char* data, size_t size,
+                              const std::string& base_dir, const GltfReadOptions& options = {});
 
 } // namespace bubble

@@ -7,9 +7,20 @@
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace bubble {
+
+bool LimitPoint::tryNormal(glm::dvec3& out) const {
+    const double lu = glm::length(du), lv = glm::length(dv);
+    if (!(lu > 0 && lv > 0 && std::isfinite(lu) && std::isfinite(lv))) return false;
+    const glm::dvec3 n = glm::cross(du / lu, dv / lv);
+    const double ln = glm::length(n);
+    if (!(ln > 1e-9)) return false;
+    out = n / ln;
+    return true;
+}
 
 namespace Far = OpenSubdiv::Far;
 namespace Sdc = OpenSubdiv::Sdc;

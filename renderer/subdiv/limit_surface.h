@@ -21,6 +21,9 @@ struct LimitPoint {
     glm::dvec3 du; // dP/du
     glm::dvec3 dv; // dP/dv
     glm::dvec3 normal() const { return glm::normalize(glm::cross(du, dv)); }
+    // The normal from unit tangents (no overflow for any finite coordinates); false where the
+    // tangents are parallel or zero, as at some corners of high-valence vertices.
+    bool tryNormal(glm::dvec3& out) const;
 };
 
 // Where a (patch, u, v) sample falls in the patch table, for the GPU evaluator.

@@ -309,7 +309,7 @@ TEST_F(Checkpoints, ResumingGivesTheSameStateAsRunningStraightThrough) {
     const auto s = load("cube.gltf", 16);
     FluidParams p;
     p.resolution = 16;
-    const CheckpointInfo info{s->grid.patches, s->grid.n, p.seed};
+    const CheckpointInfo info = checkpointInfo(s->grid, p);
     CpuFluidSolver straight(s->grid, p);
     for (int i = 0; i < 20; ++i) straight.step({});
     CpuFluidSolver first(s->grid, p);
@@ -325,7 +325,7 @@ TEST_F(Checkpoints, ResumingGivesTheSameStateAsRunningStraightThrough) {
 
 TEST_F(Checkpoints, BrokenFilesAreClearErrors) {
     const auto s = load("cube.gltf", 16);
-    const CheckpointInfo info{s->grid.patches, s->grid.n, 1};
+    const CheckpointInfo info = checkpointInfo(s->grid, still(16));
     CpuFluidSolver solver(s->grid, still(16));
     const std::string good = path("good.bin");
     saveFluidState(good, solver.state(), info);
@@ -338,7 +338,20 @@ TEST_F(Checkpoints, BrokenFilesAreClearErrors) {
         }
     };
     expectError(path("missing.bin"), "cannot open", info);
-    expectError(good, "checkpoint is for 6 patches at 16 cells, the scene has 6 patches at 32", {info.patches, 32, 1});
+    CheckpointInfo finer = info;
+    finer.resolution = 32;
+    expectError(good, "checkpoint is for 6 patches at 16 cells, the scene has 6 patches at 32", finer);
+    // The same mesh scaled: same patches and cells, other geometry.
+    CheckpointInfo scaled = info;
+    scaled.geometry_fingerprint ^= 1;
+    scaled.film_area *= 4;
+    expectError(good, "written for other geometry (film area ", scaled);
+    CheckpointInfo thicker = info;
+    thicker.physics.viscosity = 1e-3;
+    expectError(good, "written with --viscosity 0.0002, this run has 0.001", thicker);
+    CheckpointInfo reseeded = info;
+    reseeded.seed = 7;
+    expectError(good, "written with --seed 1, this run has 7", reseeded);
     std::string bytes;
     {
         std::ifstream in(good, std::ios::binary);
@@ -353,6 +366,12 @@ TEST_F(Checkpoints, BrokenFilesAreClearErrors) {
     std::string flipped = bytes;
     flipped[flipped.size() - 100] ^= 0x40;
     expectError(variant("flipped.bin", flipped), "checksum", info);
+    // A flipped bit in the header (here: the film volume's exponent) is caught as well.
+    for (size_t byte : {size_t(48), size_t(63), size_t(100)}) {
+        std::string header_flip = bytes;
+        header_flip[byte] ^= 0x10;
+        expectError(variant("header_flip.bin", header_flip), "checksum", info);
+    }
     expectError(variant("text.bin", "hello, not a checkpoint"), "not a bubble flow checkpoint", info);
     std::string version = bytes;
     version[8] = 9;

@@ -1,0 +1,55 @@
+#pragma once
+// One checked range per setting, shared by the command-line flags and the scene file's
+// extras.bubble keys: a value is refused the same way wherever it comes from, before any work.
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+namespace bubble {
+
+struct SettingRange {
+    const char* key;  // extras.bubble key; the flag is "--" + key with '_' as '-'
+    double min, max;
+    bool whole;       // an integer
+    const char* unit;
+};
+
+inline constexpr SettingRange kSettingRanges[] = {
+    {"resolution", 16, 512, true, "cells per patch side"},
+    {"viscosity", 0, 0.1, false, "scene units^2/s"},
+    {"gravity", 0, 100, false, "scene units/s^2"},
+    {"drainage", 0, 10, false, "scene units/s"},
+    {"evaporation", 0, 1e4, false, "nm/s"},
+    {"dt", 1e-5, 1, false, "s"},
+    {"seed", 0, 9e15, true, ""},
+    {"exposure", 1e-3, 1e3, false, ""},
+    {"thickness_min_nm", 0, 1e5, false, "nm"},
+    {"thickness_max_nm", 0, 1e5, false, "nm"},
+    {"residual", 1e-8, 0.5, false, "relative"},
+    {"orbit", -36000, 36000, false, "degrees"},
+};
+
+inline const SettingRange& settingRange(std::string_view key) {
+    for (const auto& r : kSettingRanges)
+        if (key == r.key) return r;
+    throw std::logic_error("no range for setting " + std::string(key));
+}
+
+inline std::string settingNumber(double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", x);
+    return text;
+}
+
+// Empty when `value` is acceptable, else what is wrong with it ("1e+30 is outside [...]").
+inline std::string settingProblem(const SettingRange& r, double value) {
+    if (!(value >= r.min && value <= r.max))
+        return settingNumber(value) + " is outside [" + settingNumber(r.min) + ", " + settingNumber(r.max) + "]" +
+               (*r.unit ? std::string(" ") + r.unit : "");
+    if (r.whole && value != std::floor(value)) return settingNumber(value) + " is not a whole number";
+    if (std::string_view(r.key) == "resolution" && std::fmod(value, 2.0) != 0) return settingNumber(value) + " is not even";
+    return {};
+}
+
+} // namespace bubble
