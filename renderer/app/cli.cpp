@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
 namespace bubble {
@@ -116,6 +117,31 @@ std::string helpText(const CommandSpec& spec) {
     list("options", spec.options);
     list("global options", globalOptions());
     return out.str();
+}
+
+void checkOutputPath(const std::string& option, const std::string& path, std::initializer_list<const char*> extensions) {
+    namespace fs = std::filesystem;
+    if (path.empty()) throw UsageError(option + ": the file name is empty");
+    std::error_code ec;
+    if (fs::is_directory(path, ec) || path.back() == '/') throw UsageError(option + ": '" + path + "' is a directory, not a file name");
+    if (extensions.size()) {
+        std::string ext = fs::path(path).extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        if (std::find_if(extensions.begin(), extensions.end(), [&](const char* e) { return ext == e; }) == extensions.end()) {
+            std::string list;
+            for (const char* e : extensions) list += (list.empty() ? "" : " or ") + std::string(e);
+            throw UsageError(option + ": '" + path + "' " + (ext.empty() ? "has no extension" : "is not a " + list + " file") +
+                             " (use " + list + ")");
+        }
+    }
+    // The nearest existing ancestor must be a folder: then create_directories can make the rest.
+    for (fs::path dir = fs::path(path).parent_path(); !dir.empty(); dir = dir.parent_path()) {
+        if (fs::exists(dir, ec)) {
+            if (!fs::is_directory(dir, ec)) throw UsageError(option + ": '" + dir.string() + "' is a file, not a folder");
+            break;
+        }
+        if (dir == dir.parent_path()) break;
+    }
 }
 
 void parseSize(const std::string& option, const std::string& text, int& width, int& height) {

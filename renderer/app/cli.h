@@ -1,6 +1,7 @@
 #pragma once
 // The command-line parser shared by every subcommand: option specs, help text, and the
 // errors that map to bubble's exit statuses.
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -60,6 +61,10 @@ private:
 // Throws UsageError for unknown options, missing values and extra positionals.
 ParsedArgs parseArgs(const CommandSpec& spec, const std::vector<std::string>& args);
 std::string helpText(const CommandSpec& spec);
+
+// Checks an output file name before any work: one of `extensions` (".png"; any case; none
+// given: any), not a directory, its folder not a file. Throws UsageError naming `option`.
+void checkOutputPath(const std::string& option, const std::string& path, std::initializer_list<const char*> extensions);
 
 // Parses "WxH" into positive integers.
 void parseSize(const std::string& option, const std::string& text, int& width, int& height);

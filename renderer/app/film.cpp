@@ -16,6 +16,7 @@ namespace {
 const OptionSpec kIorOption{"--ior", "N", "film refractive index (default 1.33)"};
 const OptionSpec kIlluminantOption{"--illuminant", "NAME|FILE", "light: a CIE illuminant (D65 default, A, D50, F2, ...) or a two-column SPD file"};
 const OptionSpec kObserverOption{"--observer", "2|10", "CIE 1931 2-degree (default) or CIE 1964 10-degree observer"};
+const OptionSpec kMaxRowsOption{"--max-rows", "N", "refuse to print more rows than this (default 10000000)"};
 
 const CommandSpec kFilmSpec{"film", "reflectance|rgb|lut [options]",
                             "Design and check films.\n"
@@ -31,14 +32,14 @@ const CommandSpec kReflectanceSpec{"film reflectance", "--thickness-nm LIST --co
                                    {{"--thickness-nm", "LIST", "film thicknesses, nm (>= 0)"},
                                     {"--cos-theta", "LIST", "cosines of the incidence angle, in [0, 1]"},
                                     {"--wavelength-nm", "LIST", "wavelengths, nm, in 360-830"},
-                                    kIorOption},
+                                    kIorOption, kMaxRowsOption},
                                    0};
 
 const CommandSpec kRgbSpec{"film rgb", "--thickness-nm START:STOP:STEP|LIST --cos-theta LIST [options]",
                            "Linear sRGB of the light reflected by the film; a perfect mirror gives the light's colour with Y = 1.",
                            {{"--thickness-nm", "RANGE|LIST", "film thicknesses, nm (>= 0)"},
                             {"--cos-theta", "LIST", "cosines of the incidence angle, in [0, 1]"},
-                            kIorOption, kIlluminantOption, kObserverOption},
+                            kIorOption, kIlluminantOption, kObserverOption, kMaxRowsOption},
                            0};
 
 const CommandSpec kLutSpec{"film lut", "--out FILE.exr [--plot FILE.png] [options]",
@@ -49,7 +50,7 @@ const CommandSpec kLutSpec{"film lut", "--out FILE.exr [--plot FILE.png] [option
                             {"--max-thickness-nm", "NM", "thickness range of the table (default 1500)"},
                             {"--thickness-samples", "N", "columns (default 1024)"},
                             {"--angle-samples", "N", "rows (default 128)"},
-                            kIorOption, kIlluminantOption, kObserverOption},
+                            kIorOption, kIlluminantOption, kObserverOption, kMaxRowsOption},
                            0};
 
 double parseNumber(const std::string& option, const std::string& text) {
@@ -116,6 +117,17 @@ Colorimetry colorimetryOption(const ParsedArgs& args) {
     }
 }
 
+// The lists' product is the work: refuse it up front rather than print for hours.
+void checkRowCount(const ParsedArgs& args, double rows) {
+    const long limit = args.integer("--max-rows", 10000000, 1, 1L << 50);
+    if (rows > double(limit)) {
+        char text[160];
+        std::snprintf(text, sizeof text, "the lists make %.4g rows, over the limit of %ld (raise it with --max-rows)", rows,
+                      limit);
+        throw UsageError(text);
+    }
+}
+
 bool wantsHelp(const ParsedArgs& args, const CommandSpec& spec) {
     if (!args.has("--help")) return false;
     std::fputs(helpText(spec).c_str(), stdout);
@@ -130,6 +142,7 @@ int runReflectance(const Arguments& arguments) {
     const auto wavelengths = requiredList(args, "--wavelength-nm", false, 360.0, 830.0,
                                           "the colour data's 360-830 nm");
     const double ior = iorOption(args);
+    checkRowCount(args, double(thickness.size()) * double(cosines.size()) * double(wavelengths.size()));
     std::printf("thickness_nm,cos_theta,wavelength_nm,R\n");
     for (double d : thickness)
         for (double c : cosines)
@@ -145,6 +158,7 @@ int runRgb(const Arguments& arguments) {
     const auto cosines = requiredList(args, "--cos-theta", false, 0.0, 1.0, "[0, 1]");
     const double ior = iorOption(args);
     const Colorimetry colorimetry = colorimetryOption(args);
+    checkRowCount(args, double(thickness.size()) * double(cosines.size()));
     std::printf("thickness_nm,cos_theta,r,g,b\n");
     for (double d : thickness)
         for (double c : cosines) {

@@ -1,5 +1,6 @@
 // `bubble mesh FILE`: what a glTF base mesh becomes, as JSON, and optionally the limit surface.
 #include "app/commands.h"
+#include "app/scene_setup.h"
 #include "base/atomic_file.h"
 #include "subdiv/limit_surface_gpu.h"
 #include "subdiv/subdivision_surface.h"
@@ -25,6 +26,8 @@ const CommandSpec kMeshSpec{
         {"--obj", "OUT.obj", "also write the limit surface, tessellated on the GPU, as Wavefront OBJ"},
         {"--tessellation", "N", "quads per patch side in the OBJ (default 8)"},
         {"--isolation", "N", "adaptive refinement depth (default 3)"},
+        kAllowOutsideUrisOption,
+        kMaxMemoryOption,
     },
     1};
 
@@ -71,7 +74,10 @@ int runMesh(const Arguments& arguments) {
     SurfaceOptions options;
     options.isolation_level = int(args.integer("--isolation", 3, 1, 10));
 
-    const PolygonSoup soup = loadGltf(path);
+    if (auto obj = args.get("--obj")) checkOutputPath("--obj", *obj, {".obj"});
+    GltfReadOptions read_options;
+    read_options.allow_outside_uris = args.has("--allow-outside-uris");
+    const PolygonSoup soup = loadGltf(path, read_options);
     const BaseMesh base = buildBaseMesh(soup, path);
     const QuadCage cage = makeQuadCage(base, path); // rejects non-manifold meshes with their first bad edge
     std::vector<std::vector<uint32_t>> faces;
@@ -96,6 +102,8 @@ int runMesh(const Arguments& arguments) {
         {"gltf_primitives", soup.primitives},
     };
     if (auto obj = args.get("--obj")) {
+        // Each OBJ vertex is also about 80 bytes of text.
+        MemoryEstimate{0, 0, uint64_t(cage.quads.size()) * (tessellation + 1) * (tessellation + 1) * 2}.check(args);
         LimitSurface surface(cage.positions, cage.quads, path, options);
         vk::Context context(contextOptions(args));
         GpuLimitEvaluator evaluator(context, surface);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <unistd.h>
 
 namespace bubble {
@@ -40,12 +41,13 @@ const CommandSpec kRenderSpec{
         {"--png-bits", "8|16", "PNG bit depth (default 8)"},
         {"--video", "FILE.mp4", "also encode the frames with ffmpeg (PNG frames only)"},
         kAllowOutsideUrisOption,
+        kMaxMemoryOption,
     },
     1};
 
 std::string framePath(const std::string& pattern, int frame) {
     if (pattern.find('%') == std::string::npos) return pattern;
-    std::vector<char> buffer(pattern.size() + 32);
+    std::vector<char> buffer(pattern.size() + 128); // checkPattern keeps the width under 100
     std::snprintf(buffer.data(), buffer.size(), pattern.c_str(), frame);
     return buffer.data();
 }
@@ -61,6 +63,7 @@ void checkPattern(const std::string& pattern, int frames) {
     while (i < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[i]))) ++i;
     if (i >= pattern.size() || pattern[i] != 'd' || pattern.find('%', i) != std::string::npos)
         throw UsageError("--out: '" + pattern + "' must contain one %d (or %04d) and no other %");
+    if (i - pos - 1 > 2) throw UsageError("--out: '" + pattern + "': the frame number's width is at most 99 digits (%04d)");
 }
 
 uint32_t debugView(const std::string& name) {
@@ -86,6 +89,7 @@ int runRender(const Arguments& arguments) {
     const int frames = int(args.integer("--frames", 1, 1, 1000000));
     const std::string pattern = args.getOr("--out", "out/frame_%04d.png");
     checkPattern(pattern, frames);
+    checkOutputPath("--out", framePath(pattern, 0), {".png", ".exr"});
     ImageWriteOptions write_options;
     write_options.png_bits = int(args.integer("--png-bits", 8, 8, 16));
     if (write_options.png_bits != 8 && write_options.png_bits != 16) throw UsageError("--png-bits: must be 8 or 16");
@@ -93,8 +97,9 @@ int runRender(const Arguments& arguments) {
     const long prewarm = args.integer("--prewarm", 30, 0, 1000000);
     const double orbit = args.setting("orbit", 0.0);
     const auto video = args.get("--video");
-    const bool exr = pattern.size() > 4 && pattern.substr(pattern.size() - 4) == ".exr";
+    const bool exr = std::filesystem::path(pattern).extension() == ".exr" || std::filesystem::path(pattern).extension() == ".EXR";
     if (video && exr) throw UsageError("--video: needs PNG frames, not EXR");
+    if (video) checkOutputPath("--video", *video, {".mp4", ".mov", ".mkv", ".webm"});
     if (video && !haveFfmpeg()) throw std::runtime_error("--video: ffmpeg is not installed (Debian package ffmpeg)");
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
@@ -109,6 +114,10 @@ int runRender(const Arguments& arguments) {
     settings.debug_view = debugView(args.getOr("--debug-view", "shaded"));
 
     const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
+    const uint64_t patches = uint64_t(surface.limit.patchCount());
+    MemoryEstimate{uint64_t(width) * uint64_t(height), patches * (params.resolution + 2) * (params.resolution + 2),
+                   patches * (settings.tessellation + 1) * (settings.tessellation + 1)}
+        .check(args);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     vk::Context context(contextOptions(args));
     GpuFluidSolver solver(context, grid, params);

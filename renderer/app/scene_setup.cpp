@@ -7,6 +7,25 @@ namespace bubble {
 const OptionSpec kAllowOutsideUrisOption{"--allow-outside-uris", "",
                                           "let the scene read buffers and images outside its folder"};
 
+const OptionSpec kMaxMemoryOption{"--max-memory-gb", "G", "refuse runs estimated to need more memory than this (default 8)"};
+
+void MemoryEstimate::check(const ParsedArgs& args) const {
+    // Bytes per item, measured on the cube (gpu_memory_bytes) with CPU copies and headroom.
+    constexpr double kBytesPerPixel = 48, kBytesPerCell = 512, kBytesPerVertex = 96;
+    const double image = double(image_pixels) * kBytesPerPixel, fluid = double(fluid_cells) * kBytesPerCell,
+                 surface = double(surface_vertices) * kBytesPerVertex;
+    const double total = image + fluid + surface;
+    const double limit_gb = args.number("--max-memory-gb", 8.0);
+    if (!(limit_gb > 0 && limit_gb < 1e6)) throw UsageError("--max-memory-gb: must be in (0, 1e6)");
+    if (total <= limit_gb * 1e9) return;
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "this run would need about %.1f GB (images %.1f GB, flow %.1f GB, tessellated surface %.1f GB), "
+                  "over the limit of %g GB: lower --size, --resolution or --tessellation, or raise --max-memory-gb",
+                  total / 1e9, image / 1e9, fluid / 1e9, surface / 1e9, limit_gb);
+    throw UsageError(text);
+}
+
 SceneFile loadSceneWithWarnings(const std::string& scene, const ParsedArgs& args) {
     GltfReadOptions options;
     options.allow_outside_uris = args.has("--allow-outside-uris");

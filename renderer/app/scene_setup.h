@@ -12,6 +12,17 @@ namespace bubble {
 // The option every command that reads a scene takes.
 extern const OptionSpec kAllowOutsideUrisOption;
 
+extern const OptionSpec kMaxMemoryOption;
+
+// What a run will hold, estimated before any of it is allocated: refused (exit 2) over
+// --max-memory-gb (default 8), with the estimate and its parts in the message.
+struct MemoryEstimate {
+    uint64_t image_pixels = 0;      // offscreen targets and readback
+    uint64_t fluid_cells = 0;       // patches x (n + 2)^2, every buffer and level included
+    uint64_t surface_vertices = 0;  // tessellated limit surface
+    void check(const ParsedArgs& args) const;
+};
+
 // The scene file read once (geometry and settings), its warnings printed; honours
 // --allow-outside-uris.
 SceneFile loadSceneWithWarnings(const std::string& scene, const ParsedArgs& args);

@@ -42,6 +42,7 @@ const CommandSpec kSimulateSpec{
         {"--load-state", "FILE", "resume from a checkpoint"},
         {"--cpu", "", "run the CPU reference instead of the GPU"},
         kAllowOutsideUrisOption,
+        kMaxMemoryOption,
     },
     1};
 
@@ -75,11 +76,14 @@ int runSimulate(const Arguments& arguments) {
     }
     if (!args.has("--steps")) throw UsageError("--steps N is required");
     const long steps = args.integer("--steps", 0, 0, 100000000);
+    if (auto stats = args.get("--stats")) checkOutputPath("--stats", *stats, {".json"});
+    if (auto state = args.get("--save-state")) checkOutputPath("--save-state", *state, {});
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const FluidParams params = fluidParamsFromArgs(args, scene_file.settings.fluid);
 
     const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
+    MemoryEstimate{0, uint64_t(surface.limit.patchCount()) * (params.resolution + 2) * (params.resolution + 2), 0}.check(args);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     const CheckpointInfo info = checkpointInfo(grid, params);
     FluidState start = args.has("--load-state") ? loadFluidState(*args.get("--load-state"), info)

@@ -38,6 +38,7 @@ const CommandSpec kViewSpec{
         {"--environment", "IMAGE", "equirectangular HDR image (.hdr, .exr) for sky and reflections (default: built-in sky)"},
         {"--exposure", "E", "exposure (default 1)"},
         kAllowOutsideUrisOption,
+        kMaxMemoryOption,
     },
     1};
 
@@ -114,6 +115,7 @@ int runView(const Arguments& arguments) {
     const long max_frames = args.integer("--frames", 0, 1, 100000000); // absent: until the window closes
     const auto screenshot_path = args.get("--screenshot");
     if (screenshot_path && max_frames == 0) throw UsageError("--screenshot needs --frames N");
+    if (screenshot_path) checkOutputPath("--screenshot", *screenshot_path, {".png", ".exr"});
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const SceneSettings& scene_settings = scene_file.settings;
@@ -132,6 +134,10 @@ int runView(const Arguments& arguments) {
     const bool cpu_device = context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
     const long default_resolution = scene_settings.has_resolution ? long(params.resolution) : (cpu_device ? 32 : 64);
     params.resolution = uint32_t(args.setting("resolution", double(default_resolution)));
+    const uint64_t patches = uint64_t(surface.limit.patchCount());
+    MemoryEstimate{uint64_t(width) * uint64_t(height), patches * (params.resolution + 2) * (params.resolution + 2),
+                   patches * 17 * 17}
+        .check(args);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     GpuFluidSolver solver(context, grid, params);
     const FilmLuts luts = sceneFilmLuts(scene_settings);
