@@ -143,15 +143,18 @@ int runRender(const Arguments& arguments) {
             vk::transition(cmd, output.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
         });
         const std::string path = framePath(pattern, frame);
+        std::vector<float> rgba;
         if (exr) {
             const auto bytes = vk::readbackImage(context, renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-            std::vector<float> rgba(size_t(width) * height * 4);
+            rgba.resize(size_t(width) * height * 4);
             const auto* h = reinterpret_cast<const Imath::half*>(bytes.data());
             for (size_t i = 0; i < rgba.size(); ++i) rgba[i] = float(h[i]);
-            writeImage(path, width, height, rgba, write_options);
         } else {
-            writeImage(path, width, height, output.readbackRgba(context), write_options);
+            rgba = output.readbackRgba(context);
         }
+        if (const size_t bad = replaceNonFinite(rgba))
+            std::fprintf(stderr, "bubble: warning: %s: %zu non-finite pixel values set to 0\n", path.c_str(), bad);
+        writeImage(path, width, height, rgba, write_options);
         requireNoValidationErrors(context);
         if (progress) {
             const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

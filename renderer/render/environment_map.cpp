@@ -9,9 +9,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 namespace bubble {
+
+namespace {
+constexpr float kHalfMax = 65504.0f;
+} // namespace
 
 glm::vec3 cubeFaceDirection(int face, float x, float y, uint32_t size) {
     const float a = 2.0f * (x + 0.5f) / float(size) - 1.0f, b = 2.0f * (y + 0.5f) / float(size) - 1.0f;
@@ -37,6 +42,13 @@ EnvironmentMap::EnvironmentMap(vk::Context& context, const std::string& path, ui
         throw InputError(path + ": cannot read the environment image: " + in->geterror());
     if (spec.nchannels < 3)
         for (size_t i = 0; i < size_t(spec.width) * spec.height; ++i) pixels[i * 3 + 1] = pixels[i * 3 + 2] = pixels[i * 3];
+    // NaN, Inf or negative radiance would spread through the prefilter into every reflection.
+    size_t repaired = 0;
+    for (float& c : pixels)
+        if (!(c >= 0 && c <= 3.0e38f)) c = 0.0f, ++repaired;
+    if (repaired)
+        std::fprintf(stderr, "bubble: warning: %s: %zu non-finite or negative values in the environment set to 0\n",
+                     path.c_str(), repaired);
     const uint32_t size = face_size ? face_size : std::clamp(uint32_t(spec.width) / 4, 16u, 512u);
     auto texel = [&](int x, int y) {
         x = (x % spec.width + spec.width) % spec.width;
@@ -76,14 +88,16 @@ void EnvironmentMap::upload(vk::Context& context, const std::vector<std::vector<
     desc.view_type = VK_IMAGE_VIEW_TYPE_CUBE;
     desc.flags = VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT;
     cube_ = vk::Image(context, desc);
-    // Mip chain: 2x2 box averages per face, packed face after face per level, as half floats.
+    // Mip chain: 2x2 box averages per face in float, so a sun brighter than a half float holds
+    // its energy in the blurred levels, packed face after face per level as half floats; only
+    // texels above the half maximum (65504) are clamped, and the shaders clamp below that.
     std::vector<std::vector<float>> level = faces;
     std::vector<std::vector<unsigned char>> bytes;
     for (uint32_t l = 0, s = size; l < levels; ++l, s = std::max(1u, s / 2)) {
         std::vector<unsigned char> packed(size_t(s) * s * 6 * 4 * sizeof(Imath::half));
         auto* h = reinterpret_cast<Imath::half*>(packed.data());
         for (int f = 0; f < 6; ++f)
-            for (size_t i = 0; i < size_t(s) * s * 4; ++i) h[size_t(f) * s * s * 4 + i] = Imath::half(level[f][i]);
+            for (size_t i = 0; i < size_t(s) * s * 4; ++i) h[size_t(f) * s * s * 4 + i] = Imath::half(std::min(level[f][i], kHalfMax));
         bytes.push_back(std::move(packed));
         const uint32_t n = std::max(1u, s / 2);
         for (int f = 0; f < 6 && s > 1; ++f) {

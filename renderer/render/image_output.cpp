@@ -13,6 +13,13 @@
 
 namespace bubble {
 
+size_t replaceNonFinite(std::vector<float>& values) {
+    size_t count = 0;
+    for (float& v : values)
+        if (!std::isfinite(v)) v = 0.0f, ++count;
+    return count;
+}
+
 float linearToSrgb(float c) {
     c = std::clamp(c, 0.0f, 1.0f);
     return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;

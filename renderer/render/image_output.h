@@ -21,6 +21,9 @@ void writeImage(const std::string& path, int width, int height, const std::vecto
 void writeExrChannels(const std::string& path, int width, int height, const std::vector<std::string>& channels,
                       const std::vector<float>& pixels, const std::vector<std::pair<std::string, std::string>>& metadata);
 
+// Sets NaN and Inf values to 0 and returns how many there were (a frame's writer warns).
+size_t replaceNonFinite(std::vector<float>& values);
+
 // The sRGB transfer function (IEC 61966-2-1) on one linear channel value.
 float linearToSrgb(float linear);
 

@@ -159,6 +159,39 @@ BaseMesh buildBaseMesh(const PolygonSoup& soup, const std::string& name, const W
     const int64_t kFree = -1;
     std::vector<int64_t> match(triangles.size(), kFree); // candidate index per triangle
     auto other = [&](uint32_t cand, uint32_t t) { return candidates[cand].t1 == t ? candidates[cand].t2 : candidates[cand].t1; };
+    // Exporters (Blender's among them) write each quad as two consecutive triangles, with
+    // either diagonal: take the most such consecutive pairs first (best quality among equals),
+    // so a better-looking pair across two quads never splits both.
+    {
+        std::unordered_map<uint64_t, uint32_t> candidate_of; // (t, t + 1) -> candidate
+        for (uint32_t c = 0; c < candidates.size(); ++c)
+            if (candidates[c].t2 == candidates[c].t1 + 1 || candidates[c].t1 == candidates[c].t2 + 1)
+                candidate_of[std::min(candidates[c].t1, candidates[c].t2)] = c;
+        const size_t count = triangles.size();
+        std::vector<int> pairs(count + 2, 0);
+        std::vector<double> cost(count + 2, 0.0);
+        std::vector<bool> take(count + 1, false);
+        for (size_t i = count; i-- > 0;) {
+            pairs[i] = pairs[i + 1], cost[i] = cost[i + 1];
+            const auto it = candidate_of.find(uint32_t(i));
+            if (it == candidate_of.end()) continue;
+            const int with = 1 + pairs[i + 2];
+            const double with_cost = candidates[it->second].score + cost[i + 2];
+            if (with > pairs[i] || (with == pairs[i] && with_cost < cost[i])) {
+                pairs[i] = with, cost[i] = with_cost;
+                take[i] = true;
+            }
+        }
+        for (size_t i = 0; i < count;) {
+            if (take[i]) {
+                const uint32_t c = candidate_of[uint32_t(i)];
+                match[candidates[c].t1] = match[candidates[c].t2] = c;
+                i += 2;
+            } else {
+                ++i;
+            }
+        }
+    }
     for (uint32_t c : order)
         if (match[candidates[c].t1] == kFree && match[candidates[c].t2] == kFree)
             match[candidates[c].t1] = match[candidates[c].t2] = c;

@@ -25,6 +25,10 @@ struct SkyPush {
 };
 
 BUBBLE_CONST uint kUseEnvironmentMap = 256u;
+// The most radiance a pass writes into the RGBA16F target: the film's and the background's
+// sum stays below the half-float maximum (65504), so a sun brighter than that gives a
+// saturated pixel, never Inf or NaN.
+BUBBLE_CONST float kMaxRadiance = 32000.0;
 
 struct TonemapPush {
     float exposure;

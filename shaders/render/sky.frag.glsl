@@ -10,5 +10,5 @@ layout(location = 0) out vec4 color;
 void main() {
     vec4 far = pc.inverse_view_proj * vec4(uv * 2.0 - 1.0, 1.0, 1.0);
     vec3 dir = far.xyz / far.w - pc.camera.xyz;
-    color = vec4(sceneEnvironment(dir, pc.sun.xyz, pc.sun.w, pc.use_map != 0u), 1.0);
+    color = vec4(min(sceneEnvironment(dir, pc.sun.xyz, pc.sun.w, pc.use_map != 0u), vec3(kMaxRadiance)), 1.0);
 }

@@ -215,6 +215,37 @@ TEST(QuadRecovery, RecoversQuadsWhateverTheExporterDid) {
     }
 }
 
+TEST(QuadRecovery, ConsecutivePairsWinOverBetterLookingPairsAcrossQuads) {
+    // A sheared, jittered, gently curved quad sheet written as Blender does: each quad as two
+    // consecutive triangles, the diagonal chosen per quad. Across two quads a pair of halves can
+    // form a squarer quad than either real one; the exporter's pairing must still win.
+    constexpr int kSide = 16;
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> jitter(-0.18, 0.18);
+    PolygonSoup soup;
+    for (int j = 0; j <= kSide; ++j)
+        for (int i = 0; i <= kSide; ++i)
+            soup.positions.push_back({i + 0.8 * j + jitter(random), j + jitter(random), 0.1 * std::sin(0.4 * i) * std::cos(0.3 * j)});
+    std::vector<std::vector<uint32_t>> expected;
+    std::bernoulli_distribution other_diagonal(0.5);
+    for (int j = 0; j < kSide; ++j)
+        for (int i = 0; i < kSide; ++i) {
+            const uint32_t a = uint32_t(j * (kSide + 1) + i), b = a + 1, c = b + kSide + 1, d = a + kSide + 1;
+            expected.push_back({a, b, c, d});
+            if (other_diagonal(random)) {
+                soup.faces.push_back({{b, c, d}, true});
+                soup.faces.push_back({{b, d, a}, true});
+            } else {
+                soup.faces.push_back({{a, b, c}, true});
+                soup.faces.push_back({{a, c, d}, true});
+            }
+        }
+    const BaseMesh mesh = buildBaseMesh(soup, "blender-like sheet");
+    EXPECT_EQ(mesh.quads, kSide * kSide);
+    EXPECT_EQ(mesh.triangles, 0);
+    EXPECT_EQ(canonical(mesh.faces), canonical(expected));
+}
+
 TEST(QuadRecovery, LeavesTrianglesThatMakeNoGoodQuad) {
     // An icosahedron's neighbours fold by 42 degrees: no pair is near-planar.
     const double t = (1 + std::sqrt(5.0)) / 2;
