@@ -163,6 +163,7 @@ void CpuFluidSolver::setState(const FluidState& state) {
     rhs_.assign(grid_.allLevelsCellCount(), 0.0f);
     pressure_a_.assign(grid_.allLevelsCellCount(), 0.0f);
     pressure_b_ = pressure_a_;
+    fillGhosts(state_.cells); // what is drawn before the first step has no seams
 }
 
 FluidState CpuFluidSolver::state() { return state_; }

@@ -467,6 +467,7 @@ void GpuFluidSolver::setState(const FluidState& state) {
     control.film_area = float(grid_.area);
     control.scale = 1.0f;
     vk::upload(context_, control_, &control, sizeof control);
+    runPass(FluidPass::Ghosts, {}); // what is drawn before the first step has no seams
 }
 
 FluidState GpuFluidSolver::state() {

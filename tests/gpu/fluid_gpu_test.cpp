@@ -90,6 +90,23 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
     }
 }
 
+// Before any step the ghost ring already holds the neighbours' values: a frame drawn at
+// step 0 (render --prewarm 0, the viewer after R) shows no patch edges.
+TEST_F(GpuTest, FluidGhostsAreFilledBeforeTheFirstStep) {
+    const Scene s = load("cube.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    const FluidState initial = initialFluidState(s.grid, params);
+    CpuFluidSolver cpu(s.grid, params);
+    GpuFluidSolver gpu(context(), s.grid, params);
+    const FluidState c = cpu.state(), g = gpu.state();
+    size_t filled = 0;
+    for (size_t k = 0; k < s.grid.ghostCount(); ++k) filled += c.cells[s.grid.ghosts[k].ghost].z > 0;
+    EXPECT_EQ(filled, s.grid.ghostCount()); // every ghost holds film thickness, none the initial zero
+    EXPECT_GT(ghostDifference(s.grid, c, initial), 0.1);
+    EXPECT_LT(ghostDifference(s.grid, c, g), 1e-6);
+}
+
 std::string passName(const ::testing::TestParamInfo<FluidPass>& info) {
     static const char* const names[] = {"Ghosts", "Advect", "Diffuse", "Project", "Volume"};
     return names[int(info.param)];
