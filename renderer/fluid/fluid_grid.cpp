@@ -45,7 +45,9 @@ const glm::imat2x2 kMirrorU(glm::ivec2(-1, 0), glm::ivec2(0, 1)); // negates u^1
 const glm::imat2x2 kMirrorV(glm::ivec2(1, 0), glm::ivec2(0, -1));
 
 // One level: metric, stencil coefficients and ghost table of an n x n grid per patch.
-FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction) {
+// face_samples: points along each face whose flux coefficients are averaged (a coarse level
+// takes as many as the finest level has faces there, so its fluxes stand for the fine ones).
+FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction, int face_samples = 1) {
     FluidGrid g;
     g.n = n;
     g.patches = uint32_t(surface.limit.patchCount());
@@ -81,14 +83,24 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
                     const LimitPoint f = surface.limit.evaluate(p, x * h, (y + 0.5) * h);
                     const Metric m = metricOf(f);
                     const bool wall = (x == 0 && atlas.edges[p][3].boundary()) || (x == int(n) && atlas.edges[p][1].boundary());
-                    g.face_u[i] = glm::vec4(wall ? 0.0f : float(m.sqrt_g * m.inv11), float(m.sqrt_g),
+                    double flux = 0;
+                    for (int k = 0; k < face_samples; ++k) {
+                        const Metric mk = metricOf(surface.limit.evaluate(p, x * h, (y + (k + 0.5) / face_samples) * h));
+                        flux += mk.sqrt_g * mk.inv11 / face_samples;
+                    }
+                    g.face_u[i] = glm::vec4(wall ? 0.0f : float(flux), float(m.sqrt_g),
                                             wall ? 0.0f : float(drainComponent(f, m, g.gravity_direction, 0)), 0.0f);
                 }
                 if (y >= 0 && y <= int(n) && x >= 0 && x < int(n)) { // bottom face
                     const LimitPoint f = surface.limit.evaluate(p, (x + 0.5) * h, y * h);
                     const Metric m = metricOf(f);
                     const bool wall = (y == 0 && atlas.edges[p][0].boundary()) || (y == int(n) && atlas.edges[p][2].boundary());
-                    g.face_v[i] = glm::vec4(wall ? 0.0f : float(m.sqrt_g * m.inv22), float(m.sqrt_g),
+                    double flux = 0;
+                    for (int k = 0; k < face_samples; ++k) {
+                        const Metric mk = metricOf(surface.limit.evaluate(p, (x + (k + 0.5) / face_samples) * h, y * h));
+                        flux += mk.sqrt_g * mk.inv22 / face_samples;
+                    }
+                    g.face_v[i] = glm::vec4(wall ? 0.0f : float(flux), float(m.sqrt_g),
                                             wall ? 0.0f : float(drainComponent(f, m, g.gravity_direction, 1)), 0.0f);
                 }
                 if (x > 0 && x < int(n) && y > 0 && y < int(n)) { // bottom-left corner
@@ -130,8 +142,23 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
             }
         }
 
-    g.coef.assign(cells, glm::vec4(0));
+    // Keep the discrete form positive semi-definite. A corner's mixed term a12 Du Dv draws on
+    // the face terms around it: each u-face gives each of its two corners a quarter of its
+    // a11 (df)^2, so the corner holds at least a11_min Du^2 / 2 (and a22_min Dv^2 / 2), and
+    // the three together cannot go negative while a12^2 <= a11_min a22_min. The continuous
+    // metric has a11 a22 - a12^2 = 1, a margin that shrinks as the patch's corner angle does:
+    // at a vertex of valence 16 or more the faces' variation used to use it up, the operator
+    // turned indefinite and the pressure solve diverged.
     const uint32_t s = g.stride();
+    for (uint32_t p = 0; p < g.patches; ++p)
+        for (int y = 1; y < int(n); ++y)
+            for (int x = 1; x < int(n); ++x) {
+                const uint32_t i = g.index(int(p), x, y);
+                const float a11 = std::min(g.face_u[i].x, g.face_u[i - s].x), a22 = std::min(g.face_v[i].x, g.face_v[i - 1].x);
+                const float bound = std::sqrt(std::max(a11, 0.0f) * std::max(a22, 0.0f));
+                corner[i] = std::clamp(corner[i], -bound, bound);
+            }
+    g.coef.assign(cells, glm::vec4(0));
     for (uint32_t i = 0; i < cells; ++i) g.coef[i] = glm::vec4(g.face_u[i].x, g.face_v[i].x, corner[i], 0.0f);
     for (uint32_t p = 0; p < g.patches; ++p)
         for (int y = 0; y < int(n); ++y)
@@ -242,10 +269,14 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
     if (n < 4 || n % 2 != 0 || n > 1024) throw std::invalid_argument("fluid resolution must be even, 4 to 1024");
     FluidGrid g = buildLevel(surface, n, gravity_direction);
     g.levels.push_back({n, 0, 0});
-    // Coarser levels down to one cell a patch, ceil(n / 2) cells a side each: the pressure's
-    // multigrid. Their operators are built afresh from the metric at their own cells and faces.
-    for (uint32_t m = (n + 1) / 2; g.levels.back().n > 1; m = (m + 1) / 2) {
-        const FluidGrid coarse = buildLevel(surface, m, gravity_direction);
+    // Coarser levels down to two cells a patch side, ceil(n / 2) cells a side each: the
+    // pressure's multigrid. Their operators are built afresh from the metric at their own cells
+    // and faces. One cell a patch cannot stand for a patch at a vertex of high valence (a thin
+    // wedge): from valence 16 on, its correction overshot and the V-cycle diverged; two cells
+    // converge at valence 3 to 64 and cost the cube's flow no extra cycles.
+    constexpr uint32_t kCoarsestCells = 2;
+    for (uint32_t m = (n + 1) / 2; g.levels.back().n > kCoarsestCells; m = (m + 1) / 2) {
+        const FluidGrid coarse = buildLevel(surface, m, gravity_direction, int((n + m - 1) / m));
         const GridLevel level{m, uint32_t(g.coef.size()), uint32_t(g.ghosts.size())};
         g.levels.push_back(level);
         g.coef.insert(g.coef.end(), coarse.coef.begin(), coarse.coef.end());
@@ -260,7 +291,7 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
             g.sources.push_back(src);
         }
     }
-    // Enough Jacobi sweeps on the coarsest level (one cell a patch) to carry its smoothest error
+    // Enough Jacobi sweeps on the coarsest level (2 x 2 cells a patch) to carry its smoothest error
     // across the surface (their count grows with the patches), odd so the result lands where
     // the V-cycle reads it.
     g.coarse_sweeps = std::clamp(2u * g.patches, 15u, 511u) | 1u;

@@ -65,9 +65,24 @@ ivec3 multigridCoords(uint n, uint base, int i) {
 
 float multigridResidual(uint n, int i) { return RHS(i) - applyLaplacianForm(n, i); }
 
-// One damped Jacobi update of cell i (a cell without neighbours, 1 / A_ii = 0, keeps its value).
+// The Jacobi diagonal of cell i for weight omega: A_ii, raised where the row's off-diagonal
+// sum would let omega D^-1 A reach 2 (Gershgorin: omega (A_ii + sum |A_ij|) / d <= 1.9), so
+// the smoother contracts on rows strongly skewed patches give (corners at high-valence
+// vertices), and leaves every other row as it is. Returns 1 / d (0 for a cell with no
+// neighbours, which keeps its value).
+float multigridInverseDiagonal(uint n, float omega, int i) {
+    int s = fluidStride(n);
+    vec4 c = COEF(i);
+    if (c.w == 0.0f) return 0.0f;
+    float off = c.x + COEF(i + 1).x + c.y + COEF(i + s).y +
+                0.5f * (abs(c.z) + abs(COEF(i + 1).z) + abs(COEF(i + s).z) + abs(COEF(i + s + 1).z));
+    float diagonal = 1.0f / c.w;
+    return 1.0f / max(diagonal, (diagonal + off) * (omega / 1.9f));
+}
+
+// One damped Jacobi update of cell i.
 float multigridSmooth(uint n, float omega, int i) {
-    return FIELD(i) + omega * multigridResidual(n, i) * COEF(i).w;
+    return FIELD(i) + omega * multigridResidual(n, i) * multigridInverseDiagonal(n, omega, i);
 }
 
 // Levels need not halve exactly: a coarser level has ceil(n / 2) cells a side, and a fine
@@ -117,7 +132,7 @@ float multigridSourceValue(uint kind, MultigridPush m, MultigridItem item, int c
     if (kind == kMultigridRestrict) {
         float r = restrictedResidual(m, c);
         if (item.first == kMultigridSelf) WRITE_RHS(c, r);
-        return m.omega * r * COEF(c).w;
+        return m.omega * r * multigridInverseDiagonal(m.n, m.omega, c);
     }
     return FIELD(c) + prolongedCorrection(m, c);
 }

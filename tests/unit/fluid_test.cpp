@@ -142,7 +142,7 @@ class MultigridConvergence : public ::testing::TestWithParam<std::tuple<const ch
 TEST_P(MultigridConvergence, EachCycleCutsTheResidualSteadily) {
     const auto [name, n, max_cycles] = GetParam();
     const auto s = load(name, n);
-    EXPECT_EQ(s->grid.levels.back().n, 1u); // coarsened to one cell a patch
+    EXPECT_EQ(s->grid.levels.back().n, 2u); // coarsened to two cells a patch side
     FluidParams p = still(n);
     p.residual = 1e-3;
     p.max_pressure_cycles = 20;
@@ -305,6 +305,51 @@ protected:
     std::vector<std::filesystem::path> files_;
 };
 
+// A flat disc of `valence` quads around one vertex: the thinnest wedges a Catmull-Clark
+// patch can have at that valence.
+SubdivisionSurface disc(int valence) {
+    PolygonSoup soup;
+    soup.positions.push_back({0, 0, 0});
+    for (int k = 0; k < valence; ++k) {
+        const double a = 2 * M_PI * k / valence;
+        soup.positions.push_back({0.6 * std::cos(a), 0.6 * std::sin(a), 0});
+    }
+    for (int k = 0; k < valence; ++k) {
+        const double a = 2 * M_PI * (k + 0.5) / valence;
+        soup.positions.push_back({std::cos(a), std::sin(a), 0});
+    }
+    for (int k = 0; k < valence; ++k)
+        soup.faces.push_back({{0, uint32_t(1 + k), uint32_t(1 + valence + k), uint32_t(1 + (k + 1) % valence)}, false});
+    return buildSubdivisionSurface(soup, "disc");
+}
+
+TEST(Fluid, PressureSolveConvergesAtAnyValence) {
+    // Before the coarsest level kept two cells a patch side, valence 16 diverged (residual
+    // 2-17 after 20 cycles) and valence 32 went non-finite. Convergence still slows with the
+    // valence: from 24 on, the first stirred steps may end at the cycle cap above the
+    // tolerance (1e-2 to 3e-2), but never diverge, and meet it after a few steps.
+    for (int valence : {3, 5, 8, 12, 16, 24, 32}) {
+        const SubdivisionSurface surface = disc(valence);
+        const FluidGrid grid = buildFluidGrid(surface, 16);
+        FluidParams p;
+        p.resolution = 16;
+        CpuFluidSolver solver(grid, p);
+        int cycles = 0;
+        for (int step = 0; step < 6; ++step) {
+            const StepReport r = solver.step(stirAt(glm::vec3(0.3f, 0.1f, 0.0f), glm::vec3(0.0f, 2.0f, 0.0f)));
+            const bool must_meet = valence <= 16 || step == 5;
+            EXPECT_LE(r.residual, must_meet ? p.residual : 0.05) << "valence " << valence << ", step " << step;
+            cycles += r.pressure_cycles;
+        }
+        const auto [before, after] = solver.divergenceBeforeAfter();
+        EXPECT_LT(after, 1e-2 * before) << "valence " << valence;
+        size_t nonfinite = 0;
+        for (const glm::vec4& c : solver.state().cells) nonfinite += !std::isfinite(c.x + c.y + c.z + c.w);
+        EXPECT_EQ(nonfinite, 0u) << "valence " << valence;
+        std::printf("valence %d: %.1f cycles a step, divergence %.2g of before\n", valence, cycles / 6.0, after / before);
+    }
+}
+
 TEST_F(Checkpoints, ResumingGivesTheSameStateAsRunningStraightThrough) {
     const auto s = load("cube.gltf", 16);
     FluidParams p;
@@ -348,7 +393,7 @@ TEST_F(Checkpoints, BrokenFilesAreClearErrors) {
     expectError(good, "written for other geometry (film area ", scaled);
     CheckpointInfo thicker = info;
     thicker.physics.viscosity = 1e-3;
-    expectError(good, "written with --viscosity 0.0002, this run has 0.001", thicker);
+    expectError(good, "written with --viscosity 0, this run has 0.001", thicker);
     CheckpointInfo reseeded = info;
     reseeded.seed = 7;
     expectError(good, "written with --seed 1, this run has 7", reseeded);

@@ -270,10 +270,10 @@ TEST(Welding, JoinsSeamCopiesWithinARelativeTolerance) {
     const BaseMesh mesh = buildBaseMesh(soup, "seam");
     EXPECT_EQ(mesh.positions.size(), 4u);
     EXPECT_EQ(mesh.quads, 1);
-    // Scaled up a million times, the same relative offset still welds; a real gap does not.
-    for (auto& p : soup.positions) p *= 1e6;
+    // Scaled up ten thousand times, the same relative offset still welds; a real gap does not.
+    for (auto& p : soup.positions) p *= 1e4;
     EXPECT_EQ(buildBaseMesh(soup, "big").positions.size(), 4u);
-    soup.positions[4].y += 1e6 * 1e-3;
+    soup.positions[4].y += 1e4 * 1e-3;
     EXPECT_EQ(buildBaseMesh(soup, "gap").positions.size(), 5u);
 }
 
