@@ -1,5 +1,6 @@
 // `bubble simulate`: the surface flow headless, with statistics and checkpoints.
 #include "app/commands.h"
+#include "film/film_lut.h"
 #include "fluid/cpu_solver.h"
 #include "fluid/gpu_solver.h"
 #include "base/atomic_file.h"
@@ -118,7 +119,8 @@ int runSimulate(const Arguments& arguments) {
     if (context) requireNoValidationErrors(*context);
 
     const FluidState end = solver->state();
-    double hmin = INFINITY, hmax = -INFINITY, hsum = 0, area = 0;
+    const double table_max_nm = FilmLutParams{}.max_thickness_nm;
+    double hmin = INFINITY, hmax = -INFINITY, hsum = 0, area = 0, area_above_table = 0;
     long nonfinite = 0;
     for (uint32_t p = 0; p < grid.patches; ++p)
         for (int y = 0; y < int(grid.n); ++y)
@@ -131,6 +133,7 @@ int runSimulate(const Arguments& arguments) {
                 hmax = std::max(hmax, double(c.z));
                 hsum += c.z * a;
                 area += a;
+                if (c.z > table_max_nm) area_above_table += a;
             }
     const auto [div_before, div_after] = steps > 0 ? solver->divergenceBeforeAfter() : std::pair{0.0, 0.0};
     nlohmann::json stats = {
@@ -154,9 +157,13 @@ int runSimulate(const Arguments& arguments) {
         {"multigrid_levels", grid.levels.size()},
         {"diffusion_sweeps", diffusionWeights(grid, params).size()},
         {"nonfinite", nonfinite},
+        {"thickness_above_table_fraction", area > 0 ? area_above_table / area : 0.0},
         {"ms_per_step_median", median(step_ms)},
         {"gpu_memory_bytes", gpu ? gpu->gpuBytes() : size_t(0)},
     };
+    if (area_above_table > 0)
+        std::fprintf(stderr, "bubble: warning: %.1f%% of the film is thicker than the colour table's %.0f nm (drawn with its last colour)\n",
+                     100 * area_above_table / area, table_max_nm);
     if (auto path = args.get("--stats")) writeFileAtomically(*path, stats.dump(2) + "\n");
     if (auto path = args.get("--save-state")) {
         if (nonfinite == 0) saveFluidState(*path, end, info);

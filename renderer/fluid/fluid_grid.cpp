@@ -24,6 +24,8 @@ size_t FluidGrid::geometryBytes() const {
 
 namespace {
 
+constexpr double kStratificationFraction = 0.5;
+
 struct Metric {
     double sqrt_g, inv11, inv12, inv22;
 };
@@ -269,6 +271,18 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
     if (n < 4 || n % 2 != 0 || n > 1024) throw std::invalid_argument("fluid resolution must be even, 4 to 1024");
     FluidGrid g = buildLevel(surface, n, gravity_direction);
     g.levels.push_back({n, 0, 0});
+    // The drainage's stratification (fluid_kernels.h): scale height a fraction of the film's
+    // extent along gravity, so a drained film thins towards the top by e^(1/fraction) at rest.
+    double low = INFINITY, high = -INFINITY;
+    for (uint32_t p = 0; p < g.patches; ++p)
+        for (int y = 0; y < int(n); ++y)
+            for (int x = 0; x < int(n); ++x) {
+                const double z = glm::dot(glm::dvec3(glm::vec3(g.cell_pos[g.index(int(p), x, y)])), g.gravity_direction);
+                low = std::min(low, z), high = std::max(high, z);
+            }
+    g.stratification_length = kStratificationFraction * std::max(high - low, 1e-6);
+    for (auto* faces : {&g.face_u, &g.face_v})
+        for (glm::vec4& f : *faces) f.w = float(f.x * n * g.stratification_length);
     // Coarser levels down to two cells a patch side, ceil(n / 2) cells a side each: the
     // pressure's multigrid. Their operators are built afresh from the metric at their own cells
     // and faces. One cell a patch cannot stand for a patch at a vertex of high valence (a thin

@@ -32,6 +32,7 @@ struct FluidGrid {
     std::vector<glm::vec4> face_v;   // bottom face: sqrt g g^22, sqrt g, drain, -
     std::vector<glm::uvec4> edges;   // per patch: neighbour + 1 and frame transform per edge
     double area = 0;                 // of the whole surface
+    double stratification_length = 0; // the drainage's scale height, scene units
 
     // Every level, this grid first (level 0), then ceil(n / 2) cells a side each, down to 1.
     std::vector<GridLevel> levels;

@@ -9,7 +9,7 @@
 // The includer defines accessors before including the kernel section (BUBBLE_FLUID_KERNELS):
 //   STATE(i), STATE_B(i), STATE_C(i)  vec4 states read   PRESSURE(i) / RHS(i)  floats
 //   CELL_POS(i) (xyz, sqrt g)  CELL_INV(i) (g^11, g^12, g^22, -)  CELL_PU(i), CELL_PV(i)
-//   FACE_U(i), FACE_V(i)  (a = sqrt g g^aa, sqrt g, drain coefficient, -)
+//   FACE_U(i), FACE_V(i)  (a = sqrt g g^aa, sqrt g, drain coefficient, a n l: stratification)
 //   COEF(i) (a11 of the left face, a22 of the bottom face, a12 of the bottom-left corner, 1 / A_ii)
 //   EDGES(p) uvec4: per edge, neighbour + 1 (0: boundary) in bits 0..19, transform in 20..31
 //

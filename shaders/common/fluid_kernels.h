@@ -205,24 +205,32 @@ float projectedDivergence(uint n, int i) {
 
 // ---- drainage -----------------------------------------------------------------------------
 
-// Lubrication drainage: volume flux kappa h^3 along gravity through each face, upwinded, so
-// the update is conservative: what leaves one cell enters its neighbour. The flux is capped so
-// no face takes more than a quarter of the upwind cell's film in one step (thick film
-// collecting at the bottom drains fastest; uncapped, the explicit update would blow up).
-float limitedDrainFlux(uint n, float dt, float kappa, float h, float d, float sqrt_g) {
-    float flux = kappa * h * h * h * d;
-    float cap = 0.25f * h * sqrt_g / (float(n) * dt);
+// Lubrication drainage: volume flux kappa h^2 (h (gravity . tangent) - l grad h) through each
+// face. The first term drains the film along gravity (upwinded, h^3); the second, with the same
+// mobility, is the stratification that holds the drained film up: the flux stops where
+// grad ln h = gravity / l, an exponential profile of scale height l (FACE.w = a n l, fluid_grid),
+// so thick film never gathers into a grid-scale spike at the lowest point. The update is
+// conservative, what leaves one cell enters its neighbour, and capped at a quarter of the film
+// of the cell it leaves in one step.
+float limitedDrainFlux(uint n, float dt, float kappa, vec4 face, float h_minus, float h_plus) {
+    float h_up = face.z > 0.0f ? h_minus : h_plus;
+    float per_step = face.y / (float(n) * dt); // a cell's volume per unit thickness, per step
+    // The stratification is explicit diffusion: where thick film would take it past its stable
+    // limit (1/8 of a cell's film per step and face), the mobility of both terms is lowered
+    // together. That slows the drainage there but keeps its balance, hence the profile it
+    // settles to.
+    float mobility = min(kappa * h_up * h_up, 0.125f * per_step / max(face.w, 1e-30f));
+    float flux = mobility * (h_up * face.z - face.w * (h_plus - h_minus));
+    float cap = 0.25f * (flux > 0.0f ? h_minus : h_plus) * per_step;
     return clamp(flux, -cap, cap);
 }
 
 float drainFluxU(uint n, float dt, float kappa, int i) {
-    vec4 f = FACE_U(i);
-    return limitedDrainFlux(n, dt, kappa, f.z > 0.0f ? STATE(i - 1).z : STATE(i).z, f.z, f.y);
+    return limitedDrainFlux(n, dt, kappa, FACE_U(i), STATE(i - 1).z, STATE(i).z);
 }
 
 float drainFluxV(uint n, float dt, float kappa, int i, int s) {
-    vec4 f = FACE_V(i);
-    return limitedDrainFlux(n, dt, kappa, f.z > 0.0f ? STATE(i - s).z : STATE(i).z, f.z, f.y);
+    return limitedDrainFlux(n, dt, kappa, FACE_V(i), STATE(i - s).z, STATE(i).z);
 }
 
 float drainedThickness(uint n, float dt, float kappa, int i) {

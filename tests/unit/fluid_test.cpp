@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <cstdio>
 #include <filesystem>
 #include <tuple>
@@ -102,6 +104,38 @@ TEST(Fluid, GravityThinsTheTop) {
     EXPECT_LT(top1, bottom1);
     EXPECT_LT(top1, top0);
     EXPECT_GT(bottom1, bottom0);
+}
+
+TEST(Fluid, DrainedFilmGathersIntoNoGridScaleSpike) {
+    // The 54-patch bubble drained hard for 10 simulated seconds. Before the stratification,
+    // 2 x 2 cells at the lowest point held 7% of the film (a spike of tenths of a millimetre);
+    // now the lowest region thickens smoothly: no cell holds much more than its neighbours.
+    const auto s = load("bubble.gltf", 16);
+    FluidParams p;
+    p.resolution = 16;
+    p.drainage = 0.2;
+    p.gravity = 3.0;
+    CpuFluidSolver solver(s->grid, p);
+    const double v0 = filmVolume(s->grid, solver.state().cells);
+    for (int i = 0; i < 600; ++i) solver.step({});
+    const FluidState end = solver.state();
+    std::vector<double> volumes;
+    double hmax = 0, worst_ratio = 0;
+    const int stride = int(s->grid.stride());
+    forInterior(s->grid, [&](uint32_t i) {
+        volumes.push_back(end.cells[i].z * s->grid.cell_pos[i].w);
+        hmax = std::max(hmax, double(end.cells[i].z));
+        for (int d : {-1, 1, -stride, stride}) // the interior neighbours and the ghosts, which hold theirs
+            worst_ratio = std::max(worst_ratio, double(end.cells[i].z) / std::max(1e-3, double(end.cells[size_t(int(i) + d)].z)));
+    });
+    std::sort(volumes.rbegin(), volumes.rend());
+    const double total = std::accumulate(volumes.begin(), volumes.end(), 0.0);
+    const double top4 = volumes[0] + volumes[1] + volumes[2] + volumes[3];
+    std::printf("thickest %.0f nm; the 4 fullest cells hold %.3f%% of the film; worst neighbour ratio %.2f\n", hmax,
+                100 * top4 / total, worst_ratio);
+    EXPECT_LT(top4 / total, 4.0 * 4.0 / double(volumes.size())); // at most 4x their share
+    EXPECT_LT(worst_ratio, 1.5);
+    EXPECT_NEAR(filmVolume(s->grid, end.cells) / v0, 1.0, 1e-3);
 }
 
 TEST(Fluid, SeedFaithfulModeCarriesThicknessPassively) {
