@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <set>
 
 namespace bubble {
@@ -136,6 +137,11 @@ private:
 
 PolygonSoup gltf::buildSoup(const std::string& file, const tinygltf::Model& model) {
     Validator check(file, model);
+    // Extensions bubble reads correctly; a file that requires any other cannot be read as meant.
+    const char* kUnderstood[] = {"KHR_lights_punctual", "KHR_materials_iridescence", "FB_ngon_encoding"};
+    for (const std::string& required : model.extensionsRequired)
+        if (std::find(std::begin(kUnderstood), std::end(kUnderstood), required) == std::end(kUnderstood))
+            check.fail("extensionsRequired", "bubble does not support the required extension " + required);
     PolygonSoup soup;
     SoupBuilder builder(check, model, soup);
 

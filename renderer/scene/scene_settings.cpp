@@ -50,11 +50,6 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
             }
         }
     }
-    // Extensions bubble draws correctly; a file that requires any other cannot be shown as meant.
-    const char* kUnderstood[] = {"KHR_lights_punctual", "KHR_materials_iridescence", "FB_ngon_encoding"};
-    for (const std::string& required : model.extensionsRequired)
-        if (std::find(std::begin(kUnderstood), std::end(kUnderstood), required) == std::end(kUnderstood))
-            check.fail("extensionsRequired", "bubble does not support the required extension " + required);
     auto number = [&](const tinygltf::Value& v, const std::string& where, double lo, double hi) {
         if (!v.IsNumber()) check.fail(where, "must be a number");
         const double x = v.GetNumberAsDouble();

@@ -19,6 +19,14 @@ while IFS=$'\t' read -r name pattern; do
         fi
         continue
     fi
+    if [[ $pattern == LOADS ]]; then # another good mesh: loads, and its OBJ has no NaN normals
+        if [[ $rc -eq 0 ]] && grep -q '^vn ' "$SCRATCH/$name.obj" && ! grep -qi nan "$SCRATCH/$name.obj"; then
+            passed=$((passed + 1))
+        else
+            failed=$((failed + 1)); echo "FAIL: $name should load with finite normals: $output"
+        fi
+        continue
+    fi
     if [[ $rc -eq 2 ]] && grep -qE -- "^bubble: error: $SCRATCH/$name: .*$pattern" <<<"$output" && [[ ! -e "$SCRATCH/$name.obj" ]]; then
         passed=$((passed + 1))
     else

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Writes broken variants of scenes/cube.gltf into OUT_DIR and prints, per file, a line
-`name<TAB>regex` with what `bubble mesh` must say about it (exit status 2)."""
+`name<TAB>regex` with what `bubble mesh` must say about it (exit status 2); `OK` marks a good
+variant of the cube, `LOADS` another mesh that must load and tessellate without NaN."""
 import base64
 import copy
 import json
+import math
 import struct
 import sys
 from pathlib import Path
@@ -71,6 +73,18 @@ emit("lines.gltf", r"mode 1 \(points or lines\)", variant(lambda d: prim(d).upda
 emit("node_mesh.gltf", r"nodes\[0\]: mesh 3 does not exist", variant(lambda d: d["nodes"][0].update(mesh=3)))
 emit("node_cycle.gltf", r"nodes\[0\]: is reached twice", variant(lambda d: d["nodes"][0].update(children=[0])))
 emit("bad_scene.gltf", r"default scene 4 does not exist", variant(lambda d: d.update(scene=4)))
+emit("huge_scene_index.gltf", r"default scene 1000000 does not exist", variant(lambda d: d.update(scene=1000000)))
+emit("uri_dot.gltf", r"'.*/\.' is not a regular file", variant(lambda d: d["buffers"][0].update(uri=".")))
+emit("uri_parent.gltf", r"lies outside the scene's folder .*--allow-outside-uris",
+     variant(lambda d: d["buffers"][0].update(uri="../../../../etc/passwd")))
+# tinygltf resolves an absolute URI under the scene's folder: it cannot reach /etc either.
+emit("uri_absolute.gltf", r"not a readable glTF file: File not found : /etc/passwd",
+     variant(lambda d: d["buffers"][0].update(uri="/etc/passwd")))
+emit("draco_required.gltf", r"extensionsRequired: bubble does not support the required extension KHR_draco_mesh_compression",
+     variant(lambda d: d.update(extensionsUsed=["KHR_draco_mesh_compression"], extensionsRequired=["KHR_draco_mesh_compression"])))
+emit("tiny_scale.gltf", r"the mesh is .* scene units across.*1e-4 to 1e5",
+     variant(lambda d: d["nodes"][0].update(scale=[1e-38] * 3)))
+emit("huge_scale.gltf", r"the mesh is .* scene units across", variant(lambda d: d["nodes"][0].update(scale=[3e38] * 3)))
 
 # Data-level problems: edit the buffer itself.
 view = cube["bufferViews"][cube["accessors"][pos_acc]["bufferView"]]
@@ -102,6 +116,45 @@ def book(d):
 
 emit("non_manifold.gltf", r"the surface is not a manifold", variant(book))
 
+
+def mesh_doc(positions, indices):
+    """A one-primitive glTF of float positions and 32-bit triangle indices."""
+    pos = b"".join(struct.pack("<3f", *p) for p in positions)
+    idx = b"".join(struct.pack("<I", i) for i in indices)
+    data = pos + idx
+    return {"asset": {"version": "2.0"},
+            "buffers": [{"byteLength": len(data),
+                         "uri": "data:application/octet-stream;base64," + base64.b64encode(data).decode()}],
+            "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": len(pos)},
+                            {"buffer": 0, "byteOffset": len(pos), "byteLength": len(idx)}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": len(positions), "type": "VEC3",
+                           "min": [min(p[k] for p in positions) for k in range(3)],
+                           "max": [max(p[k] for p in positions) for k in range(3)]},
+                          {"bufferView": 1, "componentType": 5125, "count": len(indices), "type": "SCALAR"}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+            "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0}
+
+
+def disc(valence):
+    """A flat disc of `valence` quads (as triangle pairs) around one vertex."""
+    pos = [(0.0, 0.0, 0.0)]
+    pos += [(0.6 * math.cos(2 * math.pi * k / valence), 0.6 * math.sin(2 * math.pi * k / valence), 0.0) for k in range(valence)]
+    pos += [(math.cos(2 * math.pi * (k + 0.5) / valence), math.sin(2 * math.pi * (k + 0.5) / valence), 0.0)
+            for k in range(valence)]
+    idx = []
+    for k in range(valence):
+        p, q, p2 = 1 + k, 1 + valence + k, 1 + (k + 1) % valence
+        idx += [0, p, q, 0, q, p2]
+    return mesh_doc(pos, idx)
+
+
+# A triangle whose corners are collinear: bad input at load, not an abort in the grid build.
+emit("collinear.gltf", r"face 0 \(vertices 0, 1, 2\) has no area: its corners are collinear",
+     mesh_doc([(0, 0, 0), (1, 0, 0), (2, 0, 0)], [0, 1, 2]))
+# High valence: must load and tessellate with finite normals.
+for valence in (3, 16, 32):
+    emit(f"valence_{valence}.gltf", "LOADS", disc(valence))
+
 # Good variants (expect "OK"): the same cube with 8-bit indices, and with no indices at all.
 view_pos = cube["bufferViews"][cube["accessors"][pos_acc]["bufferView"]]
 iview = cube["bufferViews"][idx_view]
@@ -119,3 +172,5 @@ d["bufferViews"] = [{"buffer": 0, "byteOffset": 0, "byteLength": len(flat)}]
 d["accessors"] = [{"bufferView": 0, "componentType": 5126, "count": len(points), "type": "VEC3"}]
 d["meshes"][0]["primitives"][0] = {"attributes": {"POSITION": 0}, "mode": 4}
 emit("non_indexed.gltf", "OK", d, blob_override=bytearray(flat))
+# Images do not matter to geometry: one whose URI names a folder is neither read nor a crash.
+emit("image_uri_dot.gltf", "OK", variant(lambda d: d.update(images=[{"uri": "."}])))
