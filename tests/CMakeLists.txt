@@ -42,10 +42,11 @@ gtest_discover_tests(bubble_gpu_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRON
 add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:bubble>)
 add_test(NAME cli.broken_gltf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/broken_gltf_test.sh $<TARGET_FILE:bubble>
          ${CMAKE_SOURCE_DIR}/scenes)
+add_test(NAME cli.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh $<TARGET_FILE:bubble> ${CMAKE_SOURCE_DIR}/scenes)
 # The loader tests under ASan+UBSan, and the loader fuzzed for a while, in a build of their own.
 add_test(NAME loader.sanitized_and_fuzzed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitized_loader_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitized)
 set_tests_properties(loader.sanitized_and_fuzzed PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 # The viewer in a real X window (Xvfb), its presented frames checked in a screenshot.
 add_test(NAME window.xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh $<TARGET_FILE:bubble>)
-set_tests_properties(cli.end_to_end cli.broken_gltf window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(cli.end_to_end cli.broken_gltf cli.faults window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -26,8 +26,8 @@ const CommandSpec kMeshSpec{
         {"--obj", "OUT.obj", "also write the limit surface, tessellated on the GPU, as Wavefront OBJ"},
         {"--tessellation", "N", "quads per patch side in the OBJ (default 8)"},
         {"--isolation", "N", "adaptive refinement depth (default 3)"},
-        kAllowOutsideUrisOption,
-        kMaxMemoryOption,
+        allowOutsideUrisOption(),
+        maxMemoryOption(),
     },
     1};
 

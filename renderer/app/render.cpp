@@ -40,8 +40,8 @@ const CommandSpec kRenderSpec{
         {"--debug-view", "NAME", "shaded (default), thickness, velocity, patches or kr"},
         {"--png-bits", "8|16", "PNG bit depth (default 8)"},
         {"--video", "FILE.mp4", "also encode the frames with ffmpeg (PNG frames only)"},
-        kAllowOutsideUrisOption,
-        kMaxMemoryOption,
+        allowOutsideUrisOption(),
+        maxMemoryOption(),
     },
     1};
 

@@ -4,10 +4,15 @@
 
 namespace bubble {
 
-const OptionSpec kAllowOutsideUrisOption{"--allow-outside-uris", "",
-                                          "let the scene read buffers and images outside its folder"};
+const OptionSpec& allowOutsideUrisOption() {
+    static const OptionSpec option{"--allow-outside-uris", "", "let the scene read buffers and images outside its folder"};
+    return option;
+}
 
-const OptionSpec kMaxMemoryOption{"--max-memory-gb", "G", "refuse runs estimated to need more memory than this (default 8)"};
+const OptionSpec& maxMemoryOption() {
+    static const OptionSpec option{"--max-memory-gb", "G", "refuse runs estimated to need more memory than this (default 8)"};
+    return option;
+}
 
 void MemoryEstimate::check(const ParsedArgs& args) const {
     // Bytes per item, measured on the cube (gpu_memory_bytes) with CPU copies and headroom.

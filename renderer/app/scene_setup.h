@@ -9,10 +9,11 @@
 
 namespace bubble {
 
-// The option every command that reads a scene takes.
-extern const OptionSpec kAllowOutsideUrisOption;
+// Options of every command that reads a scene (functions: the commands' specs copy them
+// during static initialisation, in other files).
+const OptionSpec& allowOutsideUrisOption();
+const OptionSpec& maxMemoryOption();
 
-extern const OptionSpec kMaxMemoryOption;
 
 // What a run will hold, estimated before any of it is allocated: refused (exit 2) over
 // --max-memory-gb (default 8), with the estimate and its parts in the message.

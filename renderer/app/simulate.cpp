@@ -42,8 +42,8 @@ const CommandSpec kSimulateSpec{
         {"--save-state", "FILE", "write a checkpoint after the last step"},
         {"--load-state", "FILE", "resume from a checkpoint"},
         {"--cpu", "", "run the CPU reference instead of the GPU"},
-        kAllowOutsideUrisOption,
-        kMaxMemoryOption,
+        allowOutsideUrisOption(),
+        maxMemoryOption(),
     },
     1};
 

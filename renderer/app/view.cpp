@@ -37,8 +37,8 @@ const CommandSpec kViewSpec{
         {"--resolution", "N", "fluid cells per patch side (default 64 on a GPU, 32 on a CPU device)"},
         {"--environment", "IMAGE", "equirectangular HDR image (.hdr, .exr) for sky and reflections (default: built-in sky)"},
         {"--exposure", "E", "exposure (default 1)"},
-        kAllowOutsideUrisOption,
-        kMaxMemoryOption,
+        allowOutsideUrisOption(),
+        maxMemoryOption(),
     },
     1};
 

@@ -59,7 +59,7 @@ mkdir -p "$SCRATCH/ro" && chmod 500 "$SCRATCH/ro"
 if [[ $(id -u) -ne 0 ]]; then
     expect 1 "bubble: error: .*ro/x.png" -- "$BUBBLE" render --size 8x8 --out "$SCRATCH/ro/x.png"
 fi
-expect 1 "bubble: error: .*unsupported image type '.bmp'" -- "$BUBBLE" render --size 8x8 --out "$SCRATCH/x.bmp"
+expect 2 "bubble: error: --out: .*x.bmp' is not a .png or .exr file" -- "$BUBBLE" render --size 8x8 --out "$SCRATCH/x.bmp"
 check "no .bmp left" test ! -e "$SCRATCH/x.bmp"
 # With no display and no command: a headless render into out/ (run in the scratch folder).
 expect 0 "no display found; rendering headless into out/" -- env -u DISPLAY -u WAYLAND_DISPLAY \
