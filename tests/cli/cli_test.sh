@@ -114,8 +114,8 @@ check "no non-finite values" grep -q '"nonfinite": 0' "$SCRATCH/stats.json"
 check "resumed run equals the straight one" cmp -s "$SCRATCH/straight.bin" "$SCRATCH/resumed.bin"
 expect 0 '"solver": "cpu"' -- "$BUBBLE" simulate --steps 2 --resolution 16 --cpu
 expect 2 "--steps N is required" -- "$BUBBLE" simulate
-expect 2 "--resolution: must be even" -- "$BUBBLE" simulate --steps 1 --resolution 17
-expect 2 "--drainage: must be a finite number >= 0" -- "$BUBBLE" simulate --steps 1 --drainage -1
+expect 2 "--resolution: 17 is not even" -- "$BUBBLE" simulate --steps 1 --resolution 17
+expect 2 "--drainage: -1 is outside \[0, 10\]" -- "$BUBBLE" simulate --steps 1 --drainage -1
 printf 'not a checkpoint at all' >"$SCRATCH/bad.bin"
 expect 2 "bad.bin: not a bubble flow checkpoint" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/bad.bin"
 expect 2 "checkpoint is for 6 patches at 16 cells, the scene has 6 patches at 32" -- \
