@@ -4,31 +4,7 @@ set -u
 BUBBLE=${1:?usage: cli_test.sh PATH_TO_BUBBLE}
 SCRATCH=$(mktemp -d)
 trap 'rm -rf "$SCRATCH"' EXIT
-passed=0
-failed=0
-
-# expect STATUS PATTERN -- COMMAND...: the command exits with STATUS and its output matches PATTERN.
-expect() {
-    local status=$1 pattern=$2
-    shift 3
-    local output rc
-    output=$("$@" 2>&1)
-    rc=$?
-    if [[ $rc -eq $status ]] && grep -qE -- "$pattern" <<<"$output"; then
-        passed=$((passed + 1))
-    else
-        failed=$((failed + 1))
-        echo "FAIL: $* -> exit $rc (want $status), output:"
-        sed 's/^/    /' <<<"$output" | head -20
-        echo "    (wanted /$pattern/)"
-    fi
-}
-
-check() { # check DESCRIPTION COMMAND...: the command succeeds
-    local what=$1
-    shift
-    if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what"; fi
-}
+source "$(dirname "$0")/expect.sh"
 
 expect 0 "usage: bubble" -- "$BUBBLE" --help
 expect 0 "^bubble [0-9]+\.[0-9]+\.[0-9]+" -- "$BUBBLE" --version
@@ -129,5 +105,4 @@ if ! command -v ffmpeg >/dev/null; then
     expect 1 "--video: ffmpeg is not installed" -- "$BUBBLE" render --size 32x32 --video "$SCRATCH/x.mp4" --out "$SCRATCH/v_%04d.png"
 fi
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish

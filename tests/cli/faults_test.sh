@@ -6,31 +6,7 @@ BUBBLE=${1:?usage: faults_test.sh PATH_TO_BUBBLE SCENES_DIR}
 SCENES=${2:?}
 SCRATCH=$(mktemp -d)
 trap 'rm -rf "$SCRATCH"' EXIT
-passed=0
-failed=0
-
-# expect STATUS PATTERN -- COMMAND...: the command exits with STATUS and its output matches PATTERN.
-expect() {
-    local status=$1 pattern=$2
-    shift 3
-    local output rc
-    output=$(timeout 120 "$@" 2>&1)
-    rc=$?
-    if [[ $rc -eq $status ]] && grep -qE -- "$pattern" <<<"$output"; then
-        passed=$((passed + 1))
-    else
-        failed=$((failed + 1))
-        echo "FAIL: $* -> exit $rc (want $status), output:"
-        sed 's/^/    /' <<<"$output" | head -20
-        echo "    (wanted /$pattern/)"
-    fi
-}
-
-check() { # check DESCRIPTION COMMAND...: the command succeeds
-    local what=$1
-    shift
-    if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what"; fi
-}
+source "$(dirname "$0")/expect.sh"
 
 no_temporaries() { ! ls -A "$1" | grep -q '\.tmp'; }
 
@@ -189,5 +165,4 @@ expect 2 "--stats: .* is not a .json file" -- "$BUBBLE" simulate --steps 1 --sta
 expect 2 "--obj: .* is not a .obj file" -- "$BUBBLE" mesh "$SCENES/cube.gltf" --obj "$SCRATCH/cube.stl"
 check "nothing written for refused names" test ! -e a.jpg -a ! -e "$SCRATCH/c.jpg" -a ! -e "$SCRATCH/stats.txt"
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish
