@@ -31,6 +31,7 @@ add_library(bubble_core STATIC
   film/film_lut.cpp
   subdiv/limit_surface_gpu.cpp
   fluid/fluid_grid.cpp
+  fluid/device_limits.cpp
   fluid/fluid_state.cpp
   fluid/cpu_solver.cpp
   fluid/gpu_solver.cpp

@@ -16,7 +16,7 @@ target_link_libraries(bubble_unit_tests PRIVATE bubble_core bubble_cli GTest::gt
 gtest_discover_tests(bubble_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" LABELS cpu)
 
 # The loader and surface tests on their own: the sanitizer build compiles only these.
-add_executable(bubble_loader_tests unit/mesh_test.cpp)
+add_executable(bubble_loader_tests unit/mesh_test.cpp unit/scene_settings_test.cpp)
 target_link_libraries(bubble_loader_tests PRIVATE bubble_geometry GTest::gtest_main)
 gtest_discover_tests(bubble_loader_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
 

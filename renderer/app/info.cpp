@@ -8,6 +8,7 @@
 #include <opensubdiv/version.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 namespace bubble {
 
@@ -18,7 +19,8 @@ const CommandSpec kInfoSpec{"info", "", "Print the Vulkan device, driver, API ve
 vk::ContextOptions contextOptions(const ParsedArgs& args) {
     vk::ContextOptions options;
     options.validate = args.has("--validate");
-    options.device = args.getOr("--device", "");
+    const char* from_environment = std::getenv("BUBBLE_DEVICE"); // what the test suite pins
+    options.device = args.getOr("--device", from_environment ? from_environment : "");
     return options;
 }
 
@@ -54,6 +56,7 @@ int runInfo(const Arguments& arguments) {
     std::printf("  maxComputeWorkGroupCount       %u x %u x %u\n", l.maxComputeWorkGroupCount[0],
                 l.maxComputeWorkGroupCount[1], l.maxComputeWorkGroupCount[2]);
     std::printf("  maxStorageBufferRange          %u\n", l.maxStorageBufferRange);
+    std::printf("  maxTexelBufferElements         %u\n", l.maxTexelBufferElements);
     std::printf("  maxImageDimension2D            %u\n", l.maxImageDimension2D);
     std::printf("  maxImageArrayLayers            %u\n", l.maxImageArrayLayers);
     std::printf("  maxBoundDescriptorSets         %u\n", l.maxBoundDescriptorSets);

@@ -119,7 +119,10 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
     p.buoyancy = params.seed_faithful ? 0.0f : float(params.buoyancy);
     p.kappa_dt = vec4(float(params.viscosity * params.dt), float(params.viscosity * params.dt),
                       float(params.thickness_diffusion * params.dt), float(params.thickness_diffusion * params.dt));
-    p.splat_count = uint(std::min<size_t>(input.splats.size(), BUBBLE_FLUID_MAX_SPLATS));
+    if (input.splats.size() > BUBBLE_FLUID_MAX_SPLATS) // the push constants hold this many
+        throw std::invalid_argument("a flow step takes at most " + std::to_string(BUBBLE_FLUID_MAX_SPLATS) +
+                                    " force splats, got " + std::to_string(input.splats.size()));
+    p.splat_count = uint(input.splats.size());
     for (uint k = 0; k < p.splat_count; ++k) {
         p.splat_pos[k] = vec4(input.splats[k].position, input.splats[k].radius);
         p.splat_force[k] = vec4(input.splats[k].force, 0.0f);

@@ -1,6 +1,7 @@
 #include "fluid/fluid_grid.h"
 
 #include "base/parallel_for.h"
+#include "scene/setting_ranges.h"
 
 #include <algorithm>
 #include <cmath>
@@ -268,7 +269,9 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
 } // namespace
 
 FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction) {
-    if (n < 4 || n % 2 != 0 || n > 1024) throw std::invalid_argument("fluid resolution must be even, 4 to 1024");
+    // One rule for the resolution everywhere: the flags', the scene key's and this one.
+    if (const std::string problem = settingProblem(settingRange("resolution"), n); !problem.empty())
+        throw std::invalid_argument("fluid resolution " + problem);
     FluidGrid g = buildLevel(surface, n, gravity_direction);
     g.levels.push_back({n, 0, 0});
     // The drainage's stratification (fluid_kernels.h): scale height a fraction of the film's

@@ -2,6 +2,7 @@
 
 #include "base/atomic_file.h"
 #include "scene/input_error.h"
+#include "scene/setting_ranges.h"
 
 #include <cmath>
 #include <cstdio>
@@ -167,7 +168,7 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     std::memcpy(&h, bytes.data(), sizeof h);
     if (h.version != kVersion)
         fail("checkpoint version " + std::to_string(h.version) + ", this bubble reads version " + std::to_string(kVersion));
-    if (h.resolution < 4 || h.resolution > 1024 || h.patches == 0 || h.patches > (1u << 24))
+    if (!settingProblem(settingRange("resolution"), h.resolution).empty() || h.patches == 0 || h.patches > (1u << 24))
         fail("checkpoint grid of " + std::to_string(h.patches) + " patches at " + std::to_string(h.resolution) +
              " cells is out of range (corrupt file)");
     const size_t cells = size_t(h.patches) * (h.resolution + 2) * (h.resolution + 2);

@@ -1,5 +1,7 @@
 #include "fluid/gpu_solver.h"
 
+#include "fluid/device_limits.h"
+
 #include "fluid/cpu_solver.h"
 
 #include "vk/check.h"
@@ -65,6 +67,7 @@ void requireSubgroupArithmetic(const vk::Context& context) {
 GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, const FluidParams& params)
     : context_(context), grid_(grid), params_(params), timer_(context, 2) {
     requireSubgroupArithmetic(context);
+    requireFluidDeviceLimits(context.properties().limits, context.properties().deviceName, grid.patches, grid.n);
     const VkDevice device = context.device();
     const VkDeviceSize cells = grid.cellCount();
     const auto usage = kFluidBufferUsage;

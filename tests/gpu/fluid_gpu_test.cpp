@@ -4,6 +4,7 @@
 
 #include "fluid/cpu_solver.h"
 #include "fluid/gpu_solver.h"
+#include "scene/gltf_writer.h"
 
 #include <cstdio>
 
@@ -184,7 +185,7 @@ TEST_F(GpuTest, MacCormackAdvectionMatchesCpu) {
 }
 
 // Other topologies and multigrid depths: a torus, an open film with walls, 54 patches with
-// valence-3 and -5 vertices, and sizes that do not halve exactly (18, 9, 5, 3, 2, 1).
+// valence-3 and -5 vertices, and sizes that do not halve exactly (18, 9, 5, 3, 2).
 TEST_F(GpuTest, FluidOnOtherSurfacesMatchesCpu) {
     for (const auto [name, n] : {std::pair{"torus.gltf", 16u}, {"ring_film.gltf", 16u}, {"bubble.gltf", 16u}, {"cube.gltf", 18u}}) {
         const Scene s = load(name, n);
@@ -201,6 +202,52 @@ TEST_F(GpuTest, FluidOnOtherSurfacesMatchesCpu) {
         EXPECT_LT(d.velocity, 1e-5) << name;
         EXPECT_LT(d.thickness, 1e-5) << name;
     }
+}
+
+// What `simulate` and `render` run by default: 64 cells a side, where step() takes the large
+// levels' multigrid passes as interior and ghost dispatches. Tolerances leave room for fused
+// multiply-add and fast math on real GPUs; the cycle counts may differ by one there.
+TEST_F(GpuTest, FluidAt64CellsThroughTheSplitMultigridMatchesCpu) {
+    const Scene s = load("cube.gltf", 64);
+    FluidParams params;
+    params.resolution = 64;
+    CpuFluidSolver cpu(s.grid, params);
+    GpuFluidSolver gpu(context(), s.grid, params);
+    for (int step = 0; step < 6; ++step) {
+        const StepReport rc = cpu.step(stir());
+        const StepReport rg = gpu.step(stir());
+        EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1) << "step " << step;
+    }
+    const Difference d = compare(s.grid, cpu.state(), gpu.state());
+    std::printf("64 cells a side: velocity %.2g thickness %.2g dye %.2g\n", d.velocity, d.thickness, d.dye);
+    EXPECT_LT(d.velocity, 1e-4);
+    EXPECT_LT(d.thickness, 1e-4);
+    EXPECT_LT(ghostDifference(s.grid, cpu.state(), gpu.state()), 1e-4);
+}
+
+// More patches than any shipped scene has (128 > the torus's 96): dispatches over many patches.
+TEST_F(GpuTest, FluidOnMorePatchesMatchesCpu) {
+    std::vector<glm::vec3> positions;
+    std::vector<uint32_t> indices;
+    makeTorusMesh(16, 8, positions, indices);
+    PolygonSoup soup;
+    for (const glm::vec3& p : positions) soup.positions.push_back(glm::dvec3(p));
+    for (size_t t = 0; t + 2 < indices.size(); t += 3) soup.faces.push_back({{indices[t], indices[t + 1], indices[t + 2]}, true});
+    Scene s{buildSubdivisionSurface(soup, "torus 16 x 8"), {}};
+    ASSERT_EQ(s.surface.limit.patchCount(), 128);
+    s.grid = buildFluidGrid(s.surface, 16);
+    FluidParams params;
+    params.resolution = 16;
+    CpuFluidSolver cpu(s.grid, params);
+    GpuFluidSolver gpu(context(), s.grid, params);
+    for (int step = 0; step < 5; ++step) {
+        const StepReport rc = cpu.step(stir());
+        const StepReport rg = gpu.step(stir());
+        EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1) << "step " << step;
+    }
+    const Difference d = compare(s.grid, cpu.state(), gpu.state());
+    EXPECT_LT(d.velocity, 1e-4);
+    EXPECT_LT(d.thickness, 1e-4);
 }
 
 } // namespace

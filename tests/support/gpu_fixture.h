@@ -1,9 +1,12 @@
 #pragma once
 // A Vulkan context with validation on for each GPU test; any validation error fails the test.
+// The tests run on lavapipe unless BUBBLE_TEST_DEVICE names another device (a substring of its
+// name, or its index in `bubble info`), so a machine with a GPU tests what CI tests by default.
 #include "vk/context.h"
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <memory>
 
 namespace bubble::testing {
@@ -13,6 +16,8 @@ protected:
     void SetUp() override {
         vk::ContextOptions options;
         options.validate = true;
+        const char* device = std::getenv("BUBBLE_TEST_DEVICE");
+        options.device = device && *device ? device : "llvmpipe";
         context_ = std::make_unique<vk::Context>(options);
     }
     void TearDown() override {

@@ -2,6 +2,7 @@
 // gravity drains the top, the projection meets its residual and keeps a rigid rotation, smooth
 // fields stay smooth across patch edges, and checkpoints resume exactly.
 #include "fluid/cpu_solver.h"
+#include "fluid/device_limits.h"
 #include "scene/input_error.h"
 
 #include <gtest/gtest.h>
@@ -382,6 +383,36 @@ TEST(Fluid, PressureSolveConvergesAtAnyValence) {
         EXPECT_EQ(nonfinite, 0u) << "valence " << valence;
         std::printf("valence %d: %.1f cycles a step, divergence %.2g of before\n", valence, cycles / 6.0, after / before);
     }
+}
+
+TEST(Fluid, MoreSplatsThanAStepTakesAreAnErrorNotDropped) {
+    const auto s = load("cube.gltf", 16);
+    CpuFluidSolver solver(s->grid, still(16));
+    StepInput input;
+    for (int k = 0; k <= BUBBLE_FLUID_MAX_SPLATS; ++k) input.splats.push_back({glm::vec3(0.5f), 0.3f, glm::vec3(1.0f)});
+    EXPECT_THROW(solver.step(input), std::invalid_argument);
+}
+
+TEST(DeviceLimits, NamesTheLimitAndWhatFits) {
+    VkPhysicalDeviceLimits limits{};
+    limits.maxTexelBufferElements = 1u << 27; // NVIDIA's
+    limits.maxStorageBufferRange = 1u << 31;
+    limits.maxComputeWorkGroupCount[0] = limits.maxComputeWorkGroupCount[2] = 65535;
+    limits.maxComputeWorkGroupInvocations = 1024;
+    limits.maxComputeWorkGroupSize[0] = limits.maxComputeWorkGroupSize[1] = 1024;
+    EXPECT_NO_THROW(requireFluidDeviceLimits(limits, "a GPU", 54, 256));
+    // 10k patches at 128 cells a side: 169M cells at the finest level alone.
+    try {
+        requireFluidDeviceLimits(limits, "a GPU", 10000, 128);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("needs maxTexelBufferElements of"), std::string::npos) << what;
+        EXPECT_NE(what.find("a GPU has 134217728"), std::string::npos) << what;
+        EXPECT_NE(what.find("(--resolution 96 fits)"), std::string::npos) << what;
+    }
+    EXPECT_EQ(fluidCellsAllLevels(6, 4), 6u * (36 + 16)); // 4 and 2 cells a side, each with its ghost ring
+    EXPECT_THROW(requireFluidDeviceLimits(limits, "a GPU", 70000, 16), InputError); // workgroups in z: one a patch
 }
 
 TEST_F(Checkpoints, ResumingGivesTheSameStateAsRunningStraightThrough) {
