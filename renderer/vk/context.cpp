@@ -180,7 +180,14 @@ void Context::createInstance(const ContextOptions& options) {
     info.ppEnabledExtensionNames = extensions.data();
     info.enabledLayerCount = uint32_t(layers.size());
     info.ppEnabledLayerNames = layers.data();
-    if (validation_enabled_) info.pNext = &messenger_info; // also covers create/destroy instance
+    // Synchronization validation too: a missing or too weak barrier between passes is a
+    // validation error like any other (lavapipe happens to run passes in order; GPUs do not).
+    const VkValidationFeatureEnableEXT enables[] = {VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = enables;
+    features.pNext = &messenger_info; // the messenger also covers create/destroy instance
+    if (validation_enabled_) info.pNext = &features;
 
     VkResult result = vkCreateInstance(&info, nullptr, &instance_);
     if (result == VK_ERROR_INCOMPATIBLE_DRIVER || result == VK_ERROR_INITIALIZATION_FAILED)

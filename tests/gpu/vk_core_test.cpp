@@ -142,6 +142,25 @@ TEST(ValidationMessenger, CountsAProvokedError) {
         << context.lastValidationMessage();
 }
 
+// Synchronization validation is on with the layer: two writes to one buffer with no barrier
+// between them are a hazard, and count as a validation error.
+TEST(ValidationMessenger, CountsAMissingBarrier) {
+    vk::ContextOptions options;
+    options.validate = true;
+    options.quiet_validation = true;
+    options.device = "llvmpipe";
+    vk::Context context(options);
+    vk::Buffer buffer(context, 256, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::GpuOnly);
+    context.submitOnce([&](VkCommandBuffer cmd) {
+        vkCmdFillBuffer(cmd, buffer, 0, 256, 1);
+        vkCmdFillBuffer(cmd, buffer, 0, 256, 2); // write after write, unordered
+    });
+    context.waitIdle();
+    EXPECT_GE(context.validationErrorCount(), 1u);
+    EXPECT_NE(context.lastValidationMessage().find("SYNC-HAZARD-WRITE-AFTER-WRITE"), std::string::npos)
+        << context.lastValidationMessage();
+}
+
 TEST_F(GpuTest, FrameRingRetiresOnlyAfterTheFrameFence) {
     vk::FrameRing ring(context(), 2);
     int destroyed = 0;
