@@ -84,7 +84,9 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
         const Difference d = compare(s.grid, c, g);
         std::printf("step %d: velocity %.2g thickness %.2g dye %.2g (iterations cpu %d gpu %d)\n", step, d.velocity,
                     d.thickness, d.dye, rc.pressure_cycles, rg.pressure_cycles);
-        EXPECT_EQ(rc.pressure_cycles, rg.pressure_cycles);
+        // One cycle apart at most: the residual check sits on a threshold that fused multiply-add
+        // on a GPU may cross a cycle earlier or later (lavapipe matches the CPU exactly).
+        EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1);
         EXPECT_LT(ghostDifference(s.grid, c, g), 1e-5); // the ghosts the next step starts from
         EXPECT_LT(d.velocity, 1e-5);
         EXPECT_LT(d.thickness, 1e-5);
@@ -196,7 +198,7 @@ TEST_F(GpuTest, FluidOnOtherSurfacesMatchesCpu) {
         for (int step = 0; step < 5; ++step) {
             const StepReport rc = cpu.step(stir());
             const StepReport rg = gpu.step(stir());
-            EXPECT_EQ(rc.pressure_cycles, rg.pressure_cycles) << name;
+            EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1) << name;
         }
         const Difference d = compare(s.grid, cpu.state(), gpu.state());
         EXPECT_LT(d.velocity, 1e-5) << name;

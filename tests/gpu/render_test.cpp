@@ -66,9 +66,23 @@ Frame renderScene(vk::Context& context, const char* scene, RenderSettings settin
     return f;
 }
 
-// Compares 8-bit sRGB values with a golden PNG: a pixel is bad when a channel differs by more
-// than `threshold`; at most `max_bad` of the pixels may be.
-void compareWithGolden(const Frame& frame, const std::string& name, int threshold = 10, double max_bad = 0.005) {
+// How far a frame may stray from a golden image made on lavapipe: on lavapipe itself, only as
+// far as run-to-run noise goes; on a GPU, also as far as its own rasterisation rules, fused
+// multiply-add and fast math take the flow and the shading (the flow's state feeds the colours).
+struct GoldenTolerance {
+    int threshold;  // a pixel is bad when a channel differs by more than this (8-bit sRGB)
+    double max_bad; // the share of pixels that may be bad
+};
+GoldenTolerance goldenTolerance(const vk::Context& context) {
+    return context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? GoldenTolerance{10, 0.005}
+                                                                           : GoldenTolerance{24, 0.03};
+}
+
+// Compares 8-bit sRGB values with a golden PNG: at most the tolerance's share of pixels may
+// have a channel that differs by more than its threshold.
+void compareWithGolden(const Frame& frame, const std::string& name, GoldenTolerance tolerance) {
+    const int threshold = tolerance.threshold;
+    const double max_bad = tolerance.max_bad;
     const fs::path golden = fs::path(BUBBLE_GOLDEN_DIR) / (name + ".png");
     const fs::path artifacts = fs::path(BUBBLE_ARTIFACT_DIR) / "golden";
     fs::create_directories(artifacts);
@@ -101,14 +115,16 @@ void compareWithGolden(const Frame& frame, const std::string& name, int threshol
     if (share <= max_bad) fs::remove(actual);
 }
 
-TEST_F(GpuTest, GoldenCube) { compareWithGolden(renderScene(context(), "cube.gltf", {}, nullptr, nullptr, false), "cube"); }
+TEST_F(GpuTest, GoldenCube) {
+    compareWithGolden(renderScene(context(), "cube.gltf", {}, nullptr, nullptr, false), "cube", goldenTolerance(context()));
+}
 
 TEST_F(GpuTest, GoldenRingFilm) {
     // An open film is mostly see-through: the thickness view shows its geometry and flow.
     RenderSettings thickness_view;
     thickness_view.debug_view = 1;
     auto facing = [](OrbitCamera& c) { c.yaw = 1.25f; }; // nearer the film's normal (+z)
-    compareWithGolden(renderScene(context(), "ring_film.gltf", thickness_view, facing, nullptr, false), "ring_film");
+    compareWithGolden(renderScene(context(), "ring_film.gltf", thickness_view, facing, nullptr, false), "ring_film", goldenTolerance(context()));
 }
 
 TEST_F(GpuTest, UniformFilmRendersTheReflectanceTheTablesPredict) {
