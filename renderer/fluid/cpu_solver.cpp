@@ -149,6 +149,7 @@ gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& param
     }
     m.sweeps = grid.coarse_sweeps;
     m.omega = float(params.smoother_weight);
+    m.rho = float(grid.coarse_rho);
     return m;
 }
 
@@ -178,13 +179,18 @@ void CpuFluidSolver::fillGhosts(std::vector<vec4>& cells) {
 
 // A multigrid pass over one level, as the GPU runs it: every item's target gets the mean over
 // its sources of what the pass computes there, written to `out`.
-void levelPass(ScalarKernels& k, uint32_t kind, const MultigridPush& m, float* out) {
+// weight > 0: a Chebyshev sweep of the coarsest level, as the coarse-cycle kernel runs it.
+void levelPass(ScalarKernels& k, uint32_t kind, const MultigridPush& m, float* out, float weight = 0.0f,
+               bool older_is_zero = false) {
     const uint rows = multigridRows(m.n);
     for (uint p = 0; p < m.patches; ++p)
         for (uint y = 0; y < rows; ++y)
             for (uint x = 0; x < m.n; ++x) {
                 const MultigridItem item = k.multigridItem(m, x, y, p);
-                if (item.count > 0) out[item.target] = k.multigridItemValue(kind, m, item);
+                if (item.count == 0) continue;
+                float value = k.multigridItemValue(kind, m, item);
+                if (weight > 0.0f) value = k.chebyshevStep(weight, value, older_is_zero ? 0.0f : out[item.target]);
+                out[item.target] = value;
             }
 }
 
@@ -206,10 +212,17 @@ void CpuFluidSolver::vCycle() {
         pass(level, kMultigridRestrict, a, b);
         if (level < levels - 1) pass(level, kMultigridSmooth, b, a);
     }
-    // The coarsest level: an odd number of sweeps, from b back to a.
-    for (uint sweep = 0; sweep < grid_.coarse_sweeps; ++sweep)
-        if (sweep % 2 == 0) pass(levels - 1, kMultigridSmooth, b, a);
-        else pass(levels - 1, kMultigridSmooth, a, b);
+    // The coarsest level: an odd number of Chebyshev sweeps, from b back to a; the restriction
+    // made iterate 1.
+    const MultigridPush solve = multigridPush(grid_, params_, levels - 1, kMultigridSmooth);
+    float weight = 1.0f;
+    for (uint sweep = 0; sweep < solve.sweeps; ++sweep) {
+        weight = k.chebyshevWeight(solve.rho, sweep + 2, weight);
+        float* in = sweep % 2 == 0 ? b : a;
+        float* out = sweep % 2 == 0 ? a : b;
+        k_->bind(grid_, nullptr, nullptr, in, rhs_.data());
+        levelPass(k, kMultigridSmooth, solve, out, weight, sweep == 0);
+    }
     for (int level = levels - 2; level >= 0; --level) {
         pass(level, kMultigridProlong, a, b);
         pass(level, kMultigridSmooth, b, a);
@@ -360,6 +373,48 @@ std::pair<double, double> measureDivergence(const FluidGrid& grid, const std::ve
         after = std::max(after, double(std::abs(k.projectedDivergence(grid.n, i))));
     });
     return {before, after};
+}
+
+void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance) {
+    // Power iteration of the coarsest level's damped Jacobi sweep on the homogeneous problem,
+    // the constant (its null mode) taken out each time: the norm ratio rises towards the
+    // spectral radius from below, and any value below 1 keeps the Chebyshev sweeps damping.
+    const GridLevel& level = grid.levels.back();
+    const size_t first = level.base, count = size_t(grid.patches) * (level.n + 2) * (level.n + 2);
+    std::vector<float> x(grid.allLevelsCellCount(), 0.0f), y = x, zero = x;
+    uint64_t seed = 0x9E3779B97F4A7C15ull;
+    for (size_t i = first; i < first + count; ++i) {
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        x[i] = float(seed >> 40) / float(1 << 24) - 0.5f;
+    }
+    FluidParams params;
+    params.smoother_weight = smoother_weight;
+    const MultigridPush m = multigridPush(grid, params, int(grid.levels.size()) - 1, kMultigridSmooth);
+    ScalarKernels k;
+    auto deflate = [&](std::vector<float>& v) {
+        double sum = 0, weight = 0;
+        for (size_t i = first; i < first + count; ++i)
+            if (grid.coef[i].w > 0) sum += double(v[i]) / grid.coef[i].w, weight += 1.0 / grid.coef[i].w;
+        const float mean = weight > 0 ? float(sum / weight) : 0.0f;
+        double norm = 0;
+        for (size_t i = first; i < first + count; ++i) v[i] -= mean, norm += double(v[i]) * v[i];
+        return std::sqrt(norm);
+    };
+    double norm = deflate(x), rho = 0;
+    for (int iteration = 0; iteration < 300 && norm > 0; ++iteration) {
+        k.a = {&grid, nullptr, nullptr, nullptr, x.data(), zero.data()};
+        levelPass(k, kMultigridSmooth, m, y.data());
+        const double next = deflate(y);
+        rho = std::max(rho, next / norm);
+        for (size_t i = first; i < first + count; ++i) x[i] = y[i] / float(next > 0 ? next : 1);
+        norm = next > 0 ? 1.0 : 0.0;
+    }
+    grid.coarse_rho = std::clamp(rho, 0.05, 0.9999);
+    // Chebyshev leaves 2 r^k / (1 + r^2k) of the error after k sweeps, r = rho / (1 + sqrt(1 - rho^2)).
+    const double r = grid.coarse_rho / (1.0 + std::sqrt(1.0 - grid.coarse_rho * grid.coarse_rho));
+    uint32_t sweeps = 1;
+    while (sweeps < 511 && 2 * std::pow(r, sweeps) / (1 + std::pow(r, 2 * sweeps)) > tolerance) ++sweeps;
+    grid.coarse_sweeps = std::max(sweeps, 3u) | 1u; // odd: the result lands where the V-cycle reads it
 }
 
 std::pair<double, double> CpuFluidSolver::divergenceBeforeAfter() {

@@ -11,6 +11,11 @@ namespace bubble {
 std::pair<double, double> measureDivergence(const FluidGrid& grid, const std::vector<glm::vec4>& before_projection,
                                             const std::vector<float>& pressure);
 
+// The coarsest multigrid level's solve: the spectral radius of its damped Jacobi sweep (for
+// the Chebyshev weights) and the sweeps that leave `tolerance` of the error; sets
+// grid.coarse_rho and grid.coarse_sweeps. buildFluidGrid calls it.
+void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance);
+
 class CpuFluidSolver : public FluidSolver {
 public:
     CpuFluidSolver(const FluidGrid& grid, const FluidParams& params);

@@ -1,6 +1,7 @@
 #include "fluid/fluid_grid.h"
 
 #include "base/parallel_for.h"
+#include "fluid/cpu_solver.h"
 #include "scene/setting_ranges.h"
 
 #include <algorithm>
@@ -308,10 +309,10 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
             g.sources.push_back(src);
         }
     }
-    // Enough Jacobi sweeps on the coarsest level (2 x 2 cells a patch) to carry its smoothest error
-    // across the surface (their count grows with the patches), odd so the result lands where
-    // the V-cycle reads it.
-    g.coarse_sweeps = std::clamp(2u * g.patches, 15u, 511u) | 1u;
+    // The coarsest level's Chebyshev sweeps: as many as leave a tenth of its error. More would
+    // not help: at high valence an exact coarse solve overshoots (the coarse operator is only
+    // rediscretised), and a tenth already takes 2048 patches from the cycle cap to 2.4 cycles.
+    planCoarseSolve(g, FluidParams{}.smoother_weight, 0.1);
     return g;
 }
 

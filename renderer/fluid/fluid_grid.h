@@ -43,7 +43,8 @@ struct FluidGrid {
     // Ghost gather table of every level (level 0's entries first), indices into all levels.
     std::vector<gpu::GhostEntry> ghosts;
     std::vector<gpu::GhostSource> sources;
-    uint32_t coarse_sweeps = 0; // Jacobi sweeps that solve the coarsest level
+    uint32_t coarse_sweeps = 0; // Chebyshev-accelerated Jacobi sweeps that solve the coarsest level
+    double coarse_rho = 0;      // the spectral radius of its damped Jacobi sweep (planCoarseSolve)
     // For the implicit diffusion's sweep plan: the max of N^2 A_ii / sqrt g (c A_ii per kappa dt),
     // and the max of sum_j |A_ij| / A_ii over j != i (1 without the corner terms).
     double diffusion_stiffness = 0;

@@ -56,6 +56,7 @@ struct MultigridPush {
     uint sweeps;       // Jacobi sweeps of the coarsest level's solve
     float omega;       // Jacobi weight
     uint level;        // this level's number (0: the grid)
+    float rho;         // the coarsest level's damped-Jacobi spectral radius, for its Chebyshev weights
 };
 
 // Where a level lies in the concatenated arrays (the coarse cycle builds its passes' pushes

@@ -85,6 +85,20 @@ float multigridSmooth(uint n, float omega, int i) {
     return FIELD(i) + omega * multigridResidual(n, i) * multigridInverseDiagonal(n, omega, i);
 }
 
+// The coarsest level's solve: damped Jacobi sweeps accelerated by Chebyshev semi-iteration
+// (Golub and Varga), x_k+1 = w_k+1 (J(x_k) - x_k-1) + x_k-1, where rho bounds the sweep's
+// spectral radius below 1 on every mode but the constant. Any rho in (0, 1) damps every such
+// mode; the nearer the true radius, the faster: error down by 1 / T_k(1 / rho) after k sweeps
+// instead of rho^k, which is what lets a level of thousands of patches converge. The restriction
+// gives x_1 = J(0) (w_1 = 1); w_2 = 2 / (2 - rho^2), then w_k+1 = 1 / (1 - rho^2 w_k / 4).
+float chebyshevWeight(float rho, uint k, float previous) {
+    if (k <= 1u) return 1.0f;
+    if (k == 2u) return 2.0f / (2.0f - rho * rho);
+    return 1.0f / (1.0f - 0.25f * rho * rho * previous);
+}
+
+float chebyshevStep(float weight, float jacobi, float older) { return weight * (jacobi - older) + older; }
+
 // Levels need not halve exactly: a coarser level has ceil(n / 2) cells a side, and a fine
 // cell belongs to the coarse cell that holds its centre, coarse X for fine x when
 // 2 X n_fine <= (2 x + 1) n_coarse < 2 (X + 1) n_fine: x in 2X - 1 .. 2X + 1 (two of them when n

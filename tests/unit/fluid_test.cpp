@@ -3,6 +3,7 @@
 // fields stay smooth across patch edges, and checkpoints resume exactly.
 #include "fluid/cpu_solver.h"
 #include "fluid/device_limits.h"
+#include "scene/gltf_writer.h"
 #include "scene/input_error.h"
 
 #include <gtest/gtest.h>
@@ -413,6 +414,33 @@ TEST(DeviceLimits, NamesTheLimitAndWhatFits) {
     }
     EXPECT_EQ(fluidCellsAllLevels(6, 4), 6u * (36 + 16)); // 4 and 2 cells a side, each with its ghost ring
     EXPECT_THROW(requireFluidDeviceLimits(limits, "a GPU", 70000, 16), InputError); // workgroups in z: one a patch
+}
+
+TEST(Fluid, PressureSolveScalesToThousandsOfPatches) {
+    // A torus of 64 x 32 = 2048 patches: with plain Jacobi sweeps on the coarsest level (at most
+    // 511 of them, one cell at a time across the surface) the solve ran into the cycle cap of 20
+    // and took 4 s a step on lavapipe; Chebyshev-accelerated sweeps converge in 2-3 cycles.
+    std::vector<glm::vec3> positions;
+    std::vector<uint32_t> indices;
+    makeTorusMesh(64, 32, positions, indices);
+    PolygonSoup soup;
+    for (const glm::vec3& p : positions) soup.positions.push_back(glm::dvec3(p));
+    for (size_t t = 0; t + 2 < indices.size(); t += 3) soup.faces.push_back({{indices[t], indices[t + 1], indices[t + 2]}, true});
+    const SubdivisionSurface surface = buildSubdivisionSurface(soup, "torus 64 x 32");
+    ASSERT_EQ(surface.limit.patchCount(), 2048);
+    const FluidGrid grid = buildFluidGrid(surface, 16);
+    EXPECT_GT(grid.coarse_rho, 0.9); // the smoothest coarse error spans the whole torus
+    FluidParams p;
+    p.resolution = 16;
+    CpuFluidSolver solver(grid, p);
+    int cycles = 0;
+    for (int step = 0; step < 4; ++step) {
+        const StepReport r = solver.step({});
+        EXPECT_LE(r.residual, p.residual) << "step " << step;
+        cycles += r.pressure_cycles;
+    }
+    std::printf("2048 patches: %.2f cycles a step, %u coarse sweeps (rho %.4f)\n", cycles / 4.0, grid.coarse_sweeps, grid.coarse_rho);
+    EXPECT_LE(cycles, 4 * 5);
 }
 
 TEST_F(Checkpoints, ResumingGivesTheSameStateAsRunningStraightThrough) {
