@@ -155,6 +155,7 @@ int runSimulate(const Arguments& arguments) {
         {"divergence_after_projection", div_after},
         {"pressure_cycles_mean", steps > 0 ? iterations / double(steps) : 0.0},
         {"multigrid_levels", grid.levels.size()},
+        {"coarse_sweeps", grid.coarse_sweeps},
         {"diffusion_sweeps", diffusionWeights(grid, params).size()},
         {"nonfinite", nonfinite},
         {"thickness_above_table_fraction", area > 0 ? area_above_table / area : 0.0},
