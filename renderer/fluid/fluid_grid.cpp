@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 
 namespace bubble {
 
@@ -150,9 +149,9 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
     // the face terms around it: each u-face gives each of its two corners a quarter of its
     // a11 (df)^2, so the corner holds at least a11_min Du^2 / 2 (and a22_min Dv^2 / 2), and
     // the three together cannot go negative while a12^2 <= a11_min a22_min. The continuous
-    // metric has a11 a22 - a12^2 = 1, a margin that shrinks as the patch's corner angle does:
-    // at a vertex of valence 16 or more the faces' variation used to use it up, the operator
-    // turned indefinite and the pressure solve diverged.
+    // metric has a11 a22 - a12^2 = 1, a margin that shrinks with the patch's corner angle (15%
+    // of a11 a22 at valence 16, 4% at 32), less than the faces around a corner of a coarse
+    // level may vary: without the limit the form could turn indefinite there.
     const uint32_t s = g.stride();
     for (uint32_t p = 0; p < g.patches; ++p)
         for (int y = 1; y < int(n); ++y)
