@@ -21,6 +21,7 @@ vk::ContextOptions contextOptions(const ParsedArgs& args) {
     options.validate = args.has("--validate");
     const char* from_environment = std::getenv("BUBBLE_DEVICE"); // what the test suite pins
     options.device = args.getOr("--device", from_environment ? from_environment : "");
+    if (!args.has("--device") && from_environment) options.device_source = "BUBBLE_DEVICE";
     return options;
 }
 

@@ -250,7 +250,7 @@ void Context::pickPhysicalDevice(const ContextOptions& options) {
             }
         }
         if (!chosen)
-            throw NoDeviceError("no Vulkan device matches --device '" + options.device +
+            throw NoDeviceError("no Vulkan device matches " + options.device_source + " '" + options.device +
                                 "'; found:" + describeFound());
         if (!chosen->usable)
             throw NoDeviceError("Vulkan device '" + chosen->name + "' cannot be used: " +

@@ -14,6 +14,7 @@ namespace bubble::vk {
 struct ContextOptions {
     bool validate = false;              // enable VK_LAYER_KHRONOS_validation
     std::string device;                 // name substring or index; empty: best available
+    std::string device_source = "--device"; // where `device` came from, for the error
     std::vector<std::string> instance_extensions; // e.g. what GLFW needs for a surface
     bool present = false;               // enable VK_KHR_swapchain on the device
     bool quiet_validation = false;      // count validation errors without printing them

@@ -18,6 +18,7 @@ protected:
         options.validate = true;
         const char* device = std::getenv("BUBBLE_TEST_DEVICE");
         options.device = device && *device ? device : "llvmpipe";
+        options.device_source = "BUBBLE_TEST_DEVICE";
         context_ = std::make_unique<vk::Context>(options);
     }
     void TearDown() override {
