@@ -33,6 +33,7 @@ add_library(bubble_core STATIC
   fluid/fluid_grid.cpp
   fluid/device_limits.cpp
   fluid/fluid_state.cpp
+  fluid/step_plan.cpp
   fluid/cpu_solver.cpp
   fluid/gpu_solver.cpp
   render/image_output.cpp

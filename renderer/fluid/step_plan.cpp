@@ -1,0 +1,89 @@
+#include "fluid/step_plan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace bubble {
+
+using namespace bubble::gpu;
+
+int chebyshevSweeps(double rho, double tolerance, int max_sweeps) {
+    const double r = rho / (1.0 + std::sqrt(1.0 - rho * rho));
+    int sweeps = 1;
+    while (sweeps < max_sweeps && 2.0 * std::pow(r, sweeps) / (1.0 + std::pow(r, 2 * sweeps)) > tolerance) ++sweeps;
+    return sweeps;
+}
+
+// Jacobi on (I + c A) x = b contracts the error by at most rho = max c S_i / (1 + c A_ii) per
+// sweep (Gershgorin; S_i the row's off-diagonal sum), bounded here by
+// [k / (1 + k)] * spread with k the largest c A_ii. Chebyshev acceleration of it (weights
+// w_1 = 1, w_2 = 2 / (2 - rho^2), w_k+1 = 4 / (4 - rho^2 w_k)) leaves 2 r^k / (1 + r^2k) of the
+// first guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2)); the first guess (x = b)
+// is off by the diffusion's own change, and the sweeps stop once `diffusion_tolerance` of it
+// is left.
+std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params) {
+    const double kappa = std::max(params.viscosity, params.thickness_diffusion) * params.dt;
+    if (kappa <= 0 || params.max_diffusion_sweeps <= 0) return {};
+    const double k = kappa * grid.diffusion_stiffness;
+    const double rho = std::min(0.99, k / (1.0 + k) * grid.diffusion_spread);
+    const int sweeps = chebyshevSweeps(rho, params.diffusion_tolerance, params.max_diffusion_sweeps);
+    std::vector<float> weights{1.0f};
+    double w = 1.0;
+    for (int k = 1; k < sweeps; ++k) {
+        w = k == 1 ? 2.0 / (2.0 - rho * rho) : 4.0 / (4.0 - rho * rho * w);
+        weights.push_back(float(w));
+    }
+    return weights;
+}
+
+PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& params, const FluidState& state,
+                                  const StepInput& input) {
+    PassCoefficients c;
+    c.diffusion_weights = diffusionWeights(grid, params);
+    FluidPush& p = c.push;
+    p.gravity = vec4(glm::vec3(grid.gravity_direction), float(params.gravity));
+    p.n = grid.n;
+    p.patches = grid.patches;
+    p.dt = float(params.dt);
+    const double h_mean = grid.area > 0 ? state.volume_target / grid.area : 0.0;
+    p.h_reference = params.seed_faithful ? 0.0f : float(h_mean);
+    p.buoyancy = params.seed_faithful ? 0.0f : float(params.buoyancy);
+    p.kappa_dt = vec4(float(params.viscosity * params.dt), float(params.viscosity * params.dt),
+                      float(params.thickness_diffusion * params.dt), float(params.thickness_diffusion * params.dt));
+    if (input.splats.size() > BUBBLE_FLUID_MAX_SPLATS) // the push constants hold this many
+        throw std::invalid_argument("a flow step takes at most " + std::to_string(BUBBLE_FLUID_MAX_SPLATS) +
+                                    " force splats, got " + std::to_string(input.splats.size()));
+    p.splat_count = uint(input.splats.size());
+    for (uint k = 0; k < p.splat_count; ++k) {
+        p.splat_pos[k] = vec4(input.splats[k].position, input.splats[k].radius);
+        p.splat_force[k] = vec4(input.splats[k].force, 0.0f);
+    }
+    // Flux = kappa h^3 (gravity . tangent): scaled so the mean film drains at `drainage`.
+    c.drain_kappa = (params.seed_faithful || h_mean <= 0)
+                        ? 0.0f
+                        : float(params.drainage * params.gravity / (h_mean * h_mean));
+    return c;
+}
+
+gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, uint32_t kind) {
+    const GridLevel& l = grid.levels.at(size_t(level));
+    gpu::MultigridPush m{};
+    m.n = l.n;
+    m.patches = grid.patches;
+    m.base = l.base;
+    m.ghost_first = l.ghost_first;
+    m.level = uint32_t(level);
+    if (kind != kMultigridSmooth) { // the finer level restricts, the coarser prolongs
+        const GridLevel& other = grid.levels.at(size_t(kind == kMultigridRestrict ? level - 1 : level + 1));
+        m.other_n = other.n;
+        m.other_base = other.base;
+    }
+    m.sweeps = grid.coarse_sweeps;
+    m.omega = float(params.smoother_weight);
+    m.rho = float(grid.coarse_rho);
+    return m;
+}
+
+} // namespace bubble

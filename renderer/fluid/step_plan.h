@@ -1,0 +1,44 @@
+#pragma once
+// The plan of a flow step that the CPU reference and the GPU solver both follow, so they cannot
+// drift apart: the per-pass coefficients and push constants, the implicit diffusion's sweep
+// weights, and the multigrid passes' push constants.
+#include "fluid/fluid_state.h"
+
+#include <vector>
+
+namespace bubble {
+
+// A force splat at a surface point (the viewer's mouse drag, or a scripted stir).
+struct Splat {
+    glm::vec3 position;  // world
+    float radius;        // world
+    glm::vec3 force;     // world, per unit mass: the drag direction times strength
+};
+
+struct StepInput {
+    std::vector<Splat> splats; // at most BUBBLE_FLUID_MAX_SPLATS per step
+};
+
+// The per-pass coefficients both solvers use (so they cannot drift apart).
+struct PassCoefficients {
+    gpu::FluidPush push{};
+    float drain_kappa = 0;
+    std::vector<float> diffusion_weights; // per sweep of the implicit diffusion (diffusionWeights)
+};
+PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& params, const FluidState& state,
+                                  const StepInput& input);
+
+// The implicit diffusion's Chebyshev-accelerated Jacobi sweeps on this grid with these
+// parameters: one weight per sweep (the first 1, plain Jacobi).
+std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params);
+
+// The push constants of a multigrid pass of `kind` (kMultigridSmooth, ...) on `level`; a
+// restriction reads the finer level besides, a prolongation the coarser.
+gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, uint32_t kind);
+
+// Chebyshev-accelerated Jacobi of spectral radius rho leaves 2 r^k / (1 + r^2k) of the first
+// guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2)): the sweeps that leave at most
+// `tolerance` of it, from 1 up to `max_sweeps`.
+int chebyshevSweeps(double rho, double tolerance, int max_sweeps);
+
+} // namespace bubble
