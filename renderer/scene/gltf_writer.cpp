@@ -67,4 +67,15 @@ void makeTorusMesh(int around, int tube, std::vector<glm::vec3>& positions, std:
         }
 }
 
+PolygonSoup makeTorusSoup(int around, int tube) {
+    std::vector<glm::vec3> positions;
+    std::vector<uint32_t> indices;
+    makeTorusMesh(around, tube, positions, indices);
+    PolygonSoup soup;
+    for (const glm::vec3& p : positions) soup.positions.push_back(glm::dvec3(p));
+    for (size_t t = 0; t + 2 < indices.size(); t += 3) soup.faces.push_back({{indices[t], indices[t + 1], indices[t + 2]}, true});
+    soup.meshes = soup.primitives = 1;
+    return soup;
+}
+
 } // namespace bubble

@@ -229,12 +229,7 @@ TEST_F(GpuTest, FluidAt64CellsThroughTheSplitMultigridMatchesCpu) {
 
 // More patches than any shipped scene has (128 > the torus's 96): dispatches over many patches.
 TEST_F(GpuTest, FluidOnMorePatchesMatchesCpu) {
-    std::vector<glm::vec3> positions;
-    std::vector<uint32_t> indices;
-    makeTorusMesh(16, 8, positions, indices);
-    PolygonSoup soup;
-    for (const glm::vec3& p : positions) soup.positions.push_back(glm::dvec3(p));
-    for (size_t t = 0; t + 2 < indices.size(); t += 3) soup.faces.push_back({{indices[t], indices[t + 1], indices[t + 2]}, true});
+    const PolygonSoup soup = makeTorusSoup(16, 8);
     Scene s{buildSubdivisionSurface(soup, "torus 16 x 8"), {}};
     ASSERT_EQ(s.surface.limit.patchCount(), 128);
     s.grid = buildFluidGrid(s.surface, 16);

@@ -420,12 +420,7 @@ TEST(Fluid, PressureSolveScalesToThousandsOfPatches) {
     // A torus of 64 x 32 = 2048 patches: with plain Jacobi sweeps on the coarsest level (at most
     // 511 of them, one cell at a time across the surface) the solve ran into the cycle cap of 20
     // and took 4 s a step on lavapipe; Chebyshev-accelerated sweeps converge in 2-3 cycles.
-    std::vector<glm::vec3> positions;
-    std::vector<uint32_t> indices;
-    makeTorusMesh(64, 32, positions, indices);
-    PolygonSoup soup;
-    for (const glm::vec3& p : positions) soup.positions.push_back(glm::dvec3(p));
-    for (size_t t = 0; t + 2 < indices.size(); t += 3) soup.faces.push_back({{indices[t], indices[t + 1], indices[t + 2]}, true});
+    const PolygonSoup soup = makeTorusSoup(64, 32);
     const SubdivisionSurface surface = buildSubdivisionSurface(soup, "torus 64 x 32");
     ASSERT_EQ(surface.limit.patchCount(), 2048);
     const FluidGrid grid = buildFluidGrid(surface, 16);
