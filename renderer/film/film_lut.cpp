@@ -21,6 +21,17 @@ Rgb filmHighlightRgb(const Colorimetry& colorimetry, double thickness_nm, double
     return colorimetry.rgbOfReflectance(filmReflectanceSpectrum(thickness_nm, cos_theta, ior));
 }
 
+Rgb intoGamut(const Rgb& rgb) {
+    const double lowest = std::min({rgb[0], rgb[1], rgb[2]});
+    if (lowest >= 0) return rgb;
+    const double y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]; // IEC 61966-2-1 luminance
+    if (!(y > 0)) return {0, 0, 0};
+    const double t = -lowest / (y - lowest); // mix(rgb, grey, t) has its lowest channel at 0
+    Rgb out;
+    for (int c = 0; c < 3; ++c) out[c] = std::max(0.0, rgb[c] + t * (y - rgb[c]));
+    return out;
+}
+
 Rgb filmEnvironmentReflectance(const Colorimetry& colorimetry, double thickness_nm, double cos_theta, double ior) {
     const Spectrum kr = filmReflectanceSpectrum(thickness_nm, cos_theta, ior);
     Rgb out{};
@@ -147,6 +158,10 @@ FilmLuts bakeFilmLuts(const Colorimetry& colorimetry, const FilmLutParams& param
                 &base.environment[base.texel(int(row), 0)]);
     });
 
+    for (size_t i = 0; i < base.highlight.size(); i += 4) {
+        const Rgb mapped = intoGamut({base.highlight[i], base.highlight[i + 1], base.highlight[i + 2]});
+        for (int c = 0; c < 3; ++c) base.highlight[i + c] = float(mapped[c]);
+    }
     luts.levels.push_back(std::move(base));
     while (luts.levels.back().width > 1 || luts.levels.back().height > 1) {
         const FilmLutLevel& prev = luts.levels.back();

@@ -2,8 +2,8 @@
 // The two film tables over (thickness, cos theta) that the render pass samples:
 //  - highlight: linear sRGB of the light source's spectrum reflected by the film,
 //    sum over lambda of S(lambda) k_r(lambda) (x,y,z)(lambda), normalised so a perfect
-//    reflector gives Y = 1, then the IEC 61966-2-1 matrix. It is the colour of the light's
-//    reflection for unit light intensity.
+//    reflector gives Y = 1, then the IEC 61966-2-1 matrix, then intoGamut (no channel below
+//    0). It is the colour of the light's reflection for unit light intensity.
 //  - environment: the per-channel reflectance k_r^c for an RGB environment map,
 //    k_r^c = sum_lambda k_r(lambda) w_c(lambda) / sum_lambda w_c(lambda), with
 //    w_c(lambda) = S(lambda) max(0, rbar_c(lambda)), rbar_c the CIE 1931 matching functions
@@ -31,7 +31,14 @@ struct FilmLutParams {
 
 // Direct evaluations, in double precision, that the tables tabulate.
 Spectrum filmReflectanceSpectrum(double thickness_nm, double cos_theta, double ior);
+// Unclipped: saturated interference colours lie outside sRGB (a negative channel).
 Rgb filmHighlightRgb(const Colorimetry& colorimetry, double thickness_nm, double cos_theta, double ior);
+// A linear sRGB colour moved into the gamut: towards the grey of the same luminance (Y), just
+// far enough that no channel is negative. That keeps Y and the hue (the colour stays on the
+// line through the white point in the chromaticity plane), and leaves in-gamut colours as they
+// are; a colour of no luminance becomes black. The highlight table holds these: negative light
+// drew a cyan rim round the sun's highlight.
+Rgb intoGamut(const Rgb& rgb);
 Rgb filmEnvironmentReflectance(const Colorimetry& colorimetry, double thickness_nm, double cos_theta, double ior);
 
 // One mip level of both tables: RGBA floats (A = 1), rows of cos(theta), columns of thickness.

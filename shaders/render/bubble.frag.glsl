@@ -55,7 +55,7 @@ void main() {
     vec3 env = sceneEnvironment(reflected, pc.sun.xyz, 0.0, (pc.debug & kUseEnvironmentMap) != 0u);
     float lobe = pow(max(dot(reflected, pc.sun.xyz), 0.0), 400.0) * 400.0 * pc.sun.w;
     vec3 highlight = textureLod(highlight_lut, lut_uv, lod).rgb * lobe;
-    radiance = vec4(min(env * kr + highlight, vec3(kMaxRadiance)), 1.0);
+    radiance = vec4(clamp(env * kr + highlight, vec3(0.0), vec3(kMaxRadiance)), 1.0);
     transmittance = vec4(1.0 - kr, 1.0);
     uint view_mode = pc.debug & 0xffu;
     if (view_mode == 1u) { radiance = vec4(hue(h / 1500.0) * 0.8, 1.0); transmittance = vec4(0.0); }

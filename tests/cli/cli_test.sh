@@ -28,6 +28,9 @@ check "three frames written" test -s "$SCRATCH/r/f_00.png" -a -s "$SCRATCH/r/f_0
 check "no temporary files left" test "$(ls -A "$SCRATCH/r" | wc -l)" -eq 3
 expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 32x16 --out "$SCRATCH/hdr.exr"
 check "exr is half float" bash -c "oiiotool --info -v '$SCRATCH/hdr.exr' | grep -q half"
+# No negative light: the sun's highlight on the film is gamut-mapped, every pixel >= 0.
+expect 0 "wrote 1 frame" -- "$BUBBLE" render "$(dirname "$0")/../../scenes/bubble.gltf" --size 160x120 --prewarm 2 --out "$SCRATCH/lit.exr"
+check "no negative channel in an EXR frame" bash -c "oiiotool --stats '$SCRATCH/lit.exr' | grep 'Stats Min' | grep -qv -- ' -'"
 expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 32x16 --png-bits 16 --out "$SCRATCH/deep.png"
 check "png is 16 bit" bash -c "oiiotool --info -v '$SCRATCH/deep.png' | grep -q uint16"
 # An unwritable target is a runtime failure with the file named, and leaves no file.

@@ -195,7 +195,7 @@ TEST_F(FilmTables, GridPointsEqualDirectEvaluation) {
     for (int column : {0, 1, 77, 511, 1023})
         for (int row : {0, 5, 64, 127}) {
             const double d = luts_->thicknessAt(column), c = luts_->cosThetaAt(row);
-            const Rgb h = filmHighlightRgb(*colorimetry_, d, c, luts_->params.ior);
+            const Rgb h = intoGamut(filmHighlightRgb(*colorimetry_, d, c, luts_->params.ior));
             const Rgb e = filmEnvironmentReflectance(*colorimetry_, d, c, luts_->params.ior);
             const Rgb th = luts_->lookup(FilmTable::Highlight, d, c), te = luts_->lookup(FilmTable::Environment, d, c);
             for (int ch = 0; ch < 3; ++ch) {
@@ -211,12 +211,42 @@ TEST_F(FilmTables, LookupsBetweenSamplesFollowDirectEvaluation) {
     double worst = 0;
     for (int i = 0; i < 300; ++i) {
         const double d = thickness(rng), c = cosine(rng);
-        const Rgb direct = filmHighlightRgb(*colorimetry_, d, c, luts_->params.ior);
+        const Rgb direct = intoGamut(filmHighlightRgb(*colorimetry_, d, c, luts_->params.ior));
         const Rgb table = luts_->lookup(FilmTable::Highlight, d, c);
         for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::abs(direct[ch] - table[ch]));
     }
     // 1.47 nm and 1/127 steps: bilinear error stays far below a visible colour difference.
     EXPECT_LT(worst, 2e-3);
+}
+
+TEST_F(FilmTables, HighlightHoldsNoNegativeLight) {
+    // Unclipped, the spectral colours leave the gamut (a negative channel).
+    double unclipped_min = 0;
+    for (int row : {0, 32, 64, 127})
+        for (int column = 0; column < luts_->params.thickness_samples; column += 3)
+            for (double v : filmHighlightRgb(*colorimetry_, luts_->thicknessAt(column), luts_->cosThetaAt(row), luts_->params.ior))
+                unclipped_min = std::min(unclipped_min, v);
+    std::printf("unclipped highlight minimum %.3f\n", unclipped_min);
+    EXPECT_LT(unclipped_min, -0.01);
+    for (const auto& level : luts_->levels)
+        for (size_t i = 0; i < level.highlight.size(); i += 4)
+            for (int ch = 0; ch < 3; ++ch) ASSERT_GE(level.highlight[i + ch], 0.0f);
+}
+
+TEST(Gamut, KeepsLuminanceAndInGamutColours) {
+    const Rgb inside{0.2, 0.5, 0.1};
+    EXPECT_EQ(intoGamut(inside), inside);
+    // Worked out: Y = 0.2126 * 0.6 + 0.7152 * 0.3 - 0.0722 * 0.2 = 0.32768; t = 0.2 / 0.52768.
+    const Rgb outside{0.6, 0.3, -0.2};
+    const Rgb mapped = intoGamut(outside);
+    const double y = 0.2126 * mapped[0] + 0.7152 * mapped[1] + 0.0722 * mapped[2];
+    EXPECT_NEAR(y, 0.32768, 1e-9);
+    EXPECT_NEAR(mapped[2], 0.0, 1e-12);
+    EXPECT_NEAR(mapped[0], 0.6 + 0.2 / 0.52768 * (0.32768 - 0.6), 1e-9);
+    // On the line through the grey: (mapped - Y) is (outside - Y) scaled, the hue's direction.
+    const double scale = (mapped[0] - y) / (outside[0] - 0.32768);
+    EXPECT_NEAR(mapped[1] - y, scale * (outside[1] - 0.32768), 1e-9);
+    EXPECT_EQ(intoGamut({0.1, -0.5, 0.1}), (Rgb{0, 0, 0})); // no luminance: black
 }
 
 TEST_F(FilmTables, EnvironmentReflectanceIsAValidPerChannelReflectance) {
