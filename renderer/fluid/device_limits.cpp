@@ -1,6 +1,7 @@
 #include "fluid/device_limits.h"
 
 #include "common/fluid.h"
+#include "fluid/fluid_grid.h"
 #include "scene/input_error.h"
 
 #include <glm/glm.hpp>
@@ -9,14 +10,9 @@
 
 namespace bubble {
 
-// Cells of every multigrid level of `patches` patches at n cells a side, ghosts included (the
-// level chain of buildFluidGrid: ceil(n / 2) down to two cells).
 uint64_t fluidCellsAllLevels(uint64_t patches, uint32_t n) {
-    uint64_t cells = patches * (n + 2) * (n + 2);
-    for (uint32_t m = n; m > 2;) {
-        m = (m + 1) / 2;
-        cells += patches * (m + 2) * (m + 2);
-    }
+    uint64_t cells = 0;
+    for (uint32_t m : multigridLevelSides(n)) cells += patches * (m + 2) * (m + 2);
     return cells;
 }
 

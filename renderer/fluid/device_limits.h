@@ -11,8 +11,8 @@
 
 namespace bubble {
 
-// Cells of every multigrid level, ghosts included, for `patches` patches at n cells a side
-// (the level chain of buildFluidGrid: ceil(n / 2) down to two cells a side).
+// Cells of every multigrid level (multigridLevelSides), ghosts included, for `patches`
+// patches at n cells a side.
 uint64_t fluidCellsAllLevels(uint64_t patches, uint32_t n);
 
 // Throws InputError (bad input for this device: exit 2) naming the limit, what the flow needs,

@@ -268,6 +268,16 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
 
 } // namespace
 
+std::vector<uint32_t> multigridLevelSides(uint32_t n) {
+    // One cell a patch cannot stand for a patch at a vertex of high valence (a thin wedge):
+    // from valence 16 on, its correction overshot and the V-cycle diverged; two cells converge
+    // at valence 3 to 64 and cost the cube's flow no extra cycles.
+    constexpr uint32_t kCoarsestCells = 2;
+    std::vector<uint32_t> sides{n};
+    while (sides.back() > kCoarsestCells) sides.push_back((sides.back() + 1) / 2);
+    return sides;
+}
+
 FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction) {
     // One rule for the resolution everywhere: the flags', the scene key's and this one.
     if (const std::string problem = settingProblem(settingRange("resolution"), n); !problem.empty())
@@ -286,13 +296,11 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
     g.stratification_length = kStratificationFraction * std::max(high - low, 1e-6);
     for (auto* faces : {&g.face_u, &g.face_v})
         for (glm::vec4& f : *faces) f.w = float(f.x * n * g.stratification_length);
-    // Coarser levels down to two cells a patch side, ceil(n / 2) cells a side each: the
-    // pressure's multigrid. Their operators are built afresh from the metric at their own cells
-    // and faces. One cell a patch cannot stand for a patch at a vertex of high valence (a thin
-    // wedge): from valence 16 on, its correction overshot and the V-cycle diverged; two cells
-    // converge at valence 3 to 64 and cost the cube's flow no extra cycles.
-    constexpr uint32_t kCoarsestCells = 2;
-    for (uint32_t m = (n + 1) / 2; g.levels.back().n > kCoarsestCells; m = (m + 1) / 2) {
+    // The pressure's multigrid: coarser levels (multigridLevelSides), their operators built
+    // afresh from the metric at their own cells and faces.
+    const std::vector<uint32_t> sides = multigridLevelSides(n);
+    for (size_t l = 1; l < sides.size(); ++l) {
+        const uint32_t m = sides[l];
         const FluidGrid coarse = buildLevel(surface, m, gravity_direction, int((n + m - 1) / m));
         const GridLevel level{m, uint32_t(g.coef.size()), uint32_t(g.ghosts.size())};
         g.levels.push_back(level);

@@ -63,7 +63,11 @@ struct FluidGrid {
     size_t geometryBytes() const;
 };
 
-// `n` must be even and at least 4.
+// Cells a side of each multigrid level for a grid of n: n, then ceil(m / 2) each, down to two
+// cells a patch side.
+std::vector<uint32_t> multigridLevelSides(uint32_t n);
+
+// `n` must pass the resolution's setting range (scene/setting_ranges.h): even, 16 to 512.
 FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n,
                          glm::dvec3 gravity_direction = glm::dvec3(0, -1, 0));
 

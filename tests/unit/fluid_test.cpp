@@ -413,6 +413,8 @@ TEST(DeviceLimits, NamesTheLimitAndWhatFits) {
         EXPECT_NE(what.find("(--resolution 96 fits)"), std::string::npos) << what;
     }
     EXPECT_EQ(fluidCellsAllLevels(6, 4), 6u * (36 + 16)); // 4 and 2 cells a side, each with its ghost ring
+    const auto cube = load("cube.gltf", 32);
+    EXPECT_EQ(fluidCellsAllLevels(6, 32), cube->grid.allLevelsCellCount()); // the grid's own level chain
     EXPECT_THROW(requireFluidDeviceLimits(limits, "a GPU", 70000, 16), InputError); // workgroups in z: one a patch
 }
 
