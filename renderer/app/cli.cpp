@@ -1,4 +1,5 @@
 #include "app/cli.h"
+#include "base/file_names.h"
 #include "scene/setting_ranges.h"
 
 #include <algorithm>
@@ -125,8 +126,7 @@ void checkOutputPath(const std::string& option, const std::string& path, std::in
     std::error_code ec;
     if (fs::is_directory(path, ec) || path.back() == '/') throw UsageError(option + ": '" + path + "' is a directory, not a file name");
     if (extensions.size()) {
-        std::string ext = fs::path(path).extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        const std::string ext = lowerExtension(path);
         if (std::find_if(extensions.begin(), extensions.end(), [&](const char* e) { return ext == e; }) == extensions.end()) {
             std::string list;
             for (const char* e : extensions) list += (list.empty() ? "" : " or ") + std::string(e);

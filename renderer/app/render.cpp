@@ -5,6 +5,7 @@
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
 #include "app/scene_setup.h"
+#include "base/file_names.h"
 
 #include <Imath/half.h>
 
@@ -12,7 +13,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <unistd.h>
 
 namespace bubble {
@@ -97,7 +97,7 @@ int runRender(const Arguments& arguments) {
     const long prewarm = args.integer("--prewarm", 30, 0, 1000000);
     const double orbit = args.setting("orbit", 0.0);
     const auto video = args.get("--video");
-    const bool exr = std::filesystem::path(pattern).extension() == ".exr" || std::filesystem::path(pattern).extension() == ".EXR";
+    const bool exr = lowerExtension(pattern) == ".exr"; // as writeImage decides
     if (video && exr) throw UsageError("--video: needs PNG frames, not EXR");
     if (video) checkOutputPath("--video", *video, {".mp4", ".mov", ".mkv", ".webm"});
     if (video && !haveFfmpeg()) throw std::runtime_error("--video: ffmpeg is not installed (Debian package ffmpeg)");

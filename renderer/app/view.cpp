@@ -136,7 +136,7 @@ int runView(const Arguments& arguments) {
     params.resolution = uint32_t(args.setting("resolution", double(default_resolution)));
     const uint64_t patches = uint64_t(surface.limit.patchCount());
     MemoryEstimate{uint64_t(width) * uint64_t(height), patches * (params.resolution + 2) * (params.resolution + 2),
-                   patches * 17 * 17}
+                   patches * (RenderSettings{}.tessellation + 1) * (RenderSettings{}.tessellation + 1)}
         .check(args);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     GpuFluidSolver solver(context, grid, params);

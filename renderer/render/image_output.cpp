@@ -1,6 +1,7 @@
 #include "render/image_output.h"
 
 #include "base/atomic_file.h"
+#include "base/file_names.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -26,12 +27,6 @@ float linearToSrgb(float c) {
 }
 
 namespace {
-
-std::string lowerExtension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    return ext;
-}
 
 // Encodes the image in memory (the format from `path`'s extension), then writes it with
 // writeFileAtomically: OIIO's PNG writer does not report a failed write itself.
