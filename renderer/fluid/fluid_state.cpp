@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iterator>
+#include <string_view>
 #include <cstring>
 #include <fstream>
 
@@ -86,7 +87,7 @@ std::string number(double x) {
     return text;
 }
 
-uint64_t fileChecksum(Header header, const std::string& payload) {
+uint64_t fileChecksum(Header header, std::string_view payload) {
     header.file_checksum = 0;
     return checksum(payload.data(), payload.size(), checksum(&header, sizeof header));
 }
@@ -152,13 +153,15 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     for (size_t k = 0; k < kPhysicsCount; ++k) h.physics[k] = info.physics.*kPhysicsSettings[k].value;
     h.cell_count = state.cells.size();
     h.pressure_count = state.pressure.size();
-    std::string payload;
-    auto append = [&](const auto& v) { payload.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0])); };
+    // The header's place first, filled in once the payload's checksum is known: one copy of the state.
+    std::string file(sizeof h, '\0');
+    auto append = [&](const auto& v) { file.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0])); };
     append(state.cells);
     append(state.pressure);
     append(state.pressure_previous);
-    h.file_checksum = fileChecksum(h, payload);
-    writeFileAtomically(path, std::string(reinterpret_cast<const char*>(&h), sizeof h) + payload);
+    h.file_checksum = fileChecksum(h, std::string_view(file).substr(sizeof h));
+    std::memcpy(file.data(), &h, sizeof h);
+    writeFileAtomically(path, file);
 }
 
 FluidState parseFluidState(const std::string& path, const std::string& bytes, const CheckpointInfo& expected) {
@@ -173,7 +176,7 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
              " cells is out of range (corrupt file)");
     const size_t cells = size_t(h.patches) * (h.resolution + 2) * (h.resolution + 2);
     if (h.cell_count != cells || h.pressure_count != cells) fail("checkpoint sizes are inconsistent");
-    const std::string payload = bytes.substr(sizeof h);
+    const std::string_view payload = std::string_view(bytes).substr(sizeof h);
     const size_t payload_bytes = cells * (sizeof(glm::vec4) + 2 * sizeof(float));
     if (payload.size() < payload_bytes) fail("checkpoint is truncated");
     if (payload.size() > payload_bytes) fail("checkpoint has trailing bytes");

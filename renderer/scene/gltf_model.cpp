@@ -66,6 +66,20 @@ bool fileExists(const std::string& path, void*) {
 
 std::string expandNothing(const std::string& path, void*) { return path; }
 
+// Reads a regular file of at most max_bytes into `out`: empty on success, else what is wrong.
+std::string readRegularFile(const std::filesystem::path& file, uint64_t max_bytes, std::vector<unsigned char>& out) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) return "is not a regular file";
+    const uintmax_t size = fs::file_size(file, ec);
+    if (ec) return "cannot be read: " + ec.message();
+    if (size > max_bytes) return "is " + std::to_string(size) + " bytes, over the limit of " + std::to_string(max_bytes);
+    std::ifstream in(file, std::ios::binary);
+    out.resize(size_t(size));
+    if (!in || !in.read(reinterpret_cast<char*>(out.data()), std::streamsize(size))) return "cannot be read";
+    return {};
+}
+
 bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
     namespace fs = std::filesystem;
     const auto& access = *static_cast<const FileAccess*>(user);
@@ -83,16 +97,8 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
             return refuse("lies outside the scene's folder " + base.string() +
                           " (an absolute or ../ URI; --allow-outside-uris permits it)");
     }
-    if (!fs::is_regular_file(file, ec)) return refuse("is not a regular file");
-    const uintmax_t size = fs::file_size(file, ec);
-    if (ec) return refuse("cannot be read: " + ec.message());
-    if (size > access.options.max_file_bytes)
-        return refuse("is " + std::to_string(size) + " bytes, over the limit of " +
-                      std::to_string(access.options.max_file_bytes));
-    std::ifstream in(file, std::ios::binary);
-    out->resize(size_t(size));
-    if (!in || !in.read(reinterpret_cast<char*>(out->data()), std::streamsize(size))) return refuse("cannot be read");
-    return true;
+    const std::string problem = readRegularFile(file, access.options.max_file_bytes, *out);
+    return problem.empty() || refuse(problem);
 }
 
 bool writeNothing(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
@@ -126,16 +132,10 @@ tinygltf::Model readModelFile(const std::string& path, const GltfReadOptions& op
     if (!fs::exists(status)) throw InputError(path + ": no such file");
     if (fs::is_directory(status)) throw InputError(path + ": is a directory, not a glTF file");
     if (!fs::is_regular_file(status)) throw InputError(path + ": is not a regular file (a device or a pipe?)");
-    const uintmax_t size = fs::file_size(path, ec);
-    if (ec) throw InputError(path + ": cannot read the file: " + ec.message());
-    if (size > options.max_file_bytes)
-        throw InputError(path + ": the file is " + std::to_string(size) + " bytes, over the limit of " +
-                         std::to_string(options.max_file_bytes));
-    if (size == 0) throw InputError(path + ": the file is empty");
-    std::ifstream in(path, std::ios::binary);
-    std::vector<unsigned char> bytes(static_cast<size_t>(size));
-    if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
-        throw InputError(path + ": cannot open the file");
+    std::vector<unsigned char> bytes;
+    if (const std::string problem = readRegularFile(path, options.max_file_bytes, bytes); !problem.empty())
+        throw InputError(path + ": the file " + problem);
+    if (bytes.empty()) throw InputError(path + ": the file is empty");
     const std::string base_dir = fs::path(path).parent_path().string();
     return readModel(path, base_dir.empty() ? "." : base_dir, bytes.data(), bytes.size(), options);
 }
