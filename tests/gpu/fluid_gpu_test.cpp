@@ -70,6 +70,17 @@ StepInput stir() {
     return in;
 }
 
+// `steps` stirred steps on both solvers, their pressure cycle counts one apart at most (the
+// residual check sits on a threshold that fused multiply-add on a GPU may cross a cycle earlier
+// or later; lavapipe matches the CPU exactly).
+void stepBoth(CpuFluidSolver& cpu, GpuFluidSolver& gpu, int steps, const std::string& what) {
+    for (int step = 0; step < steps; ++step) {
+        const StepReport rc = cpu.step(stir());
+        const StepReport rg = gpu.step(stir());
+        EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1) << what << ", step " << step;
+    }
+}
+
 TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
     const Scene s = load("cube.gltf", 16);
     FluidParams params;
@@ -195,11 +206,7 @@ TEST_F(GpuTest, FluidOnOtherSurfacesMatchesCpu) {
         params.resolution = n;
         CpuFluidSolver cpu(s.grid, params);
         GpuFluidSolver gpu(context(), s.grid, params);
-        for (int step = 0; step < 5; ++step) {
-            const StepReport rc = cpu.step(stir());
-            const StepReport rg = gpu.step(stir());
-            EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1) << name;
-        }
+        stepBoth(cpu, gpu, 5, name);
         const Difference d = compare(s.grid, cpu.state(), gpu.state());
         EXPECT_LT(d.velocity, 1e-5) << name;
         EXPECT_LT(d.thickness, 1e-5) << name;
@@ -208,18 +215,14 @@ TEST_F(GpuTest, FluidOnOtherSurfacesMatchesCpu) {
 
 // What `simulate` and `render` run by default: 64 cells a side, where step() takes the large
 // levels' multigrid passes as interior and ghost dispatches. Tolerances leave room for fused
-// multiply-add and fast math on real GPUs; the cycle counts may differ by one there.
+// multiply-add and fast math on real GPUs.
 TEST_F(GpuTest, FluidAt64CellsThroughTheSplitMultigridMatchesCpu) {
     const Scene s = load("cube.gltf", 64);
     FluidParams params;
     params.resolution = 64;
     CpuFluidSolver cpu(s.grid, params);
     GpuFluidSolver gpu(context(), s.grid, params);
-    for (int step = 0; step < 6; ++step) {
-        const StepReport rc = cpu.step(stir());
-        const StepReport rg = gpu.step(stir());
-        EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1) << "step " << step;
-    }
+    stepBoth(cpu, gpu, 6, "cube at 64");
     const Difference d = compare(s.grid, cpu.state(), gpu.state());
     std::printf("64 cells a side: velocity %.2g thickness %.2g dye %.2g\n", d.velocity, d.thickness, d.dye);
     EXPECT_LT(d.velocity, 1e-4);
@@ -237,11 +240,7 @@ TEST_F(GpuTest, FluidOnMorePatchesMatchesCpu) {
     params.resolution = 16;
     CpuFluidSolver cpu(s.grid, params);
     GpuFluidSolver gpu(context(), s.grid, params);
-    for (int step = 0; step < 5; ++step) {
-        const StepReport rc = cpu.step(stir());
-        const StepReport rg = gpu.step(stir());
-        EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1) << "step " << step;
-    }
+    stepBoth(cpu, gpu, 5, "torus 16 x 8");
     const Difference d = compare(s.grid, cpu.state(), gpu.state());
     EXPECT_LT(d.velocity, 1e-4);
     EXPECT_LT(d.thickness, 1e-4);
