@@ -35,6 +35,9 @@ add_library(bubble_core STATIC
   fluid/fluid_state.cpp
   fluid/step_plan.cpp
   fluid/cpu_solver.cpp
+  fluid/multigrid_schedule.cpp
+  fluid/fluid_pipelines.cpp
+  fluid/gpu_fluid_resources.cpp
   fluid/gpu_solver.cpp
   render/image_output.cpp
   render/film_plot.cpp

@@ -189,6 +189,11 @@ int runView(const Arguments& arguments) {
     input.panel = &panel;
     vk::FrameRing frames(context, 2);
     std::vector<vk::Semaphore> acquired;
+    // The state each frame in flight draws, its own copy: the next frame's steps run while
+    // this one is drawn and never write what it reads.
+    std::vector<vk::Buffer> drawn_state;
+    for (uint32_t i = 0; i < frames.framesInFlight(); ++i)
+        drawn_state.emplace_back(context, solver.currentState().size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i) {
         VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
         VkSemaphore sem;
@@ -267,7 +272,9 @@ int runView(const Arguments& arguments) {
             continue;
         }
         if (!input.paused) solver.recordStep(cmd, step_input, GpuFluidSolver::kInteractiveCycles);
-        renderer.record(cmd, solver.currentState(), grid.n, camera, swapchain.image(image), swapchain.view(image), extent);
+        const vk::Buffer& state = drawn_state[frames.slot()];
+        solver.recordCopyForDrawing(cmd, state);
+        renderer.record(cmd, state, grid.n, camera, swapchain.image(image), swapchain.view(image), extent);
         panel.record(cmd, swapchain, image);
         vk::transition(cmd, swapchain.image(image), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                        VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);

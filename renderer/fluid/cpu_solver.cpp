@@ -14,75 +14,51 @@ using glm::max;
 using glm::min;
 using glm::mix;
 
-// The shared kernels compiled as C++: the accessors read the grid and the solver's arrays.
-// Two instantiations of the Laplacian: on the pressure (float, with the multigrid kernels)
-// and on the state (vec4).
+// The shared kernels compiled as C++, as members of one struct whose accessors
+// (fluid_access.h) read the grid and the solver's arrays.
 struct KernelArrays {
     const FluidGrid* grid = nullptr;
     const vec4* state = nullptr;
     const vec4* state_b = nullptr;
     const vec4* state_c = nullptr;
-    const float* pressure = nullptr;
-    float* rhs = nullptr; // restrictions write coarse levels' right-hand sides
-};
-
-#define STATE(i) a.state[i]
-#define STATE_B(i) a.state_b[i]
-#define STATE_C(i) a.state_c[i]
-#define PRESSURE(i) a.pressure[i]
-#define RHS(i) a.rhs[i]
-#define CELL_POS(i) a.grid->cell_pos[i]
-#define CELL_INV(i) a.grid->cell_inv[i]
-#define CELL_PU(i) a.grid->cell_pu[i]
-#define CELL_PV(i) a.grid->cell_pv[i]
-#define FACE_U(i) a.grid->face_u[i]
-#define FACE_V(i) a.grid->face_v[i]
-#define COEF(i) a.grid->coef[i]
-#define EDGES(p) a.grid->edges[p]
-#define GHOST_ENTRY(k) a.grid->ghosts[k]
-#define GHOST_SOURCE(k) a.grid->sources[k]
-
-struct ScalarKernels {
-    KernelArrays a;
-#define FIELD(i) a.pressure[i]
-#define FIELD_B(i) a.rhs[i]
-#define FIELD_T float
-#define WRITE_RHS(i, value) a.rhs[i] = (value)
-#include "common/fluid_kernels.h"
-#include "common/multigrid_kernels.h"
-#undef WRITE_RHS
-#undef FIELD
-#undef FIELD_B
-#undef FIELD_T
-};
-
-using MultigridItem = ScalarKernels::MultigridItem;
-
-struct VectorKernels {
-    KernelArrays a;
-#define BUBBLE_FIELD_VEC4
-#define FIELD(i) a.state[i]
-#define FIELD_B(i) a.state_b[i]
-#define FIELD_C(i) a.state_c[i]
-#define FIELD_T vec4
-#include "common/fluid_kernels.h"
-#undef FIELD
-#undef FIELD_B
-#undef FIELD_T
-#undef FIELD_C
-#undef BUBBLE_FIELD_VEC4
+    const float* pressure = nullptr; // the pressure, or the multigrid's iterate
+    float* rhs = nullptr;            // restrictions write coarse levels' right-hand sides
 };
 
 struct CpuFluidSolver::Kernels {
-    ScalarKernels scalar;
-    VectorKernels vector;
+    KernelArrays a;
+#include "common/fluid_access.h"
+#include "common/fluid_kernels.h"
+#include "common/multigrid_kernels.h"
     void bind(const FluidGrid& g, const vec4* state, const vec4* state_b, const float* pressure, float* rhs) {
-        scalar.a = vector.a = {&g, state, state_b, nullptr, pressure, rhs};
+        a = {&g, state, state_b, nullptr, pressure, rhs};
     }
 };
 
+using Kernels = CpuFluidSolver::Kernels;
+using MultigridItem = Kernels::MultigridItem;
+
+vec4 Kernels::loadState(int i) { return a.state[i]; }
+vec4 Kernels::loadStateB(int i) { return a.state_b[i]; }
+vec4 Kernels::loadStateC(int i) { return a.state_c[i]; }
+float Kernels::loadPressure(int i) { return a.pressure[i]; }
+float Kernels::loadIterate(int i) { return a.pressure[i]; }
+float Kernels::loadRhs(int i) { return a.rhs[i]; }
+void Kernels::storeRhs(int i, float value) { a.rhs[i] = value; }
+vec4 Kernels::loadCellPosition(int i) { return a.grid->cell_pos[size_t(i)]; }
+vec4 Kernels::loadCellInverseMetric(int i) { return a.grid->cell_inv[size_t(i)]; }
+vec4 Kernels::loadCellTangentU(int i) { return a.grid->cell_pu[size_t(i)]; }
+vec4 Kernels::loadCellTangentV(int i) { return a.grid->cell_pv[size_t(i)]; }
+vec4 Kernels::loadFaceU(int i) { return a.grid->face_u[size_t(i)]; }
+vec4 Kernels::loadFaceV(int i) { return a.grid->face_v[size_t(i)]; }
+vec4 Kernels::loadStencil(int i) { return a.grid->coef[size_t(i)]; }
+uvec4 Kernels::loadPatchEdges(int patch_id) { return a.grid->edges[size_t(patch_id)]; }
+GhostEntry Kernels::loadGhostEntry(uint k) { return a.grid->ghosts[k]; }
+GhostSource Kernels::loadGhostSource(uint k) { return a.grid->sources[k]; }
+
 CpuFluidSolver::CpuFluidSolver(const FluidGrid& grid, const FluidParams& params)
-    : grid_(grid), params_(params), k_(std::make_unique<Kernels>()) {
+    : grid_(grid), params_(params), schedule_(buildMultigridSchedule(grid, int(grid.levels.size()) - 1)),
+      k_(std::make_unique<Kernels>()) {
     setState(initialFluidState(grid, params));
 }
 
@@ -102,13 +78,13 @@ FluidState CpuFluidSolver::state() { return state_; }
 
 void CpuFluidSolver::fillGhosts(std::vector<vec4>& cells) {
     k_->bind(grid_, cells.data(), nullptr, nullptr, nullptr);
-    for (size_t k = 0; k < grid_.ghostCount(); ++k) cells[grid_.ghosts[k].ghost] = k_->scalar.ghostValue(grid_.ghosts[k]);
+    for (size_t k = 0; k < grid_.ghostCount(); ++k) cells[grid_.ghosts[k].ghost] = k_->ghostValue(grid_.ghosts[k]);
 }
 
 // A multigrid pass over one level, as the GPU runs it: every item's target gets the mean over
 // its sources of what the pass computes there, written to `out`.
 // weight > 0: a Chebyshev sweep of the coarsest level, as the coarse-cycle kernel runs it.
-void levelPass(ScalarKernels& k, uint32_t kind, const MultigridPush& m, float* out, float weight = 0.0f,
+void levelPass(Kernels& k, uint32_t kind, const MultigridPush& m, float* out, float weight = 0.0f,
                bool older_is_zero = false) {
     const uint rows = multigridRows(m.n);
     for (uint p = 0; p < m.patches; ++p)
@@ -122,38 +98,14 @@ void levelPass(ScalarKernels& k, uint32_t kind, const MultigridPush& m, float* o
             }
 }
 
-// One V-cycle on pressure_a_ (level 0 holds the iterate, rhs_ level 0 the right-hand side);
-// the passes and the buffers they read and write are the GPU's (gpu_solver.cpp).
+// One V-cycle on pressure_a_ (level 0 holds the iterate, rhs_ level 0 the right-hand side):
+// the schedule's stages, with the buffers the GPU's stages read and write.
 void CpuFluidSolver::vCycle() {
-    ScalarKernels& k = k_->scalar;
-    const int levels = int(grid_.levels.size());
-    float* a = pressure_a_.data();
-    float* b = pressure_b_.data();
-    // Reads `in`, writes `out`.
-    auto pass = [&](int level, uint32_t kind, float* in, float* out) {
-        k_->bind(grid_, nullptr, nullptr, in, rhs_.data());
-        levelPass(k, kind, multigridPush(grid_, params_, level, kind), out);
-    };
-    pass(0, kMultigridSmooth, a, b);
-    pass(0, kMultigridSmooth, b, a);
-    for (int level = 1; level < levels; ++level) {
-        pass(level, kMultigridRestrict, a, b);
-        if (level < levels - 1) pass(level, kMultigridSmooth, b, a);
-    }
-    // The coarsest level: an odd number of Chebyshev sweeps, from b back to a; the restriction
-    // made iterate 1.
-    const MultigridPush solve = multigridPush(grid_, params_, levels - 1, kMultigridSmooth);
-    float weight = 1.0f;
-    for (uint sweep = 0; sweep < solve.sweeps; ++sweep) {
-        weight = k.chebyshevWeight(solve.rho, sweep + 2, weight);
-        float* in = sweep % 2 == 0 ? b : a;
-        float* out = sweep % 2 == 0 ? a : b;
-        k_->bind(grid_, nullptr, nullptr, in, rhs_.data());
-        levelPass(k, kMultigridSmooth, solve, out, weight, sweep == 0);
-    }
-    for (int level = levels - 2; level >= 0; --level) {
-        pass(level, kMultigridProlong, a, b);
-        pass(level, kMultigridSmooth, b, a);
+    for (const MultigridStage& stage : schedule_.stages) {
+        const bool flipped = (stage.flags & kStageFlipped) != 0;
+        k_->bind(grid_, nullptr, nullptr, flipped ? pressure_b_.data() : pressure_a_.data(), rhs_.data());
+        levelPass(*k_, stage.kind, multigridPush(grid_, params_, int(stage.level), stage.kind),
+                  flipped ? pressure_a_.data() : pressure_b_.data(), stage.weight, (stage.flags & kStageOlderIsZero) != 0);
     }
 }
 
@@ -167,18 +119,18 @@ void CpuFluidSolver::advect(const FluidPush& push) {
     fillGhosts(state_.cells);
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
     forEachInterior(grid_, [&](int p, int x, int y, int i) {
-        const vec4 advected = k_->scalar.advect(grid_.n, push.dt, p, x, y);
-        scratch_a_[size_t(i)] = params_.maccormack ? advected : k_->scalar.addForces(push, advected, i);
+        const vec4 advected = k_->advect(grid_.n, push.dt, p, x, y);
+        scratch_a_[size_t(i)] = params_.maccormack ? advected : k_->addForces(push, advected, i);
     });
     if (params_.maccormack) {
         fillGhosts(scratch_a_); // hat, stepped back into scratch_b_
         k_->bind(grid_, scratch_a_.data(), nullptr, nullptr, nullptr);
-        forEachInterior(grid_, [&](int p, int x, int y, int i) { scratch_b_[size_t(i)] = k_->scalar.advect(grid_.n, -push.dt, p, x, y); });
+        forEachInterior(grid_, [&](int p, int x, int y, int i) { scratch_b_[size_t(i)] = k_->advect(grid_.n, -push.dt, p, x, y); });
         // In place over the original: the correction reads it only at the cell it writes.
         k_->bind(grid_, state_.cells.data(), scratch_a_.data(), nullptr, nullptr);
-        k_->scalar.a.state_c = scratch_b_.data();
+        k_->a.state_c = scratch_b_.data();
         forEachInterior(grid_, [&](int, int, int, int i) {
-            state_.cells[size_t(i)] = k_->scalar.addForces(push, k_->scalar.maccormackCorrect(grid_.n, i), i);
+            state_.cells[size_t(i)] = k_->addForces(push, k_->maccormackCorrect(grid_.n, i), i);
         });
         return;
     }
@@ -198,9 +150,9 @@ void CpuFluidSolver::diffuse(const FluidPush& push, const std::vector<float>& we
     for (size_t sweep = 0; sweep < weights.size(); ++sweep) {
         if (sweep > 0) fillGhosts(*x);
         k_->bind(grid_, x->data(), scratch_b_.data(), nullptr, nullptr);
-        k_->vector.a.state_c = older->data();
+        k_->a.state_c = older->data();
         forEachInterior(grid_, [&](int, int, int, int i) {
-            (*next)[size_t(i)] = k_->vector.diffuseChebyshev(grid_.n, push.kappa_dt, weights[sweep], i);
+            (*next)[size_t(i)] = k_->diffuseChebyshev(grid_.n, push.kappa_dt, weights[sweep], i);
         });
         older = x;
         x = next;
@@ -215,22 +167,22 @@ void CpuFluidSolver::project(const FluidPush& push, float drain_kappa) {
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
     double b2 = 0;
     forEachInterior(grid_, [&](int, int, int, int i) {
-        const float b = -k_->scalar.netFlux(grid_.n, i) / float(grid_.n);
+        const float b = -k_->netFlux(grid_.n, i) / float(grid_.n);
         rhs_[size_t(i)] = b;
         b2 += double(b) * b;
     });
     // The first guess extrapolates the last two solves (ghosts included: they are copies); its
     // ghosts filled once more, then every multigrid pass keeps them current.
     for (size_t i = 0; i < state_.pressure.size(); ++i)
-        pressure_a_[i] = k_->scalar.extrapolatedPressure(state_.pressure[i], state_.pressure_previous[i]);
+        pressure_a_[i] = k_->extrapolatedPressure(state_.pressure[i], state_.pressure_previous[i]);
     state_.pressure_previous = state_.pressure;
     k_->bind(grid_, nullptr, nullptr, pressure_a_.data(), rhs_.data());
-    for (size_t k = 0; k < grid_.ghostCount(); ++k) pressure_a_[grid_.ghosts[k].ghost] = k_->scalar.ghostScalar(grid_.ghosts[k]);
+    for (size_t k = 0; k < grid_.ghostCount(); ++k) pressure_a_[grid_.ghosts[k].ghost] = k_->ghostScalar(grid_.ghosts[k]);
     auto residual = [&] {
         k_->bind(grid_, nullptr, nullptr, pressure_a_.data(), rhs_.data());
         double r2 = 0;
         forEachInterior(grid_, [&](int, int, int, int i) {
-            const float r = k_->scalar.multigridResidual(grid_.n, i);
+            const float r = k_->multigridResidual(grid_.n, i);
             r2 += double(r) * r;
         });
         return std::sqrt(r2 / b2);
@@ -250,7 +202,7 @@ void CpuFluidSolver::project(const FluidPush& push, float drain_kappa) {
     std::copy(pressure_a_.begin(), pressure_a_.begin() + ptrdiff_t(state_.pressure.size()), state_.pressure.begin());
     k_->bind(grid_, state_.cells.data(), nullptr, state_.pressure.data(), rhs_.data());
     forEachInterior(grid_, [&](int p, int x, int y, int i) {
-        scratch_a_[size_t(i)] = k_->scalar.projectAndDrain(grid_.n, push.dt, drain_kappa, p, x, y);
+        scratch_a_[size_t(i)] = k_->projectAndDrain(grid_.n, push.dt, drain_kappa, p, x, y);
     });
     std::swap(state_.cells, scratch_a_);
 }
@@ -293,7 +245,7 @@ StepReport CpuFluidSolver::step(const StepInput& input) {
 
 std::pair<double, double> measureDivergence(const FluidGrid& grid, const std::vector<glm::vec4>& before_projection,
                                             const std::vector<float>& pressure) {
-    ScalarKernels k;
+    Kernels k;
     k.a = {&grid, before_projection.data(), nullptr, nullptr, pressure.data(), nullptr};
     double before = 0, after = 0;
     forEachInterior(grid, [&](int, int, int, int i) {
@@ -318,7 +270,7 @@ void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance) 
     FluidParams params;
     params.smoother_weight = smoother_weight;
     const MultigridPush m = multigridPush(grid, params, int(grid.levels.size()) - 1, kMultigridSmooth);
-    ScalarKernels k;
+    Kernels k;
     auto deflate = [&](std::vector<float>& v) {
         double sum = 0, weight = 0;
         for (size_t i = first; i < first + count; ++i)

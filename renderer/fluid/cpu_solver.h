@@ -1,6 +1,7 @@
 #pragma once
 // The CPU reference: the same passes as the GPU solver, the same kernel code, one thread.
 #include "fluid/fluid_solver.h"
+#include "fluid/multigrid_schedule.h"
 
 #include <memory>
 
@@ -31,6 +32,7 @@ public:
 private:
     const FluidGrid& grid_;
     FluidParams params_;
+    MultigridSchedule schedule_;
     FluidState state_;
     std::vector<glm::vec4> scratch_a_, scratch_b_, scratch_c_, before_projection_;
     std::vector<float> rhs_, pressure_a_, pressure_b_; // every multigrid level

@@ -1,19 +1,15 @@
 #pragma once
-// The surface flow on the GPU: the passes of fluid_kernels.h as compute pipelines over one
-// descriptor layout, the pressure solve's convergence decided on the GPU (indirect dispatch),
-// GPU timestamps per step.
+// The surface flow on the GPU: the step's schedule of passes (fluid_kernels.h) recorded as
+// compute dispatches, the pressure solve's convergence decided on the GPU (indirect dispatch),
+// exact barriers after every dispatch, GPU timestamps per step, and the state's upload and
+// download. Buffers and descriptor sets: gpu_fluid_resources.h; pipelines: fluid_pipelines.h.
+#include "fluid/fluid_pipelines.h"
 #include "fluid/fluid_solver.h"
-#include "vk/buffer.h"
+#include "fluid/gpu_fluid_resources.h"
+#include "fluid/multigrid_schedule.h"
 #include "vk/frames.h"
 
-#include <map>
-#include <tuple>
-
 namespace bubble {
-
-namespace vk {
-class Context;
-}
 
 class GpuFluidSolver : public FluidSolver {
 public:
@@ -34,33 +30,40 @@ public:
     // for fewer (the next frame's solve goes on from where this one stopped).
     void recordStep(VkCommandBuffer cmd, const StepInput& input, int max_cycles = -1);
     static constexpr int kInteractiveCycles = 4; // what the viewer records per frame
-    const vk::Buffer& currentState() const { return state_[current_]; }
+    // Copies the current state into `dst` for drawing (the viewer's own buffer per frame in
+    // flight, which later steps never write), made visible to the vertex and fragment stages.
+    void recordCopyForDrawing(VkCommandBuffer cmd, const vk::Buffer& dst);
+    const vk::Buffer& currentState() const { return resources_.state[current_]; }
     // GPU time of the last step() (timestamps), milliseconds.
     double lastStepMilliseconds() const { return last_ms_; }
     double time() const { return time_; }
-    size_t gpuBytes() const;
+    size_t gpuBytes() const { return resources_.bytes(); }
+    // V-cycles recorded per submission while step() waits for the solve (GPU-gated beyond what
+    // it needs): the last step's count, at least 1, at most this.
+    static constexpr int kMaxCyclesPerSubmission = 8;
 
 private:
-    enum Pipe { kGhosts, kGhostsScalar, kAdvect, kDiffuse, kDivergence, kResidual, kVolume, kFinish,
-                kSubtract, kApplyVolume, kMacCormack, kCoarseCycle, kExtrapolate,
-                kLevelPasses, // multigrid_level.comp: 3 kinds x 3 parts, levelPipe()
-                kPipeCount = kLevelPasses + 9 };
-    static Pipe levelPipe(uint32_t kind, uint32_t part) { return Pipe(kLevelPasses + 3 * part + kind); }
-
-    // State buffers in, out, b and c; flip_pressure swaps the two pressure buffers.
-    VkDescriptorSet set(int in, int out, int b, int c = -1, bool flip_pressure = false);
-    void bind(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const void* push, uint32_t push_size);
-    void dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const gpu::FluidPush& push, glm::uvec3 groups);
-    void dispatch(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const void* push, uint32_t push_size,
+    using Binding = GpuFluidResources::Binding;
+    void dispatch(VkCommandBuffer cmd, FluidKernel kernel, const Binding& binding, const void* push, uint32_t push_size,
                   glm::uvec3 groups);
-    void dispatchIndirect(VkCommandBuffer cmd, Pipe pipe, VkDescriptorSet set, const void* push, uint32_t push_size,
-                          VkDeviceSize offset);
+    void dispatch(VkCommandBuffer cmd, FluidKernel kernel, const Binding& binding, const gpu::FluidPush& push, glm::uvec3 groups) {
+        dispatch(cmd, kernel, binding, &push, sizeof push, groups);
+    }
+    // Gated by the GPU: the groups come from the control buffer at `offset`.
+    void dispatchIndirect(VkCommandBuffer cmd, FluidKernel kernel, const Binding& binding, const void* push,
+                          uint32_t push_size, VkDeviceSize offset);
+    void bindKernel(VkCommandBuffer cmd, FluidKernel kernel, const Binding& binding, const void* push, uint32_t push_size);
+    // What the kernel wrote, made visible to the passes after it (and to indirect dispatch,
+    // where it wrote the control buffer).
+    void barrierAfter(VkCommandBuffer cmd, FluidKernel kernel, const Binding& binding);
+    // The step's results made visible to drawing, copies and the host.
+    void recordHandOff(VkCommandBuffer cmd);
     std::vector<float> levelZeroPressure();
-    void barrier(VkCommandBuffer cmd);
-    void recordHostReads(VkCommandBuffer cmd); // shader writes made visible to the host
     glm::uvec3 interiorGroups() const; // a pass over the interior cells, 8 x 8 tiles per patch
     uint32_t partialCount() const;      // the workgroups of such a pass
     int spare(std::initializer_list<int> used) const;
+    Binding passBinding(int in, int out, int b, int c = -1) const { return {in, out, b, c < 0 ? b : c, false}; }
+    Binding onCurrent() const { return passBinding(current_, current_, current_); }
 
     void recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& push);
     void recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& push); // and the forces
@@ -70,9 +73,9 @@ private:
     // The projection: its start (first guess, right-hand side, armed V-cycles), V-cycles, and
     // its end (the gradient subtracted; with it the drainage and the film volume's sum).
     void recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPush& push);
-    // armed: the caller knows these cycles run (step() checks before each), so the passes need
-    // not be gated by the GPU's convergence check.
-    void recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& push, int cycles, bool armed);
+    void recordStage(VkCommandBuffer cmd, const gpu::MultigridStage& stage);
+    // `cycles` V-cycles of the schedule, each gated by the GPU's convergence check.
+    void recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& push, int cycles);
     void recordProjectEnd(VkCommandBuffer cmd, const gpu::FluidPush& push, float drain_kappa);
     void recordProject(VkCommandBuffer cmd, const gpu::FluidPush& push, float drain_kappa, int cycles);
     // volume_summed: the projection's last pass has summed the film volume already.
@@ -82,28 +85,18 @@ private:
     vk::Context& context_;
     const FluidGrid& grid_;
     FluidParams params_;
+    MultigridSchedule schedule_;
+    GpuFluidResources resources_;
+    FluidPipelines pipelines_;
     double volume_target_ = 0; // host copy, for the buoyancy reference
     uint64_t steps_ = 0;
     double time_ = 0;
+    int last_cycles_ = 1;
 
-    static constexpr int kStateBuffers = 5;
-    vk::Buffer state_[kStateBuffers];
-    int coarse_cycle_level_ = 1; // the V-cycle's passes from this level down run in one workgroup
     int current_ = 0;
-    bool current_ghosts_filled_ = false; // state_[current_]'s ghost cells are up to date
+    bool current_ghosts_filled_ = false; // state[current_]'s ghost cells are up to date
     void setCurrent(int buffer);         // a pass's result becomes the state, its ghosts stale
     int before_projection_ = -1; // the last projection's input, for divergenceBeforeAfter()
-    // pressure_, pressure_b_ and rhs_ hold every multigrid level.
-    vk::Buffer pressure_, pressure_b_, pressure_previous_, rhs_, cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, coef_, edges_,
-        ghosts_, sources_, partials_, control_;
-    vk::BufferView state_views_[kStateBuffers], pressure_view_, pressure_b_view_, rhs_view_;
-    static constexpr size_t kGridViews = 10; // cell_pos_ .. coef_, edges_, ghosts_, sources_: binding order
-    vk::BufferView grid_views_[kGridViews];
-    vk::DescriptorSetLayout set_layout_;
-    vk::PipelineLayout layout_;
-    vk::Pipeline pipelines_[kPipeCount];
-    vk::DescriptorPool pool_;
-    std::map<std::tuple<int, int, int, int, bool>, VkDescriptorSet> sets_;
     vk::GpuTimer timer_;
     double last_ms_ = 0;
 };

@@ -16,23 +16,28 @@ int chebyshevSweeps(double rho, double tolerance, int max_sweeps) {
     return sweeps;
 }
 
+double chebyshevWeight(double rho, uint32_t k, double previous) {
+    if (k <= 1) return 1.0;
+    if (k == 2) return 2.0 / (2.0 - rho * rho);
+    return 1.0 / (1.0 - 0.25 * rho * rho * previous);
+}
+
 // Jacobi on (I + c A) x = b contracts the error by at most rho = max c S_i / (1 + c A_ii) per
 // sweep (Gershgorin; S_i the row's off-diagonal sum), bounded here by
-// [k / (1 + k)] * spread with k the largest c A_ii. Chebyshev acceleration of it (weights
-// w_1 = 1, w_2 = 2 / (2 - rho^2), w_k+1 = 4 / (4 - rho^2 w_k)) leaves 2 r^k / (1 + r^2k) of the
-// first guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2)); the first guess (x = b)
-// is off by the diffusion's own change, and the sweeps stop once `diffusion_tolerance` of it
-// is left.
+// [k / (1 + k)] * spread with k the largest c A_ii. Chebyshev acceleration of it leaves
+// 2 r^k / (1 + r^2k) of the first guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2));
+// the first guess (x = b) is off by the diffusion's own change, and the sweeps stop once
+// `diffusion_tolerance` of it is left.
 std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params) {
     const double kappa = std::max(params.viscosity, params.thickness_diffusion) * params.dt;
     if (kappa <= 0 || params.max_diffusion_sweeps <= 0) return {};
     const double k = kappa * grid.diffusion_stiffness;
     const double rho = std::min(0.99, k / (1.0 + k) * grid.diffusion_spread);
     const int sweeps = chebyshevSweeps(rho, params.diffusion_tolerance, params.max_diffusion_sweeps);
-    std::vector<float> weights{1.0f};
+    std::vector<float> weights;
     double w = 1.0;
-    for (int k = 1; k < sweeps; ++k) {
-        w = k == 1 ? 2.0 / (2.0 - rho * rho) : 4.0 / (4.0 - rho * rho * w);
+    for (int k = 1; k <= sweeps; ++k) {
+        w = chebyshevWeight(rho, uint32_t(k), w);
         weights.push_back(float(w));
     }
     return weights;
@@ -80,9 +85,7 @@ gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& param
         m.other_n = other.n;
         m.other_base = other.base;
     }
-    m.sweeps = grid.coarse_sweeps;
     m.omega = float(params.smoother_weight);
-    m.rho = float(grid.coarse_rho);
     return m;
 }
 

@@ -41,4 +41,10 @@ gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& param
 // `tolerance` of it, from 1 up to `max_sweeps`.
 int chebyshevSweeps(double rho, double tolerance, int max_sweeps);
 
+// The weights of Chebyshev semi-iteration on Jacobi sweeps of spectral radius rho (Golub and
+// Varga), x_k+1 = w_k+1 (J(x_k) - x_k-1) + x_k-1: w_1 = 1 (plain Jacobi), w_2 = 2 / (2 - rho^2),
+// then w_k+1 = 1 / (1 - rho^2 w_k / 4). Any rho in (0, 1) damps every mode it bounds; the
+// nearer the true radius, the faster.
+double chebyshevWeight(double rho, uint32_t k, double previous);
+
 } // namespace bubble

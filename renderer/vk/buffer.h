@@ -41,6 +41,10 @@ Memory allocateMemory(Context& context, const VkMemoryRequirements& requirements
 // A global memory dependency: writes of `src` stages made visible to `dst` stages.
 void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
+// A barrier on the whole of `buffer`, for bufferBarriers.
+VkBufferMemoryBarrier2 bufferBarrier(VkBuffer buffer, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                                     VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
+void bufferBarriers(VkCommandBuffer cmd, const VkBufferMemoryBarrier2* barriers, uint32_t count);
 
 // Copies host data into `dst` (any memory use) through a staging buffer.
 void upload(Context& context, const Buffer& dst, const void* data, VkDeviceSize size,

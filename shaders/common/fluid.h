@@ -1,20 +1,15 @@
-// The surface flow's scheme, written once for the GLSL kernels and the C++ reference.
+// The surface flow's layout, the one description C++ and GLSL both include: the grid index,
+// the descriptor bindings, the push-constant and control-buffer structs. The scheme's kernels
+// are in fluid_kernels.h, laplacian.h and multigrid_kernels.h; what they read, they read
+// through the accessors of fluid_access.h.
 //
-// Layout: every patch has an N x N cell-centred grid with a one-cell ghost ring, stride
+// Grid: every patch has an N x N cell-centred grid with a one-cell ghost ring, stride
 // S = N + 2, C = S * S cells per patch, all patches in one array. Cell (x, y), x and y in
-// [-1, N], of patch p has index p * C + (y + 1) * S + (x + 1). Parameter space of a patch is
-// [0,1]^2, cell size 1/N. The state is a vec4 per cell: (u^1, u^2, h, dye): the velocity's
-// components in the patch's own (u, v) frame, film thickness in nm, and a passive dye.
-//
-// The includer defines accessors before including the kernel section (BUBBLE_FLUID_KERNELS):
-//   STATE(i), STATE_B(i), STATE_C(i)  vec4 states read   PRESSURE(i) / RHS(i)  floats
-//   CELL_POS(i) (xyz, sqrt g)  CELL_INV(i) (g^11, g^12, g^22, -)  CELL_PU(i), CELL_PV(i)
-//   FACE_U(i), FACE_V(i)  (a = sqrt g g^aa, sqrt g, drain coefficient, a n l: stratification)
-//   COEF(i) (a11 of the left face, a22 of the bottom face, a12 of the bottom-left corner, 1 / A_ii)
-//   EDGES(p) uvec4: per edge, neighbour + 1 (0: boundary) in bits 0..19, transform in 20..31
-//
-// The pressure's multigrid levels follow the grid in the COEF and pressure arrays, each laid
-// out like the grid with its own N (see FluidGrid::levels).
+// [-1, N], of patch p has index p * C + (y + 1) * S + (x + 1) (fluidIndex). Parameter space of
+// a patch is [0,1]^2, cell size 1/N. The state is a vec4 per cell: (u^1, u^2, h, dye): the
+// velocity's components in the patch's own (u, v) frame, film thickness in nm, and a passive
+// dye. The pressure's multigrid levels follow the grid in the stencil and pressure arrays, each
+// laid out like the grid with its own N (see FluidGrid::levels).
 #ifndef BUBBLE_COMMON_FLUID_H
 #define BUBBLE_COMMON_FLUID_H
 #include "gpu_types.h"
@@ -25,6 +20,37 @@
 #define BUBBLE_FLUID_WORKGROUP 64
 #define BUBBLE_FLUID_MAX_SPLATS 2
 #define BUBBLE_FLUID_MAX_LEVELS 12
+
+// Descriptor bindings of every fluid pass (one set layout for all). Storage buffers first:
+// what passes write, or update in place.
+#define BUBBLE_BINDING_STATE_IN 0
+#define BUBBLE_BINDING_STATE_OUT 1
+#define BUBBLE_BINDING_PRESSURE 2
+#define BUBBLE_BINDING_RHS 3
+#define BUBBLE_BINDING_PRESSURE_OUT 4
+#define BUBBLE_BINDING_PRESSURE_PREVIOUS 5
+#define BUBBLE_BINDING_PARTIALS 6
+#define BUBBLE_BINDING_CONTROL 7
+#define BUBBLE_BINDING_SCHEDULE 8
+#define BUBBLE_STORAGE_BINDINGS 9
+// Then what stencils read, as uniform texel buffers (the state and pressure ones view the
+// storage buffers above), in this order: the pass's state buffers, then the grid's arrays.
+#define BUBBLE_BINDING_T_STATE_IN 9
+#define BUBBLE_BINDING_T_STATE_B 10
+#define BUBBLE_BINDING_T_STATE_C 11
+#define BUBBLE_BINDING_T_PRESSURE 12
+#define BUBBLE_BINDING_T_RHS 13
+#define BUBBLE_BINDING_T_CELL_POS 14
+#define BUBBLE_BINDING_T_CELL_INV 15
+#define BUBBLE_BINDING_T_CELL_PU 16
+#define BUBBLE_BINDING_T_CELL_PV 17
+#define BUBBLE_BINDING_T_FACE_U 18
+#define BUBBLE_BINDING_T_FACE_V 19
+#define BUBBLE_BINDING_T_COEF 20
+#define BUBBLE_BINDING_T_EDGES 21
+#define BUBBLE_BINDING_T_GHOSTS 22
+#define BUBBLE_BINDING_T_SOURCES 23
+#define BUBBLE_BINDINGS 24
 
 BUBBLE_GPU_BEGIN
 
@@ -53,10 +79,21 @@ struct MultigridPush {
     uint ghost_first;  // its ghost entries, 4n + 4 per patch
     uint other_n;      // the level read besides: the finer (restriction) or coarser (prolongation)
     uint other_base;
-    uint sweeps;       // Jacobi sweeps of the coarsest level's solve
+    uint stage_first;  // the coarse cycle: its stages of the V-cycle schedule, [first, first + count)
     float omega;       // Jacobi weight
     uint level;        // this level's number (0: the grid)
-    float rho;         // the coarsest level's damped-Jacobi spectral radius, for its Chebyshev weights
+    uint stage_count;
+};
+
+// One stage of the V-cycle schedule (fluid/multigrid_schedule.h builds the table; the CPU
+// reference, the GPU recorder and the coarse-cycle kernel all run it): a level pass of `kind`
+// on `level`, reading the iterate in one pressure buffer and writing the other.
+struct MultigridStage {
+    uint kind;   // kMultigridSmooth, kMultigridRestrict, kMultigridProlong
+    uint level;
+    uint flags;  // kStageFlipped: reads pressure_b, writes pressure (else the other way round);
+                 // kStageOlderIsZero: a Chebyshev sweep whose iterate two sweeps back is zero
+    float weight; // > 0: a Chebyshev sweep of the coarsest level, blending with that iterate
 };
 
 // Where a level lies in the concatenated arrays (the coarse cycle builds its passes' pushes
@@ -85,11 +122,13 @@ struct GhostSource {
 
 // Indirect dispatch arguments for the pressure's V-cycles, and solver figures, on the GPU.
 // Once the solve converges the arguments drop to zero groups: later cycles do nothing.
+// level_args holds a dispatch's (x, y, z) per part of a level (kLevelWhole, kLevelInterior,
+// kLevelGhosts: levelArgsIndex), level_groups the x count each takes while the solve goes on.
 struct SolverControl {
-    uint level_args[3 * BUBBLE_FLUID_MAX_LEVELS]; // a pass over one level's cells and ghosts
+    uint level_args[3 * 3 * BUBBLE_FLUID_MAX_LEVELS];
     uint residual_args[3];  // the residual over the finest level
-    uint single_args[3];    // one group: the residual check, the coarsest solve
-    uint level_groups[BUBBLE_FLUID_MAX_LEVELS];
+    uint single_args[3];    // one group: the residual check, the coarse cycle
+    uint level_groups[3 * BUBBLE_FLUID_MAX_LEVELS];
     LevelLayout level_layout[BUBBLE_FLUID_MAX_LEVELS];
     uint residual_groups;
     uint levels;
@@ -107,8 +146,35 @@ struct SolverControl {
 BUBBLE_GPU_END
 
 #ifdef __cplusplus
+// The structs above are std430 blocks in GLSL: every member's offset there is the running sum
+// of the sizes before it (vec4s first, then 4-byte scalars and arrays of them), which these
+// pin on the C++ side.
+#include <cstddef>
+static_assert(sizeof(bubble::gpu::FluidPush) == 128, "FluidPush: lavapipe's push-constant limit");
+static_assert(offsetof(bubble::gpu::FluidPush, kappa_dt) == 16 + 32 * BUBBLE_FLUID_MAX_SPLATS &&
+              offsetof(bubble::gpu::FluidPush, n) == 32 + 32 * BUBBLE_FLUID_MAX_SPLATS &&
+              offsetof(bubble::gpu::FluidPush, coefficient) == 124);
+static_assert(sizeof(bubble::gpu::MultigridPush) == 40 && offsetof(bubble::gpu::MultigridPush, stage_count) == 36);
+static_assert(sizeof(bubble::gpu::MultigridStage) == 16 && offsetof(bubble::gpu::MultigridStage, weight) == 12);
+static_assert(sizeof(bubble::gpu::LevelLayout) == 16 && sizeof(bubble::gpu::GhostEntry) == 16 &&
+              sizeof(bubble::gpu::GhostSource) == 8);
+static_assert(offsetof(bubble::gpu::SolverControl, residual_args) == 4 * 9 * BUBBLE_FLUID_MAX_LEVELS &&
+              offsetof(bubble::gpu::SolverControl, level_layout) == 4 * (12 * BUBBLE_FLUID_MAX_LEVELS + 6) &&
+              offsetof(bubble::gpu::SolverControl, residual_groups) == 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 6) &&
+              sizeof(bubble::gpu::SolverControl) == 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 17));
+#endif
+
+#ifdef __cplusplus
 namespace bubble::gpu {
 #endif
+
+// The grid index (see the top of this file), for the kernels, the film's fragment shader and
+// the C++ grid alike.
+BUBBLE_INLINE int fluidStride(uint n) { return int(n) + 2; }
+BUBBLE_INLINE int fluidCellsPerPatch(uint n) { return (int(n) + 2) * (int(n) + 2); }
+BUBBLE_INLINE int fluidIndex(uint n, int patch_id, int x, int y) {
+    return patch_id * fluidCellsPerPatch(n) + (y + 1) * fluidStride(n) + (x + 1);
+}
 
 BUBBLE_CONST uint kEdgeBoundary = 0u;
 BUBBLE_CONST uint kMultigridSelf = 0xffffffffu; // a multigrid item that is its own source
@@ -120,6 +186,12 @@ BUBBLE_CONST uint kMultigridProlong = 2u;  // the iterate plus the coarser level
 BUBBLE_CONST uint kLevelWhole = 0u;    // interior cells and ghost entries
 BUBBLE_CONST uint kLevelInterior = 1u; // interior cells
 BUBBLE_CONST uint kLevelGhosts = 2u;   // ghost entries
+BUBBLE_CONST uint kStageFlipped = 1u;
+BUBBLE_CONST uint kStageOlderIsZero = 2u;
+
+// Where the indirect arguments of a pass over `part` of `level` start in SolverControl's
+// level_args (and its x count in level_groups, divided by 3).
+BUBBLE_INLINE uint levelArgsIndex(uint part, uint level) { return 3u * (part * uint(BUBBLE_FLUID_MAX_LEVELS) + level); }
 
 // Signed permutation m (columns m0, m1) from its packed form: entries + 1 in 2 bits each.
 BUBBLE_INLINE ivec2 transformColumn(uint code, uint column) {

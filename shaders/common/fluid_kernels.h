@@ -1,21 +1,20 @@
-// The kernels of one time step, shared verbatim by the GLSL passes and the C++ reference
-// (see fluid.h for the layout and the accessors the includer defines). Each function does the
-// work of one cell (or one ghost entry) so both sides run the same arithmetic. Operators are
-// in flux form (laplacian.h).
-
-int fluidStride(uint n) { return int(n) + 2; }
-int fluidCellsPerPatch(uint n) { return (int(n) + 2) * (int(n) + 2); }
-int fluidIndex(uint n, int pid, int x, int y) {
-    return pid * fluidCellsPerPatch(n) + (y + 1) * fluidStride(n) + (x + 1);
-}
+// The kernels of one time step, shared verbatim by the GLSL passes and the C++ reference. Each
+// function does the work of one cell (or one ghost entry) so both sides run the same
+// arithmetic; they take the pass's push constants as parameters and read through
+// fluid_access.h. Operators are in flux form (laplacian.h).
+#ifndef BUBBLE_COMMON_FLUID_KERNELS_H
+#define BUBBLE_COMMON_FLUID_KERNELS_H
+#include "fluid.h"
+#include "fluid_access.h"
+#include "laplacian.h"
 
 // ---- ghost cells --------------------------------------------------------------------------
 
 vec4 ghostValue(GhostEntry e) {
     vec4 sum = vec4(0.0f);
     for (uint k = 0u; k < e.count; ++k) {
-        GhostSource s = GHOST_SOURCE(e.first + k);
-        vec4 v = STATE(s.cell);
+        GhostSource s = loadGhostSource(e.first + k);
+        vec4 v = loadState(int(s.cell));
         vec2 uv = applyTransform(s.transform, vec2(v.x, v.y));
         sum += vec4(uv.x, uv.y, v.z, v.w);
     }
@@ -24,44 +23,40 @@ vec4 ghostValue(GhostEntry e) {
 
 float ghostScalar(GhostEntry e) {
     float sum = 0.0f;
-    for (uint k = 0u; k < e.count; ++k) sum += PRESSURE(GHOST_SOURCE(e.first + k).cell);
+    for (uint k = 0u; k < e.count; ++k) sum += loadPressure(int(loadGhostSource(e.first + k).cell));
     return sum / float(e.count);
 }
 
-#include "common/laplacian.h"
-
-// One Jacobi sweep of implicit diffusion (I + c A) x = b, c = kappa dt N^2 / sqrt(g), with b
-// from FIELD_B and x from FIELD.
-FIELD_T diffuseJacobi(uint n, FIELD_T kappa_dt, int i) {
-    FIELD_T c = kappa_dt * (float(n) * float(n) / CELL_POS(i).w);
-    float d = 1.0f / COEF(i).w;
-    return (FIELD_B(i) + c * (d * FIELD(i) - applyLaplacianForm(n, i))) / (1.0f + c * d);
+// One Jacobi sweep of implicit diffusion (I + c A) x = b of the state, per component,
+// c = kappa dt N^2 / sqrt(g), with x from loadState and b from loadStateB.
+vec4 diffuseJacobi(uint n, vec4 kappa_dt, int i) {
+    vec4 c = kappa_dt * (float(n) * float(n) / loadCellPosition(i).w);
+    float d = 1.0f / loadStencil(i).w;
+    return (loadStateB(i) + c * (d * loadState(i) - stateLaplacianForm(n, i))) / (1.0f + c * d);
 }
 
-#ifdef BUBBLE_FIELD_VEC4
 // The same sweep with Chebyshev acceleration: omega (J(x_k) - x_k-1) + x_k-1, x_k-1 from
-// FIELD_C (omega = 1: the plain Jacobi sweep).
-FIELD_T diffuseChebyshev(uint n, FIELD_T kappa_dt, float omega, int i) {
-    FIELD_T jacobi = diffuseJacobi(n, kappa_dt, i);
+// loadStateC (omega = 1: the plain Jacobi sweep).
+vec4 diffuseChebyshev(uint n, vec4 kappa_dt, float omega, int i) {
+    vec4 jacobi = diffuseJacobi(n, kappa_dt, i);
     if (omega == 1.0f) return jacobi;
-    FIELD_T older = FIELD_C(i);
+    vec4 older = loadStateC(i);
     return omega * (jacobi - older) + older;
 }
-#endif
 
 
 // ---- forces -------------------------------------------------------------------------------
 
 // Contravariant components of a world vector's tangential part: u^a = g^ab (w . P_b).
 vec2 raiseIndex(int i, vec3 w) {
-    vec4 inv = CELL_INV(i);
-    float w1 = dot(w, vec3(CELL_PU(i))), w2 = dot(w, vec3(CELL_PV(i)));
+    vec4 inv = loadCellInverseMetric(i);
+    float w1 = dot(w, vec3(loadCellTangentU(i))), w2 = dot(w, vec3(loadCellTangentV(i)));
     return vec2(inv.x * w1 + inv.y * w2, inv.y * w1 + inv.z * w2);
 }
 
 // State s of cell i after the step's forces.
 vec4 addForces(FluidPush pc, vec4 s, int i) {
-    vec3 position = vec3(CELL_POS(i));
+    vec3 position = vec3(loadCellPosition(i));
     vec2 force = vec2(0.0f);
     // Thicker film is heavier: pulled along gravity against thinner (a buoyancy force, not a
     // pure gradient, so the projection does not remove it).
@@ -90,7 +85,7 @@ vec4 sampleState(uint n, int pid, vec2 p) {
     int x0 = int(g0.x), y0 = int(g0.y);
     int i = fluidIndex(n, pid, x0, y0);
     int s = fluidStride(n);
-    return mix(mix(STATE(i), STATE(i + 1), t.x), mix(STATE(i + s), STATE(i + s + 1), t.x), t.y);
+    return mix(mix(loadState(i), loadState(i + 1), t.x), mix(loadState(i + s), loadState(i + s + 1), t.x), t.y);
 }
 
 // The state at parameter point p of `pid`, following the atlas when p has left the patch:
@@ -106,7 +101,7 @@ vec4 sampleAcrossPatches(uint n, int pid, vec2 p) {
     bool crossed = false;
     if (!(max(outside.x, outside.y) <= band)) {
         int edge = outside.x >= outside.y ? (p.x < 0.0f ? 3 : 1) : (p.y < 0.0f ? 0 : 2);
-        uint packed = EDGES(pid)[edge];
+        uint packed = loadPatchEdges(pid)[edge];
         uint neighbour = packed & 0xfffffu;
         if (neighbour != kEdgeBoundary) {
             crossed = true;
@@ -123,7 +118,7 @@ vec4 sampleAcrossPatches(uint n, int pid, vec2 p) {
 // Semi-Lagrangian: trace back from the cell centre along the velocity (midpoint rule).
 vec4 advect(uint n, float dt, int pid, int x, int y) {
     int i = fluidIndex(n, pid, x, y);
-    vec4 here = STATE(i);
+    vec4 here = loadState(i);
     vec2 p = (vec2(float(x), float(y)) + vec2(0.5f)) / float(n);
     vec2 mid = p - 0.5f * dt * vec2(here.x, here.y);
     vec4 at_mid = sampleAcrossPatches(n, pid, mid);
@@ -137,22 +132,22 @@ vec4 advect(uint n, float dt, int pid, int x, int y) {
 // no new extrema (thickness never undershoots, bands stay sharp).
 vec4 maccormackCorrect(uint n, int i) {
     int s = fluidStride(n);
-    vec4 hat = STATE_B(i);
+    vec4 hat = loadStateB(i);
     vec4 lo = hat, hi = hat;
     for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-            vec4 v = STATE_B(i + dy * s + dx);
+            vec4 v = loadStateB(i + dy * s + dx);
             lo = min(lo, v);
             hi = max(hi, v);
         }
-    return clamp(hat + 0.5f * (STATE(i) - STATE_C(i)), lo, hi);
+    return clamp(hat + 0.5f * (loadState(i) - loadStateC(i)), lo, hi);
 }
 
 // ---- projection ---------------------------------------------------------------------------
 
 // Face flux sqrt(g) u^a on the left (u) or bottom (v) face of cell i, from the two cells' mean.
-float faceFluxU(int i) { return FACE_U(i).y * 0.5f * (STATE(i - 1).x + STATE(i).x); }
-float faceFluxV(int i, int s) { return FACE_V(i).y * 0.5f * (STATE(i - s).y + STATE(i).y); }
+float faceFluxU(int i) { return loadFaceU(i).y * 0.5f * (loadState(i - 1).x + loadState(i).x); }
+float faceFluxV(int i, int s) { return loadFaceV(i).y * 0.5f * (loadState(i - s).y + loadState(i).y); }
 
 // Outward sum of face fluxes of cell i (N / sqrt(g) times this is the divergence).
 float netFlux(uint n, int i) {
@@ -164,16 +159,16 @@ float netFlux(uint n, int i) {
 // F = a11 (p_R - p_L) + 1/2 (a12 Dv) at the face's two end corners.
 float pressureFluxU(uint n, int i) {
     int s = fluidStride(n);
-    float dv_bottom = 0.5f * ((PRESSURE(i - 1) - PRESSURE(i - s - 1)) + (PRESSURE(i) - PRESSURE(i - s)));
-    float dv_top = 0.5f * ((PRESSURE(i + s - 1) - PRESSURE(i - 1)) + (PRESSURE(i + s) - PRESSURE(i)));
-    return COEF(i).x * (PRESSURE(i) - PRESSURE(i - 1)) + 0.5f * (COEF(i).z * dv_bottom + COEF(i + s).z * dv_top);
+    float dv_bottom = 0.5f * ((loadPressure(i - 1) - loadPressure(i - s - 1)) + (loadPressure(i) - loadPressure(i - s)));
+    float dv_top = 0.5f * ((loadPressure(i + s - 1) - loadPressure(i - 1)) + (loadPressure(i + s) - loadPressure(i)));
+    return loadStencil(i).x * (loadPressure(i) - loadPressure(i - 1)) + 0.5f * (loadStencil(i).z * dv_bottom + loadStencil(i + s).z * dv_top);
 }
 
 float pressureFluxV(uint n, int i) {
     int s = fluidStride(n);
-    float du_left = 0.5f * ((PRESSURE(i - s) - PRESSURE(i - s - 1)) + (PRESSURE(i) - PRESSURE(i - 1)));
-    float du_right = 0.5f * ((PRESSURE(i - s + 1) - PRESSURE(i - s)) + (PRESSURE(i + 1) - PRESSURE(i)));
-    return COEF(i).y * (PRESSURE(i) - PRESSURE(i - s)) + 0.5f * (COEF(i).z * du_left + COEF(i + 1).z * du_right);
+    float du_left = 0.5f * ((loadPressure(i - s) - loadPressure(i - s - 1)) + (loadPressure(i) - loadPressure(i - 1)));
+    float du_right = 0.5f * ((loadPressure(i - s + 1) - loadPressure(i - s)) + (loadPressure(i + 1) - loadPressure(i)));
+    return loadStencil(i).y * (loadPressure(i) - loadPressure(i - s)) + 0.5f * (loadStencil(i).z * du_left + loadStencil(i + 1).z * du_right);
 }
 
 // The pressure solve's first guess from the last two solves (linear in time: 2 p - p_previous;
@@ -186,11 +181,11 @@ vec4 subtractGradient(uint n, int pid, int x, int y) {
     int i = fluidIndex(n, pid, x, y);
     int s = fluidStride(n);
     float fn = float(n);
-    float ul = (faceFluxU(i) - fn * pressureFluxU(n, i)) / FACE_U(i).y;
-    float ur = (faceFluxU(i + 1) - fn * pressureFluxU(n, i + 1)) / FACE_U(i + 1).y;
-    float vb = (faceFluxV(i, s) - fn * pressureFluxV(n, i)) / FACE_V(i).y;
-    float vt = (faceFluxV(i + s, s) - fn * pressureFluxV(n, i + s)) / FACE_V(i + s).y;
-    vec4 here = STATE(i);
+    float ul = (faceFluxU(i) - fn * pressureFluxU(n, i)) / loadFaceU(i).y;
+    float ur = (faceFluxU(i + 1) - fn * pressureFluxU(n, i + 1)) / loadFaceU(i + 1).y;
+    float vb = (faceFluxV(i, s) - fn * pressureFluxV(n, i)) / loadFaceV(i).y;
+    float vt = (faceFluxV(i + s, s) - fn * pressureFluxV(n, i + s)) / loadFaceV(i + s).y;
+    vec4 here = loadState(i);
     return vec4(0.5f * (ul + ur), 0.5f * (vb + vt), here.z, here.w);
 }
 
@@ -200,7 +195,7 @@ float projectedDivergence(uint n, int i) {
     float fn = float(n);
     float net = netFlux(n, i) - fn * (pressureFluxU(n, i + 1) - pressureFluxU(n, i) + pressureFluxV(n, i + s) -
                                       pressureFluxV(n, i));
-    return fn * net / CELL_POS(i).w;
+    return fn * net / loadCellPosition(i).w;
 }
 
 // ---- drainage -----------------------------------------------------------------------------
@@ -226,18 +221,18 @@ float limitedDrainFlux(uint n, float dt, float kappa, vec4 face, float h_minus, 
 }
 
 float drainFluxU(uint n, float dt, float kappa, int i) {
-    return limitedDrainFlux(n, dt, kappa, FACE_U(i), STATE(i - 1).z, STATE(i).z);
+    return limitedDrainFlux(n, dt, kappa, loadFaceU(i), loadState(i - 1).z, loadState(i).z);
 }
 
 float drainFluxV(uint n, float dt, float kappa, int i, int s) {
-    return limitedDrainFlux(n, dt, kappa, FACE_V(i), STATE(i - s).z, STATE(i).z);
+    return limitedDrainFlux(n, dt, kappa, loadFaceV(i), loadState(i - s).z, loadState(i).z);
 }
 
 float drainedThickness(uint n, float dt, float kappa, int i) {
     int s = fluidStride(n);
     float out_flux = drainFluxU(n, dt, kappa, i + 1) - drainFluxU(n, dt, kappa, i) + drainFluxV(n, dt, kappa, i + s, s) -
                      drainFluxV(n, dt, kappa, i, s);
-    return max(STATE(i).z - dt * float(n) * out_flux / CELL_POS(i).w, 0.0f);
+    return max(loadState(i).z - dt * float(n) * out_flux / loadCellPosition(i).w, 0.0f);
 }
 
 // The end of the projection and the drainage in one pass (the drainage reads only thickness,
@@ -246,3 +241,5 @@ vec4 projectAndDrain(uint n, float dt, float kappa, int pid, int x, int y) {
     vec4 v = subtractGradient(n, pid, x, y);
     return vec4(v.x, v.y, drainedThickness(n, dt, kappa, fluidIndex(n, pid, x, y)), v.w);
 }
+
+#endif // BUBBLE_COMMON_FLUID_KERNELS_H

@@ -1,6 +1,6 @@
-// The pressure's multigrid V-cycle, shared by the GLSL passes and the C++ reference; included
-// after fluid_kernels.h, with FIELD(i) the pressure iterate the pass reads and GHOST_ENTRY(k)
-// the ghost table.
+// The pressure's multigrid V-cycle's level passes, shared by the GLSL passes and the C++
+// reference; they read the iterate through loadIterate (fluid_access.h). The order of the
+// passes is the V-cycle schedule's (fluid/multigrid_schedule.h).
 //
 // Damped Jacobi smooths (every cell reads only the last iterate, so the result does not
 // depend on the order cells run in); the residual goes to the next coarser level as the sum
@@ -8,6 +8,11 @@
 // come back bilinearly. A pass covers its level's interior cells and then its ghost entries: a ghost
 // computes again what its sources get and takes their mean, so ghosts are current after
 // every pass without a fill pass of their own.
+#ifndef BUBBLE_COMMON_MULTIGRID_KERNELS_H
+#define BUBBLE_COMMON_MULTIGRID_KERNELS_H
+#include "fluid.h"
+#include "fluid_access.h"
+#include "laplacian.h"
 
 // What one invocation of a level pass writes: `target`, from `count` source cells (the
 // target itself when `first` is kMultigridSelf, fluid.h).
@@ -30,7 +35,7 @@ MultigridItem multigridItem(MultigridPush m, uint x, uint y, uint p) {
     } else {
         uint k = (y - m.n) * m.n + x, ring = 4u * m.n + 4u;
         if (k < ring) {
-            GhostEntry e = GHOST_ENTRY(m.ghost_first + p * ring + k);
+            GhostEntry e = loadGhostEntry(m.ghost_first + p * ring + k);
             item.target = int(e.ghost);
             item.first = e.first;
             item.count = e.count;
@@ -40,7 +45,7 @@ MultigridItem multigridItem(MultigridPush m, uint x, uint y, uint p) {
 }
 
 int multigridSource(MultigridItem item, uint s) {
-    return item.first == kMultigridSelf ? item.target : int(GHOST_SOURCE(item.first + s).cell);
+    return item.first == kMultigridSelf ? item.target : int(loadGhostSource(item.first + s).cell);
 }
 
 // (a / b, a % b) for a >= 0, b > 0. GLSL divides through a float reciprocal, corrected by
@@ -63,7 +68,7 @@ ivec3 multigridCoords(uint n, uint base, int i) {
     return ivec3(patch_cell.x, row_column.y - 1, row_column.x - 1);
 }
 
-float multigridResidual(uint n, int i) { return RHS(i) - applyLaplacianForm(n, i); }
+float multigridResidual(uint n, int i) { return loadRhs(i) - laplacianForm(n, i); }
 
 // The Jacobi diagonal of cell i for weight omega: A_ii, raised where the row's off-diagonal
 // sum would let omega D^-1 A reach 2 (Gershgorin: omega (A_ii + sum |A_ij|) / d <= 1.9), so
@@ -72,31 +77,22 @@ float multigridResidual(uint n, int i) { return RHS(i) - applyLaplacianForm(n, i
 // neighbours, which keeps its value).
 float multigridInverseDiagonal(uint n, float omega, int i) {
     int s = fluidStride(n);
-    vec4 c = COEF(i);
+    vec4 c = loadStencil(i);
     if (c.w == 0.0f) return 0.0f;
-    float off = c.x + COEF(i + 1).x + c.y + COEF(i + s).y +
-                0.5f * (abs(c.z) + abs(COEF(i + 1).z) + abs(COEF(i + s).z) + abs(COEF(i + s + 1).z));
+    float off = c.x + loadStencil(i + 1).x + c.y + loadStencil(i + s).y +
+                0.5f * (abs(c.z) + abs(loadStencil(i + 1).z) + abs(loadStencil(i + s).z) + abs(loadStencil(i + s + 1).z));
     float diagonal = 1.0f / c.w;
     return 1.0f / max(diagonal, (diagonal + off) * (omega / 1.9f));
 }
 
 // One damped Jacobi update of cell i.
 float multigridSmooth(uint n, float omega, int i) {
-    return FIELD(i) + omega * multigridResidual(n, i) * multigridInverseDiagonal(n, omega, i);
+    return loadIterate(i) + omega * multigridResidual(n, i) * multigridInverseDiagonal(n, omega, i);
 }
 
 // The coarsest level's solve: damped Jacobi sweeps accelerated by Chebyshev semi-iteration
-// (Golub and Varga), x_k+1 = w_k+1 (J(x_k) - x_k-1) + x_k-1, where rho bounds the sweep's
-// spectral radius below 1 on every mode but the constant. Any rho in (0, 1) damps every such
-// mode; the nearer the true radius, the faster: error down by 1 / T_k(1 / rho) after k sweeps
-// instead of rho^k, which is what lets a level of thousands of patches converge. The restriction
-// gives x_1 = J(0) (w_1 = 1); w_2 = 2 / (2 - rho^2), then w_k+1 = 1 / (1 - rho^2 w_k / 4).
-float chebyshevWeight(float rho, uint k, float previous) {
-    if (k <= 1u) return 1.0f;
-    if (k == 2u) return 2.0f / (2.0f - rho * rho);
-    return 1.0f / (1.0f - 0.25f * rho * rho * previous);
-}
-
+// (Golub and Varga), x_k+1 = w_k+1 (J(x_k) - x_k-1) + x_k-1; the schedule holds the weights
+// (fluid/multigrid_schedule.cpp).
 float chebyshevStep(float weight, float jacobi, float older) { return weight * (jacobi - older) + older; }
 
 // Levels need not halve exactly: a coarser level has ceil(n / 2) cells a side, and a fine
@@ -134,7 +130,7 @@ float prolongedCorrection(MultigridPush m, int j) {
     vec2 t = at - corner;
     int c = int(m.other_base) + fluidIndex(m.other_n, q.x, int(corner.x), int(corner.y));
     int s = fluidStride(m.other_n);
-    return mix(mix(FIELD(c), FIELD(c + 1), t.x), mix(FIELD(c + s), FIELD(c + s + 1), t.x), t.y);
+    return mix(mix(loadIterate(c), loadIterate(c + 1), t.x), mix(loadIterate(c + s), loadIterate(c + s + 1), t.x), t.y);
 }
 
 // What a level pass of `kind` computes at source cell c of an item (a restriction also
@@ -145,10 +141,10 @@ float multigridSourceValue(uint kind, MultigridPush m, MultigridItem item, int c
     if (kind == kMultigridSmooth) return multigridSmooth(m.n, m.omega, c);
     if (kind == kMultigridRestrict) {
         float r = restrictedResidual(m, c);
-        if (item.first == kMultigridSelf) WRITE_RHS(c, r);
+        if (item.first == kMultigridSelf) storeRhs(c, r);
         return m.omega * r * multigridInverseDiagonal(m.n, m.omega, c);
     }
-    return FIELD(c) + prolongedCorrection(m, c);
+    return loadIterate(c) + prolongedCorrection(m, c);
 }
 
 // What a level pass writes to an item's target: the mean over its sources.
@@ -157,3 +153,5 @@ float multigridItemValue(uint kind, MultigridPush m, MultigridItem item) {
     for (uint s = 0u; s < item.count; ++s) sum += multigridSourceValue(kind, m, item, multigridSource(item, s));
     return sum / float(item.count);
 }
+
+#endif // BUBBLE_COMMON_MULTIGRID_KERNELS_H

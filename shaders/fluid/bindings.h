@@ -1,90 +1,90 @@
-// Buffers of every fluid pass (one descriptor set layout for all of them) and the accessors
-// common/fluid_kernels.h reads through. The multigrid passes define BUBBLE_MULTIGRID first:
-// their push constants differ, and they get common/multigrid_kernels.h.
+// Buffers of every fluid pass (one descriptor set layout for all of them, fluid.h's bindings)
+// and the accessors the kernels read through (fluid_access.h). The multigrid passes define
+// BUBBLE_MULTIGRID first: their push constants differ.
+#ifndef BUBBLE_FLUID_BINDINGS_H
+#define BUBBLE_FLUID_BINDINGS_H
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "common/fluid.h"
+#include "common/fluid_access.h"
 
 layout(local_size_x = BUBBLE_FLUID_TILE, local_size_y = BUBBLE_FLUID_TILE) in;
 
 // What passes write, or update in place: storage buffers.
-layout(set = 0, binding = 0) buffer StateIn { vec4 state_in[]; };
-layout(set = 0, binding = 1) writeonly buffer StateOut { vec4 state_out[]; };
-layout(set = 0, binding = 2) buffer Pressure { float pressure[]; };
-layout(set = 0, binding = 3) buffer Rhs { float rhs[]; };
-layout(set = 0, binding = 4) buffer PressureOut { float pressure_out[]; };
-layout(set = 0, binding = 5) buffer PressurePrevious { float pressure_previous[]; };
-layout(set = 0, binding = 6) buffer Partials { float partials[]; };
-layout(set = 0, binding = 7) buffer Control { SolverControl control; };
-// What stencils read: uniform texel buffers (the state and pressure ones view the storage
-// buffers above). lavapipe fetches a texel for all lanes of an invocation group at once,
-// where a storage-buffer load runs lane by lane: about 2-3x less time per stencil pass. A
-// pass may read cells through these and write others through the storage bindings, never
-// the same cells.
-layout(set = 0, binding = 8) uniform samplerBuffer t_state_in;
-layout(set = 0, binding = 9) uniform samplerBuffer t_state_b;
-layout(set = 0, binding = 10) uniform samplerBuffer t_state_c;
-layout(set = 0, binding = 11) uniform samplerBuffer t_pressure;
-layout(set = 0, binding = 12) uniform samplerBuffer t_rhs;
-layout(set = 0, binding = 13) uniform samplerBuffer t_cell_pos;
-layout(set = 0, binding = 14) uniform samplerBuffer t_cell_inv;
-layout(set = 0, binding = 15) uniform samplerBuffer t_cell_pu;
-layout(set = 0, binding = 16) uniform samplerBuffer t_cell_pv;
-layout(set = 0, binding = 17) uniform samplerBuffer t_face_u;
-layout(set = 0, binding = 18) uniform samplerBuffer t_face_v;
-layout(set = 0, binding = 19) uniform samplerBuffer t_coef;
-layout(set = 0, binding = 20) uniform usamplerBuffer t_edges;
-layout(set = 0, binding = 21) uniform usamplerBuffer t_ghosts;
-layout(set = 0, binding = 22) uniform usamplerBuffer t_sources;
+layout(set = 0, binding = BUBBLE_BINDING_STATE_IN) buffer StateIn { vec4 state_in[]; };
+layout(set = 0, binding = BUBBLE_BINDING_STATE_OUT) writeonly buffer StateOut { vec4 state_out[]; };
+layout(set = 0, binding = BUBBLE_BINDING_PRESSURE) buffer Pressure { float pressure[]; };
+layout(set = 0, binding = BUBBLE_BINDING_RHS) buffer Rhs { float rhs[]; };
+layout(set = 0, binding = BUBBLE_BINDING_PRESSURE_OUT) buffer PressureOut { float pressure_out[]; };
+layout(set = 0, binding = BUBBLE_BINDING_PRESSURE_PREVIOUS) buffer PressurePrevious { float pressure_previous[]; };
+layout(set = 0, binding = BUBBLE_BINDING_PARTIALS) buffer Partials { float partials[]; };
+layout(set = 0, binding = BUBBLE_BINDING_CONTROL) buffer Control { SolverControl control; };
+layout(set = 0, binding = BUBBLE_BINDING_SCHEDULE) readonly buffer Schedule { MultigridStage schedule[]; };
+// What stencils read: uniform texel buffers. lavapipe fetches a texel for all lanes of an
+// invocation group at once, where a storage-buffer load runs lane by lane: about 2-3x less
+// time per stencil pass. A pass may read cells through these and write others through the
+// storage bindings, never the same cells.
+layout(set = 0, binding = BUBBLE_BINDING_T_STATE_IN) uniform samplerBuffer t_state_in;
+layout(set = 0, binding = BUBBLE_BINDING_T_STATE_B) uniform samplerBuffer t_state_b;
+layout(set = 0, binding = BUBBLE_BINDING_T_STATE_C) uniform samplerBuffer t_state_c;
+layout(set = 0, binding = BUBBLE_BINDING_T_PRESSURE) uniform samplerBuffer t_pressure;
+layout(set = 0, binding = BUBBLE_BINDING_T_RHS) uniform samplerBuffer t_rhs;
+layout(set = 0, binding = BUBBLE_BINDING_T_CELL_POS) uniform samplerBuffer t_cell_pos;
+layout(set = 0, binding = BUBBLE_BINDING_T_CELL_INV) uniform samplerBuffer t_cell_inv;
+layout(set = 0, binding = BUBBLE_BINDING_T_CELL_PU) uniform samplerBuffer t_cell_pu;
+layout(set = 0, binding = BUBBLE_BINDING_T_CELL_PV) uniform samplerBuffer t_cell_pv;
+layout(set = 0, binding = BUBBLE_BINDING_T_FACE_U) uniform samplerBuffer t_face_u;
+layout(set = 0, binding = BUBBLE_BINDING_T_FACE_V) uniform samplerBuffer t_face_v;
+layout(set = 0, binding = BUBBLE_BINDING_T_COEF) uniform samplerBuffer t_coef;
+layout(set = 0, binding = BUBBLE_BINDING_T_EDGES) uniform usamplerBuffer t_edges;
+layout(set = 0, binding = BUBBLE_BINDING_T_GHOSTS) uniform usamplerBuffer t_ghosts;
+layout(set = 0, binding = BUBBLE_BINDING_T_SOURCES) uniform usamplerBuffer t_sources;
 
 #ifdef BUBBLE_MULTIGRID
 layout(push_constant) uniform Push { MultigridPush mg; };
-#ifdef BUBBLE_MULTIGRID_IN_ONE_WORKGROUP
-// Passes follow each other within the dispatch, alternating between the two pressure buffers
-// and writing right-hand sides, so they read what they wrote through the storage bindings.
-bool mg_flip = false;
-#define FIELD(i) (mg_flip ? pressure_out[i] : pressure[i])
-#define RHS(i) rhs[i]
-#endif
-#define WRITE_RHS(i, value) rhs[i] = (value)
 #else
 layout(push_constant) uniform Push { FluidPush pc; };
 #endif
 
-#define STATE(i) texelFetch(t_state_in, int(i))
-#define STATE_B(i) texelFetch(t_state_b, int(i))
-#define STATE_C(i) texelFetch(t_state_c, int(i))
-#define PRESSURE(i) texelFetch(t_pressure, int(i)).x
-#ifndef RHS
-#define RHS(i) texelFetch(t_rhs, int(i)).x
+// The accessors of fluid_access.h over these bindings.
+vec4 loadState(int i) { return texelFetch(t_state_in, i); }
+vec4 loadStateB(int i) { return texelFetch(t_state_b, i); }
+vec4 loadStateC(int i) { return texelFetch(t_state_c, i); }
+float loadPressure(int i) { return texelFetch(t_pressure, i).x; }
+#ifdef BUBBLE_MULTIGRID_IN_ONE_WORKGROUP
+// Passes follow each other within the dispatch, alternating between the two pressure buffers
+// and writing right-hand sides, so they read what they wrote through the storage bindings.
+bool mg_flip = false;
+float loadIterate(int i) { return mg_flip ? pressure_out[i] : pressure[i]; }
+float loadRhs(int i) { return rhs[i]; }
+#else
+float loadIterate(int i) { return loadPressure(i); }
+float loadRhs(int i) { return texelFetch(t_rhs, i).x; }
 #endif
-#define CELL_POS(i) texelFetch(t_cell_pos, int(i))
-#define CELL_INV(i) texelFetch(t_cell_inv, int(i))
-#define CELL_PU(i) texelFetch(t_cell_pu, int(i))
-#define CELL_PV(i) texelFetch(t_cell_pv, int(i))
-#define FACE_U(i) texelFetch(t_face_u, int(i))
-#define FACE_V(i) texelFetch(t_face_v, int(i))
-#define COEF(i) texelFetch(t_coef, int(i))
-#define EDGES(p) texelFetch(t_edges, int(p))
-#define GHOST_ENTRY(k) ghostEntry(texelFetch(t_ghosts, int(k)))
-#define GHOST_SOURCE(k) ghostSource(texelFetch(t_sources, int(k)).xy)
-#ifndef FIELD_T // the pressure, unless the pass names another field
-#define FIELD_T float
-#define FIELD_B(i) RHS(i)
-#endif
-#ifndef FIELD
-#define FIELD(i) PRESSURE(i)
-#endif
-GhostEntry ghostEntry(uvec4 e) { return GhostEntry(e.x, e.y, e.z, e.w); }
-GhostSource ghostSource(uvec2 s) { return GhostSource(s.x, s.y); }
+void storeRhs(int i, float value) { rhs[i] = value; }
+vec4 loadCellPosition(int i) { return texelFetch(t_cell_pos, i); }
+vec4 loadCellInverseMetric(int i) { return texelFetch(t_cell_inv, i); }
+vec4 loadCellTangentU(int i) { return texelFetch(t_cell_pu, i); }
+vec4 loadCellTangentV(int i) { return texelFetch(t_cell_pv, i); }
+vec4 loadFaceU(int i) { return texelFetch(t_face_u, i); }
+vec4 loadFaceV(int i) { return texelFetch(t_face_v, i); }
+vec4 loadStencil(int i) { return texelFetch(t_coef, i); }
+uvec4 loadPatchEdges(int patch_id) { return texelFetch(t_edges, patch_id); }
+GhostEntry loadGhostEntry(uint k) {
+    uvec4 e = texelFetch(t_ghosts, int(k));
+    return GhostEntry(e.x, e.y, e.z, e.w);
+}
+GhostSource loadGhostSource(uint k) {
+    uvec2 s = texelFetch(t_sources, int(k)).xy;
+    return GhostSource(s.x, s.y);
+}
+
 #include "common/fluid_kernels.h"
+#include "common/multigrid_kernels.h"
 
 // A 1-D dispatch (ghost entries): this invocation's number.
 uint flatInvocation() { return gl_WorkGroupID.x * BUBBLE_FLUID_WORKGROUP + gl_LocalInvocationIndex; }
 
-#ifdef BUBBLE_MULTIGRID
-#include "common/multigrid_kernels.h"
-#else
-
+#ifndef BUBBLE_MULTIGRID
 // A dispatch over the interior cells has invocation (x, y, patch): this one's cell as
 // (patch, x, y), and its index (-1 past the patch's edge).
 ivec3 interiorCoords() {
@@ -131,5 +131,7 @@ FluidPush forcesPush() {
 }
 
 // Film volume in cell i: h sqrt(g) / N^2 (the cell's area).
-float cellVolume(vec4 state, int i) { return state.z * CELL_POS(i).w / float(pc.n * pc.n); }
+float cellVolume(vec4 state, int i) { return state.z * loadCellPosition(i).w / float(pc.n * pc.n); }
 #endif
+
+#endif // BUBBLE_FLUID_BINDINGS_H

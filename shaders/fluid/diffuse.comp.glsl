@@ -2,11 +2,6 @@
 #extension GL_GOOGLE_include_directive : require
 // One Chebyshev-accelerated Jacobi sweep of implicit diffusion for all four components: x_k in
 // state_in, b in state_b, x_k-1 in state_c, the sweep's weight in `coefficient`.
-#define FIELD(i) texelFetch(t_state_in, int(i))
-#define FIELD_B(i) texelFetch(t_state_b, int(i))
-#define FIELD_C(i) texelFetch(t_state_c, int(i))
-#define FIELD_T vec4
-#define BUBBLE_FIELD_VEC4
 #include "bindings.h"
 void main() {
     int i = interiorIndex();

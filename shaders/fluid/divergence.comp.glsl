@@ -9,7 +9,7 @@ void main() {
     if (i >= 0) {
         float b = -netFlux(pc.n, i) / float(pc.n);
         rhs[i] = b;
-        float r = b - applyLaplacianForm(pc.n, i);
+        float r = b - laplacianForm(pc.n, i);
         squares = vec2(b * b, r * r);
     }
     reduceToPartials(squares);

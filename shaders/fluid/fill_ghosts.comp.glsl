@@ -5,6 +5,6 @@
 void main() {
     uint k = flatInvocation();
     if (k >= pc.mode) return; // mode: number of ghost entries
-    GhostEntry e = GHOST_ENTRY(k);
+    GhostEntry e = loadGhostEntry(k);
     state_in[e.ghost] = ghostValue(e);
 }

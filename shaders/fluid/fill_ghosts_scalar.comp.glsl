@@ -5,6 +5,6 @@
 void main() {
     uint k = flatInvocation();
     if (k >= pc.mode) return;
-    GhostEntry e = GHOST_ENTRY(k);
+    GhostEntry e = loadGhostEntry(k);
     pressure[e.ghost] = ghostScalar(e);
 }

@@ -7,7 +7,11 @@
 #include "bindings.h"
 
 void armPressureCycles(bool done) {
-    for (uint l = 0u; l < control.levels; ++l) control.level_args[3u * l] = done ? 0u : control.level_groups[l];
+    for (uint l = 0u; l < control.levels; ++l)
+        for (uint part = 0u; part < 3u; ++part) {
+            uint k = levelArgsIndex(part, l);
+            control.level_args[k] = done ? 0u : control.level_groups[k / 3u];
+        }
     control.residual_args[0] = done ? 0u : control.residual_groups;
     control.single_args[0] = done ? 0u : 1u;
 }

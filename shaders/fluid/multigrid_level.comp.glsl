@@ -16,7 +16,7 @@ void main() {
     } else if (kPassPart == kLevelGhosts) {
         uint k = flatInvocation();
         if (k >= mg.patches * (4u * mg.n + 4u)) return;
-        GhostEntry e = GHOST_ENTRY(mg.ghost_first + k);
+        GhostEntry e = loadGhostEntry(mg.ghost_first + k);
         pressure_out[e.ghost] = multigridItemValue(kPassKind, mg, MultigridItem(int(e.ghost), e.first, e.count));
     } else {
         MultigridItem item = multigridItem(mg, gl_GlobalInvocationID.x, gl_GlobalInvocationID.y, gl_GlobalInvocationID.z);

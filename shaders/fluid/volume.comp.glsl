@@ -4,5 +4,5 @@
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
-    reduceToPartials(vec2(i >= 0 ? cellVolume(STATE(i), i) : 0.0, 0.0));
+    reduceToPartials(vec2(i >= 0 ? cellVolume(loadState(i), i) : 0.0, 0.0));
 }

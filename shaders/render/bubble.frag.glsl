@@ -2,6 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "common/render.h"
 #include "common/film_lut.h"
+#include "common/fluid.h"
 #include "environment.h"
 
 // The film: L = L_t (1 - k_r) + L_r k_r per channel. The framebuffer holds L_t (what lies
@@ -23,12 +24,12 @@ layout(location = 0, index = 1) out vec4 transmittance;
 // the thickness gradient in the patch's (u, v).
 vec4 fluidAt(int p, vec2 at, out vec2 dh_duv) {
     float fn = float(pc.n);
-    uint stride = pc.n + 2u;
+    int stride = fluidStride(pc.n);
     vec2 g = clamp(at * fn - 0.5, vec2(-1.0), vec2(fn));
     vec2 g0 = min(floor(g), vec2(fn - 1.0));
     vec2 t = g - g0;
-    uint i = uint(p) * stride * stride + uint(g0.y + 1.0) * stride + uint(g0.x + 1.0);
-    vec4 s00 = state[i], s10 = state[i + 1u], s01 = state[i + stride], s11 = state[i + stride + 1u];
+    int i = fluidIndex(pc.n, p, int(g0.x), int(g0.y));
+    vec4 s00 = state[i], s10 = state[i + 1], s01 = state[i + stride], s11 = state[i + stride + 1];
     dh_duv = fn * vec2(mix(s10.z - s00.z, s11.z - s01.z, t.y), mix(s01.z - s00.z, s11.z - s10.z, t.x));
     return mix(mix(s00, s10, t.x), mix(s01, s11, t.x), t.y);
 }

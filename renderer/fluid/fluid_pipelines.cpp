@@ -1,0 +1,70 @@
+#include "fluid/fluid_pipelines.h"
+
+#include "common/fluid.h"
+#include "vk/context.h"
+#include "vk/pipeline.h"
+
+#include <iterator>
+
+namespace bubble {
+
+namespace {
+
+constexpr uint32_t bit(uint32_t binding) { return 1u << binding; }
+
+struct KernelEntry {
+    const char* shader;
+    uint32_t writes;
+};
+
+// In FluidKernel's order, up to the level passes.
+constexpr KernelEntry kKernels[] = {
+    {"fluid/fill_ghosts.comp", bit(BUBBLE_BINDING_STATE_IN)},
+    {"fluid/fill_ghosts_scalar.comp", bit(BUBBLE_BINDING_PRESSURE)},
+    {"fluid/advect.comp", bit(BUBBLE_BINDING_STATE_OUT)},
+    {"fluid/diffuse.comp", bit(BUBBLE_BINDING_STATE_OUT)},
+    {"fluid/divergence.comp", bit(BUBBLE_BINDING_RHS) | bit(BUBBLE_BINDING_PARTIALS)},
+    {"fluid/residual.comp", bit(BUBBLE_BINDING_PARTIALS)},
+    {"fluid/volume.comp", bit(BUBBLE_BINDING_PARTIALS)},
+    {"fluid/finish_reduction.comp", bit(BUBBLE_BINDING_CONTROL)},
+    {"fluid/subtract_gradient.comp", bit(BUBBLE_BINDING_STATE_OUT) | bit(BUBBLE_BINDING_PARTIALS)},
+    {"fluid/apply_volume.comp", bit(BUBBLE_BINDING_STATE_IN)},
+    {"fluid/maccormack.comp", bit(BUBBLE_BINDING_STATE_OUT)},
+    {"fluid/multigrid_coarse_cycle.comp",
+     bit(BUBBLE_BINDING_PRESSURE) | bit(BUBBLE_BINDING_PRESSURE_OUT) | bit(BUBBLE_BINDING_RHS) | bit(BUBBLE_BINDING_CONTROL)},
+    {"fluid/extrapolate_pressure.comp", bit(BUBBLE_BINDING_PRESSURE) | bit(BUBBLE_BINDING_PRESSURE_PREVIOUS)},
+};
+static_assert(std::size(kKernels) == uint32_t(FluidKernel::Level));
+
+constexpr uint32_t kKinds[] = {gpu::kMultigridSmooth, gpu::kMultigridRestrict, gpu::kMultigridProlong};
+constexpr uint32_t kParts[] = {gpu::kLevelWhole, gpu::kLevelInterior, gpu::kLevelGhosts};
+
+} // namespace
+
+FluidKernel levelKernel(uint32_t kind, uint32_t part) { return FluidKernel(uint32_t(FluidKernel::Level) + 3 * part + kind); }
+
+uint32_t writtenBindings(FluidKernel kernel) {
+    const uint32_t k = uint32_t(kernel);
+    if (k < uint32_t(FluidKernel::Level)) return kKernels[k].writes;
+    // Only restrictions store right-hand sides, but every level pipeline holds the store (its
+    // kind is a specialization constant), and what a shader may write is what it writes.
+    return bit(BUBBLE_BINDING_PRESSURE_OUT) | bit(BUBBLE_BINDING_RHS);
+}
+
+FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_layout) {
+    const VkDevice device = context.device();
+    // Every pass's push constants fit the larger of the two structs.
+    static_assert(sizeof(gpu::FluidPush) >= sizeof(gpu::MultigridPush));
+    layout_ = vk::makePipelineLayout(context, {set_layout}, sizeof(gpu::FluidPush), VK_SHADER_STAGE_COMPUTE_BIT);
+    for (uint32_t k = 0; k < uint32_t(FluidKernel::Level); ++k)
+        pipelines_[k] = vk::makeComputePipeline(device, layout_, vk::loadShader(device, kKernels[k].shader));
+    const auto level_shader = vk::loadShader(device, "fluid/multigrid_level.comp");
+    for (uint32_t part : kParts)
+        for (uint32_t kind : kKinds) {
+            vk::SpecializationConstants constants;
+            constants.add(0, kind).add(1, part);
+            pipelines_[uint32_t(levelKernel(kind, part))] = vk::makeComputePipeline(device, layout_, level_shader, &constants);
+        }
+}
+
+} // namespace bubble

@@ -1,0 +1,135 @@
+#include "fluid/gpu_fluid_resources.h"
+
+#include "vk/check.h"
+#include "vk/context.h"
+#include "vk/pipeline.h"
+
+#include <iterator>
+
+namespace bubble {
+
+namespace {
+
+constexpr VkBufferUsageFlags kFluidBufferUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+constexpr uint32_t kTexelBindings = BUBBLE_BINDINGS - BUBBLE_STORAGE_BINDINGS;
+constexpr uint32_t kSetsPerPool = 64;
+
+template <typename T> vk::Buffer storage(vk::Context& context, const std::vector<T>& data) {
+    if (data.empty()) {
+        const std::vector<T> one(1);
+        return vk::makeBuffer(context, one, kFluidBufferUsage);
+    }
+    return vk::makeBuffer(context, data, kFluidBufferUsage);
+}
+
+// The ghost tables are read as unsigned texels of these sizes.
+static_assert(sizeof(gpu::GhostEntry) == 4 * sizeof(uint32_t) && sizeof(gpu::GhostSource) == 2 * sizeof(uint32_t));
+
+} // namespace
+
+GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid, const MultigridSchedule& multigrid)
+    : context_(context) {
+    const VkDevice device = context.device();
+    const VkDeviceSize cells = grid.cellCount(), level_cells = grid.allLevelsCellCount();
+    const auto usage = kFluidBufferUsage;
+    for (auto& b : state) b = vk::Buffer(context, cells * sizeof(glm::vec4), usage, vk::MemoryUse::GpuOnly);
+    pressure = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    pressure_b = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    rhs = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    pressure_previous = vk::Buffer(context, cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    // Coarse levels' right-hand sides come from restriction; their ghosts stay zero.
+    context.submitOnce([&](VkCommandBuffer cmd) {
+        for (const vk::Buffer* b : {&pressure, &pressure_b, &rhs}) vkCmdFillBuffer(cmd, *b, 0, VK_WHOLE_SIZE, 0);
+    });
+    cell_pos_ = storage(context, grid.cell_pos);
+    cell_inv_ = storage(context, grid.cell_inv);
+    cell_pu_ = storage(context, grid.cell_pu);
+    cell_pv_ = storage(context, grid.cell_pv);
+    face_u_ = storage(context, grid.face_u);
+    face_v_ = storage(context, grid.face_v);
+    coef_ = storage(context, grid.coef);
+    edges_ = storage(context, grid.edges);
+    ghosts_ = storage(context, grid.ghosts);
+    sources_ = storage(context, grid.sources);
+    schedule = storage(context, multigrid.stages);
+    // Two sums per workgroup of a pass over the interior cells.
+    const size_t tiles = (grid.n + BUBBLE_FLUID_TILE - 1) / BUBBLE_FLUID_TILE;
+    partials = vk::Buffer(context, 2 * tiles * tiles * grid.patches * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    // Host-visible: the host reads whether the pressure solve goes on.
+    control = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, vk::MemoryUse::Readback);
+
+    constexpr VkFormat kVector = VK_FORMAT_R32G32B32A32_SFLOAT, kScalar = VK_FORMAT_R32_SFLOAT;
+    for (int b = 0; b < kStateBuffers; ++b) state_views_[b] = vk::makeBufferView(device, state[b], kVector);
+    pressure_view_ = vk::makeBufferView(device, pressure, kScalar);
+    pressure_b_view_ = vk::makeBufferView(device, pressure_b, kScalar);
+    rhs_view_ = vk::makeBufferView(device, rhs, kScalar);
+    const std::pair<const vk::Buffer*, VkFormat> grid_arrays[kGridViews] = {
+        {&cell_pos_, kVector}, {&cell_inv_, kVector}, {&cell_pu_, kVector}, {&cell_pv_, kVector}, {&face_u_, kVector},
+        {&face_v_, kVector}, {&coef_, kVector}, {&edges_, VK_FORMAT_R32G32B32A32_UINT},
+        {&ghosts_, VK_FORMAT_R32G32B32A32_UINT}, {&sources_, VK_FORMAT_R32G32_UINT}};
+    static_assert(BUBBLE_BINDING_T_SOURCES - BUBBLE_BINDING_T_CELL_POS + 1 == kGridViews && BUBBLE_BINDING_T_SOURCES + 1 == BUBBLE_BINDINGS);
+    for (size_t k = 0; k < kGridViews; ++k) grid_views_[k] = vk::makeBufferView(device, *grid_arrays[k].first, grid_arrays[k].second);
+
+    std::vector<VkDescriptorSetLayoutBinding> bindings;
+    for (uint32_t b = 0; b < BUBBLE_BINDINGS; ++b)
+        bindings.push_back(vk::binding(b, b < BUBBLE_STORAGE_BINDINGS ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER : VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                       VK_SHADER_STAGE_COMPUTE_BIT));
+    VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    info.bindingCount = uint32_t(bindings.size());
+    info.pBindings = bindings.data();
+    VkDescriptorSetLayout raw_layout;
+    VK_CHECK(vkCreateDescriptorSetLayout(device, &info, nullptr, &raw_layout));
+    set_layout_ = vk::DescriptorSetLayout(device, raw_layout);
+}
+
+const vk::Buffer& GpuFluidResources::storageBuffer(const Binding& b, uint32_t index) const {
+    switch (index) {
+    case BUBBLE_BINDING_STATE_IN: return state[b.in];
+    case BUBBLE_BINDING_STATE_OUT: return state[b.out];
+    case BUBBLE_BINDING_PRESSURE: return b.flip_pressure ? pressure_b : pressure;
+    case BUBBLE_BINDING_RHS: return rhs;
+    case BUBBLE_BINDING_PRESSURE_OUT: return b.flip_pressure ? pressure : pressure_b;
+    case BUBBLE_BINDING_PRESSURE_PREVIOUS: return pressure_previous;
+    case BUBBLE_BINDING_PARTIALS: return partials;
+    case BUBBLE_BINDING_CONTROL: return control;
+    case BUBBLE_BINDING_SCHEDULE: return schedule;
+    default: throw std::logic_error("GpuFluidResources: no storage binding " + std::to_string(index));
+    }
+}
+
+VkDescriptorSet GpuFluidResources::set(const Binding& b) {
+    if (auto it = sets_.find(b); it != sets_.end()) return it->second;
+    const VkDevice device = context_.device();
+    if (pools_.empty() || sets_in_last_pool_ == kSetsPerPool) {
+        pools_.push_back(vk::makeDescriptorPool(device, kSetsPerPool,
+                                                {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, BUBBLE_STORAGE_BINDINGS * kSetsPerPool},
+                                                 {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kTexelBindings * kSetsPerPool}}));
+        sets_in_last_pool_ = 0;
+    }
+    const VkDescriptorSet s = vk::allocateDescriptorSet(device, pools_.back(), set_layout_);
+    ++sets_in_last_pool_;
+    for (uint32_t k = 0; k < BUBBLE_STORAGE_BINDINGS; ++k)
+        vk::writeBufferDescriptor(device, s, k, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storageBuffer(b, k).descriptor());
+    const VkBufferView pass_views[] = {state_views_[b.in], state_views_[b.b], state_views_[b.c],
+                                       b.flip_pressure ? pressure_b_view_ : pressure_view_, rhs_view_};
+    static_assert(std::size(pass_views) + kGridViews == kTexelBindings);
+    uint32_t binding = BUBBLE_BINDING_T_STATE_IN;
+    auto writeView = [&](VkBufferView view) {
+        vk::writeTexelBufferDescriptor(device, s, binding++, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, view);
+    };
+    for (VkBufferView view : pass_views) writeView(view);
+    for (const vk::BufferView& view : grid_views_) writeView(view);
+    sets_[b] = s;
+    return s;
+}
+
+size_t GpuFluidResources::bytes() const {
+    size_t total = 0;
+    for (const auto& b : state) total += b.size();
+    for (const vk::Buffer* b : {&pressure, &pressure_b, &pressure_previous, &rhs, &partials, &control, &schedule, &cell_pos_,
+                                &cell_inv_, &cell_pu_, &cell_pv_, &face_u_, &face_v_, &coef_, &edges_, &ghosts_, &sources_})
+        total += b->size();
+    return total;
+}
+
+} // namespace bubble

@@ -1,0 +1,56 @@
+#pragma once
+// What the GPU solver holds: the state, pressure and control buffers, the grid's arrays as
+// texel views, and the descriptor sets that bind them in fluid.h's layout, one per choice of
+// state buffers a pass reads and writes.
+#include "fluid/fluid_grid.h"
+#include "fluid/multigrid_schedule.h"
+#include "vk/buffer.h"
+#include "vk/handle.h"
+
+#include <compare>
+#include <map>
+#include <vector>
+
+namespace bubble {
+
+namespace vk {
+class Context;
+}
+
+class GpuFluidResources {
+public:
+    static constexpr int kStateBuffers = 5;
+
+    // Which state buffers a pass binds: in (read and written in place), out, b and c (read);
+    // flip_pressure swaps the two pressure buffers.
+    struct Binding {
+        int in = 0, out = 0, b = 0, c = 0;
+        bool flip_pressure = false;
+        auto operator<=>(const Binding&) const = default;
+    };
+
+    GpuFluidResources(vk::Context& context, const FluidGrid& grid, const MultigridSchedule& schedule);
+
+    VkDescriptorSetLayout setLayout() const { return set_layout_; }
+    VkDescriptorSet set(const Binding& binding);
+    // The buffer at storage binding `index` (fluid.h) of the set for `binding`.
+    const vk::Buffer& storageBuffer(const Binding& binding, uint32_t index) const;
+    size_t bytes() const;
+
+    vk::Buffer state[kStateBuffers];
+    // pressure, pressure_b and rhs hold every multigrid level.
+    vk::Buffer pressure, pressure_b, pressure_previous, rhs, partials, control, schedule;
+
+private:
+    vk::Context& context_;
+    vk::Buffer cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, coef_, edges_, ghosts_, sources_;
+    vk::BufferView state_views_[kStateBuffers], pressure_view_, pressure_b_view_, rhs_view_;
+    static constexpr size_t kGridViews = 10; // cell_pos_ .. sources_, in binding order
+    vk::BufferView grid_views_[kGridViews];
+    vk::DescriptorSetLayout set_layout_;
+    std::vector<vk::DescriptorPool> pools_; // a new one when the last is full
+    uint32_t sets_in_last_pool_ = 0;
+    std::map<Binding, VkDescriptorSet> sets_;
+};
+
+} // namespace bubble

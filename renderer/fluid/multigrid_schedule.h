@@ -1,0 +1,30 @@
+#pragma once
+// The pressure's V-cycle as one table of stages, built once from the grid's levels: the CPU
+// reference runs it stage by stage, the GPU solver records a dispatch per stage above the
+// coarse part and hands the coarse part to the coarse-cycle kernel, which reads the same table
+// from a buffer. None of them writes the cycle out by itself, so they cannot drift apart.
+#include "fluid/fluid_grid.h"
+#include "fluid/step_plan.h"
+
+#include <vector>
+
+namespace bubble {
+
+struct MultigridSchedule {
+    std::vector<gpu::MultigridStage> stages; // one V-cycle, in order
+    // Stages on levels >= coarse_level, [coarse_first, coarse_first + coarse_count): one
+    // contiguous run (down from coarse_level's restriction, the coarsest solve, back up to
+    // coarse_level's last smoothing).
+    int coarse_level = 0;
+    uint32_t coarse_first = 0;
+    uint32_t coarse_count = 0;
+};
+
+// Level 0: two damped Jacobi sweeps; each coarser level: the restriction (its first sweep from
+// zero) and one sweep, the coarsest grid.coarse_sweeps Chebyshev-accelerated sweeps (odd:
+// the result lands in the buffer the cycle reads on the way up); on the way up each level
+// takes the coarser one's correction and one sweep. `coarse_level` (1 or more) marks where
+// the coarse part starts.
+MultigridSchedule buildMultigridSchedule(const FluidGrid& grid, int coarse_level);
+
+} // namespace bubble
