@@ -320,23 +320,23 @@ void GpuFluidSolver::recordAfterProjection(VkCommandBuffer cmd, const PassCoeffi
 
 StepReport GpuFluidSolver::step(const StepInput& input) {
     // The V-cycles go in batches while the GPU says the solve goes on (the control buffer is
-    // host-visible): each batch as long as the last step needed, so a step is mostly three
-    // submissions, and few cycles are recorded in vain (their empty dispatches cost on CPU
-    // drivers).
+    // host-visible): the first one cycle short of what the last step needed, then one at a
+    // time, so a step is mostly three submissions and no cycle is recorded in vain (a gated
+    // cycle's empty dispatches cost about as much as a submission's round trip on CPU drivers).
     const PassCoefficients c = coefficientsFor(input);
     const auto* control = static_cast<const gpu::SolverControl*>(resources_.control.mapped());
-    const int batch = std::clamp(last_cycles_, 1, kMaxCyclesPerSubmission);
+    const int first_batch = std::clamp(last_cycles_ - 1, 1, kMaxCyclesPerSubmission);
     context_.submitOnce([&](VkCommandBuffer cmd) {
         timer_.reset(cmd);
         timer_.write(cmd, 0);
         recordBeforeProjection(cmd, c);
         recordProjectStart(cmd, c.push);
-        recordCycles(cmd, c.push, batch);
+        recordCycles(cmd, c.push, first_batch);
         recordHandOff(cmd);
     });
     while (control->single_args[0] != 0) // armed: above the tolerance and below the cap
         context_.submitOnce([&](VkCommandBuffer cmd) {
-            recordCycles(cmd, c.push, batch);
+            recordCycles(cmd, c.push, 1);
             recordHandOff(cmd);
         });
     context_.submitOnce([&](VkCommandBuffer cmd) {

@@ -38,8 +38,8 @@ public:
     double lastStepMilliseconds() const { return last_ms_; }
     double time() const { return time_; }
     size_t gpuBytes() const { return resources_.bytes(); }
-    // V-cycles recorded per submission while step() waits for the solve (GPU-gated beyond what
-    // it needs): the last step's count, at least 1, at most this.
+    // The most V-cycles step() records in its first submission (it goes by the last step's
+    // count; the GPU skips those not needed).
     static constexpr int kMaxCyclesPerSubmission = 8;
 
 private:
