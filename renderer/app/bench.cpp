@@ -161,6 +161,30 @@ std::vector<BenchFigure> simulateRates(vk::Context& context) {
     return figures;
 }
 
+// A mesh of thousands of patches (a torus of 64 x 32 quads) at 16 cells a side: where the
+// pressure solve's coarsest level holds 8,192 cells and a whole-surface coupling.
+std::vector<BenchFigure> manyPatchRates(vk::Context& context) {
+    const PolygonSoup soup = makeTorusSoup(64, 32);
+    const SubdivisionSurface surface = buildSubdivisionSurface(soup, "torus 64 x 32");
+    const FluidGrid grid = buildFluidGrid(surface, 16);
+    FluidParams params;
+    params.resolution = 16;
+    const int runs = 5;
+    GpuFluidSolver gpu(context, grid, params);
+    const double gpu_ms = medianOf(2, runs, [&] {
+        gpu.step({});
+        return gpu.lastStepMilliseconds();
+    });
+    CpuFluidSolver cpu(grid, params);
+    const double cpu_ms = medianOf(2, runs, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        cpu.step({});
+        return secondsSince(start) * 1e3;
+    });
+    const std::string name = "simulate.steps_per_s.torus2048.16";
+    return {{name, 1000.0 / gpu_ms, "steps/s", runs}, {name + ".cpu_reference", 1000.0 / cpu_ms, "steps/s", runs}};
+}
+
 // The bubble pass alone (GPU timestamps), the viewer's loop (one flow step and a frame, wall
 // clock), and the peak resident memory of a `bubble render` run.
 std::vector<BenchFigure> renderCosts(vk::Context& context) {
@@ -237,6 +261,7 @@ std::vector<BenchGroup> allBenchmarks() {
             {{"mesh.build_ms.10k_faces"}, meshBuild},
             {{"simulate.steps_per_s.cube.64", "simulate.steps_per_s.cube.64.cpu_reference", "simulate.gpu_memory_mb.cube.64"},
              simulateRates},
+            {{"simulate.steps_per_s.torus2048.16", "simulate.steps_per_s.torus2048.16.cpu_reference"}, manyPatchRates},
             {{"render.frame_ms.cube.1280x720", "view.fps.cube.960x540", "render.peak_rss_mb"}, renderCosts}};
 }
 

@@ -18,6 +18,9 @@ namespace {
 // A level whose passes have at most this many items (cells and ghosts) runs within the coarse
 // cycle's one workgroup: on CPU drivers a dispatch's fixed cost outweighs so little work.
 constexpr uint32_t kCoarseCycleItems = 1024;
+// A coarsest level of more items than this (thousands of patches) is swept by dispatches over
+// the whole device instead: one workgroup would take its tens of sweeps alone.
+constexpr uint32_t kCoarseCycleMaxItems = 8192;
 // A level this many cells a side or more is covered in two dispatches, interior cells and
 // ghost entries: CPU drivers run a kernel that mixes them (a branch) on both paths for every
 // cell.
@@ -43,14 +46,12 @@ void requireSubgroupArithmetic(const vk::Context& context) {
 }
 
 // The finest level whose passes (and those of every coarser level) run in the coarse cycle's
-// one workgroup, at least level 1.
+// one workgroup, at least level 1; the level count where even the coarsest is too large.
 int coarseCycleLevel(const FluidGrid& grid) {
+    auto items = [&](size_t level) { return size_t(grid.levels[level].n) * gpu::multigridRows(grid.levels[level].n) * grid.patches; };
     int level = int(grid.levels.size()) - 1;
-    while (level > 1) {
-        const uint32_t n = grid.levels[size_t(level - 1)].n;
-        if (n * gpu::multigridRows(n) * grid.patches > kCoarseCycleItems) break;
-        level -= 1;
-    }
+    if (items(size_t(level)) > kCoarseCycleMaxItems) return level + 1;
+    while (level > 1 && items(size_t(level - 1)) <= kCoarseCycleItems) level -= 1;
     return level;
 }
 
@@ -228,7 +229,9 @@ void GpuFluidSolver::recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPus
 void GpuFluidSolver::recordStage(VkCommandBuffer cmd, const gpu::MultigridStage& stage) {
     Binding binding = onCurrent();
     binding.flip_pressure = (stage.flags & gpu::kStageFlipped) != 0;
-    const gpu::MultigridPush m = multigridPush(grid_, params_, int(stage.level), stage.kind);
+    gpu::MultigridPush m = multigridPush(grid_, params_, int(stage.level), stage.kind);
+    m.weight = stage.weight;
+    m.stage_flags = stage.flags;
     auto gated = [&](uint32_t part) {
         dispatchIndirect(cmd, levelKernel(stage.kind, part), binding, &m, sizeof m,
                          offsetof(gpu::SolverControl, level_args) + sizeof(uint32_t) * gpu::levelArgsIndex(part, stage.level));
@@ -246,12 +249,16 @@ void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& bas
     finish.patches = partialCount();
     finish.mode = 1;
     const auto& stages = schedule_.stages;
-    gpu::MultigridPush coarse = multigridPush(grid_, params_, schedule_.coarse_level, gpu::kMultigridRestrict);
-    coarse.stage_first = schedule_.coarse_first;
-    coarse.stage_count = schedule_.coarse_count;
+    gpu::MultigridPush coarse{};
+    if (schedule_.coarse_count > 0) {
+        coarse = multigridPush(grid_, params_, schedule_.coarse_level, gpu::kMultigridRestrict);
+        coarse.stage_first = schedule_.coarse_first;
+        coarse.stage_count = schedule_.coarse_count;
+    }
     for (int cycle = 0; cycle < cycles; ++cycle) {
         for (uint32_t s = 0; s < schedule_.coarse_first; ++s) recordStage(cmd, stages[s]);
-        dispatchIndirect(cmd, FluidKernel::CoarseCycle, onCurrent(), &coarse, sizeof coarse, offsetof(gpu::SolverControl, single_args));
+        if (schedule_.coarse_count > 0)
+            dispatchIndirect(cmd, FluidKernel::CoarseCycle, onCurrent(), &coarse, sizeof coarse, offsetof(gpu::SolverControl, single_args));
         for (size_t s = schedule_.coarse_first + schedule_.coarse_count; s < stages.size(); ++s) recordStage(cmd, stages[s]);
         dispatchIndirect(cmd, FluidKernel::Residual, onCurrent(), &base, sizeof base, offsetof(gpu::SolverControl, residual_args));
         dispatchIndirect(cmd, FluidKernel::Finish, onCurrent(), &finish, sizeof finish, offsetof(gpu::SolverControl, single_args));

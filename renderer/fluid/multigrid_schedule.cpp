@@ -9,7 +9,7 @@ using namespace bubble::gpu;
 MultigridSchedule buildMultigridSchedule(const FluidGrid& grid, int coarse_level) {
     const int levels = int(grid.levels.size());
     if (levels < 2) throw std::logic_error("the pressure's multigrid needs two grid levels at least");
-    if (coarse_level < 1 || coarse_level >= levels) throw std::logic_error("multigrid schedule: bad coarse level");
+    if (coarse_level < 1 || coarse_level > levels) throw std::logic_error("multigrid schedule: bad coarse level");
     if (grid.coarse_sweeps % 2 == 0) throw std::logic_error("multigrid schedule: the coarsest solve needs an odd sweep count");
     MultigridSchedule schedule;
     schedule.coarse_level = coarse_level;
@@ -35,6 +35,7 @@ MultigridSchedule buildMultigridSchedule(const FluidGrid& grid, int coarse_level
         add(kMultigridProlong, level, false);
         add(kMultigridSmooth, level, true);
     }
+    if (coarse_level == levels) schedule.coarse_first = uint32_t(stages.size()); // no coarse part
     uint32_t end = schedule.coarse_first;
     while (end < stages.size() && int(stages[end].level) >= coarse_level) ++end;
     schedule.coarse_count = end - schedule.coarse_first;

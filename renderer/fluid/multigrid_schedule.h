@@ -14,7 +14,7 @@ struct MultigridSchedule {
     std::vector<gpu::MultigridStage> stages; // one V-cycle, in order
     // Stages on levels >= coarse_level, [coarse_first, coarse_first + coarse_count): one
     // contiguous run (down from coarse_level's restriction, the coarsest solve, back up to
-    // coarse_level's last smoothing).
+    // coarse_level's last smoothing); none where coarse_level is the level count.
     int coarse_level = 0;
     uint32_t coarse_first = 0;
     uint32_t coarse_count = 0;
@@ -23,8 +23,8 @@ struct MultigridSchedule {
 // Level 0: two damped Jacobi sweeps; each coarser level: the restriction (its first sweep from
 // zero) and one sweep, the coarsest grid.coarse_sweeps Chebyshev-accelerated sweeps (odd:
 // the result lands in the buffer the cycle reads on the way up); on the way up each level
-// takes the coarser one's correction and one sweep. `coarse_level` (1 or more) marks where
-// the coarse part starts.
+// takes the coarser one's correction and one sweep. `coarse_level` (1 to the level count)
+// marks where the coarse part starts.
 MultigridSchedule buildMultigridSchedule(const FluidGrid& grid, int coarse_level);
 
 } // namespace bubble

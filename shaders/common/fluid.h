@@ -83,6 +83,8 @@ struct MultigridPush {
     float omega;       // Jacobi weight
     uint level;        // this level's number (0: the grid)
     uint stage_count;
+    float weight;      // > 0: a Chebyshev sweep (MultigridStage's weight and flags)
+    uint stage_flags;
 };
 
 // One stage of the V-cycle schedule (fluid/multigrid_schedule.h builds the table; the CPU
@@ -154,7 +156,7 @@ static_assert(sizeof(bubble::gpu::FluidPush) == 128, "FluidPush: lavapipe's push
 static_assert(offsetof(bubble::gpu::FluidPush, kappa_dt) == 16 + 32 * BUBBLE_FLUID_MAX_SPLATS &&
               offsetof(bubble::gpu::FluidPush, n) == 32 + 32 * BUBBLE_FLUID_MAX_SPLATS &&
               offsetof(bubble::gpu::FluidPush, coefficient) == 124);
-static_assert(sizeof(bubble::gpu::MultigridPush) == 40 && offsetof(bubble::gpu::MultigridPush, stage_count) == 36);
+static_assert(sizeof(bubble::gpu::MultigridPush) == 48 && offsetof(bubble::gpu::MultigridPush, stage_flags) == 44);
 static_assert(sizeof(bubble::gpu::MultigridStage) == 16 && offsetof(bubble::gpu::MultigridStage, weight) == 12);
 static_assert(sizeof(bubble::gpu::LevelLayout) == 16 && sizeof(bubble::gpu::GhostEntry) == 16 &&
               sizeof(bubble::gpu::GhostSource) == 8);

@@ -1,8 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // One workgroup sums the partials and acts on the totals (mode): 0 stores |b|^2 and arms the
-// pressure's V-cycles unless the first guess meets the tolerance; 1 checks the residual and
-// stops the cycles once it is below tolerance;
+// pressure's V-cycles unless the first guess meets the tolerance; 1 counts a V-cycle, checks
+// the residual and stops the cycles once it is below tolerance or at the cap;
 // 2 sets the volume correction factor; 3 sets the volume target (after evaporation).
 #include "bindings.h"
 
@@ -34,6 +34,8 @@ void main() {
             control.rhs_norm2 = total;
             control.iterations = 0u;
             total = bubble_reduce[0].y; // the first guess's residual
+        } else {
+            control.iterations += 1u;
         }
         control.residual = control.rhs_norm2 > 0.0 ? sqrt(total / control.rhs_norm2) : 0.0;
         armPressureCycles(!(control.rhs_norm2 > 0.0) || control.residual <= control.tolerance ||

@@ -4,7 +4,7 @@
 // mg.stage_first + mg.stage_count) (fluid/multigrid_schedule.h: from mg.level down to the
 // coarsest, its Chebyshev-accelerated solve, and back up), one after the other, as the level
 // dispatches would run them. On CPU drivers this saves a dispatch's fixed cost for every pass
-// over these few cells. Then counts the V-cycle.
+// over these few cells.
 #define BUBBLE_MULTIGRID
 #define BUBBLE_MULTIGRID_IN_ONE_WORKGROUP
 #include "bindings.h"
@@ -56,5 +56,4 @@ void main() {
         else if (stage.kind == kMultigridRestrict) runStage(kMultigridRestrict, stage);
         else runStage(kMultigridProlong, stage);
     }
-    if (gl_LocalInvocationIndex == 0u) control.iterations += 1u;
 }

@@ -4,22 +4,33 @@
 // (smooth, restrict or prolong) and per part of the level it covers (fluid.h): all of it
 // (interior cells, then ghost entries, over multigridRows(n) rows), or its interior cells alone
 // (straight-line code: CPU drivers run both sides of a branch), or its ghost entries alone.
+// A Chebyshev sweep of the coarsest level (mg.weight > 0, where that level is too large for
+// the coarse cycle's one workgroup) blends with the iterate two sweeps back, which the buffer
+// it writes still holds at the item's own target.
 #define BUBBLE_MULTIGRID
 #include "bindings.h"
+
+void writeItem(int target, float value) {
+    if (mg.weight > 0.0) {
+        float older = (mg.stage_flags & kStageOlderIsZero) != 0u ? 0.0 : pressure_out[target];
+        value = chebyshevStep(mg.weight, value, older);
+    }
+    pressure_out[target] = value;
+}
 layout(constant_id = 0) const uint kPassKind = kMultigridSmooth;
 layout(constant_id = 1) const uint kPassPart = kLevelWhole;
 void main() {
     if (kPassPart == kLevelInterior) {
         if (gl_GlobalInvocationID.x >= mg.n || gl_GlobalInvocationID.y >= mg.n) return;
         int i = int(mg.base) + fluidIndex(mg.n, int(gl_GlobalInvocationID.z), int(gl_GlobalInvocationID.x), int(gl_GlobalInvocationID.y));
-        pressure_out[i] = multigridSourceValue(kPassKind, mg, MultigridItem(i, kMultigridSelf, 1u), i);
+        writeItem(i, multigridSourceValue(kPassKind, mg, MultigridItem(i, kMultigridSelf, 1u), i));
     } else if (kPassPart == kLevelGhosts) {
         uint k = flatInvocation();
         if (k >= mg.patches * (4u * mg.n + 4u)) return;
         GhostEntry e = loadGhostEntry(mg.ghost_first + k);
-        pressure_out[e.ghost] = multigridItemValue(kPassKind, mg, MultigridItem(int(e.ghost), e.first, e.count));
+        writeItem(int(e.ghost), multigridItemValue(kPassKind, mg, MultigridItem(int(e.ghost), e.first, e.count)));
     } else {
         MultigridItem item = multigridItem(mg, gl_GlobalInvocationID.x, gl_GlobalInvocationID.y, gl_GlobalInvocationID.z);
-        if (item.count > 0u) pressure_out[item.target] = multigridItemValue(kPassKind, mg, item);
+        if (item.count > 0u) writeItem(item.target, multigridItemValue(kPassKind, mg, item));
     }
 }

@@ -246,5 +246,48 @@ TEST_F(GpuTest, FluidOnMorePatchesMatchesCpu) {
     EXPECT_LT(d.thickness, 1e-4);
 }
 
+// One V-cycle, stage for stage: with the cycle cap at 1 the pressure after the projection is
+// what one pass through the schedule gives, so a GPU stage that differs from the CPU
+// reference's (a level dispatch, the coarse cycle's loop over the table, a dispatched Chebyshev
+// sweep) shows here, where a converged solve would hide it.
+double pressureDifferenceAfterOneCycle(vk::Context& context, const FluidGrid& grid) {
+    FluidParams params;
+    params.resolution = grid.n;
+    params.max_pressure_cycles = 1;
+    params.residual = 0;
+    CpuFluidSolver cpu(grid, params);
+    GpuFluidSolver gpu(context, grid, params);
+    cpu.runPass(FluidPass::Advect, stir());
+    gpu.runPass(FluidPass::Advect, stir());
+    cpu.runPass(FluidPass::Project, {});
+    gpu.runPass(FluidPass::Project, {});
+    const std::vector<float> a = cpu.state().pressure, b = gpu.state().pressure;
+    double scale = 0, difference = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        scale = std::max(scale, double(std::abs(a[i])));
+        difference = std::max(difference, double(std::abs(a[i] - b[i])));
+    }
+    EXPECT_GT(scale, 0);
+    return difference / scale;
+}
+
+TEST_F(GpuTest, OneVCycleMatchesCpuThroughTheCoarseCycleKernel) {
+    const Scene s = load("cube.gltf", 16); // levels 16, 8, 4, 2: the kernel takes all but the first
+    EXPECT_LT(pressureDifferenceAfterOneCycle(context(), s.grid), 1e-5);
+}
+
+TEST_F(GpuTest, OneVCycleMatchesCpuThroughTheSplitLevelPasses) {
+    const Scene s = load("cube.gltf", 64);
+    EXPECT_LT(pressureDifferenceAfterOneCycle(context(), s.grid), 1e-5);
+}
+
+TEST_F(GpuTest, OneVCycleMatchesCpuWithTheCoarsestLevelSweptByDispatches) {
+    // 768 patches: the coarsest level is too large for one workgroup.
+    const PolygonSoup soup = makeTorusSoup(32, 24);
+    Scene s{buildSubdivisionSurface(soup, "torus 32 x 24"), {}};
+    s.grid = buildFluidGrid(s.surface, 16);
+    EXPECT_LT(pressureDifferenceAfterOneCycle(context(), s.grid), 1e-5);
+}
+
 } // namespace
 } // namespace bubble

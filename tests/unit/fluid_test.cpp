@@ -3,6 +3,7 @@
 // fields stay smooth across patch edges, and checkpoints resume exactly.
 #include "fluid/cpu_solver.h"
 #include "fluid/device_limits.h"
+#include "fluid/multigrid_schedule.h"
 #include "scene/gltf_writer.h"
 #include "scene/input_error.h"
 
@@ -438,6 +439,44 @@ TEST(Fluid, PressureSolveScalesToThousandsOfPatches) {
     }
     std::printf("2048 patches: %.2f cycles a step, %u coarse sweeps (rho %.4f)\n", cycles / 4.0, grid.coarse_sweeps, grid.coarse_rho);
     EXPECT_LE(cycles, 4 * 5);
+}
+
+TEST(Fluid, VCycleScheduleIsOneTableWithAContiguousCoarsePart) {
+    const auto cube = load("cube.gltf", 32);
+    const FluidGrid& grid = cube->grid;
+    const int levels = int(grid.levels.size());
+    ASSERT_EQ(levels, 5); // 32, 16, 8, 4, 2
+    for (int coarse = 1; coarse <= levels; ++coarse) {
+        const MultigridSchedule schedule = buildMultigridSchedule(grid, coarse);
+        const auto& stages = schedule.stages;
+        // Two sweeps on the grid, restriction and sweep on each coarser level but the coarsest,
+        // its solve, and prolongation and sweep back up.
+        ASSERT_EQ(stages.size(), 2 + 2 * size_t(levels - 1) - 1 + grid.coarse_sweeps + 2 * size_t(levels - 1)) << coarse;
+        for (size_t k = 0; k < stages.size(); ++k) {
+            const bool inside = k >= schedule.coarse_first && k < schedule.coarse_first + schedule.coarse_count;
+            EXPECT_EQ(inside, int(stages[k].level) >= coarse) << "stage " << k << ", coarse part from level " << coarse;
+        }
+        // Every stage reads what the one before wrote, and the cycle ends where it began (a).
+        for (size_t k = 1; k < stages.size(); ++k)
+            EXPECT_NE(stages[k].flags & gpu::kStageFlipped, stages[k - 1].flags & gpu::kStageFlipped) << k;
+        EXPECT_EQ(stages.front().flags & gpu::kStageFlipped, 0u);
+        EXPECT_NE(stages.back().flags & gpu::kStageFlipped, 0u);
+    }
+    // The coarsest solve: Chebyshev weights by the recurrence, the first blending with zero.
+    const MultigridSchedule schedule = buildMultigridSchedule(grid, levels - 1);
+    double weight = 1.0;
+    uint32_t sweep = 0;
+    for (const gpu::MultigridStage& stage : schedule.stages) {
+        if (stage.kind != gpu::kMultigridSmooth || int(stage.level) != levels - 1) {
+            EXPECT_EQ(stage.weight, 0.0f);
+            continue;
+        }
+        weight = chebyshevWeight(grid.coarse_rho, sweep + 2, weight);
+        EXPECT_FLOAT_EQ(stage.weight, float(weight)) << sweep;
+        EXPECT_EQ((stage.flags & gpu::kStageOlderIsZero) != 0, sweep == 0);
+        ++sweep;
+    }
+    EXPECT_EQ(sweep, grid.coarse_sweeps);
 }
 
 TEST_F(Checkpoints, ResumingGivesTheSameStateAsRunningStraightThrough) {
