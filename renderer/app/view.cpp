@@ -208,6 +208,8 @@ int runView(const Arguments& arguments) {
     long presented = 0;
     int screenshots = 0;
     bool needs_recreate = false;
+    // What a new swapchain replaces is destroyed once the frames that used it are done.
+    const vk::Swapchain::Retire retire = [&frames](std::function<void()> destroy) { frames.retire(std::move(destroy)); };
     while (!glfwWindowShouldClose(window.get()) && (max_frames == 0 || presented < max_frames)) {
         glfwPollEvents();
         if (input.resized || needs_recreate) {
@@ -216,7 +218,7 @@ int runView(const Arguments& arguments) {
                 glfwWaitEvents(); // minimised: nothing to draw into
                 continue;
             }
-            swapchain.recreate(extent);
+            swapchain.recreate(extent, retire);
             input.resized = needs_recreate = false;
         }
         // Mouse: orbit, pan, zoom, stir.
@@ -275,7 +277,7 @@ int runView(const Arguments& arguments) {
         const vk::Buffer& state = drawn_state[frames.slot()];
         solver.recordCopyForDrawing(cmd, state);
         renderer.record(cmd, state, grid.n, camera, swapchain.image(image), swapchain.view(image), extent);
-        panel.record(cmd, swapchain, image);
+        panel.record(cmd, swapchain, image, retire);
         vk::transition(cmd, swapchain.image(image), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                        VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
         frames.submit(acquire_sem, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, swapchain.renderFinished(image));

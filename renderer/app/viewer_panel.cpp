@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 namespace bubble {
@@ -114,7 +115,11 @@ ViewerPanel::~ViewerPanel() {
 bool ViewerPanel::wantsMouse() const { return visible && ImGui::GetIO().WantCaptureMouse; }
 bool ViewerPanel::wantsKeyboard() const { return visible && ImGui::GetIO().WantCaptureKeyboard; }
 
-void ViewerPanel::rebuildFramebuffers(const vk::Swapchain& swapchain) {
+void ViewerPanel::rebuildFramebuffers(const vk::Swapchain& swapchain, const vk::Swapchain::Retire& retire) {
+    if (retire) {
+        auto old = std::make_shared<std::vector<vk::Framebuffer>>(std::move(framebuffers_));
+        retire([old]() mutable { old.reset(); });
+    }
     framebuffers_.clear();
     const VkExtent2D extent = swapchain.extent();
     for (uint32_t i = 0; i < swapchain.imageCount(); ++i) {
@@ -189,9 +194,10 @@ PanelRequests ViewerPanel::build(FluidParams& params, RenderSettings& settings, 
     return requests;
 }
 
-void ViewerPanel::record(VkCommandBuffer cmd, const vk::Swapchain& swapchain, uint32_t image) {
+void ViewerPanel::record(VkCommandBuffer cmd, const vk::Swapchain& swapchain, uint32_t image,
+                         const vk::Swapchain::Retire& retire) {
     if (!frame_built_) return;
-    if (swapchain.generation() != swapchain_generation_) rebuildFramebuffers(swapchain);
+    if (swapchain.generation() != swapchain_generation_) rebuildFramebuffers(swapchain, retire);
     VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
     begin.renderPass = render_pass_;
     begin.framebuffer = framebuffers_[image];

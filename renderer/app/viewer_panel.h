@@ -5,6 +5,7 @@
 #include "fluid/fluid_params.h"
 #include "render/bubble_renderer.h"
 #include "vk/handle.h"
+#include "vk/swapchain.h"
 
 #include <vector>
 
@@ -14,7 +15,6 @@ namespace bubble {
 
 namespace vk {
 class Context;
-class Swapchain;
 } // namespace vk
 
 // What the panel shows besides the settings it edits.
@@ -46,11 +46,12 @@ public:
 
     // Builds this frame's panel from the current settings; edits go straight into them.
     PanelRequests build(FluidParams& params, RenderSettings& settings, bool& paused, const PanelStatus& status);
-    // Draws it over swapchain image `image` (COLOR_ATTACHMENT_OPTIMAL before and after).
-    void record(VkCommandBuffer cmd, const vk::Swapchain& swapchain, uint32_t image);
+    // Draws it over swapchain image `image` (COLOR_ATTACHMENT_OPTIMAL before and after); the
+    // framebuffers of an older swapchain go through `retire`.
+    void record(VkCommandBuffer cmd, const vk::Swapchain& swapchain, uint32_t image, const vk::Swapchain::Retire& retire);
 
 private:
-    void rebuildFramebuffers(const vk::Swapchain& swapchain);
+    void rebuildFramebuffers(const vk::Swapchain& swapchain, const vk::Swapchain::Retire& retire = {});
 
     vk::Context& context_;
     vk::DescriptorPool pool_;

@@ -48,7 +48,7 @@ void Swapchain::destroyChain() {
     images_.clear();
 }
 
-bool Swapchain::recreate(VkExtent2D desired) {
+bool Swapchain::recreate(VkExtent2D desired, const Retire& retire) {
     VkSurfaceCapabilitiesKHR caps;
     VK_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(context_.physicalDevice(), surface_, &caps));
     VkExtent2D extent = caps.currentExtent;
@@ -58,8 +58,22 @@ bool Swapchain::recreate(VkExtent2D desired) {
     }
     if (extent.width == 0 || extent.height == 0) return false;
 
-    // The old chain's images may still be in flight: wait before retiring them.
-    vkDeviceWaitIdle(context_.device());
+    // The old chain's images may still be in flight: its views and semaphores, and the old
+    // swapchain itself once the new one is made from it, go when those frames are done.
+    struct RetiredChain {
+        VkDevice device;
+        VkSwapchainKHR swapchain = VK_NULL_HANDLE;
+        std::vector<ImageView> views;
+        std::vector<Semaphore> render_finished;
+        ~RetiredChain() {
+            if (swapchain) vkDestroySwapchainKHR(device, swapchain, nullptr);
+        }
+    };
+    auto retired = std::make_shared<RetiredChain>();
+    retired->device = context_.device();
+    if (!retire) vkDeviceWaitIdle(context_.device());
+    retired->views = std::move(views_);
+    retired->render_finished = std::move(render_finished_);
     destroyChain();
 
     uint32_t image_count = caps.minImageCount + 1;
@@ -81,7 +95,9 @@ bool Swapchain::recreate(VkExtent2D desired) {
     info.oldSwapchain = swapchain_;
     VkSwapchainKHR created;
     VK_CHECK(vkCreateSwapchainKHR(context_.device(), &info, nullptr, &created));
-    if (swapchain_) vkDestroySwapchainKHR(context_.device(), swapchain_, nullptr);
+    retired->swapchain = swapchain_;
+    if (retire) retire([retired]() mutable { retired.reset(); });
+    retired.reset(); // without `retire`: now (the device is idle)
     swapchain_ = created;
     extent_ = extent;
 

@@ -2,6 +2,7 @@
 // A swapchain over a surface it owns; recreated on resize and on out-of-date/suboptimal results.
 #include "vk/handle.h"
 
+#include <functional>
 #include <vector>
 
 namespace bubble::vk {
@@ -18,8 +19,13 @@ public:
     Swapchain(const Swapchain&) = delete;
     Swapchain& operator=(const Swapchain&) = delete;
 
-    // Rebuilds for the new size; false when the size is zero (minimised window).
-    bool recreate(VkExtent2D desired);
+    // Hands over a destruction to run once the frames in flight have finished with what it
+    // destroys (vk::FrameRing::retire).
+    using Retire = std::function<void(std::function<void()>)>;
+    // Rebuilds for the new size; false when the size is zero (minimised window). The old
+    // chain's images, views and semaphores go through `retire`, so the frame loop does not wait
+    // for the device; without it, recreate waits for the device to be idle.
+    bool recreate(VkExtent2D desired, const Retire& retire = {});
     // Signals `acquired` when the image is ready to be drawn.
     Status acquire(VkSemaphore acquired, uint32_t& image_index);
     // Waits on the image's own render-finished semaphore.
