@@ -39,6 +39,7 @@ add_library(bubble_core STATIC
   fluid/fluid_pipelines.cpp
   fluid/gpu_fluid_resources.cpp
   fluid/gpu_solver.cpp
+  fluid/gpu_solver_state.cpp
   render/image_output.cpp
   render/film_plot.cpp
   render/film_textures.cpp

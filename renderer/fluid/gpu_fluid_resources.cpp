@@ -53,7 +53,7 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     sources_ = storage(context, grid.sources);
     schedule = storage(context, multigrid.stages);
     // Two sums per workgroup of a pass over the interior cells.
-    const size_t tiles = (grid.n + BUBBLE_FLUID_TILE - 1) / BUBBLE_FLUID_TILE;
+    const size_t tiles = tilesFor(grid.n);
     partials = vk::Buffer(context, 2 * tiles * tiles * grid.patches * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     // Host-visible: the host reads whether the pressure solve goes on.
     control = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, vk::MemoryUse::Readback);

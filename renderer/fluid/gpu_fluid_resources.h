@@ -17,6 +17,10 @@ namespace vk {
 class Context;
 }
 
+// Workgroups of a 1-D pass over `items`, and 8 x 8 tiles along a side of `cells`.
+constexpr uint32_t groupsFor(size_t items) { return uint32_t((items + BUBBLE_FLUID_WORKGROUP - 1) / BUBBLE_FLUID_WORKGROUP); }
+constexpr uint32_t tilesFor(uint32_t cells) { return (cells + BUBBLE_FLUID_TILE - 1) / BUBBLE_FLUID_TILE; }
+
 class GpuFluidResources {
 public:
     static constexpr int kStateBuffers = 5;

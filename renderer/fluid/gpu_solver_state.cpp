@@ -1,0 +1,79 @@
+// The GPU solver's state I/O: uploading a state (and the control buffer's set-up for it),
+// downloading it, and the measurements made on downloaded buffers.
+#include "fluid/gpu_solver.h"
+
+#include "fluid/cpu_solver.h"
+
+#include <stdexcept>
+
+namespace bubble {
+
+void GpuFluidSolver::setState(const FluidState& state) {
+    if (state.cells.size() != grid_.cellCount()) throw std::invalid_argument("GpuFluidSolver::setState: wrong size");
+    setCurrent(0);
+    before_projection_ = -1;
+    vk::upload(context_, resources_.state[current_], state.cells.data(), state.cells.size() * sizeof(glm::vec4));
+    if (state.pressure.size() != grid_.cellCount()) throw std::invalid_argument("GpuFluidSolver::setState: wrong pressure size");
+    if (state.pressure_previous.size() != state.pressure.size())
+        throw std::invalid_argument("GpuFluidSolver::setState: wrong previous pressure size");
+    vk::upload(context_, resources_.pressure, state.pressure.data(), state.pressure.size() * sizeof(float));
+    vk::upload(context_, resources_.pressure_previous, state.pressure_previous.data(), state.pressure_previous.size() * sizeof(float));
+    volume_target_ = state.volume_target;
+    steps_ = state.steps;
+    time_ = state.time;
+    last_cycles_ = 1;
+    gpu::SolverControl control{};
+    control.levels = uint32_t(grid_.levels.size());
+    for (uint32_t l = 0; l < control.levels; ++l) {
+        const GridLevel& level = grid_.levels[l];
+        const glm::uvec3 parts[3] = {{tilesFor(level.n), tilesFor(gpu::multigridRows(level.n)), grid_.patches}, // kLevelWhole
+                                     {tilesFor(level.n), tilesFor(level.n), grid_.patches},                     // kLevelInterior
+                                     {groupsFor(size_t(grid_.patches) * (4 * level.n + 4)), 1, 1}};             // kLevelGhosts
+        for (uint32_t part = 0; part < 3; ++part) {
+            const uint32_t k = gpu::levelArgsIndex(part, l);
+            control.level_groups[k / 3] = parts[part].x;
+            control.level_args[k + 1] = parts[part].y;
+            control.level_args[k + 2] = parts[part].z;
+        }
+        control.level_layout[l] = {level.n, level.base, level.ghost_first, 0};
+    }
+    control.residual_groups = interiorGroups().x;
+    control.residual_args[1] = interiorGroups().y;
+    control.residual_args[2] = interiorGroups().z;
+    control.single_args[1] = control.single_args[2] = 1;
+    control.max_iterations = uint32_t(params_.max_pressure_cycles);
+    control.tolerance = float(params_.residual);
+    control.volume_target = float(state.volume_target);
+    control.film_area = float(grid_.area);
+    control.scale = 1.0f;
+    vk::upload(context_, resources_.control, &control, sizeof control);
+    runPass(FluidPass::Ghosts, {}); // what is drawn before the first step has no seams
+}
+
+FluidState GpuFluidSolver::state() {
+    FluidState s;
+    s.cells = vk::downloadVector<glm::vec4>(context_, resources_.state[current_]);
+    s.pressure = levelZeroPressure();
+    s.pressure_previous = vk::downloadVector<float>(context_, resources_.pressure_previous);
+    // Steps recorded by recordStep (all done now) leave the host's copy of the target behind.
+    if (params_.evaporation > 0) volume_target_ = static_cast<const gpu::SolverControl*>(resources_.control.mapped())->volume_target;
+    s.volume_target = volume_target_;
+    s.steps = steps_;
+    s.time = time_;
+    return s;
+}
+
+std::pair<double, double> GpuFluidSolver::divergenceBeforeAfter() {
+    if (before_projection_ < 0) return {0.0, 0.0};
+    // The same kernels on the CPU, over the GPU's buffers.
+    return measureDivergence(grid_, vk::downloadVector<glm::vec4>(context_, resources_.state[before_projection_]),
+                             levelZeroPressure());
+}
+
+std::vector<float> GpuFluidSolver::levelZeroPressure() {
+    std::vector<float> pressure(grid_.cellCount());
+    vk::download(context_, resources_.pressure, pressure.data(), pressure.size() * sizeof(float));
+    return pressure;
+}
+
+} // namespace bubble
