@@ -46,6 +46,9 @@ add_library(bubble_core STATIC
   render/camera.cpp
   render/environment_map.cpp
   render/bubble_renderer.cpp
+  export/thickness_atlas.cpp
+  export/film_mesh.cpp
+  export/film_gltf.cpp
 )
 # The table bake's inner loops are written to vectorise.
 set_source_files_properties(film/film_lut.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")
@@ -72,6 +75,7 @@ add_executable(bubble
   app/viewer_panel.cpp
   app/film.cpp
   app/mesh.cpp
+  app/export.cpp
   app/simulate.cpp
   app/scene_setup.cpp
 )

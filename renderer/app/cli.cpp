@@ -161,4 +161,25 @@ void parseSize(const std::string& option, const std::string& text, int& width, i
     throw UsageError(option + ": expected WIDTHxHEIGHT between 1x1 and 16384x16384, got '" + text + "'");
 }
 
+std::string framePath(const std::string& pattern, int frame) {
+    if (pattern.find('%') == std::string::npos) return pattern;
+    std::vector<char> buffer(pattern.size() + 128); // checkPattern keeps the width under 100
+    std::snprintf(buffer.data(), buffer.size(), pattern.c_str(), frame);
+    return buffer.data();
+}
+
+void checkFramePattern(const std::string& option, const std::string& pattern, int frames) {
+    const auto pos = pattern.find('%');
+    if (pos == std::string::npos) {
+        if (frames > 1) throw UsageError(option + ": '" + pattern + "' has no %d for " + std::to_string(frames) + " frames");
+        return;
+    }
+    // Exactly one integer conversion such as %d or %04d, nothing else printf would read.
+    size_t i = pos + 1;
+    while (i < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[i]))) ++i;
+    if (i >= pattern.size() || pattern[i] != 'd' || pattern.find('%', i) != std::string::npos)
+        throw UsageError(option + ": '" + pattern + "' must contain one %d (or %04d) and no other %");
+    if (i - pos - 1 > 2) throw UsageError(option + ": '" + pattern + "': the frame number's width is at most 99 digits (%04d)");
+}
+
 } // namespace bubble

@@ -66,6 +66,11 @@ std::string helpText(const CommandSpec& spec);
 // given: any), not a directory, its folder not a file. Throws UsageError naming `option`.
 void checkOutputPath(const std::string& option, const std::string& path, std::initializer_list<const char*> extensions);
 
+// A frame's file name from a pattern with one %d (or %04d); a name without one is used as it is.
+std::string framePath(const std::string& pattern, int frame);
+// Checks such a pattern for `frames` frames: exactly one integer conversion, width under 100.
+void checkFramePattern(const std::string& option, const std::string& pattern, int frames);
+
 // Parses "WxH" into positive integers.
 void parseSize(const std::string& option, const std::string& text, int& width, int& height);
 

@@ -16,6 +16,7 @@ int runView(const Arguments& args);
 int runRender(const Arguments& args);
 int runFilm(const Arguments& args);
 int runMesh(const Arguments& args);
+int runExport(const Arguments& args);
 int runSimulate(const Arguments& args);
 
 // True when a window system is reachable (DISPLAY or WAYLAND_DISPLAY set).

@@ -27,6 +27,7 @@ const Subcommand kSubcommands[] = {
     {"view", "interactive viewer in a window (default when a display is present)", runView},
     {"render", "render frames headless into image files", runRender},
     {"simulate", "run the surface flow headless: statistics, checkpoints", runSimulate},
+    {"export", "the simulated film as glTF with iridescence thickness textures, thickness maps", runExport},
     {"mesh", "load a glTF base mesh: JSON summary, limit surface as OBJ", runMesh},
     {"film", "thin-film reflectance, colours and lookup tables (reflectance, rgb, lut)", runFilm},
     {"info", "Vulkan device, driver, limits and library versions", runInfo},

@@ -2,7 +2,8 @@
 #include "app/commands.h"
 #include "app/scene_setup.h"
 #include "base/atomic_file.h"
-#include "subdiv/limit_surface_gpu.h"
+#include "export/film_gltf.h"
+#include "export/film_mesh.h"
 #include "subdiv/subdivision_surface.h"
 
 #include <nlohmann/json.hpp>
@@ -36,20 +37,8 @@ void writeObj(const std::string& path, const std::vector<LimitPoint>& points, in
     std::ostringstream out;
     out << "# bubble: Catmull-Clark limit surface, " << patches << " patches, " << n << "x" << n << " quads each\n";
     for (const auto& p : points) out << "v " << p.position.x << " " << p.position.y << " " << p.position.z << "\n";
+    for (const glm::dvec3& nn : limitNormals(points, n)) out << "vn " << nn.x << " " << nn.y << " " << nn.z << "\n";
     const int side = n + 1;
-    for (size_t k = 0; k < points.size(); ++k) {
-        glm::dvec3 nn;
-        if (!points[k].tryNormal(nn)) {
-            // Degenerate tangents (a corner at a high-valence vertex): the normal of the
-            // tessellation around the point, from one-sided differences at the patch's border.
-            const int patch_start = int(k) / (side * side) * side * side, i = int(k) % side, j = int(k) / side % side;
-            auto at = [&](int x, int y) { return points[size_t(patch_start + std::clamp(y, 0, n) * side + std::clamp(x, 0, n))].position; };
-            const glm::dvec3 a = at(i + 1, j) - at(i - 1, j), b = at(i, j + 1) - at(i, j - 1);
-            LimitPoint around{points[k].position, a, b};
-            if (!around.tryNormal(nn)) nn = glm::dvec3(0, 0, 1);
-        }
-        out << "vn " << nn.x << " " << nn.y << " " << nn.z << "\n";
-    }
     for (int patch = 0; patch < patches; ++patch)
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) {
@@ -101,19 +90,25 @@ int runMesh(const Arguments& arguments) {
         {"gltf_meshes", soup.meshes},
         {"gltf_primitives", soup.primitives},
     };
+    if (const auto film = readIridescenceThickness(path, read_options.allow_outside_uris)) {
+        // A film exported by `bubble export`, read back.
+        double sum = 0, lo = film->thickness_nm.empty() ? 0 : 1e300, hi = film->thickness_nm.empty() ? 0 : -1e300;
+        for (float h : film->thickness_nm) sum += h, lo = std::min(lo, double(h)), hi = std::max(hi, double(h));
+        summary["iridescence_thickness"] = {
+            {"range_nm", {film->minimum_nm, film->maximum_nm}},
+            {"texture", {film->width, film->height}},
+            {"bits", film->bits},
+            {"covered_texels", film->thickness_nm.size()},
+            {"min_nm", lo},
+            {"max_nm", hi},
+            {"mean_nm", film->thickness_nm.empty() ? 0.0 : sum / double(film->thickness_nm.size())}};
+    }
     if (auto obj = args.get("--obj")) {
         // Each OBJ vertex is also about 80 bytes of text.
         MemoryEstimate{0, 0, uint64_t(cage.quads.size()) * (tessellation + 1) * (tessellation + 1) * 2}.check(args);
         LimitSurface surface(cage.positions, cage.quads, path, options);
         vk::Context context(contextOptions(args));
-        GpuLimitEvaluator evaluator(context, surface);
-        std::vector<SurfaceSample> samples;
-        for (int p = 0; p < surface.patchCount(); ++p)
-            for (int j = 0; j <= tessellation; ++j)
-                for (int i = 0; i <= tessellation; ++i)
-                    samples.push_back({p, float(i) / tessellation, float(j) / tessellation});
-        const LimitSampleSet set(context, surface, samples);
-        const auto points = evaluator.evaluate(set);
+        const auto points = tessellatedLimitPoints(context, surface, tessellation);
         requireNoValidationErrors(context);
         writeObj(*obj, points, surface.patchCount(), tessellation);
         summary["obj"] = *obj;

@@ -45,27 +45,6 @@ const CommandSpec kRenderSpec{
     },
     1};
 
-std::string framePath(const std::string& pattern, int frame) {
-    if (pattern.find('%') == std::string::npos) return pattern;
-    std::vector<char> buffer(pattern.size() + 128); // checkPattern keeps the width under 100
-    std::snprintf(buffer.data(), buffer.size(), pattern.c_str(), frame);
-    return buffer.data();
-}
-
-void checkPattern(const std::string& pattern, int frames) {
-    const auto pos = pattern.find('%');
-    if (pos == std::string::npos) {
-        if (frames > 1) throw UsageError("--out: '" + pattern + "' has no %d for " + std::to_string(frames) + " frames");
-        return;
-    }
-    // Exactly one integer conversion such as %d or %04d, nothing else printf would read.
-    size_t i = pos + 1;
-    while (i < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[i]))) ++i;
-    if (i >= pattern.size() || pattern[i] != 'd' || pattern.find('%', i) != std::string::npos)
-        throw UsageError("--out: '" + pattern + "' must contain one %d (or %04d) and no other %");
-    if (i - pos - 1 > 2) throw UsageError("--out: '" + pattern + "': the frame number's width is at most 99 digits (%04d)");
-}
-
 uint32_t debugView(const std::string& name) {
     const char* names[] = {"shaded", "thickness", "velocity", "patches", "kr"};
     for (uint32_t k = 0; k < 5; ++k)
@@ -88,7 +67,7 @@ int runRender(const Arguments& arguments) {
     if (auto size = args.get("--size")) parseSize("--size", *size, width, height);
     const int frames = int(args.integer("--frames", 1, 1, 1000000));
     const std::string pattern = args.getOr("--out", "out/frame_%04d.png");
-    checkPattern(pattern, frames);
+    checkFramePattern("--out", pattern, frames);
     checkOutputPath("--out", framePath(pattern, 0), {".png", ".exr"});
     ImageWriteOptions write_options;
     write_options.png_bits = int(args.integer("--png-bits", 8, 8, 16));

@@ -28,10 +28,9 @@ float linearToSrgb(float c) {
 
 namespace {
 
-// Encodes the image in memory (the format from `path`'s extension), then writes it with
-// writeFileAtomically: OIIO's PNG writer does not report a failed write itself.
-void writeWithOiio(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc pixel_type,
-                   const void* pixels) {
+// Encodes the image in memory, in the format of `path`'s extension.
+std::vector<unsigned char> encodeWithOiio(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc pixel_type,
+                                          const void* pixels) {
     std::vector<unsigned char> encoded;
     OIIO::Filesystem::IOVecOutput memory(encoded);
     auto out = OIIO::ImageOutput::create(path, &memory);
@@ -39,10 +38,39 @@ void writeWithOiio(const std::string& path, const OIIO::ImageSpec& spec, OIIO::T
     if (!out->supports("ioproxy")) throw std::logic_error(path + ": the image writer cannot encode into memory");
     if (!out->open(path, spec) || !out->write_image(pixel_type, pixels) || !out->close())
         throw std::runtime_error(path + ": cannot encode the image: " + out->geterror());
+    return encoded;
+}
+
+// Encodes in memory, then writes with writeFileAtomically: OIIO's PNG writer does not report
+// a failed write itself.
+void writeWithOiio(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc pixel_type,
+                   const void* pixels) {
+    const auto encoded = encodeWithOiio(path, spec, pixel_type, pixels);
     writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 } // namespace
+
+std::vector<unsigned char> encodePng(const std::string& name, int width, int height, int channels, int bits,
+                                     const std::vector<uint16_t>& pixels) {
+    if (pixels.size() != size_t(width) * height * channels) throw std::logic_error(name + ": pixel buffer does not match the image");
+    OIIO::ImageSpec spec(width, height, channels, bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
+    if (bits == 16) return encodeWithOiio(name + ".png", spec, OIIO::TypeDesc::UINT16, pixels.data());
+    const std::vector<uint8_t> narrow(pixels.begin(), pixels.end());
+    return encodeWithOiio(name + ".png", spec, OIIO::TypeDesc::UINT8, narrow.data());
+}
+
+DecodedImage decodeImage(const std::string& name, const std::vector<unsigned char>& bytes) {
+    OIIO::Filesystem::IOMemReader memory(bytes.data(), bytes.size());
+    auto in = OIIO::ImageInput::open(name, nullptr, &memory);
+    if (!in) throw std::runtime_error(name + ": cannot decode the image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    DecodedImage image{spec.width, spec.height, spec.nchannels, int(spec.format.size() * 8), {}};
+    image.pixels.resize(size_t(spec.width) * spec.height * spec.nchannels);
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
+        throw std::runtime_error(name + ": cannot decode the image: " + in->geterror());
+    return image;
+}
 
 void writeImage(const std::string& path, int width, int height, const std::vector<float>& rgba,
                 const ImageWriteOptions& options) {
@@ -80,11 +108,12 @@ void writeImage(const std::string& path, int width, int height, const std::vecto
 }
 
 void writeExrChannels(const std::string& path, int width, int height, const std::vector<std::string>& channels,
-                      const std::vector<float>& pixels, const std::vector<std::pair<std::string, std::string>>& metadata) {
+                      const std::vector<float>& pixels, const std::vector<std::pair<std::string, std::string>>& metadata,
+                      bool full_float) {
     if (lowerExtension(path) != ".exr") throw std::runtime_error(path + ": expected an .exr file name");
     if (pixels.size() != size_t(width) * height * channels.size())
         throw std::runtime_error(path + ": pixel buffer does not match the channels");
-    OIIO::ImageSpec spec(width, height, int(channels.size()), OIIO::TypeDesc::HALF);
+    OIIO::ImageSpec spec(width, height, int(channels.size()), full_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF);
     spec.channelnames = channels;
     spec.attribute("compression", "zip");
     for (const auto& [key, value] : metadata) spec.attribute(key, value);

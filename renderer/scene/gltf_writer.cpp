@@ -10,6 +10,23 @@
 
 namespace bubble {
 
+std::string glbBytes(std::string json, std::string bin) {
+    json.resize((json.size() + 3) & ~size_t(3), ' ');
+    bin.resize((bin.size() + 3) & ~size_t(3), '\0');
+    std::string out;
+    auto u32 = [&out](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+    u32(0x46546C67); // "glTF"
+    u32(2);
+    u32(uint32_t(12 + 8 + json.size() + 8 + bin.size()));
+    u32(uint32_t(json.size()));
+    u32(0x4E4F534A); // JSON
+    out += json;
+    u32(uint32_t(bin.size()));
+    u32(0x004E4942); // BIN
+    out += bin;
+    return out;
+}
+
 void writeGlb(const std::string& path, const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices) {
     const size_t position_bytes = positions.size() * sizeof(glm::vec3);
     const size_t index_bytes = indices.size() * sizeof(uint32_t);
@@ -30,23 +47,10 @@ void writeGlb(const std::string& path, const std::vector<glm::vec3>& positions, 
         {"scenes", {{{"nodes", {0}}}}},
         {"scene", 0},
     };
-    std::string json = doc.dump();
-    json.resize((json.size() + 3) & ~size_t(3), ' ');
     std::string bin(position_bytes + index_bytes, '\0');
     std::memcpy(bin.data(), positions.data(), position_bytes);
     std::memcpy(bin.data() + position_bytes, indices.data(), index_bytes);
-    bin.resize((bin.size() + 3) & ~size_t(3), '\0');
-    std::string out;
-    auto u32 = [&out](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
-    u32(0x46546C67); // "glTF"
-    u32(2);
-    u32(uint32_t(12 + 8 + json.size() + 8 + bin.size()));
-    u32(uint32_t(json.size()));
-    u32(0x4E4F534A); // JSON
-    out += json;
-    u32(uint32_t(bin.size()));
-    u32(0x004E4942); // BIN
-    out += bin;
+    const std::string out = glbBytes(doc.dump(), std::move(bin));
     writeFileAtomically(path, out);
 }
 

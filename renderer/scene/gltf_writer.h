@@ -1,6 +1,6 @@
 #pragma once
-// A minimal .glb writer for generated meshes (benchmarks, tests): one triangle-list
-// primitive with float positions and 32-bit indices.
+// The .glb container, and a minimal writer for generated meshes (benchmarks, tests): one
+// triangle-list primitive with float positions and 32-bit indices.
 #include "scene/gltf_loader.h"
 
 #include <glm/glm.hpp>
@@ -10,6 +10,9 @@
 #include <vector>
 
 namespace bubble {
+
+// A .glb file's bytes: the JSON chunk and the binary chunk, each padded to 4 bytes.
+std::string glbBytes(std::string json, std::string bin);
 
 void writeGlb(const std::string& path, const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices);
 

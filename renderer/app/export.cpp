@@ -1,0 +1,176 @@
+// `bubble export`: the simulated film as glTF (.glb per frame, KHR_materials_iridescence with a
+// thickness texture), thickness maps for compositing packages, and the UV'd mesh once.
+#include "app/commands.h"
+#include "app/scene_setup.h"
+#include "base/atomic_file.h"
+#include "base/file_names.h"
+#include "export/film_gltf.h"
+#include "export/film_mesh.h"
+#include "export/thickness_atlas.h"
+#include "fluid/gpu_solver.h"
+#include "render/image_output.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace bubble {
+
+namespace {
+
+const CommandSpec kExportSpec{
+    "export",
+    "[SCENE] --out PATTERN.glb [options]",
+    "Simulate the film as `render` does and write each frame as a glTF binary: the limit surface\n"
+    "tessellated once (welded across patch edges, normals, one UV set into a patch atlas), a\n"
+    "material with KHR_materials_iridescence whose thickness texture is the film, see-through\n"
+    "(KHR_materials_transmission, thin-walled KHR_materials_volume), and the scene's camera and\n"
+    "sun. Blender (4.2+), three.js, Babylon.js and Filament read it. Prints a JSON summary.",
+    {
+        {"--out", "PATTERN.glb", "output file per frame; %04d takes the frame number (default out/film_%04d.glb)"},
+        {"--frames", "N", "number of frames (default 1)"},
+        {"--steps-per-frame", "K", "flow steps between frames (default 1)"},
+        {"--prewarm", "K", "flow steps before the first frame (default 30)"},
+        {"--resolution", "N", "fluid cells per patch side, also the atlas's texels per tile side (default 32)"},
+        {"--seed", "S", "seed of the initial thickness (default 1)"},
+        {"--tessellation", "N", "quads per patch side of the exported mesh (default 16)"},
+        {"--texture-bits", "8|16", "bits of the thickness texture's channels (default 16)"},
+        {"--thickness-maps", "PATTERN", "also per frame the atlas alone: .exr (32-bit float channel 'thickness', nm) "
+                                        "or .png (16-bit grey, 0.1 nm a step)"},
+        {"--mesh-out", "FILE", "also the UV'd mesh once, without film: .glb or .obj"},
+        allowOutsideUrisOption(),
+        maxMemoryOption(),
+    },
+    1};
+
+// Thickness maps step by 0.1 nm in a 16-bit PNG: 0 to 6553.5 nm.
+constexpr double kPngMapNmPerStep = 0.1;
+
+void writeThicknessMap(const std::string& path, const ThicknessAtlas& atlas, const std::string& scene, double time_s) {
+    const AtlasLayout& l = atlas.layout;
+    if (lowerExtension(path) == ".exr") {
+        writeExrChannels(path, int(l.width), int(l.height), {"thickness"}, atlas.thickness_nm,
+                         {{"bubble:units", "nm"}, {"bubble:scene", scene}, {"bubble:time_s", std::to_string(time_s)}}, true);
+        return;
+    }
+    std::vector<uint16_t> grey(atlas.thickness_nm.size());
+    for (size_t i = 0; i < grey.size(); ++i)
+        grey[i] = uint16_t(std::lround(std::clamp(atlas.thickness_nm[i] / kPngMapNmPerStep, 0.0, 65535.0)));
+    const auto png = encodePng(path, int(l.width), int(l.height), 1, 16, grey);
+    writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
+void writeObjWithUvs(const std::string& path, const FilmMesh& mesh) {
+    std::ostringstream out;
+    out << "# bubble: film mesh, texture coordinates into the thickness atlas\n";
+    for (const auto& p : mesh.positions) out << "v " << p.x << " " << p.y << " " << p.z << "\n";
+    // OBJ's texture origin is the bottom-left, glTF's the top-left.
+    for (const auto& t : mesh.uvs) out << "vt " << t.x << " " << 1.0f - t.y << "\n";
+    for (const auto& n : mesh.normals) out << "vn " << n.x << " " << n.y << " " << n.z << "\n";
+    for (size_t k = 0; k + 2 < mesh.indices.size(); k += 3) {
+        out << "f";
+        for (size_t c = 0; c < 3; ++c) {
+            const uint32_t v = mesh.indices[k + c] + 1;
+            out << " " << v << "/" << v << "/" << v;
+        }
+        out << "\n";
+    }
+    writeFileAtomically(path, out.str());
+}
+
+} // namespace
+
+int runExport(const Arguments& arguments) {
+    const ParsedArgs args = parseArgs(kExportSpec, arguments);
+    if (args.has("--help")) {
+        std::fputs(helpText(kExportSpec).c_str(), stdout);
+        return kExitOk;
+    }
+    const int frames = int(args.integer("--frames", 1, 1, 1000000));
+    const std::string pattern = args.getOr("--out", "out/film_%04d.glb");
+    checkFramePattern("--out", pattern, frames);
+    checkOutputPath("--out", framePath(pattern, 0), {".glb"});
+    const auto maps = args.get("--thickness-maps");
+    if (maps) {
+        checkFramePattern("--thickness-maps", *maps, frames);
+        checkOutputPath("--thickness-maps", framePath(*maps, 0), {".exr", ".png"});
+    }
+    const auto mesh_out = args.get("--mesh-out");
+    if (mesh_out) checkOutputPath("--mesh-out", *mesh_out, {".glb", ".obj"});
+    const long steps_per_frame = args.integer("--steps-per-frame", 1, 0, 100000);
+    const long prewarm = args.integer("--prewarm", 30, 0, 1000000);
+    const uint32_t tessellation = uint32_t(args.integer("--tessellation", 16, 1, 128));
+    const int texture_bits = int(args.integer("--texture-bits", 16, 8, 16));
+    if (texture_bits != 8 && texture_bits != 16) throw UsageError("--texture-bits: must be 8 or 16");
+
+    const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
+    const SceneFile scene_file = loadSceneWithWarnings(scene, args);
+    const SceneSettings& scene_settings = scene_file.settings;
+    FluidParams params = scene_settings.fluid;
+    params.resolution = uint32_t(args.setting("resolution", scene_settings.has_resolution ? params.resolution : 32));
+    params.seed = uint64_t(args.setting("seed", double(params.seed)));
+    const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
+    const uint64_t patches = uint64_t(surface.limit.patchCount());
+    const AtlasLayout atlas_layout = atlasLayout(uint32_t(patches), params.resolution);
+    MemoryEstimate{uint64_t(atlas_layout.width) * atlas_layout.height, patches * (params.resolution + 2) * (params.resolution + 2),
+                   patches * (tessellation + 1) * (tessellation + 1)}
+        .check(args);
+    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    vk::Context context(contextOptions(args));
+    GpuFluidSolver solver(context, grid, params);
+    const FilmMesh mesh = tessellateFilm(context, surface.limit, tessellation, atlas_layout);
+
+    FilmExportView view;
+    const OrbitCamera camera = sceneCamera(scene_settings, mesh.positions);
+    view.camera_position = camera.position();
+    view.camera_forward = glm::normalize(camera.target - camera.position());
+    view.yfov = camera.fov_y;
+    RenderSettings lighting;
+    applySceneLighting(scene_settings, lighting);
+    view.sun_direction = lighting.sun_direction; // the scene's sun, or the renderer's default one
+    view.sun_intensity = 3.0f * lighting.sun_radiance; // lux, as viewers expose a directional light
+    if (mesh_out) {
+        if (lowerExtension(*mesh_out) == ".obj") writeObjWithUvs(*mesh_out, mesh);
+        else writeFileAtomically(*mesh_out, filmGlb(mesh, scene_settings.film_ior, nullptr, view));
+    }
+
+    for (long s = 0; s < prewarm; ++s) solver.step({});
+    nlohmann::json last;
+    for (int frame = 0; frame < frames; ++frame) {
+        for (long s = 0; s < (frame == 0 ? 0 : steps_per_frame); ++s) solver.step({});
+        const FluidState state = solver.state();
+        const ThicknessAtlas atlas = thicknessAtlas(grid, state);
+        // The texture spans this frame's range, whole nanometres around it: all its levels used.
+        FilmTexture texture;
+        texture.thickness_min_nm = std::floor(double(atlas.min_nm));
+        texture.thickness_max_nm = std::max(std::ceil(double(atlas.max_nm)), texture.thickness_min_nm + 1.0);
+        texture.png = iridescencePng(atlas, texture.thickness_min_nm, texture.thickness_max_nm, texture_bits);
+        writeFileAtomically(framePath(pattern, frame), filmGlb(mesh, scene_settings.film_ior, &texture, view));
+        if (maps) writeThicknessMap(framePath(*maps, frame), atlas, scene, state.time);
+        double sum = 0;
+        size_t covered = 0;
+        for (size_t i = 0; i < atlas.coverage.size(); ++i)
+            if (atlas.coverage[i] > 0) sum += atlas.thickness_nm[i], ++covered;
+        last = {{"file", framePath(pattern, frame)},
+                {"time_s", state.time},
+                {"thickness_min_nm", atlas.min_nm},
+                {"thickness_max_nm", atlas.max_nm},
+                {"thickness_mean_nm", covered ? sum / double(covered) : 0.0},
+                {"texture_range_nm", {texture.thickness_min_nm, texture.thickness_max_nm}}};
+        requireNoValidationErrors(context);
+    }
+    const nlohmann::json summary = {{"frames", frames},
+                                    {"pattern", pattern},
+                                    {"vertices", mesh.positions.size()},
+                                    {"distinct_positions", mesh.distinct_positions},
+                                    {"triangles", mesh.indices.size() / 3},
+                                    {"atlas", {atlas_layout.width, atlas_layout.height}},
+                                    {"texture_bits", texture_bits},
+                                    {"last_frame", last}};
+    std::printf("%s\n", summary.dump(2).c_str());
+    return kExitOk;
+}
+
+} // namespace bubble
