@@ -48,5 +48,7 @@ add_test(NAME loader.sanitized_and_fuzzed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitized_loader_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitized)
 set_tests_properties(loader.sanitized_and_fuzzed PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 # The viewer in a real X window (Xvfb), its presented frames checked in a screenshot.
+add_test(NAME cli.export COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_test.sh $<TARGET_FILE:bubble> ${CMAKE_SOURCE_DIR}/scenes
+         ${CMAKE_SOURCE_DIR}/tools/web)
 add_test(NAME window.xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh $<TARGET_FILE:bubble>)
-set_tests_properties(cli.end_to_end cli.broken_gltf cli.faults window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(cli.end_to_end cli.broken_gltf cli.faults cli.export window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)

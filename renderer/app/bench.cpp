@@ -2,6 +2,9 @@
 #include "app/bench.h"
 
 #include "app/commands.h"
+#include "base/atomic_file.h"
+#include "export/film_gltf.h"
+#include "render/image_output.h"
 #include "film/film_lut.h"
 #include "fluid/cpu_solver.h"
 #include "render/bubble_renderer.h"
@@ -185,6 +188,56 @@ std::vector<BenchFigure> manyPatchRates(vk::Context& context) {
     return {{name, 1000.0 / gpu_ms, "steps/s", runs}, {name + ".cpu_reference", 1000.0 / cpu_ms, "steps/s", runs}};
 }
 
+// A frame of `bubble export` against a frame of `bubble render` on the bubble at 64 cells a side,
+// wall clock in one run: a flow step, then the state downloaded and written as a .glb (atlas,
+// 16-bit PNG, glTF), or drawn at 1280x720, read back and written as a PNG.
+std::vector<BenchFigure> exportCosts(vk::Context& context) {
+    const std::string scene = (std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string();
+    const SubdivisionSurface surface = loadSubdivisionSurface(scene);
+    FluidParams params;
+    params.resolution = 64;
+    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    GpuFluidSolver solver(context, grid, params);
+    const auto dir = std::filesystem::temp_directory_path();
+    const std::string tag = std::to_string(getpid());
+    const FilmMesh mesh = tessellateFilm(context, surface.limit, 16, atlasLayout(grid.patches, grid.n));
+    const std::string glb = (dir / ("bubble_bench_" + tag + ".glb")).string();
+    const int runs = 7;
+    const double export_s = medianOf(2, runs, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        solver.step({});
+        ThicknessAtlas atlas;
+        FilmTexture texture;
+        writeFileAtomically(glb, filmFrameGlb(mesh, grid, solver.state(), 1.33, FilmExportView{}, 16, atlas, texture));
+        return secondsSince(start);
+    });
+    std::filesystem::remove(glb);
+
+    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
+    const VkFormat format = VK_FORMAT_R16G16B16A16_SFLOAT;
+    BubbleRenderer renderer(context, surface.limit, luts, format);
+    vk::OffscreenTarget target(context, 1280, 720, format);
+    glm::vec3 centre;
+    float radius;
+    boundingSphere(renderer.vertices(), centre, radius);
+    const OrbitCamera camera = frameSphere(centre, radius);
+    const std::string png = (dir / ("bubble_bench_" + tag + ".png")).string();
+    const double render_s = medianOf(2, runs, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        solver.step({});
+        context.submitOnce([&](VkCommandBuffer cmd) {
+            renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
+            vk::transition(cmd, target.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+        });
+        writeImage(png, 1280, 720, target.readbackRgba(context));
+        return secondsSince(start);
+    });
+    std::filesystem::remove(png);
+    return {{"export.seconds_per_frame.bubble.64", export_s, "s", runs},
+            {"render.seconds_per_frame.bubble.64", render_s, "s", runs},
+            {"export.frame_cost_vs_render.bubble.64", export_s / render_s, "x", runs}};
+}
+
 // The bubble pass alone (GPU timestamps), the viewer's loop (one flow step and a frame, wall
 // clock), and the peak resident memory of a `bubble render` run.
 std::vector<BenchFigure> renderCosts(vk::Context& context) {
@@ -262,6 +315,8 @@ std::vector<BenchGroup> allBenchmarks() {
             {{"simulate.steps_per_s.cube.64", "simulate.steps_per_s.cube.64.cpu_reference", "simulate.gpu_memory_mb.cube.64"},
              simulateRates},
             {{"simulate.steps_per_s.torus2048.16", "simulate.steps_per_s.torus2048.16.cpu_reference"}, manyPatchRates},
+            {{"export.seconds_per_frame.bubble.64", "render.seconds_per_frame.bubble.64", "export.frame_cost_vs_render.bubble.64"},
+             exportCosts},
             {{"render.frame_ms.cube.1280x720", "view.fps.cube.960x540", "render.peak_rss_mb"}, renderCosts}};
 }
 

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -141,13 +142,10 @@ int runExport(const Arguments& arguments) {
     for (int frame = 0; frame < frames; ++frame) {
         for (long s = 0; s < (frame == 0 ? 0 : steps_per_frame); ++s) solver.step({});
         const FluidState state = solver.state();
-        const ThicknessAtlas atlas = thicknessAtlas(grid, state);
-        // The texture spans this frame's range, whole nanometres around it: all its levels used.
+        ThicknessAtlas atlas;
         FilmTexture texture;
-        texture.thickness_min_nm = std::floor(double(atlas.min_nm));
-        texture.thickness_max_nm = std::max(std::ceil(double(atlas.max_nm)), texture.thickness_min_nm + 1.0);
-        texture.png = iridescencePng(atlas, texture.thickness_min_nm, texture.thickness_max_nm, texture_bits);
-        writeFileAtomically(framePath(pattern, frame), filmGlb(mesh, scene_settings.film_ior, &texture, view));
+        writeFileAtomically(framePath(pattern, frame),
+                            filmFrameGlb(mesh, grid, state, scene_settings.film_ior, view, texture_bits, atlas, texture));
         if (maps) writeThicknessMap(framePath(*maps, frame), atlas, scene, state.time);
         double sum = 0;
         size_t covered = 0;

@@ -7,6 +7,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -118,6 +119,16 @@ std::string filmGlb(const FilmMesh& mesh, double film_ior, const FilmTexture* te
     doc["extensionsUsed"] = used;
     doc["buffers"] = {{{"byteLength", (bin.size() + 3) & ~size_t(3)}}};
     return glbBytes(doc.dump(), std::move(bin));
+}
+
+std::string filmFrameGlb(const FilmMesh& mesh, const FluidGrid& grid, const FluidState& state, double film_ior,
+                         const FilmExportView& view, int texture_bits, ThicknessAtlas& atlas, FilmTexture& texture) {
+    atlas = thicknessAtlas(grid, state);
+    // Whole nanometres around the frame's range: all the texture's levels used.
+    texture.thickness_min_nm = std::floor(double(atlas.min_nm));
+    texture.thickness_max_nm = std::max(std::ceil(double(atlas.max_nm)), texture.thickness_min_nm + 1.0);
+    texture.png = iridescencePng(atlas, texture.thickness_min_nm, texture.thickness_max_nm, texture_bits);
+    return filmGlb(mesh, film_ior, &texture, view);
 }
 
 std::optional<IridescenceThickness> readIridescenceThickness(const std::string& path, bool allow_outside_uris) {

@@ -32,6 +32,11 @@ struct FilmTexture {
 // `texture` absent: the mesh alone (for packages that drive their own thin-film shader).
 std::string filmGlb(const FilmMesh& mesh, double film_ior, const FilmTexture* texture, const FilmExportView& view);
 
+// One frame of an exported sequence: the state's thickness atlas (returned through `atlas`),
+// its texture spanning the frame's range in whole nanometres, and the .glb around it.
+std::string filmFrameGlb(const FilmMesh& mesh, const FluidGrid& grid, const FluidState& state, double film_ior,
+                         const FilmExportView& view, int texture_bits, ThicknessAtlas& atlas, FilmTexture& texture);
+
 // The thickness a glTF file's first KHR_materials_iridescence thickness texture holds (an
 // embedded image, as filmGlb writes it), read back: per texel in nm, where alpha is above 0.
 struct IridescenceThickness {
