@@ -34,6 +34,7 @@ add_library(bubble_core STATIC
   fluid/device_limits.cpp
   fluid/fluid_state.cpp
   fluid/step_plan.cpp
+  fluid/state_fields.cpp
   fluid/cpu_solver.cpp
   fluid/multigrid_schedule.cpp
   fluid/fluid_pipelines.cpp

@@ -21,7 +21,8 @@ target_link_libraries(bubble_loader_tests PRIVATE bubble_geometry GTest::gtest_m
 gtest_discover_tests(bubble_loader_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
 
 if(BUBBLE_FUZZ)
-  add_executable(bubble_gltf_fuzz fuzz/gltf_loader_fuzz.cpp ${CMAKE_SOURCE_DIR}/renderer/fluid/fluid_state.cpp)
+  add_executable(bubble_gltf_fuzz fuzz/gltf_loader_fuzz.cpp ${CMAKE_SOURCE_DIR}/renderer/fluid/fluid_state.cpp
+                                  ${CMAKE_SOURCE_DIR}/renderer/fluid/state_fields.cpp)
   target_compile_options(bubble_gltf_fuzz PRIVATE -fsanitize=fuzzer)
   target_link_options(bubble_gltf_fuzz PRIVATE -fsanitize=fuzzer)
   target_link_libraries(bubble_gltf_fuzz PRIVATE bubble_geometry)

@@ -127,7 +127,8 @@ int runSimulate(const Arguments& arguments) {
             for (int x = 0; x < int(grid.n); ++x) {
                 const uint32_t i = grid.index(int(p), x, y);
                 const glm::vec4 c = end.cells[i];
-                for (int k = 0; k < 4; ++k) nonfinite += !std::isfinite(c[k]);
+                for (size_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane)
+                    for (int k = 0; k < 4; ++k) nonfinite += !std::isfinite(end.cells[plane * grid.cellCount() + i][k]);
                 const double a = grid.cell_pos[i].w;
                 hmin = std::min(hmin, double(c.z));
                 hmax = std::max(hmax, double(c.z));
@@ -147,6 +148,9 @@ int runSimulate(const Arguments& arguments) {
         {"patches", grid.patches},
         {"volume_start", volume_start},
         {"volume_end", filmVolume(grid, end.cells)},
+        // Surface concentration (mol/m^2) times area (scene units^2), both faces' mean.
+        {"surfactant_start", fieldIntegral(grid, start.cells, "surfactant")},
+        {"surfactant_end", fieldIntegral(grid, end.cells, "surfactant")},
         {"thickness_min_nm", hmin},
         {"thickness_mean_nm", area > 0 ? hsum / area : 0.0},
         {"thickness_max_nm", hmax},

@@ -193,7 +193,7 @@ int runView(const Arguments& arguments) {
     // this one is drawn and never write what it reads.
     std::vector<vk::Buffer> drawn_state;
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i)
-        drawn_state.emplace_back(context, solver.currentState().size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+        drawn_state.emplace_back(context, grid.cellCount() * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i) {
         VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
         VkSemaphore sem;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace bubble {
 
@@ -37,6 +38,7 @@ struct CpuFluidSolver::Kernels {
 
 using Kernels = CpuFluidSolver::Kernels;
 using MultigridItem = Kernels::MultigridItem;
+using PatchPoint = Kernels::PatchPoint;
 
 vec4 Kernels::loadState(int i) { return a.state[i]; }
 vec4 Kernels::loadStateB(int i) { return a.state_b[i]; }
@@ -65,6 +67,7 @@ CpuFluidSolver::CpuFluidSolver(const FluidGrid& grid, const FluidParams& params)
 CpuFluidSolver::~CpuFluidSolver() = default;
 
 void CpuFluidSolver::setState(const FluidState& state) {
+    if (state.cells.size() != stateSize(grid_)) throw std::invalid_argument("CpuFluidSolver::setState: wrong size");
     state_ = state;
     scratch_a_.assign(state.cells.size(), vec4(0));
     scratch_b_ = scratch_c_ = before_projection_ = scratch_a_;
@@ -76,9 +79,15 @@ void CpuFluidSolver::setState(const FluidState& state) {
 
 FluidState CpuFluidSolver::state() { return state_; }
 
+int CpuFluidSolver::planeOffset(uint32_t plane) const { return statePlaneOffset(grid_.n, grid_.patches, plane); }
+
 void CpuFluidSolver::fillGhosts(std::vector<vec4>& cells) {
     k_->bind(grid_, cells.data(), nullptr, nullptr, nullptr);
-    for (size_t k = 0; k < grid_.ghostCount(); ++k) cells[grid_.ghosts[k].ghost] = k_->ghostValue(grid_.ghosts[k]);
+    for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
+        const int offset = planeOffset(plane);
+        for (size_t k = 0; k < grid_.ghostCount(); ++k)
+            cells[grid_.ghosts[k].ghost + size_t(offset)] = k_->ghostValue(grid_.ghosts[k], offset, plane == 0);
+    }
 }
 
 // A multigrid pass over one level, as the GPU runs it: every item's target gets the mean over
@@ -115,30 +124,44 @@ template <typename F> void forEachInterior(const FluidGrid& g, F&& f) {
             for (int x = 0; x < int(g.n); ++x) f(int(p), x, y, int(g.index(int(p), x, y)));
 }
 
+// Every plane sampled where the velocity traces back to (the velocity's components turned).
+void CpuFluidSolver::advectInto(std::vector<vec4>& out, float dt) {
+    forEachInterior(grid_, [&](int p, int x, int y, int i) {
+        const PatchPoint at = k_->advectionSource(grid_.n, dt, p, x, y);
+        for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
+            const int offset = planeOffset(plane);
+            out[size_t(i + offset)] = k_->sampleAt(grid_.n, at, offset, plane == 0);
+        }
+    });
+}
+
 void CpuFluidSolver::advect(const FluidPush& push) {
     fillGhosts(state_.cells);
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
-    forEachInterior(grid_, [&](int p, int x, int y, int i) {
-        const vec4 advected = k_->advect(grid_.n, push.dt, p, x, y);
-        scratch_a_[size_t(i)] = params_.maccormack ? advected : k_->addForces(push, advected, i);
-    });
+    advectInto(scratch_a_, push.dt);
     if (params_.maccormack) {
         fillGhosts(scratch_a_); // hat, stepped back into scratch_b_
         k_->bind(grid_, scratch_a_.data(), nullptr, nullptr, nullptr);
-        forEachInterior(grid_, [&](int p, int x, int y, int i) { scratch_b_[size_t(i)] = k_->advect(grid_.n, -push.dt, p, x, y); });
+        advectInto(scratch_b_, -push.dt);
         // In place over the original: the correction reads it only at the cell it writes.
         k_->bind(grid_, state_.cells.data(), scratch_a_.data(), nullptr, nullptr);
         k_->a.state_c = scratch_b_.data();
         forEachInterior(grid_, [&](int, int, int, int i) {
             state_.cells[size_t(i)] = k_->addForces(push, k_->maccormackCorrect(grid_.n, i), i);
+            for (uint32_t plane = 1; plane < BUBBLE_STATE_PLANES; ++plane)
+                state_.cells[size_t(i + planeOffset(plane))] = k_->maccormackCorrect(grid_.n, i + planeOffset(plane));
         });
         return;
     }
+    forEachInterior(grid_, [&](int, int, int, int i) { scratch_a_[size_t(i)] = k_->addForces(push, scratch_a_[size_t(i)], i); });
     std::swap(state_.cells, scratch_a_);
 }
 
-void CpuFluidSolver::diffuse(const FluidPush& push, const std::vector<float>& weights) {
-    if (weights.empty() || (push.kappa_dt == vec4(0.0f))) return;
+void CpuFluidSolver::diffuse(const PassCoefficients& c) {
+    const auto& weights = c.diffusion_weights;
+    bool any = false;
+    for (const auto& plane : c.planes) any = any || plane.kappa_dt != vec4(0.0f);
+    if (weights.empty() || !any) return;
     fillGhosts(state_.cells);
     // b stays in scratch_b_; x_k-1, x_k and x_k+1 rotate through the other three (x_0 = b), as
     // the GPU's buffers do.
@@ -152,7 +175,10 @@ void CpuFluidSolver::diffuse(const FluidPush& push, const std::vector<float>& we
         k_->bind(grid_, x->data(), scratch_b_.data(), nullptr, nullptr);
         k_->a.state_c = older->data();
         forEachInterior(grid_, [&](int, int, int, int i) {
-            (*next)[size_t(i)] = k_->diffuseChebyshev(grid_.n, push.kappa_dt, weights[sweep], i);
+            for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
+                const int offset = planeOffset(plane);
+                (*next)[size_t(i + offset)] = k_->diffuseChebyshev(grid_.n, c.planes[plane].kappa_dt, weights[sweep], i, offset);
+            }
         });
         older = x;
         x = next;
@@ -203,18 +229,23 @@ void CpuFluidSolver::project(const FluidPush& push, float drain_kappa) {
     k_->bind(grid_, state_.cells.data(), nullptr, state_.pressure.data(), rhs_.data());
     forEachInterior(grid_, [&](int p, int x, int y, int i) {
         scratch_a_[size_t(i)] = k_->projectAndDrain(grid_.n, push.dt, drain_kappa, p, x, y);
+        for (uint32_t plane = 1; plane < BUBBLE_STATE_PLANES; ++plane)
+            scratch_a_[size_t(i + planeOffset(plane))] = state_.cells[size_t(i + planeOffset(plane))];
     });
     std::swap(state_.cells, scratch_a_);
 }
 
-void CpuFluidSolver::correctVolume(const FluidPush& push) {
+void CpuFluidSolver::correctVolume(const PassCoefficients& c) {
     const double volume = filmVolume(grid_, state_.cells);
     report_.volume_before_correction = volume;
     const float scale = volume > 0 ? float(state_.volume_target / volume) : 1.0f;
     const float evaporation = float(params_.evaporation);
     forEachInterior(grid_, [&](int, int, int, int i) {
-        vec4& s = state_.cells[size_t(i)];
-        s.z = std::max(s.z * scale - evaporation * push.dt, 0.0f);
+        for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
+            vec4& s = state_.cells[size_t(i + planeOffset(plane))];
+            s = s * (vec4(1.0f) + c.planes[plane].volume_scaled * (scale - 1.0f));
+            if (plane == 0) s.z = std::max(s.z - evaporation * c.push.dt, 0.0f);
+        }
     });
     if (evaporation > 0) state_.volume_target = filmVolume(grid_, state_.cells);
 }
@@ -224,9 +255,9 @@ void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
     switch (pass) {
     case FluidPass::Ghosts: fillGhosts(state_.cells); break;
     case FluidPass::Advect: advect(c.push); break;
-    case FluidPass::Diffuse: diffuse(c.push, c.diffusion_weights); break;
+    case FluidPass::Diffuse: diffuse(c); break;
     case FluidPass::Project: project(c.push, c.drain_kappa); break;
-    case FluidPass::Volume: correctVolume(c.push); break;
+    case FluidPass::Volume: correctVolume(c); break;
     }
     fillGhosts(state_.cells);
 }
@@ -234,9 +265,9 @@ void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
 StepReport CpuFluidSolver::step(const StepInput& input) {
     const PassCoefficients c = passCoefficients(grid_, params_, state_, input);
     advect(c.push);
-    diffuse(c.push, c.diffusion_weights);
+    diffuse(c);
     project(c.push, c.drain_kappa);
-    correctVolume(c.push);
+    correctVolume(c);
     fillGhosts(state_.cells);
     state_.steps += 1;
     state_.time += params_.dt;

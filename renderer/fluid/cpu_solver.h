@@ -39,12 +39,14 @@ private:
     std::unique_ptr<Kernels> k_;
     StepReport report_;
 
+    int planeOffset(uint32_t plane) const;
     void fillGhosts(std::vector<glm::vec4>& cells);
     void vCycle();
+    void advectInto(std::vector<glm::vec4>& out, float dt);
     void advect(const gpu::FluidPush& push); // and the forces
-    void diffuse(const gpu::FluidPush& push, const std::vector<float>& weights);
+    void diffuse(const PassCoefficients& c);
     void project(const gpu::FluidPush& push, float drain_kappa); // and the drainage
-    void correctVolume(const gpu::FluidPush& push);
+    void correctVolume(const PassCoefficients& c);
 };
 
 } // namespace bubble

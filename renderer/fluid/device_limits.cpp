@@ -6,6 +6,7 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace bubble {
@@ -24,9 +25,11 @@ void requireFluidDeviceLimits(const VkPhysicalDeviceLimits& limits, const std::s
         uint64_t (*need)(uint64_t patches, uint32_t n);
     };
     const Need needs[] = {
-        {"maxTexelBufferElements", limits.maxTexelBufferElements, [](uint64_t p, uint32_t n) { return fluidCellsAllLevels(p, n); }},
+        // The texel views: every multigrid level's pressure, every plane of the state.
+        {"maxTexelBufferElements", limits.maxTexelBufferElements,
+         [](uint64_t p, uint32_t n) { return std::max(fluidCellsAllLevels(p, n), p * (n + 2) * (n + 2) * BUBBLE_STATE_PLANES); }},
         {"maxStorageBufferRange", limits.maxStorageBufferRange,
-         [](uint64_t p, uint32_t n) { return p * (n + 2) * (n + 2) * sizeof(glm::vec4); }},
+         [](uint64_t p, uint32_t n) { return p * (n + 2) * (n + 2) * BUBBLE_STATE_PLANES * sizeof(glm::vec4); }},
         {"maxComputeWorkGroupCount[0]", limits.maxComputeWorkGroupCount[0],
          [](uint64_t p, uint32_t n) { return (p * (n + 2) * (n + 2) + BUBBLE_FLUID_WORKGROUP - 1) / BUBBLE_FLUID_WORKGROUP; }},
         {"maxComputeWorkGroupCount[2]", limits.maxComputeWorkGroupCount[2], [](uint64_t p, uint32_t) { return p; }},

@@ -19,6 +19,7 @@ struct FluidParams {
     double residual = 1e-3;     // relative residual of the pressure solve
     int max_pressure_cycles = 20;       // multigrid V-cycles per step, at most
     double smoother_weight = 0.8;       // damped Jacobi in the V-cycle
+    double surfactant = 1e-6;   // mean surface concentration G0, mol/m^2 (initially G0 h / h_mean)
     double thickness_min_nm = 200.0; // initial thickness range
     double thickness_max_nm = 900.0;
     uint64_t seed = 1;

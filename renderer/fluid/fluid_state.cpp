@@ -1,5 +1,7 @@
 #include "fluid/fluid_state.h"
 
+#include "fluid/state_fields.h"
+
 #include "base/atomic_file.h"
 #include "scene/input_error.h"
 #include "scene/setting_ranges.h"
@@ -44,7 +46,8 @@ double valueNoise(glm::dvec3 p, uint64_t seed) {
 }
 
 constexpr char kMagic[8] = {'B', 'U', 'B', 'F', 'L', 'O', 'W', '\0'};
-constexpr uint32_t kVersion = 3; // 3: whole-file checksum, geometry fingerprint, physics settings
+// 3: whole-file checksum, geometry fingerprint, physics settings; 4: the field table's planes
+constexpr uint32_t kVersion = 4;
 
 uint64_t checksum(const void* data, size_t bytes, uint64_t h = 1469598103934665603ull) {
     const auto* p = static_cast<const unsigned char*>(data);
@@ -74,10 +77,23 @@ struct Header {
     uint64_t seed, steps;
     double time, volume_target, film_area;
     uint64_t geometry_fingerprint;
+    uint64_t field_table; // fieldTableFingerprint: which fields the state planes hold
     double physics[kPhysicsCount];
     uint64_t cell_count, pressure_count;
     uint64_t file_checksum; // FNV-1a of the whole file with this field zero
 };
+
+// The field table's layout (names and components, state_fields.h): a state written with another
+// table cannot be read as this one.
+uint64_t fieldTableFingerprint() {
+    uint64_t h = 1469598103934665603ull;
+    for (const StateField& f : kStateFields) {
+        h = checksum(f.name, std::strlen(f.name), h);
+        const uint32_t where[2] = {f.component, f.count};
+        h = checksum(where, sizeof where, h);
+    }
+    return h;
+}
 
 uint32_t physicsFlags(const FluidParams& p) { return (p.seed_faithful ? 1u : 0u) | (p.maccormack ? 2u : 0u); }
 
@@ -96,7 +112,7 @@ uint64_t fileChecksum(Header header, std::string_view payload) {
 
 FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params) {
     FluidState s;
-    s.cells.assign(grid.cellCount(), glm::vec4(0.0f));
+    s.cells.assign(stateSize(grid), glm::vec4(0.0f));
     s.pressure.assign(grid.cellCount(), 0.0f);
     s.pressure_previous = s.pressure;
     for (uint32_t p = 0; p < grid.patches; ++p)
@@ -110,19 +126,38 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params) {
                 s.cells[i] = glm::vec4(0.0f, 0.0f, float(h), dye);
             }
     s.volume_target = filmVolume(grid, s.cells);
+    const double h_mean = grid.area > 0 ? s.volume_target / grid.area : 0.0;
+    const StateSlot g = stateSlot(stateField("surfactant"));
+    if (h_mean > 0)
+        for (size_t i = 0; i < grid.cellCount(); ++i)
+            s.cells[g.plane * grid.cellCount() + i][int(g.lane)] = float(params.surfactant * s.cells[i].z / h_mean);
     return s;
 }
 
-double filmVolume(const FluidGrid& grid, const std::vector<glm::vec4>& cells) {
+namespace {
+
+double integral(const FluidGrid& grid, const std::vector<glm::vec4>& cells, StateSlot slot) {
     double v = 0;
     const double inv_cells = 1.0 / (double(grid.n) * grid.n);
     for (uint32_t p = 0; p < grid.patches; ++p)
         for (int y = 0; y < int(grid.n); ++y)
             for (int x = 0; x < int(grid.n); ++x) {
                 const uint32_t i = grid.index(int(p), x, y);
-                v += double(cells[i].z) * grid.cell_pos[i].w * inv_cells;
+                v += double(cells[slot.plane * grid.cellCount() + i][int(slot.lane)]) * grid.cell_pos[i].w * inv_cells;
             }
     return v;
+}
+
+} // namespace
+
+double filmVolume(const FluidGrid& grid, const std::vector<glm::vec4>& cells) {
+    return integral(grid, cells, stateSlot(stateField("thickness")));
+}
+
+double fieldIntegral(const FluidGrid& grid, const std::vector<glm::vec4>& cells, const char* field) {
+    const StateField& f = stateField(field);
+    if (f.count != 1) throw std::logic_error(std::string("fieldIntegral: ") + field + " has more than one component");
+    return integral(grid, cells, stateSlot(f));
 }
 
 CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params) {
@@ -150,6 +185,7 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     h.volume_target = state.volume_target;
     h.film_area = info.film_area;
     h.geometry_fingerprint = info.geometry_fingerprint;
+    h.field_table = fieldTableFingerprint();
     for (size_t k = 0; k < kPhysicsCount; ++k) h.physics[k] = info.physics.*kPhysicsSettings[k].value;
     h.cell_count = state.cells.size();
     h.pressure_count = state.pressure.size();
@@ -175,9 +211,10 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
         fail("checkpoint grid of " + std::to_string(h.patches) + " patches at " + std::to_string(h.resolution) +
              " cells is out of range (corrupt file)");
     const size_t cells = size_t(h.patches) * (h.resolution + 2) * (h.resolution + 2);
-    if (h.cell_count != cells || h.pressure_count != cells) fail("checkpoint sizes are inconsistent");
+    const size_t state_size = cells * BUBBLE_STATE_PLANES;
+    if (h.cell_count != state_size || h.pressure_count != cells) fail("checkpoint sizes are inconsistent");
     const std::string_view payload = std::string_view(bytes).substr(sizeof h);
-    const size_t payload_bytes = cells * (sizeof(glm::vec4) + 2 * sizeof(float));
+    const size_t payload_bytes = state_size * sizeof(glm::vec4) + 2 * cells * sizeof(float);
     if (payload.size() < payload_bytes) fail("checkpoint is truncated");
     if (payload.size() > payload_bytes) fail("checkpoint has trailing bytes");
     if (fileChecksum(h, payload) != h.file_checksum) fail("checkpoint checksum does not match (corrupt file)");
@@ -186,6 +223,8 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     if (h.patches != expected.patches || h.resolution != expected.resolution)
         fail("checkpoint is for " + std::to_string(h.patches) + " patches at " + std::to_string(h.resolution) +
              " cells, the scene has " + std::to_string(expected.patches) + " patches at " + std::to_string(expected.resolution));
+    if (h.field_table != fieldTableFingerprint())
+        fail("checkpoint holds other state fields than this bubble's (written by another version)");
     if (h.geometry_fingerprint != expected.geometry_fingerprint)
         fail("checkpoint was written for other geometry (film area " + number(h.film_area) + ", this scene's " +
              number(expected.film_area) + "): another mesh, or the same one moved, scaled or edited");
@@ -205,16 +244,17 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     if (!(std::isfinite(h.volume_target) && h.volume_target > 0 && h.volume_target < 1e30))
         fail("checkpoint film volume " + number(h.volume_target) + " is not a positive volume");
     FluidState s;
-    s.cells.resize(cells);
+    s.cells.resize(state_size);
     s.pressure.resize(cells);
     s.pressure_previous.resize(cells);
     s.steps = h.steps;
     s.time = h.time;
     s.volume_target = h.volume_target;
     const char* p = payload.data();
-    std::memcpy(s.cells.data(), p, cells * sizeof(glm::vec4));
-    std::memcpy(s.pressure.data(), p + cells * sizeof(glm::vec4), cells * sizeof(float));
-    std::memcpy(s.pressure_previous.data(), p + cells * (sizeof(glm::vec4) + sizeof(float)), cells * sizeof(float));
+    const size_t state_bytes = state_size * sizeof(glm::vec4);
+    std::memcpy(s.cells.data(), p, state_bytes);
+    std::memcpy(s.pressure.data(), p + state_bytes, cells * sizeof(float));
+    std::memcpy(s.pressure_previous.data(), p + state_bytes + cells * sizeof(float), cells * sizeof(float));
     for (const auto& c : s.cells)
         if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w))
             fail("checkpoint holds non-finite values");

@@ -10,7 +10,9 @@
 namespace bubble {
 
 struct FluidState {
-    std::vector<glm::vec4> cells;  // (u^1, u^2, h, dye) per cell, ghosts included
+    // The state's BUBBLE_STATE_PLANES planes, one after the other (fluid.h, state_fields.h);
+    // plane 0 is (u^1, u^2, h, dye) per cell, ghosts included.
+    std::vector<glm::vec4> cells;
     std::vector<float> pressure;   // the last solve's pressure
     std::vector<float> pressure_previous; // the one before: the next solve starts from 2 p - p_previous
     double volume_target = 0;      // what the volume correction keeps
@@ -18,12 +20,17 @@ struct FluidState {
     double time = 0;
 };
 
+// vec4s of the state on this grid: every plane of every cell.
+inline size_t stateSize(const FluidGrid& grid) { return grid.cellCount() * BUBBLE_STATE_PLANES; }
+
 // Thickness from the range with seeded smooth noise over world position (seamless across
-// patches), a dye band, and rest.
+// patches), a dye band, surfactant G0 h / h_mean (as in a film drawn from one solution), and rest.
 FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params);
 
 // Film volume: sum of h sqrt(g) / N^2 over interior cells (nm x scene area).
 double filmVolume(const FluidGrid& grid, const std::vector<glm::vec4>& cells);
+// The same integral of any one-component field of the table ("surfactant": mol/m^2 x scene area).
+double fieldIntegral(const FluidGrid& grid, const std::vector<glm::vec4>& cells, const char* field);
 
 // What a checkpoint must match to be resumed: the grid, the geometry it was built on (a
 // fingerprint of every cell's world position and area, so the same mesh moved, scaled or

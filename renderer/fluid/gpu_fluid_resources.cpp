@@ -32,7 +32,7 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     const VkDevice device = context.device();
     const VkDeviceSize cells = grid.cellCount(), level_cells = grid.allLevelsCellCount();
     const auto usage = kFluidBufferUsage;
-    for (auto& b : state) b = vk::Buffer(context, cells * sizeof(glm::vec4), usage, vk::MemoryUse::GpuOnly);
+    for (auto& b : state) b = vk::Buffer(context, cells * BUBBLE_STATE_PLANES * sizeof(glm::vec4), usage, vk::MemoryUse::GpuOnly);
     pressure = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     pressure_b = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     rhs = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);

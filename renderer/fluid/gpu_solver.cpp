@@ -142,17 +142,33 @@ void GpuFluidSolver::recordHandOff(VkCommandBuffer cmd) {
 }
 
 void GpuFluidSolver::recordCopyForDrawing(VkCommandBuffer cmd, const vk::Buffer& dst) {
+    // Plane 0 (velocity, thickness) is what the film is drawn from.
     const vk::Buffer& src = currentState();
-    if (dst.size() < src.size()) throw std::logic_error("GpuFluidSolver: the drawing copy's buffer is too small");
+    const VkDeviceSize bytes = grid_.cellCount() * sizeof(glm::vec4);
+    if (dst.size() < bytes) throw std::logic_error("GpuFluidSolver: the drawing copy's buffer is too small");
     VkBufferMemoryBarrier2 before = vk::bufferBarrier(src, kComputeStage, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                                       VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
     vk::bufferBarriers(cmd, &before, 1);
-    const VkBufferCopy region{0, 0, src.size()};
+    const VkBufferCopy region{0, 0, bytes};
     vkCmdCopyBuffer(cmd, src, dst, 1, &region);
     VkBufferMemoryBarrier2 after = vk::bufferBarrier(dst, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                                      VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                                                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
     vk::bufferBarriers(cmd, &after, 1);
+}
+
+void GpuFluidSolver::recordPlaneCoefficients(VkCommandBuffer cmd, const PassCoefficients& c) {
+    // In the command stream, not through the mapping: frames in flight may still read the last
+    // step's coefficients. After the passes before it have read and written the control buffer.
+    VkBufferMemoryBarrier2 before = vk::bufferBarrier(resources_.control, kComputeStage | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
+                                                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                                      VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    vk::bufferBarriers(cmd, &before, 1);
+    vkCmdUpdateBuffer(cmd, resources_.control, offsetof(gpu::SolverControl, planes), sizeof c.planes, c.planes.data());
+    VkBufferMemoryBarrier2 barrier = vk::bufferBarrier(resources_.control, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                                       kComputeStage | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
+                                                       kComputeReads | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
+    vk::bufferBarriers(cmd, &barrier, 1);
 }
 
 void GpuFluidSolver::setCurrent(int buffer) {
@@ -187,8 +203,12 @@ void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& bas
     setCurrent(out);
 }
 
-void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& base, const std::vector<float>& weights) {
-    if (weights.empty() || base.kappa_dt == glm::vec4(0.0f)) return;
+void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const PassCoefficients& c) {
+    const gpu::FluidPush& base = c.push;
+    const std::vector<float>& weights = c.diffusion_weights;
+    bool any = false;
+    for (const auto& plane : c.planes) any = any || plane.kappa_dt != glm::vec4(0.0f);
+    if (weights.empty() || !any) return;
     recordGhosts(cmd, current_, base);
     // b stays; x_k-1, x_k and x_k+1 rotate through three other buffers (x_0 = b).
     const int b = current_;
@@ -311,8 +331,9 @@ void GpuFluidSolver::recordStep(VkCommandBuffer cmd, const StepInput& input, int
 }
 
 void GpuFluidSolver::recordBeforeProjection(VkCommandBuffer cmd, const PassCoefficients& c) {
+    recordPlaneCoefficients(cmd, c);
     recordAdvect(cmd, c.push);
-    recordDiffuse(cmd, c.push, c.diffusion_weights);
+    recordDiffuse(cmd, c);
 }
 
 void GpuFluidSolver::recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c) {
@@ -360,10 +381,11 @@ void GpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
     const PassCoefficients c = coefficientsFor(input);
     const gpu::FluidPush& push = c.push;
     context_.submitOnce([&](VkCommandBuffer cmd) {
+        recordPlaneCoefficients(cmd, c);
         switch (pass) {
         case FluidPass::Ghosts: break;
         case FluidPass::Advect: recordAdvect(cmd, push); break;
-        case FluidPass::Diffuse: recordDiffuse(cmd, push, c.diffusion_weights); break;
+        case FluidPass::Diffuse: recordDiffuse(cmd, c); break;
         case FluidPass::Project: recordProject(cmd, push, c.drain_kappa, params_.max_pressure_cycles); break;
         case FluidPass::Volume: recordVolume(cmd, push, false); break;
         }

@@ -30,7 +30,7 @@ public:
     // for fewer (the next frame's solve goes on from where this one stopped).
     void recordStep(VkCommandBuffer cmd, const StepInput& input, int max_cycles = -1);
     static constexpr int kInteractiveCycles = 4; // what the viewer records per frame
-    // Copies the current state into `dst` for drawing (the viewer's own buffer per frame in
+    // Copies the current state's plane 0 into `dst` for drawing (the viewer's own buffer per frame in
     // flight, which later steps never write), made visible to the vertex and fragment stages.
     void recordCopyForDrawing(VkCommandBuffer cmd, const vk::Buffer& dst);
     const vk::Buffer& currentState() const { return resources_.state[current_]; }
@@ -67,7 +67,9 @@ private:
 
     void recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& push);
     void recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& push); // and the forces
-    void recordDiffuse(VkCommandBuffer cmd, const gpu::FluidPush& push, const std::vector<float>& weights);
+    void recordDiffuse(VkCommandBuffer cmd, const PassCoefficients& c);
+    // The field table's per-plane coefficients into the control buffer, for the passes after.
+    void recordPlaneCoefficients(VkCommandBuffer cmd, const PassCoefficients& c);
     void recordBeforeProjection(VkCommandBuffer cmd, const PassCoefficients& c);
     void recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c);
     // The projection: its start (first guess, right-hand side, armed V-cycles), V-cycles, and

@@ -9,7 +9,7 @@
 namespace bubble {
 
 void GpuFluidSolver::setState(const FluidState& state) {
-    if (state.cells.size() != grid_.cellCount()) throw std::invalid_argument("GpuFluidSolver::setState: wrong size");
+    if (state.cells.size() != stateSize(grid_)) throw std::invalid_argument("GpuFluidSolver::setState: wrong size");
     setCurrent(0);
     before_projection_ = -1;
     vk::upload(context_, resources_.state[current_], state.cells.data(), state.cells.size() * sizeof(glm::vec4));

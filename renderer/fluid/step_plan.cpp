@@ -1,5 +1,7 @@
 #include "fluid/step_plan.h"
 
+#include "fluid/state_fields.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -55,8 +57,7 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
     const double h_mean = grid.area > 0 ? state.volume_target / grid.area : 0.0;
     p.h_reference = params.seed_faithful ? 0.0f : float(h_mean);
     p.buoyancy = params.seed_faithful ? 0.0f : float(params.buoyancy);
-    p.kappa_dt = vec4(float(params.viscosity * params.dt), float(params.viscosity * params.dt),
-                      float(params.thickness_diffusion * params.dt), float(params.thickness_diffusion * params.dt));
+    c.planes = statePlaneCoefficients(params);
     if (input.splats.size() > BUBBLE_FLUID_MAX_SPLATS) // the push constants hold this many
         throw std::invalid_argument("a flow step takes at most " + std::to_string(BUBBLE_FLUID_MAX_SPLATS) +
                                     " force splats, got " + std::to_string(input.splats.size()));

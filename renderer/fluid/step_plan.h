@@ -4,6 +4,7 @@
 // weights, and the multigrid passes' push constants.
 #include "fluid/fluid_state.h"
 
+#include <array>
 #include <vector>
 
 namespace bubble {
@@ -22,6 +23,7 @@ struct StepInput {
 // The per-pass coefficients both solvers use (so they cannot drift apart).
 struct PassCoefficients {
     gpu::FluidPush push{};
+    std::array<gpu::StatePlaneCoefficients, BUBBLE_STATE_PLANES> planes{}; // from the field table
     float drain_kappa = 0;
     std::vector<float> diffusion_weights; // per sweep of the implicit diffusion (diffusionWeights)
 };

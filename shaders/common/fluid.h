@@ -6,9 +6,13 @@
 // Grid: every patch has an N x N cell-centred grid with a one-cell ghost ring, stride
 // S = N + 2, C = S * S cells per patch, all patches in one array. Cell (x, y), x and y in
 // [-1, N], of patch p has index p * C + (y + 1) * S + (x + 1) (fluidIndex). Parameter space of
-// a patch is [0,1]^2, cell size 1/N. The state is a vec4 per cell: (u^1, u^2, h, dye): the
+// a patch is [0,1]^2, cell size 1/N. The state is BUBBLE_STATE_PLANES vec4 planes of the grid's
+// cells, plane k of cell i at index i + k * cells (statePlaneOffset); what each component holds
+// is the field table's (renderer/fluid/state_fields.h). Plane 0 is fixed: (u^1, u^2, h, dye), the
 // velocity's components in the patch's own (u, v) frame, film thickness in nm, and a passive
-// dye. The pressure's multigrid levels follow the grid in the stencil and pressure arrays, each
+// dye; the kernels give the velocity and the thickness their physics and carry every other
+// component as a scalar (advected, ghost-filled, diffused and volume-corrected as the table's
+// per-plane coefficients say). The pressure's multigrid levels follow the grid in the stencil and pressure arrays, each
 // laid out like the grid with its own N (see FluidGrid::levels).
 #ifndef BUBBLE_COMMON_FLUID_H
 #define BUBBLE_COMMON_FLUID_H
@@ -20,6 +24,7 @@
 #define BUBBLE_FLUID_WORKGROUP 64
 #define BUBBLE_FLUID_MAX_SPLATS 2
 #define BUBBLE_FLUID_MAX_LEVELS 12
+#define BUBBLE_STATE_PLANES 2
 
 // Descriptor bindings of every fluid pass (one set layout for all). Storage buffers first:
 // what passes write, or update in place.
@@ -54,12 +59,11 @@
 
 BUBBLE_GPU_BEGIN
 
-// 128 bytes: lavapipe's push-constant limit.
+// At most 128 bytes: lavapipe's push-constant limit.
 struct FluidPush {
     vec4 gravity;        // world gravity direction (xyz, unit), magnitude in w (m/s^2)
     vec4 splat_pos[BUBBLE_FLUID_MAX_SPLATS];   // world centre (xyz), radius (w)
     vec4 splat_force[BUBBLE_FLUID_MAX_SPLATS]; // world force per unit mass (xyz)
-    vec4 kappa_dt;       // implicit diffusion per component: (viscosity, viscosity, thickness, dye) * dt
     uint n;              // cells per patch side
     uint patches;
     uint splat_count;
@@ -68,6 +72,13 @@ struct FluidPush {
     float h_reference;   // mean thickness (buoyancy reference), nm
     float buoyancy;      // force per unit relative thickness excess, per unit gravity
     float coefficient;   // pass-specific: diffusion sweep weight, drainage kappa, evaporation nm/s
+};
+
+// What the passes do with each plane's components, from the field table (the host records them
+// into the control buffer at every step).
+struct StatePlaneCoefficients {
+    vec4 kappa_dt;      // implicit diffusion: diffusivity x dt (0: none)
+    vec4 volume_scaled; // 1: scaled by the film's volume correction, as thickness is; 0: not
 };
 
 // The multigrid passes' push constants: the level they work on and its finer or coarser
@@ -127,6 +138,7 @@ struct GhostSource {
 // level_args holds a dispatch's (x, y, z) per part of a level (kLevelWhole, kLevelInterior,
 // kLevelGhosts: levelArgsIndex), level_groups the x count each takes while the solve goes on.
 struct SolverControl {
+    StatePlaneCoefficients planes[BUBBLE_STATE_PLANES];
     uint level_args[3 * 3 * BUBBLE_FLUID_MAX_LEVELS];
     uint residual_args[3];  // the residual over the finest level
     uint single_args[3];    // one group: the residual check, the coarse cycle
@@ -152,18 +164,21 @@ BUBBLE_GPU_END
 // of the sizes before it (vec4s first, then 4-byte scalars and arrays of them), which these
 // pin on the C++ side.
 #include <cstddef>
-static_assert(sizeof(bubble::gpu::FluidPush) == 128, "FluidPush: lavapipe's push-constant limit");
-static_assert(offsetof(bubble::gpu::FluidPush, kappa_dt) == 16 + 32 * BUBBLE_FLUID_MAX_SPLATS &&
-              offsetof(bubble::gpu::FluidPush, n) == 32 + 32 * BUBBLE_FLUID_MAX_SPLATS &&
-              offsetof(bubble::gpu::FluidPush, coefficient) == 124);
+static_assert(sizeof(bubble::gpu::FluidPush) <= 128, "FluidPush: lavapipe's push-constant limit");
+static_assert(offsetof(bubble::gpu::FluidPush, n) == 16 + 32 * BUBBLE_FLUID_MAX_SPLATS &&
+              offsetof(bubble::gpu::FluidPush, coefficient) == 44 + 32 * BUBBLE_FLUID_MAX_SPLATS);
+static_assert(sizeof(bubble::gpu::StatePlaneCoefficients) == 32);
 static_assert(sizeof(bubble::gpu::MultigridPush) == 48 && offsetof(bubble::gpu::MultigridPush, stage_flags) == 44);
 static_assert(sizeof(bubble::gpu::MultigridStage) == 16 && offsetof(bubble::gpu::MultigridStage, weight) == 12);
 static_assert(sizeof(bubble::gpu::LevelLayout) == 16 && sizeof(bubble::gpu::GhostEntry) == 16 &&
               sizeof(bubble::gpu::GhostSource) == 8);
-static_assert(offsetof(bubble::gpu::SolverControl, residual_args) == 4 * 9 * BUBBLE_FLUID_MAX_LEVELS &&
-              offsetof(bubble::gpu::SolverControl, level_layout) == 4 * (12 * BUBBLE_FLUID_MAX_LEVELS + 6) &&
-              offsetof(bubble::gpu::SolverControl, residual_groups) == 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 6) &&
-              sizeof(bubble::gpu::SolverControl) == 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 17));
+#define BUBBLE_PLANE_BYTES (32 * BUBBLE_STATE_PLANES)
+static_assert(offsetof(bubble::gpu::SolverControl, level_args) == BUBBLE_PLANE_BYTES &&
+              offsetof(bubble::gpu::SolverControl, residual_args) == BUBBLE_PLANE_BYTES + 4 * 9 * BUBBLE_FLUID_MAX_LEVELS &&
+              offsetof(bubble::gpu::SolverControl, level_layout) == BUBBLE_PLANE_BYTES + 4 * (12 * BUBBLE_FLUID_MAX_LEVELS + 6) &&
+              offsetof(bubble::gpu::SolverControl, residual_groups) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 6) &&
+              sizeof(bubble::gpu::SolverControl) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 17));
+#undef BUBBLE_PLANE_BYTES
 #endif
 
 #ifdef __cplusplus
@@ -177,6 +192,9 @@ BUBBLE_INLINE int fluidCellsPerPatch(uint n) { return (int(n) + 2) * (int(n) + 2
 BUBBLE_INLINE int fluidIndex(uint n, int patch_id, int x, int y) {
     return patch_id * fluidCellsPerPatch(n) + (y + 1) * fluidStride(n) + (x + 1);
 }
+
+// Where plane k of the state starts: the grid's cell count times k.
+BUBBLE_INLINE int statePlaneOffset(uint n, uint patches, uint plane) { return int(plane * patches) * fluidCellsPerPatch(n); }
 
 BUBBLE_CONST uint kEdgeBoundary = 0u;
 BUBBLE_CONST uint kMultigridSelf = 0xffffffffu; // a multigrid item that is its own source

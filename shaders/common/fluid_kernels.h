@@ -10,12 +10,14 @@
 
 // ---- ghost cells --------------------------------------------------------------------------
 
-vec4 ghostValue(GhostEntry e) {
+// A ghost cell of the plane at `offset` (statePlaneOffset): the mean of its sources, their
+// first two components turned into the ghost's frame where the plane starts with the velocity.
+vec4 ghostValue(GhostEntry e, int offset, bool velocity) {
     vec4 sum = vec4(0.0f);
     for (uint k = 0u; k < e.count; ++k) {
         GhostSource s = loadGhostSource(e.first + k);
-        vec4 v = loadState(int(s.cell));
-        vec2 uv = applyTransform(s.transform, vec2(v.x, v.y));
+        vec4 v = loadState(int(s.cell) + offset);
+        vec2 uv = velocity ? applyTransform(s.transform, vec2(v.x, v.y)) : vec2(v.x, v.y);
         sum += vec4(uv.x, uv.y, v.z, v.w);
     }
     return sum / float(e.count);
@@ -27,20 +29,21 @@ float ghostScalar(GhostEntry e) {
     return sum / float(e.count);
 }
 
-// One Jacobi sweep of implicit diffusion (I + c A) x = b of the state, per component,
-// c = kappa dt N^2 / sqrt(g), with x from loadState and b from loadStateB.
-vec4 diffuseJacobi(uint n, vec4 kappa_dt, int i) {
+// One Jacobi sweep of implicit diffusion (I + c A) x = b of cell i of the state plane at
+// `offset`, per component, c = kappa dt N^2 / sqrt(g), with x from loadState and b from
+// loadStateB (kappa 0: x = b, exactly).
+vec4 diffuseJacobi(uint n, vec4 kappa_dt, int i, int offset) {
     vec4 c = kappa_dt * (float(n) * float(n) / loadCellPosition(i).w);
     float d = 1.0f / loadStencil(i).w;
-    return (loadStateB(i) + c * (d * loadState(i) - stateLaplacianForm(n, i))) / (1.0f + c * d);
+    return (loadStateB(i + offset) + c * (d * loadState(i + offset) - stateLaplacianForm(n, i, offset))) / (1.0f + c * d);
 }
 
 // The same sweep with Chebyshev acceleration: omega (J(x_k) - x_k-1) + x_k-1, x_k-1 from
 // loadStateC (omega = 1: the plain Jacobi sweep).
-vec4 diffuseChebyshev(uint n, vec4 kappa_dt, float omega, int i) {
-    vec4 jacobi = diffuseJacobi(n, kappa_dt, i);
+vec4 diffuseChebyshev(uint n, vec4 kappa_dt, float omega, int i, int offset) {
+    vec4 jacobi = diffuseJacobi(n, kappa_dt, i, offset);
     if (omega == 1.0f) return jacobi;
-    vec4 older = loadStateC(i);
+    vec4 older = loadStateC(i + offset);
     return omega * (jacobi - older) + older;
 }
 
@@ -75,55 +78,73 @@ vec4 addForces(FluidPush pc, vec4 s, int i) {
 
 // ---- advection ----------------------------------------------------------------------------
 
-// Bilinear sample of the state at parameter point p of `pid` (p within the ghost band).
-vec4 sampleState(uint n, int pid, vec2 p) {
+// Bilinear sample of the state plane at `offset` at parameter point p of `pid` (p within the
+// ghost band).
+vec4 sampleState(uint n, int pid, vec2 p, int offset) {
     float fn = float(n);
     if (!(p.x == p.x) || !(p.y == p.y)) p = vec2(0.5f); // a NaN trace must not index memory
     vec2 g = clamp(p * fn - vec2(0.5f), vec2(-1.0f), vec2(fn));
     vec2 g0 = min(floor(g), vec2(fn - 1.0f));
     vec2 t = g - g0;
     int x0 = int(g0.x), y0 = int(g0.y);
-    int i = fluidIndex(n, pid, x0, y0);
+    int i = fluidIndex(n, pid, x0, y0) + offset;
     int s = fluidStride(n);
     return mix(mix(loadState(i), loadState(i + 1), t.x), mix(loadState(i + s), loadState(i + s + 1), t.x), t.y);
 }
 
-// The state at parameter point p of `pid`, following the atlas when p has left the patch:
-// coordinates and vector components are carried into the neighbour's frame and back.
-vec4 sampleAcrossPatches(uint n, int pid, vec2 p) {
+// Where parameter point p of `pid` lies once the atlas is followed: the patch to sample, the
+// point in its frame, and the transform that took it there (its vector components come back by
+// the inverse).
+struct PatchPoint {
+    int source;
+    vec2 p;
+    uint code;
+    bool crossed;
+};
+
+PatchPoint locateAcrossPatches(uint n, int pid, vec2 p) {
     float band = 0.5f / float(n);
     vec2 outside = max(max(-p, p - vec2(1.0f)), vec2(0.0f));
     // Where to sample: this patch (within its ghost band, or clamped to it at a wall), or the
     // neighbour across the edge crossed (the axis with the larger excursion) in the
     // neighbour's frame. One sample either way: CPU drivers run both sides of a branch.
-    int source = pid;
-    uint code = 0u;
-    bool crossed = false;
+    PatchPoint at;
+    at.source = pid;
+    at.code = 0u;
+    at.crossed = false;
     if (!(max(outside.x, outside.y) <= band)) {
         int edge = outside.x >= outside.y ? (p.x < 0.0f ? 3 : 1) : (p.y < 0.0f ? 0 : 2);
         uint packed = loadPatchEdges(pid)[edge];
         uint neighbour = packed & 0xfffffu;
         if (neighbour != kEdgeBoundary) {
-            crossed = true;
-            code = packed >> 20u;
-            source = int(neighbour) - 1;
-            p = applyTransform(code, p) + transformOffset(code);
+            at.crossed = true;
+            at.code = packed >> 20u;
+            at.source = int(neighbour) - 1;
+            p = applyTransform(at.code, p) + transformOffset(at.code);
         }
     }
-    vec4 v = sampleState(n, source, clamp(p, vec2(-band), vec2(1.0f + band)));
-    vec2 uv = crossed ? applyTransformInverse(code, vec2(v.x, v.y)) : vec2(v.x, v.y);
+    at.p = clamp(p, vec2(-band), vec2(1.0f + band));
+    return at;
+}
+
+// The state plane at `offset` at a located point; the velocity's components carried back into
+// this patch's frame where the plane starts with the velocity.
+vec4 sampleAt(uint n, PatchPoint at, int offset, bool velocity) {
+    vec4 v = sampleState(n, at.source, at.p, offset);
+    vec2 uv = velocity && at.crossed ? applyTransformInverse(at.code, vec2(v.x, v.y)) : vec2(v.x, v.y);
     return vec4(uv.x, uv.y, v.z, v.w);
 }
 
-// Semi-Lagrangian: trace back from the cell centre along the velocity (midpoint rule).
-vec4 advect(uint n, float dt, int pid, int x, int y) {
+// Semi-Lagrangian: trace back from the cell centre along the velocity (midpoint rule), and
+// where that lands. Every plane is then sampled there (sampleAt).
+PatchPoint advectionSource(uint n, float dt, int pid, int x, int y) {
     int i = fluidIndex(n, pid, x, y);
     vec4 here = loadState(i);
     vec2 p = (vec2(float(x), float(y)) + vec2(0.5f)) / float(n);
     vec2 mid = p - 0.5f * dt * vec2(here.x, here.y);
-    vec4 at_mid = sampleAcrossPatches(n, pid, mid);
+    vec4 at_mid = sampleAt(n, locateAcrossPatches(n, pid, mid), 0, true);
     vec2 back = p - dt * vec2(at_mid.x, at_mid.y);
-    return sampleAcrossPatches(n, pid, back);
+    return locateAcrossPatches(n, pid, back);
 }
 
 // MacCormack's correction of a semi-Lagrangian step: with hat = the forward step of the

@@ -10,17 +10,18 @@
 #include "fluid.h"
 #include "fluid_access.h"
 
-// (A f)_i for a field of type T read by LOAD(i). GLSL has no templates: the form is written
-// once here and defined for the pressure's iterate (float) and the state (vec4) below.
+// (A f)_i for a field of type T read by LOAD(i + offset) (a state plane's offset; the stencil
+// is the cell's). GLSL has no templates: the form is written once here and defined for the
+// pressure's iterate (float) and the state (vec4) below.
 // Corners: bottom-left (this cell is up-right of it), bottom-right, top-left, top-right. Du, Dv
 // at each: differences averaged over the corner's four cells; d(Du Dv)/df_i = Dv dDu/df_i +
 // Du dDv/df_i with dDu/df_i, dDv/df_i = +-1/2 by side.
 #define BUBBLE_LAPLACIAN_FORM(T, NAME, LOAD)                                                                  \
-    T NAME(uint n, int i) {                                                                                   \
-        int s = fluidStride(n);                                                                               \
-        T f = LOAD(i);                                                                                        \
-        T fl = LOAD(i - 1), fr = LOAD(i + 1), fb = LOAD(i - s), ft = LOAD(i + s);                             \
-        T fbl = LOAD(i - s - 1), fbr = LOAD(i - s + 1), ftl = LOAD(i + s - 1), ftr = LOAD(i + s + 1);         \
+    T NAME(uint n, int i, int offset) {                                                                       \
+        int s = fluidStride(n), j = i + offset;                                                               \
+        T f = LOAD(j);                                                                                        \
+        T fl = LOAD(j - 1), fr = LOAD(j + 1), fb = LOAD(j - s), ft = LOAD(j + s);                             \
+        T fbl = LOAD(j - s - 1), fbr = LOAD(j - s + 1), ftl = LOAD(j + s - 1), ftr = LOAD(j + s + 1);         \
         T result = loadStencil(i).x * (f - fl) + loadStencil(i + 1).x * (f - fr) + loadStencil(i).y * (f - fb) + \
                    loadStencil(i + s).y * (f - ft);                                                           \
         T du_bl = 0.5f * ((f - fl) + (fb - fbl)), dv_bl = 0.5f * ((f - fb) + (fl - fbl));                    \

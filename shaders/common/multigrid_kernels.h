@@ -68,7 +68,7 @@ ivec3 multigridCoords(uint n, uint base, int i) {
     return ivec3(patch_cell.x, row_column.y - 1, row_column.x - 1);
 }
 
-float multigridResidual(uint n, int i) { return loadRhs(i) - laplacianForm(n, i); }
+float multigridResidual(uint n, int i) { return loadRhs(i) - laplacianForm(n, i, 0); }
 
 // The Jacobi diagonal of cell i for weight omega: A_ii, raised where the row's off-diagonal
 // sum would let omega D^-1 A reach 2 (Gershgorin: omega (A_ii + sum |A_ij|) / d <= 1.9), so

@@ -1,12 +1,17 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Semi-Lagrangian advection of velocity, thickness and dye, across patch edges; then the
-// forces (mode 1; MacCormack's correction applies them after its last pass instead).
+// Semi-Lagrangian advection of every state plane, across patch edges; then the forces on the
+// velocity (mode 1; MacCormack's correction applies them after its last pass instead).
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
     if (i < 0) return;
     ivec3 c = interiorCoords();
-    vec4 advected = advect(pc.n, pc.dt, c.x, c.y, c.z);
+    PatchPoint at = advectionSource(pc.n, pc.dt, c.x, c.y, c.z);
+    vec4 advected = sampleAt(pc.n, at, 0, true);
     state_out[i] = pc.mode == 1u ? addForces(forcesPush(), advected, i) : advected;
+    for (uint k = 1u; k < BUBBLE_STATE_PLANES; ++k) {
+        int offset = statePlaneOffset(pc.n, pc.patches, k);
+        state_out[i + offset] = sampleAt(pc.n, at, offset, false);
+    }
 }

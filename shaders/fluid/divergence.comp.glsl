@@ -9,7 +9,7 @@ void main() {
     if (i >= 0) {
         float b = -netFlux(pc.n, i) / float(pc.n);
         rhs[i] = b;
-        float r = b - laplacianForm(pc.n, i);
+        float r = b - laplacianForm(pc.n, i, 0);
         squares = vec2(b * b, r * r);
     }
     reduceToPartials(squares);

@@ -1,9 +1,14 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// MacCormack correction: original (state_in), forward step (state_b), forward-then-back (state_c); then
-// the forces.
+// MacCormack correction of every plane: original (state_in), forward step (state_b),
+// forward-then-back (state_c); then the forces on the velocity.
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
-    if (i >= 0) state_out[i] = addForces(forcesPush(), maccormackCorrect(pc.n, i), i);
+    if (i < 0) return;
+    state_out[i] = addForces(forcesPush(), maccormackCorrect(pc.n, i), i);
+    for (uint k = 1u; k < BUBBLE_STATE_PLANES; ++k) {
+        int offset = statePlaneOffset(pc.n, pc.patches, k);
+        state_out[i + offset] = maccormackCorrect(pc.n, i + offset);
+    }
 }

@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Face fluxes minus the pressure flux, averaged back to the cells, and the drainage of
-// thickness (coefficient = kappa; 0: none); sums the film volume after it per workgroup.
+// thickness (coefficient = kappa; 0: none); the other planes carried over unchanged. Sums the
+// film volume after it per workgroup.
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
@@ -13,6 +14,10 @@ void main() {
         vec4 projected = projectAndDrain(pc.n, pc.dt, pc.coefficient * h_ratio * h_ratio, c.x, c.y, c.z);
         state_out[i] = projected;
         volume = cellVolume(projected, i);
+        for (uint k = 1u; k < BUBBLE_STATE_PLANES; ++k) {
+            int offset = statePlaneOffset(pc.n, pc.patches, k);
+            state_out[i + offset] = loadState(i + offset);
+        }
     }
     reduceToPartials(vec2(volume, 0.0));
 }

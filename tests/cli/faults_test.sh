@@ -53,11 +53,11 @@ import struct, sys
 b = bytearray(open(sys.argv[1], "rb").read())
 exec(sys.argv[3])
 if sys.argv[4]:  # a valid checksum over the edited file: what a bug, not a flipped bit, would write
-    struct.pack_into("<Q", b, 144, 0)
+    struct.pack_into("<Q", b, 152, 0)
     h = 1469598103934665603
     for x in b:
         h = ((h ^ x) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
-    struct.pack_into("<Q", b, 144, h)
+    struct.pack_into("<Q", b, 152, h)
 open(sys.argv[2], "wb").write(b)
 EOF
 }
@@ -67,6 +67,8 @@ edit_checkpoint nan_time.bin 'struct.pack_into("<d", b, 40, float("nan"))' resum
 expect 2 "checkpoint time nan s is not a valid time" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/nan_time.bin"
 edit_checkpoint many_steps.bin 'struct.pack_into("<Q", b, 32, 2**64 - 1)' resum
 expect 2 "step count 18446744073709551615 is out of range" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/many_steps.bin"
+edit_checkpoint other_fields.bin 'b[72] ^= 0x01' resum  # the field table's fingerprint
+expect 2 "other_fields.bin: checkpoint holds other state fields" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/other_fields.bin"
 edit_checkpoint zero_volume.bin 'struct.pack_into("<d", b, 48, 0.0)' resum
 expect 2 "film volume 0 is not a positive volume" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/zero_volume.bin"
 scene scaled.gltf 'd["nodes"][0]["scale"] = [2.0, 2.0, 2.0]'

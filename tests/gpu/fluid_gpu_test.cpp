@@ -4,53 +4,60 @@
 
 #include "fluid/cpu_solver.h"
 #include "fluid/gpu_solver.h"
+#include "fluid/state_fields.h"
 #include "scene/gltf_writer.h"
 
 #include <cstdio>
+#include <map>
+#include <string>
 
 namespace bubble {
 namespace {
 
 using testing::GpuTest;
 
-// Max |a - b| over interior cells per component, relative to the field's largest magnitude.
+// Max |a - b| over interior cells per field of the table (state_fields.h), relative to the
+// field's largest magnitude.
 struct Difference {
-    double velocity = 0, thickness = 0, dye = 0;
+    double velocity = 0, thickness = 0, dye = 0, surfactant = 0;
 };
 
 Difference compare(const FluidGrid& g, const FluidState& a, const FluidState& b) {
-    double vmax = 1e-30, hmax = 1e-30, dmax = 1e-30;
-    Difference d;
-    for (uint32_t p = 0; p < g.patches; ++p)
-        for (int y = 0; y < int(g.n); ++y)
-            for (int x = 0; x < int(g.n); ++x) {
-                const uint32_t i = g.index(int(p), x, y);
-                const glm::vec4 u = a.cells[i], v = b.cells[i];
-                vmax = std::max({vmax, double(std::abs(u.x)), double(std::abs(u.y))});
-                hmax = std::max(hmax, double(std::abs(u.z)));
-                dmax = std::max(dmax, double(std::abs(u.w)));
-                d.velocity = std::max({d.velocity, double(std::abs(u.x - v.x)), double(std::abs(u.y - v.y))});
-                d.thickness = std::max(d.thickness, double(std::abs(u.z - v.z)));
-                d.dye = std::max(d.dye, double(std::abs(u.w - v.w)));
-            }
-    d.velocity /= vmax;
-    d.thickness /= hmax;
-    d.dye /= dmax;
-    return d;
+    std::map<std::string, double> relative;
+    for (const StateField& f : kStateFields) {
+        double scale = 1e-30, d = 0;
+        for (uint32_t c = f.component; c < f.component + f.count; ++c) {
+            const size_t plane = c / 4;
+            const int lane = int(c % 4);
+            for (uint32_t p = 0; p < g.patches; ++p)
+                for (int y = 0; y < int(g.n); ++y)
+                    for (int x = 0; x < int(g.n); ++x) {
+                        const size_t i = plane * g.cellCount() + g.index(int(p), x, y);
+                        scale = std::max(scale, double(std::abs(a.cells[i][lane])));
+                        d = std::max(d, double(std::abs(a.cells[i][lane] - b.cells[i][lane])));
+                    }
+        }
+        relative[f.name] = d / scale;
+    }
+    return {relative.at("velocity"), relative.at("thickness"), relative.at("dye"), relative.at("surfactant")};
 }
 
-// Max |a - b| over the grid's ghost cells (all four components), relative to the largest
-// magnitude. (The ghost table's first ghostCount() entries are the grid's; coarser multigrid
+// Max |a - b| over the grid's ghost cells (every plane, all four components), relative to each
+// plane's largest magnitude. (The ghost table's first ghostCount() entries are the grid's; coarser multigrid
 // levels follow.)
 double ghostDifference(const FluidGrid& g, const FluidState& a, const FluidState& b) {
-    double scale = 1e-30, d = 0;
-    for (size_t k = 0; k < g.ghostCount(); ++k)
-        for (int c = 0; c < 4; ++c) {
-            const gpu::GhostEntry& e = g.ghosts[k];
-            scale = std::max(scale, double(std::abs(a.cells[e.ghost][c])));
-            d = std::max(d, double(std::abs(a.cells[e.ghost][c] - b.cells[e.ghost][c])));
-        }
-    return d / scale;
+    double worst = 0;
+    for (size_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
+        double scale = 1e-30, d = 0;
+        for (size_t k = 0; k < g.ghostCount(); ++k)
+            for (int c = 0; c < 4; ++c) {
+                const size_t i = plane * g.cellCount() + g.ghosts[k].ghost;
+                scale = std::max(scale, double(std::abs(a.cells[i][c])));
+                d = std::max(d, double(std::abs(a.cells[i][c] - b.cells[i][c])));
+            }
+        worst = std::max(worst, d / scale);
+    }
+    return worst;
 }
 
 struct Scene {
@@ -101,6 +108,7 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
         EXPECT_LT(ghostDifference(s.grid, c, g), 1e-5); // the ghosts the next step starts from
         EXPECT_LT(d.velocity, 1e-5);
         EXPECT_LT(d.thickness, 1e-5);
+        EXPECT_LT(d.surfactant, 1e-5);
     }
 }
 
@@ -149,6 +157,7 @@ TEST_P(FluidPassGpu, MatchesCpu) {
     if (GetParam() != FluidPass::Ghosts) EXPECT_GT(std::max({moved.velocity, moved.thickness, moved.dye}), 1e-4);
     EXPECT_LT(d.velocity, 1e-5);
     EXPECT_LT(d.thickness, 1e-5);
+    EXPECT_LT(d.surfactant, 1e-5);
     EXPECT_LT(d.dye, 1e-5);
 }
 
@@ -178,6 +187,7 @@ TEST_F(GpuTest, RecordedStepsFollowEvaporationAsCpuDoes) {
     std::printf("recorded steps: velocity %.2g thickness %.2g\n", d.velocity, d.thickness);
     EXPECT_LT(d.velocity, 1e-4);
     EXPECT_LT(d.thickness, 1e-5);
+    EXPECT_LT(d.surfactant, 1e-5);
 }
 
 TEST_F(GpuTest, MacCormackAdvectionMatchesCpu) {
@@ -194,6 +204,7 @@ TEST_F(GpuTest, MacCormackAdvectionMatchesCpu) {
     const Difference d = compare(s.grid, cpu.state(), gpu.state());
     EXPECT_LT(d.velocity, 1e-5);
     EXPECT_LT(d.thickness, 1e-5);
+    EXPECT_LT(d.surfactant, 1e-5);
     EXPECT_LT(d.dye, 1e-5);
 }
 
@@ -210,6 +221,7 @@ TEST_F(GpuTest, FluidOnOtherSurfacesMatchesCpu) {
         const Difference d = compare(s.grid, cpu.state(), gpu.state());
         EXPECT_LT(d.velocity, 1e-5) << name;
         EXPECT_LT(d.thickness, 1e-5) << name;
+        EXPECT_LT(d.surfactant, 1e-5) << name;
     }
 }
 
@@ -227,6 +239,7 @@ TEST_F(GpuTest, FluidAt64CellsThroughTheSplitMultigridMatchesCpu) {
     std::printf("64 cells a side: velocity %.2g thickness %.2g dye %.2g\n", d.velocity, d.thickness, d.dye);
     EXPECT_LT(d.velocity, 1e-4);
     EXPECT_LT(d.thickness, 1e-4);
+    EXPECT_LT(d.surfactant, 1e-4);
     EXPECT_LT(ghostDifference(s.grid, cpu.state(), gpu.state()), 1e-4);
 }
 
@@ -244,6 +257,7 @@ TEST_F(GpuTest, FluidOnMorePatchesMatchesCpu) {
     const Difference d = compare(s.grid, cpu.state(), gpu.state());
     EXPECT_LT(d.velocity, 1e-4);
     EXPECT_LT(d.thickness, 1e-4);
+    EXPECT_LT(d.surfactant, 1e-4);
 }
 
 // One V-cycle, stage for stage: with the cycle cap at 1 the pressure after the projection is

@@ -4,6 +4,7 @@
 #include "fluid/cpu_solver.h"
 #include "fluid/device_limits.h"
 #include "fluid/multigrid_schedule.h"
+#include "fluid/state_fields.h"
 #include "scene/gltf_writer.h"
 #include "scene/input_error.h"
 
@@ -84,6 +85,38 @@ TEST(Fluid, FilmVolumeIsConservedOver1000Steps) {
     double hmin = 1e30;
     forInterior(s->grid, [&](uint32_t i) { hmin = std::min(hmin, double(end.cells[i].z)); });
     EXPECT_GE(hmin, 0.0);
+}
+
+// The field table's surfactant rides with the film: advected, smoothed and volume-corrected as
+// thickness is, so in the divergence-free flow without drainage G / h keeps its initial value
+// G0 / h_mean everywhere (film-physics.md, section 4), and its total is kept with the volume.
+TEST(Fluid, SurfactantKeepsItsRatioToThicknessInTheStamFlow) {
+    const auto s = load("bubble.gltf", 16);
+    for (bool maccormack : {false, true}) {
+        FluidParams p;
+        p.resolution = 16;
+        p.drainage = 0;
+        p.maccormack = maccormack;
+        CpuFluidSolver solver(s->grid, p);
+        const FluidState start = solver.state();
+        const double ratio = p.surfactant * s->grid.area / filmVolume(s->grid, start.cells);
+        const double g0 = fieldIntegral(s->grid, start.cells, "surfactant");
+        EXPECT_NEAR(g0 / s->grid.area, p.surfactant, 1e-6 * p.surfactant); // the mean is G0
+        for (int i = 0; i < 300; ++i) solver.step(i % 50 < 20 ? stirAt({0.0f, 0.2f, 0.9f}, {3, 2, 0}) : StepInput{});
+        const FluidState end = solver.state();
+        const StateSlot g = stateSlot(stateField("surfactant"));
+        double worst = 0;
+        forInterior(s->grid, [&](uint32_t i) {
+            const double h = end.cells[i].z, surfactant = end.cells[g.plane * s->grid.cellCount() + i][int(g.lane)];
+            if (h > 1.0) worst = std::max(worst, std::abs(surfactant / h / ratio - 1.0));
+        });
+        EXPECT_LT(worst, 1e-4) << (maccormack ? "MacCormack" : "semi-Lagrangian");
+        EXPECT_NEAR(fieldIntegral(s->grid, end.cells, "surfactant") / g0, filmVolume(s->grid, end.cells) / filmVolume(s->grid, start.cells), 1e-6);
+        // The flow did move the film: thickness changed by far more than the ratio did.
+        double moved = 0;
+        forInterior(s->grid, [&](uint32_t i) { moved = std::max(moved, double(std::abs(end.cells[i].z - start.cells[i].z))); });
+        EXPECT_GT(moved, 10.0);
+    }
 }
 
 TEST(Fluid, GravityThinsTheTop) {
@@ -411,7 +444,7 @@ TEST(DeviceLimits, NamesTheLimitAndWhatFits) {
         const std::string what = e.what();
         EXPECT_NE(what.find("needs maxTexelBufferElements of"), std::string::npos) << what;
         EXPECT_NE(what.find("a GPU has 134217728"), std::string::npos) << what;
-        EXPECT_NE(what.find("(--resolution 96 fits)"), std::string::npos) << what;
+        EXPECT_NE(what.find("(--resolution 78 fits)"), std::string::npos) << what; // two state planes of 80^2 cells a patch
     }
     EXPECT_EQ(fluidCellsAllLevels(6, 4), 6u * (36 + 16)); // 4 and 2 cells a side, each with its ghost ring
     const auto cube = load("cube.gltf", 32);

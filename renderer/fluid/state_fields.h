@@ -1,0 +1,56 @@
+#pragma once
+// The flow's state fields: one row each, and everything else follows from the table: where the
+// field lies in the state's vec4 planes (fluid.h), how the passes treat it (the per-plane
+// coefficients both solvers use), its name and unit in checkpoints. Adding a scalar field is a
+// row here plus the kernels of its own physics; advection, ghost cells, diffusion, the volume
+// correction, checkpoints and the GPU-against-CPU tests carry it as they carry the others.
+#include "common/fluid.h"
+#include "fluid/fluid_params.h"
+
+#include <array>
+#include <cstdint>
+
+namespace bubble {
+
+enum class FieldDiffusion { None, Viscosity, ThicknessDiffusion };
+
+struct StateField {
+    const char* name;
+    const char* unit;
+    uint32_t component; // of the state, plane-major: plane component / 4, lane component % 4
+    uint32_t count;     // components (2: the velocity)
+    FieldDiffusion diffusion;
+    bool volume_scaled; // corrected with the film volume (it is carried in proportion to thickness)
+};
+
+// Plane 0 is fixed: the kernels give velocity (components 0-1) and thickness (2) their physics.
+inline constexpr StateField kStateFields[] = {
+    {"velocity", "1/s (patch parameter per second)", 0, 2, FieldDiffusion::Viscosity, false},
+    {"thickness", "nm", 2, 1, FieldDiffusion::ThicknessDiffusion, true},
+    {"dye", "", 3, 1, FieldDiffusion::ThicknessDiffusion, false},
+    // Surface concentration of surfactant on each face, carried with the film: advected, smoothed
+    // and volume-corrected as thickness is, so where only those act (the divergence-free Stam
+    // flow, without drainage or evaporation) G / h keeps its initial value.
+    {"surfactant", "mol/m^2", 4, 1, FieldDiffusion::ThicknessDiffusion, true},
+};
+
+constexpr uint32_t stateComponentCount() {
+    uint32_t end = 0;
+    for (const StateField& f : kStateFields) end = end > f.component + f.count ? end : f.component + f.count;
+    return end;
+}
+static_assert((stateComponentCount() + 3) / 4 == BUBBLE_STATE_PLANES, "fluid.h's plane count must hold the field table");
+static_assert(kStateFields[0].component == 0 && kStateFields[0].count == 2 && kStateFields[1].component == 2,
+              "the kernels take velocity and thickness from plane 0");
+
+// Where a field's first component lies.
+struct StateSlot {
+    uint32_t plane, lane;
+};
+constexpr StateSlot stateSlot(const StateField& field) { return {field.component / 4, field.component % 4}; }
+const StateField& stateField(const char* name);
+
+// The per-plane coefficients of a step with these parameters (fluid.h).
+std::array<gpu::StatePlaneCoefficients, BUBBLE_STATE_PLANES> statePlaneCoefficients(const FluidParams& params);
+
+} // namespace bubble
