@@ -122,8 +122,7 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params) {
                 const glm::dvec3 w = glm::dvec3(glm::vec3(grid.cell_pos[i]));
                 const double noise = 0.65 * valueNoise(w * 2.5, params.seed) + 0.35 * valueNoise(w * 6.0, params.seed + 1);
                 const double h = params.thickness_min_nm + (params.thickness_max_nm - params.thickness_min_nm) * noise;
-                const float dye = std::fmod(std::abs(w.y) * 4.0, 1.0) < 0.5 ? 1.0f : 0.0f;
-                s.cells[i] = glm::vec4(0.0f, 0.0f, float(h), dye);
+                s.cells[i] = glm::vec4(0.0f, 0.0f, float(h), 0.0f);
             }
     s.volume_target = filmVolume(grid, s.cells);
     const double h_mean = grid.area > 0 ? s.volume_target / grid.area : 0.0;

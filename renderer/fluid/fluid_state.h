@@ -11,7 +11,7 @@ namespace bubble {
 
 struct FluidState {
     // The state's BUBBLE_STATE_PLANES planes, one after the other (fluid.h, state_fields.h);
-    // plane 0 is (u^1, u^2, h, dye) per cell, ghosts included.
+    // plane 0 is (u^1, u^2, h, surfactant) per cell, ghosts included.
     std::vector<glm::vec4> cells;
     std::vector<float> pressure;   // the last solve's pressure
     std::vector<float> pressure_previous; // the one before: the next solve starts from 2 p - p_previous
@@ -24,7 +24,7 @@ struct FluidState {
 inline size_t stateSize(const FluidGrid& grid) { return grid.cellCount() * BUBBLE_STATE_PLANES; }
 
 // Thickness from the range with seeded smooth noise over world position (seamless across
-// patches), a dye band, surfactant G0 h / h_mean (as in a film drawn from one solution), and rest.
+// patches), surfactant G0 h / h_mean (as in a film drawn from one solution), and rest.
 FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params);
 
 // Film volume: sum of h sqrt(g) / N^2 over interior cells (nm x scene area).

@@ -53,7 +53,8 @@ int coarseCycleLevel(const FluidGrid& grid) {
     return level;
 }
 
-const vk::Context& checkedDevice(const vk::Context& context, const FluidGrid& grid) {
+// The device, once it is known to take this grid (before any buffer is made for it).
+vk::Context& checkedDevice(vk::Context& context, const FluidGrid& grid) {
     requireSubgroupArithmetic(context);
     requireFluidDeviceLimits(context.properties().limits, context.properties().deviceName, grid.patches, grid.n);
     return context;
@@ -62,7 +63,7 @@ const vk::Context& checkedDevice(const vk::Context& context, const FluidGrid& gr
 } // namespace
 
 GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, const FluidParams& params)
-    : context_((checkedDevice(context, grid), context)), grid_(grid), params_(params),
+    : context_(checkedDevice(context, grid)), grid_(grid), params_(params),
       schedule_(buildMultigridSchedule(grid, coarseCycleLevel(grid))), resources_(context, grid, schedule_),
       pipelines_(context, resources_.setLayout()), timer_(context, 2) {
     if (grid.levels.size() > BUBBLE_FLUID_MAX_LEVELS) throw std::logic_error("GpuFluidSolver: too many grid levels");

@@ -27,11 +27,10 @@ struct StateField {
 inline constexpr StateField kStateFields[] = {
     {"velocity", "1/s (patch parameter per second)", 0, 2, FieldDiffusion::Viscosity, false},
     {"thickness", "nm", 2, 1, FieldDiffusion::ThicknessDiffusion, true},
-    {"dye", "", 3, 1, FieldDiffusion::ThicknessDiffusion, false},
     // Surface concentration of surfactant on each face, carried with the film: advected, smoothed
     // and volume-corrected as thickness is, so where only those act (the divergence-free Stam
     // flow, without drainage or evaporation) G / h keeps its initial value.
-    {"surfactant", "mol/m^2", 4, 1, FieldDiffusion::ThicknessDiffusion, true},
+    {"surfactant", "mol/m^2", 3, 1, FieldDiffusion::ThicknessDiffusion, true},
 };
 
 constexpr uint32_t stateComponentCount() {
@@ -39,6 +38,8 @@ constexpr uint32_t stateComponentCount() {
     for (const StateField& f : kStateFields) end = end > f.component + f.count ? end : f.component + f.count;
     return end;
 }
+// A row past the last plane's fourth component takes another plane: raise BUBBLE_STATE_PLANES
+// (the kernels loop over the planes; every pass carries the new one).
 static_assert((stateComponentCount() + 3) / 4 == BUBBLE_STATE_PLANES, "fluid.h's plane count must hold the field table");
 static_assert(kStateFields[0].component == 0 && kStateFields[0].count == 2 && kStateFields[1].component == 2,
               "the kernels take velocity and thickness from plane 0");

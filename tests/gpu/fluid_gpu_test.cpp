@@ -19,7 +19,7 @@ using testing::GpuTest;
 // Max |a - b| over interior cells per field of the table (state_fields.h), relative to the
 // field's largest magnitude.
 struct Difference {
-    double velocity = 0, thickness = 0, dye = 0, surfactant = 0;
+    double velocity = 0, thickness = 0, surfactant = 0;
 };
 
 Difference compare(const FluidGrid& g, const FluidState& a, const FluidState& b) {
@@ -39,7 +39,7 @@ Difference compare(const FluidGrid& g, const FluidState& a, const FluidState& b)
         }
         relative[f.name] = d / scale;
     }
-    return {relative.at("velocity"), relative.at("thickness"), relative.at("dye"), relative.at("surfactant")};
+    return {relative.at("velocity"), relative.at("thickness"), relative.at("surfactant")};
 }
 
 // Max |a - b| over the grid's ghost cells (every plane, all four components), relative to each
@@ -100,8 +100,8 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
         const StepReport rg = gpu.step(in);
         const FluidState c = cpu.state(), g = gpu.state();
         const Difference d = compare(s.grid, c, g);
-        std::printf("step %d: velocity %.2g thickness %.2g dye %.2g (iterations cpu %d gpu %d)\n", step, d.velocity,
-                    d.thickness, d.dye, rc.pressure_cycles, rg.pressure_cycles);
+        std::printf("step %d: velocity %.2g thickness %.2g surfactant %.2g (iterations cpu %d gpu %d)\n", step, d.velocity,
+                    d.thickness, d.surfactant, rc.pressure_cycles, rg.pressure_cycles);
         // One cycle apart at most: the residual check sits on a threshold that fused multiply-add
         // on a GPU may cross a cycle earlier or later (lavapipe matches the CPU exactly).
         EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1);
@@ -152,13 +152,12 @@ TEST_P(FluidPassGpu, MatchesCpu) {
     gpu.runPass(GetParam(), stir());
     const Difference d = compare(s.grid, cpu.state(), gpu.state());
     const Difference moved = compare(s.grid, start, gpu.state());
-    std::printf("pass %d: velocity %.2g thickness %.2g dye %.2g (the pass changed them by %.2g %.2g %.2g)\n",
-                int(GetParam()), d.velocity, d.thickness, d.dye, moved.velocity, moved.thickness, moved.dye);
-    if (GetParam() != FluidPass::Ghosts) EXPECT_GT(std::max({moved.velocity, moved.thickness, moved.dye}), 1e-4);
+    std::printf("pass %d: velocity %.2g thickness %.2g surfactant %.2g (the pass changed them by %.2g %.2g %.2g)\n",
+                int(GetParam()), d.velocity, d.thickness, d.surfactant, moved.velocity, moved.thickness, moved.surfactant);
+    if (GetParam() != FluidPass::Ghosts) EXPECT_GT(std::max({moved.velocity, moved.thickness, moved.surfactant}), 1e-4);
     EXPECT_LT(d.velocity, 1e-5);
     EXPECT_LT(d.thickness, 1e-5);
     EXPECT_LT(d.surfactant, 1e-5);
-    EXPECT_LT(d.dye, 1e-5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
@@ -205,7 +204,6 @@ TEST_F(GpuTest, MacCormackAdvectionMatchesCpu) {
     EXPECT_LT(d.velocity, 1e-5);
     EXPECT_LT(d.thickness, 1e-5);
     EXPECT_LT(d.surfactant, 1e-5);
-    EXPECT_LT(d.dye, 1e-5);
 }
 
 // Other topologies and multigrid depths: a torus, an open film with walls, 54 patches with
@@ -236,7 +234,7 @@ TEST_F(GpuTest, FluidAt64CellsThroughTheSplitMultigridMatchesCpu) {
     GpuFluidSolver gpu(context(), s.grid, params);
     stepBoth(cpu, gpu, 6, "cube at 64");
     const Difference d = compare(s.grid, cpu.state(), gpu.state());
-    std::printf("64 cells a side: velocity %.2g thickness %.2g dye %.2g\n", d.velocity, d.thickness, d.dye);
+    std::printf("64 cells a side: velocity %.2g thickness %.2g surfactant %.2g\n", d.velocity, d.thickness, d.surfactant);
     EXPECT_LT(d.velocity, 1e-4);
     EXPECT_LT(d.thickness, 1e-4);
     EXPECT_LT(d.surfactant, 1e-4);

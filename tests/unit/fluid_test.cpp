@@ -338,7 +338,7 @@ TEST(Fluid, MacCormackKeepsBandsSharperWithoutNewExtrema) {
         CpuFluidSolver solver(s->grid, p);
         FluidState st = solver.state();
         forInterior(s->grid, [&](uint32_t i) {
-            st.cells[i].w = std::sin(8.0f * s->grid.cell_pos[i].x) > 0 ? 1.0f : 0.0f; // sharp dye bands
+            st.cells[i].w = std::sin(8.0f * s->grid.cell_pos[i].x) > 0 ? 1.0f : 0.0f; // sharp bands of surfactant
         });
         setRotation(s->grid, st);
         solver.setState(st);
@@ -444,7 +444,7 @@ TEST(DeviceLimits, NamesTheLimitAndWhatFits) {
         const std::string what = e.what();
         EXPECT_NE(what.find("needs maxTexelBufferElements of"), std::string::npos) << what;
         EXPECT_NE(what.find("a GPU has 134217728"), std::string::npos) << what;
-        EXPECT_NE(what.find("(--resolution 78 fits)"), std::string::npos) << what; // two state planes of 80^2 cells a patch
+        EXPECT_NE(what.find("(--resolution 96 fits)"), std::string::npos) << what;
     }
     EXPECT_EQ(fluidCellsAllLevels(6, 4), 6u * (36 + 16)); // 4 and 2 cells a side, each with its ghost ring
     const auto cube = load("cube.gltf", 32);
