@@ -124,13 +124,16 @@ template <typename F> void forEachInterior(const FluidGrid& g, F&& f) {
             for (int x = 0; x < int(g.n); ++x) f(int(p), x, y, int(g.index(int(p), x, y)));
 }
 
-// Every plane sampled where the velocity traces back to (the velocity's components turned).
-void CpuFluidSolver::advectInto(std::vector<vec4>& out, float dt) {
+// Every plane sampled where the velocity traces back to (the velocity's components turned),
+// then the forces on the velocity where `push` is given.
+void CpuFluidSolver::advectInto(std::vector<vec4>& out, float dt, const FluidPush* push) {
     forEachInterior(grid_, [&](int p, int x, int y, int i) {
         const PatchPoint at = k_->advectionSource(grid_.n, dt, p, x, y);
-        for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
+        const vec4 advected = k_->sampleAt(grid_.n, at, 0, true);
+        out[size_t(i)] = push ? k_->addForces(*push, advected, i) : advected;
+        for (uint32_t plane = 1; plane < BUBBLE_STATE_PLANES; ++plane) {
             const int offset = planeOffset(plane);
-            out[size_t(i + offset)] = k_->sampleAt(grid_.n, at, offset, plane == 0);
+            out[size_t(i + offset)] = k_->sampleAt(grid_.n, at, offset, false);
         }
     });
 }
@@ -138,11 +141,11 @@ void CpuFluidSolver::advectInto(std::vector<vec4>& out, float dt) {
 void CpuFluidSolver::advect(const FluidPush& push) {
     fillGhosts(state_.cells);
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
-    advectInto(scratch_a_, push.dt);
+    advectInto(scratch_a_, push.dt, params_.maccormack ? nullptr : &push);
     if (params_.maccormack) {
         fillGhosts(scratch_a_); // hat, stepped back into scratch_b_
         k_->bind(grid_, scratch_a_.data(), nullptr, nullptr, nullptr);
-        advectInto(scratch_b_, -push.dt);
+        advectInto(scratch_b_, -push.dt, nullptr);
         // In place over the original: the correction reads it only at the cell it writes.
         k_->bind(grid_, state_.cells.data(), scratch_a_.data(), nullptr, nullptr);
         k_->a.state_c = scratch_b_.data();
@@ -153,7 +156,6 @@ void CpuFluidSolver::advect(const FluidPush& push) {
         });
         return;
     }
-    forEachInterior(grid_, [&](int, int, int, int i) { scratch_a_[size_t(i)] = k_->addForces(push, scratch_a_[size_t(i)], i); });
     std::swap(state_.cells, scratch_a_);
 }
 
@@ -174,12 +176,13 @@ void CpuFluidSolver::diffuse(const PassCoefficients& c) {
         if (sweep > 0) fillGhosts(*x);
         k_->bind(grid_, x->data(), scratch_b_.data(), nullptr, nullptr);
         k_->a.state_c = older->data();
-        forEachInterior(grid_, [&](int, int, int, int i) {
-            for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
-                const int offset = planeOffset(plane);
-                (*next)[size_t(i + offset)] = k_->diffuseChebyshev(grid_.n, c.planes[plane].kappa_dt, weights[sweep], i, offset);
-            }
-        });
+        for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
+            const int offset = planeOffset(plane);
+            const vec4 kappa_dt = c.planes[plane].kappa_dt;
+            const float weight = weights[sweep];
+            vec4* out = next->data() + offset;
+            forEachInterior(grid_, [&](int, int, int, int i) { out[i] = k_->diffuseChebyshev(grid_.n, kappa_dt, weight, i, offset); });
+        }
         older = x;
         x = next;
         next = *std::find_if(std::begin(pool), std::end(pool), [&](auto* v) { return v != older && v != x; });

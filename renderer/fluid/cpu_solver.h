@@ -42,7 +42,7 @@ private:
     int planeOffset(uint32_t plane) const;
     void fillGhosts(std::vector<glm::vec4>& cells);
     void vCycle();
-    void advectInto(std::vector<glm::vec4>& out, float dt);
+    void advectInto(std::vector<glm::vec4>& out, float dt, const gpu::FluidPush* forces);
     void advect(const gpu::FluidPush& push); // and the forces
     void diffuse(const PassCoefficients& c);
     void project(const gpu::FluidPush& push, float drain_kappa); // and the drainage
