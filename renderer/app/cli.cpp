@@ -161,6 +161,11 @@ void parseSize(const std::string& option, const std::string& text, int& width, i
     throw UsageError(option + ": expected WIDTHxHEIGHT between 1x1 and 16384x16384, got '" + text + "'");
 }
 
+std::vector<OptionSpec> withOptions(std::vector<OptionSpec> first, const std::vector<OptionSpec>& then) {
+    first.insert(first.end(), then.begin(), then.end());
+    return first;
+}
+
 std::string framePath(const std::string& pattern, int frame) {
     if (pattern.find('%') == std::string::npos) return pattern;
     std::vector<char> buffer(pattern.size() + 128); // checkPattern keeps the width under 100

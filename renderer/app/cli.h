@@ -37,6 +37,9 @@ struct CommandSpec {
     size_t max_positionals = 0;
 };
 
+// `first` followed by `then`: a command's options from shared lists and its own.
+std::vector<OptionSpec> withOptions(std::vector<OptionSpec> first, const std::vector<OptionSpec>& then);
+
 // Options every subcommand takes.
 const std::vector<OptionSpec>& globalOptions();
 

@@ -29,13 +29,8 @@ const CommandSpec kExportSpec{
     "material with KHR_materials_iridescence whose thickness texture is the film, see-through\n"
     "(KHR_materials_transmission, thin-walled KHR_materials_volume), and the scene's camera and\n"
     "sun. Blender (4.2+), three.js, Babylon.js and Filament read it. Prints a JSON summary.",
-    {
+    withOptions(frameSequenceOptions(), {
         {"--out", "PATTERN.glb", "output file per frame; %04d takes the frame number (default out/film_%04d.glb)"},
-        {"--frames", "N", "number of frames (default 1)"},
-        {"--steps-per-frame", "K", "flow steps between frames (default 1)"},
-        {"--prewarm", "K", "flow steps before the first frame (default 30)"},
-        {"--resolution", "N", "fluid cells per patch side, also the atlas's texels per tile side (default 32)"},
-        {"--seed", "S", "seed of the initial thickness (default 1)"},
         {"--tessellation", "N", "quads per patch side of the exported mesh (default 16)"},
         {"--texture-bits", "8|16", "bits of the thickness texture's channels (default 16)"},
         {"--thickness-maps", "PATTERN", "also per frame the atlas alone: .exr (32-bit float channel 'thickness', nm) "
@@ -43,7 +38,7 @@ const CommandSpec kExportSpec{
         {"--mesh-out", "FILE", "also the UV'd mesh once, without film: .glb or .obj"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
-    },
+    }),
     1};
 
 // Thickness maps step by 0.1 nm in a 16-bit PNG: 0 to 6553.5 nm.
@@ -89,7 +84,8 @@ int runExport(const Arguments& arguments) {
         std::fputs(helpText(kExportSpec).c_str(), stdout);
         return kExitOk;
     }
-    const int frames = int(args.integer("--frames", 1, 1, 1000000));
+    const FrameSequence sequence = frameSequence(args);
+    const int frames = sequence.frames;
     const std::string pattern = args.getOr("--out", "out/film_%04d.glb");
     checkFramePattern("--out", pattern, frames);
     checkOutputPath("--out", framePath(pattern, 0), {".glb"});
@@ -100,8 +96,6 @@ int runExport(const Arguments& arguments) {
     }
     const auto mesh_out = args.get("--mesh-out");
     if (mesh_out) checkOutputPath("--mesh-out", *mesh_out, {".glb", ".obj"});
-    const long steps_per_frame = args.integer("--steps-per-frame", 1, 0, 100000);
-    const long prewarm = args.integer("--prewarm", 30, 0, 1000000);
     const uint32_t tessellation = uint32_t(args.integer("--tessellation", 16, 1, 128));
     const int texture_bits = int(args.integer("--texture-bits", 16, 8, 16));
     if (texture_bits != 8 && texture_bits != 16) throw UsageError("--texture-bits: must be 8 or 16");
@@ -109,9 +103,7 @@ int runExport(const Arguments& arguments) {
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const SceneSettings& scene_settings = scene_file.settings;
-    FluidParams params = scene_settings.fluid;
-    params.resolution = uint32_t(args.setting("resolution", scene_settings.has_resolution ? params.resolution : 32));
-    params.seed = uint64_t(args.setting("seed", double(params.seed)));
+    const FluidParams params = sequenceFluidParams(scene_settings, args);
     const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
     const uint64_t patches = uint64_t(surface.limit.patchCount());
     const AtlasLayout atlas_layout = atlasLayout(uint32_t(patches), params.resolution);
@@ -137,10 +129,10 @@ int runExport(const Arguments& arguments) {
         else writeFileAtomically(*mesh_out, filmGlb(mesh, scene_settings.film_ior, nullptr, view));
     }
 
-    for (long s = 0; s < prewarm; ++s) solver.step({});
+    for (long s = 0; s < sequence.prewarm; ++s) solver.step({});
     nlohmann::json last;
     for (int frame = 0; frame < frames; ++frame) {
-        for (long s = 0; s < (frame == 0 ? 0 : steps_per_frame); ++s) solver.step({});
+        for (long s = 0; s < (frame == 0 ? 0 : sequence.steps_per_frame); ++s) solver.step({});
         const FluidState state = solver.state();
         ThicknessAtlas atlas;
         FilmTexture texture;

@@ -25,14 +25,9 @@ const CommandSpec kRenderSpec{
     "Render frames of the bubble headless (no window, no display needed) into image files.\n"
     "SCENE is a glTF file (default scenes/cube.gltf). PNG frames are tone mapped and sRGB-encoded;\n"
     "EXR frames keep the linear HDR radiance.",
-    {
-        {"--frames", "N", "number of frames (default 1)"},
+    withOptions(frameSequenceOptions(), {
         {"--size", "WxH", "image size (default 1280x720)"},
         {"--out", "PATTERN", "output file; %04d takes the frame number (default out/frame_%04d.png)"},
-        {"--steps-per-frame", "K", "flow steps between frames (default 1)"},
-        {"--prewarm", "K", "flow steps before the first frame (default 30)"},
-        {"--resolution", "N", "fluid cells per patch side (default 32 here, to stay quick on a CPU device)"},
-        {"--seed", "S", "seed of the initial thickness (default 1)"},
         {"--orbit", "DEGREES", "camera turns this much over the sequence (default 0)"},
         {"--environment", "IMAGE", "equirectangular HDR image (.hdr, .exr) for sky and reflections (default: built-in sky)"},
         {"--exposure", "E", "exposure before the tone map (default 1)"},
@@ -42,7 +37,7 @@ const CommandSpec kRenderSpec{
         {"--video", "FILE.mp4", "also encode the frames with ffmpeg (PNG frames only)"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
-    },
+    }),
     1};
 
 uint32_t debugView(const std::string& name) {
@@ -65,15 +60,14 @@ int runRender(const Arguments& arguments) {
     }
     int width = 1280, height = 720;
     if (auto size = args.get("--size")) parseSize("--size", *size, width, height);
-    const int frames = int(args.integer("--frames", 1, 1, 1000000));
+    const FrameSequence sequence = frameSequence(args);
+    const int frames = sequence.frames;
     const std::string pattern = args.getOr("--out", "out/frame_%04d.png");
     checkFramePattern("--out", pattern, frames);
     checkOutputPath("--out", framePath(pattern, 0), {".png", ".exr"});
     ImageWriteOptions write_options;
     write_options.png_bits = int(args.integer("--png-bits", 8, 8, 16));
     if (write_options.png_bits != 8 && write_options.png_bits != 16) throw UsageError("--png-bits: must be 8 or 16");
-    const long steps_per_frame = args.integer("--steps-per-frame", 1, 0, 100000);
-    const long prewarm = args.integer("--prewarm", 30, 0, 1000000);
     const double orbit = args.setting("orbit", 0.0);
     const auto video = args.get("--video");
     const bool exr = lowerExtension(pattern) == ".exr"; // as writeImage decides
@@ -83,9 +77,7 @@ int runRender(const Arguments& arguments) {
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const SceneSettings& scene_settings = scene_file.settings;
-    FluidParams params = scene_settings.fluid;
-    params.resolution = uint32_t(args.setting("resolution", scene_settings.has_resolution ? params.resolution : 32));
-    params.seed = uint64_t(args.setting("seed", double(params.seed)));
+    const FluidParams params = sequenceFluidParams(scene_settings, args);
     RenderSettings settings;
     applySceneLighting(scene_settings, settings);
     settings.exposure = float(args.setting("exposure", scene_settings.exposure));
@@ -109,13 +101,13 @@ int runRender(const Arguments& arguments) {
     if (!scene_settings.camera) camera.fov_y *= std::max(1.0f, float(height) / float(width)); // portrait: keep it in frame
 
     // step() submits the pressure solve's V-cycles one at a time while they are needed.
-    for (long s = 0; s < prewarm; ++s) solver.step({});
+    for (long s = 0; s < sequence.prewarm; ++s) solver.step({});
     const bool progress = isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
     const float base_yaw = camera.yaw;
     for (int frame = 0; frame < frames; ++frame) {
         camera.yaw = base_yaw + float(orbit * M_PI / 180.0 * (frames > 1 ? double(frame) / frames : 0.0));
-        for (long s = 0; s < (frame == 0 ? 0 : steps_per_frame); ++s) solver.step({});
+        for (long s = 0; s < (frame == 0 ? 0 : sequence.steps_per_frame); ++s) solver.step({});
         context.submitOnce([&](VkCommandBuffer cmd) {
             renderer.record(cmd, solver.currentState(), grid.n, camera, output.color().get(), output.color().view(),
                             {uint32_t(width), uint32_t(height)});

@@ -14,6 +14,31 @@ const OptionSpec& maxMemoryOption() {
     return option;
 }
 
+std::vector<OptionSpec> frameSequenceOptions() {
+    return {
+        {"--frames", "N", "number of frames (default 1)"},
+        {"--steps-per-frame", "K", "flow steps between frames (default 1)"},
+        {"--prewarm", "K", "flow steps before the first frame (default 30)"},
+        {"--resolution", "N", "fluid cells per patch side (default 32 here, to stay quick on a CPU device)"},
+        {"--seed", "S", "seed of the initial thickness (default 1)"},
+    };
+}
+
+FrameSequence frameSequence(const ParsedArgs& args) {
+    FrameSequence sequence;
+    sequence.frames = int(args.integer("--frames", 1, 1, 1000000));
+    sequence.steps_per_frame = args.integer("--steps-per-frame", 1, 0, 100000);
+    sequence.prewarm = args.integer("--prewarm", 30, 0, 1000000);
+    return sequence;
+}
+
+FluidParams sequenceFluidParams(const SceneSettings& scene, const ParsedArgs& args) {
+    FluidParams params = scene.fluid;
+    params.resolution = uint32_t(args.setting("resolution", scene.has_resolution ? params.resolution : 32));
+    params.seed = uint64_t(args.setting("seed", double(params.seed)));
+    return params;
+}
+
 void MemoryEstimate::check(const ParsedArgs& args) const {
     // Bytes per item, measured on the cube (gpu_memory_bytes) with CPU copies and headroom.
     constexpr double kBytesPerPixel = 48, kBytesPerCell = 512, kBytesPerVertex = 96;

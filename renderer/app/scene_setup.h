@@ -14,6 +14,18 @@ namespace bubble {
 const OptionSpec& allowOutsideUrisOption();
 const OptionSpec& maxMemoryOption();
 
+// What `render` and `export` share: a sequence of frames of the flow, each after
+// --steps-per-frame steps, the first after --prewarm, from the scene's initial film.
+std::vector<OptionSpec> frameSequenceOptions();
+struct FrameSequence {
+    int frames = 1;
+    long steps_per_frame = 1;
+    long prewarm = 30;
+};
+FrameSequence frameSequence(const ParsedArgs& args);
+// The scene's flow settings with --resolution (default 32: quick on a CPU device) and --seed.
+FluidParams sequenceFluidParams(const SceneSettings& scene, const ParsedArgs& args);
+
 
 // What a run will hold, estimated before any of it is allocated: refused (exit 2) over
 // --max-memory-gb (default 8), with the estimate and its parts in the message.
