@@ -208,8 +208,10 @@ int runView(const Arguments& arguments) {
     long presented = 0;
     int screenshots = 0;
     bool needs_recreate = false;
-    // What a new swapchain replaces is destroyed once the frames that used it are done.
+    // What a resize replaces (the swapchain, the panel's framebuffers, the renderer's target) is
+    // destroyed once the frames that used it are done.
     const vk::Swapchain::Retire retire = [&frames](std::function<void()> destroy) { frames.retire(std::move(destroy)); };
+    renderer.setRetire(retire);
     while (!glfwWindowShouldClose(window.get()) && (max_frames == 0 || presented < max_frames)) {
         glfwPollEvents();
         if (input.resized || needs_recreate) {

@@ -156,7 +156,20 @@ VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state) {
 
 void BubbleRenderer::ensureTarget(VkExtent2D extent) {
     if (target_ && target_->width() == extent.width && target_->height() == extent.height) return;
-    context_.waitIdle(); // the old target may still be in use by a frame in flight
+    // The old target and its tone-map set may still be in use by a frame in flight.
+    if (retire_ && target_) {
+        auto old = std::make_shared<std::unique_ptr<vk::OffscreenTarget>>(std::move(target_));
+        const VkDevice device = context_.device();
+        const VkDescriptorPool pool = pool_;
+        const VkDescriptorSet set = tonemap_set_;
+        retire_([old, device, pool, set]() mutable {
+            if (set) vkFreeDescriptorSets(device, pool, 1, &set);
+            old.reset();
+        });
+        tonemap_set_ = VK_NULL_HANDLE;
+    } else {
+        context_.waitIdle();
+    }
     target_ = std::make_unique<vk::OffscreenTarget>(context_, extent.width, extent.height, kHdrFormat, kDepthFormat);
     if (tonemap_set_) vkFreeDescriptorSets(context_.device(), pool_, 1, &tonemap_set_);
     tonemap_set_ = vk::allocateDescriptorSet(context_.device(), pool_, tonemap_layout_);

@@ -8,6 +8,7 @@
 #include "render/film_textures.h"
 #include "subdiv/limit_surface_gpu.h"
 #include "vk/image.h"
+#include "vk/swapchain.h"
 
 #include "common/render.h"
 
@@ -46,6 +47,10 @@ public:
     const std::vector<glm::vec3>& vertices() const { return vertices_; }
     const std::vector<uint32_t>& indices() const { return indices_; }
     uint32_t tessellation() const { return settings_.tessellation; }
+    // How an offscreen target replaced after a resize is destroyed: through `retire` (the
+    // viewer's frame ring) once the frames in flight are done with it. Unset, the renderer
+    // waits for the device.
+    void setRetire(vk::Swapchain::Retire retire) { retire_ = std::move(retire); }
 
 private:
     void ensureTarget(VkExtent2D extent);
@@ -62,6 +67,7 @@ private:
     std::vector<glm::vec3> vertices_;
     std::vector<uint32_t> indices_;
     std::unique_ptr<vk::OffscreenTarget> target_;
+    vk::Swapchain::Retire retire_;
     vk::Sampler hdr_sampler_;
     vk::DescriptorSetLayout bubble_layout_, tonemap_layout_;
     vk::PipelineLayout bubble_pipeline_layout_, sky_layout_, tonemap_pipeline_layout_;
