@@ -2,7 +2,7 @@
 // The fluid's grids on the patch atlas: per cell and per face the metric from the limit
 // surface derivatives, and the ghost-cell gather table that couples the patches; below the
 // grid, ever coarser levels for the pressure's multigrid solve. The same arrays feed the CPU
-// reference and the GPU passes (layout in shaders/common/fluid.h).
+// reference and the GPU passes (layout in shaders/common/fluid.h, whose index this uses).
 #include "subdiv/subdivision_surface.h"
 
 #include "common/fluid.h"
@@ -50,15 +50,13 @@ struct FluidGrid {
     double diffusion_stiffness = 0;
     double diffusion_spread = 1;
 
-    uint32_t stride() const { return n + 2; }
-    uint32_t cellsPerPatch() const { return stride() * stride(); }
+    uint32_t stride() const { return uint32_t(gpu::fluidStride(n)); }
+    uint32_t cellsPerPatch() const { return uint32_t(gpu::fluidCellsPerPatch(n)); }
     size_t cellCount() const { return size_t(patches) * cellsPerPatch(); }
     size_t interiorCount() const { return size_t(patches) * n * n; }
     size_t ghostCount() const { return size_t(patches) * (4 * n + 4); } // level 0 entries, first in `ghosts`
     size_t allLevelsCellCount() const { return coef.size(); }
-    uint32_t index(int patch, int x, int y) const {
-        return uint32_t(patch) * cellsPerPatch() + uint32_t(y + 1) * stride() + uint32_t(x + 1);
-    }
+    uint32_t index(int patch, int x, int y) const { return uint32_t(gpu::fluidIndex(n, patch, x, y)); } // fluid.h's index
     // Bytes of all the grid's arrays (what the GPU holds for geometry).
     size_t geometryBytes() const;
 };
