@@ -139,15 +139,11 @@ int runExport(const Arguments& arguments) {
         writeFileAtomically(framePath(pattern, frame),
                             filmFrameGlb(mesh, grid, state, scene_settings.film_ior, view, texture_bits, atlas, texture));
         if (maps) writeThicknessMap(framePath(*maps, frame), atlas, scene, state.time);
-        double sum = 0;
-        size_t covered = 0;
-        for (size_t i = 0; i < atlas.coverage.size(); ++i)
-            if (atlas.coverage[i] > 0) sum += atlas.thickness_nm[i], ++covered;
         last = {{"file", framePath(pattern, frame)},
                 {"time_s", state.time},
                 {"thickness_min_nm", atlas.min_nm},
                 {"thickness_max_nm", atlas.max_nm},
-                {"thickness_mean_nm", covered ? sum / double(covered) : 0.0},
+                {"thickness_mean_nm", atlas.mean_nm},
                 {"texture_range_nm", {texture.thickness_min_nm, texture.thickness_max_nm}}};
         requireNoValidationErrors(context);
     }

@@ -34,6 +34,7 @@ ThicknessAtlas thicknessAtlas(const FluidGrid& grid, const FluidState& state) {
     atlas.thickness_nm.assign(texels, 0.0f);
     atlas.coverage.assign(texels, 0.0f);
     float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+    double sum = 0;
     const int tile = int(l.tile());
     for (uint32_t p = 0; p < grid.patches; ++p) {
         const int x0 = int(p % l.columns) * tile, y0 = int(p / l.columns) * tile;
@@ -45,10 +46,12 @@ ThicknessAtlas thicknessAtlas(const FluidGrid& grid, const FluidState& state) {
                 atlas.coverage[texel] = 1.0f;
                 lo = std::min(lo, h);
                 hi = std::max(hi, h);
+                sum += h;
             }
     }
     atlas.min_nm = grid.patches ? lo : 0.0f;
     atlas.max_nm = grid.patches ? hi : 0.0f;
+    atlas.mean_nm = grid.patches ? sum / (double(grid.patches) * tile * tile) : 0.0;
     return atlas;
 }
 

@@ -33,6 +33,7 @@ struct ThicknessAtlas {
     std::vector<float> thickness_nm;
     std::vector<float> coverage;
     float min_nm = 0, max_nm = 0; // over the covered texels
+    double mean_nm = 0;
 };
 
 ThicknessAtlas thicknessAtlas(const FluidGrid& grid, const FluidState& state);

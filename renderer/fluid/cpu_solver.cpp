@@ -161,9 +161,7 @@ void CpuFluidSolver::advect(const FluidPush& push) {
 
 void CpuFluidSolver::diffuse(const PassCoefficients& c) {
     const auto& weights = c.diffusion_weights;
-    bool any = false;
-    for (const auto& plane : c.planes) any = any || plane.kappa_dt != vec4(0.0f);
-    if (weights.empty() || !any) return;
+    if (weights.empty()) return;
     fillGhosts(state_.cells);
     // b stays in scratch_b_; x_k-1, x_k and x_k+1 rotate through the other three (x_0 = b), as
     // the GPU's buffers do.

@@ -53,8 +53,8 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     sources_ = storage(context, grid.sources);
     schedule = storage(context, multigrid.stages);
     // Two sums per workgroup of a pass over the interior cells.
-    const size_t tiles = tilesFor(grid.n);
-    partials = vk::Buffer(context, 2 * tiles * tiles * grid.patches * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    const glm::uvec3 groups = interiorGroups(grid);
+    partials = vk::Buffer(context, 2 * size_t(groups.x) * groups.y * groups.z * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     // Host-visible: the host reads whether the pressure solve goes on.
     control = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, vk::MemoryUse::Readback);
 

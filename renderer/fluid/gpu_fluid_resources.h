@@ -20,6 +20,8 @@ class Context;
 // Workgroups of a 1-D pass over `items`, and 8 x 8 tiles along a side of `cells`.
 constexpr uint32_t groupsFor(size_t items) { return uint32_t((items + BUBBLE_FLUID_WORKGROUP - 1) / BUBBLE_FLUID_WORKGROUP); }
 constexpr uint32_t tilesFor(uint32_t cells) { return (cells + BUBBLE_FLUID_TILE - 1) / BUBBLE_FLUID_TILE; }
+// A pass over the grid's interior cells: 8 x 8 tiles per patch, a workgroup each.
+inline glm::uvec3 interiorGroups(const FluidGrid& grid) { return {tilesFor(grid.n), tilesFor(grid.n), grid.patches}; }
 
 class GpuFluidResources {
 public:

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -72,7 +73,7 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
 
 GpuFluidSolver::~GpuFluidSolver() = default;
 
-glm::uvec3 GpuFluidSolver::interiorGroups() const { return {tilesFor(grid_.n), tilesFor(grid_.n), grid_.patches}; }
+glm::uvec3 GpuFluidSolver::interiorGroups() const { return bubble::interiorGroups(grid_); }
 
 uint32_t GpuFluidSolver::partialCount() const {
     const glm::uvec3 g = interiorGroups();
@@ -159,8 +160,12 @@ void GpuFluidSolver::recordCopyForDrawing(VkCommandBuffer cmd, const vk::Buffer&
 }
 
 void GpuFluidSolver::recordPlaneCoefficients(VkCommandBuffer cmd, const PassCoefficients& c) {
+    // Only when they change (the parameters did): two barriers a step cost on CPU drivers.
+    if (planes_recorded_ && std::memcmp(&recorded_planes_, &c.planes, sizeof c.planes) == 0) return;
+    recorded_planes_ = c.planes;
+    planes_recorded_ = true;
     // In the command stream, not through the mapping: frames in flight may still read the last
-    // step's coefficients. After the passes before it have read and written the control buffer.
+    // coefficients. After the passes before it have read and written the control buffer.
     VkBufferMemoryBarrier2 before = vk::bufferBarrier(resources_.control, kComputeStage | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
                                                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
                                                       VK_ACCESS_2_TRANSFER_WRITE_BIT);
@@ -207,9 +212,7 @@ void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& bas
 void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const PassCoefficients& c) {
     const gpu::FluidPush& base = c.push;
     const std::vector<float>& weights = c.diffusion_weights;
-    bool any = false;
-    for (const auto& plane : c.planes) any = any || plane.kappa_dt != glm::vec4(0.0f);
-    if (weights.empty() || !any) return;
+    if (weights.empty()) return;
     recordGhosts(cmd, current_, base);
     // b stays; x_k-1, x_k and x_k+1 rotate through three other buffers (x_0 = b).
     const int b = current_;

@@ -94,6 +94,9 @@ private:
     uint64_t steps_ = 0;
     double time_ = 0;
     int last_cycles_ = 1;
+    // What the control buffer's per-plane coefficients hold (valid once recorded after setState).
+    std::array<gpu::StatePlaneCoefficients, BUBBLE_STATE_PLANES> recorded_planes_{};
+    bool planes_recorded_ = false;
 
     int current_ = 0;
     bool current_ghosts_filled_ = false; // state[current_]'s ghost cells are up to date

@@ -22,6 +22,7 @@ void GpuFluidSolver::setState(const FluidState& state) {
     steps_ = state.steps;
     time_ = state.time;
     last_cycles_ = 1;
+    planes_recorded_ = false; // the upload below clears them
     gpu::SolverControl control{};
     control.levels = uint32_t(grid_.levels.size());
     for (uint32_t l = 0; l < control.levels; ++l) {

@@ -31,7 +31,8 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
                                   const StepInput& input);
 
 // The implicit diffusion's Chebyshev-accelerated Jacobi sweeps on this grid with these
-// parameters: one weight per sweep (the first 1, plain Jacobi).
+// parameters: one weight per sweep (the first 1, plain Jacobi); none where no field of the
+// table diffuses (its diffusivities are the viscosity and the thickness diffusion).
 std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params);
 
 // The push constants of a multigrid pass of `kind` (kMultigridSmooth, ...) on `level`; a

@@ -12,8 +12,8 @@
 // velocity's components in the patch's own (u, v) frame and film thickness in nm, which the
 // kernels give their physics; they carry every other component (the surfactant, and what later
 // rows add) as a scalar: advected, ghost-filled, diffused and volume-corrected as the table's
-// per-plane coefficients say. The pressure's multigrid levels follow the grid in the stencil and pressure arrays, each
-// laid out like the grid with its own N (see FluidGrid::levels).
+// per-plane coefficients say. The pressure's multigrid levels follow the grid in the stencil
+// and pressure arrays, each laid out like the grid with its own N (see FluidGrid::levels).
 #ifndef BUBBLE_COMMON_FLUID_H
 #define BUBBLE_COMMON_FLUID_H
 #include "gpu_types.h"

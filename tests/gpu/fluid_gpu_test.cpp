@@ -42,6 +42,13 @@ Difference compare(const FluidGrid& g, const FluidState& a, const FluidState& b)
     return {relative.at("velocity"), relative.at("thickness"), relative.at("surfactant")};
 }
 
+// Every field within `tolerance` of the CPU reference's.
+void expectWithin(const Difference& d, double tolerance, const std::string& what = "") {
+    EXPECT_LT(d.velocity, tolerance) << what;
+    EXPECT_LT(d.thickness, tolerance) << what;
+    EXPECT_LT(d.surfactant, tolerance) << what;
+}
+
 // Max |a - b| over the grid's ghost cells (every plane, all four components), relative to each
 // plane's largest magnitude. (The ghost table's first ghostCount() entries are the grid's; coarser multigrid
 // levels follow.)
@@ -106,9 +113,7 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
         // on a GPU may cross a cycle earlier or later (lavapipe matches the CPU exactly).
         EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1);
         EXPECT_LT(ghostDifference(s.grid, c, g), 1e-5); // the ghosts the next step starts from
-        EXPECT_LT(d.velocity, 1e-5);
-        EXPECT_LT(d.thickness, 1e-5);
-        EXPECT_LT(d.surfactant, 1e-5);
+        expectWithin(d, 1e-5);
     }
 }
 
@@ -155,9 +160,7 @@ TEST_P(FluidPassGpu, MatchesCpu) {
     std::printf("pass %d: velocity %.2g thickness %.2g surfactant %.2g (the pass changed them by %.2g %.2g %.2g)\n",
                 int(GetParam()), d.velocity, d.thickness, d.surfactant, moved.velocity, moved.thickness, moved.surfactant);
     if (GetParam() != FluidPass::Ghosts) EXPECT_GT(std::max({moved.velocity, moved.thickness, moved.surfactant}), 1e-4);
-    EXPECT_LT(d.velocity, 1e-5);
-    EXPECT_LT(d.thickness, 1e-5);
-    EXPECT_LT(d.surfactant, 1e-5);
+    expectWithin(d, 1e-5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
@@ -201,9 +204,7 @@ TEST_F(GpuTest, MacCormackAdvectionMatchesCpu) {
         gpu.step(stir());
     }
     const Difference d = compare(s.grid, cpu.state(), gpu.state());
-    EXPECT_LT(d.velocity, 1e-5);
-    EXPECT_LT(d.thickness, 1e-5);
-    EXPECT_LT(d.surfactant, 1e-5);
+    expectWithin(d, 1e-5);
 }
 
 // Other topologies and multigrid depths: a torus, an open film with walls, 54 patches with
@@ -217,9 +218,7 @@ TEST_F(GpuTest, FluidOnOtherSurfacesMatchesCpu) {
         GpuFluidSolver gpu(context(), s.grid, params);
         stepBoth(cpu, gpu, 5, name);
         const Difference d = compare(s.grid, cpu.state(), gpu.state());
-        EXPECT_LT(d.velocity, 1e-5) << name;
-        EXPECT_LT(d.thickness, 1e-5) << name;
-        EXPECT_LT(d.surfactant, 1e-5) << name;
+        expectWithin(d, 1e-5, name);
     }
 }
 
@@ -235,9 +234,7 @@ TEST_F(GpuTest, FluidAt64CellsThroughTheSplitMultigridMatchesCpu) {
     stepBoth(cpu, gpu, 6, "cube at 64");
     const Difference d = compare(s.grid, cpu.state(), gpu.state());
     std::printf("64 cells a side: velocity %.2g thickness %.2g surfactant %.2g\n", d.velocity, d.thickness, d.surfactant);
-    EXPECT_LT(d.velocity, 1e-4);
-    EXPECT_LT(d.thickness, 1e-4);
-    EXPECT_LT(d.surfactant, 1e-4);
+    expectWithin(d, 1e-4);
     EXPECT_LT(ghostDifference(s.grid, cpu.state(), gpu.state()), 1e-4);
 }
 
@@ -253,9 +250,7 @@ TEST_F(GpuTest, FluidOnMorePatchesMatchesCpu) {
     GpuFluidSolver gpu(context(), s.grid, params);
     stepBoth(cpu, gpu, 5, "torus 16 x 8");
     const Difference d = compare(s.grid, cpu.state(), gpu.state());
-    EXPECT_LT(d.velocity, 1e-4);
-    EXPECT_LT(d.thickness, 1e-4);
-    EXPECT_LT(d.surfactant, 1e-4);
+    expectWithin(d, 1e-4);
 }
 
 // One V-cycle, stage for stage: with the cycle cap at 1 the pressure after the projection is
