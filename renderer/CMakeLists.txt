@@ -43,6 +43,7 @@ add_library(bubble_core STATIC
   fluid/gpu_solver_state.cpp
   render/image_output.cpp
   render/film_plot.cpp
+  render/trace_plot.cpp
   render/film_textures.cpp
   render/camera.cpp
   render/environment_map.cpp

@@ -29,7 +29,7 @@ const CommandSpec kExportSpec{
     "material with KHR_materials_iridescence whose thickness texture is the film, see-through\n"
     "(KHR_materials_transmission, thin-walled KHR_materials_volume), and the scene's camera and\n"
     "sun. Blender (4.2+), three.js, Babylon.js and Filament read it. Prints a JSON summary.",
-    withOptions(frameSequenceOptions(), {
+    withOptions(withOptions(frameSequenceOptions(), physicsOptions()), {
         {"--out", "PATTERN.glb", "output file per frame; %04d takes the frame number (default out/film_%04d.glb)"},
         {"--tessellation", "N", "quads per patch side of the exported mesh (default 16)"},
         {"--texture-bits", "8|16", "bits of the thickness texture's channels (default 16)"},

@@ -25,7 +25,7 @@ const CommandSpec kRenderSpec{
     "Render frames of the bubble headless (no window, no display needed) into image files.\n"
     "SCENE is a glTF file (default scenes/cube.gltf). PNG frames are tone mapped and sRGB-encoded;\n"
     "EXR frames keep the linear HDR radiance.",
-    withOptions(frameSequenceOptions(), {
+    withOptions(withOptions(frameSequenceOptions(), physicsOptions()), {
         {"--size", "WxH", "image size (default 1280x720)"},
         {"--out", "PATTERN", "output file; %04d takes the frame number (default out/frame_%04d.png)"},
         {"--orbit", "DEGREES", "camera turns this much over the sequence (default 0)"},

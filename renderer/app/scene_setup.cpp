@@ -1,6 +1,10 @@
 #include "app/scene_setup.h"
 
+#include "scene/setting_ranges.h"
+
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 
 namespace bubble {
 
@@ -20,8 +24,61 @@ std::vector<OptionSpec> frameSequenceOptions() {
         {"--steps-per-frame", "K", "flow steps between frames (default 1)"},
         {"--prewarm", "K", "flow steps before the first frame (default 30)"},
         {"--resolution", "N", "fluid cells per patch side (default 32 here, to stay quick on a CPU device)"},
-        {"--seed", "S", "seed of the initial thickness (default 1)"},
     };
+}
+
+std::vector<OptionSpec> physicsOptions() {
+    std::vector<OptionSpec> options = {
+        {"--model", "NAME", "chemomechanical (default: surfactant, Marangoni, air) or stam (incompressible, drained)"},
+        {"--thickness-nm", "MIN:MAX", "initial thickness range, nm (one value: a uniform film; default the scene's)"},
+        {"--seed", "S", "seed of the initial thickness and the air flow (default 1)"},
+    };
+    for (const PhysicsSetting& s : kPhysicsSettings) {
+        std::string flag = std::string("--") + s.key;
+        std::replace(flag.begin(), flag.end(), '_', '-');
+        options.push_back({flag, s.value, s.help});
+    }
+    options.push_back({"--residual", "R", "relative residual of the pressure or surfactant solve (default 1e-3)"});
+    options.push_back({"--maccormack", "", "MacCormack advection with a limiter (sharper bands)"});
+    options.push_back({"--seed-faithful", "", "the seed paper's passive density (stam, no drainage, no buoyancy)"});
+    return options;
+}
+
+FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams p) {
+    if (auto model = args.get("--model")) {
+        const auto named = filmModelNamed(*model);
+        if (!named) throw UsageError("--model: '" + *model + "' is not chemomechanical or stam");
+        p.model = *named;
+    }
+    for (const PhysicsSetting& s : kPhysicsSettings) p.*(s.member) = args.setting(s.key, p.*(s.member));
+    if (auto range = args.get("--thickness-nm")) {
+        const size_t colon = range->find(':');
+        char* end = nullptr;
+        const double low = std::strtod(range->c_str(), &end);
+        const bool low_ok = end != range->c_str() && (colon == std::string::npos ? *end == '\0' : size_t(end - range->c_str()) == colon);
+        double high = low;
+        bool high_ok = true;
+        if (colon != std::string::npos) {
+            const char* text = range->c_str() + colon + 1;
+            high = std::strtod(text, &end);
+            high_ok = end != text && *end == '\0';
+        }
+        if (!low_ok || !high_ok) throw UsageError("--thickness-nm: '" + *range + "' is not MIN:MAX or one thickness in nm");
+        for (double v : {low, high})
+            if (const std::string problem = settingProblem(settingRange("thickness_min_nm"), v); !problem.empty())
+                throw UsageError("--thickness-nm: " + problem);
+        if (high < low) throw UsageError("--thickness-nm: the maximum " + settingNumber(high) + " is below the minimum " + settingNumber(low));
+        p.thickness_min_nm = low;
+        p.thickness_max_nm = high;
+    }
+    p.seed = uint64_t(args.setting("seed", double(p.seed)));
+    p.residual = args.setting("residual", p.residual);
+    if (args.has("--seed-faithful")) {
+        p.seed_faithful = true;
+        p.model = FilmModel::Stam;
+    }
+    if (args.has("--maccormack")) p.maccormack = true;
+    return p;
 }
 
 FrameSequence frameSequence(const ParsedArgs& args) {
@@ -33,9 +90,8 @@ FrameSequence frameSequence(const ParsedArgs& args) {
 }
 
 FluidParams sequenceFluidParams(const SceneSettings& scene, const ParsedArgs& args) {
-    FluidParams params = scene.fluid;
+    FluidParams params = physicsFromArgs(args, scene.fluid);
     params.resolution = uint32_t(args.setting("resolution", scene.has_resolution ? params.resolution : 32));
-    params.seed = uint64_t(args.setting("seed", double(params.seed)));
     return params;
 }
 

@@ -14,6 +14,12 @@ namespace bubble {
 const OptionSpec& allowOutsideUrisOption();
 const OptionSpec& maxMemoryOption();
 
+// The flow's physics, the same flags for simulate, render, export and view (scene_settings.h's
+// table, --model, --thickness-nm, --seed and the solver's switches), and the scene's settings
+// with them applied: a flag overrides the scene's key.
+std::vector<OptionSpec> physicsOptions();
+FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams params);
+
 // What `render` and `export` share: a sequence of frames of the flow, each after
 // --steps-per-frame steps, the first after --prewarm, from the scene's initial film.
 std::vector<OptionSpec> frameSequenceOptions();
@@ -23,7 +29,7 @@ struct FrameSequence {
     long prewarm = 30;
 };
 FrameSequence frameSequence(const ParsedArgs& args);
-// The scene's flow settings with --resolution (default 32: quick on a CPU device) and --seed.
+// The scene's flow settings with --resolution (default 32: quick on a CPU device) and the physics flags.
 FluidParams sequenceFluidParams(const SceneSettings& scene, const ParsedArgs& args);
 
 

@@ -6,6 +6,8 @@
 #include "base/atomic_file.h"
 #include "scene/input_error.h"
 #include "app/scene_setup.h"
+#include "fluid/state_fields.h"
+#include "render/trace_plot.h"
 
 #include <nlohmann/json.hpp>
 
@@ -26,26 +28,41 @@ const CommandSpec kSimulateSpec{
     "[SCENE] --steps N [options]",
     "Run the surface flow headless on SCENE (default scenes/cube.gltf) and report statistics.\n"
     "The same seed gives the same state after N steps, straight through or resumed from a checkpoint.",
-    {
+    withOptions(physicsOptions(), {
         {"--steps", "N", "time steps to run (required)"},
         {"--resolution", "N", "cells per patch side, even, 16-512 (default 64)"},
-        {"--dt", "S", "time step, seconds (default 1/60)"},
-        {"--seed", "S", "seed of the initial thickness noise (default 1)"},
         {"--stats", "FILE.json", "write the statistics as JSON (also printed)"},
-        {"--gravity", "G", "gravity, scene units/s^2 (default 1)"},
-        {"--drainage", "D", "h^3 drainage rate (default 0.02; 0 turns it off)"},
-        {"--evaporation", "E", "evaporation, nm/s (default 0)"},
-        {"--viscosity", "V", "kinematic viscosity, scene units^2/s (default 2e-4)"},
-        {"--residual", "R", "relative residual of the pressure solve (default 1e-3)"},
-        {"--maccormack", "", "MacCormack advection with a limiter (sharper bands)"},
-        {"--seed-faithful", "", "thickness as a passive density (no drainage, no buoyancy), as the seed paper"},
+        {"--trace", "FILE.csv", "a row of figures every --trace-every steps"},
+        {"--trace-every", "K", "steps between trace rows (default 10)"},
+        {"--trace-plot", "FILE.png", "the trace's curves, plotted"},
+        {"--dump-cells", "FILE.csv", "every interior cell at the end: position, area, thickness, surfactant, velocity (SI)"},
         {"--save-state", "FILE", "write a checkpoint after the last step"},
         {"--load-state", "FILE", "resume from a checkpoint"},
         {"--cpu", "", "run the CPU reference instead of the GPU"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
-    },
+    }),
     1};
+
+// --dump-cells: one row per interior cell, SI units, world coordinates.
+std::string cellTable(const FluidGrid& grid, const FluidParams& params, const FluidState& state) {
+    std::string csv = "patch,i,j,x,y,z,area_m2,thickness_nm,surfactant,ux,uy,uz\n";
+    const double s = params.metres_per_unit, inv_cells = 1.0 / (double(grid.n) * grid.n);
+    const StateSlot g = stateSlot(stateField("surfactant"));
+    char row[384];
+    for (uint32_t p = 0; p < grid.patches; ++p)
+        for (int y = 0; y < int(grid.n); ++y)
+            for (int x = 0; x < int(grid.n); ++x) {
+                const uint32_t i = grid.index(int(p), x, y);
+                const glm::vec4 c = state.cells[i], at = grid.cell_pos[i];
+                const glm::dvec3 u = worldVelocity(grid, params, i, c);
+                std::snprintf(row, sizeof row, "%u,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", p, x, y, at.x * s, at.y * s,
+                              at.z * s, at.w * inv_cells * s * s, c.z, state.cells[g.plane * grid.cellCount() + i][int(g.lane)],
+                              u.x, u.y, u.z);
+                csv += row;
+            }
+    return csv;
+}
 
 double median(std::vector<double> v) {
     if (v.empty()) return 0;
@@ -56,16 +73,8 @@ double median(std::vector<double> v) {
 } // namespace
 
 FluidParams fluidParamsFromArgs(const ParsedArgs& args, FluidParams p) {
+    p = physicsFromArgs(args, p);
     p.resolution = uint32_t(args.setting("resolution", p.resolution));
-    p.dt = args.setting("dt", p.dt);
-    p.seed = uint64_t(args.setting("seed", double(p.seed)));
-    p.gravity = args.setting("gravity", p.gravity);
-    p.drainage = args.setting("drainage", p.drainage);
-    p.evaporation = args.setting("evaporation", p.evaporation);
-    p.viscosity = args.setting("viscosity", p.viscosity);
-    p.residual = args.setting("residual", p.residual);
-    if (args.has("--seed-faithful")) p.seed_faithful = true;
-    if (args.has("--maccormack")) p.maccormack = true;
     return p;
 }
 
@@ -79,6 +88,10 @@ int runSimulate(const Arguments& arguments) {
     const long steps = args.integer("--steps", 0, 0, 100000000);
     if (auto stats = args.get("--stats")) checkOutputPath("--stats", *stats, {".json"});
     if (auto state = args.get("--save-state")) checkOutputPath("--save-state", *state, {});
+    if (auto trace = args.get("--trace")) checkOutputPath("--trace", *trace, {".csv"});
+    if (auto plot = args.get("--trace-plot")) checkOutputPath("--trace-plot", *plot, {".png"});
+    if (auto cells = args.get("--dump-cells")) checkOutputPath("--dump-cells", *cells, {".csv"});
+    const long trace_every = args.integer("--trace-every", 10, 1, 100000000);
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const FluidParams params = fluidParamsFromArgs(args, scene_file.settings.fluid);
@@ -102,7 +115,26 @@ int runSimulate(const Arguments& arguments) {
         solver = std::move(g);
     }
     solver->setState(start);
-    const double volume_start = filmVolume(grid, start.cells);
+    const double table_max_nm = FilmLutParams{}.max_thickness_nm;
+    const FilmFigures first = filmFigures(grid, params, start.cells);
+
+    // The trace: a row before the first step and every trace_every steps after it.
+    const bool tracing = args.has("--trace") || args.has("--trace-plot");
+    std::string trace_csv = "step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,pressure_cycles\n";
+    std::vector<double> trace_time;
+    std::vector<std::vector<double>> trace_columns(8);
+    auto traceRow = [&](long step, const FluidState& state, int cycles) {
+        const FilmFigures f = filmFigures(grid, params, state.cells);
+        const double row[] = {state.time, f.volume_m3, f.surfactant_mol, f.kinetic_energy_j, f.thickness_min_nm,
+                              f.thickness_mean_nm, f.thickness_max_nm, double(cycles)};
+        char text[512];
+        std::snprintf(text, sizeof text, "%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d\n", step, row[0], row[1], row[2], row[3],
+                      row[4], row[5], row[6], cycles);
+        trace_csv += text;
+        trace_time.push_back(row[0]);
+        for (size_t c = 0; c < 7; ++c) trace_columns[c].push_back(row[c + 1]);
+    };
+    if (tracing) traceRow(0, start, 0);
 
     std::vector<double> step_ms;
     double iterations = 0;
@@ -113,47 +145,39 @@ int runSimulate(const Arguments& arguments) {
         const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         step_ms.push_back(gpu ? gpu->lastStepMilliseconds() : wall_ms);
         iterations += report.pressure_cycles;
+        if (tracing && ((s + 1) % trace_every == 0 || s + 1 == steps)) traceRow(s + 1, solver->state(), report.pressure_cycles);
         if (progress && (s % 10 == 0 || s + 1 == steps)) std::fprintf(stderr, "\rbubble: step %ld/%ld", s + 1, steps);
     }
     if (progress) std::fprintf(stderr, "\n");
     if (context) requireNoValidationErrors(*context);
 
     const FluidState end = solver->state();
-    const double table_max_nm = FilmLutParams{}.max_thickness_nm;
-    double hmin = INFINITY, hmax = -INFINITY, hsum = 0, area = 0, area_above_table = 0;
-    long nonfinite = 0;
-    for (uint32_t p = 0; p < grid.patches; ++p)
-        for (int y = 0; y < int(grid.n); ++y)
-            for (int x = 0; x < int(grid.n); ++x) {
-                const uint32_t i = grid.index(int(p), x, y);
-                const glm::vec4 c = end.cells[i];
-                for (size_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane)
-                    for (int k = 0; k < 4; ++k) nonfinite += !std::isfinite(end.cells[plane * grid.cellCount() + i][k]);
-                const double a = grid.cell_pos[i].w;
-                hmin = std::min(hmin, double(c.z));
-                hmax = std::max(hmax, double(c.z));
-                hsum += c.z * a;
-                area += a;
-                if (c.z > table_max_nm) area_above_table += a;
-            }
+    const FilmFigures last = filmFigures(grid, params, end.cells, table_max_nm);
     const auto [div_before, div_after] = steps > 0 ? solver->divergenceBeforeAfter() : std::pair{0.0, 0.0};
     nlohmann::json stats = {
         {"scene", scene},
+        {"model", filmModelName(params.model)},
         {"solver", gpu ? "gpu" : "cpu"},
         {"device", context ? std::string(context->properties().deviceName) : std::string("cpu reference")},
         {"steps", steps},
         {"steps_total", end.steps},
         {"time_s", end.time},
+        {"dt_s", params.dt},
         {"resolution", grid.n},
         {"patches", grid.patches},
-        {"volume_start", volume_start},
-        {"volume_end", filmVolume(grid, end.cells)},
-        // Surface concentration (mol/m^2) times area (scene units^2), both faces' mean.
-        {"surfactant_start", fieldIntegral(grid, start.cells, "surfactant")},
-        {"surfactant_end", fieldIntegral(grid, end.cells, "surfactant")},
-        {"thickness_min_nm", hmin},
-        {"thickness_mean_nm", area > 0 ? hsum / area : 0.0},
-        {"thickness_max_nm", hmax},
+        {"metres_per_unit", params.metres_per_unit},
+        // SI: m^3 of liquid, mol of surfactant on one face.
+        {"volume_start", first.volume_m3},
+        {"volume_end", last.volume_m3},
+        {"surfactant_start", first.surfactant_mol},
+        {"surfactant_end", last.surfactant_mol},
+        {"kinetic_energy", last.kinetic_energy_j},
+        {"thickness_min_nm", last.thickness_min_nm},
+        {"thickness_mean_nm", last.thickness_mean_nm},
+        {"thickness_max_nm", last.thickness_max_nm},
+        {"thickness_below_rupture_fraction", last.below_rupture_fraction},
+        {"thickness_above_table_fraction", last.above_nm_fraction},
+        {"rupture_nm", params.rupture_nm},
         {"divergence_max", div_before > 0 ? div_after / div_before : 0.0},
         {"divergence_before_projection", div_before},
         {"divergence_after_projection", div_after},
@@ -161,20 +185,29 @@ int runSimulate(const Arguments& arguments) {
         {"multigrid_levels", grid.levels.size()},
         {"coarse_sweeps", grid.coarse_sweeps},
         {"diffusion_sweeps", diffusionWeights(grid, params).size()},
-        {"nonfinite", nonfinite},
-        {"thickness_above_table_fraction", area > 0 ? area_above_table / area : 0.0},
+        {"nonfinite", last.nonfinite},
         {"ms_per_step_median", median(step_ms)},
         {"gpu_memory_bytes", gpu ? gpu->gpuBytes() : size_t(0)},
     };
-    if (area_above_table > 0)
+    if (last.above_nm_fraction > 0)
         std::fprintf(stderr, "bubble: warning: %.1f%% of the film is thicker than the colour table's %.0f nm (drawn with its last colour)\n",
-                     100 * area_above_table / area, table_max_nm);
+                     100 * last.above_nm_fraction, table_max_nm);
     if (auto path = args.get("--stats")) writeFileAtomically(*path, stats.dump(2) + "\n");
+    if (auto path = args.get("--trace")) writeFileAtomically(*path, trace_csv);
+    if (auto path = args.get("--trace-plot"))
+        writeTracePlot(*path, trace_time,
+                       {{"film thickness (nm)", {"min", "mean", "max"}, {trace_columns[3], trace_columns[4], trace_columns[5]}},
+                        {"kinetic energy (J)", {"kinetic energy"}, {trace_columns[2]}},
+                        {"volume (m^3)", {"film volume"}, {trace_columns[0]}},
+                        {"surfactant (mol)", {"surfactant"}, {trace_columns[1]}},
+                        {"multigrid V-cycles per step", {"cycles"}, {trace_columns[6]}}});
+    if (auto path = args.get("--dump-cells")) writeFileAtomically(*path, cellTable(grid, params, end));
     if (auto path = args.get("--save-state")) {
-        if (nonfinite == 0) saveFluidState(*path, end, info);
+        if (last.nonfinite == 0) saveFluidState(*path, end, info);
     }
     std::printf("%s\n", stats.dump(2).c_str());
-    if (nonfinite) throw std::runtime_error(std::to_string(nonfinite) + " non-finite values in the flow (no checkpoint written)");
+    if (last.nonfinite)
+        throw std::runtime_error(std::to_string(last.nonfinite) + " non-finite values in the flow (no checkpoint written)");
     return kExitOk;
 }
 

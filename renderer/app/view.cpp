@@ -30,7 +30,7 @@ const CommandSpec kViewSpec{
     "Mouse: left-drag stirs the film where it is grabbed, right-drag orbits, middle-drag pans,\n"
     "the wheel zooms. Keys: space pauses, R resets the flow, S saves a screenshot (out/),\n"
     "1-5 show shaded, thickness, velocity, patches, k_r; H hides the parameter panel; Esc or Q quits.",
-    {
+    withOptions(physicsOptions(), {
         {"--size", "WxH", "initial window size (default 1280x720)"},
         {"--frames", "N", "quit after N frames (scripted runs)"},
         {"--screenshot", "FILE.png", "with --frames: save the last frame there before quitting"},
@@ -39,7 +39,7 @@ const CommandSpec kViewSpec{
         {"--exposure", "E", "exposure (default 1)"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
-    },
+    }),
     1};
 
 struct GlfwSession {
@@ -130,7 +130,7 @@ int runView(const Arguments& arguments) {
     for (uint32_t i = 0; i < extension_count; ++i) options.instance_extensions.emplace_back(extensions[i]);
     vk::Context context(options);
 
-    FluidParams params = scene_settings.fluid;
+    FluidParams params = physicsFromArgs(args, scene_settings.fluid);
     const bool cpu_device = context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
     const long default_resolution = scene_settings.has_resolution ? long(params.resolution) : (cpu_device ? 32 : 64);
     params.resolution = uint32_t(args.setting("resolution", double(default_resolution)));
@@ -139,7 +139,12 @@ int runView(const Arguments& arguments) {
                    patches * (RenderSettings{}.tessellation + 1) * (RenderSettings{}.tessellation + 1)}
         .check(args);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    // The panel's sliders show what the model makes of the defaults.
+    params.viscosity = modelViscosity(params);
+    params.gravity = modelGravity(params);
+    params.air_friction = airFriction(params, grid.extent * params.metres_per_unit);
     GpuFluidSolver solver(context, grid, params);
+    std::printf("bubble: %s model, %u x %u^2 cells\n", filmModelName(params.model), grid.patches, grid.n);
     const FilmLuts luts = sceneFilmLuts(scene_settings);
 
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
@@ -260,6 +265,7 @@ int runView(const Arguments& arguments) {
         input.debug_view = -1;
         const PanelStatus status{frame_ms, solver.time(), grid.n, grid.patches};
         const PanelRequests requests = panel.build(params, renderer.settings(), input.paused, status);
+        if (requests.reset) frames.waitAll(); // another model: its operator is uploaded
         if (requests.flow_changed) solver.setParams(params);
         if (input.reset || requests.reset) {
             frames.waitAll();

@@ -159,10 +159,32 @@ PanelRequests ViewerPanel::build(FluidParams& params, RenderSettings& settings, 
 
     if (ImGui::CollapsingHeader("flow", ImGuiTreeNodeFlags_DefaultOpen)) {
         bool changed = false;
-        changed |= logSlider("viscosity", params.viscosity, 1e-6f, 1e-2f, "%.1e");
-        changed |= slider("gravity", params.gravity, 0.0f, 5.0f, "%.2f");
-        changed |= slider("buoyancy", params.buoyancy, 0.0f, 2.0f, "%.2f");
-        changed |= logSlider("drainage", params.drainage, 1e-4f, 0.5f, "%.4f");
+        int model = params.model == FilmModel::Stam ? 1 : 0;
+        const char* models[] = {"chemomechanical", "stam"};
+        if (ImGui::Combo("model", &model, models, IM_ARRAYSIZE(models))) {
+            // Another model starts afresh, with its own defaults for what it reads differently.
+            params.model = model == 1 ? FilmModel::Stam : FilmModel::Chemomechanical;
+            params.viscosity = -1;
+            params.gravity = -1;
+            params.viscosity = modelViscosity(params);
+            params.gravity = modelGravity(params);
+            requests.reset = true;
+            changed = true;
+        }
+        if (params.model == FilmModel::Stam) {
+            changed |= logSlider("viscosity", params.viscosity, 1e-9f, 1e-2f, "%.1e m2/s");
+            changed |= slider("gravity", params.gravity, 0.0f, 0.5f, "%.3f m/s2");
+            changed |= slider("buoyancy", params.buoyancy, 0.0f, 2.0f, "%.2f");
+            changed |= logSlider("drainage", params.drainage, 1e-4f, 0.5f, "%.4f");
+        } else {
+            changed |= logSlider("surfactant", params.surfactant, 1e-8f, 1e-4f, "%.1e mol/m2");
+            changed |= slider("air flow", params.air_flow, 0.0f, 0.3f, "%.3f m/s");
+            changed |= logSlider("air scale", params.air_scale, 0.003f, 0.3f, "%.3f m");
+            changed |= logSlider("air friction", params.air_friction, 1e-3f, 1.0f, "%.3f kg/m2s");
+            changed |= logSlider("viscosity", params.viscosity, 1e-7f, 1e-2f, "%.1e m2/s");
+            changed |= slider("gravity", params.gravity, 0.0f, 20.0f, "%.2f m/s2");
+            changed |= slider("temperature", params.temperature, 273.15f, 373.15f, "%.1f K");
+        }
         changed |= slider("evaporation", params.evaporation, 0.0f, 50.0f, "%.1f nm/s");
         requests.flow_changed = changed;
         float range[2] = {float(params.thickness_min_nm), float(params.thickness_max_nm)};

@@ -14,6 +14,11 @@ using glm::floor;
 using glm::max;
 using glm::min;
 using glm::mix;
+using glm::cos;
+using glm::sin;
+using glm::sqrt;
+using glm::cross;
+using glm::normalize;
 
 // The shared kernels compiled as C++, as members of one struct whose accessors
 // (fluid_access.h) read the grid and the solver's arrays.
@@ -24,15 +29,27 @@ struct KernelArrays {
     const vec4* state_c = nullptr;
     const float* pressure = nullptr; // the pressure, or the multigrid's iterate
     float* rhs = nullptr;            // restrictions write coarse levels' right-hand sides
+    const vec4* op = nullptr;        // the multigrid's operator, every level
+    const vec4* cell_coefficients = nullptr; // the film's, every level
 };
 
 struct CpuFluidSolver::Kernels {
     KernelArrays a;
 #include "common/fluid_access.h"
-#include "common/fluid_kernels.h"
+#include "common/film_kernels.h"
 #include "common/multigrid_kernels.h"
+    // The operator stays bound: it changes only when the film's solve builds it.
     void bind(const FluidGrid& g, const vec4* state, const vec4* state_b, const float* pressure, float* rhs) {
-        a = {&g, state, state_b, nullptr, pressure, rhs};
+        a.grid = &g;
+        a.state = state;
+        a.state_b = state_b;
+        a.state_c = nullptr;
+        a.pressure = pressure;
+        a.rhs = rhs;
+    }
+    // The step's forces on the advected state s of cell i (the push's mode: advect.comp's).
+    vec4 forcesOn(const FluidPush& push, const FilmConstants& film, vec4 s, int i) {
+        return push.mode == 2u ? filmForces(push, film, s, i) : addForces(push, s, i);
     }
 };
 
@@ -54,13 +71,18 @@ vec4 Kernels::loadCellTangentV(int i) { return a.grid->cell_pv[size_t(i)]; }
 vec4 Kernels::loadFaceU(int i) { return a.grid->face_u[size_t(i)]; }
 vec4 Kernels::loadFaceV(int i) { return a.grid->face_v[size_t(i)]; }
 vec4 Kernels::loadStencil(int i) { return a.grid->coef[size_t(i)]; }
+vec4 Kernels::loadOperator(int i) { return a.op[i]; }
+vec4 Kernels::loadCellCoefficients(int i) { return a.cell_coefficients[i]; }
 uvec4 Kernels::loadPatchEdges(int patch_id) { return a.grid->edges[size_t(patch_id)]; }
 GhostEntry Kernels::loadGhostEntry(uint k) { return a.grid->ghosts[k]; }
 GhostSource Kernels::loadGhostSource(uint k) { return a.grid->sources[k]; }
 
 CpuFluidSolver::CpuFluidSolver(const FluidGrid& grid, const FluidParams& params)
     : grid_(grid), params_(params), schedule_(buildMultigridSchedule(grid, int(grid.levels.size()) - 1)),
+      operator_(grid.laplacian_operator), cell_coefficients_(grid.allLevelsCellCount(), vec4(0)),
       k_(std::make_unique<Kernels>()) {
+    k_->a.op = operator_.data();
+    k_->a.cell_coefficients = cell_coefficients_.data();
     setState(initialFluidState(grid, params));
 }
 
@@ -125,12 +147,12 @@ template <typename F> void forEachInterior(const FluidGrid& g, F&& f) {
 }
 
 // Every plane sampled where the velocity traces back to (the velocity's components turned),
-// then the forces on the velocity where `push` is given.
-void CpuFluidSolver::advectInto(std::vector<vec4>& out, float dt, const FluidPush* push) {
+// then the forces on the velocity where `c` is given.
+void CpuFluidSolver::advectInto(std::vector<vec4>& out, float dt, const PassCoefficients* c) {
     forEachInterior(grid_, [&](int p, int x, int y, int i) {
         const PatchPoint at = k_->advectionSource(grid_.n, dt, p, x, y);
         const vec4 advected = k_->sampleAt(grid_.n, at, 0, true);
-        out[size_t(i)] = push ? k_->addForces(*push, advected, i) : advected;
+        out[size_t(i)] = c ? k_->forcesOn(c->push, c->film, advected, i) : advected;
         for (uint32_t plane = 1; plane < BUBBLE_STATE_PLANES; ++plane) {
             const int offset = planeOffset(plane);
             out[size_t(i + offset)] = k_->sampleAt(grid_.n, at, offset, false);
@@ -138,10 +160,11 @@ void CpuFluidSolver::advectInto(std::vector<vec4>& out, float dt, const FluidPus
     });
 }
 
-void CpuFluidSolver::advect(const FluidPush& push) {
+void CpuFluidSolver::advect(const PassCoefficients& c) {
+    const FluidPush& push = c.push;
     fillGhosts(state_.cells);
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
-    advectInto(scratch_a_, push.dt, params_.maccormack ? nullptr : &push);
+    advectInto(scratch_a_, push.dt, params_.maccormack ? nullptr : &c);
     if (params_.maccormack) {
         fillGhosts(scratch_a_); // hat, stepped back into scratch_b_
         k_->bind(grid_, scratch_a_.data(), nullptr, nullptr, nullptr);
@@ -150,7 +173,7 @@ void CpuFluidSolver::advect(const FluidPush& push) {
         k_->bind(grid_, state_.cells.data(), scratch_a_.data(), nullptr, nullptr);
         k_->a.state_c = scratch_b_.data();
         forEachInterior(grid_, [&](int, int, int, int i) {
-            state_.cells[size_t(i)] = k_->addForces(push, k_->maccormackCorrect(grid_.n, i), i);
+            state_.cells[size_t(i)] = k_->forcesOn(push, c.film, k_->maccormackCorrect(grid_.n, i), i);
             for (uint32_t plane = 1; plane < BUBBLE_STATE_PLANES; ++plane)
                 state_.cells[size_t(i + planeOffset(plane))] = k_->maccormackCorrect(grid_.n, i + planeOffset(plane));
         });
@@ -188,13 +211,40 @@ void CpuFluidSolver::diffuse(const PassCoefficients& c) {
     if (x != &state_.cells) std::swap(state_.cells, *x);
 }
 
-void CpuFluidSolver::project(const FluidPush& push, float drain_kappa) {
+void buildFilmOperator(Kernels& k, const FluidGrid& grid, const FilmConstants& film, const vec4* state,
+                       std::vector<vec4>& op, std::vector<vec4>& cell_coefficients) {
+    k.bind(grid, state, nullptr, nullptr, nullptr);
+    k.a.cell_coefficients = cell_coefficients.data();
+    FluidParams params;
+    for (size_t l = 0; l < grid.levels.size(); ++l) {
+        const MultigridPush m = multigridPush(grid, params, int(l), l == 0 ? kMultigridSmooth : kMultigridRestrict);
+        if (l > 0) // its cell coefficients from the finer level's, ghosts included
+            for (uint p = 0; p < m.patches; ++p)
+                for (uint y = 0; y < multigridRows(m.n); ++y)
+                    for (uint x = 0; x < m.n; ++x) {
+                        const MultigridItem item = k.multigridItem(m, x, y, p);
+                        if (item.count > 0) cell_coefficients[size_t(item.target)] = k.filmCoefficientsItem(m, item);
+                    }
+        for (int p = 0; p < int(m.patches); ++p)
+            for (int y = 0; y <= int(m.n); ++y)
+                for (int x = 0; x <= int(m.n); ++x) {
+                    const size_t i = size_t(int(m.base) + fluidIndex(m.n, p, x, y));
+                    op[i] = k.filmOperator(m, film, p, x, y);
+                    if (l == 0 && x < int(m.n) && y < int(m.n)) cell_coefficients[i] = k.filmCellCoefficients(m.n, film, int(i));
+                }
+    }
+}
+
+void CpuFluidSolver::project(const PassCoefficients& c) {
+    const FluidPush& push = c.push;
+    const bool film = params_.model == FilmModel::Chemomechanical;
     fillGhosts(state_.cells);
     before_projection_ = state_.cells;
+    if (film) buildFilmOperator(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_);
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
     double b2 = 0;
     forEachInterior(grid_, [&](int, int, int, int i) {
-        const float b = -k_->netFlux(grid_.n, i) / float(grid_.n);
+        const float b = film ? k_->filmRhs(grid_.n, c.film, i) : -k_->netFlux(grid_.n, i) / float(grid_.n);
         rhs_[size_t(i)] = b;
         b2 += double(b) * b;
     });
@@ -229,7 +279,8 @@ void CpuFluidSolver::project(const FluidPush& push, float drain_kappa) {
     std::copy(pressure_a_.begin(), pressure_a_.begin() + ptrdiff_t(state_.pressure.size()), state_.pressure.begin());
     k_->bind(grid_, state_.cells.data(), nullptr, state_.pressure.data(), rhs_.data());
     forEachInterior(grid_, [&](int p, int x, int y, int i) {
-        scratch_a_[size_t(i)] = k_->projectAndDrain(grid_.n, push.dt, drain_kappa, p, x, y);
+        scratch_a_[size_t(i)] = film ? k_->filmUpdate(grid_.n, c.film, p, x, y)
+                                     : k_->projectAndDrain(grid_.n, push.dt, c.drain_kappa, p, x, y);
         for (uint32_t plane = 1; plane < BUBBLE_STATE_PLANES; ++plane)
             scratch_a_[size_t(i + planeOffset(plane))] = state_.cells[size_t(i + planeOffset(plane))];
     });
@@ -255,9 +306,9 @@ void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
     const PassCoefficients c = passCoefficients(grid_, params_, state_, input);
     switch (pass) {
     case FluidPass::Ghosts: fillGhosts(state_.cells); break;
-    case FluidPass::Advect: advect(c.push); break;
+    case FluidPass::Advect: advect(c); break;
     case FluidPass::Diffuse: diffuse(c); break;
-    case FluidPass::Project: project(c.push, c.drain_kappa); break;
+    case FluidPass::Project: project(c); break;
     case FluidPass::Volume: correctVolume(c); break;
     }
     fillGhosts(state_.cells);
@@ -265,9 +316,9 @@ void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
 
 StepReport CpuFluidSolver::step(const StepInput& input) {
     const PassCoefficients c = passCoefficients(grid_, params_, state_, input);
-    advect(c.push);
+    advect(c);
     diffuse(c);
-    project(c.push, c.drain_kappa);
+    project(c);
     correctVolume(c);
     fillGhosts(state_.cells);
     state_.steps += 1;
@@ -275,14 +326,18 @@ StepReport CpuFluidSolver::step(const StepInput& input) {
     return report_;
 }
 
-std::pair<double, double> measureDivergence(const FluidGrid& grid, const std::vector<glm::vec4>& before_projection,
-                                            const std::vector<float>& pressure) {
+std::pair<double, double> measureDivergence(const FluidGrid& grid, const FluidParams& params,
+                                            const std::vector<glm::vec4>& before_projection, const std::vector<float>& pressure) {
     Kernels k;
-    k.a = {&grid, before_projection.data(), nullptr, nullptr, pressure.data(), nullptr};
+    std::vector<vec4> op = grid.laplacian_operator, cell_coefficients(grid.allLevelsCellCount(), vec4(0));
+    const bool film = params.model == FilmModel::Chemomechanical;
+    const FilmConstants constants = passCoefficients(grid, params, FluidState{}, {}).film;
+    if (film) buildFilmOperator(k, grid, constants, before_projection.data(), op, cell_coefficients);
+    k.a = {&grid, before_projection.data(), nullptr, nullptr, pressure.data(), nullptr, op.data(), cell_coefficients.data()};
     double before = 0, after = 0;
     forEachInterior(grid, [&](int, int, int, int i) {
         before = std::max(before, double(std::abs(float(grid.n) * k.netFlux(grid.n, i) / grid.cell_pos[size_t(i)].w)));
-        after = std::max(after, double(std::abs(k.projectedDivergence(grid.n, i))));
+        after = std::max(after, double(std::abs(k.projectedDivergence(grid.n, i, film, constants))));
     });
     return {before, after};
 }
@@ -303,6 +358,7 @@ void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance) 
     params.smoother_weight = smoother_weight;
     const MultigridPush m = multigridPush(grid, params, int(grid.levels.size()) - 1, kMultigridSmooth);
     Kernels k;
+    k.a.op = grid.laplacian_operator.data();
     auto deflate = [&](std::vector<float>& v) {
         double sum = 0, weight = 0;
         for (size_t i = first; i < first + count; ++i)
@@ -314,7 +370,7 @@ void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance) 
     };
     double norm = deflate(x), rho = 0;
     for (int iteration = 0; iteration < 300 && norm > 0; ++iteration) {
-        k.a = {&grid, nullptr, nullptr, nullptr, x.data(), zero.data()};
+        k.bind(grid, nullptr, nullptr, x.data(), zero.data());
         levelPass(k, kMultigridSmooth, m, y.data());
         const double next = deflate(y);
         rho = std::max(rho, next / norm);
@@ -327,7 +383,7 @@ void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance) 
 }
 
 std::pair<double, double> CpuFluidSolver::divergenceBeforeAfter() {
-    return measureDivergence(grid_, before_projection_, state_.pressure);
+    return measureDivergence(grid_, params_, before_projection_, state_.pressure);
 }
 
 } // namespace bubble

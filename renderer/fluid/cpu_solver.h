@@ -9,8 +9,9 @@ namespace bubble {
 
 // Max |div| over interior cells of a velocity before its projection, and of the projected face
 // fluxes after it (with the solve's pressure), both from the shared kernels.
-std::pair<double, double> measureDivergence(const FluidGrid& grid, const std::vector<glm::vec4>& before_projection,
-                                            const std::vector<float>& pressure);
+// The film's (params.model chemomechanical): of b, and of the velocity after its update.
+std::pair<double, double> measureDivergence(const FluidGrid& grid, const FluidParams& params,
+                                            const std::vector<glm::vec4>& before_projection, const std::vector<float>& pressure);
 
 // The coarsest multigrid level's solve: the spectral radius of its damped Jacobi sweep (for
 // the Chebyshev weights) and the sweeps that leave `tolerance` of the error; sets
@@ -36,16 +37,17 @@ private:
     FluidState state_;
     std::vector<glm::vec4> scratch_a_, scratch_b_, scratch_c_, before_projection_;
     std::vector<float> rhs_, pressure_a_, pressure_b_; // every multigrid level
+    std::vector<glm::vec4> operator_, cell_coefficients_; // the multigrid's operator and the film's coefficients, every level
     std::unique_ptr<Kernels> k_;
     StepReport report_;
 
     int planeOffset(uint32_t plane) const;
     void fillGhosts(std::vector<glm::vec4>& cells);
     void vCycle();
-    void advectInto(std::vector<glm::vec4>& out, float dt, const gpu::FluidPush* forces);
-    void advect(const gpu::FluidPush& push); // and the forces
+    void advectInto(std::vector<glm::vec4>& out, float dt, const PassCoefficients* forces);
+    void advect(const PassCoefficients& c); // and the forces
     void diffuse(const PassCoefficients& c);
-    void project(const gpu::FluidPush& push, float drain_kappa); // and the drainage
+    void project(const PassCoefficients& c); // and the drainage, or the film's surfactant solve and update
     void correctVolume(const PassCoefficients& c);
 };
 

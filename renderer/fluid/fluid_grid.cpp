@@ -287,12 +287,26 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
     // The drainage's stratification (fluid_kernels.h): scale height a fraction of the film's
     // extent along gravity, so a drained film thins towards the top by e^(1/fraction) at rest.
     double low = INFINITY, high = -INFINITY;
+    glm::dvec3 box_low(INFINITY), box_high(-INFINITY);
     for (uint32_t p = 0; p < g.patches; ++p)
         for (int y = 0; y < int(n); ++y)
             for (int x = 0; x < int(n); ++x) {
-                const double z = glm::dot(glm::dvec3(glm::vec3(g.cell_pos[g.index(int(p), x, y)])), g.gravity_direction);
+                const glm::dvec3 position(glm::vec3(g.cell_pos[g.index(int(p), x, y)]));
+                const double z = glm::dot(position, g.gravity_direction);
                 low = std::min(low, z), high = std::max(high, z);
+                box_low = glm::min(box_low, position), box_high = glm::max(box_high, position);
             }
+    const glm::dvec3 box = box_high - box_low;
+    // Height against gravity in cell_inv.w, ghosts from their sources: the film's gravity
+    // potential (film_kernels.h).
+    for (size_t i = 0; i < g.cellCount(); ++i) g.cell_inv[i].w = -float(glm::dot(glm::dvec3(glm::vec3(g.cell_pos[i])), g.gravity_direction));
+    for (size_t k = 0; k < g.ghostCount(); ++k) {
+        const gpu::GhostEntry& e = g.ghosts[k];
+        float sum = 0;
+        for (uint32_t s = 0; s < e.count; ++s) sum += g.cell_inv[g.sources[e.first + s].cell].w;
+        g.cell_inv[e.ghost].w = sum / float(e.count);
+    }
+    g.extent = std::max({box.x, box.y, box.z, 1e-6});
     g.stratification_length = kStratificationFraction * std::max(high - low, 1e-6);
     for (auto* faces : {&g.face_u, &g.face_v})
         for (glm::vec4& f : *faces) f.w = float(f.x * n * g.stratification_length);
@@ -319,6 +333,8 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
     // The coarsest level's Chebyshev sweeps: as many as leave a tenth of its error. More would
     // not help: at high valence an exact coarse solve overshoots (the coarse operator is only
     // rediscretised), and a tenth already takes 2048 patches from the cycle cap to 2.4 cycles.
+    g.laplacian_operator = g.coef;
+    for (glm::vec4& c : g.laplacian_operator) c.w = 0.0f;
     planCoarseSolve(g, FluidParams{}.smoother_weight, 0.1);
     return g;
 }

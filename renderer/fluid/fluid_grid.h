@@ -25,7 +25,7 @@ struct FluidGrid {
     glm::dvec3 gravity_direction{0, -1, 0};
 
     std::vector<glm::vec4> cell_pos; // position, sqrt(det g)
-    std::vector<glm::vec4> cell_inv; // g^11, g^12, g^22, -
+    std::vector<glm::vec4> cell_inv; // g^11, g^12, g^22, height against gravity (ghosts too)
     std::vector<glm::vec4> cell_pu;  // dP/du
     std::vector<glm::vec4> cell_pv;  // dP/dv
     std::vector<glm::vec4> face_u;   // left face of each cell: sqrt g g^11, sqrt g, drain, -
@@ -33,6 +33,7 @@ struct FluidGrid {
     std::vector<glm::uvec4> edges;   // per patch: neighbour + 1 and frame transform per edge
     double area = 0;                 // of the whole surface
     double stratification_length = 0; // the drainage's scale height, scene units
+    double extent = 0;               // the largest side of the surface's bounding box, scene units
 
     // Every level, this grid first (level 0), then ceil(n / 2) cells a side each, down to 1.
     std::vector<GridLevel> levels;
@@ -40,6 +41,9 @@ struct FluidGrid {
     // sqrt g g^22 on the bottom face, sqrt g g^12 at the bottom-left corner (0 on the patch
     // perimeter), and the diagonal A_ii.
     std::vector<glm::vec4> coef;
+    // The multigrid's operator for the Laplace-Beltrami (fluid.h): the stencil with no diagonal
+    // term. Stam's pressure solve uses it as it is; the film's solve builds its own each step.
+    std::vector<glm::vec4> laplacian_operator;
     // Ghost gather table of every level (level 0's entries first), indices into all levels.
     std::vector<gpu::GhostEntry> ghosts;
     std::vector<gpu::GhostSource> sources;

@@ -1,30 +1,63 @@
 #pragma once
-// Everything that sets up and drives the surface flow. Units: lengths in scene units, time in
-// seconds, thickness in nanometres.
+// Everything that sets up and drives the surface flow. The physical settings are in SI units
+// (docs: film-physics.md); the solver works in scene units (metres_per_unit converts), seconds
+// and nanometres of thickness.
 #include <cstdint>
 
 namespace bubble {
 
+enum class FilmModel {
+    Chemomechanical, // a compressible film held up by its surfactant (Marangoni), air drag and flow
+    Stam,            // incompressible flow with ad hoc drainage and buoyancy (the seed's, extended)
+};
+inline const char* filmModelName(FilmModel model) { return model == FilmModel::Stam ? "stam" : "chemomechanical"; }
+
 struct FluidParams {
+    FilmModel model = FilmModel::Chemomechanical;
     uint32_t resolution = 64;   // cells per patch side (even)
-    double dt = 1.0 / 60.0;
-    double viscosity = 2e-4;    // kinematic, scene units^2 / s (implicit)
-    double thickness_diffusion = 1e-4; // scene units^2 / s
-    int max_diffusion_sweeps = 12;     // sweeps of the implicit diffusion, at most
-    double diffusion_tolerance = 1e-3; // their error bound, relative to the diffusion's change
-    double gravity = 1.0;       // scene units / s^2, along -y
-    double buoyancy = 0.5;      // force per unit relative thickness excess, per unit gravity
-    double drainage = 0.02;     // h^3 lubrication flux scale, scene units / s at the mean thickness
-    double evaporation = 0.0;   // nm / s
-    double residual = 1e-3;     // relative residual of the pressure solve
-    int max_pressure_cycles = 20;       // multigrid V-cycles per step, at most
-    double smoother_weight = 0.8;       // damped Jacobi in the V-cycle
+    double dt = 1.0 / 60.0;     // s
+    double metres_per_unit = 0.05; // the default bubble (radius 1) is 5 cm
+    // < 0 below: the model's default (modelViscosity, modelGravity, airFriction).
+    double viscosity = -1;      // kinematic, m^2/s (implicit)
+    double gravity = -1;        // m/s^2, along the scene's -y
+    double temperature = 298.15;  // K
     double surfactant = 1e-6;   // mean surface concentration G0, mol/m^2 (initially G0 h / h_mean)
+    double air_friction = -1;   // kg/(m^2 s), per unit area of film and unit velocity against the air
+    double air_flow = 0.03;     // RMS speed of the ambient air flow, m/s (0: none)
+    double air_scale = 0.03;    // its eddy size, m
+    double evaporation = 0.0;   // nm/s
+    double rupture_nm = 10.0;   // the film ruptures below this thickness (0: never)
     double thickness_min_nm = 200.0; // initial thickness range
     double thickness_max_nm = 900.0;
     uint64_t seed = 1;
+    // Stam's model only, in scene units.
+    double buoyancy = 0.5;      // force per unit relative thickness excess, per unit gravity
+    double drainage = 0.02;     // h^3 lubrication flux scale, scene units / s at the mean thickness
     bool seed_faithful = false; // thickness as a passive density: no drainage, no buoyancy
+    // The solver.
+    double thickness_diffusion = 1e-4; // scene units^2 / s, of thickness and surfactant alike
+    int max_diffusion_sweeps = 12;     // sweeps of the implicit diffusion, at most
+    double diffusion_tolerance = 1e-3; // their error bound, relative to the diffusion's change
+    double residual = 1e-3;     // relative residual of the pressure (or surfactant) solve
+    int max_pressure_cycles = 20;       // multigrid V-cycles per step, at most
+    double smoother_weight = 0.8;       // damped Jacobi in the V-cycle
     bool maccormack = false;    // MacCormack advection with a limiter: sharper bands
 };
+
+// Physical constants of the film (film-physics.md section 1).
+inline constexpr double kLiquidDensity = 1000.0;     // kg/m^3
+inline constexpr double kGasConstant = 8.314;        // J/(mol K)
+inline constexpr double kAirDensity = 1.184;         // kg/m^3
+inline constexpr double kAirViscosity = 1.562e-5;    // m^2/s
+inline constexpr double kWaterSurfaceTension = 0.0728; // N/m
+
+// The settings a negative value leaves to the model: the chemomechanical film's viscosity is
+// the effective one of film-physics.md, gravity the Earth's; Stam's model keeps the values it
+// was tuned with (2e-4 scene units^2/s and 1 scene unit/s^2 at 5 cm a unit).
+double modelViscosity(const FluidParams& params); // m^2/s
+double modelGravity(const FluidParams& params);   // m/s^2
+// Air friction: the setting, or 2 rho_air sqrt(nu_air U / L) with U = 1 m/s and L the bubble's
+// size in metres (a laminar boundary layer).
+double airFriction(const FluidParams& params, double bubble_size_m);
 
 } // namespace bubble

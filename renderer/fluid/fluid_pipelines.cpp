@@ -33,6 +33,8 @@ constexpr KernelEntry kKernels[] = {
     {"fluid/multigrid_coarse_cycle.comp",
      bit(BUBBLE_BINDING_PRESSURE) | bit(BUBBLE_BINDING_PRESSURE_OUT) | bit(BUBBLE_BINDING_RHS) | bit(BUBBLE_BINDING_CONTROL)},
     {"fluid/extrapolate_pressure.comp", bit(BUBBLE_BINDING_PRESSURE) | bit(BUBBLE_BINDING_PRESSURE_PREVIOUS)},
+    {"fluid/film_operator.comp", bit(BUBBLE_BINDING_OPERATOR) | bit(BUBBLE_BINDING_CELL_COEFFICIENTS)},
+    {"fluid/film_restrict.comp", bit(BUBBLE_BINDING_CELL_COEFFICIENTS)},
 };
 static_assert(std::size(kKernels) == uint32_t(FluidKernel::Level));
 

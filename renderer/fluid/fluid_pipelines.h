@@ -13,7 +13,7 @@ class Context;
 
 enum class FluidKernel : uint32_t {
     Ghosts, GhostsScalar, Advect, Diffuse, Divergence, Residual, Volume, Finish, Subtract, ApplyVolume,
-    MacCormack, CoarseCycle, Extrapolate,
+    MacCormack, CoarseCycle, Extrapolate, FilmOperator, FilmRestrict,
     Level, // multigrid_level.comp: 3 kinds x 3 parts of a level (levelKernel)
     Count = Level + 9
 };

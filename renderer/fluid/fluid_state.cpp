@@ -6,6 +6,7 @@
 #include "scene/input_error.h"
 #include "scene/setting_ranges.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -46,8 +47,9 @@ double valueNoise(glm::dvec3 p, uint64_t seed) {
 }
 
 constexpr char kMagic[8] = {'B', 'U', 'B', 'F', 'L', 'O', 'W', '\0'};
-// 3: whole-file checksum, geometry fingerprint, physics settings; 4: the field table's planes
-constexpr uint32_t kVersion = 4;
+// 3: whole-file checksum, geometry fingerprint, physics settings; 4: the field table's planes;
+// 5: the chemomechanical film's settings and the model
+constexpr uint32_t kVersion = 5;
 
 uint64_t checksum(const void* data, size_t bytes, uint64_t h = 1469598103934665603ull) {
     const auto* p = static_cast<const unsigned char*>(data);
@@ -68,12 +70,19 @@ constexpr PhysicsSetting kPhysicsSettings[] = {
     {"the buoyancy", &FluidParams::buoyancy},
     {"--drainage", &FluidParams::drainage},
     {"--evaporation", &FluidParams::evaporation},
+    {"--metres-per-unit", &FluidParams::metres_per_unit},
+    {"--surfactant", &FluidParams::surfactant},
+    {"--temperature", &FluidParams::temperature},
+    {"--air-friction", &FluidParams::air_friction},
+    {"--air-flow", &FluidParams::air_flow},
+    {"--air-scale", &FluidParams::air_scale},
+    {"--rupture-nm", &FluidParams::rupture_nm},
 };
 constexpr size_t kPhysicsCount = std::size(kPhysicsSettings);
 
 struct Header {
     char magic[8];
-    uint32_t version, patches, resolution, flags; // flags: 1 seed-faithful, 2 MacCormack
+    uint32_t version, patches, resolution, flags; // flags: 1 seed-faithful, 2 MacCormack, 4 Stam's model
     uint64_t seed, steps;
     double time, volume_target, film_area;
     uint64_t geometry_fingerprint;
@@ -95,7 +104,9 @@ uint64_t fieldTableFingerprint() {
     return h;
 }
 
-uint32_t physicsFlags(const FluidParams& p) { return (p.seed_faithful ? 1u : 0u) | (p.maccormack ? 2u : 0u); }
+uint32_t physicsFlags(const FluidParams& p) {
+    return (p.seed_faithful ? 1u : 0u) | (p.maccormack ? 2u : 0u) | (p.model == FilmModel::Stam ? 4u : 0u);
+}
 
 std::string number(double x) {
     char text[64];
@@ -157,6 +168,44 @@ double fieldIntegral(const FluidGrid& grid, const std::vector<glm::vec4>& cells,
     const StateField& f = stateField(field);
     if (f.count != 1) throw std::logic_error(std::string("fieldIntegral: ") + field + " has more than one component");
     return integral(grid, cells, stateSlot(f));
+}
+
+glm::dvec3 worldVelocity(const FluidGrid& grid, const FluidParams& params, uint32_t cell, glm::vec4 state) {
+    return params.metres_per_unit *
+           (double(state.x) * glm::dvec3(glm::vec3(grid.cell_pu[cell])) + double(state.y) * glm::dvec3(glm::vec3(grid.cell_pv[cell])));
+}
+
+FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells, double above_nm) {
+    FilmFigures f;
+    const double s2 = params.metres_per_unit * params.metres_per_unit, inv_cells = 1.0 / (double(grid.n) * grid.n);
+    const StateSlot g = stateSlot(stateField("surfactant"));
+    double area = 0, below = 0, above = 0;
+    f.thickness_min_nm = INFINITY;
+    f.thickness_max_nm = -INFINITY;
+    for (size_t k = 0; k < cells.size(); ++k)
+        for (int c = 0; c < 4; ++c) f.nonfinite += !std::isfinite(cells[k][c]);
+    for (uint32_t p = 0; p < grid.patches; ++p)
+        for (int y = 0; y < int(grid.n); ++y)
+            for (int x = 0; x < int(grid.n); ++x) {
+                const uint32_t i = grid.index(int(p), x, y);
+                const glm::vec4 c = cells[i];
+                const double a = grid.cell_pos[i].w * inv_cells * s2, h = c.z;
+                const glm::dvec3 u = worldVelocity(grid, params, i, c);
+                area += a;
+                f.volume_m3 += h * 1e-9 * a;
+                f.surfactant_mol += double(cells[g.plane * grid.cellCount() + i][int(g.lane)]) * a;
+                f.kinetic_energy_j += 0.5 * kLiquidDensity * h * 1e-9 * a * glm::dot(u, u);
+                f.thickness_min_nm = std::min(f.thickness_min_nm, h);
+                f.thickness_max_nm = std::max(f.thickness_max_nm, h);
+                if (h < params.rupture_nm) below += a;
+                if (h > above_nm) above += a;
+            }
+    if (area > 0) {
+        f.thickness_mean_nm = f.volume_m3 * 1e9 / area;
+        f.below_rupture_fraction = below / area;
+        f.above_nm_fraction = above / area;
+    }
+    return f;
 }
 
 CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params) {
@@ -236,8 +285,9 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
                  ", this run has " + number(want));
     }
     if (h.flags != physicsFlags(expected.physics))
-        fail(std::string("checkpoint was written ") + (h.flags & 1 ? "with" : "without") + " --seed-faithful and " +
-             (h.flags & 2 ? "with" : "without") + " --maccormack; this run differs");
+        fail(std::string("checkpoint was written with --model ") + (h.flags & 4 ? "stam" : "chemomechanical") + ", " +
+             (h.flags & 1 ? "with" : "without") + " --seed-faithful and " + (h.flags & 2 ? "with" : "without") +
+             " --maccormack; this run differs");
     if (!(std::isfinite(h.time) && h.time >= 0 && h.time < 1e12)) fail("checkpoint time " + number(h.time) + " s is not a valid time");
     if (h.steps > (uint64_t(1) << 40)) fail("checkpoint step count " + std::to_string(h.steps) + " is out of range");
     if (!(std::isfinite(h.volume_target) && h.volume_target > 0 && h.volume_target < 1e30))

@@ -4,6 +4,7 @@
 #include "fluid/fluid_grid.h"
 #include "fluid/fluid_params.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,23 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params);
 double filmVolume(const FluidGrid& grid, const std::vector<glm::vec4>& cells);
 // The same integral of any one-component field of the table ("surfactant": mol/m^2 x scene area).
 double fieldIntegral(const FluidGrid& grid, const std::vector<glm::vec4>& cells, const char* field);
+
+// What `simulate` reports of a state, in SI units (the film's two faces counted once for the
+// surfactant, as G is per face).
+struct FilmFigures {
+    double volume_m3 = 0;
+    double surfactant_mol = 0;
+    double kinetic_energy_j = 0; // 1/2 rho h |u|^2 over the film's area
+    double thickness_min_nm = 0, thickness_mean_nm = 0, thickness_max_nm = 0;
+    double below_rupture_fraction = 0; // of the area thinner than the rupture thickness (0 where it is off)
+    double above_nm_fraction = 0;      // of the area thicker than `above_nm`
+    long nonfinite = 0;                // values in the state
+};
+FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells,
+                        double above_nm = INFINITY);
+
+// A cell's world velocity in m/s from its contravariant components.
+glm::dvec3 worldVelocity(const FluidGrid& grid, const FluidParams& params, uint32_t cell, glm::vec4 state);
 
 // What a checkpoint must match to be resumed: the grid, the geometry it was built on (a
 // fingerprint of every cell's world position and area, so the same mesh moved, scaled or

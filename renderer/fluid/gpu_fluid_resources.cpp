@@ -37,10 +37,6 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     pressure_b = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     rhs = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     pressure_previous = vk::Buffer(context, cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
-    // Coarse levels' right-hand sides come from restriction; their ghosts stay zero.
-    context.submitOnce([&](VkCommandBuffer cmd) {
-        for (const vk::Buffer* b : {&pressure, &pressure_b, &rhs}) vkCmdFillBuffer(cmd, *b, 0, VK_WHOLE_SIZE, 0);
-    });
     cell_pos_ = storage(context, grid.cell_pos);
     cell_inv_ = storage(context, grid.cell_inv);
     cell_pu_ = storage(context, grid.cell_pu);
@@ -52,6 +48,12 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     ghosts_ = storage(context, grid.ghosts);
     sources_ = storage(context, grid.sources);
     schedule = storage(context, multigrid.stages);
+    operator_stencils = storage(context, grid.laplacian_operator);
+    cell_coefficients = vk::Buffer(context, level_cells * sizeof(glm::vec4), usage, vk::MemoryUse::GpuOnly);
+    // Coarse levels' right-hand sides come from restriction; their ghosts stay zero.
+    context.submitOnce([&](VkCommandBuffer cmd) {
+        for (const vk::Buffer* b : {&pressure, &pressure_b, &rhs, &cell_coefficients}) vkCmdFillBuffer(cmd, *b, 0, VK_WHOLE_SIZE, 0);
+    });
     // Two sums per workgroup of a pass over the interior cells.
     const glm::uvec3 groups = interiorGroups(grid);
     partials = vk::Buffer(context, 2 * size_t(groups.x) * groups.y * groups.z * sizeof(float), usage, vk::MemoryUse::GpuOnly);
@@ -63,6 +65,8 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     pressure_view_ = vk::makeBufferView(device, pressure, kScalar);
     pressure_b_view_ = vk::makeBufferView(device, pressure_b, kScalar);
     rhs_view_ = vk::makeBufferView(device, rhs, kScalar);
+    operator_view_ = vk::makeBufferView(device, operator_stencils, kVector);
+    cell_coefficients_view_ = vk::makeBufferView(device, cell_coefficients, kVector);
     const std::pair<const vk::Buffer*, VkFormat> grid_arrays[kGridViews] = {
         {&cell_pos_, kVector}, {&cell_inv_, kVector}, {&cell_pu_, kVector}, {&cell_pv_, kVector}, {&face_u_, kVector},
         {&face_v_, kVector}, {&coef_, kVector}, {&edges_, VK_FORMAT_R32G32B32A32_UINT},
@@ -93,6 +97,8 @@ const vk::Buffer& GpuFluidResources::storageBuffer(const Binding& b, uint32_t in
     case BUBBLE_BINDING_PARTIALS: return partials;
     case BUBBLE_BINDING_CONTROL: return control;
     case BUBBLE_BINDING_SCHEDULE: return schedule;
+    case BUBBLE_BINDING_OPERATOR: return operator_stencils;
+    case BUBBLE_BINDING_CELL_COEFFICIENTS: return cell_coefficients;
     default: throw std::logic_error("GpuFluidResources: no storage binding " + std::to_string(index));
     }
 }
@@ -111,7 +117,8 @@ VkDescriptorSet GpuFluidResources::set(const Binding& b) {
     for (uint32_t k = 0; k < BUBBLE_STORAGE_BINDINGS; ++k)
         vk::writeBufferDescriptor(device, s, k, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storageBuffer(b, k).descriptor());
     const VkBufferView pass_views[] = {state_views_[b.in], state_views_[b.b], state_views_[b.c],
-                                       b.flip_pressure ? pressure_b_view_ : pressure_view_, rhs_view_};
+                                       b.flip_pressure ? pressure_b_view_ : pressure_view_, rhs_view_, operator_view_,
+                                       cell_coefficients_view_};
     static_assert(std::size(pass_views) + kGridViews == kTexelBindings);
     uint32_t binding = BUBBLE_BINDING_T_STATE_IN;
     auto writeView = [&](VkBufferView view) {
@@ -126,7 +133,8 @@ VkDescriptorSet GpuFluidResources::set(const Binding& b) {
 size_t GpuFluidResources::bytes() const {
     size_t total = 0;
     for (const auto& b : state) total += b.size();
-    for (const vk::Buffer* b : {&pressure, &pressure_b, &pressure_previous, &rhs, &partials, &control, &schedule, &cell_pos_,
+    for (const vk::Buffer* b : {&pressure, &pressure_b, &pressure_previous, &rhs, &partials, &control, &schedule,
+                                &operator_stencils, &cell_coefficients, &cell_pos_,
                                 &cell_inv_, &cell_pu_, &cell_pv_, &face_u_, &face_v_, &coef_, &edges_, &ghosts_, &sources_})
         total += b->size();
     return total;

@@ -46,11 +46,15 @@ public:
     vk::Buffer state[kStateBuffers];
     // pressure, pressure_b and rhs hold every multigrid level.
     vk::Buffer pressure, pressure_b, pressure_previous, rhs, partials, control, schedule;
+    // The multigrid's operator (the grid's Laplace-Beltrami until the film's solve builds its
+    // own) and the film's cell coefficients, every level.
+    vk::Buffer operator_stencils, cell_coefficients;
 
 private:
     vk::Context& context_;
     vk::Buffer cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, coef_, edges_, ghosts_, sources_;
-    vk::BufferView state_views_[kStateBuffers], pressure_view_, pressure_b_view_, rhs_view_;
+    vk::BufferView state_views_[kStateBuffers], pressure_view_, pressure_b_view_, rhs_view_, operator_view_,
+        cell_coefficients_view_;
     static constexpr size_t kGridViews = 10; // cell_pos_ .. sources_, in binding order
     vk::BufferView grid_views_[kGridViews];
     vk::DescriptorSetLayout set_layout_;

@@ -161,8 +161,11 @@ void GpuFluidSolver::recordCopyForDrawing(VkCommandBuffer cmd, const vk::Buffer&
 
 void GpuFluidSolver::recordPlaneCoefficients(VkCommandBuffer cmd, const PassCoefficients& c) {
     // Only when they change (the parameters did): two barriers a step cost on CPU drivers.
-    if (planes_recorded_ && std::memcmp(&recorded_planes_, &c.planes, sizeof c.planes) == 0) return;
+    if (planes_recorded_ && std::memcmp(&recorded_planes_, &c.planes, sizeof c.planes) == 0 &&
+        std::memcmp(&recorded_film_, &c.film, sizeof c.film) == 0)
+        return;
     recorded_planes_ = c.planes;
+    recorded_film_ = c.film;
     planes_recorded_ = true;
     // In the command stream, not through the mapping: frames in flight may still read the last
     // coefficients. After the passes before it have read and written the control buffer.
@@ -171,6 +174,7 @@ void GpuFluidSolver::recordPlaneCoefficients(VkCommandBuffer cmd, const PassCoef
                                                       VK_ACCESS_2_TRANSFER_WRITE_BIT);
     vk::bufferBarriers(cmd, &before, 1);
     vkCmdUpdateBuffer(cmd, resources_.control, offsetof(gpu::SolverControl, planes), sizeof c.planes, c.planes.data());
+    vkCmdUpdateBuffer(cmd, resources_.control, offsetof(gpu::SolverControl, film), sizeof c.film, &c.film);
     VkBufferMemoryBarrier2 barrier = vk::bufferBarrier(resources_.control, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                                        kComputeStage | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
                                                        kComputeReads | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
@@ -193,7 +197,7 @@ void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& bas
     if (!current_ghosts_filled_) recordGhosts(cmd, current_, base); // the last step ends with them filled
     const int out = spare({current_});
     gpu::FluidPush push = base;
-    push.mode = params_.maccormack ? 0 : 1; // forces now, or after MacCormack's correction
+    push.mode = params_.maccormack ? 0 : forcesMode(params_); // forces now, or after MacCormack's correction
     dispatch(cmd, FluidKernel::Advect, passBinding(current_, out, out), push, interiorGroups());
     if (params_.maccormack) {
         recordGhosts(cmd, out, push);
@@ -202,7 +206,9 @@ void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& bas
         const int tilde = spare({current_, out});
         dispatch(cmd, FluidKernel::Advect, passBinding(out, tilde, tilde), back, interiorGroups());
         const int corrected = spare({current_, out, tilde});
-        dispatch(cmd, FluidKernel::MacCormack, passBinding(current_, corrected, out, tilde), push, interiorGroups());
+        gpu::FluidPush correct = push;
+        correct.mode = forcesMode(params_);
+        dispatch(cmd, FluidKernel::MacCormack, passBinding(current_, corrected, out, tilde), correct, interiorGroups());
         setCurrent(corrected);
         return;
     }
@@ -239,11 +245,27 @@ void GpuFluidSolver::recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPus
     gpu::FluidPush ghosts = base;
     ghosts.mode = uint32_t(grid_.ghostCount());
     dispatch(cmd, FluidKernel::GhostsScalar, onCurrent(), ghosts, glm::uvec3(groupsFor(grid_.ghostCount()), 1, 1));
-    dispatch(cmd, FluidKernel::Divergence, onCurrent(), base, interiorGroups());
+    const bool film = params_.model == FilmModel::Chemomechanical;
+    if (film) recordFilmOperator(cmd);
+    gpu::FluidPush rhs = base;
+    rhs.mode = film ? 1 : 0;
+    dispatch(cmd, FluidKernel::Divergence, onCurrent(), rhs, interiorGroups());
     gpu::FluidPush finish = base;
     finish.patches = partialCount(); // the finishing pass counts partials
     finish.mode = 0;
     dispatch(cmd, FluidKernel::Finish, onCurrent(), finish, glm::uvec3(1));
+}
+
+// The film's operator on every level from the state (its ghosts filled): the grid's, then each
+// coarser level's coefficients restricted and its operator (film_kernels.h).
+void GpuFluidSolver::recordFilmOperator(VkCommandBuffer cmd) {
+    for (size_t l = 0; l < grid_.levels.size(); ++l) {
+        const gpu::MultigridPush m = multigridPush(grid_, params_, int(l), l == 0 ? gpu::kMultigridSmooth : gpu::kMultigridRestrict);
+        if (l > 0)
+            dispatch(cmd, FluidKernel::FilmRestrict, onCurrent(), &m, sizeof m,
+                     glm::uvec3(tilesFor(m.n), tilesFor(gpu::multigridRows(m.n)), grid_.patches));
+        dispatch(cmd, FluidKernel::FilmOperator, onCurrent(), &m, sizeof m, glm::uvec3(tilesFor(m.n + 1), tilesFor(m.n + 1), grid_.patches));
+    }
 }
 
 // One stage of the V-cycle schedule as level dispatches, gated by the control buffer's
@@ -287,19 +309,20 @@ void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& bas
     }
 }
 
-void GpuFluidSolver::recordProjectEnd(VkCommandBuffer cmd, const gpu::FluidPush& base, float drain_kappa) {
+void GpuFluidSolver::recordProjectEnd(VkCommandBuffer cmd, const PassCoefficients& c) {
     before_projection_ = current_; // left as it is until the next step's passes
     const int out = spare({current_});
-    gpu::FluidPush drain = base;
-    drain.coefficient = drain_kappa;
+    gpu::FluidPush drain = c.push;
+    drain.coefficient = c.drain_kappa;
+    drain.mode = params_.model == FilmModel::Chemomechanical ? 1 : 0;
     dispatch(cmd, FluidKernel::Subtract, passBinding(current_, out, out), drain, interiorGroups());
     setCurrent(out);
 }
 
-void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const gpu::FluidPush& base, float drain_kappa, int cycles) {
-    recordProjectStart(cmd, base);
-    recordCycles(cmd, base, cycles);
-    recordProjectEnd(cmd, base, drain_kappa);
+void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const PassCoefficients& c, int cycles) {
+    recordProjectStart(cmd, c.push);
+    recordCycles(cmd, c.push, cycles);
+    recordProjectEnd(cmd, c);
 }
 
 void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& base, bool volume_summed) {
@@ -322,6 +345,7 @@ void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& bas
 PassCoefficients GpuFluidSolver::coefficientsFor(const StepInput& input) const {
     FluidState host;
     host.volume_target = volume_target_;
+    host.time = time_;
     return passCoefficients(grid_, params_, host, input);
 }
 
@@ -330,7 +354,7 @@ void GpuFluidSolver::recordStep(VkCommandBuffer cmd, const StepInput& input, int
     vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, 0, kComputeStage, 0);
     const PassCoefficients c = coefficientsFor(input);
     recordBeforeProjection(cmd, c);
-    recordProject(cmd, c.push, c.drain_kappa, max_cycles < 0 ? params_.max_pressure_cycles : max_cycles);
+    recordProject(cmd, c, max_cycles < 0 ? params_.max_pressure_cycles : max_cycles);
     recordAfterProjection(cmd, c);
 }
 
@@ -370,7 +394,7 @@ StepReport GpuFluidSolver::step(const StepInput& input) {
             recordHandOff(cmd);
         });
     context_.submitOnce([&](VkCommandBuffer cmd) {
-        recordProjectEnd(cmd, c.push, c.drain_kappa);
+        recordProjectEnd(cmd, c);
         recordAfterProjection(cmd, c);
         timer_.write(cmd, 1);
     });
@@ -390,7 +414,7 @@ void GpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {
         case FluidPass::Ghosts: break;
         case FluidPass::Advect: recordAdvect(cmd, push); break;
         case FluidPass::Diffuse: recordDiffuse(cmd, c); break;
-        case FluidPass::Project: recordProject(cmd, push, c.drain_kappa, params_.max_pressure_cycles); break;
+        case FluidPass::Project: recordProject(cmd, c, params_.max_pressure_cycles); break;
         case FluidPass::Volume: recordVolume(cmd, push, false); break;
         }
         recordGhosts(cmd, current_, push);

@@ -23,7 +23,8 @@ public:
 
     // New physical parameters (viscosity, gravity, drainage, ...) from the next step on; the
     // grid's resolution stays.
-    void setParams(const FluidParams& params) { params_ = params; }
+    // Back to Stam's model: the grid's own operator is uploaded again (no step may be in flight).
+    void setParams(const FluidParams& params);
     // Records one step into `cmd` (a frame's); the result is in currentState(). The pressure
     // solve records max_cycles V-cycles (-1: the parameters' cap); the GPU skips those it does
     // not need, but each skipped one still costs its dispatches' overhead, so the viewer asks
@@ -75,11 +76,12 @@ private:
     // The projection: its start (first guess, right-hand side, armed V-cycles), V-cycles, and
     // its end (the gradient subtracted; with it the drainage and the film volume's sum).
     void recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPush& push);
+    void recordFilmOperator(VkCommandBuffer cmd);
     void recordStage(VkCommandBuffer cmd, const gpu::MultigridStage& stage);
     // `cycles` V-cycles of the schedule, each gated by the GPU's convergence check.
     void recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& push, int cycles);
-    void recordProjectEnd(VkCommandBuffer cmd, const gpu::FluidPush& push, float drain_kappa);
-    void recordProject(VkCommandBuffer cmd, const gpu::FluidPush& push, float drain_kappa, int cycles);
+    void recordProjectEnd(VkCommandBuffer cmd, const PassCoefficients& c);
+    void recordProject(VkCommandBuffer cmd, const PassCoefficients& c, int cycles);
     // volume_summed: the projection's last pass has summed the film volume already.
     void recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& push, bool volume_summed);
     PassCoefficients coefficientsFor(const StepInput& input) const;
@@ -96,6 +98,7 @@ private:
     int last_cycles_ = 1;
     // What the control buffer's per-plane coefficients hold (valid once recorded after setState).
     std::array<gpu::StatePlaneCoefficients, BUBBLE_STATE_PLANES> recorded_planes_{};
+    gpu::FilmConstants recorded_film_{};
     bool planes_recorded_ = false;
 
     int current_ = 0;

@@ -64,10 +64,18 @@ FluidState GpuFluidSolver::state() {
     return s;
 }
 
+void GpuFluidSolver::setParams(const FluidParams& params) {
+    const bool back_to_stam = params.model == FilmModel::Stam && params_.model != FilmModel::Stam;
+    params_ = params;
+    if (back_to_stam)
+        vk::upload(context_, resources_.operator_stencils, grid_.laplacian_operator.data(),
+                   grid_.laplacian_operator.size() * sizeof(glm::vec4));
+}
+
 std::pair<double, double> GpuFluidSolver::divergenceBeforeAfter() {
     if (before_projection_ < 0) return {0.0, 0.0};
     // The same kernels on the CPU, over the GPU's buffers.
-    return measureDivergence(grid_, vk::downloadVector<glm::vec4>(context_, resources_.state[before_projection_]),
+    return measureDivergence(grid_, params_, vk::downloadVector<glm::vec4>(context_, resources_.state[before_projection_]),
                              levelZeroPressure());
 }
 

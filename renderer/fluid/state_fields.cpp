@@ -1,5 +1,7 @@
 #include "fluid/state_fields.h"
 
+#include "fluid/step_plan.h"
+
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -16,7 +18,7 @@ std::array<gpu::StatePlaneCoefficients, BUBBLE_STATE_PLANES> statePlaneCoefficie
     std::array<gpu::StatePlaneCoefficients, BUBBLE_STATE_PLANES> planes{};
     for (const StateField& f : kStateFields)
         for (uint32_t c = f.component; c < f.component + f.count; ++c) {
-            const double kappa = f.diffusion == FieldDiffusion::Viscosity            ? params.viscosity
+            const double kappa = f.diffusion == FieldDiffusion::Viscosity            ? sceneViscosity(params)
                                  : f.diffusion == FieldDiffusion::ThicknessDiffusion ? params.thickness_diffusion
                                                                                       : 0.0;
             planes[c / 4].kappa_dt[int(c % 4)] = float(kappa * params.dt);

@@ -30,8 +30,29 @@ double chebyshevWeight(double rho, uint32_t k, double previous) {
 // 2 r^k / (1 + r^2k) of the first guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2));
 // the first guess (x = b) is off by the diffusion's own change, and the sweeps stop once
 // `diffusion_tolerance` of it is left.
+double modelViscosity(const FluidParams& params) {
+    if (params.viscosity >= 0) return params.viscosity;
+    return params.model == FilmModel::Stam ? 2e-4 * 0.05 * 0.05 : 1e-4;
+}
+
+double modelGravity(const FluidParams& params) {
+    if (params.gravity >= 0) return params.gravity;
+    return params.model == FilmModel::Stam ? 0.05 : 9.81;
+}
+
+double airFriction(const FluidParams& params, double bubble_size_m) {
+    if (params.air_friction >= 0) return params.air_friction;
+    return 2.0 * kAirDensity * std::sqrt(kAirViscosity * 1.0 / std::max(bubble_size_m, 1e-6));
+}
+
+double sceneViscosity(const FluidParams& params) {
+    return modelViscosity(params) / (params.metres_per_unit * params.metres_per_unit);
+}
+
+uint32_t forcesMode(const FluidParams& params) { return params.model == FilmModel::Stam ? 1u : 2u; }
+
 std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params) {
-    const double kappa = std::max(params.viscosity, params.thickness_diffusion) * params.dt;
+    const double kappa = std::max(sceneViscosity(params), params.thickness_diffusion) * params.dt;
     if (kappa <= 0 || params.max_diffusion_sweeps <= 0) return {};
     const double k = kappa * grid.diffusion_stiffness;
     const double rho = std::min(0.99, k / (1.0 + k) * grid.diffusion_spread);
@@ -50,13 +71,29 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
     PassCoefficients c;
     c.diffusion_weights = diffusionWeights(grid, params);
     FluidPush& p = c.push;
-    p.gravity = vec4(glm::vec3(grid.gravity_direction), float(params.gravity));
+    const double s = params.metres_per_unit, gravity = modelGravity(params) / s; // scene units / s^2
+    const bool stam = params.model == FilmModel::Stam;
+    p.gravity = vec4(glm::vec3(grid.gravity_direction), float(gravity));
     p.n = grid.n;
     p.patches = grid.patches;
     p.dt = float(params.dt);
+    p.time = float(state.time);
+    p.mode = forcesMode(params); // the advection's, which the CPU reference reads
     const double h_mean = grid.area > 0 ? state.volume_target / grid.area : 0.0;
-    p.h_reference = params.seed_faithful ? 0.0f : float(h_mean);
-    p.buoyancy = params.seed_faithful ? 0.0f : float(params.buoyancy);
+    p.h_reference = (params.seed_faithful || !stam) ? 0.0f : float(h_mean);
+    p.buoyancy = (params.seed_faithful || !stam) ? 0.0f : float(params.buoyancy);
+    FilmConstants& f = c.film;
+    f.model = stam ? kModelStam : kModelChemomechanical;
+    f.dt = float(params.dt);
+    f.gravity = float(gravity);
+    const double rt = kGasConstant * params.temperature;
+    f.marangoni = float(2.0 * rt * params.dt / (kLiquidDensity * s * s * 1e-9));
+    f.friction_nm = float(params.dt * airFriction(params, grid.extent * s) / kLiquidDensity * 1e9);
+    f.air_speed = float(params.air_flow / s);
+    f.air_wavenumber = float(2.0 * M_PI * s / params.air_scale);
+    f.air_rate = float(params.air_flow / params.air_scale);
+    f.air_seed = uint32_t(params.seed * 2654435761ull >> 7);
+    f.surfactant_floor = float(params.surfactant * 1e-6);
     c.planes = statePlaneCoefficients(params);
     if (input.splats.size() > BUBBLE_FLUID_MAX_SPLATS) // the push constants hold this many
         throw std::invalid_argument("a flow step takes at most " + std::to_string(BUBBLE_FLUID_MAX_SPLATS) +
@@ -67,9 +104,9 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
         p.splat_force[k] = vec4(input.splats[k].force, 0.0f);
     }
     // Flux = kappa h^3 (gravity . tangent): scaled so the mean film drains at `drainage`.
-    c.drain_kappa = (params.seed_faithful || h_mean <= 0)
+    c.drain_kappa = (params.seed_faithful || !stam || h_mean <= 0)
                         ? 0.0f
-                        : float(params.drainage * params.gravity / (h_mean * h_mean));
+                        : float(params.drainage * gravity / (h_mean * h_mean));
     return c;
 }
 

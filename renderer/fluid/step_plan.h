@@ -23,12 +23,18 @@ struct StepInput {
 // The per-pass coefficients both solvers use (so they cannot drift apart).
 struct PassCoefficients {
     gpu::FluidPush push{};
+    gpu::FilmConstants film{}; // into the control buffer, with the planes' coefficients
     std::array<gpu::StatePlaneCoefficients, BUBBLE_STATE_PLANES> planes{}; // from the field table
     float drain_kappa = 0;
     std::vector<float> diffusion_weights; // per sweep of the implicit diffusion (diffusionWeights)
 };
 PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& params, const FluidState& state,
                                   const StepInput& input);
+
+// The push's mode for the advection's forces: Stam's or the film's (advect.comp).
+uint32_t forcesMode(const FluidParams& params);
+// The viscosity in scene units^2/s.
+double sceneViscosity(const FluidParams& params);
 
 // The implicit diffusion's Chebyshev-accelerated Jacobi sweeps on this grid with these
 // parameters: one weight per sweep (the first 1, plain Jacobi); none where no field of the

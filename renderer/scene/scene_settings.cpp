@@ -98,12 +98,15 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
                 if (key == "resolution") {
                     f.resolution = uint32_t(setting(v, where, "resolution"));
                     s.has_resolution = true;
-                } else if (key == "viscosity") f.viscosity = setting(v, where, "viscosity");
-                else if (key == "gravity") f.gravity = setting(v, where, "gravity");
-                else if (key == "drainage") f.drainage = setting(v, where, "drainage");
-                else if (key == "evaporation") f.evaporation = setting(v, where, "evaporation");
-                else if (key == "dt") f.dt = setting(v, where, "dt");
-                else if (key == "seed") f.seed = uint64_t(setting(v, where, "seed"));
+                } else if (auto row = std::find_if(std::begin(kPhysicsSettings), std::end(kPhysicsSettings),
+                                                   [&](const PhysicsSetting& r) { return key == r.key; });
+                           row != std::end(kPhysicsSettings)) {
+                    f.*(row->member) = setting(v, where, row->key);
+                } else if (key == "model") {
+                    const auto model = v.IsString() ? filmModelNamed(v.Get<std::string>()) : std::nullopt;
+                    if (!model) check.fail(where, "must be \"chemomechanical\" or \"stam\"");
+                    f.model = *model;
+                } else if (key == "seed") f.seed = uint64_t(setting(v, where, "seed"));
                 else if (key == "exposure") s.exposure = float(setting(v, where, "exposure"));
                 else if (key == "maccormack") {
                     if (!v.IsBool()) check.fail(where, "must be true or false");
@@ -127,6 +130,12 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
 }
 
 } // namespace
+
+std::optional<FilmModel> filmModelNamed(const std::string& name) {
+    for (FilmModel m : {FilmModel::Chemomechanical, FilmModel::Stam})
+        if (name == filmModelName(m)) return m;
+    return std::nullopt;
+}
 
 SceneFile loadSceneFile(const std::string& path, const GltfReadOptions& options) {
     const tinygltf::Model model = gltf::readModelFile(path, options);

@@ -14,6 +14,33 @@
 
 namespace bubble {
 
+// The flow's numeric settings that a scene's extras.bubble and the flags of simulate, render,
+// export and view share: one row each (its range is in setting_ranges.h under the same key).
+struct PhysicsSetting {
+    const char* key;     // extras.bubble key; the flag is "--" + key with '_' as '-'
+    double FluidParams::*member;
+    const char* value;   // the flag's value name
+    const char* help;
+};
+inline constexpr PhysicsSetting kPhysicsSettings[] = {
+    {"metres_per_unit", &FluidParams::metres_per_unit, "M", "metres per scene unit (default 0.05: the default bubble is 5 cm across its radius)"},
+    {"surfactant", &FluidParams::surfactant, "MOL_PER_M2", "mean surfactant concentration G0, mol/m^2 (default 1e-6; initially G0 h / h_mean)"},
+    {"temperature", &FluidParams::temperature, "K", "temperature, K (default 298.15)"},
+    {"viscosity", &FluidParams::viscosity, "M2_PER_S", "kinematic viscosity of the film, m^2/s (default 1e-4; stam: 5e-7)"},
+    {"gravity", &FluidParams::gravity, "M_PER_S2", "gravity along the scene's -y, m/s^2 (default 9.81; stam: 0.05)"},
+    {"air_friction", &FluidParams::air_friction, "KG_PER_M2_S", "air friction, kg/(m^2 s) (default 2 rho_air sqrt(nu_air U / L), L the bubble's size)"},
+    {"air_flow", &FluidParams::air_flow, "M_PER_S", "RMS speed of the ambient air flow, m/s (default 0.03; 0 turns it off)"},
+    {"air_scale", &FluidParams::air_scale, "M", "eddy size of the air flow, m (default 0.03)"},
+    {"evaporation", &FluidParams::evaporation, "NM_PER_S", "evaporation, nm/s (default 0)"},
+    {"rupture_nm", &FluidParams::rupture_nm, "NM", "rupture thickness, nm (default 10; 0: never)"},
+    {"dt", &FluidParams::dt, "S", "time step, s (default 1/60)"},
+    {"drainage", &FluidParams::drainage, "D", "stam: h^3 drainage rate, scene units/s (default 0.02)"},
+    {"buoyancy", &FluidParams::buoyancy, "B", "stam: buoyancy per unit relative thickness excess (default 0.5)"},
+};
+
+// "chemomechanical" or "stam"; nullopt for anything else.
+std::optional<FilmModel> filmModelNamed(const std::string& name);
+
 struct SceneCamera {
     glm::vec3 position;
     glm::vec3 forward; // unit

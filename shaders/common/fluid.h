@@ -37,25 +37,29 @@
 #define BUBBLE_BINDING_PARTIALS 6
 #define BUBBLE_BINDING_CONTROL 7
 #define BUBBLE_BINDING_SCHEDULE 8
-#define BUBBLE_STORAGE_BINDINGS 9
+#define BUBBLE_BINDING_OPERATOR 9          // the multigrid's operator on every level (see SolverControl)
+#define BUBBLE_BINDING_CELL_COEFFICIENTS 10 // the film's per-cell coefficients it is built from, every level
+#define BUBBLE_STORAGE_BINDINGS 11
 // Then what stencils read, as uniform texel buffers (the state and pressure ones view the
 // storage buffers above), in this order: the pass's state buffers, then the grid's arrays.
-#define BUBBLE_BINDING_T_STATE_IN 9
-#define BUBBLE_BINDING_T_STATE_B 10
-#define BUBBLE_BINDING_T_STATE_C 11
-#define BUBBLE_BINDING_T_PRESSURE 12
-#define BUBBLE_BINDING_T_RHS 13
-#define BUBBLE_BINDING_T_CELL_POS 14
-#define BUBBLE_BINDING_T_CELL_INV 15
-#define BUBBLE_BINDING_T_CELL_PU 16
-#define BUBBLE_BINDING_T_CELL_PV 17
-#define BUBBLE_BINDING_T_FACE_U 18
-#define BUBBLE_BINDING_T_FACE_V 19
-#define BUBBLE_BINDING_T_COEF 20
-#define BUBBLE_BINDING_T_EDGES 21
-#define BUBBLE_BINDING_T_GHOSTS 22
-#define BUBBLE_BINDING_T_SOURCES 23
-#define BUBBLE_BINDINGS 24
+#define BUBBLE_BINDING_T_STATE_IN 11
+#define BUBBLE_BINDING_T_STATE_B 12
+#define BUBBLE_BINDING_T_STATE_C 13
+#define BUBBLE_BINDING_T_PRESSURE 14
+#define BUBBLE_BINDING_T_RHS 15
+#define BUBBLE_BINDING_T_OPERATOR 16
+#define BUBBLE_BINDING_T_CELL_COEFFICIENTS 17
+#define BUBBLE_BINDING_T_CELL_POS 18
+#define BUBBLE_BINDING_T_CELL_INV 19
+#define BUBBLE_BINDING_T_CELL_PU 20
+#define BUBBLE_BINDING_T_CELL_PV 21
+#define BUBBLE_BINDING_T_FACE_U 22
+#define BUBBLE_BINDING_T_FACE_V 23
+#define BUBBLE_BINDING_T_COEF 24
+#define BUBBLE_BINDING_T_EDGES 25
+#define BUBBLE_BINDING_T_GHOSTS 26
+#define BUBBLE_BINDING_T_SOURCES 27
+#define BUBBLE_BINDINGS 28
 
 BUBBLE_GPU_BEGIN
 
@@ -72,6 +76,24 @@ struct FluidPush {
     float h_reference;   // mean thickness (buoyancy reference), nm
     float buoyancy;      // force per unit relative thickness excess, per unit gravity
     float coefficient;   // pass-specific: diffusion sweep weight, drainage kappa, evaporation nm/s
+    float time;          // simulated seconds at the start of the step (the ambient air flow's clock)
+    uint pad0, pad1, pad2;
+};
+
+// The film's physics (fluid/step_plan.cpp sets it from FluidParams in SI units; lengths here
+// in scene units, thickness in nm). Stam's model (kModelStam) reads only `model`.
+struct FilmConstants {
+    uint model;           // kModelStam or kModelChemomechanical
+    float marangoni;      // 2 RT dt / (rho s^2 1e-9 m/nm): a cell's Marangoni coefficient is marangoni / (h + friction_nm)
+    float friction_nm;    // c = dt k_air / rho, in nm: the air's drag as a film thickness
+    float gravity;        // scene units / s^2
+    float air_speed;      // RMS speed of the ambient air flow, scene units / s (0: none)
+    float air_wavenumber; // 2 pi over its eddy size, 1 / scene unit
+    float air_rate;       // its eddies' angular frequency, 1 / s
+    uint air_seed;
+    float surfactant_floor; // mol/m^2: the smallest G the implicit solve divides by
+    float dt;
+    float pad0, pad1;
 };
 
 // What the passes do with each plane's components, from the field table (the host records them
@@ -137,8 +159,16 @@ struct GhostSource {
 // Once the solve converges the arguments drop to zero groups: later cycles do nothing.
 // level_args holds a dispatch's (x, y, z) per part of a level (kLevelWhole, kLevelInterior,
 // kLevelGhosts: levelArgsIndex), level_groups the x count each takes while the solve goes on.
+//
+// The multigrid solves A x = b with A the operator buffer's stencil per cell of every level:
+// (a11 of the left face, a22 of the bottom face, a12 of the bottom-left corner, diagonal term
+// d): (A x)_i = d_i x_i + the Laplace-Beltrami form of laplacian.h with these coefficients.
+// Stam's model solves for the pressure with the grid's own stencil and d = 0; the
+// chemomechanical film for the change of surfactant, with the stencil weighted by the film's
+// Marangoni coefficient and d its compressibility (film_kernels.h).
 struct SolverControl {
     StatePlaneCoefficients planes[BUBBLE_STATE_PLANES];
+    FilmConstants film;
     uint level_args[3 * 3 * BUBBLE_FLUID_MAX_LEVELS];
     uint residual_args[3];  // the residual over the finest level
     uint single_args[3];    // one group: the residual check, the coarse cycle
@@ -165,6 +195,7 @@ BUBBLE_GPU_END
 // pin on the C++ side.
 #include <cstddef>
 static_assert(sizeof(bubble::gpu::FluidPush) <= 128, "FluidPush: lavapipe's push-constant limit");
+static_assert(offsetof(bubble::gpu::FluidPush, time) == 48 + 32 * BUBBLE_FLUID_MAX_SPLATS);
 static_assert(offsetof(bubble::gpu::FluidPush, n) == 16 + 32 * BUBBLE_FLUID_MAX_SPLATS &&
               offsetof(bubble::gpu::FluidPush, coefficient) == 44 + 32 * BUBBLE_FLUID_MAX_SPLATS);
 static_assert(sizeof(bubble::gpu::StatePlaneCoefficients) == 32);
@@ -172,7 +203,8 @@ static_assert(sizeof(bubble::gpu::MultigridPush) == 48 && offsetof(bubble::gpu::
 static_assert(sizeof(bubble::gpu::MultigridStage) == 16 && offsetof(bubble::gpu::MultigridStage, weight) == 12);
 static_assert(sizeof(bubble::gpu::LevelLayout) == 16 && sizeof(bubble::gpu::GhostEntry) == 16 &&
               sizeof(bubble::gpu::GhostSource) == 8);
-#define BUBBLE_PLANE_BYTES (32 * BUBBLE_STATE_PLANES)
+static_assert(sizeof(bubble::gpu::FilmConstants) == 48);
+#define BUBBLE_PLANE_BYTES (32 * BUBBLE_STATE_PLANES + 48)
 static_assert(offsetof(bubble::gpu::SolverControl, level_args) == BUBBLE_PLANE_BYTES &&
               offsetof(bubble::gpu::SolverControl, residual_args) == BUBBLE_PLANE_BYTES + 4 * 9 * BUBBLE_FLUID_MAX_LEVELS &&
               offsetof(bubble::gpu::SolverControl, level_layout) == BUBBLE_PLANE_BYTES + 4 * (12 * BUBBLE_FLUID_MAX_LEVELS + 6) &&
@@ -197,6 +229,8 @@ BUBBLE_INLINE int fluidIndex(uint n, int patch_id, int x, int y) {
 BUBBLE_INLINE int statePlaneOffset(uint n, uint patches, uint plane) { return int(plane * patches) * fluidCellsPerPatch(n); }
 
 BUBBLE_CONST uint kEdgeBoundary = 0u;
+BUBBLE_CONST uint kModelStam = 0u;             // incompressible flow, thickness drained and buoyant
+BUBBLE_CONST uint kModelChemomechanical = 1u;  // compressible film held up by its surfactant
 BUBBLE_CONST uint kMultigridSelf = 0xffffffffu; // a multigrid item that is its own source
 // What a multigrid level pass computes.
 BUBBLE_CONST uint kMultigridSmooth = 0u;   // one damped Jacobi sweep

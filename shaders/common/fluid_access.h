@@ -14,12 +14,14 @@ float loadIterate(int i);   // the multigrid's iterate, any level (the pressure 
 float loadRhs(int i);       // the multigrid's right-hand side, any level
 void storeRhs(int i, float value); // a restriction's right-hand side of a coarser level
 vec4 loadCellPosition(int i);      // world position (xyz), sqrt g (w)
-vec4 loadCellInverseMetric(int i); // g^11, g^12, g^22, -
+vec4 loadCellInverseMetric(int i); // g^11, g^12, g^22, height against gravity
 vec4 loadCellTangentU(int i);      // dP/du (xyz)
 vec4 loadCellTangentV(int i);      // dP/dv (xyz)
 vec4 loadFaceU(int i); // left face of cell i: sqrt g g^11, sqrt g, drain coefficient, a n l
 vec4 loadFaceV(int i); // bottom face, the same with g^22
 vec4 loadStencil(int i); // a11 of the left face, a22 of the bottom face, a12 of the bottom-left corner, 1 / A_ii
+vec4 loadOperator(int i); // the multigrid's operator, any level: a11, a22, a12 as the stencil, diagonal term (fluid.h)
+vec4 loadCellCoefficients(int i); // the film's Marangoni coefficient and compressibility, any level (film_kernels.h)
 uvec4 loadPatchEdges(int patch_id); // per edge: neighbour + 1 (0: boundary) in bits 0..19, transform in 20..31
 GhostEntry loadGhostEntry(uint k);
 GhostSource loadGhostSource(uint k);

@@ -57,21 +57,27 @@ vec2 raiseIndex(int i, vec3 w) {
     return vec2(inv.x * w1 + inv.y * w2, inv.y * w1 + inv.z * w2);
 }
 
-// State s of cell i after the step's forces.
-vec4 addForces(FluidPush pc, vec4 s, int i) {
+// The stirring splats' force per unit mass at cell i (contravariant).
+vec2 splatForce(FluidPush pc, int i) {
     vec3 position = vec3(loadCellPosition(i));
     vec2 force = vec2(0.0f);
-    // Thicker film is heavier: pulled along gravity against thinner (a buoyancy force, not a
-    // pure gradient, so the projection does not remove it).
-    if (pc.h_reference > 0.0f) {
-        float excess = (s.z - pc.h_reference) / pc.h_reference;
-        force += raiseIndex(i, vec3(pc.gravity) * (pc.gravity.w * pc.buoyancy * excess));
-    }
     for (uint k = 0u; k < pc.splat_count; ++k) {
         vec3 d = position - vec3(pc.splat_pos[k]);
         float r = pc.splat_pos[k].w;
         float w = exp(-dot(d, d) / (r * r));
         force += raiseIndex(i, vec3(pc.splat_force[k]) * w);
+    }
+    return force;
+}
+
+// State s of cell i after the step's forces (Stam's model).
+vec4 addForces(FluidPush pc, vec4 s, int i) {
+    vec2 force = splatForce(pc, i);
+    // Thicker film is heavier: pulled along gravity against thinner (a buoyancy force, not a
+    // pure gradient, so the projection does not remove it).
+    if (pc.h_reference > 0.0f) {
+        float excess = (s.z - pc.h_reference) / pc.h_reference;
+        force += raiseIndex(i, vec3(pc.gravity) * (pc.gravity.w * pc.buoyancy * excess));
     }
     return vec4(s.x + pc.dt * force.x, s.y + pc.dt * force.y, s.z, s.w);
 }
@@ -176,47 +182,81 @@ float netFlux(uint n, int i) {
     return faceFluxU(i + 1) - faceFluxU(i) + faceFluxV(i + s, s) - faceFluxV(i, s);
 }
 
-// The pressure-gradient flux through the left (u) face of cell i, consistent with A:
-// F = a11 (p_R - p_L) + 1/2 (a12 Dv) at the face's two end corners.
-float pressureFluxU(uint n, int i) {
-    int s = fluidStride(n);
-    float dv_bottom = 0.5f * ((loadPressure(i - 1) - loadPressure(i - s - 1)) + (loadPressure(i) - loadPressure(i - s)));
-    float dv_top = 0.5f * ((loadPressure(i + s - 1) - loadPressure(i - 1)) + (loadPressure(i + s) - loadPressure(i)));
-    return loadStencil(i).x * (loadPressure(i) - loadPressure(i - 1)) + 0.5f * (loadStencil(i).z * dv_bottom + loadStencil(i + s).z * dv_top);
-}
-
-float pressureFluxV(uint n, int i) {
-    int s = fluidStride(n);
-    float du_left = 0.5f * ((loadPressure(i - s) - loadPressure(i - s - 1)) + (loadPressure(i) - loadPressure(i - 1)));
-    float du_right = 0.5f * ((loadPressure(i - s + 1) - loadPressure(i - s)) + (loadPressure(i + 1) - loadPressure(i)));
-    return loadStencil(i).y * (loadPressure(i) - loadPressure(i - s)) + 0.5f * (loadStencil(i).z * du_left + loadStencil(i + 1).z * du_right);
-}
+// The flux of the gradient of a scalar read by LOAD through the left (u) face of cell i with the
+// stencil read by STENCIL, consistent with its form (laplacian.h): F = a11 (f_R - f_L) + 1/2
+// (a12 Dv) at the face's two end corners; through the bottom (v) face the same with a22. For
+// the pressure and the film's surfactant with the multigrid's operator, and the film's gravity.
+#define BUBBLE_OPERATOR_FLUX(NAME_U, NAME_V, LOAD, STENCIL)                                                                 \
+    float NAME_U(uint n, int i) {                                                                                        \
+        int s = fluidStride(n);                                                                                          \
+        float dv_bottom = 0.5f * ((LOAD(i - 1) - LOAD(i - s - 1)) + (LOAD(i) - LOAD(i - s)));                           \
+        float dv_top = 0.5f * ((LOAD(i + s - 1) - LOAD(i - 1)) + (LOAD(i + s) - LOAD(i)));                              \
+        return STENCIL(i).x * (LOAD(i) - LOAD(i - 1)) + 0.5f * (STENCIL(i).z * dv_bottom + STENCIL(i + s).z * dv_top); \
+    }                                                                                                                    \
+    float NAME_V(uint n, int i) {                                                                                        \
+        int s = fluidStride(n);                                                                                          \
+        float du_left = 0.5f * ((LOAD(i - s) - LOAD(i - s - 1)) + (LOAD(i) - LOAD(i - 1)));                             \
+        float du_right = 0.5f * ((LOAD(i - s + 1) - LOAD(i - s)) + (LOAD(i + 1) - LOAD(i)));                            \
+        return STENCIL(i).y * (LOAD(i) - LOAD(i - s)) + 0.5f * (STENCIL(i).z * du_left + STENCIL(i + 1).z * du_right); \
+    }
+BUBBLE_OPERATOR_FLUX(pressureFluxU, pressureFluxV, loadPressure, loadOperator)
+BUBBLE_OPERATOR_FLUX(surfactantFluxU, surfactantFluxV, loadStateSurfactant, loadOperator)
+// The gradient of height through a face with the grid's own stencil (the film's gravity).
+float loadCellHeight(int i) { return loadCellInverseMetric(i).w; }
+BUBBLE_OPERATOR_FLUX(heightFluxU, heightFluxV, loadCellHeight, loadStencil)
+#undef BUBBLE_OPERATOR_FLUX
 
 // The pressure solve's first guess from the last two solves (linear in time: 2 p - p_previous;
 // exact in float, whatever the rounding mode of 2 p).
 float extrapolatedPressure(float p, float previous) { return 2.0f * p - previous; }
 
-// Velocity after the projection: each face flux loses N times the pressure flux, and the cell
-// takes the mean of its two faces' velocities per component.
-vec4 subtractGradient(uint n, int pid, int x, int y) {
-    int i = fluidIndex(n, pid, x, y);
-    int s = fluidStride(n);
-    float fn = float(n);
-    float ul = (faceFluxU(i) - fn * pressureFluxU(n, i)) / loadFaceU(i).y;
-    float ur = (faceFluxU(i + 1) - fn * pressureFluxU(n, i + 1)) / loadFaceU(i + 1).y;
-    float vb = (faceFluxV(i, s) - fn * pressureFluxV(n, i)) / loadFaceV(i).y;
-    float vt = (faceFluxV(i + s, s) - fn * pressureFluxV(n, i + s)) / loadFaceV(i + s).y;
-    vec4 here = loadState(i);
-    return vec4(0.5f * (ul + ur), 0.5f * (vb + vt), here.z, here.w);
+// The film's gravity per face: its velocity loses w grad(g H), w = dt h_f / (h_f + c) with
+// h_f the mean of the face's two cells and H the height (film_kernels.h). Through the left (u)
+// and bottom (v) faces of cell i.
+float filmFaceWeight(FilmConstants f, float h_minus, float h_plus) {
+    float h = max(0.5f * (h_minus + h_plus), 0.0f);
+    return f.dt * f.gravity * h / max(h + f.friction_nm, 1e-3f);
+}
+float gravityFluxU(uint n, FilmConstants f, int i) { return filmFaceWeight(f, loadState(i - 1).z, loadState(i).z) * heightFluxU(n, i); }
+float gravityFluxV(uint n, FilmConstants f, int i) {
+    return filmFaceWeight(f, loadState(i - fluidStride(n)).z, loadState(i).z) * heightFluxV(n, i);
 }
 
-// Divergence of the projected face fluxes: N / sqrt(g) * net flux after the subtraction.
-float projectedDivergence(uint n, int i) {
+// The velocities on the four faces of cell i (left, right, bottom, top) after the projection:
+// each face flux loses N times the operator's flux of the pressure; for the film (its solve
+// gave the pressure as the surfactant's change), of the surfactant and of gravity's potential
+// too (film_kernels.h).
+vec4 projectedFaceVelocities(uint n, int i, bool film, FilmConstants f) {
     int s = fluidStride(n);
     float fn = float(n);
-    float net = netFlux(n, i) - fn * (pressureFluxU(n, i + 1) - pressureFluxU(n, i) + pressureFluxV(n, i + s) -
-                                      pressureFluxV(n, i));
-    return fn * net / loadCellPosition(i).w;
+    float fl = pressureFluxU(n, i), fr = pressureFluxU(n, i + 1), fb = pressureFluxV(n, i), ft = pressureFluxV(n, i + s);
+    if (film) {
+        fl += surfactantFluxU(n, i) + gravityFluxU(n, f, i);
+        fr += surfactantFluxU(n, i + 1) + gravityFluxU(n, f, i + 1);
+        fb += surfactantFluxV(n, i) + gravityFluxV(n, f, i);
+        ft += surfactantFluxV(n, i + s) + gravityFluxV(n, f, i + s);
+    }
+    return vec4((faceFluxU(i) - fn * fl) / loadFaceU(i).y, (faceFluxU(i + 1) - fn * fr) / loadFaceU(i + 1).y,
+                (faceFluxV(i, s) - fn * fb) / loadFaceV(i).y, (faceFluxV(i + s, s) - fn * ft) / loadFaceV(i + s).y);
+}
+
+// Velocity after the projection: the cell takes the mean of its two faces' velocities per
+// component.
+vec4 subtractGradient(uint n, int pid, int x, int y) {
+    int i = fluidIndex(n, pid, x, y);
+    FilmConstants none;
+    none.gravity = 0.0f;
+    vec4 faces = projectedFaceVelocities(n, i, false, none);
+    vec4 here = loadState(i);
+    return vec4(0.5f * (faces.x + faces.y), 0.5f * (faces.z + faces.w), here.z, here.w);
+}
+
+// Divergence of the projected face fluxes: N / sqrt(g) * their net outward flux.
+float projectedDivergence(uint n, int i, bool film, FilmConstants f) {
+    int s = fluidStride(n);
+    vec4 faces = projectedFaceVelocities(n, i, film, f);
+    float net = faces.y * loadFaceU(i + 1).y - faces.x * loadFaceU(i).y + faces.w * loadFaceV(i + s).y - faces.z * loadFaceV(i).y;
+    return float(n) * net / loadCellPosition(i).w;
 }
 
 // ---- drainage -----------------------------------------------------------------------------

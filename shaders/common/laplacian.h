@@ -10,31 +10,36 @@
 #include "fluid.h"
 #include "fluid_access.h"
 
-// (A f)_i for a field of type T read by LOAD(i + offset) (a state plane's offset; the stencil
-// is the cell's). GLSL has no templates: the form is written once here and defined for the
-// pressure's iterate (float) and the state (vec4) below.
+// (A f)_i for a field of type T read by LOAD(i + offset) (a state plane's offset; the stencil,
+// read by STENCIL, is the cell's). GLSL has no templates: the form is written once here and
+// defined below for the multigrid's iterate with its operator (float), the state's diffusion
+// with the grid's stencil (vec4), and the film's surfactant with the operator.
 // Corners: bottom-left (this cell is up-right of it), bottom-right, top-left, top-right. Du, Dv
 // at each: differences averaged over the corner's four cells; d(Du Dv)/df_i = Dv dDu/df_i +
 // Du dDv/df_i with dDu/df_i, dDv/df_i = +-1/2 by side.
-#define BUBBLE_LAPLACIAN_FORM(T, NAME, LOAD)                                                                  \
+#define BUBBLE_LAPLACIAN_FORM(T, NAME, LOAD, STENCIL)                                                                \
     T NAME(uint n, int i, int offset) {                                                                       \
         int s = fluidStride(n), j = i + offset;                                                               \
         T f = LOAD(j);                                                                                        \
         T fl = LOAD(j - 1), fr = LOAD(j + 1), fb = LOAD(j - s), ft = LOAD(j + s);                             \
         T fbl = LOAD(j - s - 1), fbr = LOAD(j - s + 1), ftl = LOAD(j + s - 1), ftr = LOAD(j + s + 1);         \
-        T result = loadStencil(i).x * (f - fl) + loadStencil(i + 1).x * (f - fr) + loadStencil(i).y * (f - fb) + \
-                   loadStencil(i + s).y * (f - ft);                                                           \
+        T result = STENCIL(i).x * (f - fl) + STENCIL(i + 1).x * (f - fr) + STENCIL(i).y * (f - fb) + \
+                   STENCIL(i + s).y * (f - ft);                                                           \
         T du_bl = 0.5f * ((f - fl) + (fb - fbl)), dv_bl = 0.5f * ((f - fb) + (fl - fbl));                    \
         T du_br = 0.5f * ((fr - f) + (fbr - fb)), dv_br = 0.5f * ((fr - fbr) + (f - fb));                    \
         T du_tl = 0.5f * ((ft - ftl) + (f - fl)), dv_tl = 0.5f * ((ftl - fl) + (ft - f));                    \
         T du_tr = 0.5f * ((ftr - ft) + (fr - f)), dv_tr = 0.5f * ((ftr - fr) + (ft - f));                    \
-        result += loadStencil(i).z * 0.5f * (dv_bl + du_bl) + loadStencil(i + 1).z * 0.5f * (du_br - dv_br) + \
-                  loadStencil(i + s).z * 0.5f * (dv_tl - du_tl) - loadStencil(i + s + 1).z * 0.5f * (dv_tr + du_tr); \
+        result += STENCIL(i).z * 0.5f * (dv_bl + du_bl) + STENCIL(i + 1).z * 0.5f * (du_br - dv_br) + \
+                  STENCIL(i + s).z * 0.5f * (dv_tl - du_tl) - STENCIL(i + s + 1).z * 0.5f * (dv_tr + du_tr); \
         return result;                                                                                        \
     }
 
-BUBBLE_LAPLACIAN_FORM(float, laplacianForm, loadIterate)
-BUBBLE_LAPLACIAN_FORM(vec4, stateLaplacianForm, loadState)
+// The surfactant's lane of plane 0 (fluid/state_fields.h pins it there).
+float loadStateSurfactant(int i) { return loadState(i).w; }
+
+BUBBLE_LAPLACIAN_FORM(float, laplacianForm, loadIterate, loadOperator)
+BUBBLE_LAPLACIAN_FORM(vec4, stateLaplacianForm, loadState, loadStencil)
+BUBBLE_LAPLACIAN_FORM(float, surfactantForm, loadStateSurfactant, loadOperator)
 #undef BUBBLE_LAPLACIAN_FORM
 
 #endif // BUBBLE_COMMON_LAPLACIAN_H

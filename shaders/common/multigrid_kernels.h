@@ -68,7 +68,13 @@ ivec3 multigridCoords(uint n, uint base, int i) {
     return ivec3(patch_cell.x, row_column.y - 1, row_column.x - 1);
 }
 
-float multigridResidual(uint n, int i) { return loadRhs(i) - laplacianForm(n, i, 0); }
+// b - A x at cell i, A the operator's (fluid.h): its stencil's form plus the diagonal term.
+float multigridResidual(uint n, int i) { return loadRhs(i) - laplacianForm(n, i, 0) - loadOperator(i).w * loadIterate(i); }
+
+// The diagonal of the operator's stencil form at cell i (laplacian.h's coefficient of f_i).
+float operatorStencilDiagonal(vec4 c, vec4 right, vec4 top, vec4 top_right) {
+    return c.x + right.x + c.y + top.y + 0.5f * (c.z - right.z - top.z + top_right.z);
+}
 
 // The Jacobi diagonal of cell i for weight omega: A_ii, raised where the row's off-diagonal
 // sum would let omega D^-1 A reach 2 (Gershgorin: omega (A_ii + sum |A_ij|) / d <= 1.9), so
@@ -77,11 +83,10 @@ float multigridResidual(uint n, int i) { return loadRhs(i) - laplacianForm(n, i,
 // neighbours, which keeps its value).
 float multigridInverseDiagonal(uint n, float omega, int i) {
     int s = fluidStride(n);
-    vec4 c = loadStencil(i);
-    if (c.w == 0.0f) return 0.0f;
-    float off = c.x + loadStencil(i + 1).x + c.y + loadStencil(i + s).y +
-                0.5f * (abs(c.z) + abs(loadStencil(i + 1).z) + abs(loadStencil(i + s).z) + abs(loadStencil(i + s + 1).z));
-    float diagonal = 1.0f / c.w;
+    vec4 c = loadOperator(i), right = loadOperator(i + 1), top = loadOperator(i + s), top_right = loadOperator(i + s + 1);
+    float diagonal = operatorStencilDiagonal(c, right, top, top_right) + c.w;
+    if (!(diagonal > 0.0f)) return 0.0f;
+    float off = c.x + right.x + c.y + top.y + 0.5f * (abs(c.z) + abs(right.z) + abs(top.z) + abs(top_right.z));
     return 1.0f / max(diagonal, (diagonal + off) * (omega / 1.9f));
 }
 

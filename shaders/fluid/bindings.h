@@ -19,6 +19,8 @@ layout(set = 0, binding = BUBBLE_BINDING_PRESSURE_PREVIOUS) buffer PressurePrevi
 layout(set = 0, binding = BUBBLE_BINDING_PARTIALS) buffer Partials { float partials[]; };
 layout(set = 0, binding = BUBBLE_BINDING_CONTROL) buffer Control { SolverControl control; };
 layout(set = 0, binding = BUBBLE_BINDING_SCHEDULE) readonly buffer Schedule { MultigridStage schedule[]; };
+layout(set = 0, binding = BUBBLE_BINDING_OPERATOR) writeonly buffer Operator { vec4 operator_out[]; };
+layout(set = 0, binding = BUBBLE_BINDING_CELL_COEFFICIENTS) writeonly buffer CellCoefficients { vec4 cell_coefficients_out[]; };
 // What stencils read: uniform texel buffers. lavapipe fetches a texel for all lanes of an
 // invocation group at once, where a storage-buffer load runs lane by lane: about 2-3x less
 // time per stencil pass. A pass may read cells through these and write others through the
@@ -28,6 +30,8 @@ layout(set = 0, binding = BUBBLE_BINDING_T_STATE_B) uniform samplerBuffer t_stat
 layout(set = 0, binding = BUBBLE_BINDING_T_STATE_C) uniform samplerBuffer t_state_c;
 layout(set = 0, binding = BUBBLE_BINDING_T_PRESSURE) uniform samplerBuffer t_pressure;
 layout(set = 0, binding = BUBBLE_BINDING_T_RHS) uniform samplerBuffer t_rhs;
+layout(set = 0, binding = BUBBLE_BINDING_T_OPERATOR) uniform samplerBuffer t_operator;
+layout(set = 0, binding = BUBBLE_BINDING_T_CELL_COEFFICIENTS) uniform samplerBuffer t_cell_coefficients;
 layout(set = 0, binding = BUBBLE_BINDING_T_CELL_POS) uniform samplerBuffer t_cell_pos;
 layout(set = 0, binding = BUBBLE_BINDING_T_CELL_INV) uniform samplerBuffer t_cell_inv;
 layout(set = 0, binding = BUBBLE_BINDING_T_CELL_PU) uniform samplerBuffer t_cell_pu;
@@ -68,6 +72,8 @@ vec4 loadCellTangentV(int i) { return texelFetch(t_cell_pv, i); }
 vec4 loadFaceU(int i) { return texelFetch(t_face_u, i); }
 vec4 loadFaceV(int i) { return texelFetch(t_face_v, i); }
 vec4 loadStencil(int i) { return texelFetch(t_coef, i); }
+vec4 loadOperator(int i) { return texelFetch(t_operator, i); }
+vec4 loadCellCoefficients(int i) { return texelFetch(t_cell_coefficients, i); }
 uvec4 loadPatchEdges(int patch_id) { return texelFetch(t_edges, patch_id); }
 GhostEntry loadGhostEntry(uint k) {
     uvec4 e = texelFetch(t_ghosts, int(k));
@@ -78,7 +84,7 @@ GhostSource loadGhostSource(uint k) {
     return GhostSource(s.x, s.y);
 }
 
-#include "common/fluid_kernels.h"
+#include "common/film_kernels.h"
 #include "common/multigrid_kernels.h"
 
 // A 1-D dispatch (ghost entries): this invocation's number.
@@ -128,6 +134,12 @@ FluidPush forcesPush() {
     FluidPush p = pc;
     p.h_reference = currentMeanThickness();
     return p;
+}
+
+// The step's forces on state s of cell i, by the model the push's mode names (1: Stam's, 2:
+// the chemomechanical film's; a push constant, so CPU drivers branch once per dispatch).
+vec4 forcesOn(vec4 s, int i) {
+    return pc.mode == 2u ? filmForces(pc, control.film, s, i) : addForces(forcesPush(), s, i);
 }
 
 // Film volume in cell i: h sqrt(g) / N^2 (the cell's area).

@@ -5,6 +5,6 @@
 void main() {
     int i = interiorIndex();
     float r = 0.0;
-    if (i >= 0) r = loadRhs(i) - laplacianForm(pc.n, i, 0);
+    if (i >= 0) r = multigridResidual(pc.n, i);
     reduceToPartials(vec2(r * r, 0.0));
 }

@@ -53,11 +53,11 @@ import struct, sys
 b = bytearray(open(sys.argv[1], "rb").read())
 exec(sys.argv[3])
 if sys.argv[4]:  # a valid checksum over the edited file: what a bug, not a flipped bit, would write
-    struct.pack_into("<Q", b, 152, 0)
+    struct.pack_into("<Q", b, 208, 0)
     h = 1469598103934665603
     for x in b:
         h = ((h ^ x) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
-    struct.pack_into("<Q", b, 152, h)
+    struct.pack_into("<Q", b, 208, h)
 open(sys.argv[2], "wb").write(b)
 EOF
 }

@@ -1,0 +1,161 @@
+// The chemomechanical film (docs film-physics.md, after Huang et al. 2020), shared by the GLSL
+// passes and the C++ reference like fluid_kernels.h. State plane 0 holds (u^1, u^2, h, G):
+// velocity, thickness in nm and surfactant in mol/m^2. A step:
+//   1. advect u, h and G (fluid_kernels.h); the stirring, then the air's drag folded in:
+//      b = (h u* + c u_air) / (h + c), c = dt k_air / rho (filmForces);
+//   2. the implicit surfactant solve: with a = dt 2 RT / (rho (h + c)) (the Marangoni
+//      coefficient) and gravity g_t = -grad(g H) (H the height), u_new = b - a grad G_new -
+//      w grad(g H), w = dt h / (h + c), and the compression G_new = G* (1 - dt div u_new) give,
+//      for x = G_new - G*,
+//          x / (dt G*) - div(a grad x) = -div(b - a grad G* - w grad(g H)),
+//      screened Poisson, symmetric positive definite: the pressure's multigrid solves it with
+//      its operator (fluid.h) built from these coefficients on every level (filmOperator,
+//      filmCoefficientsRestricted) and the right-hand side of filmRhs;
+//   3. u_new from its face fluxes, G_new = G* + x, h_new = h* G_new / G* (filmUpdate), so the
+//      film thins where it stretches and G / h is kept.
+// Areas here are integrals over cells as in laplacian.h: the equation is multiplied by a cell's
+// area sqrt(g) / N^2.
+#ifndef BUBBLE_COMMON_FILM_KERNELS_H
+#define BUBBLE_COMMON_FILM_KERNELS_H
+#include "fluid_kernels.h"
+#include "multigrid_kernels.h"
+
+// ---- ambient air flow ---------------------------------------------------------------------
+
+#define BUBBLE_AIR_WAVES 8
+
+// A well-mixed 32-bit hash, and from it a number in [0, 1): the air flow's waves follow from
+// its seed alone, identically in C++ and GLSL.
+uint filmHash(uint x) {
+    x ^= x >> 16u;
+    x *= 0x7feb352du;
+    x ^= x >> 15u;
+    x *= 0x846ca68bu;
+    x ^= x >> 16u;
+    return x;
+}
+float filmRandom(uint seed, uint k) { return float(filmHash(seed * 0x9E3779B9u + k) >> 8u) * (1.0f / 16777216.0f); }
+
+// The ambient air's velocity at cell i at `time` (contravariant): n x grad psi of a stream
+// function psi = sum_k A / |k_k| sin(k_k . x + w_k t + phi_k) over BUBBLE_AIR_WAVES plane waves
+// of random direction, so it is divergence-free on the surface and evolves as the waves drift
+// apart in phase. A makes its RMS speed f.air_speed (|n x d cos|^2 averages 1/3 over
+// directions and phases).
+vec2 airVelocity(FilmConstants f, float time, int i) {
+    if (!(f.air_speed > 0.0f)) return vec2(0.0f);
+    vec3 x = vec3(loadCellPosition(i));
+    vec3 grad = vec3(0.0f);
+    for (uint k = 0u; k < uint(BUBBLE_AIR_WAVES); ++k) {
+        uint base = 5u * k;
+        float z = 2.0f * filmRandom(f.air_seed, base) - 1.0f;
+        float azimuth = 6.2831853f * filmRandom(f.air_seed, base + 1u);
+        float r = sqrt(max(1.0f - z * z, 0.0f));
+        vec3 direction = vec3(r * cos(azimuth), r * sin(azimuth), z);
+        float wavenumber = f.air_wavenumber * (0.75f + 0.5f * filmRandom(f.air_seed, base + 2u));
+        float omega = f.air_rate * (0.5f + filmRandom(f.air_seed, base + 3u));
+        float phase = 6.2831853f * filmRandom(f.air_seed, base + 4u);
+        grad += direction * cos(wavenumber * dot(direction, x) + omega * time + phase);
+    }
+    vec3 normal = normalize(cross(vec3(loadCellTangentU(i)), vec3(loadCellTangentV(i))));
+    float amplitude = f.air_speed / sqrt(float(BUBBLE_AIR_WAVES) / 3.0f);
+    return raiseIndex(i, cross(normal, grad) * amplitude);
+}
+
+// ---- explicit forces and the air's drag ---------------------------------------------------
+
+// State s of cell i after the stirring, its velocity then replaced by
+// b = (h u* + c u_air) / (h + c): the implicit solve's right-hand side velocity. Gravity acts in
+// the solve, on the faces, as the gradient of a potential (gravityFluxU): so the film can come
+// to rest where it balances the Marangoni term, with no circulation left by the grid.
+vec4 filmForces(FluidPush pc, FilmConstants f, vec4 s, int i) {
+    vec2 u = vec2(s.x, s.y) + pc.dt * splatForce(pc, i);
+    float h = max(s.z, 0.0f);
+    vec2 b = (h * u + f.friction_nm * airVelocity(f, pc.time, i)) / max(h + f.friction_nm, 1e-3f);
+    return vec4(b.x, b.y, s.z, s.w);
+}
+
+// ---- the implicit surfactant solve --------------------------------------------------------
+
+// a / s^2 of film thickness h nm (scene units): the Marangoni coefficient.
+float filmMarangoni(FilmConstants f, float h) { return f.marangoni / max(max(h, 0.0f) + f.friction_nm, 1e-3f); }
+
+// The compression term's coefficient of cell i: its area over dt G*.
+float filmCompressibility(uint n, FilmConstants f, int i, float surfactant) {
+    return loadCellPosition(i).w / (float(n) * float(n) * f.dt * max(surfactant, f.surfactant_floor));
+}
+
+// A cell's Marangoni coefficient on the operator's level: from the state on the grid (its
+// ghosts filled), from the cell coefficients on coarser levels.
+float filmCellMarangoni(FilmConstants f, bool grid_level, int i) {
+    return grid_level ? filmMarangoni(f, loadState(i).z) : loadCellCoefficients(i).x;
+}
+
+// The operator (fluid.h) at cell (x, y), x and y in [0, n], of patch p on the level of m: the
+// grid's stencil weighted by the Marangoni coefficient at each face (the mean of its two cells)
+// and corner (of its four), the compression term on the diagonal of interior cells.
+vec4 filmOperator(MultigridPush m, FilmConstants f, int p, int x, int y) {
+    int s = fluidStride(m.n);
+    int i = int(m.base) + fluidIndex(m.n, p, x, y);
+    bool grid_level = m.level == 0u;
+    float k = filmCellMarangoni(f, grid_level, i), k_left = filmCellMarangoni(f, grid_level, i - 1);
+    float k_bottom = filmCellMarangoni(f, grid_level, i - s), k_corner = filmCellMarangoni(f, grid_level, i - s - 1);
+    vec4 c = loadStencil(i);
+    float diagonal = 0.0f;
+    if (x < int(m.n) && y < int(m.n))
+        diagonal = grid_level ? filmCompressibility(m.n, f, i, loadState(i).w) : loadCellCoefficients(i).y;
+    return vec4(c.x * 0.5f * (k + k_left), c.y * 0.5f * (k + k_bottom), c.z * 0.25f * (k + k_left + k_bottom + k_corner),
+                diagonal);
+}
+
+// What the grid's interior cell i contributes to coarser levels: its Marangoni coefficient and
+// compression term.
+vec4 filmCellCoefficients(uint n, FilmConstants f, int i) {
+    vec4 s = loadState(i);
+    return vec4(filmMarangoni(f, s.z), filmCompressibility(n, f, i, s.w), 0.0f, 0.0f);
+}
+
+// Coarse cell c of the level of m from the finer level's cells it holds: the mean Marangoni
+// coefficient and the summed compression term (an integral over the cells, like A and b).
+vec4 filmCoefficientsRestricted(MultigridPush m, int c) {
+    ivec3 q = multigridCoords(m.n, m.base, c);
+    ivec2 xs = ownedFineRange(m.n, m.other_n, q.y), ys = ownedFineRange(m.n, m.other_n, q.z);
+    float marangoni = 0.0f, compression = 0.0f, count = 0.0f;
+    for (int y = ys.x; y <= ys.y; ++y)
+        for (int x = xs.x; x <= xs.y; ++x) {
+            vec4 v = loadCellCoefficients(int(m.other_base) + fluidIndex(m.other_n, q.x, x, y));
+            marangoni += v.x;
+            compression += v.y;
+            count += 1.0f;
+        }
+    return vec4(marangoni / max(count, 1.0f), compression, 0.0f, 0.0f);
+}
+
+// The same for a multigrid item (a ghost takes the mean over its sources).
+vec4 filmCoefficientsItem(MultigridPush m, MultigridItem item) {
+    vec4 sum = vec4(0.0f);
+    for (uint s = 0u; s < item.count; ++s) sum += filmCoefficientsRestricted(m, multigridSource(item, s));
+    return sum / float(item.count);
+}
+
+// The right-hand side at cell i: -(net flux of b - w grad(g H)) / N - (A G*)_i, A without its
+// diagonal term.
+float filmRhs(uint n, FilmConstants f, int i) {
+    int s = fluidStride(n);
+    float gravity = gravityFluxU(n, f, i + 1) - gravityFluxU(n, f, i) + gravityFluxV(n, f, i + s) - gravityFluxV(n, f, i);
+    return -(netFlux(n, i) / float(n) - gravity + surfactantForm(n, i, 0));
+}
+
+// ---- the update ---------------------------------------------------------------------------
+
+// Velocity from the face fluxes of u_new = b - a grad(G* + x) (x in the pressure), the new
+// surfactant and the thickness compressed with it.
+vec4 filmUpdate(uint n, FilmConstants f, int pid, int x, int y) {
+    int i = fluidIndex(n, pid, x, y);
+    vec4 faces = projectedFaceVelocities(n, i, true, f);
+    vec4 here = loadState(i);
+    float surfactant = max(here.w + loadPressure(i), 0.0f);
+    float thickness = here.w > f.surfactant_floor ? here.z * (surfactant / here.w) : here.z;
+    return vec4(0.5f * (faces.x + faces.y), 0.5f * (faces.z + faces.w), max(thickness, 0.0f), surfactant);
+}
+
+#endif // BUBBLE_COMMON_FILM_KERNELS_H
