@@ -23,9 +23,9 @@
 namespace bubble {
 
 struct FilmLutParams {
-    int thickness_samples = 1024;
+    int thickness_samples = 2048;
     int angle_samples = 128;
-    double max_thickness_nm = 1500.0;
+    double max_thickness_nm = 3000.0;
     double ior = kDefaultFilmIor;
 };
 

@@ -288,14 +288,15 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
 }
 
 void CpuFluidSolver::correctVolume(const PassCoefficients& c) {
-    const double volume = filmVolume(grid_, state_.cells);
+    const double volume = filmVolume(grid_, state_.cells), surfactant = fieldIntegral(grid_, state_.cells, "surfactant");
     report_.volume_before_correction = volume;
     const float scale = volume > 0 ? float(state_.volume_target / volume) : 1.0f;
+    const float surfactant_scale = surfactant > 0 ? float(state_.surfactant_target / surfactant) : 1.0f;
     const float evaporation = float(params_.evaporation);
     forEachInterior(grid_, [&](int, int, int, int i) {
         for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
             vec4& s = state_.cells[size_t(i + planeOffset(plane))];
-            s = s * (vec4(1.0f) + c.planes[plane].volume_scaled * (scale - 1.0f));
+            s = s * correctionFactor(c.planes[plane].correction, scale, surfactant_scale);
             if (plane == 0) s.z = std::max(s.z - evaporation * c.push.dt, 0.0f);
         }
     });

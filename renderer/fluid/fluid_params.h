@@ -2,6 +2,8 @@
 // Everything that sets up and drives the surface flow. The physical settings are in SI units
 // (docs: film-physics.md); the solver works in scene units (metres_per_unit converts), seconds
 // and nanometres of thickness.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 namespace bubble {
@@ -54,10 +56,23 @@ inline constexpr double kWaterSurfaceTension = 0.0728; // N/m
 // The settings a negative value leaves to the model: the chemomechanical film's viscosity is
 // the effective one of film-physics.md, gravity the Earth's; Stam's model keeps the values it
 // was tuned with (2e-4 scene units^2/s and 1 scene unit/s^2 at 5 cm a unit).
-double modelViscosity(const FluidParams& params); // m^2/s
-double modelGravity(const FluidParams& params);   // m/s^2
+inline double modelViscosity(const FluidParams& params) { // m^2/s
+    if (params.viscosity >= 0) return params.viscosity;
+    return params.model == FilmModel::Stam ? 2e-4 * 0.05 * 0.05 : 1e-4;
+}
+inline double modelGravity(const FluidParams& params) { // m/s^2
+    if (params.gravity >= 0) return params.gravity;
+    return params.model == FilmModel::Stam ? 0.05 : 9.81;
+}
 // Air friction: the setting, or 2 rho_air sqrt(nu_air U / L) with U = 1 m/s and L the bubble's
 // size in metres (a laminar boundary layer).
-double airFriction(const FluidParams& params, double bubble_size_m);
+inline double airFriction(const FluidParams& params, double bubble_size_m) {
+    if (params.air_friction >= 0) return params.air_friction;
+    return 2.0 * kAirDensity * std::sqrt(kAirViscosity * 1.0 / std::max(bubble_size_m, 1e-6));
+}
+// The viscosity in scene units^2/s.
+inline double sceneViscosity(const FluidParams& params) {
+    return modelViscosity(params) / (params.metres_per_unit * params.metres_per_unit);
+}
 
 } // namespace bubble

@@ -88,6 +88,7 @@ struct Header {
     uint64_t geometry_fingerprint;
     uint64_t field_table; // fieldTableFingerprint: which fields the state planes hold
     double physics[kPhysicsCount];
+    double surfactant_target;
     uint64_t cell_count, pressure_count;
     uint64_t file_checksum; // FNV-1a of the whole file with this field zero
 };
@@ -141,6 +142,7 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params) {
     if (h_mean > 0)
         for (size_t i = 0; i < grid.cellCount(); ++i)
             s.cells[g.plane * grid.cellCount() + i][int(g.lane)] = float(params.surfactant * s.cells[i].z / h_mean);
+    s.surfactant_target = fieldIntegral(grid, s.cells, "surfactant");
     return s;
 }
 
@@ -216,6 +218,10 @@ CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params) 
     info.geometry_fingerprint = checksum(grid.cell_pos.data(), grid.cell_pos.size() * sizeof(glm::vec4));
     info.film_area = grid.area;
     info.physics = params;
+    // What the model makes of the defaults: a checkpoint records the values the run used.
+    info.physics.viscosity = modelViscosity(params);
+    info.physics.gravity = modelGravity(params);
+    info.physics.air_friction = airFriction(params, grid.extent * params.metres_per_unit);
     return info;
 }
 
@@ -231,6 +237,7 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     h.steps = state.steps;
     h.time = state.time;
     h.volume_target = state.volume_target;
+    h.surfactant_target = state.surfactant_target;
     h.film_area = info.film_area;
     h.geometry_fingerprint = info.geometry_fingerprint;
     h.field_table = fieldTableFingerprint();
@@ -292,6 +299,8 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     if (h.steps > (uint64_t(1) << 40)) fail("checkpoint step count " + std::to_string(h.steps) + " is out of range");
     if (!(std::isfinite(h.volume_target) && h.volume_target > 0 && h.volume_target < 1e30))
         fail("checkpoint film volume " + number(h.volume_target) + " is not a positive volume");
+    if (!(std::isfinite(h.surfactant_target) && h.surfactant_target >= 0 && h.surfactant_target < 1e30))
+        fail("checkpoint surfactant " + number(h.surfactant_target) + " is not a valid amount");
     FluidState s;
     s.cells.resize(state_size);
     s.pressure.resize(cells);
@@ -299,6 +308,7 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     s.steps = h.steps;
     s.time = h.time;
     s.volume_target = h.volume_target;
+    s.surfactant_target = h.surfactant_target;
     const char* p = payload.data();
     const size_t state_bytes = state_size * sizeof(glm::vec4);
     std::memcpy(s.cells.data(), p, state_bytes);

@@ -17,6 +17,7 @@ struct FluidState {
     std::vector<float> pressure;   // the last solve's pressure
     std::vector<float> pressure_previous; // the one before: the next solve starts from 2 p - p_previous
     double volume_target = 0;      // what the volume correction keeps
+    double surfactant_target = 0;  // what the surfactant's correction keeps (mol/m^2 x scene units^2)
     uint64_t steps = 0;
     double time = 0;
 };

@@ -93,6 +93,7 @@ private:
     GpuFluidResources resources_;
     FluidPipelines pipelines_;
     double volume_target_ = 0; // host copy, for the buoyancy reference
+    double surfactant_target_ = 0;
     uint64_t steps_ = 0;
     double time_ = 0;
     int last_cycles_ = 1;

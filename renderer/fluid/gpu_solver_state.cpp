@@ -19,6 +19,7 @@ void GpuFluidSolver::setState(const FluidState& state) {
     vk::upload(context_, resources_.pressure, state.pressure.data(), state.pressure.size() * sizeof(float));
     vk::upload(context_, resources_.pressure_previous, state.pressure_previous.data(), state.pressure_previous.size() * sizeof(float));
     volume_target_ = state.volume_target;
+    surfactant_target_ = state.surfactant_target;
     steps_ = state.steps;
     time_ = state.time;
     last_cycles_ = 1;
@@ -45,6 +46,8 @@ void GpuFluidSolver::setState(const FluidState& state) {
     control.max_iterations = uint32_t(params_.max_pressure_cycles);
     control.tolerance = float(params_.residual);
     control.volume_target = float(state.volume_target);
+    control.surfactant_target = float(state.surfactant_target);
+    control.surfactant_scale = 1.0f;
     control.film_area = float(grid_.area);
     control.scale = 1.0f;
     vk::upload(context_, resources_.control, &control, sizeof control);
@@ -59,6 +62,7 @@ FluidState GpuFluidSolver::state() {
     // Steps recorded by recordStep (all done now) leave the host's copy of the target behind.
     if (params_.evaporation > 0) volume_target_ = static_cast<const gpu::SolverControl*>(resources_.control.mapped())->volume_target;
     s.volume_target = volume_target_;
+    s.surfactant_target = surfactant_target_;
     s.steps = steps_;
     s.time = time_;
     return s;

@@ -22,7 +22,7 @@ std::array<gpu::StatePlaneCoefficients, BUBBLE_STATE_PLANES> statePlaneCoefficie
                                  : f.diffusion == FieldDiffusion::ThicknessDiffusion ? params.thickness_diffusion
                                                                                       : 0.0;
             planes[c / 4].kappa_dt[int(c % 4)] = float(kappa * params.dt);
-            planes[c / 4].volume_scaled[int(c % 4)] = f.volume_scaled ? 1.0f : 0.0f;
+            planes[c / 4].correction[int(c % 4)] = float(int(f.total));
         }
     return planes;
 }

@@ -30,25 +30,6 @@ double chebyshevWeight(double rho, uint32_t k, double previous) {
 // 2 r^k / (1 + r^2k) of the first guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2));
 // the first guess (x = b) is off by the diffusion's own change, and the sweeps stop once
 // `diffusion_tolerance` of it is left.
-double modelViscosity(const FluidParams& params) {
-    if (params.viscosity >= 0) return params.viscosity;
-    return params.model == FilmModel::Stam ? 2e-4 * 0.05 * 0.05 : 1e-4;
-}
-
-double modelGravity(const FluidParams& params) {
-    if (params.gravity >= 0) return params.gravity;
-    return params.model == FilmModel::Stam ? 0.05 : 9.81;
-}
-
-double airFriction(const FluidParams& params, double bubble_size_m) {
-    if (params.air_friction >= 0) return params.air_friction;
-    return 2.0 * kAirDensity * std::sqrt(kAirViscosity * 1.0 / std::max(bubble_size_m, 1e-6));
-}
-
-double sceneViscosity(const FluidParams& params) {
-    return modelViscosity(params) / (params.metres_per_unit * params.metres_per_unit);
-}
-
 uint32_t forcesMode(const FluidParams& params) { return params.model == FilmModel::Stam ? 1u : 2u; }
 
 std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params) {

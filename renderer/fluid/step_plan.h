@@ -33,8 +33,6 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
 
 // The push's mode for the advection's forces: Stam's or the film's (advect.comp).
 uint32_t forcesMode(const FluidParams& params);
-// The viscosity in scene units^2/s.
-double sceneViscosity(const FluidParams& params);
 
 // The implicit diffusion's Chebyshev-accelerated Jacobi sweeps on this grid with these
 // parameters: one weight per sweep (the first 1, plain Jacobi); none where no field of the

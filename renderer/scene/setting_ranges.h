@@ -18,11 +18,11 @@ struct SettingRange {
 inline constexpr SettingRange kSettingRanges[] = {
     {"resolution", 16, 512, true, "cells per patch side"},
     {"metres_per_unit", 1e-4, 100, false, "m"},
-    {"surfactant", 1e-9, 1e-2, false, "mol/m^2"},
+    {"surfactant", 1e-9, 1e-4, false, "mol/m^2"},
     {"temperature", 273.15, 373.15, false, "K"},
     {"viscosity", 0, 1e-2, false, "m^2/s"},
     {"gravity", 0, 100, false, "m/s^2"},
-    {"air_friction", 0, 10, false, "kg/(m^2 s)"},
+    {"air_friction", 1e-3, 10, false, "kg/(m^2 s)"}, // none at all: a vanishing film would have no bound on its speed
     {"air_flow", 0, 2, false, "m/s"},
     {"air_scale", 1e-3, 10, false, "m"},
     {"evaporation", 0, 1e4, false, "nm/s"},

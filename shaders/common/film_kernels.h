@@ -147,15 +147,18 @@ float filmRhs(uint n, FilmConstants f, int i) {
 
 // ---- the update ---------------------------------------------------------------------------
 
-// Velocity from the face fluxes of u_new = b - a grad(G* + x) (x in the pressure), the new
-// surfactant and the thickness compressed with it.
+// Velocity from the face fluxes of u_new = b - a grad(G* + x) (x in the pressure), and the
+// surfactant and thickness compressed together by G_new / G* = 1 - dt div u_new. That
+// linearisation of exp(-dt div u) would go negative past dt div u = 1, which only a film far
+// from any balance reaches (the ranges' extremes): the factor is held to [1/4, 4] a step, and
+// the corrections of the step's last pass restore the totals.
 vec4 filmUpdate(uint n, FilmConstants f, int pid, int x, int y) {
     int i = fluidIndex(n, pid, x, y);
     vec4 faces = projectedFaceVelocities(n, i, true, f);
     vec4 here = loadState(i);
-    float surfactant = max(here.w + loadPressure(i), 0.0f);
-    float thickness = here.w > f.surfactant_floor ? here.z * (surfactant / here.w) : here.z;
-    return vec4(0.5f * (faces.x + faces.y), 0.5f * (faces.z + faces.w), max(thickness, 0.0f), surfactant);
+    float compression = here.w > f.surfactant_floor ? clamp((here.w + loadPressure(i)) / here.w, 0.25f, 4.0f) : 1.0f;
+    return vec4(0.5f * (faces.x + faces.y), 0.5f * (faces.z + faces.w), max(here.z * compression, 0.0f),
+                max(here.w * compression, 0.0f));
 }
 
 #endif // BUBBLE_COMMON_FILM_KERNELS_H

@@ -100,7 +100,7 @@ struct FilmConstants {
 // into the control buffer at every step).
 struct StatePlaneCoefficients {
     vec4 kappa_dt;      // implicit diffusion: diffusivity x dt (0: none)
-    vec4 volume_scaled; // 1: scaled by the film's volume correction, as thickness is; 0: not
+    vec4 correction;    // the correction that keeps its total: 1 the film volume's, 2 the surfactant's, 0 none
 };
 
 // The multigrid passes' push constants: the level they work on and its finer or coarser
@@ -185,6 +185,9 @@ struct SolverControl {
     float film_area;     // the surface's area (volume_target / film_area: the mean thickness)
     uint max_iterations;
     float tolerance;
+    float surfactant;        // the surfactant's total before its correction
+    float surfactant_scale;  // its correction factor
+    float surfactant_target; // what its total must be
 };
 
 BUBBLE_GPU_END
@@ -209,7 +212,7 @@ static_assert(offsetof(bubble::gpu::SolverControl, level_args) == BUBBLE_PLANE_B
               offsetof(bubble::gpu::SolverControl, residual_args) == BUBBLE_PLANE_BYTES + 4 * 9 * BUBBLE_FLUID_MAX_LEVELS &&
               offsetof(bubble::gpu::SolverControl, level_layout) == BUBBLE_PLANE_BYTES + 4 * (12 * BUBBLE_FLUID_MAX_LEVELS + 6) &&
               offsetof(bubble::gpu::SolverControl, residual_groups) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 6) &&
-              sizeof(bubble::gpu::SolverControl) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 17));
+              sizeof(bubble::gpu::SolverControl) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 20));
 #undef BUBBLE_PLANE_BYTES
 #endif
 
@@ -223,6 +226,12 @@ BUBBLE_INLINE int fluidStride(uint n) { return int(n) + 2; }
 BUBBLE_INLINE int fluidCellsPerPatch(uint n) { return (int(n) + 2) * (int(n) + 2); }
 BUBBLE_INLINE int fluidIndex(uint n, int patch_id, int x, int y) {
     return patch_id * fluidCellsPerPatch(n) + (y + 1) * fluidStride(n) + (x + 1);
+}
+
+// The factor a state component with correction code c (StatePlaneCoefficients) is multiplied by,
+// given the volume's and the surfactant's factors: c (2 - c) picks 1, c (c - 1) / 2 picks 2.
+BUBBLE_INLINE vec4 correctionFactor(vec4 c, float volume_scale, float surfactant_scale) {
+    return vec4(1.0f) + c * (vec4(2.0f) - c) * (volume_scale - 1.0f) + c * (c - vec4(1.0f)) * (0.5f * (surfactant_scale - 1.0f));
 }
 
 // Where plane k of the state starts: the grid's cell count times k.

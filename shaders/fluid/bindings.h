@@ -144,6 +144,8 @@ vec4 forcesOn(vec4 s, int i) {
 
 // Film volume in cell i: h sqrt(g) / N^2 (the cell's area).
 float cellVolume(vec4 state, int i) { return state.z * loadCellPosition(i).w / float(pc.n * pc.n); }
+// The film's volume and surfactant in cell i, for the corrections' sums.
+vec2 cellTotals(vec4 state, int i) { return vec2(state.z, state.w) * (loadCellPosition(i).w / float(pc.n * pc.n)); }
 #endif
 
 #endif // BUBBLE_FLUID_BINDINGS_H

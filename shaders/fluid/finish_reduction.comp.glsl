@@ -3,7 +3,8 @@
 // One workgroup sums the partials and acts on the totals (mode): 0 stores |b|^2 and arms the
 // pressure's V-cycles unless the first guess meets the tolerance; 1 counts a V-cycle, checks
 // the residual and stops the cycles once it is below tolerance or at the cap;
-// 2 sets the volume correction factor; 3 sets the volume target (after evaporation).
+// 2 sets the volume's and the surfactant's correction factors; 3 sets the volume target (after
+// evaporation).
 #include "bindings.h"
 
 void armPressureCycles(bool done) {
@@ -43,6 +44,9 @@ void main() {
     } else if (pc.mode == 2u) {
         control.volume = total;
         control.scale = total > 0.0 ? control.volume_target / total : 1.0;
+        float surfactant = bubble_reduce[0].y;
+        control.surfactant = surfactant;
+        control.surfactant_scale = surfactant > 0.0 ? control.surfactant_target / surfactant : 1.0;
     } else {
         control.volume_target = total;
     }

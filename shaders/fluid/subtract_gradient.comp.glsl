@@ -3,11 +3,11 @@
 // The end of the projection (mode 0, Stam's): face fluxes minus the pressure flux, averaged
 // back to the cells, and the drainage of thickness (coefficient = kappa; 0: none). Mode 1, the
 // film's: its update from the surfactant's change (filmUpdate). The other planes carried over
-// unchanged. Sums the film volume after it per workgroup.
+// unchanged. Sums the film volume and surfactant after it per workgroup.
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
-    float volume = 0.0;
+    vec2 totals = vec2(0.0);
     if (i >= 0) {
         ivec3 c = interiorCoords();
         vec4 updated;
@@ -19,11 +19,11 @@ void main() {
             updated = projectAndDrain(pc.n, pc.dt, pc.coefficient * h_ratio * h_ratio, c.x, c.y, c.z);
         }
         state_out[i] = updated;
-        volume = cellVolume(updated, i);
+        totals = cellTotals(updated, i);
         for (uint k = 1u; k < BUBBLE_STATE_PLANES; ++k) {
             int offset = statePlaneOffset(pc.n, pc.patches, k);
             state_out[i + offset] = loadState(i + offset);
         }
     }
-    reduceToPartials(vec2(volume, 0.0));
+    reduceToPartials(totals);
 }

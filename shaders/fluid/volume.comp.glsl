@@ -1,8 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Film volume per workgroup (when no drainage pass has summed it).
+// Film volume and surfactant per workgroup (when the projection's last pass has not summed them).
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
-    reduceToPartials(vec2(i >= 0 ? cellVolume(loadState(i), i) : 0.0, 0.0));
+    reduceToPartials(i >= 0 ? cellTotals(loadState(i), i) : vec2(0.0));
 }

@@ -53,11 +53,11 @@ import struct, sys
 b = bytearray(open(sys.argv[1], "rb").read())
 exec(sys.argv[3])
 if sys.argv[4]:  # a valid checksum over the edited file: what a bug, not a flipped bit, would write
-    struct.pack_into("<Q", b, 208, 0)
+    struct.pack_into("<Q", b, 216, 0)
     h = 1469598103934665603
     for x in b:
         h = ((h ^ x) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
-    struct.pack_into("<Q", b, 208, h)
+    struct.pack_into("<Q", b, 216, h)
 open(sys.argv[2], "wb").write(b)
 EOF
 }
@@ -73,7 +73,7 @@ edit_checkpoint zero_volume.bin 'struct.pack_into("<d", b, 48, 0.0)' resum
 expect 2 "film volume 0 is not a positive volume" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/zero_volume.bin"
 scene scaled.gltf 'd["nodes"][0]["scale"] = [2.0, 2.0, 2.0]'
 expect 2 "good.bin: checkpoint was written for other geometry" -- "$BUBBLE" simulate "$SCRATCH/scaled.gltf" --steps 1 --resolution 16 --load-state "$SCRATCH/good.bin"
-expect 2 "checkpoint was written with --viscosity 0.0002, this run has 0.001" -- "$BUBBLE" simulate --steps 1 --resolution 16 --viscosity 0.001 --load-state "$SCRATCH/good.bin"
+expect 2 "checkpoint was written with --viscosity 0.0001, this run has 0.001" -- "$BUBBLE" simulate --steps 1 --resolution 16 --viscosity 0.001 --load-state "$SCRATCH/good.bin"
 expect 0 '"steps_total": 4' -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/good.bin"
 
 # 5. An HDR environment with a sun above the half-float maximum gives no NaN or Inf pixels.
@@ -99,7 +99,7 @@ expect 2 "--exposure: nan is outside \[0.001, 1000\]" -- "$BUBBLE" render --expo
 expect 2 "--exposure: 1e\+30 is outside" -- "$BUBBLE" render --exposure 1e30
 expect 2 "--exposure: -1 is outside" -- "$BUBBLE" render --exposure -1
 expect 2 "--orbit: nan is outside" -- "$BUBBLE" render --orbit nan
-expect 2 "--viscosity: 1e\+300 is outside \[0, 0.1\]" -- "$BUBBLE" simulate --steps 1 --viscosity 1e300
+expect 2 "--viscosity: 1e\+300 is outside \[0, 0.01\] m\^2/s" -- "$BUBBLE" simulate --steps 1 --viscosity 1e300
 expect 2 "--seed: 1.5 is not a whole number" -- "$BUBBLE" render --seed 1.5
 scene camera_scale.gltf 'd["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}}]; d["nodes"].append({"camera": 0, "scale": [0, 0, 0]}); d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)'
 expect 2 "nodes\[1\]: the camera's transform has no view direction" -- "$BUBBLE" render --size 16x16 "$SCRATCH/camera_scale.gltf"
@@ -114,7 +114,7 @@ expect 2 "scene.extras.bubble.seed: 1.5 is not a whole number" -- "$BUBBLE" simu
 scene dt_null.gltf 'd["scenes"][0]["extras"] = {"bubble": {"dt": None}}'
 expect 2 "scene.extras.bubble.dt: is null" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/dt_null.gltf"
 scene viscous.gltf 'd["scenes"][0]["extras"] = {"bubble": {"viscosity": 1e300}}'
-expect 2 "scene.extras.bubble.viscosity: 1e\+300 is outside \[0, 0.1\]" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/viscous.gltf"
+expect 2 "scene.extras.bubble.viscosity: 1e\+300 is outside \[0, 0.01\] m\^2/s" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/viscous.gltf"
 expect 2 "extensionsRequired: bubble does not support the required extension" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/broken/draco_required.gltf"
 expect 2 "tiny_scale.gltf: the mesh is .* scene units across" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/broken/tiny_scale.gltf"
 expect 2 "huge_scale.gltf: the mesh is .* scene units across" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/broken/huge_scale.gltf"

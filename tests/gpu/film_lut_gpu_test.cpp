@@ -25,12 +25,12 @@ TEST_F(GpuTest, FilmTablesSampledOnTheGpuMatchTheCpuLookup) {
     struct Query { float thickness, cos_theta, lod, pad; };
     std::vector<Query> queries;
     std::mt19937 rng(7);
-    std::uniform_real_distribution<float> thickness(0.0f, 1500.0f), cosine(0.0f, 1.0f);
+    std::uniform_real_distribution<float> thickness(0.0f, 3000.0f), cosine(0.0f, 1.0f);
     for (int lod : {0, 0, 0, 2, 5})
         for (int k = 0; k < 200; ++k) queries.push_back({thickness(rng), cosine(rng), float(lod), 0});
     queries.push_back({0.0f, 1.0f, 0, 0});    // both table corners
-    queries.push_back({1500.0f, 0.0f, 0, 0});
-    queries.push_back({3000.0f, 0.5f, 0, 0}); // past the end: clamps
+    queries.push_back({3000.0f, 0.0f, 0, 0});
+    queries.push_back({4500.0f, 0.5f, 0, 0}); // past the end: clamps
     const uint32_t n = uint32_t(queries.size());
 
     auto query_buffer = vk::makeBuffer(context(), queries, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
@@ -84,7 +84,7 @@ TEST_F(GpuTest, FilmTablesSampledOnTheGpuMatchTheCpuLookup) {
     EXPECT_LT(sum / (n * 6), 1e-4);
     // The corner (0 nm, normal incidence) is black film; past the end it clamps to the last column.
     EXPECT_NEAR(gpu_values[(2 * (n - 3)) * 4 + 1], 0.0f, 1e-6);
-    const Rgb edge = luts.lookup(FilmTable::Highlight, 1500.0, 0.5);
+    const Rgb edge = luts.lookup(FilmTable::Highlight, 3000.0, 0.5);
     EXPECT_NEAR(gpu_values[(2 * (n - 1)) * 4 + 0], edge[0], 2e-3);
 }
 

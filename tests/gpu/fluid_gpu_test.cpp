@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <map>
+#include <tuple>
 #include <string>
 
 namespace bubble {
@@ -134,17 +135,24 @@ TEST_F(GpuTest, FluidGhostsAreFilledBeforeTheFirstStep) {
     EXPECT_LT(ghostDifference(s.grid, c, g), 1e-6);
 }
 
-std::string passName(const ::testing::TestParamInfo<FluidPass>& info) {
+using PassAndModel = std::tuple<FluidPass, FilmModel>;
+
+std::string passName(const ::testing::TestParamInfo<PassAndModel>& info) {
     static const char* const names[] = {"Ghosts", "Advect", "Diffuse", "Project", "Volume"};
-    return names[int(info.param)];
+    const FilmModel model = std::get<1>(info.param);
+    return std::string(names[int(std::get<0>(info.param))]) + (model == FilmModel::Stam ? "Stam" : "Film");
 }
 
-// Each pass alone, from the same stirred state on both sides.
-class FluidPassGpu : public GpuTest, public ::testing::WithParamInterface<FluidPass> {};
+// Each pass alone, from the same stirred state on both sides, for each model: the film's Project
+// is its operator on every level, the surfactant solve and the update; its Advect the drag of
+// the air flow.
+class FluidPassGpu : public GpuTest, public ::testing::WithParamInterface<PassAndModel> {};
 
 TEST_P(FluidPassGpu, MatchesCpu) {
+    const auto [pass, model] = GetParam();
     const Scene s = load("icosahedron.gltf", 16); // extraordinary corners, a refined cage
     FluidParams params;
+    params.model = model;
     params.resolution = 16;
     params.drainage = 0.2;
     params.evaporation = 60.0;
@@ -153,19 +161,20 @@ TEST_P(FluidPassGpu, MatchesCpu) {
     const FluidState start = cpu.state();
     GpuFluidSolver gpu(context(), s.grid, params);
     gpu.setState(start);
-    cpu.runPass(GetParam(), stir());
-    gpu.runPass(GetParam(), stir());
+    cpu.runPass(pass, stir());
+    gpu.runPass(pass, stir());
     const Difference d = compare(s.grid, cpu.state(), gpu.state());
     const Difference moved = compare(s.grid, start, gpu.state());
     std::printf("pass %d: velocity %.2g thickness %.2g surfactant %.2g (the pass changed them by %.2g %.2g %.2g)\n",
-                int(GetParam()), d.velocity, d.thickness, d.surfactant, moved.velocity, moved.thickness, moved.surfactant);
-    if (GetParam() != FluidPass::Ghosts) EXPECT_GT(std::max({moved.velocity, moved.thickness, moved.surfactant}), 1e-4);
+                int(pass), d.velocity, d.thickness, d.surfactant, moved.velocity, moved.thickness, moved.surfactant);
+    if (pass != FluidPass::Ghosts) EXPECT_GT(std::max({moved.velocity, moved.thickness, moved.surfactant}), 1e-4);
     expectWithin(d, 1e-5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
-                         ::testing::Values(FluidPass::Ghosts, FluidPass::Advect, FluidPass::Diffuse,
-                                           FluidPass::Project, FluidPass::Volume),
+                         ::testing::Combine(::testing::Values(FluidPass::Ghosts, FluidPass::Advect, FluidPass::Diffuse,
+                                                              FluidPass::Project, FluidPass::Volume),
+                                            ::testing::Values(FilmModel::Chemomechanical, FilmModel::Stam)),
                          passName);
 
 // Steps recorded ahead of their results, as the viewer records them, while evaporation lowers
@@ -174,6 +183,7 @@ INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
 TEST_F(GpuTest, RecordedStepsFollowEvaporationAsCpuDoes) {
     const Scene s = load("cube.gltf", 16);
     FluidParams params;
+    params.model = FilmModel::Stam; // its buoyancy and drainage read the mean thickness
     params.resolution = 16;
     params.evaporation = 300.0; // nm/s: the mean thickness drops by a tenth within 20 steps
     CpuFluidSolver cpu(s.grid, params);

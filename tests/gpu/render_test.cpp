@@ -29,6 +29,7 @@ Frame renderScene(vk::Context& context, const char* scene, RenderSettings settin
                   const std::function<void(const FluidGrid&, FluidState&)>& edit, bool hdr) {
     const SubdivisionSurface surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/" + scene);
     FluidParams params;
+    params.model = FilmModel::Stam; // the golden images check the drawing, made from Stam's flow
     params.resolution = 16;
     params.seed = 7;
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);

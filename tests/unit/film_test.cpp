@@ -217,6 +217,18 @@ TEST_F(FilmTables, LookupsBetweenSamplesFollowDirectEvaluation) {
     }
     // 1.47 nm and 1/127 steps: bilinear error stays far below a visible colour difference.
     EXPECT_LT(worst, 2e-3);
+    // The tables reach 3000 nm (what the chemomechanical film's bottom gathers): there the
+    // colour turns faster with the angle, and the error is still small.
+    ASSERT_GE(luts_->params.max_thickness_nm, 3000.0);
+    std::uniform_real_distribution<double> thick(1500, 3000);
+    double worst_thick = 0;
+    for (int i = 0; i < 300; ++i) {
+        const double d = thick(rng), c = cosine(rng);
+        const Rgb direct = intoGamut(filmHighlightRgb(*colorimetry_, d, c, luts_->params.ior));
+        const Rgb table = luts_->lookup(FilmTable::Highlight, d, c);
+        for (int ch = 0; ch < 3; ++ch) worst_thick = std::max(worst_thick, std::abs(direct[ch] - table[ch]));
+    }
+    EXPECT_LT(worst_thick, 6e-3);
 }
 
 TEST_F(FilmTables, HighlightHoldsNoNegativeLight) {
@@ -262,10 +274,10 @@ TEST_F(FilmTables, EnvironmentReflectanceIsAValidPerChannelReflectance) {
 }
 
 TEST_F(FilmTables, MipLevelsAreBoxAverages) {
-    ASSERT_EQ(luts_->levels.size(), 11u); // 1024x128 down to 1x1
+    ASSERT_EQ(luts_->levels.size(), 12u); // 2048x128 down to 1x1
     const auto& l0 = luts_->levels[0];
     const auto& l1 = luts_->levels[1];
-    EXPECT_EQ(l1.width, 512);
+    EXPECT_EQ(l1.width, 1024);
     EXPECT_EQ(l1.height, 64);
     for (auto [x, y] : {std::pair{0, 0}, {100, 20}, {511, 63}})
         for (int ch = 0; ch < 3; ++ch) {

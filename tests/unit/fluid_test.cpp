@@ -34,8 +34,19 @@ std::unique_ptr<Scene> load(const char* name, uint32_t n) {
     return s;
 }
 
-FluidParams still(uint32_t n) {
+// Stam's incompressible model in scene units (1 m a unit), at the values it was tuned with: what
+// these tests check (the chemomechanical film has its own, film_physics_test.cpp).
+FluidParams stamParams() {
     FluidParams p;
+    p.model = FilmModel::Stam;
+    p.metres_per_unit = 1;
+    p.viscosity = 2e-4;
+    p.gravity = 1;
+    return p;
+}
+
+FluidParams still(uint32_t n) {
+    FluidParams p = stamParams();
     p.resolution = n;
     p.gravity = 0;
     p.buoyancy = 0;
@@ -73,7 +84,7 @@ TEST(Fluid, ZeroVelocityLeavesEveryFieldUnchanged) {
 
 TEST(Fluid, FilmVolumeIsConservedOver1000Steps) {
     const auto s = load("cube.gltf", 16);
-    FluidParams p;
+    FluidParams p = stamParams();
     p.resolution = 16;
     p.drainage = 0.2; // strong drainage and stirring: the worst case for conservation
     CpuFluidSolver solver(s->grid, p);
@@ -93,7 +104,7 @@ TEST(Fluid, FilmVolumeIsConservedOver1000Steps) {
 TEST(Fluid, SurfactantKeepsItsRatioToThicknessInTheStamFlow) {
     const auto s = load("bubble.gltf", 16);
     for (bool maccormack : {false, true}) {
-        FluidParams p;
+        FluidParams p = stamParams();
         p.resolution = 16;
         p.drainage = 0;
         p.maccormack = maccormack;
@@ -121,7 +132,7 @@ TEST(Fluid, SurfactantKeepsItsRatioToThicknessInTheStamFlow) {
 
 TEST(Fluid, GravityThinsTheTop) {
     const auto s = load("cube.gltf", 16);
-    FluidParams p;
+    FluidParams p = stamParams();
     p.resolution = 16;
     p.drainage = 0.3;
     CpuFluidSolver solver(s->grid, p);
@@ -147,7 +158,7 @@ TEST(Fluid, DrainedFilmGathersIntoNoGridScaleSpike) {
     // 2 x 2 cells at the lowest point held 7% of the film (a spike of tenths of a millimetre);
     // now the lowest region thickens smoothly: no cell holds much more than its neighbours.
     const auto s = load("bubble.gltf", 16);
-    FluidParams p;
+    FluidParams p = stamParams();
     p.resolution = 16;
     p.drainage = 0.2;
     p.gravity = 3.0;
@@ -176,7 +187,7 @@ TEST(Fluid, DrainedFilmGathersIntoNoGridScaleSpike) {
 
 TEST(Fluid, SeedFaithfulModeCarriesThicknessPassively) {
     const auto s = load("cube.gltf", 16);
-    FluidParams p;
+    FluidParams p = stamParams();
     p.resolution = 16;
     p.seed_faithful = true;
     p.thickness_diffusion = 0;
@@ -401,7 +412,7 @@ TEST(Fluid, PressureSolveConvergesAtAnyValence) {
     for (int valence : {3, 5, 8, 12, 16, 24, 32}) {
         const SubdivisionSurface surface = disc(valence);
         const FluidGrid grid = buildFluidGrid(surface, 16);
-        FluidParams p;
+        FluidParams p = stamParams();
         p.resolution = 16;
         CpuFluidSolver solver(grid, p);
         int cycles = 0;
@@ -461,7 +472,7 @@ TEST(Fluid, PressureSolveScalesToThousandsOfPatches) {
     ASSERT_EQ(surface.limit.patchCount(), 2048);
     const FluidGrid grid = buildFluidGrid(surface, 16);
     EXPECT_GT(grid.coarse_rho, 0.9); // the smoothest coarse error spans the whole torus
-    FluidParams p;
+    FluidParams p = stamParams();
     p.resolution = 16;
     CpuFluidSolver solver(grid, p);
     int cycles = 0;

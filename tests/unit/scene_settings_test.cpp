@@ -86,7 +86,9 @@ TEST(SceneSettings, ExtrasSetTheFlowAndWarnOfUnknownKeys) {
     doc["scenes"][0]["extras"]["bubble"] = {{"resolution", 48}, {"viscosity", 0.001}, {"gravity", 2},
                                             {"drainage", 0.05}, {"evaporation", 3}, {"dt", 0.01},
                                             {"seed", 7},        {"exposure", 1.5},   {"maccormack", true},
-                                            {"thickness_min_nm", 100}, {"thickness_max_nm", 300}, {"sparkle", 1}};
+                                            {"thickness_min_nm", 100}, {"thickness_max_nm", 300}, {"sparkle", 1},
+                                            {"model", "stam"}, {"surfactant", 2e-7}, {"air_flow", 0.1},
+                                            {"metres_per_unit", 0.02}, {"rupture_nm", 20}};
     const SceneSettings s = read(doc);
     EXPECT_EQ(s.fluid.resolution, 48u);
     EXPECT_TRUE(s.has_resolution);
@@ -99,6 +101,11 @@ TEST(SceneSettings, ExtrasSetTheFlowAndWarnOfUnknownKeys) {
     EXPECT_FLOAT_EQ(s.exposure, 1.5f);
     EXPECT_TRUE(s.fluid.maccormack);
     EXPECT_DOUBLE_EQ(s.fluid.thickness_max_nm, 300);
+    EXPECT_EQ(s.fluid.model, FilmModel::Stam);
+    EXPECT_DOUBLE_EQ(s.fluid.surfactant, 2e-7);
+    EXPECT_DOUBLE_EQ(s.fluid.air_flow, 0.1);
+    EXPECT_DOUBLE_EQ(s.fluid.metres_per_unit, 0.02);
+    EXPECT_DOUBLE_EQ(s.fluid.rupture_nm, 20);
     ASSERT_EQ(s.warnings.size(), 1u);
     EXPECT_NE(s.warnings[0].find("scene.extras.bubble.sparkle is not a bubble setting"), std::string::npos);
 }
@@ -108,12 +115,15 @@ TEST(SceneSettings, EveryBadExtrasValueIsAnErrorNamingItsKey) {
         {"resolution", 17, "17 is not even"},
         {"resolution", 1024, "1024 is outside [16, 512]"},
         {"resolution", "64", "must be a number"},
-        {"viscosity", -1, "-1 is outside [0, 0.1]"},
-        {"viscosity", 1e300, "is outside [0, 0.1]"},
+        {"viscosity", -1, "-1 is outside [0, 0.01]"},
+        {"viscosity", 1e300, "is outside [0, 0.01]"},
+        {"model", "navier", "must be \"chemomechanical\" or \"stam\""},
+        {"surfactant", 0, "0 is outside [1e-09, 0.0001]"},
+        {"air_flow", 5, "5 is outside [0, 2] m/s"},
         {"gravity", 1000, "is outside [0, 100]"},
         {"drainage", -0.1, "is outside [0, 10]"},
         {"evaporation", 1e5, "is outside [0, 10000]"},
-        {"dt", 0, "0 is outside [1e-05, 1]"},
+        {"dt", 0, "0 is outside [1e-05, 0.1]"},
         {"dt", nullptr, "is null"},
         {"seed", 1.5, "1.5 is not a whole number"},
         {"seed", -3, "is outside"},
