@@ -19,6 +19,7 @@ using glm::sin;
 using glm::sqrt;
 using glm::cross;
 using glm::normalize;
+using glm::abs; // not C's int abs: the kernels take the absolute value of floats
 
 // The shared kernels compiled as C++, as members of one struct whose accessors
 // (fluid_access.h) read the grid and the solver's arrays.
@@ -244,9 +245,9 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
     double b2 = 0;
     forEachInterior(grid_, [&](int, int, int, int i) {
-        const float b = film ? k_->filmRhs(grid_.n, c.film, i) : -k_->netFlux(grid_.n, i) / float(grid_.n);
-        rhs_[size_t(i)] = b;
-        b2 += double(b) * b;
+        const vec2 b = film ? k_->filmRhs(grid_.n, c.film, i) : vec2(-k_->netFlux(grid_.n, i) / float(grid_.n));
+        rhs_[size_t(i)] = b.x;
+        b2 += double(b.y) * b.y; // what the tolerance is relative to (divergence.comp)
     });
     // The first guess extrapolates the last two solves (ghosts included: they are copies); its
     // ghosts filled once more, then every multigrid pass keeps them current.

@@ -138,11 +138,14 @@ vec4 filmCoefficientsItem(MultigridPush m, MultigridItem item) {
 }
 
 // The right-hand side at cell i: -(net flux of b - w grad(g H)) / N - (A G*)_i, A without its
-// diagonal term.
-float filmRhs(uint n, FilmConstants f, int i) {
+// diagonal term (x); and the size of its three terms (y), which the solve's tolerance is
+// relative to: near the balance they cancel, and a tolerance relative to what is left would
+// chase rounding.
+vec2 filmRhs(uint n, FilmConstants f, int i) {
     int s = fluidStride(n);
+    float flow = netFlux(n, i) / float(n), marangoni = surfactantForm(n, i, 0);
     float gravity = gravityFluxU(n, f, i + 1) - gravityFluxU(n, f, i) + gravityFluxV(n, f, i + s) - gravityFluxV(n, f, i);
-    return -(netFlux(n, i) / float(n) - gravity + surfactantForm(n, i, 0));
+    return vec2(-(flow - gravity + marangoni), abs(flow) + abs(gravity) + abs(marangoni));
 }
 
 // ---- the update ---------------------------------------------------------------------------

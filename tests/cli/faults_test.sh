@@ -90,8 +90,8 @@ expect 0 '"nonfinite": 0' -- "$BUBBLE" simulate "$SCRATCH/broken/valence_16.gltf
 expect 0 '"nonfinite": 0' -- "$BUBBLE" simulate "$SCRATCH/broken/valence_32.gltf" --steps 10 --resolution 16 --cpu
 
 # 7. Film thicker than the colour table is a warning, and a key of the stats.
-scene thick.gltf 'd["scenes"][0]["extras"] = {"bubble": {"thickness_min_nm": 1400, "thickness_max_nm": 2500}}'
-expect 0 "warning: .*% of the film is thicker than the colour table's 1500 nm" -- "$BUBBLE" simulate "$SCRATCH/thick.gltf" --steps 2 --resolution 16
+scene thick.gltf 'd["scenes"][0]["extras"] = {"bubble": {"thickness_min_nm": 2800, "thickness_max_nm": 5000}}'
+expect 0 "warning: .*% of the film is thicker than the colour table's 3000 nm" -- "$BUBBLE" simulate "$SCRATCH/thick.gltf" --steps 2 --resolution 16
 expect 0 '"thickness_above_table_fraction": (0\.[0-9]|1\.0)' -- "$BUBBLE" simulate "$SCRATCH/thick.gltf" --steps 2 --resolution 16
 
 # 8. Values outside their range are refused before any work, flags and scene keys alike.
