@@ -10,6 +10,7 @@
 #include "render/bubble_renderer.h"
 #include "fluid/gpu_solver.h"
 #include "scene/gltf_writer.h"
+#include "scene/scene_settings.h"
 #include "subdiv/subdivision_surface.h"
 #include "vk/buffer.h"
 #include "vk/check.h"
@@ -124,7 +125,28 @@ std::vector<BenchFigure> meshBuild(vk::Context&) {
     return {{"mesh.build_ms.10k_faces", ms, "ms", 5}};
 }
 
-// Steps per second of the surface flow on the cube, GPU and CPU reference in the same run.
+// Steps per second of the flow on the GPU (`name`) and of the CPU reference (name.cpu_reference)
+// in the same run; the GPU solver is left for more figures.
+std::unique_ptr<GpuFluidSolver> stepRates(vk::Context& context, const FluidGrid& grid, const FluidParams& params,
+                                          const std::string& name, int warmup, int runs, std::vector<BenchFigure>& figures) {
+    auto gpu = std::make_unique<GpuFluidSolver>(context, grid, params);
+    const double gpu_ms = medianOf(warmup, runs, [&] {
+        gpu->step({});
+        return gpu->lastStepMilliseconds();
+    });
+    figures.push_back({name, 1000.0 / gpu_ms, "steps/s", runs});
+    CpuFluidSolver cpu(grid, params);
+    const double cpu_ms = medianOf(warmup, runs, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        cpu.step({});
+        return secondsSince(start) * 1e3;
+    });
+    figures.push_back({name + ".cpu_reference", 1000.0 / cpu_ms, "steps/s", runs});
+    return gpu;
+}
+
+// Steps per second of the surface flow on the cube, GPU and CPU reference in the same run; at
+// 64 cells a side Stam's model besides the default chemomechanical film.
 std::vector<BenchFigure> simulateRates(vk::Context& context) {
     std::vector<BenchFigure> figures;
     const SubdivisionSurface surface = loadSubdivisionSurface(BUBBLE_DEFAULT_SCENE);
@@ -134,22 +156,14 @@ std::vector<BenchFigure> simulateRates(vk::Context& context) {
         params.resolution = n;
         const int runs = n <= 64 ? 31 : n <= 128 ? 5 : 3;
         const int warmup = n <= 64 ? 20 : 3; // past the start-up transient
-        GpuFluidSolver gpu(context, grid, params);
-        const double gpu_ms = medianOf(warmup, runs, [&] {
-            gpu.step({});
-            return gpu.lastStepMilliseconds();
-        });
         const std::string name = "simulate.steps_per_s.cube." + std::to_string(n);
-        figures.push_back({name, 1000.0 / gpu_ms, "steps/s", runs});
+        const auto gpu_solver = stepRates(context, grid, params, name, warmup, runs, figures);
+        GpuFluidSolver& gpu = *gpu_solver;
         figures.push_back({"simulate.gpu_memory_mb.cube." + std::to_string(n), gpu.gpuBytes() / 1048576.0, "MiB", 1});
-        CpuFluidSolver cpu(grid, params);
-        const double cpu_ms = medianOf(warmup, runs, [&] {
-            const auto start = std::chrono::steady_clock::now();
-            cpu.step({});
-            return secondsSince(start) * 1e3;
-        });
-        figures.push_back({name + ".cpu_reference", 1000.0 / cpu_ms, "steps/s", runs});
         if (n == 64) {
+            FluidParams stam = params;
+            stam.model = FilmModel::Stam;
+            stepRates(context, grid, stam, name + ".stam", warmup, runs, figures);
             // Stirred all along, as in the viewer while the mouse drags: the pressure solve works
             // harder than in the film's own slow flow.
             StepInput stir;
@@ -161,6 +175,21 @@ std::vector<BenchFigure> simulateRates(vk::Context& context) {
             figures.push_back({name + ".stirred", 1000.0 / stirred_ms, "steps/s", runs});
         }
     }
+    return figures;
+}
+
+// The 54-patch bubble at the viewer's CPU-device resolution, both models.
+std::vector<BenchFigure> bubbleRates(vk::Context& context) {
+    std::vector<BenchFigure> figures;
+    const SceneFile scene = loadSceneFile((std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string());
+    const SubdivisionSurface surface = buildSubdivisionSurface(scene.soup, "bubble.gltf");
+    FluidParams params = scene.settings.fluid; // its own physical settings
+    params.resolution = 32;
+    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    stepRates(context, grid, params, "simulate.steps_per_s.bubble.32", 20, 31, figures);
+    params.model = FilmModel::Stam;
+    params.viscosity = params.gravity = -1; // its own defaults
+    stepRates(context, grid, params, "simulate.steps_per_s.bubble.32.stam", 20, 31, figures);
     return figures;
 }
 
@@ -314,6 +343,8 @@ std::vector<BenchGroup> allBenchmarks() {
             {{"mesh.build_ms.10k_faces"}, meshBuild},
             {{"simulate.steps_per_s.cube.64", "simulate.steps_per_s.cube.64.cpu_reference", "simulate.gpu_memory_mb.cube.64"},
              simulateRates},
+            {{"simulate.steps_per_s.bubble.32", "simulate.steps_per_s.bubble.32.cpu_reference", "simulate.steps_per_s.bubble.32.stam"},
+             bubbleRates},
             {{"simulate.steps_per_s.torus2048.16", "simulate.steps_per_s.torus2048.16.cpu_reference"}, manyPatchRates},
             {{"export.seconds_per_frame.bubble.64", "render.seconds_per_frame.bubble.64", "export.frame_cost_vs_render.bubble.64"},
              exportCosts},

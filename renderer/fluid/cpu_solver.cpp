@@ -32,6 +32,7 @@ struct KernelArrays {
     float* rhs = nullptr;            // restrictions write coarse levels' right-hand sides
     const vec4* op = nullptr;        // the multigrid's operator, every level
     const vec4* cell_coefficients = nullptr; // the film's, every level
+    const AirWave* air = nullptr;            // the air flow's waves
 };
 
 struct CpuFluidSolver::Kernels {
@@ -74,6 +75,7 @@ vec4 Kernels::loadFaceV(int i) { return a.grid->face_v[size_t(i)]; }
 vec4 Kernels::loadStencil(int i) { return a.grid->coef[size_t(i)]; }
 vec4 Kernels::loadOperator(int i) { return a.op[i]; }
 vec4 Kernels::loadCellCoefficients(int i) { return a.cell_coefficients[i]; }
+AirWave Kernels::loadAirWave(uint k) { return a.air[k]; }
 uvec4 Kernels::loadPatchEdges(int patch_id) { return a.grid->edges[size_t(patch_id)]; }
 GhostEntry Kernels::loadGhostEntry(uint k) { return a.grid->ghosts[k]; }
 GhostSource Kernels::loadGhostSource(uint k) { return a.grid->sources[k]; }
@@ -163,6 +165,7 @@ void CpuFluidSolver::advectInto(std::vector<vec4>& out, float dt, const PassCoef
 
 void CpuFluidSolver::advect(const PassCoefficients& c) {
     const FluidPush& push = c.push;
+    k_->a.air = c.air.data();
     fillGhosts(state_.cells);
     k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
     advectInto(scratch_a_, push.dt, params_.maccormack ? nullptr : &c);

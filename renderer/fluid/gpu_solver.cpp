@@ -162,10 +162,11 @@ void GpuFluidSolver::recordCopyForDrawing(VkCommandBuffer cmd, const vk::Buffer&
 void GpuFluidSolver::recordPlaneCoefficients(VkCommandBuffer cmd, const PassCoefficients& c) {
     // Only when they change (the parameters did): two barriers a step cost on CPU drivers.
     if (planes_recorded_ && std::memcmp(&recorded_planes_, &c.planes, sizeof c.planes) == 0 &&
-        std::memcmp(&recorded_film_, &c.film, sizeof c.film) == 0)
+        std::memcmp(&recorded_film_, &c.film, sizeof c.film) == 0 && std::memcmp(&recorded_air_, &c.air, sizeof c.air) == 0)
         return;
     recorded_planes_ = c.planes;
     recorded_film_ = c.film;
+    recorded_air_ = c.air;
     planes_recorded_ = true;
     // In the command stream, not through the mapping: frames in flight may still read the last
     // coefficients. After the passes before it have read and written the control buffer.
@@ -175,6 +176,7 @@ void GpuFluidSolver::recordPlaneCoefficients(VkCommandBuffer cmd, const PassCoef
     vk::bufferBarriers(cmd, &before, 1);
     vkCmdUpdateBuffer(cmd, resources_.control, offsetof(gpu::SolverControl, planes), sizeof c.planes, c.planes.data());
     vkCmdUpdateBuffer(cmd, resources_.control, offsetof(gpu::SolverControl, film), sizeof c.film, &c.film);
+    vkCmdUpdateBuffer(cmd, resources_.control, offsetof(gpu::SolverControl, air_waves), sizeof c.air, c.air.data());
     VkBufferMemoryBarrier2 barrier = vk::bufferBarrier(resources_.control, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                                        kComputeStage | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
                                                        kComputeReads | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);

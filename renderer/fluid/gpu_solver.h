@@ -100,6 +100,7 @@ private:
     // What the control buffer's per-plane coefficients hold (valid once recorded after setState).
     std::array<gpu::StatePlaneCoefficients, BUBBLE_STATE_PLANES> recorded_planes_{};
     gpu::FilmConstants recorded_film_{};
+    std::array<gpu::AirWave, BUBBLE_AIR_WAVES> recorded_air_{};
     bool planes_recorded_ = false;
 
     int current_ = 0;

@@ -30,6 +30,29 @@ double chebyshevWeight(double rho, uint32_t k, double previous) {
 // 2 r^k / (1 + r^2k) of the first guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2));
 // the first guess (x = b) is off by the diffusion's own change, and the sweeps stop once
 // `diffusion_tolerance` of it is left.
+std::array<AirWave, BUBBLE_AIR_WAVES> airWaves(const FluidParams& params) {
+    std::array<AirWave, BUBBLE_AIR_WAVES> waves{};
+    uint64_t state = params.seed * 0x9E3779B97F4A7C15ull + 0xA17F10Eull; // SplitMix64 from the seed
+    auto random = [&] {
+        state += 0x9E3779B97F4A7C15ull;
+        uint64_t z = state;
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return double((z ^ (z >> 31)) >> 11) / double(1ull << 53);
+    };
+    const double s = params.metres_per_unit, speed = params.air_flow / s;
+    const double amplitude = speed / std::sqrt(double(BUBBLE_AIR_WAVES) / 3.0);
+    for (AirWave& w : waves) {
+        const double z = 2.0 * random() - 1.0, azimuth = 2.0 * M_PI * random(), r = std::sqrt(std::max(1.0 - z * z, 0.0));
+        const double wavenumber = 2.0 * M_PI * s / params.air_scale * (0.75 + 0.5 * random());
+        const double omega = params.air_flow / params.air_scale * (0.5 + random());
+        w.wave = vec4(float(r * std::cos(azimuth) * wavenumber), float(r * std::sin(azimuth) * wavenumber), float(z * wavenumber),
+                      float(2.0 * M_PI * random()));
+        w.rate = vec4(float(omega), float(amplitude / wavenumber), 0.0f, 0.0f);
+    }
+    return waves;
+}
+
 uint32_t forcesMode(const FluidParams& params) { return params.model == FilmModel::Stam ? 1u : 2u; }
 
 std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params) {
@@ -71,9 +94,7 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
     f.marangoni = float(2.0 * rt * params.dt / (kLiquidDensity * s * s * 1e-9));
     f.friction_nm = float(params.dt * airFriction(params, grid.extent * s) / kLiquidDensity * 1e9);
     f.air_speed = float(params.air_flow / s);
-    f.air_wavenumber = float(2.0 * M_PI * s / params.air_scale);
-    f.air_rate = float(params.air_flow / params.air_scale);
-    f.air_seed = uint32_t(params.seed * 2654435761ull >> 7);
+    c.air = airWaves(params);
     f.surfactant_floor = float(params.surfactant * 1e-6);
     c.planes = statePlaneCoefficients(params);
     if (input.splats.size() > BUBBLE_FLUID_MAX_SPLATS) // the push constants hold this many

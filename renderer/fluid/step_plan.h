@@ -24,12 +24,18 @@ struct StepInput {
 struct PassCoefficients {
     gpu::FluidPush push{};
     gpu::FilmConstants film{}; // into the control buffer, with the planes' coefficients
+    std::array<gpu::AirWave, BUBBLE_AIR_WAVES> air{}; // and the air flow's waves
     std::array<gpu::StatePlaneCoefficients, BUBBLE_STATE_PLANES> planes{}; // from the field table
     float drain_kappa = 0;
     std::vector<float> diffusion_weights; // per sweep of the implicit diffusion (diffusionWeights)
 };
 PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& params, const FluidState& state,
                                   const StepInput& input);
+
+// The ambient air flow's waves for these settings: directions, wavelengths (about the eddy
+// size), frequencies and phases from the seed; amplitudes that give it an RMS speed of
+// air_flow (|n x d cos|^2 averages 1/3 over directions and phases).
+std::array<gpu::AirWave, BUBBLE_AIR_WAVES> airWaves(const FluidParams& params);
 
 // The push's mode for the advection's forces: Stam's or the film's (advect.comp).
 uint32_t forcesMode(const FluidParams& params);

@@ -22,43 +22,19 @@
 
 // ---- ambient air flow ---------------------------------------------------------------------
 
-#define BUBBLE_AIR_WAVES 8
-
-// A well-mixed 32-bit hash, and from it a number in [0, 1): the air flow's waves follow from
-// its seed alone, identically in C++ and GLSL.
-uint filmHash(uint x) {
-    x ^= x >> 16u;
-    x *= 0x7feb352du;
-    x ^= x >> 15u;
-    x *= 0x846ca68bu;
-    x ^= x >> 16u;
-    return x;
-}
-float filmRandom(uint seed, uint k) { return float(filmHash(seed * 0x9E3779B9u + k) >> 8u) * (1.0f / 16777216.0f); }
-
-// The ambient air's velocity at cell i at `time` (contravariant): n x grad psi of a stream
-// function psi = sum_k A / |k_k| sin(k_k . x + w_k t + phi_k) over BUBBLE_AIR_WAVES plane waves
-// of random direction, so it is divergence-free on the surface and evolves as the waves drift
-// apart in phase. A makes its RMS speed f.air_speed (|n x d cos|^2 averages 1/3 over
-// directions and phases).
+// The ambient air's velocity at cell i at `time` (contravariant): n x grad psi of the stream
+// function psi = sum_k a_k sin(k_k . x + w_k t + phi_k) over the plane waves of SolverControl,
+// so it is divergence-free on the surface and evolves as the waves drift apart in phase.
 vec2 airVelocity(FilmConstants f, float time, int i) {
     if (!(f.air_speed > 0.0f)) return vec2(0.0f);
     vec3 x = vec3(loadCellPosition(i));
     vec3 grad = vec3(0.0f);
     for (uint k = 0u; k < uint(BUBBLE_AIR_WAVES); ++k) {
-        uint base = 5u * k;
-        float z = 2.0f * filmRandom(f.air_seed, base) - 1.0f;
-        float azimuth = 6.2831853f * filmRandom(f.air_seed, base + 1u);
-        float r = sqrt(max(1.0f - z * z, 0.0f));
-        vec3 direction = vec3(r * cos(azimuth), r * sin(azimuth), z);
-        float wavenumber = f.air_wavenumber * (0.75f + 0.5f * filmRandom(f.air_seed, base + 2u));
-        float omega = f.air_rate * (0.5f + filmRandom(f.air_seed, base + 3u));
-        float phase = 6.2831853f * filmRandom(f.air_seed, base + 4u);
-        grad += direction * cos(wavenumber * dot(direction, x) + omega * time + phase);
+        AirWave w = loadAirWave(k);
+        grad += vec3(w.wave) * (w.rate.y * cos(dot(vec3(w.wave), x) + w.rate.x * time + w.wave.w));
     }
     vec3 normal = normalize(cross(vec3(loadCellTangentU(i)), vec3(loadCellTangentV(i))));
-    float amplitude = f.air_speed / sqrt(float(BUBBLE_AIR_WAVES) / 3.0f);
-    return raiseIndex(i, cross(normal, grad) * amplitude);
+    return raiseIndex(i, cross(normal, grad));
 }
 
 // ---- explicit forces and the air's drag ---------------------------------------------------

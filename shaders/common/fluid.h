@@ -25,6 +25,7 @@
 #define BUBBLE_FLUID_MAX_SPLATS 2
 #define BUBBLE_FLUID_MAX_LEVELS 12
 #define BUBBLE_STATE_PLANES 1
+#define BUBBLE_AIR_WAVES 8 // plane waves of the ambient air flow's stream function
 
 // Descriptor bindings of every fluid pass (one set layout for all). Storage buffers first:
 // what passes write, or update in place.
@@ -87,13 +88,17 @@ struct FilmConstants {
     float marangoni;      // 2 RT dt / (rho s^2 1e-9 m/nm): a cell's Marangoni coefficient is marangoni / (h + friction_nm)
     float friction_nm;    // c = dt k_air / rho, in nm: the air's drag as a film thickness
     float gravity;        // scene units / s^2
-    float air_speed;      // RMS speed of the ambient air flow, scene units / s (0: none)
-    float air_wavenumber; // 2 pi over its eddy size, 1 / scene unit
-    float air_rate;       // its eddies' angular frequency, 1 / s
-    uint air_seed;
+    float air_speed;      // RMS speed of the ambient air flow, scene units / s (0: none; its waves in SolverControl)
     float surfactant_floor; // mol/m^2: the smallest G the implicit solve divides by
     float dt;
-    float pad0, pad1;
+    float pad0, pad1, pad2, pad3, pad4;
+};
+
+// One plane wave of the ambient air flow's stream function psi = sum a sin(k . x + w t + phi)
+// (film_kernels.h's airVelocity), from the seed on the host (fluid/step_plan.cpp).
+struct AirWave {
+    vec4 wave;  // k (1 / scene unit) in xyz, phi in w
+    vec4 rate;  // w (1 / s) in x, a (scene units^2 / s) in y
 };
 
 // What the passes do with each plane's components, from the field table (the host records them
@@ -169,6 +174,7 @@ struct GhostSource {
 struct SolverControl {
     StatePlaneCoefficients planes[BUBBLE_STATE_PLANES];
     FilmConstants film;
+    AirWave air_waves[BUBBLE_AIR_WAVES];
     uint level_args[3 * 3 * BUBBLE_FLUID_MAX_LEVELS];
     uint residual_args[3];  // the residual over the finest level
     uint single_args[3];    // one group: the residual check, the coarse cycle
@@ -207,7 +213,8 @@ static_assert(sizeof(bubble::gpu::MultigridStage) == 16 && offsetof(bubble::gpu:
 static_assert(sizeof(bubble::gpu::LevelLayout) == 16 && sizeof(bubble::gpu::GhostEntry) == 16 &&
               sizeof(bubble::gpu::GhostSource) == 8);
 static_assert(sizeof(bubble::gpu::FilmConstants) == 48);
-#define BUBBLE_PLANE_BYTES (32 * BUBBLE_STATE_PLANES + 48)
+static_assert(sizeof(bubble::gpu::AirWave) == 32);
+#define BUBBLE_PLANE_BYTES (32 * BUBBLE_STATE_PLANES + 48 + 32 * BUBBLE_AIR_WAVES)
 static_assert(offsetof(bubble::gpu::SolverControl, level_args) == BUBBLE_PLANE_BYTES &&
               offsetof(bubble::gpu::SolverControl, residual_args) == BUBBLE_PLANE_BYTES + 4 * 9 * BUBBLE_FLUID_MAX_LEVELS &&
               offsetof(bubble::gpu::SolverControl, level_layout) == BUBBLE_PLANE_BYTES + 4 * (12 * BUBBLE_FLUID_MAX_LEVELS + 6) &&

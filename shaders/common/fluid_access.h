@@ -23,6 +23,7 @@ vec4 loadStencil(int i); // a11 of the left face, a22 of the bottom face, a12 of
 vec4 loadOperator(int i); // the multigrid's operator, any level: a11, a22, a12 as the stencil, diagonal term (fluid.h)
 vec4 loadCellCoefficients(int i); // the film's Marangoni coefficient and compressibility, any level (film_kernels.h)
 uvec4 loadPatchEdges(int patch_id); // per edge: neighbour + 1 (0: boundary) in bits 0..19, transform in 20..31
+AirWave loadAirWave(uint k); // the ambient air flow's waves (SolverControl)
 GhostEntry loadGhostEntry(uint k);
 GhostSource loadGhostSource(uint k);
 

@@ -75,6 +75,7 @@ vec4 loadStencil(int i) { return texelFetch(t_coef, i); }
 vec4 loadOperator(int i) { return texelFetch(t_operator, i); }
 vec4 loadCellCoefficients(int i) { return texelFetch(t_cell_coefficients, i); }
 uvec4 loadPatchEdges(int patch_id) { return texelFetch(t_edges, patch_id); }
+AirWave loadAirWave(uint k) { return control.air_waves[k]; }
 GhostEntry loadGhostEntry(uint k) {
     uvec4 e = texelFetch(t_ghosts, int(k));
     return GhostEntry(e.x, e.y, e.z, e.w);

@@ -95,6 +95,33 @@ expect 0 '"solver": "cpu"' -- "$BUBBLE" simulate --steps 2 --resolution 16 --cpu
 expect 2 "--steps N is required" -- "$BUBBLE" simulate
 expect 2 "--resolution: 17 is not even" -- "$BUBBLE" simulate --steps 1 --resolution 17
 expect 2 "--drainage: -1 is outside \[0, 10\]" -- "$BUBBLE" simulate --steps 1 --drainage -1
+# The film's physics in SI units, the same flags for simulate, render and view; trace, plot, cells.
+expect 0 '"model": "chemomechanical"' -- "$BUBBLE" simulate --steps 20 --resolution 16 --trace "$SCRATCH/trace.csv" --trace-every 5 \
+    --trace-plot "$SCRATCH/trace.png" --dump-cells "$SCRATCH/cells.csv" --stats "$SCRATCH/film.json" --air-flow 0.05 --thickness-nm 300:600
+for key in time_s surfactant_start surfactant_end kinetic_energy thickness_below_rupture_fraction; do
+    check "stats has $key" grep -q "\"$key\"" "$SCRATCH/film.json"
+done
+check "trace header" grep -qx 'step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,pressure_cycles' "$SCRATCH/trace.csv"
+check "trace has a row before the first step and every 5 steps" test "$(wc -l <"$SCRATCH/trace.csv")" -eq 6
+check "trace rows have 9 numbers" awk -F, 'NR > 1 && NF != 9 { exit 1 }' "$SCRATCH/trace.csv"
+check "trace plot is a PNG" python3 -c "import sys; sys.exit(open('$SCRATCH/trace.png', 'rb').read(8) != b'\x89PNG\r\n\x1a\n')"
+check "cells header" grep -qx 'patch,i,j,x,y,z,area_m2,thickness_nm,surfactant,ux,uy,uz' "$SCRATCH/cells.csv"
+check "a row per interior cell" test "$(wc -l <"$SCRATCH/cells.csv")" -eq $((6 * 16 * 16 + 1))
+# The cells' areas add up to the film's area, their thickness times area to the stats' volume (SI).
+check "cells add up to the stats' volume" python3 - "$SCRATCH/cells.csv" "$SCRATCH/film.json" <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+volume = sum(float(r["area_m2"]) * float(r["thickness_nm"]) * 1e-9 for r in rows)
+stats = json.load(open(sys.argv[2]))
+sys.exit(abs(volume / stats["volume_end"] - 1) > 1e-5)
+PY
+expect 0 '"model": "stam"' -- "$BUBBLE" simulate --steps 2 --resolution 16 --model stam
+expect 2 "--model: 'navier' is not chemomechanical or stam" -- "$BUBBLE" simulate --steps 1 --model navier
+expect 2 "--surfactant: 1 is outside \[1e-09, 0.0001\] mol/m\^2" -- "$BUBBLE" simulate --steps 1 --surfactant 1
+expect 2 "--thickness-nm: the maximum 100 is below the minimum 500" -- "$BUBBLE" simulate --steps 1 --thickness-nm 500:100
+expect 2 "--thickness-nm: '5o0' is not MIN:MAX" -- "$BUBBLE" simulate --steps 1 --thickness-nm 5o0
+expect 2 "--air-scale: 0 is outside" -- "$BUBBLE" render --air-scale 0
+expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 48x32 --prewarm 2 --model stam --gravity 0.1 --out "$SCRATCH/stam.png"
 printf 'not a checkpoint at all' >"$SCRATCH/bad.bin"
 expect 2 "bad.bin: not a bubble flow checkpoint" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/bad.bin"
 expect 2 "checkpoint is for 6 patches at 16 cells, the scene has 6 patches at 32" -- \

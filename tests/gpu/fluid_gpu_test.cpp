@@ -7,6 +7,7 @@
 #include "fluid/state_fields.h"
 #include "scene/gltf_writer.h"
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <tuple>
@@ -113,8 +114,10 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
         // One cycle apart at most: the residual check sits on a threshold that fused multiply-add
         // on a GPU may cross a cycle earlier or later (lavapipe matches the CPU exactly).
         EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1);
-        EXPECT_LT(ghostDifference(s.grid, c, g), 1e-5); // the ghosts the next step starts from
-        expectWithin(d, 1e-5);
+        EXPECT_LT(ghostDifference(s.grid, c, g), 5e-5); // the ghosts the next step starts from
+        // The air flow's cosines of arguments of tens of radians: lavapipe's and the C library's
+        // differ by a few units in the last place, which the film's velocity carries.
+        expectWithin(d, 5e-5);
     }
 }
 
@@ -176,6 +179,45 @@ INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
                                                               FluidPass::Project, FluidPass::Volume),
                                             ::testing::Values(FilmModel::Chemomechanical, FilmModel::Stam)),
                          passName);
+
+// The film's closed form on the GPU too: from a uniform film with the air still, the cube
+// settles to ln h = const - z / l (film-physics.md section 4), and its volume and surfactant are
+// kept.
+TEST_F(GpuTest, FilmSettlesToTheClosedFormStratification) {
+    const Scene s = load("cube.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    params.air_flow = 0;
+    params.surfactant = 1e-7;
+    params.thickness_min_nm = params.thickness_max_nm = 500;
+    GpuFluidSolver gpu(context(), s.grid, params);
+    const FilmFigures start = filmFigures(s.grid, params, gpu.state().cells);
+    for (int step = 0; step < 240; ++step) gpu.step({});
+    const FluidState end = gpu.state();
+    const FluidGrid& g = s.grid;
+    double w = 0, mz = 0, ml = 0, szz = 0, szl = 0;
+    auto each = [&](auto&& f) {
+        for (uint32_t p = 0; p < g.patches; ++p)
+            for (int y = 0; y < int(g.n); ++y)
+                for (int x = 0; x < int(g.n); ++x) f(g.index(int(p), x, y));
+    };
+    each([&](uint32_t i) {
+        const double a = g.cell_pos[i].w;
+        w += a, mz += a * g.cell_inv[i].w * params.metres_per_unit, ml += a * std::log(double(end.cells[i].z));
+    });
+    mz /= w, ml /= w;
+    each([&](uint32_t i) {
+        const double a = g.cell_pos[i].w, z = g.cell_inv[i].w * params.metres_per_unit - mz;
+        szz += a * z * z, szl += a * z * (std::log(double(end.cells[i].z)) - ml);
+    });
+    const FilmFigures f = filmFigures(g, params, end.cells);
+    const double l = 2.0 * kGasConstant * params.temperature * (params.surfactant / (f.thickness_mean_nm * 1e-9)) /
+                     (kLiquidDensity * modelGravity(params));
+    std::printf("GPU film: slope %.5g 1/m, closed form %.5g 1/m\n", szl / szz, -1.0 / l);
+    EXPECT_NEAR(szl / szz * -l, 1.0, 0.05);
+    EXPECT_NEAR(f.volume_m3 / start.volume_m3, 1.0, 1e-6);
+    EXPECT_NEAR(f.surfactant_mol / start.surfactant_mol, 1.0, 1e-6);
+}
 
 // Steps recorded ahead of their results, as the viewer records them, while evaporation lowers
 // the film volume: the buoyancy reference and the drainage follow the GPU's own volume target
