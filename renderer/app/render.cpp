@@ -90,6 +90,7 @@ int runRender(const Arguments& arguments) {
                    patches * (settings.tessellation + 1) * (settings.tessellation + 1)}
         .check(args);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    std::printf("bubble: %s model, %u x %u^2 cells, %dx%d\n", filmModelName(params.model), grid.patches, grid.n, width, height);
     vk::Context context(contextOptions(args));
     GpuFluidSolver solver(context, grid, params);
     const FilmLuts luts = sceneFilmLuts(scene_settings);

@@ -184,8 +184,11 @@ PanelRequests ViewerPanel::build(FluidParams& params, RenderSettings& settings, 
             changed |= logSlider("viscosity", params.viscosity, 1e-7f, 1e-2f, "%.1e m2/s");
             changed |= slider("gravity", params.gravity, 0.0f, 20.0f, "%.2f m/s2");
             changed |= slider("temperature", params.temperature, 273.15f, 373.15f, "%.1f K");
+            changed |= slider("rupture", params.rupture_nm, 0.0f, 100.0f, "%.0f nm");
         }
         changed |= slider("evaporation", params.evaporation, 0.0f, 50.0f, "%.1f nm/s");
+        changed |= logSlider("metres/unit", params.metres_per_unit, 1e-3f, 1.0f, "%.3f m");
+        changed |= logSlider("time step", params.dt, 1e-3f, 0.1f, "%.4f s");
         requests.flow_changed = changed;
         float range[2] = {float(params.thickness_min_nm), float(params.thickness_max_nm)};
         if (ImGui::DragFloat2("thickness", range, 5.0f, 0.0f, 3000.0f, "%.0f nm")) {

@@ -96,14 +96,9 @@ void writeFilmPlot(const std::string& path, const FilmLuts& luts, const std::str
     text(image, 6, kTop + kPanelHeight / 2 + 5, "cos theta", 14);
     text(image, 6, kTop + 2 * kPanelHeight + kGap - kPanelHeight / 2 + 5, "cos theta", 14);
 
-    std::vector<float> rgba(size_t(total_w) * total_h * 4);
     std::vector<float> rgb(size_t(total_w) * total_h * 3);
     image.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb.data());
-    for (size_t i = 0; i < size_t(total_w) * total_h; ++i) {
-        for (int c = 0; c < 3; ++c) rgba[i * 4 + c] = rgb[i * 3 + c];
-        rgba[i * 4 + 3] = 1.0f;
-    }
-    writeImage(path, total_w, total_h, rgba);
+    writeRgbImage(path, total_w, total_h, rgb);
 }
 
 } // namespace bubble

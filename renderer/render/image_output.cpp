@@ -107,6 +107,15 @@ void writeImage(const std::string& path, int width, int height, const std::vecto
     }
 }
 
+void writeRgbImage(const std::string& path, int width, int height, const std::vector<float>& rgb) {
+    std::vector<float> rgba(size_t(width) * height * 4);
+    for (size_t i = 0; i < size_t(width) * height; ++i) {
+        for (int c = 0; c < 3; ++c) rgba[i * 4 + c] = rgb[i * 3 + c];
+        rgba[i * 4 + 3] = 1.0f;
+    }
+    writeImage(path, width, height, rgba);
+}
+
 void writeExrChannels(const std::string& path, int width, int height, const std::vector<std::string>& channels,
                       const std::vector<float>& pixels, const std::vector<std::pair<std::string, std::string>>& metadata,
                       bool full_float) {

@@ -17,6 +17,9 @@ struct ImageWriteOptions {
 void writeImage(const std::string& path, int width, int height, const std::vector<float>& rgba,
                 const ImageWriteOptions& options = {});
 
+// The same from linear RGB floats (opaque).
+void writeRgbImage(const std::string& path, int width, int height, const std::vector<float>& rgb);
+
 // Writes `channels` named float channels (e.g. "highlight.R") to an EXR as half floats (or
 // 32-bit floats), with string metadata; same atomic write as writeImage.
 void writeExrChannels(const std::string& path, int width, int height, const std::vector<std::string>& channels,

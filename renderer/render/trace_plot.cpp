@@ -79,13 +79,9 @@ void writeTracePlot(const std::string& path, const std::vector<double>& time_s, 
             if (c < panel.names.size()) text(image, kLeft + 300 + int(c) * 150, y0 - 6, panel.names[c], 13, colour);
         }
     }
-    std::vector<float> rgb(size_t(kWidth) * height * 3), rgba(size_t(kWidth) * height * 4);
+    std::vector<float> rgb(size_t(kWidth) * height * 3);
     image.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb.data());
-    for (size_t i = 0; i < size_t(kWidth) * height; ++i) {
-        for (int c = 0; c < 3; ++c) rgba[i * 4 + c] = rgb[i * 3 + c];
-        rgba[i * 4 + 3] = 1.0f;
-    }
-    writeImage(path, kWidth, height, rgba);
+    writeRgbImage(path, kWidth, height, rgb);
 }
 
 } // namespace bubble

@@ -7,6 +7,8 @@
 #include "scene/scene_settings.h"
 #include "scene/setting_ranges.h"
 
+#include "support/fluid_scene.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,22 +18,10 @@
 namespace bubble {
 namespace {
 
-struct Scene {
-    SubdivisionSurface surface;
-    FluidGrid grid;
-};
+using testing::forInterior;
 
-std::unique_ptr<Scene> load(const char* name, uint32_t n) {
-    auto s = std::make_unique<Scene>(Scene{loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/" + name), {}});
-    s->grid = buildFluidGrid(s->surface, n);
-    return s;
-}
+std::unique_ptr<testing::FluidScene> load(const char* name, uint32_t n) { return testing::loadFluidScene(name, n); }
 
-template <typename F> void forInterior(const FluidGrid& g, F&& f) {
-    for (uint32_t p = 0; p < g.patches; ++p)
-        for (int y = 0; y < int(g.n); ++y)
-            for (int x = 0; x < int(g.n); ++x) f(g.index(int(p), x, y));
-}
 
 // A film at rest with no air: what the equilibrium tests start from.
 FluidParams calm(uint32_t n) {

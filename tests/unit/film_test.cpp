@@ -207,28 +207,24 @@ TEST_F(FilmTables, GridPointsEqualDirectEvaluation) {
 
 TEST_F(FilmTables, LookupsBetweenSamplesFollowDirectEvaluation) {
     std::mt19937 rng(11);
-    std::uniform_real_distribution<double> thickness(0, 1500), cosine(0.05, 1);
-    double worst = 0;
-    for (int i = 0; i < 300; ++i) {
-        const double d = thickness(rng), c = cosine(rng);
-        const Rgb direct = intoGamut(filmHighlightRgb(*colorimetry_, d, c, luts_->params.ior));
-        const Rgb table = luts_->lookup(FilmTable::Highlight, d, c);
-        for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::abs(direct[ch] - table[ch]));
-    }
+    // The worst channel difference over 300 random lookups with thickness in [low, high).
+    auto worstBetween = [&](double low, double high) {
+        std::uniform_real_distribution<double> thickness(low, high), cosine(0.05, 1);
+        double worst = 0;
+        for (int i = 0; i < 300; ++i) {
+            const double d = thickness(rng), c = cosine(rng);
+            const Rgb direct = intoGamut(filmHighlightRgb(*colorimetry_, d, c, luts_->params.ior));
+            const Rgb table = luts_->lookup(FilmTable::Highlight, d, c);
+            for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::abs(direct[ch] - table[ch]));
+        }
+        return worst;
+    };
     // 1.47 nm and 1/127 steps: bilinear error stays far below a visible colour difference.
-    EXPECT_LT(worst, 2e-3);
+    EXPECT_LT(worstBetween(0, 1500), 2e-3);
     // The tables reach 3000 nm (what the chemomechanical film's bottom gathers): there the
     // colour turns faster with the angle, and the error is still small.
     ASSERT_GE(luts_->params.max_thickness_nm, 3000.0);
-    std::uniform_real_distribution<double> thick(1500, 3000);
-    double worst_thick = 0;
-    for (int i = 0; i < 300; ++i) {
-        const double d = thick(rng), c = cosine(rng);
-        const Rgb direct = intoGamut(filmHighlightRgb(*colorimetry_, d, c, luts_->params.ior));
-        const Rgb table = luts_->lookup(FilmTable::Highlight, d, c);
-        for (int ch = 0; ch < 3; ++ch) worst_thick = std::max(worst_thick, std::abs(direct[ch] - table[ch]));
-    }
-    EXPECT_LT(worst_thick, 6e-3);
+    EXPECT_LT(worstBetween(1500, 3000), 6e-3);
 }
 
 TEST_F(FilmTables, HighlightHoldsNoNegativeLight) {

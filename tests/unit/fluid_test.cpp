@@ -8,6 +8,8 @@
 #include "scene/gltf_writer.h"
 #include "scene/input_error.h"
 
+#include "support/fluid_scene.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,16 +25,9 @@
 namespace bubble {
 namespace {
 
-struct Scene {
-    SubdivisionSurface surface;
-    FluidGrid grid;
-};
+using testing::forInterior;
 
-std::unique_ptr<Scene> load(const char* name, uint32_t n) {
-    auto s = std::make_unique<Scene>(Scene{loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/" + name), {}});
-    s->grid = buildFluidGrid(s->surface, n);
-    return s;
-}
+std::unique_ptr<testing::FluidScene> load(const char* name, uint32_t n) { return testing::loadFluidScene(name, n); }
 
 // Stam's incompressible model in scene units (1 m a unit), at the values it was tuned with: what
 // these tests check (the chemomechanical film has its own, film_physics_test.cpp).
@@ -56,11 +51,6 @@ FluidParams still(uint32_t n) {
     return p;
 }
 
-template <typename F> void forInterior(const FluidGrid& g, F&& f) {
-    for (uint32_t p = 0; p < g.patches; ++p)
-        for (int y = 0; y < int(g.n); ++y)
-            for (int x = 0; x < int(g.n); ++x) f(g.index(int(p), x, y));
-}
 
 StepInput stirAt(glm::vec3 where, glm::vec3 force) {
     StepInput in;
