@@ -24,12 +24,6 @@ double chebyshevWeight(double rho, uint32_t k, double previous) {
     return 1.0 / (1.0 - 0.25 * rho * rho * previous);
 }
 
-// Jacobi on (I + c A) x = b contracts the error by at most rho = max c S_i / (1 + c A_ii) per
-// sweep (Gershgorin; S_i the row's off-diagonal sum), bounded here by
-// [k / (1 + k)] * spread with k the largest c A_ii. Chebyshev acceleration of it leaves
-// 2 r^k / (1 + r^2k) of the first guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2));
-// the first guess (x = b) is off by the diffusion's own change, and the sweeps stop once
-// `diffusion_tolerance` of it is left.
 std::array<AirWave, BUBBLE_AIR_WAVES> airWaves(const FluidParams& params) {
     std::array<AirWave, BUBBLE_AIR_WAVES> waves{};
     uint64_t state = params.seed * 0x9E3779B97F4A7C15ull + 0xA17F10Eull; // SplitMix64 from the seed
@@ -55,6 +49,12 @@ std::array<AirWave, BUBBLE_AIR_WAVES> airWaves(const FluidParams& params) {
 
 uint32_t forcesMode(const FluidParams& params) { return params.model == FilmModel::Stam ? 1u : 2u; }
 
+// Jacobi on (I + c A) x = b contracts the error by at most rho = max c S_i / (1 + c A_ii) per
+// sweep (Gershgorin; S_i the row's off-diagonal sum), bounded here by
+// [k / (1 + k)] * spread with k the largest c A_ii. Chebyshev acceleration of it leaves
+// 2 r^k / (1 + r^2k) of the first guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2));
+// the first guess (x = b) is off by the diffusion's own change, and the sweeps stop once
+// `diffusion_tolerance` of it is left.
 std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params) {
     const double kappa = std::max(sceneViscosity(params), params.thickness_diffusion) * params.dt;
     if (kappa <= 0 || params.max_diffusion_sweeps <= 0) return {};
