@@ -162,10 +162,12 @@ def grid_sphere(path, n=3, seed=1):
     b.gltf["nodes"].append({"rotation": [c / n for c in q], "extensions": {"KHR_lights_punctual": {"light": 0}}})
     b.gltf["scenes"][0]["nodes"].append(len(b.gltf["nodes"]) - 1)
     # The chemomechanical film in SI units: a 5 cm bubble (radius 1.2 units), less surfactant than
-    # the default (a decay length of about 15 cm: colour bands from top to bottom), slow
-    # evaporation so the top thins towards black within minutes, the default air flow.
+    # the default (a decay length of about 15 cm: colour bands from top to bottom), spread evenly
+    # (so the uneven initial film keeps its pattern for the air to swirl), slow evaporation so the
+    # top thins towards black within minutes, the default air flow.
     b.gltf["scenes"][0]["extras"] = {"bubble": {"resolution": 32, "model": "chemomechanical", "metres_per_unit": 0.042,
-                                                "surfactant": 2e-7, "evaporation": 6.0, "air_flow": 0.03,
+                                                "surfactant": 2e-7, "uniform_surfactant": True,
+                                                "evaporation": 6.0, "air_flow": 0.03,
                                                 "dt": 0.0166667, "seed": 5, "exposure": 1.1}}
     b.write_gltf(path)
 

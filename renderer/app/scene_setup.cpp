@@ -39,6 +39,7 @@ std::vector<OptionSpec> physicsOptions() {
         options.push_back({flag, s.value, s.help});
     }
     options.push_back({"--residual", "R", "relative residual of the pressure or surfactant solve (default 1e-3)"});
+    options.push_back({"--uniform-surfactant", "", "start with G0 everywhere (a saturated surface), not G0 h / h_mean"});
     options.push_back({"--maccormack", "", "MacCormack advection with a limiter (sharper bands)"});
     options.push_back({"--seed-faithful", "", "the seed paper's passive density (stam, no drainage, no buoyancy)"});
     return options;
@@ -78,6 +79,7 @@ FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams p) {
         p.model = FilmModel::Stam;
     }
     if (args.has("--maccormack")) p.maccormack = true;
+    if (args.has("--uniform-surfactant")) p.uniform_surfactant = true;
     return p;
 }
 

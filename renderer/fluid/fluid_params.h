@@ -24,6 +24,7 @@ struct FluidParams {
     double gravity = -1;        // m/s^2, along the scene's -y
     double temperature = 298.15;  // K
     double surfactant = 1e-6;   // mean surface concentration G0, mol/m^2 (initially G0 h / h_mean)
+    bool uniform_surfactant = false; // initially G0 everywhere instead: thickness differences carry no Marangoni force
     double air_friction = -1;   // kg/(m^2 s), per unit area of film and unit velocity against the air
     double air_flow = 0.03;     // RMS speed of the ambient air flow, m/s (0: none)
     double air_scale = 0.03;    // its eddy size, m

@@ -141,7 +141,8 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params) {
     const StateSlot g = stateSlot(stateField("surfactant"));
     if (h_mean > 0)
         for (size_t i = 0; i < grid.cellCount(); ++i)
-            s.cells[g.plane * grid.cellCount() + i][int(g.lane)] = float(params.surfactant * s.cells[i].z / h_mean);
+            s.cells[g.plane * grid.cellCount() + i][int(g.lane)] =
+                float(params.uniform_surfactant ? params.surfactant : params.surfactant * s.cells[i].z / h_mean);
     s.surfactant_target = fieldIntegral(grid, s.cells, "surfactant");
     return s;
 }

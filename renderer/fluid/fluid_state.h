@@ -26,7 +26,8 @@ struct FluidState {
 inline size_t stateSize(const FluidGrid& grid) { return grid.cellCount() * BUBBLE_STATE_PLANES; }
 
 // Thickness from the range with seeded smooth noise over world position (seamless across
-// patches), surfactant G0 h / h_mean (as in a film drawn from one solution), and rest.
+// patches), surfactant G0 h / h_mean (as in a film drawn from one solution; G0 with
+// uniform_surfactant), and rest.
 FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params);
 
 // Film volume: sum of h sqrt(g) / N^2 over interior cells (nm x scene area).

@@ -108,9 +108,9 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
                     f.model = *model;
                 } else if (key == "seed") f.seed = uint64_t(setting(v, where, "seed"));
                 else if (key == "exposure") s.exposure = float(setting(v, where, "exposure"));
-                else if (key == "maccormack") {
+                else if (key == "maccormack" || key == "uniform_surfactant") {
                     if (!v.IsBool()) check.fail(where, "must be true or false");
-                    f.maccormack = v.Get<bool>();
+                    (key == "maccormack" ? f.maccormack : f.uniform_surfactant) = v.Get<bool>();
                 } else if (key == "environment") {
                     if (!v.IsString() || v.Get<std::string>().empty()) check.fail(where, "must be an image file name");
                     const std::filesystem::path image(v.Get<std::string>());

@@ -88,7 +88,7 @@ TEST(SceneSettings, ExtrasSetTheFlowAndWarnOfUnknownKeys) {
                                             {"seed", 7},        {"exposure", 1.5},   {"maccormack", true},
                                             {"thickness_min_nm", 100}, {"thickness_max_nm", 300}, {"sparkle", 1},
                                             {"model", "stam"}, {"surfactant", 2e-7}, {"air_flow", 0.1},
-                                            {"metres_per_unit", 0.02}, {"rupture_nm", 20}};
+                                            {"metres_per_unit", 0.02}, {"rupture_nm", 20}, {"uniform_surfactant", true}};
     const SceneSettings s = read(doc);
     EXPECT_EQ(s.fluid.resolution, 48u);
     EXPECT_TRUE(s.has_resolution);
@@ -106,6 +106,7 @@ TEST(SceneSettings, ExtrasSetTheFlowAndWarnOfUnknownKeys) {
     EXPECT_DOUBLE_EQ(s.fluid.air_flow, 0.1);
     EXPECT_DOUBLE_EQ(s.fluid.metres_per_unit, 0.02);
     EXPECT_DOUBLE_EQ(s.fluid.rupture_nm, 20);
+    EXPECT_TRUE(s.fluid.uniform_surfactant);
     ASSERT_EQ(s.warnings.size(), 1u);
     EXPECT_NE(s.warnings[0].find("scene.extras.bubble.sparkle is not a bubble setting"), std::string::npos);
 }
