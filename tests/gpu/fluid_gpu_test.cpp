@@ -219,6 +219,30 @@ TEST_F(GpuTest, FilmSettlesToTheClosedFormStratification) {
     EXPECT_NEAR(f.surfactant_mol / start.surfactant_mol, 1.0, 1e-6);
 }
 
+// The viewer's panel switches the model on a running solver: back to Stam's, the grid's own
+// operator replaces the film's, and the steps match a CPU reference that ran Stam's all along
+// from the same state.
+TEST_F(GpuTest, SwitchingTheModelOnARunningSolverMatchesAFreshOne) {
+    const Scene s = load("cube.gltf", 16);
+    FluidParams film;
+    film.resolution = 16;
+    GpuFluidSolver gpu(context(), s.grid, film);
+    CpuFluidSolver first(s.grid, film);
+    stepBoth(first, gpu, 3, "film");
+    FluidParams stam = film;
+    stam.model = FilmModel::Stam;
+    gpu.setParams(stam);
+    CpuFluidSolver cpu(s.grid, stam);
+    cpu.setState(gpu.state());
+    stepBoth(cpu, gpu, 3, "stam after the film");
+    expectWithin(compare(s.grid, cpu.state(), gpu.state()), 1e-5, "stam after the film");
+    gpu.setParams(film); // and on to the film again: its operator is rebuilt every step
+    CpuFluidSolver again(s.grid, film);
+    again.setState(gpu.state());
+    stepBoth(again, gpu, 3, "the film after stam");
+    expectWithin(compare(s.grid, again.state(), gpu.state()), 5e-5, "the film after stam");
+}
+
 // Steps recorded ahead of their results, as the viewer records them, while evaporation lowers
 // the film volume: the buoyancy reference and the drainage follow the GPU's own volume target
 // (the host's copy stays at the start), so they match the CPU's steps.
