@@ -8,11 +8,11 @@
 // [-1, N], of patch p has index p * C + (y + 1) * S + (x + 1) (fluidIndex). Parameter space of
 // a patch is [0,1]^2, cell size 1/N. The state is BUBBLE_STATE_PLANES vec4 planes of the grid's
 // cells, plane k of cell i at index i + k * cells (statePlaneOffset); what each component holds
-// is the field table's (renderer/fluid/state_fields.h). Plane 0 starts (u^1, u^2, h): the
-// velocity's components in the patch's own (u, v) frame and film thickness in nm, which the
-// kernels give their physics; they carry every other component (the surfactant, and what later
-// rows add) as a scalar: advected, ghost-filled, diffused and volume-corrected as the table's
-// per-plane coefficients say. The pressure's multigrid levels follow the grid in the stencil
+// is the field table's (renderer/fluid/state_fields.h). Plane 0 is (u^1, u^2, h, G): the
+// velocity's components in the patch's own (u, v) frame, film thickness in nm and the
+// surfactant in mol/m^2, which the kernels give their physics (the film's in film_kernels.h);
+// they carry every other component (what later rows add) as a scalar: advected, ghost-filled,
+// diffused and corrected as the table's per-plane coefficients say. The pressure's multigrid levels follow the grid in the stencil
 // and pressure arrays, each laid out like the grid with its own N (see FluidGrid::levels).
 #ifndef BUBBLE_COMMON_FLUID_H
 #define BUBBLE_COMMON_FLUID_H
