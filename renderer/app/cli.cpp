@@ -55,8 +55,7 @@ long ParsedArgs::integer(const std::string& name, long fallback, long min, long 
 }
 
 double ParsedArgs::setting(const std::string& key, double fallback) const {
-    std::string flag = "--" + key;
-    std::replace(flag.begin(), flag.end(), '_', '-');
+    const std::string flag = settingFlag(key);
     const double value = number(flag, fallback);
     if (!has(flag)) return value;
     const std::string problem = settingProblem(settingRange(key), value);

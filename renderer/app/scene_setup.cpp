@@ -33,11 +33,7 @@ std::vector<OptionSpec> physicsOptions() {
         {"--thickness-nm", "MIN:MAX", "initial thickness range, nm (one value: a uniform film; default the scene's)"},
         {"--seed", "S", "seed of the initial thickness and the air flow (default 1)"},
     };
-    for (const PhysicsSetting& s : kPhysicsSettings) {
-        std::string flag = std::string("--") + s.key;
-        std::replace(flag.begin(), flag.end(), '_', '-');
-        options.push_back({flag, s.value, s.help});
-    }
+    for (const PhysicsSetting& s : kPhysicsSettings) options.push_back({settingFlag(s.key), s.value, s.help});
     options.push_back({"--residual", "R", "relative residual of the pressure or surfactant solve (default 1e-3)"});
     options.push_back({"--uniform-surfactant", "", "start with G0 everywhere (a saturated surface), not G0 h / h_mean"});
     options.push_back({"--maccormack", "", "MacCormack advection with a limiter (sharper bands)"});

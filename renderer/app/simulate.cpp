@@ -122,7 +122,7 @@ int runSimulate(const Arguments& arguments) {
     const bool tracing = args.has("--trace") || args.has("--trace-plot");
     std::string trace_csv = "step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,pressure_cycles\n";
     std::vector<double> trace_time;
-    std::vector<std::vector<double>> trace_columns(8);
+    std::vector<std::vector<double>> trace_columns(7); // the row's figures after the time
     auto traceRow = [&](long step, const FluidState& state, int cycles) {
         const FilmFigures f = filmFigures(grid, params, state.cells);
         const double row[] = {state.time, f.volume_m3, f.surfactant_mol, f.kinetic_energy_j, f.thickness_min_nm,

@@ -49,10 +49,6 @@ struct CpuFluidSolver::Kernels {
         a.pressure = pressure;
         a.rhs = rhs;
     }
-    // The step's forces on the advected state s of cell i (the push's mode: advect.comp's).
-    vec4 forcesOn(const FluidPush& push, const FilmConstants& film, vec4 s, int i) {
-        return push.mode == 2u ? filmForces(push, film, s, i) : addForces(push, s, i);
-    }
 };
 
 using Kernels = CpuFluidSolver::Kernels;

@@ -4,6 +4,7 @@
 
 #include "base/atomic_file.h"
 #include "scene/input_error.h"
+#include "scene/scene_settings.h"
 #include "scene/setting_ranges.h"
 
 #include <algorithm>
@@ -57,28 +58,15 @@ uint64_t checksum(const void* data, size_t bytes, uint64_t h = 14695981039346656
     return h;
 }
 
-// The physics settings a checkpoint records, named as on the command line.
-struct PhysicsSetting {
-    const char* name;
-    double FluidParams::*value;
-};
-constexpr PhysicsSetting kPhysicsSettings[] = {
-    {"--dt", &FluidParams::dt},
-    {"--viscosity", &FluidParams::viscosity},
-    {"the thickness diffusion", &FluidParams::thickness_diffusion},
-    {"--gravity", &FluidParams::gravity},
-    {"the buoyancy", &FluidParams::buoyancy},
-    {"--drainage", &FluidParams::drainage},
-    {"--evaporation", &FluidParams::evaporation},
-    {"--metres-per-unit", &FluidParams::metres_per_unit},
-    {"--surfactant", &FluidParams::surfactant},
-    {"--temperature", &FluidParams::temperature},
-    {"--air-friction", &FluidParams::air_friction},
-    {"--air-flow", &FluidParams::air_flow},
-    {"--air-scale", &FluidParams::air_scale},
-    {"--rupture-nm", &FluidParams::rupture_nm},
-};
-constexpr size_t kPhysicsCount = std::size(kPhysicsSettings);
+// The physics settings a checkpoint records: every row of the settings table
+// (scene/scene_settings.h), then the thickness diffusion, which has no flag.
+constexpr size_t kPhysicsCount = std::size(kPhysicsSettings) + 1;
+double FluidParams::*physicsMember(size_t k) {
+    return k < std::size(kPhysicsSettings) ? kPhysicsSettings[k].member : &FluidParams::thickness_diffusion;
+}
+std::string physicsName(size_t k) {
+    return k < std::size(kPhysicsSettings) ? settingFlag(kPhysicsSettings[k].key) : std::string("the thickness diffusion");
+}
 
 struct Header {
     char magic[8];
@@ -242,7 +230,7 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     h.film_area = info.film_area;
     h.geometry_fingerprint = info.geometry_fingerprint;
     h.field_table = fieldTableFingerprint();
-    for (size_t k = 0; k < kPhysicsCount; ++k) h.physics[k] = info.physics.*kPhysicsSettings[k].value;
+    for (size_t k = 0; k < kPhysicsCount; ++k) h.physics[k] = info.physics.*physicsMember(k);
     h.cell_count = state.cells.size();
     h.pressure_count = state.pressure.size();
     // The header's place first, filled in once the payload's checksum is known: one copy of the state.
@@ -287,9 +275,9 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     if (h.seed != expected.seed)
         fail("checkpoint was written with --seed " + std::to_string(h.seed) + ", this run has " + std::to_string(expected.seed));
     for (size_t k = 0; k < kPhysicsCount; ++k) {
-        const double want = expected.physics.*kPhysicsSettings[k].value;
+        const double want = expected.physics.*physicsMember(k);
         if (h.physics[k] != want)
-            fail(std::string("checkpoint was written with ") + kPhysicsSettings[k].name + " " + number(h.physics[k]) +
+            fail("checkpoint was written with " + physicsName(k) + " " + number(h.physics[k]) +
                  ", this run has " + number(want));
     }
     if (h.flags != physicsFlags(expected.physics))

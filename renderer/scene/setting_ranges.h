@@ -38,6 +38,14 @@ inline constexpr SettingRange kSettingRanges[] = {
     {"orbit", -36000, 36000, false, "degrees"},
 };
 
+// A setting's flag: "--" + key with '_' as '-' ("thickness_min_nm": "--thickness-min-nm").
+inline std::string settingFlag(std::string_view key) {
+    std::string flag = "--" + std::string(key);
+    for (char& c : flag)
+        if (c == '_') c = '-';
+    return flag;
+}
+
 inline const SettingRange& settingRange(std::string_view key) {
     for (const auto& r : kSettingRanges)
         if (key == r.key) return r;

@@ -137,12 +137,6 @@ FluidPush forcesPush() {
     return p;
 }
 
-// The step's forces on state s of cell i, by the model the push's mode names (1: Stam's, 2:
-// the chemomechanical film's; a push constant, so CPU drivers branch once per dispatch).
-vec4 forcesOn(vec4 s, int i) {
-    return pc.mode == 2u ? filmForces(pc, control.film, s, i) : addForces(forcesPush(), s, i);
-}
-
 // Film volume in cell i: h sqrt(g) / N^2 (the cell's area).
 float cellVolume(vec4 state, int i) { return state.z * loadCellPosition(i).w / float(pc.n * pc.n); }
 // The film's volume and surfactant in cell i, for the corrections' sums.
