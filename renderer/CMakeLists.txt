@@ -41,6 +41,9 @@ add_library(bubble_core STATIC
   fluid/gpu_fluid_resources.cpp
   fluid/gpu_solver.cpp
   fluid/gpu_solver_state.cpp
+  burst/cpu_burst.cpp
+  burst/gpu_burst.cpp
+  burst/burst_clock.cpp
   render/image_output.cpp
   render/film_plot.cpp
   render/trace_plot.cpp
@@ -57,7 +60,7 @@ set_source_files_properties(film/film_lut.cpp PROPERTIES COMPILE_OPTIONS "-O3;-f
 # The CPU reference runs the shared kernels cell by cell: at -O2 GCC stops inlining the
 # diffusion's vec4 kernels into the loop once they grow, which cost the reference a fifth of
 # its speed.
-set_source_files_properties(fluid/cpu_solver.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+set_source_files_properties(fluid/cpu_solver.cpp burst/cpu_burst.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 target_include_directories(bubble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/shaders ${BUBBLE_GENERATED_DIR})
 target_compile_definitions(bubble_core
   PUBLIC BUBBLE_COLORD_DIR="${BUBBLE_COLORD_DIR}"

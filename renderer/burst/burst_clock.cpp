@@ -1,0 +1,114 @@
+#include "burst/burst_clock.h"
+
+#include "burst/cpu_burst.h"
+
+#include <cmath>
+#include <limits>
+
+namespace bubble {
+
+BurstClock::BurstClock(const FluidGrid& grid, const FluidParams& fluid, const BurstParams& burst) : grid_(grid), burst_(burst) {
+    base_.n = grid.n;
+    base_.patches = grid.patches;
+    base_.rupture_nm = float(fluid.rupture_nm);
+    base_.tension = float(kWaterSurfaceTension);
+    base_.rt = float(kGasConstant * fluid.temperature);
+    base_.metres_per_unit = float(fluid.metres_per_unit);
+}
+
+gpu::BurstPush BurstClock::push(double clock) const {
+    gpu::BurstPush p = base_;
+    p.time = float(clock);
+    return p;
+}
+
+std::optional<gpu::BurstPush> BurstClock::rupturePush() const {
+    if (base_.rupture_nm <= 0) return std::nullopt;
+    gpu::BurstPush p = push(0.0);
+    p.mode = gpu::kSeedRupture;
+    return p;
+}
+
+gpu::BurstPush BurstClock::pokePush(glm::dvec3 world) const {
+    uint32_t nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (uint32_t p = 0; p < grid_.patches; ++p)
+        for (int y = 0; y < int(grid_.n); ++y)
+            for (int x = 0; x < int(grid_.n); ++x) {
+                const uint32_t i = grid_.index(int(p), x, y);
+                const double d = glm::length(glm::dvec3(glm::vec3(grid_.cell_pos[i])) - world);
+                if (d < best) best = d, nearest = i;
+            }
+    const glm::vec4 at = grid_.cell_pos[nearest];
+    gpu::BurstPush p = push(clock_);
+    p.mode = gpu::kSeedPoint;
+    p.origin = glm::vec4(glm::vec3(at), float(clock_));
+    // Two and a half cells: the cells around the poke start from their straight distance, which
+    // rounds the front from its first sub-step on.
+    p.seed_radius = 2.5f * std::sqrt(at.w) / float(grid_.n);
+    return p;
+}
+
+bool BurstClock::scheduledPokeDue(double now) {
+    if (!burst_.at || scheduled_done_ || now + 1e-9 < burst_.time) return false;
+    scheduled_done_ = true;
+    return true;
+}
+
+void BurstClock::start(const std::vector<glm::vec4>& film, double now) {
+    started_ = true;
+    start_time_ = now;
+    clock_ = 0;
+    // Half the shortest time a rim takes to cross a cell, over the film.
+    double shortest = std::numeric_limits<double>::infinity();
+    for (uint32_t p = 0; p < grid_.patches; ++p)
+        for (int y = 0; y < int(grid_.n); ++y)
+            for (int x = 0; x < int(grid_.n); ++x) {
+                const uint32_t i = grid_.index(int(p), x, y);
+                const double side = std::min(glm::length(glm::vec3(grid_.cell_pu[i])), glm::length(glm::vec3(grid_.cell_pv[i]))) / grid_.n;
+                shortest = std::min(shortest, side / burstRimSpeed(base_, film[i]));
+            }
+    sub_step_ = 0.5 * shortest;
+}
+
+void BurstClock::reset() {
+    started_ = scheduled_done_ = false;
+    start_time_ = clock_ = 0;
+}
+
+std::vector<gpu::BurstPush> BurstClock::advance(double seconds) {
+    std::vector<gpu::BurstPush> pushes;
+    if (!started_ || seconds <= 0) return pushes;
+    const double end = clock_ + seconds;
+    const long steps = std::max(1L, long(std::ceil(seconds / sub_step_ - 1e-9)));
+    for (long k = 1; k <= steps; ++k) pushes.push_back(push(k == steps ? end : clock_ + seconds * double(k) / double(steps)));
+    clock_ = end;
+    return pushes;
+}
+
+BurstFigures burstFigures(const FluidGrid& grid, const FluidParams& fluid, const BurstClock& clock,
+                          const std::vector<glm::vec4>& record, const std::vector<glm::vec4>& film) {
+    BurstFigures f;
+    const double s = fluid.metres_per_unit, to_m3 = 1e-9 * s * s / (double(grid.n) * grid.n);
+    double swept_area = 0, latest = 0;
+    for (uint32_t p = 0; p < grid.patches; ++p)
+        for (int y = 0; y < int(grid.n); ++y)
+            for (int x = 0; x < int(grid.n); ++x) {
+                const uint32_t i = grid.index(int(p), x, y);
+                const double area = grid.cell_pos[i].w; // x N^2, units^2
+                const glm::vec4 b = record[i];
+                f.rim_volume_m3 += b.y * area * to_m3;
+                if (b.w != 0.0f) {
+                    ++f.swept_cells;
+                    swept_area += area;
+                    latest = std::max(latest, double(b.x));
+                } else {
+                    f.film_volume_m3 += std::max(film[i].z, 0.0f) * area * to_m3;
+                }
+            }
+    f.area_fraction = swept_area / (grid.area * double(grid.n) * grid.n);
+    if (clock.started() && f.swept_cells == grid.interiorCount()) f.gone_time_s = clock.startTime() + latest;
+    return f;
+}
+
+} // namespace bubble

@@ -1,0 +1,40 @@
+#pragma once
+// The burst's CPU reference: the shared kernels over host arrays, one thread.
+#include "burst/burst_engine.h"
+
+#include <memory>
+
+namespace bubble {
+
+class CpuBurstEngine : public BurstEngine {
+public:
+    // `film`: the flow's state cells (plane 0 first), read at every pass; it must outlive this.
+    CpuBurstEngine(const FluidGrid& grid, const std::vector<glm::vec4>& film);
+    ~CpuBurstEngine() override;
+    void reset() override;
+    uint32_t seed(const gpu::BurstPush& push) override;
+    void subStep(const gpu::BurstPush& push) override;
+    uint32_t swept() override { return swept_; }
+    std::vector<glm::vec4> record() override { return record_; }
+    // Relax passes only (each with its ghosts), for tests of the front alone.
+    void relax(const gpu::BurstPush& push, int passes);
+    // The drawn state of every cell (burst_draw.comp's).
+    std::vector<glm::vec4> drawn(const gpu::BurstPush& push);
+
+    struct Kernels;
+
+private:
+    template <typename Pass> void interiorPass(Pass pass);
+    void fillGhosts();
+
+    const FluidGrid& grid_;
+    const std::vector<glm::vec4>& film_;
+    std::vector<glm::vec4> positions_, record_, next_;
+    std::unique_ptr<Kernels> k_;
+    uint32_t swept_ = 0;
+};
+
+// The Taylor-Culick speed of `film` (a state cell) as the kernels take it, scene units / s.
+double burstRimSpeed(const gpu::BurstPush& push, glm::vec4 film);
+
+} // namespace bubble
