@@ -36,6 +36,7 @@ add_executable(bubble_gpu_tests
   gpu/limit_surface_gpu_test.cpp
   gpu/fluid_gpu_test.cpp
   gpu/render_test.cpp
+  gpu/burst_gpu_test.cpp
 )
 target_include_directories(bubble_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_gpu_tests PRIVATE bubble_core GTest::gtest_main)

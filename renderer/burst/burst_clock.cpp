@@ -2,6 +2,7 @@
 
 #include "burst/cpu_burst.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -59,16 +60,21 @@ void BurstClock::start(const std::vector<glm::vec4>& film, double now) {
     started_ = true;
     start_time_ = now;
     clock_ = 0;
-    // Half the shortest time a rim takes to cross a cell, over the film.
-    double shortest = std::numeric_limits<double>::infinity();
+    // Half the time a rim takes to cross a cell of the film's fastest percent: a few thinner
+    // cells (where it ruptured) would slow every sub-step down to theirs. Where the front runs
+    // faster than a cell per relax pass, its arrival times still converge, a sub-step later.
+    std::vector<double> crossing;
+    crossing.reserve(grid_.interiorCount());
     for (uint32_t p = 0; p < grid_.patches; ++p)
         for (int y = 0; y < int(grid_.n); ++y)
             for (int x = 0; x < int(grid_.n); ++x) {
                 const uint32_t i = grid_.index(int(p), x, y);
                 const double side = std::min(glm::length(glm::vec3(grid_.cell_pu[i])), glm::length(glm::vec3(grid_.cell_pv[i]))) / grid_.n;
-                shortest = std::min(shortest, side / burstRimSpeed(base_, film[i]));
+                crossing.push_back(side / burstRimSpeed(base_, film[i]));
             }
-    sub_step_ = 0.5 * shortest;
+    const auto percentile = crossing.begin() + long(crossing.size() / 100);
+    std::nth_element(crossing.begin(), percentile, crossing.end());
+    sub_step_ = 0.5 * *percentile;
 }
 
 void BurstClock::reset() {
