@@ -44,6 +44,7 @@ add_library(bubble_core STATIC
   burst/cpu_burst.cpp
   burst/gpu_burst.cpp
   burst/burst_clock.cpp
+  burst/film_burst.cpp
   render/image_output.cpp
   render/film_plot.cpp
   render/trace_plot.cpp

@@ -79,6 +79,39 @@ FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams p) {
     return p;
 }
 
+std::vector<OptionSpec> burstOptions() {
+    return {
+        {"--burst-at", "X,Y,Z", "the film ruptures at the surface point nearest this one (world coordinates)"},
+        {"--burst-time", "S", "...this many simulated seconds into the run (default 0)"},
+        {"--burst-slowdown", "F", "frames show a burst this many times slower than it happens (default 400: 5 cm in about 2 s)"},
+        {"--no-droplets", "", "the rim sheds no droplets"},
+    };
+}
+
+BurstParams burstFromArgs(const ParsedArgs& args, BurstParams burst) {
+    if (auto at = args.get("--burst-at")) {
+        glm::dvec3 point;
+        const char* text = at->c_str();
+        for (int k = 0; k < 3; ++k) {
+            char* end = nullptr;
+            point[k] = std::strtod(text, &end);
+            const bool last = k == 2;
+            if (end == text || *end != (last ? '\0' : ','))
+                throw UsageError("--burst-at: '" + *at + "' is not X,Y,Z (three numbers, world coordinates)");
+            if (const std::string problem = settingProblem(settingRange("burst_at"), point[k]); !problem.empty())
+                throw UsageError("--burst-at: " + problem);
+            text = end + 1;
+        }
+        burst.at = point;
+    }
+    burst.time = args.setting("burst_time", burst.time);
+    burst.slowdown = args.setting("burst_slowdown", burst.slowdown);
+    if (args.has("--no-droplets")) burst.droplets = false;
+    if (args.has("--burst-time") && !burst.at)
+        throw UsageError("--burst-time: needs --burst-at X,Y,Z (or the scene's burst_at): where the film ruptures");
+    return burst;
+}
+
 FrameSequence frameSequence(const ParsedArgs& args) {
     FrameSequence sequence;
     sequence.frames = int(args.integer("--frames", 1, 1, 1000000));

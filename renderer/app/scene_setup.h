@@ -20,6 +20,11 @@ const OptionSpec& maxMemoryOption();
 std::vector<OptionSpec> physicsOptions();
 FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams params);
 
+// How the film bursts: --burst-at X,Y,Z, --burst-time S, --burst-slowdown F, --no-droplets
+// (simulate, render and view), over the scene's keys.
+std::vector<OptionSpec> burstOptions();
+BurstParams burstFromArgs(const ParsedArgs& args, BurstParams burst);
+
 // What `render` and `export` share: a sequence of frames of the flow, each after
 // --steps-per-frame steps, the first after --prewarm, from the scene's initial film.
 std::vector<OptionSpec> frameSequenceOptions();

@@ -8,6 +8,9 @@
 #include "app/scene_setup.h"
 #include "fluid/state_fields.h"
 #include "render/trace_plot.h"
+#include "burst/cpu_burst.h"
+#include "burst/film_burst.h"
+#include "burst/gpu_burst.h"
 
 #include <nlohmann/json.hpp>
 
@@ -28,14 +31,14 @@ const CommandSpec kSimulateSpec{
     "[SCENE] --steps N [options]",
     "Run the surface flow headless on SCENE (default scenes/cube.gltf) and report statistics.\n"
     "The same seed gives the same state after N steps, straight through or resumed from a checkpoint.",
-    withOptions(physicsOptions(), {
+    withOptions(withOptions(physicsOptions(), burstOptions()), {
         {"--steps", "N", "time steps to run (required)"},
         {"--resolution", "N", "cells per patch side, even, 16-512 (default 64)"},
         {"--stats", "FILE.json", "write the statistics as JSON (also printed)"},
         {"--trace", "FILE.csv", "a row of figures every --trace-every steps"},
         {"--trace-every", "K", "steps between trace rows (default 10)"},
         {"--trace-plot", "FILE.png", "the trace's curves, plotted"},
-        {"--dump-cells", "FILE.csv", "every interior cell at the end: position, area, thickness, surfactant, velocity (SI)"},
+        {"--dump-cells", "FILE.csv", "every interior cell at the end: position, area, thickness, surfactant, velocity (SI), burst arrival time"},
         {"--save-state", "FILE", "write a checkpoint after the last step"},
         {"--load-state", "FILE", "resume from a checkpoint"},
         {"--cpu", "", "run the CPU reference instead of the GPU"},
@@ -44,9 +47,11 @@ const CommandSpec kSimulateSpec{
     }),
     1};
 
-// --dump-cells: one row per interior cell, SI units, world coordinates.
-std::string cellTable(const FluidGrid& grid, const FluidParams& params, const FluidState& state) {
-    std::string csv = "patch,i,j,x,y,z,area_m2,thickness_nm,surfactant,ux,uy,uz\n";
+// --dump-cells: one row per interior cell, SI units, world coordinates; the burst's arrival
+// time (simulated s) where its front has passed, else empty.
+std::string cellTable(const FluidGrid& grid, const FluidParams& params, const FluidState& state, const FilmBurst& burst,
+                      const std::vector<glm::vec4>& record) {
+    std::string csv = "patch,i,j,x,y,z,area_m2,thickness_nm,surfactant,ux,uy,uz,arrival_time_s\n";
     const double s = params.metres_per_unit, inv_cells = 1.0 / (double(grid.n) * grid.n);
     const StateSlot g = stateSlot(stateField("surfactant"));
     char row[384];
@@ -60,6 +65,13 @@ std::string cellTable(const FluidGrid& grid, const FluidParams& params, const Fl
                               at.z * s, at.w * inv_cells * s * s, c.z, state.cells[g.plane * grid.cellCount() + i][int(g.lane)],
                               u.x, u.y, u.z);
                 csv += row;
+                csv.pop_back(); // the newline, after the arrival time
+                if (record[i].w != 0.0f) {
+                    std::snprintf(row, sizeof row, ",%.9g\n", burst.clock().startTime() + record[i].x);
+                    csv += row;
+                } else {
+                    csv += ",\n";
+                }
             }
     return csv;
 }
@@ -95,6 +107,7 @@ int runSimulate(const Arguments& arguments) {
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const FluidParams params = fluidParamsFromArgs(args, scene_file.settings.fluid);
+    const BurstParams burst_params = burstFromArgs(args, scene_file.settings.burst);
 
     const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
     MemoryEstimate{0, uint64_t(surface.limit.patchCount()) * (params.resolution + 2) * (params.resolution + 2), 0}.check(args);
@@ -115,36 +128,67 @@ int runSimulate(const Arguments& arguments) {
         solver = std::move(g);
     }
     solver->setState(start);
+    // The burst reads the film where the solver keeps it: the GPU's current state buffer, or a
+    // host copy of the reference's state.
+    std::vector<glm::vec4> host_film = start.cells;
+    std::unique_ptr<BurstEngine> burst_engine;
+    GpuBurstEngine* gpu_burst = nullptr;
+    if (gpu) {
+        auto engine = std::make_unique<GpuBurstEngine>(*context, grid);
+        gpu_burst = engine.get();
+        burst_engine = std::move(engine);
+    } else {
+        burst_engine = std::make_unique<CpuBurstEngine>(grid, host_film);
+    }
+    FilmBurst burst(grid, params, burst_params, *burst_engine);
+    const FilmBurst::FilmCells film_cells = [&] { return solver->state().cells; };
     const double table_max_nm = FilmLutParams{}.max_thickness_nm;
     const FilmFigures first = filmFigures(grid, params, start.cells);
 
     // The trace: a row before the first step and every trace_every steps after it.
     const bool tracing = args.has("--trace") || args.has("--trace-plot");
-    std::string trace_csv = "step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,pressure_cycles\n";
+    std::string trace_csv = "step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,"
+                            "pressure_cycles,burst_area_fraction,burst_time_s\n";
     std::vector<double> trace_time;
-    std::vector<std::vector<double>> trace_columns(7); // the row's figures after the time
+    std::vector<std::vector<double>> trace_columns(8); // the row's figures after the time
     auto traceRow = [&](long step, const FluidState& state, int cycles) {
         const FilmFigures f = filmFigures(grid, params, state.cells);
-        const double row[] = {state.time, f.volume_m3, f.surfactant_mol, f.kinetic_energy_j, f.thickness_min_nm,
-                              f.thickness_mean_nm, f.thickness_max_nm, double(cycles)};
+        const BurstFigures b = burstFigures(grid, params, burst.clock(), burst_engine->record(), state.cells);
+        const double row[] = {burst.time(state.time), f.volume_m3, f.surfactant_mol, f.kinetic_energy_j, f.thickness_min_nm,
+                              f.thickness_mean_nm, f.thickness_max_nm, double(cycles), b.area_fraction};
         char text[512];
-        std::snprintf(text, sizeof text, "%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d\n", step, row[0], row[1], row[2], row[3],
-                      row[4], row[5], row[6], cycles);
+        std::snprintf(text, sizeof text, "%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,", step, row[0], row[1], row[2], row[3],
+                      row[4], row[5], row[6], cycles, row[8]);
         trace_csv += text;
+        if (b.gone_time_s) {
+            std::snprintf(text, sizeof text, "%.9g", *b.gone_time_s);
+            trace_csv += text;
+        }
+        trace_csv += "\n";
         trace_time.push_back(row[0]);
-        for (size_t c = 0; c < 7; ++c) trace_columns[c].push_back(row[c + 1]);
+        for (size_t c = 0; c < trace_columns.size(); ++c) trace_columns[c].push_back(row[c + 1]);
     };
     if (tracing) traceRow(0, start, 0);
 
     std::vector<double> step_ms;
     double iterations = 0;
     const bool progress = isatty(STDERR_FILENO);
+    long flow_steps = 0;
     for (long s = 0; s < steps; ++s) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const StepReport report = solver->step({});
-        const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        step_ms.push_back(gpu ? gpu->lastStepMilliseconds() : wall_ms);
-        iterations += report.pressure_cycles;
+        StepReport report;
+        if (burst.started()) {
+            burst.advance(params.dt); // the flow stands still while the film bursts
+        } else {
+            const auto t0 = std::chrono::steady_clock::now();
+            report = solver->step({});
+            const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            step_ms.push_back(gpu ? gpu->lastStepMilliseconds() : wall_ms);
+            iterations += report.pressure_cycles;
+            ++flow_steps;
+            if (gpu_burst) gpu_burst->setFilm(gpu->currentState());
+            else host_film = solver->state().cells;
+            burst.afterFlowStep(start.time + double(flow_steps) * params.dt, film_cells);
+        }
         if (tracing && ((s + 1) % trace_every == 0 || s + 1 == steps)) traceRow(s + 1, solver->state(), report.pressure_cycles);
         if (progress && (s % 10 == 0 || s + 1 == steps)) std::fprintf(stderr, "\rbubble: step %ld/%ld", s + 1, steps);
     }
@@ -153,7 +197,9 @@ int runSimulate(const Arguments& arguments) {
 
     const FluidState end = solver->state();
     const FilmFigures last = filmFigures(grid, params, end.cells, table_max_nm);
-    const auto [div_before, div_after] = steps > 0 ? solver->divergenceBeforeAfter() : std::pair{0.0, 0.0};
+    const auto [div_before, div_after] = flow_steps > 0 ? solver->divergenceBeforeAfter() : std::pair{0.0, 0.0};
+    const std::vector<glm::vec4> burst_record = burst_engine->record();
+    const BurstFigures burst_end = burstFigures(grid, params, burst.clock(), burst_record, end.cells);
     nlohmann::json stats = {
         {"scene", scene},
         {"model", filmModelName(params.model)},
@@ -161,7 +207,7 @@ int runSimulate(const Arguments& arguments) {
         {"device", context ? std::string(context->properties().deviceName) : std::string("cpu reference")},
         {"steps", steps},
         {"steps_total", end.steps},
-        {"time_s", end.time},
+        {"time_s", burst.time(end.time)},
         {"dt_s", params.dt},
         {"resolution", grid.n},
         {"patches", grid.patches},
@@ -178,10 +224,18 @@ int runSimulate(const Arguments& arguments) {
         {"thickness_below_rupture_fraction", last.below_rupture_fraction},
         {"thickness_above_table_fraction", last.above_nm_fraction},
         {"rupture_nm", params.rupture_nm},
+        // The burst: when it began (null: it did not), the surface its front has swept, when
+        // the film was gone (null: not yet), and the liquid its rim holds.
+        {"burst_start_s", burst.started() ? nlohmann::json(burst.clock().startTime()) : nlohmann::json()},
+        {"burst_area_fraction", burst_end.area_fraction},
+        {"burst_time_s", burst_end.gone_time_s ? nlohmann::json(*burst_end.gone_time_s) : nlohmann::json()},
+        {"burst_film_volume", burst_end.film_volume_m3},
+        {"burst_rim_volume", burst_end.rim_volume_m3},
+        {"burst_sub_step_s", burst.clock().subStep()},
         {"divergence_max", div_before > 0 ? div_after / div_before : 0.0},
         {"divergence_before_projection", div_before},
         {"divergence_after_projection", div_after},
-        {"pressure_cycles_mean", steps > 0 ? iterations / double(steps) : 0.0},
+        {"pressure_cycles_mean", flow_steps > 0 ? iterations / double(flow_steps) : 0.0},
         {"multigrid_levels", grid.levels.size()},
         {"coarse_sweeps", grid.coarse_sweeps},
         {"diffusion_sweeps", diffusionWeights(grid, params).size()},
@@ -200,9 +254,13 @@ int runSimulate(const Arguments& arguments) {
                         {"kinetic energy (J)", {"kinetic energy"}, {trace_columns[2]}},
                         {"volume (m^3)", {"film volume"}, {trace_columns[0]}},
                         {"surfactant (mol)", {"surfactant"}, {trace_columns[1]}},
-                        {"multigrid V-cycles per step", {"cycles"}, {trace_columns[6]}}});
-    if (auto path = args.get("--dump-cells")) writeFileAtomically(*path, cellTable(grid, params, end));
+                        {"multigrid V-cycles per step", {"cycles"}, {trace_columns[6]}},
+                        {"burst: area swept", {"fraction"}, {trace_columns[7]}}});
+    if (auto path = args.get("--dump-cells")) writeFileAtomically(*path, cellTable(grid, params, end, burst, burst_record));
     if (auto path = args.get("--save-state")) {
+        if (burst.started())
+            std::fprintf(stderr, "bubble: warning: --save-state: the checkpoint holds the film as it was when it burst (at %.6g s); "
+                                 "the burst itself is not saved\n", burst.clock().startTime());
         if (last.nonfinite == 0) saveFluidState(*path, end, info);
     }
     std::printf("%s\n", stats.dump(2).c_str());

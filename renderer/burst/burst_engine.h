@@ -28,5 +28,7 @@ public:
 // The grid's cell positions with the ghost cells' filled from their sources (the flow's grid
 // leaves them zero: its kernels never read them), for the front's distances across edges.
 std::vector<glm::vec4> burstCellPositions(const FluidGrid& grid);
+// The surface's unit normal at every interior cell (zero at ghosts), for the droplets.
+std::vector<glm::vec4> burstCellNormals(const FluidGrid& grid);
 
 } // namespace bubble

@@ -6,11 +6,13 @@
 namespace bubble {
 
 using namespace bubble::gpu;
+using glm::abs; // not C's int abs
 using glm::clamp;
 using glm::dot;
 using glm::length;
 using glm::max;
 using glm::min;
+using glm::pow;
 using glm::sqrt;
 
 // The shared kernels compiled as C++, members of one struct whose accessors read the arrays.
@@ -19,6 +21,7 @@ struct CpuBurstEngine::Kernels {
     const vec4* record = nullptr;
     const vec4* film = nullptr;
     const vec4* positions = nullptr;
+    const vec4* normals = nullptr;
 #include "common/burst_access.h"
 #include "common/burst_kernels.h"
 };
@@ -27,6 +30,7 @@ using Kernels = CpuBurstEngine::Kernels;
 vec4 Kernels::loadBurst(int i) { return record[i]; }
 vec4 Kernels::loadFilm(int i) { return film[i]; }
 vec4 Kernels::loadCellPosition(int i) { return positions[i]; }
+vec4 Kernels::loadCellNormal(int i) { return normals[i]; }
 uvec4 Kernels::loadPatchEdges(int patch_id) { return grid->edges[size_t(patch_id)]; }
 GhostEntry Kernels::loadGhostEntry(uint k) { return grid->ghosts[k]; }
 GhostSource Kernels::loadGhostSource(uint k) { return grid->sources[k]; }
@@ -42,13 +46,24 @@ std::vector<glm::vec4> burstCellPositions(const FluidGrid& grid) {
     return positions;
 }
 
+std::vector<glm::vec4> burstCellNormals(const FluidGrid& grid) {
+    std::vector<glm::vec4> normals(grid.cellCount(), glm::vec4(0.0f));
+    for (size_t i = 0; i < normals.size(); ++i) {
+        const glm::vec3 n = glm::cross(glm::vec3(grid.cell_pu[i]), glm::vec3(grid.cell_pv[i]));
+        if (glm::length(n) > 0) normals[i] = glm::vec4(glm::normalize(n), 0.0f);
+    }
+    return normals;
+}
+
 double burstRimSpeed(const BurstPush& push, glm::vec4 film) { return Kernels{}.rimSpeed(push, film); }
 
 CpuBurstEngine::CpuBurstEngine(const FluidGrid& grid, const std::vector<glm::vec4>& film)
-    : grid_(grid), film_(film), positions_(burstCellPositions(grid)), k_(std::make_unique<Kernels>()) {
+    : grid_(grid), film_(film), positions_(burstCellPositions(grid)), normals_(burstCellNormals(grid)),
+      k_(std::make_unique<Kernels>()) {
     if (film.size() < grid.cellCount()) throw std::logic_error("CpuBurstEngine: the film state is smaller than the grid");
     k_->grid = &grid;
     k_->positions = positions_.data();
+    k_->normals = normals_.data();
     reset();
 }
 
@@ -115,8 +130,12 @@ void CpuBurstEngine::subStep(const BurstPush& push) {
 std::vector<glm::vec4> CpuBurstEngine::drawn(const BurstPush& push) {
     k_->record = record_.data();
     k_->film = film_.data();
-    std::vector<glm::vec4> out(record_.size());
-    for (size_t i = 0; i < out.size(); ++i) out[i] = k_->burstDrawn(push, int(i));
+    const size_t cells = record_.size();
+    std::vector<glm::vec4> out(2 * cells);
+    for (size_t i = 0; i < cells; ++i) {
+        out[i] = k_->burstDrawn(push, int(i));
+        out[cells + i] = k_->burstDroplet(push, int(i));
+    }
     return out;
 }
 

@@ -18,7 +18,7 @@ public:
     std::vector<glm::vec4> record() override { return record_; }
     // Relax passes only (each with its ghosts), for tests of the front alone.
     void relax(const gpu::BurstPush& push, int passes);
-    // The drawn state of every cell (burst_draw.comp's).
+    // What burst_draw.comp writes: the drawn state of every cell, then every cell's droplet.
     std::vector<glm::vec4> drawn(const gpu::BurstPush& push);
 
     struct Kernels;
@@ -29,7 +29,7 @@ private:
 
     const FluidGrid& grid_;
     const std::vector<glm::vec4>& film_;
-    std::vector<glm::vec4> positions_, record_, next_;
+    std::vector<glm::vec4> positions_, normals_, record_, next_;
     std::unique_ptr<Kernels> k_;
     uint32_t swept_ = 0;
 };

@@ -23,6 +23,7 @@ GpuBurstEngine::GpuBurstEngine(vk::Context& context, const FluidGrid& grid) : co
     for (auto& r : records_) r = vk::Buffer(context, grid.cellCount() * sizeof(glm::vec4), kUsage, vk::MemoryUse::GpuOnly);
     counts_ = vk::Buffer(context, sizeof(gpu::BurstCounts), kUsage, vk::MemoryUse::Readback);
     cell_pos_ = vk::makeBuffer(context, burstCellPositions(grid), kUsage);
+    cell_normal_ = vk::makeBuffer(context, burstCellNormals(grid), kUsage);
     edges_ = vk::makeBuffer(context, grid.edges, kUsage);
     const std::vector<gpu::GhostEntry> ghosts(grid.ghosts.begin(), grid.ghosts.begin() + long(grid.ghostCount()));
     ghosts_ = vk::makeBuffer(context, ghosts, kUsage);
@@ -66,7 +67,7 @@ VkDescriptorSet GpuBurstEngine::set(int in, int out, const vk::Buffer* draw) {
     const VkDescriptorSet s = pools_.back()->allocate(set_layout_);
     ++sets_in_last_pool_;
     const vk::Buffer* buffers[BUBBLE_BURST_BINDINGS] = {&records_[in], &records_[out], film_, &counts_, &cell_pos_,
-                                                        &edges_, &ghosts_, &sources_, &drawn};
+                                                        &edges_, &ghosts_, &sources_, &drawn, &cell_normal_};
     for (uint32_t b = 0; b < BUBBLE_BURST_BINDINGS; ++b)
         vk::writeBufferDescriptor(device, s, b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers[b]->descriptor());
     sets_[key] = s;
@@ -112,7 +113,7 @@ void GpuBurstEngine::recordSubStep(VkCommandBuffer cmd, const gpu::BurstPush& pu
 }
 
 void GpuBurstEngine::recordDraw(VkCommandBuffer cmd, const gpu::BurstPush& push, const vk::Buffer& dst) {
-    if (dst.size() < grid_.cellCount() * sizeof(glm::vec4)) throw std::logic_error("GpuBurstEngine: the drawing buffer is too small");
+    if (dst.size() < drawBytes(grid_)) throw std::logic_error("GpuBurstEngine: the drawing buffer is too small");
     computeBarrier(cmd);
     dispatch(cmd, Draw, push, &dst);
     vk::memoryBarrier(cmd, kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

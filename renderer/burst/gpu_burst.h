@@ -32,12 +32,13 @@ public:
 
     void recordSeed(VkCommandBuffer cmd, const gpu::BurstPush& push);
     void recordSubStep(VkCommandBuffer cmd, const gpu::BurstPush& push);
-    // The state the film's shader draws (burst_draw.comp) into `dst` (a cell count of vec4),
-    // made visible to the vertex and fragment stages.
+    // What the renderer draws (burst_draw.comp) into `dst` (drawBytes()): the state the film's
+    // shader reads, then the droplets; made visible to the vertex and fragment stages.
     void recordDraw(VkCommandBuffer cmd, const gpu::BurstPush& push, const vk::Buffer& dst);
     // Cells the seed passes started the front in since the last reset (the host-visible count:
     // in the viewer, as of the frames that have finished).
     uint32_t seeded() const;
+    static VkDeviceSize drawBytes(const FluidGrid& grid) { return 2 * grid.cellCount() * sizeof(glm::vec4); }
 
 private:
     enum Kernel { Seed, Relax, Ghosts, Give, Take, Draw, KernelCount };
@@ -47,7 +48,7 @@ private:
     vk::Context& context_;
     const FluidGrid& grid_;
     const vk::Buffer* film_ = nullptr;
-    vk::Buffer records_[2], counts_, cell_pos_, edges_, ghosts_, sources_;
+    vk::Buffer records_[2], counts_, cell_pos_, cell_normal_, edges_, ghosts_, sources_;
     int current_ = 0; // the record that holds the burst
     vk::DescriptorSetLayout set_layout_;
     vk::PipelineLayout layout_;

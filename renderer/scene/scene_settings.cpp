@@ -117,6 +117,17 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
                     s.environment = image.is_absolute() ? image.string()
                                                         : (std::filesystem::path(path).parent_path() / image).string();
                 }
+                else if (key == "burst_at") {
+                    if (!v.IsArray() || v.ArrayLen() != 3) check.fail(where, "must be [x, y, z], a point in the scene");
+                    glm::dvec3 at;
+                    for (int k = 0; k < 3; ++k) at[k] = setting(v.Get(k), where + "[" + std::to_string(k) + "]", "burst_at");
+                    s.burst.at = at;
+                } else if (key == "burst_time") s.burst.time = setting(v, where, "burst_time");
+                else if (key == "burst_slowdown") s.burst.slowdown = setting(v, where, "burst_slowdown");
+                else if (key == "droplets") {
+                    if (!v.IsBool()) check.fail(where, "must be true or false");
+                    s.burst.droplets = v.Get<bool>();
+                }
                 else if (key == "thickness_min_nm") f.thickness_min_nm = setting(v, where, "thickness_min_nm");
                 else if (key == "thickness_max_nm") f.thickness_max_nm = setting(v, where, "thickness_max_nm");
                 else s.warnings.push_back(path + ": " + where + " is not a bubble setting (ignored)");

@@ -3,6 +3,7 @@
 // (first directional light of KHR_lights_punctual), the film (KHR_materials_iridescence:
 // iridescenceIor, thickness minimum and maximum) and bubble's own settings in the scene's
 // extras under the key "bubble". Everything is optional with defaults.
+#include "burst/burst_params.h"
 #include "fluid/fluid_params.h"
 #include "scene/gltf_loader.h"
 
@@ -53,6 +54,7 @@ struct SceneSettings {
     float sun_intensity = 1.0f;
     double film_ior = 1.33;
     FluidParams fluid;      // thickness range from the iridescence material, the rest from extras
+    BurstParams burst;      // burst_at, burst_time, burst_slowdown, droplets
     float exposure = 1.0f;
     std::string environment;     // equirectangular image, resolved against the scene's folder
     bool has_resolution = false; // the file chose the fluid resolution

@@ -36,6 +36,9 @@ inline constexpr SettingRange kSettingRanges[] = {
     {"thickness_max_nm", 0, 1e5, false, "nm"},
     {"residual", 1e-8, 0.5, false, "relative"},
     {"orbit", -36000, 36000, false, "degrees"},
+    {"burst_time", 0, 1e6, false, "s"},
+    {"burst_slowdown", 1, 1e6, false, "times slower than real time"},
+    {"burst_at", -1e6, 1e6, false, "scene units"}, // each coordinate
 };
 
 // A setting's flag: "--" + key with '_' as '-' ("thickness_min_nm": "--thickness-min-nm").

@@ -18,11 +18,13 @@ layout(set = 0, binding = BUBBLE_BURST_BINDING_EDGES) readonly buffer Edges { uv
 layout(set = 0, binding = BUBBLE_BURST_BINDING_GHOSTS) readonly buffer Ghosts { GhostEntry ghosts[]; };
 layout(set = 0, binding = BUBBLE_BURST_BINDING_SOURCES) readonly buffer Sources { GhostSource sources[]; };
 layout(set = 0, binding = BUBBLE_BURST_BINDING_DRAW) writeonly buffer Draw { vec4 drawn[]; };
+layout(set = 0, binding = BUBBLE_BURST_BINDING_CELL_NORMAL) readonly buffer CellNormal { vec4 cell_normal[]; };
 layout(push_constant) uniform Push { BurstPush pc; };
 
 vec4 loadBurst(int i) { return burst_in[i]; }
 vec4 loadFilm(int i) { return film[i]; }
 vec4 loadCellPosition(int i) { return cell_pos[i]; }
+vec4 loadCellNormal(int i) { return cell_normal[i]; }
 uvec4 loadPatchEdges(int patch_id) { return edges[patch_id]; }
 GhostEntry loadGhostEntry(uint k) { return ghosts[k]; }
 GhostSource loadGhostSource(uint k) { return sources[k]; }

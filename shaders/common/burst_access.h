@@ -7,6 +7,7 @@
 vec4 loadBurst(int i);          // the burst record the pass reads (burst.h)
 vec4 loadFilm(int i);           // the flow's state, plane 0: u^1, u^2, h (nm), G (mol/m^2)
 vec4 loadCellPosition(int i);   // world position (xyz), sqrt g (w)
+vec4 loadCellNormal(int i);     // the surface's unit normal (xyz)
 uvec4 loadPatchEdges(int patch_id); // per edge: neighbour + 1 (0: boundary), transform
 GhostEntry loadGhostEntry(uint k);
 GhostSource loadGhostSource(uint k);

@@ -22,6 +22,16 @@ float rimSpeed(BurstPush p, vec4 film) {
     return sqrt(2.0f * sigma / (1000.0f * h)) / p.metres_per_unit;
 }
 
+// A cell's own random number in [0, 1) (an integer hash: the same on every device).
+float burstRandom(uint x) {
+    x ^= x >> 16u;
+    x *= 0x7feb352du;
+    x ^= x >> 15u;
+    x *= 0x846ca68bu;
+    x ^= x >> 16u;
+    return float(x >> 8u) / 16777216.0f;
+}
+
 // The cell across side k (0 bottom, 1 right, 2 top, 3 left, as the grid's edges) of interior
 // cell (x, y), or -1 where that side is the surface's boundary.
 ivec2 burstSideStep(uint k) { return k == 0u ? ivec2(0, -1) : k == 1u ? ivec2(1, 0) : k == 2u ? ivec2(0, 1) : ivec2(-1, 0); }
@@ -110,27 +120,25 @@ vec4 burstSeed(BurstPush p, int i) {
 // The give pass of interior cell (x, y): once the front has passed it, the film it held (the
 // first time) and the rim it holds go in equal shares (z, nm x its area) to its neighbours
 // that still hold film; with none left (fronts meeting, the last of the film) the rim stays
-// here. Its film went into the rim this sub-step where w turns 1.
+// here, a droplet. Where the rim sheds (a share gravity.w of the cells, by their own random
+// number), a droplet keeps kDropletShare of it. This happens once, in the sub-step the front
+// passes (w turns 1: its film went into the rim).
 vec4 burstGive(BurstPush p, int patch_id, int x, int y) {
     int i = fluidIndex(p.n, patch_id, x, y);
     vec4 b = loadBurst(i);
     b.z = 0.0f;
-    if (b.x > p.time) return b;
-    bool swept = b.w == 0.0f;
+    if (b.x > p.time || b.w != 0.0f) return b; // film still here, or swept before (what it holds is a droplet)
     float area = loadCellPosition(i).w;
-    float held = (b.y + (swept ? max(loadFilm(i).z, 0.0f) : 0.0f)) * area; // x N^2: film volume
+    float held = (b.y + max(loadFilm(i).z, 0.0f)) * area; // x N^2: film volume
     b.w = 1.0f;
     uint open = 0u;
     for (uint k = 0u; k < 4u; ++k) {
         int j = burstNeighbour(p.n, patch_id, x, y, k);
         if (j >= 0 && loadBurst(j).x > p.time) open += 1u;
     }
-    if (open > 0u) {
-        b.z = held / float(open);
-        b.y = 0.0f;
-    } else {
-        b.y = held / area;
-    }
+    float kept = open == 0u ? held : burstRandom(uint(i)) < p.gravity.w ? kDropletShare * held : 0.0f;
+    b.y = kept / area;
+    b.z = open > 0u ? (held - kept) / float(open) : 0.0f;
     return b;
 }
 
@@ -159,6 +167,22 @@ vec4 burstDrawn(BurstPush p, int i) {
     float limit = kBurstDrawCells * sqrt(max(loadCellPosition(i).w, 0.0f)) / float(p.n);
     float d = b.x >= 0.5f * kBurstNever ? limit : clamp((b.x - p.time) * rimSpeed(p, film), -limit, limit);
     return vec4(film.x, film.y, film.z + b.y, d);
+}
+
+// The droplet interior cell i holds (world centre, radius in scene units; radius 0: none): the
+// liquid left behind the front, thrown off the film's plane when the front passed, at a fifth
+// to a half of the rim's speed to one side or the other, then falling.
+vec4 burstDroplet(BurstPush p, int i) {
+    vec4 b = loadBurst(i);
+    if (b.w == 0.0f || b.y <= 0.0f) return vec4(0.0f);
+    vec4 at = loadCellPosition(i);
+    float volume = b.y * (1e-9f / p.metres_per_unit) * at.w / float(p.n * p.n); // scene units^3
+    float radius = pow(volume * (3.0f / (4.0f * 3.14159265f)), 1.0f / 3.0f);
+    float age = max(p.time - b.x, 0.0f);
+    float side = burstRandom(uint(i) + 0x9e3779b9u);
+    float kick = (side < 0.5f ? -1.0f : 1.0f) * (0.2f + 0.6f * abs(side - 0.5f)) * rimSpeed(p, loadFilm(i));
+    vec3 centre = vec3(at) + vec3(loadCellNormal(i)) * (kick * age) + vec3(p.gravity) * (0.5f * age * age);
+    return vec4(centre, radius);
 }
 
 #endif // BUBBLE_COMMON_BURST_KERNELS_H

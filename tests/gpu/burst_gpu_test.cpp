@@ -76,21 +76,23 @@ TEST_F(GpuTest, BurstPassesMatchCpu) {
     }
     EXPECT_GT(cpu.swept(), 50u) << "the holes have opened";
 
-    // The drawn state, ghosts included.
+    // The drawn state, ghosts included, and the droplets.
     const gpu::BurstPush at = clock.push(clock.clock());
-    const vk::Buffer drawn(context(), grid.cellCount() * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+    const vk::Buffer drawn(context(), GpuBurstEngine::drawBytes(grid), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
     context().submitOnce([&](VkCommandBuffer cmd) { gpu.recordDraw(cmd, at, drawn); });
     const auto gpu_drawn = vk::downloadVector<glm::vec4>(context(), drawn);
     const auto cpu_drawn = cpu.drawn(at);
     double worst = 0;
-    int open = 0, gone = 0;
+    int open = 0, gone = 0, droplets = 0;
     for (size_t i = 0; i < cpu_drawn.size(); ++i) {
         worst = std::max(worst, double(glm::length(cpu_drawn[i] - gpu_drawn[i]) / (1.0f + glm::length(cpu_drawn[i]))));
-        open += cpu_drawn[i].w > 0, gone += cpu_drawn[i].w < 0;
+        if (i < grid.cellCount()) open += cpu_drawn[i].w > 0, gone += cpu_drawn[i].w < 0;
+        else droplets += cpu_drawn[i].w > 0;
     }
     EXPECT_LT(worst, 1e-5);
     EXPECT_GT(open, 0);
     EXPECT_GT(gone, 0);
+    EXPECT_GT(droplets, 0) << "the rim sheds droplets";
 }
 
 } // namespace

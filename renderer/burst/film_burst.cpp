@@ -1,0 +1,35 @@
+#include "burst/film_burst.h"
+
+namespace bubble {
+
+FilmBurst::FilmBurst(const FluidGrid& grid, const FluidParams& fluid, const BurstParams& burst, BurstEngine& engine)
+    : grid_(grid), clock_(grid, fluid, burst), engine_(engine) {}
+
+bool FilmBurst::afterFlowStep(double now, const FilmCells& film) {
+    if (started()) return true;
+    if (clock_.scheduledPokeDue(now)) {
+        poke(*clock_.params().at, now, film);
+    } else if (const auto rupture = clock_.rupturePush(); rupture && engine_.seed(*rupture) > 0) {
+        clock_.start(film(), now);
+    }
+    return started();
+}
+
+void FilmBurst::poke(glm::dvec3 world, double now, const FilmCells& film) {
+    if (!started()) clock_.start(film(), now);
+    engine_.seed(clock_.pokePush(world));
+}
+
+void FilmBurst::advance(double seconds) {
+    if (!started()) return;
+    const std::vector<gpu::BurstPush> pushes = clock_.advance(seconds); // the clock goes on once the film is gone
+    if (gone()) return;
+    for (const gpu::BurstPush& p : pushes) engine_.subStep(p);
+}
+
+void FilmBurst::reset() {
+    clock_.reset();
+    engine_.reset();
+}
+
+} // namespace bubble

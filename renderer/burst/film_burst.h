@@ -1,0 +1,40 @@
+#pragma once
+// A run's burst, for simulate, render and the viewer: what starts it (the film thinning below
+// the rupture thickness, the scheduled poke, the user's pokes), its clock and its passes on an
+// engine. While it runs the flow stands still: the burst takes milliseconds.
+#include "burst/burst_clock.h"
+#include "burst/burst_engine.h"
+
+#include <functional>
+
+namespace bubble {
+
+class FilmBurst {
+public:
+    // `film` gives the flow's state cells (plane 0 first) as the engine reads them: called once,
+    // when the burst starts (its sub-step follows from the film).
+    using FilmCells = std::function<std::vector<glm::vec4>()>;
+    FilmBurst(const FluidGrid& grid, const FluidParams& fluid, const BurstParams& burst, BurstEngine& engine);
+
+    // After a flow step that ended at simulated time `now`: the scheduled poke when it is due,
+    // else the rupture check. True once the burst is on (from then on, step no more flow).
+    bool afterFlowStep(double now, const FilmCells& film);
+    // A poke at the surface point nearest `world` (the burst starts if it has not).
+    void poke(glm::dvec3 world, double now, const FilmCells& film);
+    // The burst's clock `seconds` further, in sub-steps (no passes once the film is gone).
+    void advance(double seconds);
+    bool started() const { return clock_.started(); }
+    bool gone() { return clock_.started() && engine_.swept() == grid_.interiorCount(); }
+    // Simulated time: the burst's start plus its clock, or `flow_time` before it starts.
+    double time(double flow_time) const { return started() ? clock_.startTime() + clock_.clock() : flow_time; }
+    const BurstClock& clock() const { return clock_; }
+    BurstEngine& engine() { return engine_; }
+    void reset();
+
+private:
+    const FluidGrid& grid_;
+    BurstClock clock_;
+    BurstEngine& engine_;
+};
+
+} // namespace bubble
