@@ -1,6 +1,8 @@
 // `bubble render`: frames of the bubble drawn offscreen, read back and written as PNG or EXR.
 #include "app/commands.h"
 #include "film/film_lut.h"
+#include "burst/film_burst.h"
+#include "burst/gpu_burst.h"
 #include "fluid/gpu_solver.h"
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
@@ -25,7 +27,7 @@ const CommandSpec kRenderSpec{
     "Render frames of the bubble headless (no window, no display needed) into image files.\n"
     "SCENE is a glTF file (default scenes/cube.gltf). PNG frames are tone mapped and sRGB-encoded;\n"
     "EXR frames keep the linear HDR radiance.",
-    withOptions(withOptions(frameSequenceOptions(), physicsOptions()), {
+    withOptions(withOptions(withOptions(frameSequenceOptions(), physicsOptions()), burstOptions()), {
         {"--size", "WxH", "image size (default 1280x720)"},
         {"--out", "PATTERN", "output file; %04d takes the frame number (default out/frame_%04d.png)"},
         {"--orbit", "DEGREES", "camera turns this much over the sequence (default 0)"},
@@ -78,6 +80,7 @@ int runRender(const Arguments& arguments) {
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const SceneSettings& scene_settings = scene_file.settings;
     const FluidParams params = sequenceFluidParams(scene_settings, args);
+    const BurstParams burst_params = burstFromArgs(args, scene_settings.burst);
     RenderSettings settings;
     applySceneLighting(scene_settings, settings);
     settings.exposure = float(args.setting("exposure", scene_settings.exposure));
@@ -101,17 +104,42 @@ int runRender(const Arguments& arguments) {
     OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
     if (!scene_settings.camera) camera.fov_y *= std::max(1.0f, float(height) / float(width)); // portrait: keep it in frame
 
-    // step() submits the pressure solve's V-cycles one at a time while they are needed.
-    for (long s = 0; s < sequence.prewarm; ++s) solver.step({});
+    // The burst: checked after every flow step; once it runs, the flow stands still and each
+    // frame moves its clock on by the frame's time over the slowdown.
+    GpuBurstEngine burst_engine(context, grid);
+    FilmBurst burst(grid, params, burst_params, burst_engine);
+    const vk::Buffer burst_drawn(context, GpuBurstEngine::drawBytes(grid), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+    long flow_steps = 0;
+    int burst_frame = -1;
+    auto flowStep = [&] {
+        solver.step({}); // it submits the pressure solve's V-cycles one at a time while they are needed
+        ++flow_steps;
+        burst_engine.setFilm(solver.currentState());
+        burst.afterFlowStep(double(flow_steps) * params.dt, [&] { return solver.state().cells; });
+    };
+    for (long s = 0; s < sequence.prewarm && !burst.started(); ++s) flowStep();
     const bool progress = isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
     const float base_yaw = camera.yaw;
     for (int frame = 0; frame < frames; ++frame) {
         camera.yaw = base_yaw + float(orbit * M_PI / 180.0 * (frames > 1 ? double(frame) / frames : 0.0));
-        for (long s = 0; s < (frame == 0 ? 0 : sequence.steps_per_frame); ++s) solver.step({});
+        const long frame_steps = frame == 0 ? 0 : sequence.steps_per_frame;
+        for (long s = 0; s < frame_steps; ++s) {
+            if (burst.started()) { // the rest of the frame's time, slowed down
+                burst.advance(double(frame_steps - s) * params.dt / burst_params.slowdown);
+                break;
+            }
+            flowStep();
+        }
+        if (burst.started() && burst_frame < 0) burst_frame = frame;
+        settings.burst = burst.started();
+        settings.droplets = burst.started() && burst_params.droplets ? uint32_t(grid.cellCount()) : 0u;
+        renderer.settings().burst = settings.burst;
+        renderer.settings().droplets = settings.droplets;
         context.submitOnce([&](VkCommandBuffer cmd) {
-            renderer.record(cmd, solver.currentState(), grid.n, camera, output.color().get(), output.color().view(),
-                            {uint32_t(width), uint32_t(height)});
+            if (burst.started()) burst_engine.recordDraw(cmd, burst.clock().push(burst.clock().clock()), burst_drawn);
+            renderer.record(cmd, burst.started() ? burst_drawn : solver.currentState(), grid.n, camera, output.color().get(),
+                            output.color().view(), {uint32_t(width), uint32_t(height)});
             vk::transition(cmd, output.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
         });
         const std::string path = framePath(pattern, frame);
@@ -142,6 +170,9 @@ int runRender(const Arguments& arguments) {
                                     *video + "'";
         if (std::system(command.c_str()) != 0) throw std::runtime_error("--video: ffmpeg failed to encode " + *video);
     }
+    if (burst_frame >= 0)
+        std::printf("bubble: the film burst at %.4f s (frame %d)%s\n", burst.clock().startTime(), burst_frame,
+                    burst.gone() ? "; it was gone by the last frame" : "");
     std::printf("wrote %d frame(s) to %s\n", frames, pattern.c_str());
     return kExitOk;
 }

@@ -17,7 +17,7 @@ BurstClock::BurstClock(const FluidGrid& grid, const FluidParams& fluid, const Bu
     base_.metres_per_unit = float(fluid.metres_per_unit);
     // Droplets fall as drops do, whatever the film's model makes of gravity (unless it is off).
     const double g = fluid.gravity >= 0 ? fluid.gravity : 9.81;
-    base_.gravity = glm::vec4(glm::vec3(grid.gravity_direction * (g / fluid.metres_per_unit)), burst.droplets ? 0.05f : 0.0f);
+    base_.gravity = glm::vec4(glm::vec3(grid.gravity_direction * (g / fluid.metres_per_unit)), burst.droplets ? 0.01f : 0.0f);
 }
 
 gpu::BurstPush BurstClock::push(double clock) const {

@@ -4,6 +4,7 @@
 #include "vk/context.h"
 #include "vk/pipeline.h"
 
+#include <cmath>
 #include <cstring>
 
 namespace bubble {
@@ -64,7 +65,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
 
     const auto fs = VK_SHADER_STAGE_FRAGMENT_BIT, vs = VK_SHADER_STAGE_VERTEX_BIT;
     bubble_layout_ = vk::makeDescriptorSetLayout(
-        device, {vk::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fs),
+        device, {vk::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fs | vs), // the droplets' vertices read it too
                  vk::binding(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
                  vk::binding(2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
                  vk::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs),
@@ -72,6 +73,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     tonemap_layout_ = vk::makeDescriptorSetLayout(device, {vk::binding(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs)});
     bubble_pipeline_layout_ = vk::makePipelineLayout(context, {bubble_layout_}, sizeof(gpu::BubblePush), vs | fs);
     sky_layout_ = vk::makePipelineLayout(context, {bubble_layout_}, sizeof(gpu::SkyPush), fs);
+    droplet_layout_ = vk::makePipelineLayout(context, {bubble_layout_}, sizeof(gpu::DropletPush), vs | fs);
     tonemap_pipeline_layout_ = vk::makePipelineLayout(context, {tonemap_layout_}, sizeof(gpu::TonemapPush), fs);
 
     const auto fullscreen = vk::loadShader(device, "render/fullscreen.vert");
@@ -79,6 +81,8 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     const auto bubble_vert = vk::loadShader(device, "render/bubble.vert");
     const auto bubble_frag = vk::loadShader(device, "render/bubble.frag");
     const auto tonemap_frag = vk::loadShader(device, "render/tonemap.frag");
+    const auto droplet_vert = vk::loadShader(device, "render/droplet.vert");
+    const auto droplet_frag = vk::loadShader(device, "render/droplet.frag");
 
     vk::GraphicsPipelineDesc sky;
     sky.layout = sky_layout_;
@@ -87,6 +91,17 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     sky.color_format = kHdrFormat;
     sky.depth_format = kDepthFormat;
     sky_ = vk::makeGraphicsPipeline(device, sky);
+
+    // Droplets are opaque: drawn before the film, which blends over those behind it.
+    vk::GraphicsPipelineDesc droplets;
+    droplets.layout = droplet_layout_;
+    droplets.vertex = droplet_vert;
+    droplets.fragment = droplet_frag;
+    droplets.color_format = kHdrFormat;
+    droplets.depth_format = kDepthFormat;
+    droplets.depth_test = true;
+    droplets.depth_write = true;
+    droplets_ = vk::makeGraphicsPipeline(device, droplets);
 
     vk::GraphicsPipelineDesc film;
     film.layout = bubble_pipeline_layout_;
@@ -195,6 +210,20 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     vkCmdPushConstants(cmd, sky_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof sky, &sky);
     vkCmdDraw(cmd, 3, 1, 0, 0);
 
+    if (settings_.burst && settings_.droplets > 0) {
+        gpu::DropletPush droplet{};
+        droplet.view_proj = view_proj;
+        // Three quarters of a pixel: the smallest radius drawn, per unit of distance.
+        droplet.camera = glm::vec4(eye, 0.75f * 2.0f * std::tan(0.5f * camera.fov_y) / float(extent.height));
+        droplet.sun = glm::vec4(settings_.sun_direction, settings_.sun_radiance);
+        droplet.first = settings_.droplets; // they follow the state, one per cell
+        droplet.debug = environment_->loaded() ? gpu::kUseEnvironmentMap : 0u;
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, droplets_);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, droplet_layout_, 0, 1, &set, 0, nullptr);
+        vkCmdPushConstants(cmd, droplet_layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof droplet, &droplet);
+        vkCmdDraw(cmd, 6, settings_.droplets, 0, 0);
+    }
+
     gpu::BubblePush push{};
     push.view_proj = view_proj;
     push.camera = glm::vec4(eye, 1.0f);
@@ -202,7 +231,8 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     push.lut_info = glm::vec4(film_.info().x, film_.info().y, film_.info().z, lut_texels_per_nm_);
     push.n = fluid_n;
     push.tess = settings_.tessellation;
-    push.debug = settings_.debug_view | (environment_->loaded() ? gpu::kUseEnvironmentMap : 0u);
+    push.debug = settings_.debug_view | (environment_->loaded() ? gpu::kUseEnvironmentMap : 0u) |
+                 (settings_.burst ? gpu::kBurstDrawn : 0u);
     push.thickness_scale = 1.0f;
     vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
     for (VkPipeline side : {far_side_.get(), near_side_.get()}) {

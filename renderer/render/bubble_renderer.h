@@ -23,6 +23,10 @@ struct RenderSettings {
     glm::vec3 sun_direction = glm::normalize(glm::vec3(0.4f, 0.75f, 0.55f));
     float sun_radiance = 1.0f;
     uint32_t debug_view = 0;    // BubblePush::debug
+    // The fluid state given to record() is a burst's drawn state (burst/gpu_burst.h): the film
+    // is gone where its front has passed; `droplets` cells of droplets follow it (0: none).
+    bool burst = false;
+    uint32_t droplets = 0;
 };
 
 class BubbleRenderer {
@@ -70,8 +74,8 @@ private:
     vk::Swapchain::Retire retire_;
     vk::Sampler hdr_sampler_;
     vk::DescriptorSetLayout bubble_layout_, tonemap_layout_;
-    vk::PipelineLayout bubble_pipeline_layout_, sky_layout_, tonemap_pipeline_layout_;
-    vk::Pipeline sky_, far_side_, near_side_, tonemap_;
+    vk::PipelineLayout bubble_pipeline_layout_, sky_layout_, droplet_layout_, tonemap_pipeline_layout_;
+    vk::Pipeline sky_, droplets_, far_side_, near_side_, tonemap_;
     vk::DescriptorPool pool_;
     std::map<VkBuffer, VkDescriptorSet> bubble_sets_;
     VkDescriptorSet tonemap_set_ = VK_NULL_HANDLE;

@@ -170,8 +170,8 @@ vec4 burstDrawn(BurstPush p, int i) {
 }
 
 // The droplet interior cell i holds (world centre, radius in scene units; radius 0: none): the
-// liquid left behind the front, thrown off the film's plane when the front passed, at a fifth
-// to a half of the rim's speed to one side or the other, then falling.
+// liquid left behind the front, thrown off the film's plane when the front passed, at 5-15% of
+// the rim's speed to one side or the other, then falling.
 vec4 burstDroplet(BurstPush p, int i) {
     vec4 b = loadBurst(i);
     if (b.w == 0.0f || b.y <= 0.0f) return vec4(0.0f);
@@ -180,7 +180,7 @@ vec4 burstDroplet(BurstPush p, int i) {
     float radius = pow(volume * (3.0f / (4.0f * 3.14159265f)), 1.0f / 3.0f);
     float age = max(p.time - b.x, 0.0f);
     float side = burstRandom(uint(i) + 0x9e3779b9u);
-    float kick = (side < 0.5f ? -1.0f : 1.0f) * (0.2f + 0.6f * abs(side - 0.5f)) * rimSpeed(p, loadFilm(i));
+    float kick = (side < 0.5f ? -1.0f : 1.0f) * (0.05f + 0.2f * abs(side - 0.5f)) * rimSpeed(p, loadFilm(i));
     vec3 centre = vec3(at) + vec3(loadCellNormal(i)) * (kick * age) + vec3(p.gravity) * (0.5f * age * age);
     return vec4(centre, radius);
 }

@@ -13,8 +13,20 @@ struct BubblePush {
     vec4 lut_info;  // film tables: W, H, max thickness nm, texels per nm (for the prefilter)
     uint n;         // fluid cells per patch side
     uint tess;      // quads per patch side of the tessellation
-    uint debug;     // bits 0-7: 0 shaded, 1 thickness, 2 velocity, 3 patches, 4 k_r; bit 8: environment map
+    uint debug;     // bits 0-7: 0 shaded, 1 thickness, 2 velocity, 3 patches, 4 k_r; bit 8: environment map;
+                    // bit 9: the state is a burst's drawn one (its w: the front's signed distance)
     float thickness_scale; // multiplies the fluid's thickness (1)
+};
+
+// The droplets a bursting film sheds (burst_kernels.h's burstDroplet), drawn as spheres facing
+// the camera: instance k reads the drawn state at first + k.
+struct DropletPush {
+    mat4 view_proj;
+    vec4 camera;     // world position; w: the smallest radius drawn, in scene units per unit of distance (a pixel or so)
+    vec4 sun;        // direction towards the sun (xyz), radiance scale (w)
+    uint first;
+    uint debug;      // bit 8: environment map
+    uint pad0, pad1;
 };
 
 struct SkyPush {
@@ -25,6 +37,7 @@ struct SkyPush {
 };
 
 BUBBLE_CONST uint kUseEnvironmentMap = 256u;
+BUBBLE_CONST uint kBurstDrawn = 512u;
 // The most radiance a pass writes into the RGBA16F target: the film's and the background's
 // sum stays below the half-float maximum (65504), so a sun brighter than that gives a
 // saturated pixel, never Inf or NaN.

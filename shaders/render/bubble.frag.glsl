@@ -21,8 +21,8 @@ layout(location = 0, index = 0) out vec4 radiance;
 layout(location = 0, index = 1) out vec4 transmittance;
 
 // Bilinear fluid state from the grid (the ghost ring makes it seamless across patches), and
-// the thickness gradient in the patch's (u, v).
-vec4 fluidAt(int p, vec2 at, out vec2 dh_duv) {
+// its gradient in the patch's (u, v).
+vec4 fluidAt(int p, vec2 at, out vec4 ds_du, out vec4 ds_dv) {
     float fn = float(pc.n);
     int stride = fluidStride(pc.n);
     vec2 g = clamp(at * fn - 0.5, vec2(-1.0), vec2(fn));
@@ -30,7 +30,8 @@ vec4 fluidAt(int p, vec2 at, out vec2 dh_duv) {
     vec2 t = g - g0;
     int i = fluidIndex(pc.n, p, int(g0.x), int(g0.y));
     vec4 s00 = state[i], s10 = state[i + 1], s01 = state[i + stride], s11 = state[i + stride + 1];
-    dh_duv = fn * vec2(mix(s10.z - s00.z, s11.z - s01.z, t.y), mix(s01.z - s00.z, s11.z - s10.z, t.x));
+    ds_du = fn * mix(s10 - s00, s11 - s01, t.y);
+    ds_dv = fn * mix(s01 - s00, s11 - s10, t.x);
     return mix(mix(s00, s10, t.x), mix(s01, s11, t.x), t.y);
 }
 
@@ -41,8 +42,9 @@ void main() {
     if (!gl_FrontFacing) n = -n; // the inside of the film seen from within
     vec3 view = normalize(pc.camera.xyz - world);
     float cos_theta = clamp(dot(n, view), 0.0, 1.0);
-    vec2 dh_duv;
-    vec4 fluid = fluidAt(patch_id, uv, dh_duv);
+    vec4 ds_du, ds_dv;
+    vec4 fluid = fluidAt(patch_id, uv, ds_du, ds_dv);
+    vec2 dh_duv = vec2(ds_du.z, ds_dv.z);
     float h = max(fluid.z * pc.thickness_scale, 0.0);
     // Prefilter along thickness: the level whose texels span the thickness one pixel covers.
     // The footprint comes from the derivatives of the interpolated uv (valid in helper lanes)
@@ -63,4 +65,14 @@ void main() {
     if (view_mode == 2u) { radiance = vec4(abs(fluid.xy) * 4.0, 0.0, 1.0); transmittance = vec4(0.0); }
     if (view_mode == 3u) { radiance = vec4(hue(float(patch_id) * 0.618), 1.0); transmittance = vec4(0.0); }
     if (view_mode == 4u) { radiance = vec4(kr * 4.0, 1.0); transmittance = vec4(0.0); }
+    // A bursting film is gone where the front has passed (w < 0): the background shows through
+    // untouched, and the edge covers the pixel by the front's distance over the pixel's
+    // footprint (from the grid's gradient, as the table's level).
+    if ((pc.debug & kBurstDrawn) != 0u) {
+        float footprint = abs(ds_du.w) * duv.x + abs(ds_dv.w) * duv.y;
+        float coverage = clamp(fluid.w / max(footprint, 1e-9) + 0.5, 0.0, 1.0);
+        if (coverage <= 0.0) discard;
+        radiance *= coverage;
+        transmittance = mix(vec4(1.0), transmittance, coverage);
+    }
 }
