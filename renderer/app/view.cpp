@@ -1,6 +1,8 @@
 // `bubble view`: the interactive viewer in a GLFW window.
 #include "app/commands.h"
 #include "app/viewer_panel.h"
+#include "burst/film_burst.h"
+#include "burst/gpu_burst.h"
 #include "film/film_lut.h"
 #include "fluid/gpu_solver.h"
 #include "render/bubble_renderer.h"
@@ -18,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 
 namespace bubble {
 
@@ -28,9 +31,10 @@ const CommandSpec kViewSpec{
     "[SCENE] [options]",
     "Open the interactive viewer on SCENE (default scenes/cube.gltf).\n"
     "Mouse: left-drag stirs the film where it is grabbed, right-drag orbits, middle-drag pans,\n"
-    "the wheel zooms. Keys: space pauses, R resets the flow, S saves a screenshot (out/),\n"
-    "1-5 show shaded, thickness, velocity, patches, k_r; H hides the parameter panel; Esc or Q quits.",
-    withOptions(physicsOptions(), {
+    "the wheel zooms; B + left click bursts the film there. Keys: space pauses, R brings a fresh\n"
+    "film back, S saves a screenshot (out/), 1-5 show shaded, thickness, velocity, patches, k_r;\n"
+    "H hides the parameter panel; Esc or Q quits.",
+    withOptions(withOptions(physicsOptions(), burstOptions()), {
         {"--size", "WxH", "initial window size (default 1280x720)"},
         {"--frames", "N", "quit after N frames (scripted runs)"},
         {"--screenshot", "FILE.png", "with --frames: save the last frame there before quitting"},
@@ -56,6 +60,7 @@ struct GlfwSession {
 
 struct ViewerInput {
     bool paused = false, resized = false, reset = false, screenshot = false;
+    bool burst_armed = false; // B pressed: the next left click bursts the film
     int debug_view = -1; // a view key pressed this frame
     double scroll = 0;
     ViewerPanel* panel = nullptr;
@@ -81,7 +86,8 @@ float pick(const std::vector<glm::vec3>& v, const std::vector<uint32_t>& idx, gl
     return best;
 }
 
-// The current state drawn offscreen and written as a PNG.
+// The current state (the flow's, or a burst's drawn one as settings say) drawn offscreen and
+// written as a PNG.
 void saveScreenshot(vk::Context& context, const vk::Buffer& state, uint32_t n, const LimitSurface& surface,
                     const FilmLuts& luts, const RenderSettings& settings, const std::string& environment,
                     const OrbitCamera& camera, VkExtent2D extent, const std::string& path) {
@@ -145,6 +151,12 @@ int runView(const Arguments& arguments) {
     params.air_friction = airFriction(params, grid.extent * params.metres_per_unit);
     GpuFluidSolver solver(context, grid, params);
     std::printf("bubble: %s model, %u x %u^2 cells\n", filmModelName(params.model), grid.patches, grid.n);
+    // The burst: its seed pass after each step (the host sees what it found a frame or two
+    // later), its sub-steps recorded into the frames, each frame dt / slowdown of its time.
+    BurstParams burst_params = burstFromArgs(args, scene_settings.burst);
+    GpuBurstEngine burst_engine(context, grid);
+    auto burst = std::make_unique<FilmBurst>(grid, params, burst_params, burst_engine);
+    const FilmBurst::FilmCells film_cells = [&] { return solver.state().cells; };
     const FilmLuts luts = sceneFilmLuts(scene_settings);
 
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
@@ -167,6 +179,7 @@ int runView(const Arguments& arguments) {
         if (action != GLFW_PRESS || (in->panel && in->panel->wantsKeyboard())) return;
         if (key == GLFW_KEY_SPACE) in->paused = !in->paused;
         if (key == GLFW_KEY_R) in->reset = true;
+        if (key == GLFW_KEY_B) in->burst_armed = true;
         if (key == GLFW_KEY_S) in->screenshot = true;
         if (key == GLFW_KEY_H && in->panel) in->panel->visible = !in->panel->visible;
         if (key >= GLFW_KEY_1 && key <= GLFW_KEY_5) in->debug_view = key - GLFW_KEY_1;
@@ -198,7 +211,8 @@ int runView(const Arguments& arguments) {
     // this one is drawn and never write what it reads.
     std::vector<vk::Buffer> drawn_state;
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i)
-        drawn_state.emplace_back(context, grid.cellCount() * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+        drawn_state.emplace_back(context, GpuBurstEngine::drawBytes(grid), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+    const vk::Buffer* last_drawn = nullptr;
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i) {
         VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
         VkSemaphore sem;
@@ -250,7 +264,14 @@ int runView(const Arguments& arguments) {
             camera.distance *= std::pow(0.9f, float(input.scroll));
             input.scroll = 0;
         }
-        if (mouse_free && glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS && (dx != 0 || dy != 0)) {
+        const bool left = mouse_free && glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+        std::optional<glm::vec3> poke;
+        if (left && input.burst_armed) {
+            glm::vec3 origin, direction;
+            camera.ray(float(mx) / extent.width, float(my) / extent.height, aspect, origin, direction);
+            if (const float t = pick(renderer.vertices(), renderer.indices(), origin, direction); t > 0) poke = origin + t * direction;
+            input.burst_armed = false;
+        } else if (left && (dx != 0 || dy != 0)) {
             glm::vec3 origin, direction;
             camera.ray(float(mx) / extent.width, float(my) / extent.height, aspect, origin, direction);
             const float t = pick(renderer.vertices(), renderer.indices(), origin, direction);
@@ -263,15 +284,34 @@ int runView(const Arguments& arguments) {
         }
         if (input.debug_view >= 0) renderer.settings().debug_view = uint32_t(input.debug_view);
         input.debug_view = -1;
-        const PanelStatus status{frame_ms, solver.time(), grid.n, grid.patches};
-        const PanelRequests requests = panel.build(params, renderer.settings(), input.paused, status);
+        const PanelStatus status{frame_ms, solver.time(), grid.n, grid.patches, burst->started(), 1e3 * burst->clock().clock()};
+        const PanelRequests requests = panel.build(params, burst_params, renderer.settings(), input.paused, status);
         if (requests.reset) frames.waitAll(); // another model: its operator is uploaded
         if (requests.flow_changed) solver.setParams(params);
-        if (input.reset || requests.reset) {
+        if (requests.burst_here) {
+            // Where the view's axis meets the film, else the film nearest the camera.
+            glm::vec3 origin, direction;
+            camera.ray(0.5f, 0.5f, aspect, origin, direction);
+            const float t = pick(renderer.vertices(), renderer.indices(), origin, direction);
+            poke = t > 0 ? origin + t * direction : camera.position();
+        }
+        const bool fresh = input.reset || requests.reset;
+        if (fresh) {
             frames.waitAll();
             solver.setState(initialFluidState(grid, params));
+            burst->reset(); // a fresh bubble
             input.reset = false;
         }
+        if ((fresh || requests.flow_changed) && !burst->started())
+            burst = std::make_unique<FilmBurst>(grid, params, burst_params, burst_engine); // the new rupture thickness
+        if (const auto due = burst->duePoke(solver.time()); due && !poke) poke = glm::vec3(*due);
+        if (poke) {
+            frames.waitAll(); // the seed pass reads the film the frames in flight are done with
+            burst_engine.setFilm(solver.currentState());
+            burst->poke(glm::dvec3(*poke), solver.time(), film_cells);
+        }
+        if (!burst->started() && burst->ruptureFound(solver.time(), burst_engine.seeded(), film_cells))
+            std::printf("view: the film ruptured at %.2f s\n", solver.time());
 
         VkCommandBuffer cmd = frames.begin();
         VkSemaphore acquire_sem = acquired[frames.slot()];
@@ -281,10 +321,24 @@ int runView(const Arguments& arguments) {
             needs_recreate = true;
             continue;
         }
-        if (!input.paused) solver.recordStep(cmd, step_input, GpuFluidSolver::kInteractiveCycles);
         const vk::Buffer& state = drawn_state[frames.slot()];
-        solver.recordCopyForDrawing(cmd, state);
+        if (!burst->started()) {
+            if (!input.paused) {
+                solver.recordStep(cmd, step_input, GpuFluidSolver::kInteractiveCycles);
+                burst_engine.setFilm(solver.currentState());
+                if (const auto rupture = burst->rupturePush()) burst_engine.recordSeed(cmd, *rupture);
+            }
+            solver.recordCopyForDrawing(cmd, state);
+        } else {
+            // The flow stands still while the film bursts.
+            if (!input.paused)
+                for (const gpu::BurstPush& p : burst->plan(params.dt / burst_params.slowdown)) burst_engine.recordSubStep(cmd, p);
+            burst_engine.recordDraw(cmd, burst->clock().push(burst->clock().clock()), state);
+        }
+        renderer.settings().burst = burst->started();
+        renderer.settings().droplets = burst->started() && burst_params.droplets ? uint32_t(grid.cellCount()) : 0u;
         renderer.record(cmd, state, grid.n, camera, swapchain.image(image), swapchain.view(image), extent);
+        last_drawn = &state;
         panel.record(cmd, swapchain, image, retire);
         vk::transition(cmd, swapchain.image(image), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                        VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
@@ -298,8 +352,8 @@ int runView(const Arguments& arguments) {
         last = now;
         if (presented % 10 == 0) {
             char title[160];
-            std::snprintf(title, sizeof title, "bubble - %s - %.1f ms/frame - sim %.2f s%s", scene.c_str(), frame_ms,
-                          solver.time(), input.paused ? " (paused)" : "");
+            std::snprintf(title, sizeof title, "bubble - %s - %.1f ms/frame - sim %.2f s%s%s", scene.c_str(), frame_ms,
+                          solver.time(), burst->started() ? " - bursting" : "", input.paused ? " (paused)" : "");
             glfwSetWindowTitle(window.get(), title);
         }
         if (presented == 10) {
@@ -311,8 +365,8 @@ int runView(const Arguments& arguments) {
             const std::string path = screenshot_path && presented == max_frames
                                          ? *screenshot_path
                                          : "out/screenshot_" + std::to_string(screenshots++) + ".png";
-            saveScreenshot(context, solver.currentState(), grid.n, surface.limit, luts, renderer.settings(), environment, camera,
-                           extent, path);
+            saveScreenshot(context, last_drawn ? *last_drawn : solver.currentState(), grid.n, surface.limit, luts,
+                           renderer.settings(), environment, camera, extent, path);
             input.screenshot = false;
         }
     }

@@ -138,7 +138,8 @@ void ViewerPanel::rebuildFramebuffers(const vk::Swapchain& swapchain, const vk::
     swapchain_generation_ = swapchain.generation();
 }
 
-PanelRequests ViewerPanel::build(FluidParams& params, RenderSettings& settings, bool& paused, const PanelStatus& status) {
+PanelRequests ViewerPanel::build(FluidParams& params, BurstParams& burst, RenderSettings& settings, bool& paused,
+                                 const PanelStatus& status) {
     PanelRequests requests;
     frame_built_ = visible;
     if (!visible) return requests;
@@ -196,6 +197,13 @@ PanelRequests ViewerPanel::build(FluidParams& params, RenderSettings& settings, 
             params.thickness_max_nm = std::max(range[0], range[1]);
         }
         ImGui::TextDisabled("the thickness range applies on reset");
+    }
+    if (ImGui::CollapsingHeader("burst", ImGuiTreeNodeFlags_DefaultOpen)) {
+        requests.burst_here = ImGui::Button("burst here");
+        ImGui::SameLine();
+        if (status.bursting) ImGui::Text("bursting: %.2f ms", status.burst_ms);
+        else ImGui::TextDisabled("B + click: burst there");
+        logSlider("slowdown", burst.slowdown, 1.0f, 1e4f, "%.0f x");
     }
     if (ImGui::CollapsingHeader("image", ImGuiTreeNodeFlags_DefaultOpen)) {
         ImGui::SliderFloat("exposure", &settings.exposure, 0.05f, 8.0f, "%.2f", ImGuiSliderFlags_Logarithmic);

@@ -2,6 +2,7 @@
 // The viewer's parameter panel (Dear ImGui): flow, film and light settings, read back each
 // frame. Drawn over the swapchain image after the bubble pass, in a render pass of its own
 // (Debian's ImGui 1.86 Vulkan backend predates dynamic rendering).
+#include "burst/burst_params.h"
 #include "fluid/fluid_params.h"
 #include "render/bubble_renderer.h"
 #include "vk/handle.h"
@@ -23,12 +24,15 @@ struct PanelStatus {
     double sim_time = 0;
     uint32_t resolution = 0;
     uint32_t patches = 0;
+    bool bursting = false;   // the film is bursting (or gone)
+    double burst_ms = 0;     // how far, in its own time
 };
 
 // What the user asked for this frame.
 struct PanelRequests {
     bool reset = false;         // restart the flow (new thickness range)
     bool flow_changed = false;  // FluidParams edited
+    bool burst_here = false;    // poke the film where the view's centre meets it
 };
 
 class ViewerPanel {
@@ -45,7 +49,7 @@ public:
     bool wantsKeyboard() const;
 
     // Builds this frame's panel from the current settings; edits go straight into them.
-    PanelRequests build(FluidParams& params, RenderSettings& settings, bool& paused, const PanelStatus& status);
+    PanelRequests build(FluidParams& params, BurstParams& burst, RenderSettings& settings, bool& paused, const PanelStatus& status);
     // Draws it over swapchain image `image` (COLOR_ATTACHMENT_OPTIMAL before and after); the
     // framebuffers of an older swapchain go through `retire`.
     void record(VkCommandBuffer cmd, const vk::Swapchain& swapchain, uint32_t image, const vk::Swapchain::Retire& retire);

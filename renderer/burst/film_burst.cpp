@@ -7,8 +7,8 @@ FilmBurst::FilmBurst(const FluidGrid& grid, const FluidParams& fluid, const Burs
 
 bool FilmBurst::afterFlowStep(double now, const FilmCells& film) {
     if (started()) return true;
-    if (clock_.scheduledPokeDue(now)) {
-        poke(*clock_.params().at, now, film);
+    if (const auto due = duePoke(now)) {
+        poke(*due, now, film);
     } else if (const auto rupture = clock_.rupturePush(); rupture && engine_.seed(*rupture) > 0) {
         clock_.start(film(), now);
     }
@@ -20,11 +20,20 @@ void FilmBurst::poke(glm::dvec3 world, double now, const FilmCells& film) {
     engine_.seed(clock_.pokePush(world));
 }
 
+bool FilmBurst::ruptureFound(double now, uint32_t seeded_cells, const FilmCells& film) {
+    if (!started() && seeded_cells > 0) clock_.start(film(), now);
+    return started();
+}
+
+std::vector<gpu::BurstPush> FilmBurst::plan(double seconds) {
+    if (!started()) return {};
+    std::vector<gpu::BurstPush> pushes = clock_.advance(seconds); // the clock goes on once the film is gone
+    if (gone()) pushes.clear();
+    return pushes;
+}
+
 void FilmBurst::advance(double seconds) {
-    if (!started()) return;
-    const std::vector<gpu::BurstPush> pushes = clock_.advance(seconds); // the clock goes on once the film is gone
-    if (gone()) return;
-    for (const gpu::BurstPush& p : pushes) engine_.subStep(p);
+    for (const gpu::BurstPush& p : plan(seconds)) engine_.subStep(p);
 }
 
 void FilmBurst::reset() {

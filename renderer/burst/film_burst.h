@@ -19,10 +19,20 @@ public:
     // After a flow step that ended at simulated time `now`: the scheduled poke when it is due,
     // else the rupture check. True once the burst is on (from then on, step no more flow).
     bool afterFlowStep(double now, const FilmCells& film);
+    // The scheduled poke's point once it is due at `now` (once).
+    std::optional<glm::dvec3> duePoke(double now) {
+        return clock_.scheduledPokeDue(now) ? clock_.params().at : std::nullopt;
+    }
     // A poke at the surface point nearest `world` (the burst starts if it has not).
     void poke(glm::dvec3 world, double now, const FilmCells& film);
+    // The viewer records the seed pass into its frames instead (rupturePush) and calls this at
+    // the next frames: true once the GPU has found a rupture, when the burst starts at `now`.
+    bool ruptureFound(double now, uint32_t seeded_cells, const FilmCells& film);
+    std::optional<gpu::BurstPush> rupturePush() const { return started() ? std::nullopt : clock_.rupturePush(); }
     // The burst's clock `seconds` further, in sub-steps (no passes once the film is gone).
     void advance(double seconds);
+    // The same, for a caller that records the sub-steps itself: their pushes.
+    std::vector<gpu::BurstPush> plan(double seconds);
     bool started() const { return clock_.started(); }
     bool gone() { return clock_.started() && engine_.swept() == grid_.interiorCount(); }
     // Simulated time: the burst's start plus its clock, or `flow_time` before it starts.
