@@ -5,6 +5,8 @@
 #include "base/atomic_file.h"
 #include "export/film_gltf.h"
 #include "render/image_output.h"
+#include "burst/film_burst.h"
+#include "burst/gpu_burst.h"
 #include "film/film_lut.h"
 #include "fluid/cpu_solver.h"
 #include "render/bubble_renderer.h"
@@ -310,6 +312,32 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
         });
         figures.push_back({"view.fps.cube.960x540", 1000.0 / ms, "fps", 11});
     }
+    {
+        // The viewer's loop while the film bursts (poked at its top): the burst's sub-steps for
+        // a frame at the default slowdown, its drawn state, droplets and all.
+        vk::OffscreenTarget target(context, 960, 540);
+        GpuBurstEngine engine(context, grid);
+        const BurstParams burst_params;
+        FilmBurst burst(grid, params, burst_params, engine);
+        const vk::Buffer drawn(context, GpuBurstEngine::drawBytes(grid), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+        engine.setFilm(solver.currentState());
+        burst.poke(glm::dvec3(0, 2, 0), solver.time(), [&] { return solver.state().cells; });
+        RenderSettings& s = renderer.settings();
+        s.burst = true;
+        s.droplets = uint32_t(grid.cellCount());
+        const double ms = medianOf(10, 11, [&] {
+            const auto start = std::chrono::steady_clock::now();
+            context.submitOnce([&](VkCommandBuffer cmd) {
+                for (const gpu::BurstPush& p : burst.plan(params.dt / burst_params.slowdown)) engine.recordSubStep(cmd, p);
+                engine.recordDraw(cmd, burst.clock().push(burst.clock().clock()), drawn);
+                renderer.record(cmd, drawn, grid.n, camera, target.color().get(), target.color().view(), {960, 540});
+            });
+            return secondsSince(start) * 1e3;
+        });
+        s.burst = false;
+        s.droplets = 0;
+        figures.push_back({"view.fps.burst.960x540", 1000.0 / ms, "fps", 11});
+    }
     // A child `bubble render`: its peak RSS from wait4.
     const auto out = std::filesystem::temp_directory_path() / ("bubble_bench_" + std::to_string(getpid()) + ".png");
     const pid_t child = fork();
@@ -348,7 +376,7 @@ std::vector<BenchGroup> allBenchmarks() {
             {{"simulate.steps_per_s.torus2048.16", "simulate.steps_per_s.torus2048.16.cpu_reference"}, manyPatchRates},
             {{"export.seconds_per_frame.bubble.64", "render.seconds_per_frame.bubble.64", "export.frame_cost_vs_render.bubble.64"},
              exportCosts},
-            {{"render.frame_ms.cube.1280x720", "view.fps.cube.960x540", "render.peak_rss_mb"}, renderCosts}};
+            {{"render.frame_ms.cube.1280x720", "view.fps.cube.960x540", "view.fps.burst.960x540", "render.peak_rss_mb"}, renderCosts}};
 }
 
 int runBench(const Arguments& arguments) {

@@ -132,10 +132,8 @@ int runRender(const Arguments& arguments) {
             flowStep();
         }
         if (burst.started() && burst_frame < 0) burst_frame = frame;
-        settings.burst = burst.started();
-        settings.droplets = burst.started() && burst_params.droplets ? uint32_t(grid.cellCount()) : 0u;
-        renderer.settings().burst = settings.burst;
-        renderer.settings().droplets = settings.droplets;
+        renderer.settings().burst = burst.started();
+        renderer.settings().droplets = burst.started() && burst_params.droplets ? uint32_t(grid.cellCount()) : 0u;
         context.submitOnce([&](VkCommandBuffer cmd) {
             if (burst.started()) burst_engine.recordDraw(cmd, burst.clock().push(burst.clock().clock()), burst_drawn);
             renderer.record(cmd, burst.started() ? burst_drawn : solver.currentState(), grid.n, camera, output.color().get(),

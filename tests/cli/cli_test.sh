@@ -101,11 +101,11 @@ expect 0 '"model": "chemomechanical"' -- "$BUBBLE" simulate --steps 20 --resolut
 for key in time_s surfactant_start surfactant_end kinetic_energy thickness_below_rupture_fraction; do
     check "stats has $key" grep -q "\"$key\"" "$SCRATCH/film.json"
 done
-check "trace header" grep -qx 'step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,pressure_cycles' "$SCRATCH/trace.csv"
+check "trace header" grep -qx 'step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,pressure_cycles,burst_area_fraction,burst_time_s' "$SCRATCH/trace.csv"
 check "trace has a row before the first step and every 5 steps" test "$(wc -l <"$SCRATCH/trace.csv")" -eq 6
-check "trace rows have 9 numbers" awk -F, 'NR > 1 && NF != 9 { exit 1 }' "$SCRATCH/trace.csv"
+check "trace rows: 10 numbers, no burst time (the film is whole)" awk -F, 'NR > 1 && (NF != 11 || $10 != 0 || $11 != "") { exit 1 }' "$SCRATCH/trace.csv"
 check "trace plot is a PNG" python3 -c "import sys; sys.exit(open('$SCRATCH/trace.png', 'rb').read(8) != b'\x89PNG\r\n\x1a\n')"
-check "cells header" grep -qx 'patch,i,j,x,y,z,area_m2,thickness_nm,surfactant,ux,uy,uz' "$SCRATCH/cells.csv"
+check "cells header" grep -qx 'patch,i,j,x,y,z,area_m2,thickness_nm,surfactant,ux,uy,uz,arrival_time_s' "$SCRATCH/cells.csv"
 check "a row per interior cell" test "$(wc -l <"$SCRATCH/cells.csv")" -eq $((6 * 16 * 16 + 1))
 # The cells' areas add up to the film's area, their thickness times area to the stats' volume (SI).
 check "cells add up to the stats' volume" python3 - "$SCRATCH/cells.csv" "$SCRATCH/film.json" <<'PY'
@@ -115,6 +115,24 @@ volume = sum(float(r["area_m2"]) * float(r["thickness_nm"]) * 1e-9 for r in rows
 stats = json.load(open(sys.argv[2]))
 sys.exit(abs(volume / stats["volume_end"] - 1) > 1e-5)
 PY
+# A burst: poked at 0.1 s, the film gone milliseconds later; stats, trace and cells say when.
+expect 0 '"burst_area_fraction": (1|0.99999)' -- "$BUBBLE" simulate --steps 10 --resolution 16 --burst-at 0,2,0 --burst-time 0.1 \
+    --trace "$SCRATCH/burst.csv" --trace-every 1 --dump-cells "$SCRATCH/burst_cells.csv" --stats "$SCRATCH/burst.json"
+check "the film went after the poke, within 20 ms" python3 - "$SCRATCH/burst.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+sys.exit(not (s["burst_start_s"] > 0.09 and s["burst_start_s"] < s["burst_time_s"] < s["burst_start_s"] + 0.02))
+PY
+check "the trace's burst columns fill once it is gone" awk -F, 'NR == 2 && ($10 != 0 || $11 != "") { exit 1 } END { if ($10 < 0.99999 || $11 == "") exit 1 }' "$SCRATCH/burst.csv"
+check "every cell has its arrival time, after the poke" awk -F, 'NR > 1 && ($13 == "" || $13 < 0.09) { exit 1 }' "$SCRATCH/burst_cells.csv"
+expect 0 '"burst_start_s": null' -- "$BUBBLE" simulate --steps 2 --resolution 16 --rupture-nm 0
+expect 2 "--burst-at: '1,2' is not X,Y,Z" -- "$BUBBLE" simulate --steps 1 --burst-at 1,2
+expect 2 "--burst-at: '1,2,z' is not X,Y,Z" -- "$BUBBLE" render --burst-at 1,2,z
+expect 2 "--burst-time: needs --burst-at" -- "$BUBBLE" simulate --steps 1 --burst-time 2
+expect 2 "--burst-slowdown: 0 is outside \[1, 1e\+06\]" -- "$BUBBLE" render --burst-slowdown 0
+# A burst in frames: the hole shows, the finish message says when it burst.
+expect 0 "the film burst at 0.1000 s \(frame 0\)" -- "$BUBBLE" render --size 64x48 --prewarm 6 --frames 2 --steps-per-frame 40 \
+    --burst-at 0,2,0 --burst-time 0.1 --out "$SCRATCH/burst_%d.png"
 expect 0 '"model": "stam"' -- "$BUBBLE" simulate --steps 2 --resolution 16 --model stam
 expect 2 "--model: 'navier' is not chemomechanical or stam" -- "$BUBBLE" simulate --steps 1 --model navier
 expect 2 "--surfactant: 1 is outside \[1e-09, 0.0001\] mol/m\^2" -- "$BUBBLE" simulate --steps 1 --surfactant 1

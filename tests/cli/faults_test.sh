@@ -113,6 +113,10 @@ scene seed.gltf 'd["scenes"][0]["extras"] = {"bubble": {"seed": 1.5}}'
 expect 2 "scene.extras.bubble.seed: 1.5 is not a whole number" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/seed.gltf"
 scene dt_null.gltf 'd["scenes"][0]["extras"] = {"bubble": {"dt": None}}'
 expect 2 "scene.extras.bubble.dt: is null" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/dt_null.gltf"
+scene burst_at.gltf 'd["scenes"][0]["extras"] = {"bubble": {"burst_at": [1, 2]}}'
+expect 2 "scene.extras.bubble.burst_at: must be \[x, y, z\]" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/burst_at.gltf"
+scene burst_slow.gltf 'd["scenes"][0]["extras"] = {"bubble": {"burst_at": [0, 1, 0], "burst_slowdown": 0.5}}'
+expect 2 "scene.extras.bubble.burst_slowdown: 0.5 is outside" -- "$BUBBLE" render "$SCRATCH/burst_slow.gltf"
 scene viscous.gltf 'd["scenes"][0]["extras"] = {"bubble": {"viscosity": 1e300}}'
 expect 2 "scene.extras.bubble.viscosity: 1e\+300 is outside \[0, 0.01\] m\^2/s" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/viscous.gltf"
 expect 2 "extensionsRequired: bubble does not support the required extension" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/broken/draco_required.gltf"

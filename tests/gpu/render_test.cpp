@@ -3,6 +3,8 @@
 // physics to pixel: a uniform film renders the reflectance the film tables predict.
 #include "support/gpu_fixture.h"
 
+#include "burst/film_burst.h"
+#include "burst/gpu_burst.h"
 #include "fluid/gpu_solver.h"
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
@@ -24,9 +26,11 @@ struct Frame {
     std::vector<float> rgba; // display-referred (PNG) or HDR, linear
 };
 
+// burst_seconds > 0: the film poked on its side facing the camera after the steps, drawn that
+// long into its burst.
 Frame renderScene(vk::Context& context, const char* scene, RenderSettings settings,
                   const std::function<void(OrbitCamera&)>& adjust_camera,
-                  const std::function<void(const FluidGrid&, FluidState&)>& edit, bool hdr) {
+                  const std::function<void(const FluidGrid&, FluidState&)>& edit, bool hdr, double burst_seconds = 0) {
     const SubdivisionSurface surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/" + scene);
     FluidParams params;
     params.model = FilmModel::Stam; // the golden images check the drawing, made from Stam's flow
@@ -41,6 +45,16 @@ Frame renderScene(vk::Context& context, const char* scene, RenderSettings settin
     } else {
         for (int i = 0; i < 10; ++i) solver.step({});
     }
+    GpuBurstEngine burst_engine(context, grid);
+    const vk::Buffer burst_drawn(context, GpuBurstEngine::drawBytes(grid), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+    FilmBurst burst(grid, params, BurstParams{}, burst_engine);
+    if (burst_seconds > 0) {
+        burst_engine.setFilm(solver.currentState());
+        burst.poke(glm::dvec3(0.4, 0.6, 2), 0.0, [&] { return solver.state().cells; });
+        burst.advance(burst_seconds);
+        settings.burst = true;
+        settings.droplets = uint32_t(grid.cellCount());
+    }
     const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
     settings.tessellation = 12;
     BubbleRenderer renderer(context, surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, settings);
@@ -52,7 +66,9 @@ Frame renderScene(vk::Context& context, const char* scene, RenderSettings settin
     const uint32_t w = 320, h = 240;
     vk::OffscreenTarget target(context, w, h);
     context.submitOnce([&](VkCommandBuffer cmd) {
-        renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {w, h});
+        if (settings.burst) burst_engine.recordDraw(cmd, burst.clock().push(burst.clock().clock()), burst_drawn);
+        renderer.record(cmd, settings.burst ? burst_drawn : solver.currentState(), grid.n, camera, target.color().get(),
+                        target.color().view(), {w, h});
         vk::transition(cmd, target.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     });
     Frame f{int(w), int(h), {}};
@@ -118,6 +134,12 @@ void compareWithGolden(const Frame& frame, const std::string& name, GoldenTolera
 
 TEST_F(GpuTest, GoldenCube) {
     compareWithGolden(renderScene(context(), "cube.gltf", {}, nullptr, nullptr, false), "cube", goldenTolerance(context()));
+}
+
+// A burst, poked on the camera's side, 2 ms in: the hole with its rim and droplets, the
+// background untouched inside it.
+TEST_F(GpuTest, GoldenBurst) {
+    compareWithGolden(renderScene(context(), "cube.gltf", {}, nullptr, nullptr, false, 2e-3), "burst", goldenTolerance(context()));
 }
 
 TEST_F(GpuTest, GoldenRingFilm) {
