@@ -83,7 +83,7 @@ std::vector<OptionSpec> burstOptions() {
     return {
         {"--burst-at", "X,Y,Z", "the film ruptures at the surface point nearest this one (world coordinates)"},
         {"--burst-time", "S", "...this many simulated seconds into the run (default 0)"},
-        {"--burst-slowdown", "F", "frames show a burst this many times slower than it happens (default 400: 5 cm in about 2 s)"},
+        {"--burst-slowdown", "F", "frames show a burst this many times slower than it happens (default 250: a bubble of 5 cm radius in about 2 s)"},
         {"--no-droplets", "", "the rim sheds no droplets"},
     };
 }

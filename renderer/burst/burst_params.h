@@ -8,9 +8,9 @@
 namespace bubble {
 
 struct BurstParams {
-    // Frames show the burst this many times slower than it happens: a 5 cm bubble of 500 nm
-    // bursts in about 5 ms, 2 s of frames.
-    double slowdown = 400;
+    // Frames show the burst this many times slower than it happens: the default bubble (5 cm
+    // radius, 200-900 nm) bursts in about 8 ms from a poke at its top, 2 s of frames.
+    double slowdown = 250;
     std::optional<glm::dvec3> at; // world point (scene units): the film ruptures at the surface nearest it...
     double time = 0;              // ...this many simulated seconds into the run
     bool droplets = true;         // the rim sheds droplets where fronts meet and where the film ends

@@ -172,6 +172,32 @@ TEST(Burst, FilmPlusRimVolumeIsConservedAndTheBubbleIsGoneAtThePredictedTime) {
     EXPECT_NEAR(end.rim_volume_m3 / total, 1.0, 1e-5) << "the rim holds the film's liquid at the end";
 }
 
+// Two holes from opposite poles meet at the equator: the film is gone in half the time one
+// hole takes, the liquid kept, the rims that meet left as droplets.
+TEST(Burst, HolesMergeAndTheirRimsLeaveDroplets) {
+    Burst b(roundBubble(16), glm::dvec3(0, 1, 0));
+    const Sphere sphere = fitSphere(b.scene->grid);
+    b.engine->seed(b.clock->pokePush(glm::dvec3(0, -1, 0)));
+    const double half = 0.5 * M_PI * sphere.radius / b.speed();
+    const double total = burstFigures(b.scene->grid, b.fluid, *b.clock, b.engine->record(), b.film).film_volume_m3;
+    b.run(0.95 * half);
+    EXPECT_FALSE(burstFigures(b.scene->grid, b.fluid, *b.clock, b.engine->record(), b.film).gone_time_s);
+    b.run(0.1 * half);
+    const auto record = b.engine->record();
+    const BurstFigures f = burstFigures(b.scene->grid, b.fluid, *b.clock, record, b.film);
+    ASSERT_TRUE(f.gone_time_s);
+    EXPECT_NEAR(*f.gone_time_s / half, 1.0, 0.05);
+    EXPECT_NEAR(f.rim_volume_m3 / total, 1.0, 1e-5);
+    // The liquid ends as droplets near the equator, where the rims met.
+    double near_equator = 0, droplets = 0;
+    forInterior(b.scene->grid, [&](uint32_t i) {
+        const double v = record[i].y * b.scene->grid.cell_pos[i].w;
+        droplets += v;
+        if (std::abs(b.scene->grid.cell_pos[i].y - sphere.centre.y) < 0.1 * sphere.radius) near_equator += v;
+    });
+    EXPECT_GT(near_equator / droplets, 0.5);
+}
+
 TEST(Burst, ThinFilmRupturesWhereItFallsBelowTheRuptureThickness) {
     auto scene = loadFluidScene("cube.gltf", 16);
     FluidParams fluid;
