@@ -61,6 +61,7 @@ struct GlfwSession {
 struct ViewerInput {
     bool paused = false, resized = false, reset = false, screenshot = false;
     bool burst_armed = false; // B pressed: the next left click bursts the film
+    std::optional<glm::dvec2> burst_click; // where that click was (a callback: a click can fall between two frames)
     int debug_view = -1; // a view key pressed this frame
     double scroll = 0;
     ViewerPanel* panel = nullptr;
@@ -174,6 +175,14 @@ int runView(const Arguments& arguments) {
         auto* in = static_cast<ViewerInput*>(glfwGetWindowUserPointer(w));
         if (!(in->panel && in->panel->wantsMouse())) in->scroll += dy;
     });
+    glfwSetMouseButtonCallback(window.get(), [](GLFWwindow* w, int button, int action, int) {
+        auto* in = static_cast<ViewerInput*>(glfwGetWindowUserPointer(w));
+        if (button != GLFW_MOUSE_BUTTON_LEFT || action != GLFW_PRESS || !in->burst_armed || (in->panel && in->panel->wantsMouse())) return;
+        double x, y;
+        glfwGetCursorPos(w, &x, &y);
+        in->burst_click = glm::dvec2(x, y);
+        in->burst_armed = false;
+    });
     glfwSetKeyCallback(window.get(), [](GLFWwindow* w, int key, int, int action, int) {
         auto* in = static_cast<ViewerInput*>(glfwGetWindowUserPointer(w));
         if (action != GLFW_PRESS || (in->panel && in->panel->wantsKeyboard())) return;
@@ -264,14 +273,15 @@ int runView(const Arguments& arguments) {
             camera.distance *= std::pow(0.9f, float(input.scroll));
             input.scroll = 0;
         }
-        const bool left = mouse_free && glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
         std::optional<glm::vec3> poke;
-        if (left && input.burst_armed) {
+        if (input.burst_click) {
             glm::vec3 origin, direction;
-            camera.ray(float(mx) / extent.width, float(my) / extent.height, aspect, origin, direction);
+            camera.ray(float(input.burst_click->x) / extent.width, float(input.burst_click->y) / extent.height, aspect, origin, direction);
             if (const float t = pick(renderer.vertices(), renderer.indices(), origin, direction); t > 0) poke = origin + t * direction;
-            input.burst_armed = false;
-        } else if (left && (dx != 0 || dy != 0)) {
+            input.burst_click.reset();
+        } else if (input.burst_armed) {
+            // No stirring while a burst is armed.
+        } else if (mouse_free && glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS && (dx != 0 || dy != 0)) {
             glm::vec3 origin, direction;
             camera.ray(float(mx) / extent.width, float(my) / extent.height, aspect, origin, direction);
             const float t = pick(renderer.vertices(), renderer.indices(), origin, direction);
@@ -309,9 +319,11 @@ int runView(const Arguments& arguments) {
             frames.waitAll(); // the seed pass reads the film the frames in flight are done with
             burst_engine.setFilm(solver.currentState());
             burst->poke(glm::dvec3(*poke), solver.time(), film_cells);
+            std::printf("view: the film bursts at (%.3f, %.3f, %.3f), %.2f s\n", poke->x, poke->y, poke->z, solver.time());
+            std::fflush(stdout);
         }
         if (!burst->started() && burst->ruptureFound(solver.time(), burst_engine.seeded(), film_cells))
-            std::printf("view: the film ruptured at %.2f s\n", solver.time());
+            std::printf("view: the film ruptured at %.2f s\n", solver.time()), std::fflush(stdout);
 
         VkCommandBuffer cmd = frames.begin();
         VkSemaphore acquire_sem = acquired[frames.slot()];

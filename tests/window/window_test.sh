@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The viewer in a real X window under Xvfb: it presents frames, a screenshot of the X screen
 # shows the bubble (sky above, ground below, structure in between), the swapchain follows a
-# resize, a mouse drag stirs, and S and Q work.
+# resize, a mouse drag stirs, the panel pauses and hides, B + click bursts, and R, S and Q work.
 set -u
 BUBBLE=${1:?usage: window_test.sh PATH_TO_BUBBLE}
 # ImageMagick's own convert (some machines put a stand-in earlier on PATH).
@@ -96,6 +96,20 @@ screenshot "$SCRATCH/panel_hidden.png"
 panel_change=$("$CONVERT" "$SCRATCH/panel_shown.png" "$SCRATCH/panel_hidden.png" -crop 200x100+180+90 -compose difference \
     -composite -colorspace gray -format "%[fx:int(255*mean)]" info:)
 expect_range "$panel_change" 8 255 "H hides the panel"
+
+# B and a click on the film burst it there (the title says so, even paused); R brings a fresh
+# bubble back.
+xdotool key --window "$window" b
+xdotool mousemove 200 150 click 1
+wait_for_line "$SCRATCH/viewer.log" "the film bursts at" 30 && passed=$((passed + 1)) ||
+    { failed=$((failed + 1)); echo "FAIL: B + click did not burst the film"; }
+for _ in $(seq 1 100); do xdotool getwindowname "$window" | grep -q "bursting" && break; sleep 0.1; done
+xdotool getwindowname "$window" | grep -q "bursting" && passed=$((passed + 1)) ||
+    { failed=$((failed + 1)); echo "FAIL: the title does not say bursting: $(xdotool getwindowname "$window")"; }
+xdotool key --window "$window" r
+for _ in $(seq 1 100); do xdotool getwindowname "$window" | grep -qv "bursting" && break; sleep 0.1; done
+xdotool getwindowname "$window" | grep -qv "bursting" && passed=$((passed + 1)) ||
+    { failed=$((failed + 1)); echo "FAIL: R did not bring the bubble back: $(xdotool getwindowname "$window")"; }
 
 # S saves a screenshot; Q quits cleanly.
 xdotool key --window "$window" s
