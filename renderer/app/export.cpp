@@ -84,15 +84,15 @@ int runExport(const Arguments& arguments) {
         std::fputs(helpText(kExportSpec).c_str(), stdout);
         return kExitOk;
     }
-    const FrameSequence sequence = frameSequence(args);
+    FrameSequence sequence = frameSequence(args);
     const int frames = sequence.frames;
     const std::string pattern = args.getOr("--out", "out/film_%04d.glb");
     checkFramePattern("--out", pattern, frames);
-    checkOutputPath("--out", framePath(pattern, 0), {".glb"});
+    checkOutputPath("--out", framePath(pattern, sequence.first_number), {".glb"});
     const auto maps = args.get("--thickness-maps");
     if (maps) {
         checkFramePattern("--thickness-maps", *maps, frames);
-        checkOutputPath("--thickness-maps", framePath(*maps, 0), {".exr", ".png"});
+        checkOutputPath("--thickness-maps", framePath(*maps, sequence.first_number), {".exr", ".png"});
     }
     const auto mesh_out = args.get("--mesh-out");
     if (mesh_out) checkOutputPath("--mesh-out", *mesh_out, {".glb", ".obj"});
@@ -104,6 +104,7 @@ int runExport(const Arguments& arguments) {
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const SceneSettings& scene_settings = scene_file.settings;
     const FluidParams params = sequenceFluidParams(scene_settings, args);
+    sequence.followFps(params.dt);
     const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
     const uint64_t patches = uint64_t(surface.limit.patchCount());
     const AtlasLayout atlas_layout = atlasLayout(uint32_t(patches), params.resolution);
@@ -136,10 +137,10 @@ int runExport(const Arguments& arguments) {
         const FluidState state = solver.state();
         ThicknessAtlas atlas;
         FilmTexture texture;
-        writeFileAtomically(framePath(pattern, frame),
+        writeFileAtomically(framePath(pattern, sequence.first_number + frame),
                             filmFrameGlb(mesh, grid, state, scene_settings.film_ior, view, texture_bits, atlas, texture));
-        if (maps) writeThicknessMap(framePath(*maps, frame), atlas, scene, state.time);
-        last = {{"file", framePath(pattern, frame)},
+        if (maps) writeThicknessMap(framePath(*maps, sequence.first_number + frame), atlas, scene, state.time);
+        last = {{"file", framePath(pattern, sequence.first_number + frame)},
                 {"time_s", state.time},
                 {"thickness_min_nm", atlas.min_nm},
                 {"thickness_max_nm", atlas.max_nm},

@@ -8,6 +8,7 @@
 #include "render/image_output.h"
 #include "app/scene_setup.h"
 #include "base/file_names.h"
+#include "scene/setting_ranges.h"
 
 #include <Imath/half.h>
 
@@ -27,7 +28,7 @@ const CommandSpec kRenderSpec{
     "Render frames of the bubble headless (no window, no display needed) into image files.\n"
     "SCENE is a glTF file (default scenes/cube.gltf). PNG frames are tone mapped and sRGB-encoded;\n"
     "EXR frames keep the linear HDR radiance.",
-    withOptions(withOptions(withOptions(frameSequenceOptions(), physicsOptions()), burstOptions()), {
+    withOptions(withOptions(withOptions(withOptions(frameSequenceOptions(), physicsOptions()), burstOptions()), cameraOptions()), {
         {"--size", "WxH", "image size (default 1280x720)"},
         {"--out", "PATTERN", "output file; %04d takes the frame number (default out/frame_%04d.png)"},
         {"--orbit", "DEGREES", "camera turns this much over the sequence (default 0)"},
@@ -62,11 +63,11 @@ int runRender(const Arguments& arguments) {
     }
     int width = 1280, height = 720;
     if (auto size = args.get("--size")) parseSize("--size", *size, width, height);
-    const FrameSequence sequence = frameSequence(args);
+    FrameSequence sequence = frameSequence(args);
     const int frames = sequence.frames;
     const std::string pattern = args.getOr("--out", "out/frame_%04d.png");
     checkFramePattern("--out", pattern, frames);
-    checkOutputPath("--out", framePath(pattern, 0), {".png", ".exr"});
+    checkOutputPath("--out", framePath(pattern, sequence.first_number), {".png", ".exr"});
     ImageWriteOptions write_options;
     write_options.png_bits = int(args.integer("--png-bits", 8, 8, 16));
     if (write_options.png_bits != 8 && write_options.png_bits != 16) throw UsageError("--png-bits: must be 8 or 16");
@@ -81,6 +82,7 @@ int runRender(const Arguments& arguments) {
     const SceneSettings& scene_settings = scene_file.settings;
     const FluidParams params = sequenceFluidParams(scene_settings, args);
     const BurstParams burst_params = burstFromArgs(args, scene_settings.burst);
+    sequence.followFps(params.dt);
     RenderSettings settings;
     applySceneLighting(scene_settings, settings);
     settings.exposure = float(args.setting("exposure", scene_settings.exposure));
@@ -101,8 +103,7 @@ int runRender(const Arguments& arguments) {
     BubbleRenderer renderer(context, surface.limit, luts, display_format, settings,
                             args.getOr("--environment", scene_settings.environment));
     vk::OffscreenTarget output(context, uint32_t(width), uint32_t(height), display_format);
-    OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
-    if (!scene_settings.camera) camera.fov_y *= std::max(1.0f, float(height) / float(width)); // portrait: keep it in frame
+    const ShotCamera shot(scene_settings, args, renderer.vertices(), float(width) / float(height));
 
     // The burst: checked after every flow step; once it runs, the flow stands still and each
     // frame moves its clock on by the frame's time over the slowdown.
@@ -120,9 +121,10 @@ int runRender(const Arguments& arguments) {
     for (long s = 0; s < sequence.prewarm && !burst.started(); ++s) flowStep();
     const bool progress = isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
-    const float base_yaw = camera.yaw;
+    const double frame_seconds = double(sequence.steps_per_frame) * params.dt; // the shot's clock
     for (int frame = 0; frame < frames; ++frame) {
-        camera.yaw = base_yaw + float(orbit * M_PI / 180.0 * (frames > 1 ? double(frame) / frames : 0.0));
+        OrbitCamera camera = shot.at(frame * frame_seconds);
+        camera.yaw += float(orbit * M_PI / 180.0 * (frames > 1 ? double(frame) / frames : 0.0));
         const long frame_steps = frame == 0 ? 0 : sequence.steps_per_frame;
         for (long s = 0; s < frame_steps; ++s) {
             if (burst.started()) { // the rest of the frame's time, slowed down
@@ -140,7 +142,7 @@ int runRender(const Arguments& arguments) {
                             output.color().view(), {uint32_t(width), uint32_t(height)});
             vk::transition(cmd, output.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
         });
-        const std::string path = framePath(pattern, frame);
+        const std::string path = framePath(pattern, sequence.first_number + frame);
         std::vector<float> rgba;
         if (exr) {
             const auto bytes = vk::readbackImage(context, renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
@@ -164,14 +166,16 @@ int runRender(const Arguments& arguments) {
     }
     if (progress) std::fprintf(stderr, "\n");
     if (video) {
-        const std::string command = "ffmpeg -loglevel error -y -framerate 30 -i '" + pattern + "' -c:v libx264 -pix_fmt yuv420p '" +
-                                    *video + "'";
+        const std::string command = "ffmpeg -loglevel error -y -framerate " + settingNumber(sequence.fps.value_or(30.0)) +
+                                    " -start_number " + std::to_string(sequence.first_number) + " -i '" + pattern +
+                                    "' -c:v libx264 -pix_fmt yuv420p '" + *video + "'";
         if (std::system(command.c_str()) != 0) throw std::runtime_error("--video: ffmpeg failed to encode " + *video);
     }
     if (burst_frame >= 0)
         std::printf("bubble: the film burst at %.4f s (frame %d)%s\n", burst.clock().startTime(), burst_frame,
                     burst.gone() ? "; it was gone by the last frame" : "");
-    std::printf("wrote %d frame(s) to %s\n", frames, pattern.c_str());
+    std::printf("wrote %d frame(s) to %s: %s to %s\n", frames, pattern.c_str(), framePath(pattern, sequence.first_number).c_str(),
+                framePath(pattern, sequence.first_number + frames - 1).c_str());
     return kExitOk;
 }
 

@@ -22,6 +22,8 @@ std::vector<OptionSpec> frameSequenceOptions() {
     return {
         {"--frames", "N", "number of frames (default 1)"},
         {"--steps-per-frame", "K", "flow steps between frames (default 1)"},
+        {"--fps", "F", "frames per simulated second instead: the steps between frames follow from --dt"},
+        {"--first-number", "N", "the first frame's number in file names (default 0; studios use 1 or 1001)"},
         {"--prewarm", "K", "flow steps before the first frame (default 30)"},
         {"--resolution", "N", "fluid cells per patch side (default 32 here, to stay quick on a CPU device)"},
     };
@@ -88,22 +90,25 @@ std::vector<OptionSpec> burstOptions() {
     };
 }
 
-BurstParams burstFromArgs(const ParsedArgs& args, BurstParams burst) {
-    if (auto at = args.get("--burst-at")) {
-        glm::dvec3 point;
-        const char* text = at->c_str();
-        for (int k = 0; k < 3; ++k) {
-            char* end = nullptr;
-            point[k] = std::strtod(text, &end);
-            const bool last = k == 2;
-            if (end == text || *end != (last ? '\0' : ','))
-                throw UsageError("--burst-at: '" + *at + "' is not X,Y,Z (three numbers, world coordinates)");
-            if (const std::string problem = settingProblem(settingRange("burst_at"), point[k]); !problem.empty())
-                throw UsageError("--burst-at: " + problem);
-            text = end + 1;
-        }
-        burst.at = point;
+std::optional<glm::dvec3> pointOption(const ParsedArgs& args, const std::string& flag, const char* range_key) {
+    const auto given = args.get(flag);
+    if (!given) return std::nullopt;
+    glm::dvec3 point;
+    const char* text = given->c_str();
+    for (int k = 0; k < 3; ++k) {
+        char* end = nullptr;
+        point[k] = std::strtod(text, &end);
+        if (end == text || *end != (k == 2 ? '\0' : ','))
+            throw UsageError(flag + ": '" + *given + "' is not X,Y,Z (three numbers, world coordinates)");
+        if (const std::string problem = settingProblem(settingRange(range_key), point[k]); !problem.empty())
+            throw UsageError(flag + ": " + problem);
+        text = end + 1;
     }
+    return point;
+}
+
+BurstParams burstFromArgs(const ParsedArgs& args, BurstParams burst) {
+    if (auto at = pointOption(args, "--burst-at", "burst_at")) burst.at = *at;
     burst.time = args.setting("burst_time", burst.time);
     burst.slowdown = args.setting("burst_slowdown", burst.slowdown);
     if (args.has("--no-droplets")) burst.droplets = false;
@@ -117,7 +122,21 @@ FrameSequence frameSequence(const ParsedArgs& args) {
     sequence.frames = int(args.integer("--frames", 1, 1, 1000000));
     sequence.steps_per_frame = args.integer("--steps-per-frame", 1, 0, 100000);
     sequence.prewarm = args.integer("--prewarm", 30, 0, 1000000);
+    sequence.first_number = int(args.integer("--first-number", 0, 0, 100000000));
+    if (args.has("--fps")) {
+        if (args.has("--steps-per-frame")) throw UsageError("--fps: give it or --steps-per-frame, not both");
+        sequence.fps = args.setting("fps", 24.0);
+    }
     return sequence;
+}
+
+void FrameSequence::followFps(double dt) {
+    if (!fps) return;
+    const double steps = 1.0 / (*fps * dt);
+    steps_per_frame = std::max(1L, std::lround(steps));
+    if (std::abs(double(steps_per_frame) / steps - 1.0) > 0.01)
+        std::fprintf(stderr, "bubble: warning: --fps %g with dt %g s: %ld steps a frame make %.4g frames a second\n", *fps, dt,
+                     steps_per_frame, 1.0 / (double(steps_per_frame) * dt));
 }
 
 FluidParams sequenceFluidParams(const SceneSettings& scene, const ParsedArgs& args) {
@@ -161,6 +180,41 @@ void applySceneLighting(const SceneSettings& scene, RenderSettings& settings) {
     settings.exposure = scene.exposure;
     if (scene.sun_direction) settings.sun_direction = *scene.sun_direction;
     settings.sun_radiance = scene.sun_intensity;
+}
+
+std::vector<OptionSpec> cameraOptions() {
+    return {
+        {"--camera-position", "X,Y,Z", "the camera's position, world coordinates (default: the scene's camera, or one framing the bubble)"},
+        {"--camera-target", "X,Y,Z", "the point it looks at (default: the bubble's centre)"},
+        {"--fov", "DEG", "vertical field of view, degrees (default: the scene camera's, or 43)"},
+    };
+}
+
+ShotCamera::ShotCamera(const SceneSettings& scene, const ParsedArgs& args, const std::vector<glm::vec3>& surface_vertices,
+                       float aspect) {
+    float radius;
+    boundingSphere(surface_vertices, centre_, radius);
+    still_ = sceneCamera(scene, surface_vertices);
+    if (!scene.camera && aspect < 1.0f) still_.fov_y /= aspect; // portrait: keep the bubble in frame
+    const auto position = pointOption(args, "--camera-position", "camera");
+    const auto target = pointOption(args, "--camera-target", "camera");
+    if (position || target) {
+        const glm::vec3 from = position ? glm::vec3(*position) : still_.position();
+        const glm::vec3 to = target ? glm::vec3(*target) : centre_;
+        if (!(glm::length(to - from) > 1e-6f)) throw UsageError("--camera-target: the camera sits on the point it should look at");
+        still_ = cameraLookingFrom(from, glm::normalize(to - from), still_.fov_y, to);
+    } else if (scene.camera && scene.camera->animated()) {
+        animation_ = scene.camera;
+    }
+    if (args.has("--fov")) fov_ = float(glm::radians(args.setting("fov", 43.0)));
+    if (fov_) still_.fov_y = *fov_;
+}
+
+OrbitCamera ShotCamera::at(double seconds) const {
+    if (!animation_) return still_;
+    const SceneCamera c = animation_->at(seconds);
+    OrbitCamera camera = cameraLookingFrom(c.position, c.forward, fov_ ? *fov_ : c.yfov, centre_);
+    return camera;
 }
 
 OrbitCamera sceneCamera(const SceneSettings& scene, const std::vector<glm::vec3>& surface_vertices) {

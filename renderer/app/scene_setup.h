@@ -7,6 +7,8 @@
 #include "render/bubble_renderer.h"
 #include "scene/scene_settings.h"
 
+#include <optional>
+
 namespace bubble {
 
 // Options of every command that reads a scene (functions: the commands' specs copy them
@@ -20,18 +22,26 @@ const OptionSpec& maxMemoryOption();
 std::vector<OptionSpec> physicsOptions();
 FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams params);
 
+// A flag's X,Y,Z (each coordinate within the range of `range_key`); nullopt when not given.
+std::optional<glm::dvec3> pointOption(const ParsedArgs& args, const std::string& flag, const char* range_key);
+
 // How the film bursts: --burst-at X,Y,Z, --burst-time S, --burst-slowdown F, --no-droplets
 // (simulate, render and view), over the scene's keys.
 std::vector<OptionSpec> burstOptions();
 BurstParams burstFromArgs(const ParsedArgs& args, BurstParams burst);
 
 // What `render` and `export` share: a sequence of frames of the flow, each after
-// --steps-per-frame steps, the first after --prewarm, from the scene's initial film.
+// --steps-per-frame steps (or as many as --fps frames a simulated second take), the first
+// after --prewarm, from the scene's initial film; files numbered from --first-number.
 std::vector<OptionSpec> frameSequenceOptions();
 struct FrameSequence {
     int frames = 1;
     long steps_per_frame = 1;
     long prewarm = 30;
+    int first_number = 0;
+    std::optional<double> fps;
+    // With --fps: the steps per frame that time step dt gives (once the scene's dt is known).
+    void followFps(double dt);
 };
 FrameSequence frameSequence(const ParsedArgs& args);
 // The scene's flow settings with --resolution (default 32: quick on a CPU device) and the physics flags.
@@ -53,5 +63,22 @@ SceneFile loadSceneWithWarnings(const std::string& scene, const ParsedArgs& args
 FilmLuts sceneFilmLuts(const SceneSettings& scene);
 void applySceneLighting(const SceneSettings& scene, RenderSettings& settings);
 OrbitCamera sceneCamera(const SceneSettings& scene, const std::vector<glm::vec3>& surface_vertices);
+
+// A shot's camera (render): the scene's, following its glTF animation, unless
+// --camera-position X,Y,Z, --camera-target X,Y,Z (default: the bubble's centre) or --fov DEG
+// say otherwise.
+std::vector<OptionSpec> cameraOptions();
+class ShotCamera {
+public:
+    ShotCamera(const SceneSettings& scene, const ParsedArgs& args, const std::vector<glm::vec3>& surface_vertices, float aspect);
+    OrbitCamera at(double seconds) const; // `seconds` into the shot
+    bool animated() const { return animation_.has_value(); }
+
+private:
+    OrbitCamera still_;
+    std::optional<SceneCamera> animation_;
+    glm::vec3 centre_{0.0f};
+    std::optional<float> fov_;
+};
 
 } // namespace bubble

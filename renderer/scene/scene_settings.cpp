@@ -3,16 +3,76 @@
 #include "scene/gltf_model.h"
 #include "scene/setting_ranges.h"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iterator>
 #include <filesystem>
 
 namespace bubble {
 
 namespace {
+
+// The floats of accessor `index` (float components only), checked.
+std::vector<double> accessorFloats(const gltf::Validator& check, int index, const std::string& where, int type) {
+    const gltf::Validator::View v = check.accessor(index, where, {type}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+    std::vector<double> out;
+    out.reserve(v.count * size_t(v.components));
+    for (size_t e = 0; e < v.count; ++e)
+        for (int c = 0; c < v.components; ++c) {
+            float x;
+            std::memcpy(&x, v.base + e * v.stride + size_t(c) * sizeof(float), sizeof x);
+            if (!std::isfinite(x)) check.fail(where, "accessor " + std::to_string(index) + " holds a non-finite number");
+            out.push_back(x);
+        }
+    return out;
+}
+
+// The translation and rotation channels of every animation that targets node `node`.
+void readCameraAnimation(const gltf::Validator& check, const tinygltf::Model& model, int node, SceneCamera& camera) {
+    for (size_t a = 0; a < model.animations.size(); ++a) {
+        const tinygltf::Animation& animation = model.animations[a];
+        for (size_t c = 0; c < animation.channels.size(); ++c) {
+            const tinygltf::AnimationChannel& ch = animation.channels[c];
+            if (ch.target_node != node || (ch.target_path != "translation" && ch.target_path != "rotation")) continue;
+            const std::string where = "animations[" + std::to_string(a) + "].channels[" + std::to_string(c) + "]";
+            if (!model.nodes[size_t(node)].matrix.empty())
+                check.fail(where, "animates a camera node given by a matrix (glTF: animated nodes use translation, rotation, scale)");
+            if (ch.sampler < 0 || size_t(ch.sampler) >= animation.samplers.size())
+                check.fail(where, "sampler " + std::to_string(ch.sampler) + " does not exist");
+            const tinygltf::AnimationSampler& sampler = animation.samplers[size_t(ch.sampler)];
+            const std::string sampler_where = "animations[" + std::to_string(a) + "].samplers[" + std::to_string(ch.sampler) + "]";
+            CameraChannel out;
+            out.path = ch.target_path == "rotation" ? CameraChannel::Path::Rotation : CameraChannel::Path::Translation;
+            if (sampler.interpolation == "STEP") out.interpolation = CameraChannel::Interpolation::Step;
+            else if (sampler.interpolation == "CUBICSPLINE") out.interpolation = CameraChannel::Interpolation::CubicSpline;
+            else if (sampler.interpolation.empty() || sampler.interpolation == "LINEAR") out.interpolation = CameraChannel::Interpolation::Linear;
+            else check.fail(sampler_where, "interpolation '" + sampler.interpolation + "' is not LINEAR, STEP or CUBICSPLINE");
+            out.times = accessorFloats(check, sampler.input, sampler_where + ".input", TINYGLTF_TYPE_SCALAR);
+            for (size_t k = 1; k < out.times.size(); ++k)
+                if (!(out.times[k] > out.times[k - 1])) check.fail(sampler_where + ".input", "keyframe times must increase");
+            const bool rotation = out.path == CameraChannel::Path::Rotation;
+            const std::vector<double> values =
+                accessorFloats(check, sampler.output, sampler_where + ".output", rotation ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3);
+            const size_t width = rotation ? 4 : 3, per_key = out.interpolation == CameraChannel::Interpolation::CubicSpline ? 3 : 1;
+            if (values.size() != out.times.size() * per_key * width)
+                check.fail(sampler_where + ".output", std::to_string(values.size() / width) + " values for " +
+                                                          std::to_string(out.times.size()) + " keyframes (" +
+                                                          std::to_string(per_key) + " each)");
+            for (size_t k = 0; k < values.size(); k += width)
+                out.values.push_back(glm::dvec4(values[k], values[k + 1], values[k + 2], rotation ? values[k + 3] : 0.0));
+            camera.channels.push_back(std::move(out));
+        }
+    }
+    if (camera.channels.empty()) return;
+    const tinygltf::Node& n = model.nodes[size_t(node)];
+    if (n.translation.size() == 3) camera.translation = glm::dvec3(n.translation[0], n.translation[1], n.translation[2]);
+    if (n.rotation.size() == 4) camera.rotation = glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
+    if (n.scale.size() == 3) camera.scale = glm::dvec3(n.scale[0], n.scale[1], n.scale[2]);
+}
 
 // `path` names the file in messages and resolves the environment image.
 SceneSettings readSettings(const std::string& path, const tinygltf::Model& model) {
@@ -31,6 +91,12 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
             if (!(yfov > 0 && yfov < 3.1))
                 check.fail("cameras[" + std::to_string(n.camera) + "]", "yfov must be in (0, 3.1) radians, got " + std::to_string(yfov));
             s.camera = SceneCamera{glm::vec3(position), glm::vec3(forward), float(yfov)};
+            readCameraAnimation(check, model, node, *s.camera);
+            if (s.camera->animated()) {
+                const glm::dmat4 local = glm::translate(glm::dmat4(1.0), s.camera->translation) * glm::mat4_cast(s.camera->rotation) *
+                                         glm::scale(glm::dmat4(1.0), s.camera->scale);
+                s.camera->parent = world * glm::inverse(local);
+            }
         }
         const auto light = n.extensions.find("KHR_lights_punctual");
         if (!s.sun_direction && light != n.extensions.end() && light->second.Has("light")) {
@@ -141,6 +207,63 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
 }
 
 } // namespace
+
+double SceneCamera::duration() const {
+    double end = 0;
+    for (const CameraChannel& c : channels) end = std::max(end, c.times.back());
+    return end;
+}
+
+namespace {
+
+// A channel's value at time t: held outside its keys; LINEAR mixes (quaternions by slerp),
+// STEP holds, CUBICSPLINE is glTF's Hermite spline with the keys' tangents.
+glm::dvec4 sampleChannel(const CameraChannel& c, double t) {
+    const bool cubic = c.interpolation == CameraChannel::Interpolation::CubicSpline;
+    auto value = [&](size_t k) { return c.values[cubic ? 3 * k + 1 : k]; };
+    if (t <= c.times.front()) return value(0);
+    if (t >= c.times.back()) return value(c.times.size() - 1);
+    const size_t k = size_t(std::upper_bound(c.times.begin(), c.times.end(), t) - c.times.begin()) - 1;
+    const double span = c.times[k + 1] - c.times[k], s = (t - c.times[k]) / span;
+    const bool rotation = c.path == CameraChannel::Path::Rotation;
+    switch (c.interpolation) {
+    case CameraChannel::Interpolation::Step: return value(k);
+    case CameraChannel::Interpolation::Linear:
+        if (rotation) {
+            const glm::dvec4 a = value(k), b = value(k + 1);
+            const glm::dquat q = glm::slerp(glm::dquat(a.w, a.x, a.y, a.z), glm::dquat(b.w, b.x, b.y, b.z), s);
+            return glm::dvec4(q.x, q.y, q.z, q.w);
+        }
+        return glm::mix(value(k), value(k + 1), s);
+    case CameraChannel::Interpolation::CubicSpline: {
+        const double s2 = s * s, s3 = s2 * s;
+        const glm::dvec4 out_tangent = c.values[3 * k + 2], in_tangent = c.values[3 * (k + 1)];
+        return (2 * s3 - 3 * s2 + 1) * value(k) + (s3 - 2 * s2 + s) * span * out_tangent + (-2 * s3 + 3 * s2) * value(k + 1) +
+               (s3 - s2) * span * in_tangent;
+    }
+    }
+    return value(k);
+}
+
+} // namespace
+
+SceneCamera SceneCamera::at(double seconds) const {
+    if (!animated()) return *this;
+    glm::dvec3 t = translation;
+    glm::dquat r = rotation;
+    for (const CameraChannel& c : channels) {
+        const glm::dvec4 v = sampleChannel(c, seconds);
+        if (c.path == CameraChannel::Path::Translation) t = glm::dvec3(v);
+        else r = glm::dquat(v.w, v.x, v.y, v.z);
+    }
+    if (!(glm::length(r) > 1e-12)) r = rotation;
+    const glm::dmat4 world = parent * glm::translate(glm::dmat4(1.0), t) * glm::mat4_cast(glm::normalize(r)) * glm::scale(glm::dmat4(1.0), scale);
+    SceneCamera out = *this;
+    out.position = glm::vec3(world * glm::dvec4(0, 0, 0, 1));
+    const glm::dvec3 axis(world * glm::dvec4(0, 0, -1, 0));
+    if (glm::length(axis) > 1e-12) out.forward = glm::vec3(glm::normalize(axis));
+    return out;
+}
 
 std::optional<FilmModel> filmModelNamed(const std::string& name) {
     for (FilmModel m : {FilmModel::Chemomechanical, FilmModel::Stam})

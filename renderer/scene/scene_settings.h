@@ -8,6 +8,7 @@
 #include "scene/gltf_loader.h"
 
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include <optional>
 #include <string>
@@ -42,10 +43,31 @@ inline constexpr PhysicsSetting kPhysicsSettings[] = {
 // "chemomechanical" or "stam"; nullopt for anything else.
 std::optional<FilmModel> filmModelNamed(const std::string& name);
 
+// One animated property of the camera's node (a glTF animation channel): keyframe times (s)
+// and values (xyz, or a quaternion's xyzw); CUBICSPLINE keeps in-tangent, value, out-tangent
+// per key.
+struct CameraChannel {
+    enum class Path { Translation, Rotation } path = Path::Translation;
+    enum class Interpolation { Linear, Step, CubicSpline } interpolation = Interpolation::Linear;
+    std::vector<double> times;
+    std::vector<glm::dvec4> values;
+};
+
 struct SceneCamera {
     glm::vec3 position;
     glm::vec3 forward; // unit
     float yfov;        // radians
+    // Its node's animation (translation and rotation channels of every animation that moves it),
+    // over the node's own translation, rotation and scale under its parents' (fixed) transform.
+    std::vector<CameraChannel> channels;
+    glm::dmat4 parent{1.0};
+    glm::dvec3 translation{0.0}, scale{1.0};
+    glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
+    bool animated() const { return !channels.empty(); }
+    double duration() const; // the last keyframe's time
+    // Where it is and looks `seconds` into the animation (held before the first key and after
+    // the last); the still camera without channels.
+    SceneCamera at(double seconds) const;
 };
 
 struct SceneSettings {

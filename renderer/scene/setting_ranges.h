@@ -37,6 +37,9 @@ inline constexpr SettingRange kSettingRanges[] = {
     {"residual", 1e-8, 0.5, false, "relative"},
     {"orbit", -36000, 36000, false, "degrees"},
     {"burst_time", 0, 1e6, false, "s"},
+    {"fps", 0.01, 10000, false, "frames per simulated second"},
+    {"fov", 1, 170, false, "degrees"},
+    {"camera", -1e6, 1e6, false, "scene units"}, // each coordinate of --camera-position and --camera-target
     {"burst_slowdown", 1, 1e6, false, "times slower than real time"},
     {"burst_at", -1e6, 1e6, false, "scene units"}, // each coordinate
 };

@@ -133,6 +133,35 @@ expect 2 "--burst-slowdown: 0 is outside \[1, 1e\+06\]" -- "$BUBBLE" render --bu
 # A burst in frames: the hole shows, the finish message says when it burst.
 expect 0 "the film burst at 0.1000 s \(frame 0\)" -- "$BUBBLE" render --size 64x48 --prewarm 6 --frames 2 --steps-per-frame 40 \
     --burst-at 0,2,0 --burst-time 0.1 --out "$SCRATCH/burst_%d.png"
+# Camera and time: a glTF animation of the camera node drives the view, --camera-position
+# overrides it; --fps sets the steps between frames, --first-number numbers the files.
+python3 - "$(dirname "$0")/../../scenes/cube.gltf" "$SCRATCH/animated.gltf" <<'PY'
+import base64, json, struct, sys
+d = json.load(open(sys.argv[1]))
+def add(values, kind):
+    data = struct.pack("<%df" % len(values), *values)
+    d["buffers"].append({"byteLength": len(data), "uri": "data:application/octet-stream;base64," + base64.b64encode(data).decode()})
+    d["bufferViews"].append({"buffer": len(d["buffers"]) - 1, "byteLength": len(data)})
+    d["accessors"].append({"bufferView": len(d["bufferViews"]) - 1, "componentType": 5126, "type": kind,
+                           "count": len(values) // {"SCALAR": 1, "VEC3": 3}[kind]})
+    return len(d["accessors"]) - 1
+d["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.6, "znear": 0.1}}]
+d["nodes"].append({"camera": 0, "translation": [0, 0, 6]})
+d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)
+d["animations"] = [{"samplers": [{"input": add([0, 1], "SCALAR"), "output": add([-3, 0, 6, 3, 0, 6], "VEC3")}],
+                    "channels": [{"sampler": 0, "target": {"node": len(d["nodes"]) - 1, "path": "translation"}}]}]
+json.dump(d, open(sys.argv[2], "w"))
+PY
+expect 0 "wrote 2 frame.*a_1001.png to .*a_1002.png" -- "$BUBBLE" render "$SCRATCH/animated.gltf" --size 80x60 --frames 2 --fps 1 --dt 0.1 \
+    --prewarm 2 --first-number 1001 --out "$SCRATCH/a_%04d.png"
+expect 0 "wrote 2 frame" -- "$BUBBLE" render "$SCRATCH/animated.gltf" --size 80x60 --frames 2 --fps 1 --dt 0.1 --prewarm 2 \
+    --camera-position 0,0,6 --camera-target 0,0,0 --fov 35 --out "$SCRATCH/still_%d.png"
+rmse() { compare -metric RMSE "$1" "$2" null: 2>&1 | sed 's/.*(\(.*\))/\1/'; }
+check "the animated camera moves between frames" awk -v e="$(rmse "$SCRATCH/a_1001.png" "$SCRATCH/a_1002.png")" 'BEGIN { exit !(e > 0.02) }'
+check "a camera given by flags stays put" awk -v e="$(rmse "$SCRATCH/still_0.png" "$SCRATCH/still_1.png")" 'BEGIN { exit !(e < 0.005) }'
+expect 2 "--fps: give it or --steps-per-frame, not both" -- "$BUBBLE" render --fps 24 --steps-per-frame 2
+expect 2 "--fov: 0 is outside \[1, 170\] degrees" -- "$BUBBLE" render --fov 0
+expect 2 "--camera-position: '1,2' is not X,Y,Z" -- "$BUBBLE" render --camera-position 1,2
 expect 0 '"model": "stam"' -- "$BUBBLE" simulate --steps 2 --resolution 16 --model stam
 expect 2 "--model: 'navier' is not chemomechanical or stam" -- "$BUBBLE" simulate --steps 1 --model navier
 expect 2 "--surfactant: 1 is outside \[1e-09, 0.0001\] mol/m\^2" -- "$BUBBLE" simulate --steps 1 --surfactant 1

@@ -166,3 +166,93 @@ TEST(SceneSettings, BadCameraAndLightAreErrors) {
 
 } // namespace
 } // namespace bubble
+
+namespace bubble {
+namespace {
+
+// Floats as a new buffer (a data URI), buffer view and accessor of `type`; its index.
+int addFloats(json& doc, const std::vector<float>& values, const char* type) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
+    const size_t size = values.size() * sizeof(float);
+    static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string base64;
+    for (size_t i = 0; i < size; i += 3) {
+        const uint32_t n = uint32_t(bytes[i]) << 16 | (i + 1 < size ? uint32_t(bytes[i + 1]) << 8 : 0) | (i + 2 < size ? bytes[i + 2] : 0);
+        base64 += digits[n >> 18 & 63];
+        base64 += digits[n >> 12 & 63];
+        base64 += i + 1 < size ? digits[n >> 6 & 63] : '=';
+        base64 += i + 2 < size ? digits[n & 63] : '=';
+    }
+    doc["buffers"].push_back({{"byteLength", size}, {"uri", "data:application/octet-stream;base64," + base64}});
+    doc["bufferViews"].push_back({{"buffer", doc["buffers"].size() - 1}, {"byteLength", size}});
+    const size_t components = std::string(type) == "SCALAR" ? 1 : std::string(type) == "VEC3" ? 3 : 4;
+    doc["accessors"].push_back({{"bufferView", doc["bufferViews"].size() - 1}, {"componentType", 5126},
+                                {"count", values.size() / components}, {"type", type}});
+    return int(doc["accessors"].size() - 1);
+}
+
+// The cube with a camera node (cameraNode()) at (0, 0, 5) looking along -z.
+json withCamera() {
+    json doc = cube();
+    doc["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}}}}});
+    return withNode(doc, {{"camera", 0}, {"translation", {0, 0, 5}}});
+}
+
+// The camera node withCamera adds, after the cube's.
+int cameraNode() { return int(cube()["nodes"].size()); }
+
+json animate(json doc, int node, const char* path, const char* interpolation, const std::vector<float>& times,
+             const std::vector<float>& values) {
+    const int input = addFloats(doc, times, "SCALAR");
+    const int output = addFloats(doc, values, std::string(path) == "rotation" ? "VEC4" : "VEC3");
+    doc["animations"].push_back({{"samplers", {{{"input", input}, {"output", output}, {"interpolation", interpolation}}}},
+                                 {"channels", {{{"sampler", 0}, {"target", {{"node", node}, {"path", path}}}}}}});
+    return doc;
+}
+
+TEST(SceneSettings, CameraFollowsItsNodesAnimation) {
+    const int node = cameraNode();
+    json doc = animate(withCamera(), node, "translation", "LINEAR", {1, 3}, {0, 0, 5, 4, 0, 5});
+    const float r = std::sqrt(0.5f);
+    doc = animate(doc, node, "rotation", "LINEAR", {0, 2}, {0, 0, 0, 1, 0, r, 0, r}); // 90 degrees about +y
+    const SceneSettings s = read(doc);
+    ASSERT_TRUE(s.camera && s.camera->animated());
+    EXPECT_DOUBLE_EQ(s.camera->duration(), 3.0);
+    EXPECT_NEAR(s.camera->at(0).position.x, 0, 1e-6) << "held before the first key";
+    EXPECT_NEAR(s.camera->at(2).position.x, 2, 1e-6);
+    EXPECT_NEAR(s.camera->at(9).position.x, 4, 1e-6) << "held after the last key";
+    // Rotation by slerp: 45 degrees at t = 1, the view axis -z turned towards -x.
+    EXPECT_NEAR(s.camera->at(1).forward.x, -std::sqrt(0.5), 1e-5);
+    EXPECT_NEAR(s.camera->at(1).forward.z, -std::sqrt(0.5), 1e-5);
+    EXPECT_NEAR(s.camera->at(2).forward.x, -1, 1e-5);
+}
+
+TEST(SceneSettings, CameraAnimationStepAndCubicSpline) {
+    json step = animate(withCamera(), cameraNode(), "translation", "STEP", {0, 1}, {0, 0, 5, 2, 0, 5});
+    EXPECT_NEAR(read(step).camera->at(0.9).position.x, 0, 1e-6);
+    EXPECT_NEAR(read(step).camera->at(1.0).position.x, 2, 1e-6);
+    // Zero tangents: the Hermite spline is smoothstep between the keys.
+    json cubic = animate(withCamera(), cameraNode(), "translation", "CUBICSPLINE", {0, 2},
+                         {0, 0, 0, 0, 0, 5, 0, 0, 0, /* key 1: */ 0, 0, 0, 4, 0, 5, 0, 0, 0});
+    const SceneSettings s = read(cubic);
+    EXPECT_NEAR(s.camera->at(1.0).position.x, 2, 1e-6);
+    EXPECT_NEAR(s.camera->at(0.5).position.x, 4 * (3 * 0.0625 - 2 * 0.015625), 1e-6);
+}
+
+TEST(SceneSettings, BadCameraAnimationsAreErrorsNamingThem) {
+    const int node = cameraNode();
+    json doc = animate(withCamera(), cameraNode(), "translation", "LINEAR", {0, 1}, {0, 0, 5});
+    EXPECT_NE(errorOf(doc).find("animations[0].samplers[0].output: 1 values for 2 keyframes"), std::string::npos) << errorOf(doc);
+    doc = animate(withCamera(), cameraNode(), "translation", "BOUNCY", {0, 1}, {0, 0, 5, 1, 0, 5});
+    EXPECT_NE(errorOf(doc).find("interpolation 'BOUNCY'"), std::string::npos) << errorOf(doc);
+    doc = animate(withCamera(), cameraNode(), "translation", "LINEAR", {1, 0}, {0, 0, 5, 1, 0, 5});
+    EXPECT_NE(errorOf(doc).find("keyframe times must increase"), std::string::npos) << errorOf(doc);
+    doc = withCamera();
+    doc["nodes"][size_t(node)].erase("translation");
+    doc["nodes"][size_t(node)]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 5, 1};
+    doc = animate(doc, node, "translation", "LINEAR", {0, 1}, {0, 0, 5, 1, 0, 5});
+    EXPECT_NE(errorOf(doc).find("given by a matrix"), std::string::npos) << errorOf(doc);
+}
+
+} // namespace
+} // namespace bubble
