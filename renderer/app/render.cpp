@@ -28,11 +28,11 @@ const CommandSpec kRenderSpec{
     "Render frames of the bubble headless (no window, no display needed) into image files.\n"
     "SCENE is a glTF file (default scenes/cube.gltf). PNG frames are tone mapped and sRGB-encoded;\n"
     "EXR frames keep the linear HDR radiance.",
-    withOptions(withOptions(withOptions(withOptions(frameSequenceOptions(), physicsOptions()), burstOptions()), cameraOptions()), {
+    withOptions(withOptions(withOptions(withOptions(withOptions(frameSequenceOptions(), physicsOptions()), burstOptions()), cameraOptions()),
+                            environmentOptions()), {
         {"--size", "WxH", "image size (default 1280x720)"},
         {"--out", "PATTERN", "output file; %04d takes the frame number (default out/frame_%04d.png)"},
         {"--orbit", "DEGREES", "camera turns this much over the sequence (default 0)"},
-        {"--environment", "IMAGE", "equirectangular HDR image (.hdr, .exr) for sky and reflections (default: built-in sky)"},
         {"--exposure", "E", "exposure before the tone map (default 1)"},
         {"--tessellation", "N", "quads per patch side (default 16)"},
         {"--debug-view", "NAME", "shaded (default), thickness, velocity, patches or kr"},
@@ -88,6 +88,7 @@ int runRender(const Arguments& arguments) {
     settings.exposure = float(args.setting("exposure", scene_settings.exposure));
     settings.tessellation = uint32_t(args.integer("--tessellation", 16, 1, 128));
     settings.debug_view = debugView(args.getOr("--debug-view", "shaded"));
+    const std::string environment = applyEnvironment(args, scene_settings, settings);
 
     const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
     const uint64_t patches = uint64_t(surface.limit.patchCount());
@@ -95,13 +96,14 @@ int runRender(const Arguments& arguments) {
                    patches * (settings.tessellation + 1) * (settings.tessellation + 1)}
         .check(args);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    const nlohmann::json run = runRecord(scene, params, grid.extent * params.metres_per_unit);
     std::printf("bubble: %s model, %u x %u^2 cells, %dx%d\n", filmModelName(params.model), grid.patches, grid.n, width, height);
     vk::Context context(contextOptions(args));
     GpuFluidSolver solver(context, grid, params);
     const FilmLuts luts = sceneFilmLuts(scene_settings);
     const VkFormat display_format = VK_FORMAT_R16G16B16A16_SFLOAT; // display-referred, sRGB-encoded on write
     BubbleRenderer renderer(context, surface.limit, luts, display_format, settings,
-                            args.getOr("--environment", scene_settings.environment));
+                            environment);
     vk::OffscreenTarget output(context, uint32_t(width), uint32_t(height), display_format);
     const ShotCamera shot(scene_settings, args, renderer.vertices(), float(width) / float(height));
 
@@ -154,7 +156,9 @@ int runRender(const Arguments& arguments) {
         }
         if (const size_t bad = replaceNonFinite(rgba))
             std::fprintf(stderr, "bubble: warning: %s: %zu non-finite pixel values set to 0\n", path.c_str(), bad);
-        writeImage(path, width, height, rgba, write_options);
+        ImageWriteOptions frame_options = write_options;
+        frame_options.metadata = frameMetadata(run, sequence.first_number + frame, burst.time(double(flow_steps) * params.dt));
+        writeImage(path, width, height, rgba, frame_options);
         requireNoValidationErrors(context);
         if (progress) {
             const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -174,8 +178,9 @@ int runRender(const Arguments& arguments) {
     if (burst_frame >= 0)
         std::printf("bubble: the film burst at %.4f s (frame %d)%s\n", burst.clock().startTime(), burst_frame,
                     burst.gone() ? "; it was gone by the last frame" : "");
-    std::printf("wrote %d frame(s) to %s: %s to %s\n", frames, pattern.c_str(), framePath(pattern, sequence.first_number).c_str(),
-                framePath(pattern, sequence.first_number + frames - 1).c_str());
+    if (frames == 1) std::printf("wrote 1 frame to %s\n", framePath(pattern, sequence.first_number).c_str());
+    else std::printf("wrote %d frames to %s: %s to %s\n", frames, pattern.c_str(), framePath(pattern, sequence.first_number).c_str(),
+                     framePath(pattern, sequence.first_number + frames - 1).c_str());
     return kExitOk;
 }
 

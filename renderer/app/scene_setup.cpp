@@ -90,6 +90,57 @@ std::vector<OptionSpec> burstOptions() {
     };
 }
 
+nlohmann::json runRecord(const std::string& scene, const FluidParams& params, double bubble_size_m) {
+    nlohmann::json physics = nlohmann::json::object();
+    for (const PhysicsSetting& s : kPhysicsSettings) physics[s.key] = params.*(s.member);
+    physics["viscosity"] = modelViscosity(params);
+    physics["gravity"] = modelGravity(params);
+    physics["air_friction"] = airFriction(params, bubble_size_m);
+    physics["thickness_min_nm"] = params.thickness_min_nm;
+    physics["thickness_max_nm"] = params.thickness_max_nm;
+    physics["resolution"] = params.resolution;
+    physics["uniform_surfactant"] = params.uniform_surfactant;
+    physics["maccormack"] = params.maccormack;
+    return {{"version", BUBBLE_VERSION}, {"scene", scene}, {"model", filmModelName(params.model)}, {"seed", params.seed},
+            {"physics", physics}};
+}
+
+std::vector<std::pair<std::string, std::string>> frameMetadata(const nlohmann::json& run, int frame, double time_s) {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto& [key, value] : run.items()) out.push_back({"bubble:" + key, value.is_string() ? value.get<std::string>() : value.dump()});
+    out.push_back({"bubble:frame", std::to_string(frame)});
+    char time[32];
+    std::snprintf(time, sizeof time, "%.9g", time_s);
+    out.push_back({"bubble:time_s", time});
+    out.push_back({"Software", std::string("bubble ") + BUBBLE_VERSION});
+    return out;
+}
+
+std::vector<OptionSpec> environmentOptions() {
+    return {
+        {"--environment", "IMAGE", "equirectangular HDR image (.hdr, .exr) for background and reflections (default: the scene's, or the built-in sky)"},
+        {"--background", "KIND", "sky (the built-in one), environment (the image) or none: transparent, alpha the film's coverage (default: the image if there is one)"},
+        {"--no-ground", "", "the built-in sky without its floor and pillars"},
+        {"--environment-rotation", "DEG", "turn the environment about the vertical (default 0)"},
+        {"--environment-intensity", "X", "scale its radiance (default 1)"},
+    };
+}
+
+std::string applyEnvironment(const ParsedArgs& args, const SceneSettings& scene, RenderSettings& settings) {
+    std::string image = args.getOr("--environment", scene.environment);
+    if (auto background = args.get("--background")) {
+        if (*background == "sky") image.clear();
+        else if (*background == "environment") {
+            if (image.empty()) throw UsageError("--background environment: needs an image (--environment IMAGE or the scene's)");
+        } else if (*background == "none") settings.transparent_background = true;
+        else throw UsageError("--background: '" + *background + "' is not sky, environment or none");
+    }
+    if (args.has("--no-ground")) settings.ground = false;
+    settings.environment_rotation = float(glm::radians(args.setting("environment_rotation", 0.0)));
+    settings.environment_intensity = float(args.setting("environment_intensity", 1.0));
+    return image;
+}
+
 std::optional<glm::dvec3> pointOption(const ParsedArgs& args, const std::string& flag, const char* range_key) {
     const auto given = args.get(flag);
     if (!given) return std::nullopt;

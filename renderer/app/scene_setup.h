@@ -7,6 +7,8 @@
 #include "render/bubble_renderer.h"
 #include "scene/scene_settings.h"
 
+#include <nlohmann/json.hpp>
+
 #include <optional>
 
 namespace bubble {
@@ -21,6 +23,20 @@ const OptionSpec& maxMemoryOption();
 // with them applied: a flag overrides the scene's key.
 std::vector<OptionSpec> physicsOptions();
 FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams params);
+
+// What lies around the bubble (view and render): --environment IMAGE, --background
+// sky|environment|none, --no-ground, --environment-rotation DEG, --environment-intensity X.
+// Sets them in `settings`; returns the image to load (empty: the procedural sky).
+std::vector<OptionSpec> environmentOptions();
+std::string applyEnvironment(const ParsedArgs& args, const SceneSettings& scene, RenderSettings& settings);
+
+// What a run's outputs record of it (frame metadata, simulate's stats): the bubble version,
+// the scene, the model, the seed and every physics setting as the run resolved them.
+// `bubble_size_m`: the surface's extent, for the air friction's default.
+nlohmann::json runRecord(const std::string& scene, const FluidParams& params, double bubble_size_m);
+// The same as text attributes of an image (EXR header, PNG text chunks), "bubble:" keys, with
+// the frame's number and simulated time.
+std::vector<std::pair<std::string, std::string>> frameMetadata(const nlohmann::json& run, int frame, double time_s);
 
 // A flag's X,Y,Z (each coordinate within the range of `range_key`); nullopt when not given.
 std::optional<glm::dvec3> pointOption(const ParsedArgs& args, const std::string& flag, const char* range_key);

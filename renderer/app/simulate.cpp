@@ -200,7 +200,8 @@ int runSimulate(const Arguments& arguments) {
     const auto [div_before, div_after] = flow_steps > 0 ? solver->divergenceBeforeAfter() : std::pair{0.0, 0.0};
     const std::vector<glm::vec4> burst_record = burst_engine->record();
     const BurstFigures burst_end = burstFigures(grid, params, burst.clock(), burst_record, end.cells);
-    nlohmann::json stats = {
+    nlohmann::json stats = runRecord(scene, params, grid.extent * params.metres_per_unit);
+    stats.update({
         {"scene", scene},
         {"model", filmModelName(params.model)},
         {"solver", gpu ? "gpu" : "cpu"},
@@ -242,7 +243,7 @@ int runSimulate(const Arguments& arguments) {
         {"nonfinite", last.nonfinite},
         {"ms_per_step_median", median(step_ms)},
         {"gpu_memory_bytes", gpu ? gpu->gpuBytes() : size_t(0)},
-    };
+    });
     if (last.above_nm_fraction > 0)
         std::fprintf(stderr, "bubble: warning: %.1f%% of the film is thicker than the colour table's %.0f nm (drawn with its last colour)\n",
                      100 * last.above_nm_fraction, table_max_nm);

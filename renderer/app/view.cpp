@@ -34,12 +34,11 @@ const CommandSpec kViewSpec{
     "the wheel zooms; B + left click bursts the film there. Keys: space pauses, R brings a fresh\n"
     "film back, S saves a screenshot (out/), 1-5 show shaded, thickness, velocity, patches, k_r;\n"
     "H hides the parameter panel; Esc or Q quits.",
-    withOptions(withOptions(physicsOptions(), burstOptions()), {
+    withOptions(withOptions(withOptions(physicsOptions(), burstOptions()), environmentOptions()), {
         {"--size", "WxH", "initial window size (default 1280x720)"},
         {"--frames", "N", "quit after N frames (scripted runs)"},
         {"--screenshot", "FILE.png", "with --frames: save the last frame there before quitting"},
         {"--resolution", "N", "fluid cells per patch side (default 64 on a GPU, 32 on a CPU device)"},
-        {"--environment", "IMAGE", "equirectangular HDR image (.hdr, .exr) for sky and reflections (default: built-in sky)"},
         {"--exposure", "E", "exposure (default 1)"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
@@ -206,7 +205,7 @@ int runView(const Arguments& arguments) {
     RenderSettings settings;
     applySceneLighting(scene_settings, settings);
     settings.exposure = float(args.setting("exposure", scene_settings.exposure));
-    const std::string environment = args.getOr("--environment", scene_settings.environment);
+    const std::string environment = applyEnvironment(args, scene_settings, settings);
     BubbleRenderer renderer(context, surface.limit, luts, swapchain.format(), settings, environment);
     OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
     glm::vec3 centre;

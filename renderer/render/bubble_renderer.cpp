@@ -49,7 +49,8 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     const uint32_t max_sets = 16;
     pool_ = vk::makeDescriptorPool(device, max_sets,
                                    {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * max_sets},
-                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * max_sets}},
+                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * max_sets},
+                                    {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, max_sets}},
                                    VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT);
     evaluator_ = std::make_unique<GpuLimitEvaluator>(context, surface);
     updateSurface(surface);
@@ -69,7 +70,10 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
                  vk::binding(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
                  vk::binding(2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
                  vk::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs),
-                 vk::binding(4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs)});
+                 vk::binding(4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
+                 vk::binding(5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, fs)});
+    environment_uniform_ = vk::Buffer(context, sizeof(gpu::EnvironmentUniform),
+                                      VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::GpuOnly);
     tonemap_layout_ = vk::makeDescriptorSetLayout(device, {vk::binding(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs)});
     bubble_pipeline_layout_ = vk::makePipelineLayout(context, {bubble_layout_}, sizeof(gpu::BubblePush), vs | fs);
     sky_layout_ = vk::makePipelineLayout(context, {bubble_layout_}, sizeof(gpu::SkyPush), fs);
@@ -116,8 +120,8 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     film.blend.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
     film.blend.dstColorBlendFactor = VK_BLEND_FACTOR_SRC1_COLOR; // per-channel transmittance
     film.blend.colorBlendOp = VK_BLEND_OP_ADD;
-    film.blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-    film.blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
+    film.blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE; // alpha: coverage over what is behind
+    film.blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_SRC1_ALPHA;
     film.blend.alphaBlendOp = VK_BLEND_OP_ADD;
     film.blend.colorWriteMask = 0xf;
     film.cull = VK_CULL_MODE_FRONT_BIT; // far side first
@@ -165,6 +169,7 @@ VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state) {
     vk::writeBufferDescriptor(device, set, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, samples_->results().descriptor());
     vk::writeImageDescriptor(device, set, 4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, environment_->cube().view(),
                              environment_->sampler(), read_only);
+    vk::writeBufferDescriptor(device, set, 5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, environment_uniform_.descriptor());
     bubble_sets_[fluid_state.get()] = set;
     return set;
 }
@@ -200,11 +205,21 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     const glm::vec3 eye = camera.position();
     const VkDescriptorSet set = bubbleSet(fluid_state);
 
+    // The environment's controls, after the frames before have read them.
+    gpu::EnvironmentUniform environment{};
+    environment.turn = glm::vec4(std::cos(settings_.environment_rotation), std::sin(settings_.environment_rotation),
+                                 settings_.environment_intensity, 0.0f);
+    environment.flags = (environment_->loaded() ? gpu::kEnvironmentMap : 0u) | (settings_.ground ? 0u : gpu::kNoGround) |
+                        (settings_.transparent_background ? gpu::kTransparentBackground : 0u);
+    const VkPipelineStageFlags2 shaders = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    vk::memoryBarrier(cmd, shaders, VK_ACCESS_2_UNIFORM_READ_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    vkCmdUpdateBuffer(cmd, environment_uniform_, 0, sizeof environment, &environment);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, shaders, VK_ACCESS_2_UNIFORM_READ_BIT);
+
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     vk::transition(cmd, target_->depth(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
     beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, true);
-    gpu::SkyPush sky{glm::inverse(view_proj), glm::vec4(eye, 1.0f), glm::vec4(settings_.sun_direction, settings_.sun_radiance),
-                     environment_->loaded() ? 1u : 0u};
+    gpu::SkyPush sky{glm::inverse(view_proj), glm::vec4(eye, 1.0f), glm::vec4(settings_.sun_direction, settings_.sun_radiance)};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_layout_, 0, 1, &set, 0, nullptr);
     vkCmdPushConstants(cmd, sky_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof sky, &sky);
@@ -217,7 +232,6 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         droplet.camera = glm::vec4(eye, 0.75f * 2.0f * std::tan(0.5f * camera.fov_y) / float(extent.height));
         droplet.sun = glm::vec4(settings_.sun_direction, settings_.sun_radiance);
         droplet.first = settings_.droplets; // they follow the state, one per cell
-        droplet.debug = environment_->loaded() ? gpu::kUseEnvironmentMap : 0u;
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, droplets_);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, droplet_layout_, 0, 1, &set, 0, nullptr);
         vkCmdPushConstants(cmd, droplet_layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof droplet, &droplet);
@@ -231,8 +245,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     push.lut_info = glm::vec4(film_.info().x, film_.info().y, film_.info().z, lut_texels_per_nm_);
     push.n = fluid_n;
     push.tess = settings_.tessellation;
-    push.debug = settings_.debug_view | (environment_->loaded() ? gpu::kUseEnvironmentMap : 0u) |
-                 (settings_.burst ? gpu::kBurstDrawn : 0u);
+    push.debug = settings_.debug_view | (settings_.burst ? gpu::kBurstDrawn : 0u);
     push.thickness_scale = 1.0f;
     vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
     for (VkPipeline side : {far_side_.get(), near_side_.get()}) {

@@ -27,6 +27,12 @@ struct RenderSettings {
     // is gone where its front has passed; `droplets` cells of droplets follow it (0: none).
     bool burst = false;
     uint32_t droplets = 0;
+    // The environment: turned about +y (radians), scaled; the procedural sky's floor and
+    // pillars; a transparent background (alpha: the film's coverage) instead of the environment.
+    float environment_rotation = 0.0f;
+    float environment_intensity = 1.0f;
+    bool ground = true;
+    bool transparent_background = false;
 };
 
 class BubbleRenderer {
@@ -67,7 +73,7 @@ private:
     float lut_texels_per_nm_;
     std::unique_ptr<GpuLimitEvaluator> evaluator_;
     std::unique_ptr<LimitSampleSet> samples_;
-    vk::Buffer index_buffer_;
+    vk::Buffer index_buffer_, environment_uniform_;
     std::vector<glm::vec3> vertices_;
     std::vector<uint32_t> indices_;
     std::unique_ptr<vk::OffscreenTarget> target_;

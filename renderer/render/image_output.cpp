@@ -86,6 +86,10 @@ void writeImage(const std::string& path, int width, int height, const std::vecto
         if (ext == ".exr") {
             OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::HALF);
             spec.attribute("compression", "zip");
+            // Linear Rec. 709 / sRGB primaries and D65 white, alpha premultiplied (EXR's own rule).
+            const float chromaticities[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+            spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), chromaticities);
+            for (const auto& [key, value] : options.metadata) spec.attribute(key, value);
             writeWithOiio(path, spec, OIIO::TypeDesc::FLOAT, rgba.data());
             return;
         }
@@ -102,6 +106,7 @@ void writeImage(const std::string& path, int width, int height, const std::vecto
         OIIO::ImageSpec spec(width, height, 4, wide ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
         spec.attribute("oiio:ColorSpace", "sRGB");
         spec.attribute("oiio:UnassociatedAlpha", 1); // straight alpha, as PNG stores it
+        for (const auto& [key, value] : options.metadata) spec.attribute(key, value);
         writeWithOiio(path, spec, spec.format,
                       wide ? static_cast<const void*>(wide_pixels.data()) : narrow_pixels.data());
     }

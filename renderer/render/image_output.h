@@ -10,6 +10,8 @@ namespace bubble {
 
 struct ImageWriteOptions {
     int png_bits = 8; // 8 or 16
+    // Text attributes: EXR header attributes, PNG text chunks.
+    std::vector<std::pair<std::string, std::string>> metadata;
 };
 
 // `rgba` holds linear RGBA floats, row-major from the top-left.

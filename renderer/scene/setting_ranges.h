@@ -39,6 +39,8 @@ inline constexpr SettingRange kSettingRanges[] = {
     {"burst_time", 0, 1e6, false, "s"},
     {"fps", 0.01, 10000, false, "frames per simulated second"},
     {"fov", 1, 170, false, "degrees"},
+    {"environment_rotation", -36000, 36000, false, "degrees"},
+    {"environment_intensity", 0, 1e6, false, ""},
     {"camera", -1e6, 1e6, false, "scene units"}, // each coordinate of --camera-position and --camera-target
     {"burst_slowdown", 1, 1e6, false, "times slower than real time"},
     {"burst_at", -1e6, 1e6, false, "scene units"}, // each coordinate

@@ -13,7 +13,7 @@ struct BubblePush {
     vec4 lut_info;  // film tables: W, H, max thickness nm, texels per nm (for the prefilter)
     uint n;         // fluid cells per patch side
     uint tess;      // quads per patch side of the tessellation
-    uint debug;     // bits 0-7: 0 shaded, 1 thickness, 2 velocity, 3 patches, 4 k_r; bit 8: environment map;
+    uint debug;     // bits 0-7: 0 shaded, 1 thickness, 2 velocity, 3 patches, 4 k_r;
                     // bit 9: the state is a burst's drawn one (its w: the front's signed distance)
     float thickness_scale; // multiplies the fluid's thickness (1)
 };
@@ -25,19 +25,27 @@ struct DropletPush {
     vec4 camera;     // world position; w: the smallest radius drawn, in scene units per unit of distance (a pixel or so)
     vec4 sun;        // direction towards the sun (xyz), radiance scale (w)
     uint first;
-    uint debug;      // bit 8: environment map
-    uint pad0, pad1;
+    uint pad0, pad1, pad2;
+};
+
+// What every pass looks the environment up with (a uniform buffer at binding 5 of the
+// bubble's set, environment.h): its turn about +y and its brightness, and what it holds.
+struct EnvironmentUniform {
+    vec4 turn;   // cos and sin of the turn, intensity, -
+    uint flags;  // kEnvironmentMap, kNoGround, kTransparentBackground
+    uint pad0, pad1, pad2;
 };
 
 struct SkyPush {
     mat4 inverse_view_proj;
     vec4 camera;
     vec4 sun;
-    uint use_map; // 1: the environment cube map, 0: the procedural sky
 };
 
-BUBBLE_CONST uint kUseEnvironmentMap = 256u;
 BUBBLE_CONST uint kBurstDrawn = 512u;
+BUBBLE_CONST uint kEnvironmentMap = 1u;        // the cube map from an image, else the procedural sky
+BUBBLE_CONST uint kNoGround = 2u;              // the procedural sky without its floor and pillars
+BUBBLE_CONST uint kTransparentBackground = 4u; // the background is not drawn: alpha is the film's coverage
 // The most radiance a pass writes into the RGBA16F target: the film's and the background's
 // sum stays below the half-float maximum (65504), so a sun brighter than that gives a
 // saturated pixel, never Inf or NaN.

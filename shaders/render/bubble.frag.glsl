@@ -55,11 +55,14 @@ void main() {
     vec2 lut_uv = filmLutUv(h, cos_theta, pc.lut_info);
     vec3 kr = textureLod(environment_lut, lut_uv, lod).rgb;
     vec3 reflected = reflect(-view, n);
-    vec3 env = sceneEnvironment(reflected, pc.sun.xyz, 0.0, (pc.debug & kUseEnvironmentMap) != 0u);
+    vec3 env = sceneEnvironment(reflected, pc.sun.xyz, 0.0);
     float lobe = pow(max(dot(reflected, pc.sun.xyz), 0.0), 400.0) * 400.0 * pc.sun.w;
     vec3 highlight = textureLod(highlight_lut, lut_uv, lod).rgb * lobe;
-    radiance = vec4(clamp(env * kr + highlight, vec3(0.0), vec3(kMaxRadiance)), 1.0);
-    transmittance = vec4(1.0 - kr, 1.0);
+    // Alpha: the film's coverage, the light it takes from what is behind (over a transparent
+    // background, premultiplied).
+    float cover = dot(kr, vec3(1.0 / 3.0));
+    radiance = vec4(clamp(env * kr + highlight, vec3(0.0), vec3(kMaxRadiance)), cover);
+    transmittance = vec4(1.0 - kr, 1.0 - cover);
     uint view_mode = pc.debug & 0xffu;
     if (view_mode == 1u) { radiance = vec4(hue(h / 1500.0) * 0.8, 1.0); transmittance = vec4(0.0); }
     if (view_mode == 2u) { radiance = vec4(abs(fluid.xy) * 4.0, 0.0, 1.0); transmittance = vec4(0.0); }

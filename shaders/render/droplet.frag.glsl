@@ -19,8 +19,7 @@ void main() {
     vec3 n = normalize(offset / radius + view * sqrt(1.0 - r2));
     float cos_theta = max(dot(n, view), 0.0);
     float fresnel = 0.02 + 0.98 * pow(1.0 - cos_theta, 5.0);
-    bool use_map = (pc.debug & kUseEnvironmentMap) != 0u;
-    vec3 reflected = sceneEnvironment(reflect(-view, n), pc.sun.xyz, pc.sun.w, use_map);
-    vec3 through = sceneEnvironment(reflect(view, n), pc.sun.xyz, 0.0, use_map); // turned over
+    vec3 reflected = sceneEnvironment(reflect(-view, n), pc.sun.xyz, pc.sun.w);
+    vec3 through = sceneEnvironment(reflect(view, n), pc.sun.xyz, 0.0); // turned over
     radiance = vec4(clamp(mix(0.9 * through, reflected, fresnel), vec3(0.0), vec3(kMaxRadiance)), 1.0);
 }

@@ -8,9 +8,13 @@ layout(push_constant) uniform Push { TonemapPush pc; };
 layout(location = 0) in vec2 uv;
 layout(location = 0) out vec4 color;
 
+// Over a transparent background the target holds premultiplied radiance: the curve maps the
+// colour itself, and the output keeps straight alpha (as PNG stores it).
 void main() {
-    vec3 x = texture(hdr, uv).rgb * pc.exposure;
+    vec4 premultiplied = texture(hdr, uv);
+    float alpha = clamp(premultiplied.a, 0.0, 1.0);
+    vec3 x = (alpha > 0.0 ? premultiplied.rgb / alpha : vec3(0.0)) * pc.exposure;
     vec3 mapped = pc.mode == 0u ? clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0)
                                 : clamp(x, 0.0, 1.0);
-    color = vec4(mapped, 1.0);
+    color = vec4(mapped, alpha);
 }

@@ -160,6 +160,27 @@ rmse() { compare -metric RMSE "$1" "$2" null: 2>&1 | sed 's/.*(\(.*\))/\1/'; }
 check "the animated camera moves between frames" awk -v e="$(rmse "$SCRATCH/a_1001.png" "$SCRATCH/a_1002.png")" 'BEGIN { exit !(e > 0.02) }'
 check "a camera given by flags stays put" awk -v e="$(rmse "$SCRATCH/still_0.png" "$SCRATCH/still_1.png")" 'BEGIN { exit !(e < 0.005) }'
 expect 2 "--fps: give it or --steps-per-frame, not both" -- "$BUBBLE" render --fps 24 --steps-per-frame 2
+# Compositing: a transparent background (alpha the film's coverage, straight in PNG and
+# premultiplied in EXR), no ground, the environment turned and dimmed; every frame records the
+# run (EXR attributes and chromaticities, PNG text and colour chunks), and so do the stats.
+expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 96x64 --prewarm 2 --background none --out "$SCRATCH/plate.png"
+expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 96x64 --prewarm 2 --background none --out "$SCRATCH/plate.exr"
+check "transparent corners" test "$(convert "$SCRATCH/plate.png" -format '%[fx:int(255*p{1,1}.a)]' info:)" -eq 0
+check "the film covers a little of the light behind it" awk -v a="$(convert "$SCRATCH/plate.png" -format '%[fx:int(255*p{48,32}.a)]' info:)" 'BEGIN { exit !(a > 1 && a < 128) }'
+check "EXR alpha: the same coverage, colour premultiplied" bash -c "oiiotool --stats '$SCRATCH/plate.exr' | grep -q 'Stats Min: 0.000000 0.000000 0.000000 0.000000'"
+check "EXR records its primaries and the run" bash -c "oiiotool --info -v '$SCRATCH/plate.exr' | grep -q 'chromaticities: 0.64, 0.33' && oiiotool --info -v '$SCRATCH/plate.exr' | grep -q 'bubble:physics:.*rupture_nm'"
+check "PNG records the run and its colour space" bash -c "oiiotool --info -v '$SCRATCH/plate.png' | grep -q 'bubble:seed: \"1\"' && grep -qa sRGB '$SCRATCH/plate.png'"
+expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 96x64 --prewarm 2 --out "$SCRATCH/ground.png"
+expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 96x64 --prewarm 2 --no-ground --out "$SCRATCH/no_ground.png"
+expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 96x64 --prewarm 2 --environment-rotation 90 --out "$SCRATCH/turned.png"
+expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 96x64 --prewarm 2 --environment-intensity 0.25 --out "$SCRATCH/dim.png"
+brightness() { convert "$1" -crop "$4x$4+$2+$3" -colorspace gray -format "%[fx:int(255*mean)]" info:; }
+check "no ground: the floor below the horizon is gone" awk -v a="$(brightness "$SCRATCH/ground.png" 0 54 10)" -v b="$(brightness "$SCRATCH/no_ground.png" 0 54 10)" 'BEGIN { exit !(b > a + 60) }'
+check "a turned environment moves its pillars" awk -v e="$(rmse "$SCRATCH/ground.png" "$SCRATCH/turned.png")" 'BEGIN { exit !(e > 0.02) }'
+check "a dimmer environment" awk -v a="$(brightness "$SCRATCH/ground.png" 0 0 20)" -v b="$(brightness "$SCRATCH/dim.png" 0 0 20)" 'BEGIN { exit !(b < a - 40) }'
+expect 2 "--background: 'plate' is not sky, environment or none" -- "$BUBBLE" render --background plate
+expect 2 "--background environment: needs an image" -- "$BUBBLE" render --background environment
+expect 0 '"physics": \{' -- "$BUBBLE" simulate --steps 1 --resolution 16
 expect 2 "--fov: 0 is outside \[1, 170\] degrees" -- "$BUBBLE" render --fov 0
 expect 2 "--camera-position: '1,2' is not X,Y,Z" -- "$BUBBLE" render --camera-position 1,2
 expect 0 '"model": "stam"' -- "$BUBBLE" simulate --steps 2 --resolution 16 --model stam
