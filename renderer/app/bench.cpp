@@ -285,19 +285,23 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
     boundingSphere(renderer.vertices(), centre, radius);
     const OrbitCamera camera = frameSphere(centre, radius);
     vk::GpuTimer timer(context, 2);
-    {
+    // The bubble pass with its default anti-aliasing, and without (the cost of the samples).
+    RenderSettings no_aa;
+    no_aa.samples = 1;
+    BubbleRenderer aliased(context, surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, no_aa);
+    for (auto [r, name] : {std::pair{&renderer, "render.frame_ms.cube.1280x720"}, std::pair{&aliased, "render.frame_ms.cube.1280x720.samples_1"}}) {
         vk::OffscreenTarget target(context, 1280, 720);
         const double ms = medianOf(2, 11, [&] {
             context.submitOnce([&](VkCommandBuffer cmd) {
                 timer.reset(cmd);
                 timer.write(cmd, 0);
-                renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
+                r->record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
                 timer.write(cmd, 1);
             });
             const auto t = timer.read(2);
             return timer.milliseconds(t[0], t[1]);
         });
-        figures.push_back({"render.frame_ms.cube.1280x720", ms, "ms", 11});
+        figures.push_back({name, ms, "ms", 11});
     }
     {
         vk::OffscreenTarget target(context, 960, 540);
@@ -376,7 +380,7 @@ std::vector<BenchGroup> allBenchmarks() {
             {{"simulate.steps_per_s.torus2048.16", "simulate.steps_per_s.torus2048.16.cpu_reference"}, manyPatchRates},
             {{"export.seconds_per_frame.bubble.64", "render.seconds_per_frame.bubble.64", "export.frame_cost_vs_render.bubble.64"},
              exportCosts},
-            {{"render.frame_ms.cube.1280x720", "view.fps.cube.960x540", "view.fps.burst.960x540", "render.peak_rss_mb"}, renderCosts}};
+            {{"render.frame_ms.cube.1280x720", "render.frame_ms.cube.1280x720.samples_1", "view.fps.cube.960x540", "view.fps.burst.960x540", "render.peak_rss_mb"}, renderCosts}};
 }
 
 int runBench(const Arguments& arguments) {

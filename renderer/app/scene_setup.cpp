@@ -123,6 +123,7 @@ std::vector<OptionSpec> environmentOptions() {
         {"--no-ground", "", "the built-in sky without its floor and pillars"},
         {"--environment-rotation", "DEG", "turn the environment about the vertical (default 0)"},
         {"--environment-intensity", "X", "scale its radiance (default 1)"},
+        {"--samples", "N", "anti-aliasing: MSAA samples of the film, directions per pixel of the sky (default 4; 1: none)"},
     };
 }
 
@@ -138,6 +139,7 @@ std::string applyEnvironment(const ParsedArgs& args, const SceneSettings& scene,
     if (args.has("--no-ground")) settings.ground = false;
     settings.environment_rotation = float(glm::radians(args.setting("environment_rotation", 0.0)));
     settings.environment_intensity = float(args.setting("environment_intensity", 1.0));
+    settings.samples = uint32_t(args.integer("--samples", 4, 1, 64));
     return image;
 }
 

@@ -24,8 +24,9 @@ const OptionSpec& maxMemoryOption();
 std::vector<OptionSpec> physicsOptions();
 FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams params);
 
-// What lies around the bubble (view and render): --environment IMAGE, --background
-// sky|environment|none, --no-ground, --environment-rotation DEG, --environment-intensity X.
+// What lies around the bubble and how it is sampled (view and render): --environment IMAGE,
+// --background sky|environment|none, --no-ground, --environment-rotation DEG,
+// --environment-intensity X, --samples N.
 // Sets them in `settings`; returns the image to load (empty: the procedural sky).
 std::vector<OptionSpec> environmentOptions();
 std::string applyEnvironment(const ParsedArgs& args, const SceneSettings& scene, RenderSettings& settings);

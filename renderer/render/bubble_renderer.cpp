@@ -13,12 +13,19 @@ namespace {
 constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
-void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent, bool clear) {
+// `resolve`: the single-sample image a multisampled `color` is averaged into at the end.
+void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent, bool clear,
+                    VkImageView resolve = VK_NULL_HANDLE) {
     VkRenderingAttachmentInfo c{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     c.imageView = color;
     c.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     c.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-    c.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    c.storeOp = resolve ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    if (resolve) {
+        c.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+        c.resolveImageView = resolve;
+        c.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    }
     VkRenderingAttachmentInfo d{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     d.imageView = depth;
     d.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
@@ -37,6 +44,16 @@ void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, V
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
 }
+// The most samples up to `wanted` that the device renders colour and depth with.
+VkSampleCountFlagBits supportedSamples(const vk::Context& context, uint32_t wanted) {
+    const VkPhysicalDeviceLimits& limits = context.properties().limits;
+    const VkSampleCountFlags both = limits.framebufferColorSampleCounts & limits.framebufferDepthSampleCounts;
+    uint32_t count = 1;
+    for (uint32_t c = 2; c <= std::min(wanted, 64u); c *= 2)
+        if (both & c) count = c;
+    return VkSampleCountFlagBits(count);
+}
+
 } // namespace
 
 BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface, const FilmLuts& luts,
@@ -46,6 +63,9 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
                                        : std::make_unique<EnvironmentMap>(context, environment)),
       lut_texels_per_nm_(float((luts.params.thickness_samples - 1) / luts.params.max_thickness_nm)) {
     const VkDevice device = context.device();
+    msaa_samples_ = supportedSamples(context, std::max(settings.samples, 1u));
+    if (msaa_samples_ != settings.samples)
+        std::fprintf(stderr, "bubble: note: the device anti-aliases with %u samples, not %u\n", uint32_t(msaa_samples_), settings.samples);
     const uint32_t max_sets = 16;
     pool_ = vk::makeDescriptorPool(device, max_sets,
                                    {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * max_sets},
@@ -94,6 +114,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     sky.fragment = sky_frag;
     sky.color_format = kHdrFormat;
     sky.depth_format = kDepthFormat;
+    sky.samples = msaa_samples_;
     sky_ = vk::makeGraphicsPipeline(device, sky);
 
     // Droplets are opaque: drawn before the film, which blends over those behind it.
@@ -103,6 +124,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     droplets.fragment = droplet_frag;
     droplets.color_format = kHdrFormat;
     droplets.depth_format = kDepthFormat;
+    droplets.samples = msaa_samples_;
     droplets.depth_test = true;
     droplets.depth_write = true;
     droplets_ = vk::makeGraphicsPipeline(device, droplets);
@@ -113,6 +135,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     film.fragment = bubble_frag;
     film.color_format = kHdrFormat;
     film.depth_format = kDepthFormat;
+    film.samples = msaa_samples_;
     film.depth_test = true;
     film.depth_write = false; // a transparent film: each side blends over what is behind it
     film.blend = {};
@@ -179,18 +202,31 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
     // The old target and its tone-map set may still be in use by a frame in flight.
     if (retire_ && target_) {
         auto old = std::make_shared<std::unique_ptr<vk::OffscreenTarget>>(std::move(target_));
+        auto old_msaa = std::make_shared<std::pair<vk::Image, vk::Image>>(std::move(msaa_color_), std::move(msaa_depth_));
         const VkDevice device = context_.device();
         const VkDescriptorPool pool = pool_;
         const VkDescriptorSet set = tonemap_set_;
-        retire_([old, device, pool, set]() mutable {
+        retire_([old, old_msaa, device, pool, set]() mutable {
             if (set) vkFreeDescriptorSets(device, pool, 1, &set);
             old.reset();
+            old_msaa.reset();
         });
         tonemap_set_ = VK_NULL_HANDLE;
     } else {
         context_.waitIdle();
     }
     target_ = std::make_unique<vk::OffscreenTarget>(context_, extent.width, extent.height, kHdrFormat, kDepthFormat);
+    if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT) {
+        vk::ImageDesc color{extent.width, extent.height};
+        color.format = kHdrFormat;
+        color.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT;
+        color.samples = msaa_samples_;
+        msaa_color_ = vk::Image(context_, color);
+        vk::ImageDesc depth = color;
+        depth.format = kDepthFormat;
+        depth.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT;
+        msaa_depth_ = vk::Image(context_, depth);
+    }
     if (tonemap_set_) vkFreeDescriptorSets(context_.device(), pool_, 1, &tonemap_set_);
     tonemap_set_ = vk::allocateDescriptorSet(context_.device(), pool_, tonemap_layout_);
     vk::writeImageDescriptor(context_.device(), tonemap_set_, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
@@ -217,8 +253,14 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, shaders, VK_ACCESS_2_UNIFORM_READ_BIT);
 
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    vk::transition(cmd, target_->depth(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-    beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, true);
+    if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT) { // drawn multisampled, averaged into the target
+        vk::transition(cmd, msaa_color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+        vk::transition(cmd, msaa_depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+        beginRendering(cmd, msaa_color_.view(), msaa_depth_.view(), extent, true, target_->color().view());
+    } else {
+        vk::transition(cmd, target_->depth(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
+        beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, true);
+    }
     gpu::SkyPush sky{glm::inverse(view_proj), glm::vec4(eye, 1.0f), glm::vec4(settings_.sun_direction, settings_.sun_radiance)};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_layout_, 0, 1, &set, 0, nullptr);

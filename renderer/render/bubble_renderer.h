@@ -19,6 +19,7 @@ namespace bubble {
 
 struct RenderSettings {
     uint32_t tessellation = 16; // quads per patch side
+    uint32_t samples = 4;       // anti-aliasing: MSAA samples of the film and droplets, directions per pixel of the sky (1: none)
     float exposure = 1.0f;
     glm::vec3 sun_direction = glm::normalize(glm::vec3(0.4f, 0.75f, 0.55f));
     float sun_radiance = 1.0f;
@@ -77,6 +78,8 @@ private:
     std::vector<glm::vec3> vertices_;
     std::vector<uint32_t> indices_;
     std::unique_ptr<vk::OffscreenTarget> target_;
+    VkSampleCountFlagBits msaa_samples_ = VK_SAMPLE_COUNT_1_BIT; // what the device gives of settings.samples
+    vk::Image msaa_color_, msaa_depth_;                     // with msaa_samples_ > 1: resolved into target_
     vk::Swapchain::Retire retire_;
     vk::Sampler hdr_sampler_;
     vk::DescriptorSetLayout bubble_layout_, tonemap_layout_;

@@ -55,7 +55,7 @@ Image::Image(Context& context, const ImageDesc& desc) : desc_(desc) {
     info.extent = {desc.width, desc.height, 1};
     info.mipLevels = desc.mip_levels;
     info.arrayLayers = desc.layers;
-    info.samples = VK_SAMPLE_COUNT_1_BIT;
+    info.samples = desc.samples;
     info.tiling = VK_IMAGE_TILING_OPTIMAL;
     info.usage = desc.usage;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;

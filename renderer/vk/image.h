@@ -18,6 +18,7 @@ struct ImageDesc {
     VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT;
     VkImageViewType view_type = VK_IMAGE_VIEW_TYPE_2D;
     VkImageCreateFlags flags = 0; // e.g. VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT
+    VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
 };
 
 class Image {

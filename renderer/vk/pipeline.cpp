@@ -152,7 +152,9 @@ Pipeline makeGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& desc)
     raster.frontFace = desc.front_face;
     raster.lineWidth = 1.0f;
     VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    multisample.rasterizationSamples = desc.samples;
+    multisample.sampleShadingEnable = desc.min_sample_shading > 0.0f;
+    multisample.minSampleShading = desc.min_sample_shading;
     VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     depth.depthTestEnable = desc.depth_test;
     depth.depthWriteEnable = desc.depth_write;

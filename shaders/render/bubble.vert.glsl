@@ -6,9 +6,9 @@
 // derivatives come from the GPU limit evaluation (three vec4 per vertex).
 layout(set = 0, binding = 3) readonly buffer Limit { vec4 limit[]; };
 layout(push_constant) uniform Push { BubblePush pc; };
-layout(location = 0) out vec3 world;
-layout(location = 1) out vec3 normal;
-layout(location = 2) out vec2 uv;
+layout(location = 0) centroid out vec3 world; // centroid: MSAA edge pixels never extrapolate
+layout(location = 1) centroid out vec3 normal;
+layout(location = 2) centroid out vec2 uv;
 layout(location = 3) flat out int patch_id;
 
 void main() {

@@ -1,5 +1,9 @@
 // The built-in procedural environment: sky, sun, a tiled ground and a ring of dark pillars at
-// the horizon (something for the bubble to reflect). Radiance in linear sRGB.
+// the horizon (something for the bubble to reflect). Radiance in linear sRGB. Its edges (tiles,
+// pillars, the horizon) are box-filtered over the pixel's footprint from the derivatives of the
+// direction, taken before any branch, so one look-up per pixel is anti-aliased in the sky and in
+// the film's reflections alike (callers keep it in uniform control flow).
+float filteredEdge(float distance, float width) { return clamp(distance / max(width, 1e-6) + 0.5, 0.0, 1.0); }
 vec3 environmentRadiance(vec3 d, vec3 sun, float sun_scale, bool ground) {
     d = normalize(d);
     vec3 zenith = vec3(0.35, 0.62, 1.6), horizon = vec3(1.9, 1.8, 1.65);
@@ -7,17 +11,27 @@ vec3 environmentRadiance(vec3 d, vec3 sun, float sun_scale, bool ground) {
     float s = dot(d, sun);
     sky += sun_scale * (60.0 * smoothstep(0.99985, 0.99995, s) + 0.25 * pow(max(s, 0.0), 64.0));
     float azimuth = atan(d.z, d.x);
-    if (!ground) return d.y >= 0.0 ? sky : mix(horizon, horizon * 0.35, pow(min(-d.y, 1.0), 0.6)); // a hazy ground-less horizon
-    if (d.y > 0.0 && d.y < 0.18 + 0.06 * sin(azimuth * 3.0) && fract(azimuth * 2.5) < 0.18)
-        sky = vec3(0.03, 0.03, 0.035) + 0.2 * horizon * d.y;
-    if (d.y < 0.0) {
-        vec2 p = d.xz / max(-d.y, 0.02) * 1.5;
-        // Tiles shrink towards the horizon: fade their contrast out before they alias.
-        float checker = mix(0.5, mod(floor(p.x) + floor(p.y), 2.0), smoothstep(0.03, 0.35, -d.y));
-        vec3 ground = mix(vec3(0.025, 0.025, 0.03), vec3(0.09, 0.08, 0.07), checker);
-        sky = mix(ground, horizon * 0.3, pow(1.0 + d.y, 40.0));
-    }
-    return sky;
+    vec2 p = d.xz / max(-d.y, 0.02) * 1.5;
+    // Footprints: of the height, of the azimuth (across its seam at +-pi, the other side's),
+    // and of the ground's tile coordinates.
+    float wy = fwidth(d.y);
+    float waz = fwidth(azimuth * 2.5);
+    if (waz > 2.0) waz = fwidth(atan(-d.z, -d.x) * 2.5);
+    vec2 wp = fwidth(p);
+    float above = filteredEdge(d.y, wy);
+    if (!ground) return mix(mix(horizon, horizon * 0.35, pow(min(max(-d.y, 0.0), 1.0), 0.6)), sky, above); // a hazy ground-less horizon
+    // Pillars: between the horizon and their top, inside their share of the azimuth.
+    float f = fract(azimuth * 2.5);
+    float across = min(filteredEdge(f, waz) * filteredEdge(0.18 - f, waz) + filteredEdge(f - 1.0, waz), 1.0);
+    float pillar = filteredEdge(0.18 + 0.06 * sin(azimuth * 3.0) - d.y, wy) * across;
+    sky = mix(sky, vec3(0.03, 0.03, 0.035) + 0.2 * horizon * max(d.y, 0.0), pillar);
+    // The ground's tiles, box-filtered (the integral of the checker over the footprint); they
+    // shrink towards the horizon, where their contrast fades before the filter has to.
+    vec2 q = 0.5 * wp + 1e-6;
+    vec2 i = (abs(fract((p - q) * 0.5) - 0.5) - abs(fract((p + q) * 0.5) - 0.5)) / q;
+    float checker = mix(0.5, 0.5 - 0.5 * i.x * i.y, smoothstep(0.03, 0.35, -d.y));
+    vec3 floor_radiance = mix(mix(vec3(0.025, 0.025, 0.03), vec3(0.09, 0.08, 0.07), checker), horizon * 0.3, pow(clamp(1.0 + d.y, 0.0, 1.0), 40.0));
+    return mix(floor_radiance, sky, above);
 }
 
 // The scene's environment: the cube map made from its image when it has one, else the sky
@@ -28,7 +42,9 @@ layout(set = 0, binding = 5) uniform Environment { EnvironmentUniform env; };
 vec3 turnEnvironment(vec3 d) { return vec3(env.turn.x * d.x - env.turn.y * d.z, d.y, env.turn.y * d.x + env.turn.x * d.z); }
 vec3 sceneEnvironment(vec3 d, vec3 sun, float sun_scale) {
     vec3 e = turnEnvironment(d);
-    vec3 radiance = (env.flags & kEnvironmentMap) != 0u ? textureLod(environment_map, e, 0.0).rgb
-                                                       : environmentRadiance(e, turnEnvironment(sun), sun_scale, (env.flags & kNoGround) == 0u);
+    // Both looked up outside the branch (derivatives): the map at the level its footprint asks.
+    vec3 mapped = texture(environment_map, e).rgb;
+    vec3 procedural = environmentRadiance(e, turnEnvironment(sun), sun_scale, (env.flags & kNoGround) == 0u);
+    vec3 radiance = (env.flags & kEnvironmentMap) != 0u ? mapped : procedural;
     return radiance * env.turn.z;
 }

@@ -9,8 +9,7 @@ layout(location = 0) out vec4 color;
 
 void main() {
     vec4 far = pc.inverse_view_proj * vec4(uv * 2.0 - 1.0, 1.0, 1.0);
-    vec3 dir = far.xyz / far.w - pc.camera.xyz;
+    vec3 radiance = sceneEnvironment(far.xyz / far.w - pc.camera.xyz, pc.sun.xyz, pc.sun.w);
     // A transparent background: nothing behind the film (alpha 0), to go over a plate.
-    color = (env.flags & kTransparentBackground) != 0u ? vec4(0.0)
-                                                       : vec4(min(sceneEnvironment(dir, pc.sun.xyz, pc.sun.w), vec3(kMaxRadiance)), 1.0);
+    color = (env.flags & kTransparentBackground) != 0u ? vec4(0.0) : vec4(min(radiance, vec3(kMaxRadiance)), 1.0);
 }

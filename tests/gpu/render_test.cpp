@@ -30,7 +30,8 @@ struct Frame {
 // long into its burst.
 Frame renderScene(vk::Context& context, const char* scene, RenderSettings settings,
                   const std::function<void(OrbitCamera&)>& adjust_camera,
-                  const std::function<void(const FluidGrid&, FluidState&)>& edit, bool hdr, double burst_seconds = 0) {
+                  const std::function<void(const FluidGrid&, FluidState&)>& edit, bool hdr, double burst_seconds = 0,
+                  uint32_t scale = 1) {
     const SubdivisionSurface surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/" + scene);
     FluidParams params;
     params.model = FilmModel::Stam; // the golden images check the drawing, made from Stam's flow
@@ -63,7 +64,7 @@ Frame renderScene(vk::Context& context, const char* scene, RenderSettings settin
     boundingSphere(renderer.vertices(), centre, radius);
     OrbitCamera camera = frameSphere(centre, radius);
     if (adjust_camera) adjust_camera(camera);
-    const uint32_t w = 320, h = 240;
+    const uint32_t w = 320 * scale, h = 240 * scale;
     vk::OffscreenTarget target(context, w, h);
     context.submitOnce([&](VkCommandBuffer cmd) {
         if (settings.burst) burst_engine.recordDraw(cmd, burst.clock().push(burst.clock().clock()), burst_drawn);
@@ -140,6 +141,44 @@ TEST_F(GpuTest, GoldenCube) {
 // background untouched inside it.
 TEST_F(GpuTest, GoldenBurst) {
     compareWithGolden(renderScene(context(), "cube.gltf", {}, nullptr, nullptr, false, 2e-3), "burst", goldenTolerance(context()));
+}
+
+// Anti-aliasing: the cube's silhouette against a 4x4 supersampled reference, box-filtered in
+// linear light, over the reference's edges. The opaque thickness view makes the silhouette the
+// frame's sharpest edge (the sky's tiles and pillars are filtered in their shader at any count).
+TEST_F(GpuTest, AntiAliasedEdgesAreNearerASupersampledReference) {
+    RenderSettings anti_aliased, aliased, reference;
+    anti_aliased.debug_view = aliased.debug_view = reference.debug_view = 1;
+    aliased.samples = reference.samples = 1;
+    const Frame big = renderScene(context(), "cube.gltf", reference, nullptr, nullptr, true, 0, 4);
+    std::vector<float> filtered(size_t(320) * 240 * 4, 0.0f);
+    for (int y = 0; y < 240 * 4; ++y)
+        for (int x = 0; x < 320 * 4; ++x)
+            for (int c = 0; c < 4; ++c)
+                filtered[(size_t(y / 4) * 320 + size_t(x / 4)) * 4 + c] += big.rgba[(size_t(y) * 1280 + size_t(x)) * 4 + c] / 16.0f;
+    // Over the reference's edges: pixels whose luminance differs from a neighbour's by a tenth.
+    auto luminance = [&](const std::vector<float>& px, int x, int y) {
+        const size_t i = (size_t(y) * 320 + size_t(x)) * 4;
+        return 0.2126f * std::min(px[i], 4.0f) + 0.7152f * std::min(px[i + 1], 4.0f) + 0.0722f * std::min(px[i + 2], 4.0f);
+    };
+    auto meanError = [&](const Frame& f) {
+        double sum = 0;
+        int edges = 0;
+        for (int y = 1; y + 1 < 240; ++y)
+            for (int x = 1; x + 1 < 320; ++x) {
+                const float l = luminance(filtered, x, y);
+                const bool edge = std::abs(l - luminance(filtered, x + 1, y)) > 0.1f || std::abs(l - luminance(filtered, x, y + 1)) > 0.1f;
+                if (!edge) continue;
+                ++edges;
+                sum += std::abs(luminance(f.rgba, x, y) - l);
+            }
+        EXPECT_GT(edges, 200);
+        return sum / std::max(edges, 1);
+    };
+    const double with = meanError(renderScene(context(), "cube.gltf", anti_aliased, nullptr, nullptr, true));
+    const double without = meanError(renderScene(context(), "cube.gltf", aliased, nullptr, nullptr, true));
+    std::printf("mean error against the reference: %.5f anti-aliased, %.5f without\n", with, without);
+    EXPECT_LT(with, 0.7 * without);
 }
 
 TEST_F(GpuTest, GoldenRingFilm) {
