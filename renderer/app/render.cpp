@@ -4,6 +4,7 @@
 #include "burst/film_burst.h"
 #include "burst/gpu_burst.h"
 #include "fluid/gpu_solver.h"
+#include "fluid/fluid_state.h"
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
 #include "app/scene_setup.h"
@@ -13,6 +14,7 @@
 #include <Imath/half.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -38,6 +40,9 @@ const CommandSpec kRenderSpec{
         {"--debug-view", "NAME", "shaded (default), thickness, velocity, patches or kr"},
         {"--png-bits", "8|16", "PNG bit depth (default 8)"},
         {"--video", "FILE.mp4", "also encode the frames with ffmpeg (PNG frames only)"},
+        {"--frame-range", "A:B", "render only frames A to B of the shot (file numbers), from the nearest checkpoint at or before A"},
+        {"--save-state-every", "K", "write a checkpoint of the flow every K frames (to --state-pattern)"},
+        {"--state-pattern", "PATTERN", "checkpoint files, %d the frame number (say state/shot_%04d.bubblestate)"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
     }),
@@ -74,7 +79,29 @@ int runRender(const Arguments& arguments) {
     const double orbit = args.setting("orbit", 0.0);
     const auto video = args.get("--video");
     const bool exr = lowerExtension(pattern) == ".exr"; // as writeImage decides
+    // A farm's share of the shot: frames [range_first, range_last] (indices from 0), resumed
+    // from the latest checkpoint at or before the first; checkpoints every save_every frames.
+    int range_first = 0, range_last = frames - 1;
+    if (auto range = args.get("--frame-range")) {
+        int a = 0, b = 0;
+        char tail = 0;
+        if (std::sscanf(range->c_str(), "%d:%d%c", &a, &b, &tail) != 2 || a > b)
+            throw UsageError("--frame-range: '" + *range + "' is not A:B (frame numbers, A <= B)");
+        const int last_number = sequence.first_number + frames - 1;
+        if (a < sequence.first_number || b > last_number)
+            throw UsageError("--frame-range: " + *range + " is outside the shot's frames " + std::to_string(sequence.first_number) + ":" +
+                             std::to_string(last_number) + " (--frames, --first-number)");
+        range_first = a - sequence.first_number, range_last = b - sequence.first_number;
+    }
+    const long save_every = args.integer("--save-state-every", 0, 1, 100000000);
+    const auto state_pattern = args.get("--state-pattern");
+    if (save_every > 0 && !state_pattern) throw UsageError("--save-state-every: needs --state-pattern PATTERN");
+    if (state_pattern) {
+        checkFramePattern("--state-pattern", *state_pattern, 2);
+        checkOutputPath("--state-pattern", framePath(*state_pattern, sequence.first_number), {});
+    }
     if (video && exr) throw UsageError("--video: needs PNG frames, not EXR");
+    if (video && args.has("--frame-range")) throw UsageError("--video: encodes a whole shot, not a --frame-range");
     if (video) checkOutputPath("--video", *video, {".mp4", ".mov", ".mkv", ".webm"});
     if (video && !haveFfmpeg()) throw std::runtime_error("--video: ffmpeg is not installed (Debian package ffmpeg)");
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
@@ -120,14 +147,31 @@ int runRender(const Arguments& arguments) {
         burst_engine.setFilm(solver.currentState());
         burst.afterFlowStep(double(flow_steps) * params.dt, [&] { return solver.state().cells; });
     };
-    for (long s = 0; s < sequence.prewarm && !burst.started(); ++s) flowStep();
+    // Where the run starts: the latest checkpoint at or before the range's first frame (it holds
+    // the flow after that frame's steps), else the shot's start and its prewarm.
+    const CheckpointInfo info = checkpointInfo(grid, params);
+    int start_frame = 0;
+    bool resumed = false;
+    if (state_pattern && args.has("--frame-range"))
+        for (int c = range_first; c >= 0 && !resumed; --c)
+            if (const std::string path = framePath(*state_pattern, sequence.first_number + c); std::filesystem::exists(path)) {
+                const FluidState state = loadFluidState(path, info);
+                solver.setState(state);
+                flow_steps = long(state.steps);
+                start_frame = c;
+                resumed = true;
+                std::printf("bubble: resuming at frame %d from %s\n", sequence.first_number + c, path.c_str());
+            }
+    if (!resumed)
+        for (long s = 0; s < sequence.prewarm && !burst.started(); ++s) flowStep();
     const bool progress = isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
     const double frame_seconds = double(sequence.steps_per_frame) * params.dt; // the shot's clock
-    for (int frame = 0; frame < frames; ++frame) {
+    const int to_render = range_last - range_first + 1;
+    for (int frame = start_frame; frame <= range_last; ++frame) {
         OrbitCamera camera = shot.at(frame * frame_seconds);
         camera.yaw += float(orbit * M_PI / 180.0 * (frames > 1 ? double(frame) / frames : 0.0));
-        const long frame_steps = frame == 0 ? 0 : sequence.steps_per_frame;
+        const long frame_steps = frame == start_frame ? 0 : sequence.steps_per_frame;
         for (long s = 0; s < frame_steps; ++s) {
             if (burst.started()) { // the rest of the frame's time, slowed down
                 burst.advance(double(frame_steps - s) * params.dt / burst_params.slowdown);
@@ -136,6 +180,10 @@ int runRender(const Arguments& arguments) {
             flowStep();
         }
         if (burst.started() && burst_frame < 0) burst_frame = frame;
+        // (not while the film bursts: checkpoints hold no burst, so a resume re-runs it)
+        if (save_every > 0 && frame % save_every == 0 && !(resumed && frame == start_frame) && !burst.started())
+            saveFluidState(framePath(*state_pattern, sequence.first_number + frame), solver.state(), info);
+        if (frame < range_first) continue; // on the way to the range
         renderer.settings().burst = burst.started();
         renderer.settings().droplets = burst.started() && burst_params.droplets ? uint32_t(grid.cellCount()) : 0u;
         context.submitOnce([&](VkCommandBuffer cmd) {
@@ -162,10 +210,11 @@ int runRender(const Arguments& arguments) {
         requireNoValidationErrors(context);
         if (progress) {
             const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            const double eta = elapsed / (frame + 1) * (frames - frame - 1);
-            const int filled = int(30.0 * (frame + 1) / frames);
+            const int done = frame - range_first + 1;
+            const double eta = elapsed / done * (to_render - done);
+            const int filled = int(30.0 * done / to_render);
             std::fprintf(stderr, "\r[%s%s] frame %d/%d, ETA %.0f s ", std::string(size_t(filled), '#').c_str(),
-                         std::string(size_t(30 - filled), '.').c_str(), frame + 1, frames, eta);
+                         std::string(size_t(30 - filled), '.').c_str(), done, to_render, eta);
         }
     }
     if (progress) std::fprintf(stderr, "\n");
@@ -178,9 +227,10 @@ int runRender(const Arguments& arguments) {
     if (burst_frame >= 0)
         std::printf("bubble: the film burst at %.4f s (frame %d)%s\n", burst.clock().startTime(), burst_frame,
                     burst.gone() ? "; it was gone by the last frame" : "");
-    if (frames == 1) std::printf("wrote 1 frame to %s\n", framePath(pattern, sequence.first_number).c_str());
-    else std::printf("wrote %d frames to %s: %s to %s\n", frames, pattern.c_str(), framePath(pattern, sequence.first_number).c_str(),
-                     framePath(pattern, sequence.first_number + frames - 1).c_str());
+    const std::string first_file = framePath(pattern, sequence.first_number + range_first);
+    if (to_render == 1) std::printf("wrote 1 frame to %s\n", first_file.c_str());
+    else std::printf("wrote %d frames to %s: %s to %s\n", to_render, pattern.c_str(), first_file.c_str(),
+                     framePath(pattern, sequence.first_number + range_last).c_str());
     return kExitOk;
 }
 

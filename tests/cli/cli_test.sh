@@ -160,6 +160,21 @@ rmse() { compare -metric RMSE "$1" "$2" null: 2>&1 | sed 's/.*(\(.*\))/\1/'; }
 check "the animated camera moves between frames" awk -v e="$(rmse "$SCRATCH/a_1001.png" "$SCRATCH/a_1002.png")" 'BEGIN { exit !(e > 0.02) }'
 check "a camera given by flags stays put" awk -v e="$(rmse "$SCRATCH/still_0.png" "$SCRATCH/still_1.png")" 'BEGIN { exit !(e < 0.005) }'
 expect 2 "--fps: give it or --steps-per-frame, not both" -- "$BUBBLE" render --fps 24 --steps-per-frame 2
+# A farm: the shot once with checkpoints, then ranges of it resumed from them, byte for byte
+# the same frames.
+shot=(--size 64x48 --frames 6 --steps-per-frame 3 --prewarm 4 --first-number 1001 --state-pattern "$SCRATCH/farm/state_%04d.bin")
+expect 0 "wrote 6 frames" -- "$BUBBLE" render "${shot[@]}" --save-state-every 2 --out "$SCRATCH/farm/whole_%04d.png"
+check "checkpoints every 2 frames" test -s "$SCRATCH/farm/state_1001.bin" -a -s "$SCRATCH/farm/state_1003.bin" -a -s "$SCRATCH/farm/state_1005.bin" -a ! -e "$SCRATCH/farm/state_1002.bin"
+expect 0 "resuming at frame 1003 from" -- "$BUBBLE" render "${shot[@]}" --frame-range 1004:1006 --out "$SCRATCH/farm/part_%04d.png"
+expect 0 "resuming at frame 1001 from" -- "$BUBBLE" render "${shot[@]}" --frame-range 1002:1002 --out "$SCRATCH/farm/part_%04d.png"
+for f in 1002 1004 1005 1006; do
+    check "frame $f from a checkpoint is the whole shot's, byte for byte" cmp -s "$SCRATCH/farm/whole_$f.png" "$SCRATCH/farm/part_$f.png"
+done
+check "a range writes only its frames" test ! -e "$SCRATCH/farm/part_1001.png" -a ! -e "$SCRATCH/farm/part_1003.png"
+expect 2 "state_1003.bin: checkpoint was written with --seed 1, this run has 9" -- "$BUBBLE" render "${shot[@]}" --frame-range 1004:1004 --seed 9 --out "$SCRATCH/farm/other_%04d.png"
+expect 2 "--frame-range: 1:3 is outside the shot's frames 1001:1006" -- "$BUBBLE" render "${shot[@]}" --frame-range 1:3
+expect 2 "--frame-range: '5-7' is not A:B" -- "$BUBBLE" render --frame-range 5-7
+expect 2 "--save-state-every: needs --state-pattern" -- "$BUBBLE" render --save-state-every 2
 # Compositing: a transparent background (alpha the film's coverage, straight in PNG and
 # premultiplied in EXR), no ground, the environment turned and dimmed; every frame records the
 # run (EXR attributes and chromaticities, PNG text and colour chunks), and so do the stats.
