@@ -168,7 +168,9 @@ int runRender(const Arguments& arguments) {
     const auto start = std::chrono::steady_clock::now();
     const double frame_seconds = double(sequence.steps_per_frame) * params.dt; // the shot's clock
     const int to_render = range_last - range_first + 1;
-    for (int frame = start_frame; frame <= range_last; ++frame) {
+    // Writing checkpoints, the flow runs to the shot's end, drawing only the range.
+    const int last_step_frame = save_every > 0 ? frames - 1 : range_last;
+    for (int frame = start_frame; frame <= last_step_frame; ++frame) {
         OrbitCamera camera = shot.at(frame * frame_seconds);
         camera.yaw += float(orbit * M_PI / 180.0 * (frames > 1 ? double(frame) / frames : 0.0));
         const long frame_steps = frame == start_frame ? 0 : sequence.steps_per_frame;
@@ -183,7 +185,7 @@ int runRender(const Arguments& arguments) {
         // (not while the film bursts: checkpoints hold no burst, so a resume re-runs it)
         if (save_every > 0 && frame % save_every == 0 && !(resumed && frame == start_frame) && !burst.started())
             saveFluidState(framePath(*state_pattern, sequence.first_number + frame), solver.state(), info);
-        if (frame < range_first) continue; // on the way to the range
+        if (frame < range_first || frame > range_last) continue; // the flow outside the range: no frame
         renderer.settings().burst = burst.started();
         renderer.settings().droplets = burst.started() && burst_params.droplets ? uint32_t(grid.cellCount()) : 0u;
         context.submitOnce([&](VkCommandBuffer cmd) {

@@ -163,6 +163,9 @@ expect 2 "--fps: give it or --steps-per-frame, not both" -- "$BUBBLE" render --f
 # A farm: the shot once with checkpoints, then ranges of it resumed from them, byte for byte
 # the same frames.
 shot=(--size 64x48 --frames 6 --steps-per-frame 3 --prewarm 4 --first-number 1001 --state-pattern "$SCRATCH/farm/state_%04d.bin")
+expect 0 "wrote 1 frame" -- "$BUBBLE" render "${shot[@]}" --save-state-every 2 --frame-range 1001:1001 --out "$SCRATCH/farm/first_%04d.png"
+check "a checkpoint run draws its range and steps through the whole shot" test -s "$SCRATCH/farm/state_1005.bin" -a ! -e "$SCRATCH/farm/first_1002.png"
+rm "$SCRATCH"/farm/state_*
 expect 0 "wrote 6 frames" -- "$BUBBLE" render "${shot[@]}" --save-state-every 2 --out "$SCRATCH/farm/whole_%04d.png"
 check "checkpoints every 2 frames" test -s "$SCRATCH/farm/state_1001.bin" -a -s "$SCRATCH/farm/state_1003.bin" -a -s "$SCRATCH/farm/state_1005.bin" -a ! -e "$SCRATCH/farm/state_1002.bin"
 expect 0 "resuming at frame 1003 from" -- "$BUBBLE" render "${shot[@]}" --frame-range 1004:1006 --out "$SCRATCH/farm/part_%04d.png"
