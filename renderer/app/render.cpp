@@ -40,6 +40,7 @@ const CommandSpec kRenderSpec{
         {"--debug-view", "NAME", "shaded (default), thickness, velocity, patches or kr"},
         {"--png-bits", "8|16", "PNG bit depth (default 8)"},
         {"--video", "FILE.mp4", "also encode the frames with ffmpeg (PNG frames only)"},
+        {"--passes", "LIST", "EXR frames also hold layers: thickness, normal, depth, reflection, transmission (comma-separated)"},
         {"--frame-range", "A:B", "render only frames A to B of the shot (file numbers), from the nearest checkpoint at or before A"},
         {"--save-state-every", "K", "write a checkpoint of the flow every K frames (to --state-pattern)"},
         {"--state-pattern", "PATTERN", "checkpoint files, %d the frame number (say state/shot_%04d.bubblestate)"},
@@ -53,6 +54,36 @@ uint32_t debugView(const std::string& name) {
     for (uint32_t k = 0; k < 5; ++k)
         if (name == names[k]) return k;
     throw UsageError("--debug-view: '" + name + "' is not shaded, thickness, velocity, patches or kr");
+}
+
+// A compositing pass: its EXR channels and how the renderer draws it.
+struct CompositingPass {
+    const char* name;
+    std::vector<std::string> channels; // the layer's, of the pass's RGB
+    uint32_t view;                     // BubblePush's view number
+    bool transparent, unit_background, droplets;
+};
+const CompositingPass kPasses[] = {
+    {"thickness", {"thickness.Y"}, gpu::kPassThickness, true, false, false},
+    {"normal", {"normal.X", "normal.Y", "normal.Z"}, gpu::kPassNormal, true, false, false},
+    {"depth", {"depth.Z"}, gpu::kPassDepth, true, false, false},
+    {"reflection", {"reflection.R", "reflection.G", "reflection.B"}, 0, true, false, true},
+    {"transmission", {"transmission.R", "transmission.G", "transmission.B"}, gpu::kPassTransmission, false, true, false},
+};
+
+std::vector<const CompositingPass*> compositingPasses(const std::string& list) {
+    std::vector<const CompositingPass*> out;
+    size_t at = 0;
+    while (at <= list.size()) {
+        const size_t comma = std::min(list.find(',', at), list.size());
+        const std::string name = list.substr(at, comma - at);
+        const auto pass = std::find_if(std::begin(kPasses), std::end(kPasses), [&](const CompositingPass& p) { return name == p.name; });
+        if (pass == std::end(kPasses))
+            throw UsageError("--passes: '" + name + "' is not thickness, normal, depth, reflection or transmission");
+        if (std::find(out.begin(), out.end(), &*pass) == out.end()) out.push_back(&*pass);
+        at = comma + 1;
+    }
+    return out;
 }
 
 bool haveFfmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
@@ -102,6 +133,9 @@ int runRender(const Arguments& arguments) {
     }
     if (video && exr) throw UsageError("--video: needs PNG frames, not EXR");
     if (video && args.has("--frame-range")) throw UsageError("--video: encodes a whole shot, not a --frame-range");
+    const std::vector<const CompositingPass*> passes = args.has("--passes") ? compositingPasses(*args.get("--passes"))
+                                                                            : std::vector<const CompositingPass*>{};
+    if (!passes.empty() && !exr) throw UsageError("--passes: needs EXR frames (--out PATTERN.exr)");
     if (video) checkOutputPath("--video", *video, {".mp4", ".mov", ".mkv", ".webm"});
     if (video && !haveFfmpeg()) throw std::runtime_error("--video: ffmpeg is not installed (Debian package ffmpeg)");
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
@@ -195,20 +229,49 @@ int runRender(const Arguments& arguments) {
             vk::transition(cmd, output.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
         });
         const std::string path = framePath(pattern, sequence.first_number + frame);
-        std::vector<float> rgba;
-        if (exr) {
+        auto readHdr = [&] {
             const auto bytes = vk::readbackImage(context, renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-            rgba.resize(size_t(width) * height * 4);
+            std::vector<float> values(size_t(width) * height * 4);
             const auto* h = reinterpret_cast<const Imath::half*>(bytes.data());
-            for (size_t i = 0; i < rgba.size(); ++i) rgba[i] = float(h[i]);
-        } else {
-            rgba = output.readbackRgba(context);
-        }
+            for (size_t i = 0; i < values.size(); ++i) values[i] = float(h[i]);
+            return values;
+        };
+        std::vector<float> rgba = exr ? readHdr() : output.readbackRgba(context);
         if (const size_t bad = replaceNonFinite(rgba))
             std::fprintf(stderr, "bubble: warning: %s: %zu non-finite pixel values set to 0\n", path.c_str(), bad);
         ImageWriteOptions frame_options = write_options;
         frame_options.metadata = frameMetadata(run, sequence.first_number + frame, burst.time(double(flow_steps) * params.dt));
-        writeImage(path, width, height, rgba, frame_options);
+        if (passes.empty()) {
+            writeImage(path, width, height, rgba, frame_options);
+        } else {
+            // The beauty's RGBA, then each pass drawn again from the same state and camera.
+            std::vector<std::string> channels = {"R", "G", "B", "A"};
+            std::vector<std::vector<float>> layers;
+            const RenderSettings beauty = renderer.settings();
+            for (const CompositingPass* pass : passes) {
+                RenderSettings& s = renderer.settings();
+                s.debug_view = pass->view;
+                s.transparent_background = pass->transparent;
+                s.unit_background = pass->unit_background;
+                if (!pass->droplets) s.droplets = 0;
+                context.submitOnce([&](VkCommandBuffer cmd) {
+                    renderer.record(cmd, burst.started() ? burst_drawn : solver.currentState(), grid.n, camera, output.color().get(),
+                                    output.color().view(), {uint32_t(width), uint32_t(height)});
+                });
+                renderer.settings() = beauty;
+                layers.push_back(readHdr());
+                replaceNonFinite(layers.back());
+                channels.insert(channels.end(), pass->channels.begin(), pass->channels.end());
+            }
+            std::vector<float> pixels;
+            pixels.reserve(size_t(width) * height * channels.size());
+            for (size_t p = 0; p < size_t(width) * height; ++p) {
+                pixels.insert(pixels.end(), rgba.begin() + long(4 * p), rgba.begin() + long(4 * p + 4));
+                for (size_t k = 0; k < passes.size(); ++k)
+                    for (size_t c = 0; c < passes[k]->channels.size(); ++c) pixels.push_back(layers[k][4 * p + c]);
+            }
+            writeExrChannels(path, width, height, channels, pixels, frame_options.metadata, false);
+        }
         requireNoValidationErrors(context);
         if (progress) {
             const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

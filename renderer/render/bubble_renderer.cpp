@@ -246,7 +246,8 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     environment.turn = glm::vec4(std::cos(settings_.environment_rotation), std::sin(settings_.environment_rotation),
                                  settings_.environment_intensity, 0.0f);
     environment.flags = (environment_->loaded() ? gpu::kEnvironmentMap : 0u) | (settings_.ground ? 0u : gpu::kNoGround) |
-                        (settings_.transparent_background ? gpu::kTransparentBackground : 0u);
+                        (settings_.transparent_background ? gpu::kTransparentBackground : 0u) |
+                        (settings_.unit_background ? gpu::kUnitBackground : 0u);
     const VkPipelineStageFlags2 shaders = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
     vk::memoryBarrier(cmd, shaders, VK_ACCESS_2_UNIFORM_READ_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
     vkCmdUpdateBuffer(cmd, environment_uniform_, 0, sizeof environment, &environment);

@@ -34,6 +34,7 @@ struct RenderSettings {
     float environment_intensity = 1.0f;
     bool ground = true;
     bool transparent_background = false;
+    bool unit_background = false; // one in every channel (the transmission pass)
 };
 
 class BubbleRenderer {

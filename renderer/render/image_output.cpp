@@ -72,6 +72,12 @@ DecodedImage decodeImage(const std::string& name, const std::vector<unsigned cha
     return image;
 }
 
+// Linear Rec. 709 / sRGB primaries and D65 white (alpha premultiplied: EXR's own rule).
+static void setRec709Chromaticities(OIIO::ImageSpec& spec) {
+    const float chromaticities[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+    spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), chromaticities);
+}
+
 void writeImage(const std::string& path, int width, int height, const std::vector<float>& rgba,
                 const ImageWriteOptions& options) {
     if (rgba.size() != size_t(width) * height * 4)
@@ -86,9 +92,7 @@ void writeImage(const std::string& path, int width, int height, const std::vecto
         if (ext == ".exr") {
             OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::HALF);
             spec.attribute("compression", "zip");
-            // Linear Rec. 709 / sRGB primaries and D65 white, alpha premultiplied (EXR's own rule).
-            const float chromaticities[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
-            spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), chromaticities);
+            setRec709Chromaticities(spec);
             for (const auto& [key, value] : options.metadata) spec.attribute(key, value);
             writeWithOiio(path, spec, OIIO::TypeDesc::FLOAT, rgba.data());
             return;
@@ -130,6 +134,7 @@ void writeExrChannels(const std::string& path, int width, int height, const std:
     OIIO::ImageSpec spec(width, height, int(channels.size()), full_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF);
     spec.channelnames = channels;
     spec.attribute("compression", "zip");
+    setRec709Chromaticities(spec);
     for (const auto& [key, value] : metadata) spec.attribute(key, value);
     writeWithOiio(path, spec, OIIO::TypeDesc::FLOAT, pixels.data());
 }

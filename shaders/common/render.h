@@ -43,9 +43,15 @@ struct SkyPush {
 };
 
 BUBBLE_CONST uint kBurstDrawn = 512u;
+// BubblePush::debug's view numbers of the compositing passes (after the debug views 0-4).
+BUBBLE_CONST uint kPassThickness = 5u;    // nm
+BUBBLE_CONST uint kPassNormal = 6u;       // world, towards the camera
+BUBBLE_CONST uint kPassDepth = 7u;        // distance along the view axis, scene units
+BUBBLE_CONST uint kPassTransmission = 8u; // per channel, of both sides
 BUBBLE_CONST uint kEnvironmentMap = 1u;        // the cube map from an image, else the procedural sky
 BUBBLE_CONST uint kNoGround = 2u;              // the procedural sky without its floor and pillars
 BUBBLE_CONST uint kTransparentBackground = 4u; // the background is not drawn: alpha is the film's coverage
+BUBBLE_CONST uint kUnitBackground = 8u;        // the background is one in every channel (the transmission pass)
 // The most radiance a pass writes into the RGBA16F target: the film's and the background's
 // sum stays below the half-float maximum (65504), so a sun brighter than that gives a
 // saturated pixel, never Inf or NaN.

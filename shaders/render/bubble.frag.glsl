@@ -68,6 +68,12 @@ void main() {
     if (view_mode == 2u) { radiance = vec4(abs(fluid.xy) * 4.0, 0.0, 1.0); transmittance = vec4(0.0); }
     if (view_mode == 3u) { radiance = vec4(hue(float(patch_id) * 0.618), 1.0); transmittance = vec4(0.0); }
     if (view_mode == 4u) { radiance = vec4(kr * 4.0, 1.0); transmittance = vec4(0.0); }
+    // Compositing passes (render --passes): the near side's data, linear and unscaled, or the
+    // film's transmittance (over a background of one, the sides' product).
+    if (view_mode == kPassThickness) { radiance = vec4(vec3(h), 1.0); transmittance = vec4(0.0); }
+    if (view_mode == kPassNormal) { radiance = vec4(n, 1.0); transmittance = vec4(0.0); }
+    if (view_mode == kPassDepth) { radiance = vec4(vec3(1.0 / gl_FragCoord.w), 1.0); transmittance = vec4(0.0); }
+    if (view_mode == kPassTransmission) radiance = vec4(0.0, 0.0, 0.0, radiance.a);
     // A bursting film is gone where the front has passed (w < 0): the background shows through
     // untouched, and the edge covers the pixel by the front's distance over the pixel's
     // footprint (from the grid's gradient, as the table's level).

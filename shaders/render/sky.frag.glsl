@@ -12,4 +12,5 @@ void main() {
     vec3 radiance = sceneEnvironment(far.xyz / far.w - pc.camera.xyz, pc.sun.xyz, pc.sun.w);
     // A transparent background: nothing behind the film (alpha 0), to go over a plate.
     color = (env.flags & kTransparentBackground) != 0u ? vec4(0.0) : vec4(min(radiance, vec3(kMaxRadiance)), 1.0);
+    if ((env.flags & kUnitBackground) != 0u) color = vec4(1.0);
 }

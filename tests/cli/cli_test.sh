@@ -196,6 +196,24 @@ brightness() { convert "$1" -crop "$4x$4+$2+$3" -colorspace gray -format "%[fx:i
 check "no ground: the floor below the horizon is gone" awk -v a="$(brightness "$SCRATCH/ground.png" 0 54 10)" -v b="$(brightness "$SCRATCH/no_ground.png" 0 54 10)" 'BEGIN { exit !(b > a + 60) }'
 check "a turned environment moves its pillars" awk -v e="$(rmse "$SCRATCH/ground.png" "$SCRATCH/turned.png")" 'BEGIN { exit !(e > 0.02) }'
 check "a dimmer environment" awk -v a="$(brightness "$SCRATCH/ground.png" 0 0 20)" -v b="$(brightness "$SCRATCH/dim.png" 0 0 20)" 'BEGIN { exit !(b < a - 40) }'
+# Compositing passes: EXR layers, linear, named; the thickness in nm within the film's range, the
+# normal a unit vector, the transmission at most one, and over a transparent background the
+# reflection is the beauty.
+expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 64x48 --prewarm 2 --background none --thickness-nm 300:600 \
+    --passes thickness,normal,depth,reflection,transmission --out "$SCRATCH/passes.exr"
+check "passes are named layers" bash -c "oiiotool --info -v '$SCRATCH/passes.exr' | grep -q 'channel list: R, G, B, A, depth.Z, normal.X, normal.Y, normal.Z, reflection.R, reflection.G, reflection.B, thickness.Y, transmission.R, transmission.G, transmission.B'"
+check "the passes hold what they say" python3 - "$SCRATCH/passes.exr" <<'PY'
+import subprocess, sys
+stats = subprocess.run(["oiiotool", "--stats", sys.argv[1]], capture_output=True, text=True).stdout
+row = lambda name: [float(v) for v in stats.split(name + ":")[1].split("(")[0].split()]
+low, high = row("Stats Min"), row("Stats Max")
+# R G B A depth normal(3) reflection(3) thickness transmission(3)
+ok = 250 < high[11] < 650 and low[11] == 0 and high[4] > 1 and max(abs(v) for v in high[5:8] + low[5:8]) <= 1.001
+ok = ok and max(high[12:15]) <= 1.0 and min(low[12:15]) > 0 and abs(high[8] - high[0]) < 0.02 * high[0] + 1e-3
+sys.exit(not ok)
+PY
+expect 2 "--passes: 'albedo' is not thickness" -- "$BUBBLE" render --passes normal,albedo --out "$SCRATCH/x.exr"
+expect 2 "--passes: needs EXR frames" -- "$BUBBLE" render --passes normal --out "$SCRATCH/x.png"
 expect 2 "--background: 'plate' is not sky, environment or none" -- "$BUBBLE" render --background plate
 expect 2 "--background environment: needs an image" -- "$BUBBLE" render --background environment
 expect 0 '"physics": \{' -- "$BUBBLE" simulate --steps 1 --resolution 16
