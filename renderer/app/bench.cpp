@@ -342,19 +342,35 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
         s.droplets = 0;
         figures.push_back({"view.fps.burst.960x540", 1000.0 / ms, "fps", 11});
     }
-    // A child `bubble render`: its peak RSS from wait4.
-    const auto out = std::filesystem::temp_directory_path() / ("bubble_bench_" + std::to_string(getpid()) + ".png");
-    const pid_t child = fork();
-    if (child == 0) {
-        if (!freopen("/dev/null", "w", stdout)) _exit(127);
-        execl("/proc/self/exe", "bubble", "render", "--size", "1280x720", "--out", out.c_str(), static_cast<char*>(nullptr));
-        _exit(127);
-    }
-    int status = 0;
+    // Child `bubble render` runs: the peak RSS of one frame from wait4, and the cost of a frame
+    // of a 24-frame PNG sequence of the bubble (its wall time less a 1-frame run's, over 23).
+    const auto scratch = std::filesystem::temp_directory_path() / ("bubble_bench_" + std::to_string(getpid()));
+    auto runRender = [&](std::vector<std::string> options, struct rusage* usage) {
+        const auto start = std::chrono::steady_clock::now();
+        const pid_t child = fork();
+        if (child == 0) {
+            if (!freopen("/dev/null", "w", stdout)) _exit(127);
+            std::vector<char*> argv{const_cast<char*>("bubble"), const_cast<char*>("render")};
+            for (std::string& o : options) argv.push_back(o.data());
+            argv.push_back(nullptr);
+            execv("/proc/self/exe", argv.data());
+            _exit(127);
+        }
+        int status = 0;
+        struct rusage ignored {};
+        const bool ok = child > 0 && wait4(child, &status, 0, usage ? usage : &ignored) == child && WIFEXITED(status) &&
+                        WEXITSTATUS(status) == 0;
+        return ok ? secondsSince(start) : -1.0;
+    };
     struct rusage usage {};
-    if (child > 0 && wait4(child, &status, 0, &usage) == child && WIFEXITED(status) && WEXITSTATUS(status) == 0)
+    if (runRender({"--size", "1280x720", "--out", (scratch / "rss.png").string()}, &usage) > 0)
         figures.push_back({"render.peak_rss_mb", usage.ru_maxrss / 1024.0, "MiB", 1});
-    std::filesystem::remove(out);
+    const std::string bubble = (std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string();
+    const double one = runRender({bubble, "--size", "1280x720", "--prewarm", "0", "--out", (scratch / "one.png").string()}, nullptr);
+    const double sequence = runRender({bubble, "--size", "1280x720", "--prewarm", "0", "--frames", "24", "--out",
+                                       (scratch / "f_%02d.png").string()}, nullptr);
+    if (one > 0 && sequence > 0) figures.push_back({"render.seconds_per_frame.bubble.1280x720", (sequence - one) / 23.0, "s", 1});
+    std::filesystem::remove_all(scratch);
     return figures;
 }
 
@@ -380,7 +396,8 @@ std::vector<BenchGroup> allBenchmarks() {
             {{"simulate.steps_per_s.torus2048.16", "simulate.steps_per_s.torus2048.16.cpu_reference"}, manyPatchRates},
             {{"export.seconds_per_frame.bubble.64", "render.seconds_per_frame.bubble.64", "export.frame_cost_vs_render.bubble.64"},
              exportCosts},
-            {{"render.frame_ms.cube.1280x720", "render.frame_ms.cube.1280x720.samples_1", "view.fps.cube.960x540", "view.fps.burst.960x540", "render.peak_rss_mb"}, renderCosts}};
+            {{"render.frame_ms.cube.1280x720", "render.frame_ms.cube.1280x720.samples_1", "view.fps.cube.960x540", "view.fps.burst.960x540", "render.peak_rss_mb",
+              "render.seconds_per_frame.bubble.1280x720"}, renderCosts}};
 }
 
 int runBench(const Arguments& arguments) {

@@ -9,6 +9,7 @@
 #include "render/image_output.h"
 #include "app/scene_setup.h"
 #include "base/file_names.h"
+#include "base/work_queue.h"
 #include "scene/setting_ranges.h"
 
 #include <Imath/half.h>
@@ -202,6 +203,8 @@ int runRender(const Arguments& arguments) {
     const auto start = std::chrono::steady_clock::now();
     const double frame_seconds = double(sequence.steps_per_frame) * params.dt; // the shot's clock
     const int to_render = range_last - range_first + 1;
+    // Frames are encoded and written on a worker while the next one is simulated and drawn.
+    WorkQueue writer(2);
     // Writing checkpoints, the flow runs to the shot's end, drawing only the range.
     const int last_step_frame = save_every > 0 ? frames - 1 : range_last;
     for (int frame = start_frame; frame <= last_step_frame; ++frame) {
@@ -237,13 +240,17 @@ int runRender(const Arguments& arguments) {
             return values;
         };
         std::vector<float> rgba = exr ? readHdr() : output.readbackRgba(context);
-        if (const size_t bad = replaceNonFinite(rgba))
-            std::fprintf(stderr, "bubble: warning: %s: %zu non-finite pixel values set to 0\n", path.c_str(), bad);
         ImageWriteOptions frame_options = write_options;
         frame_options.metadata = frameMetadata(run, sequence.first_number + frame, burst.time(double(flow_steps) * params.dt));
         if (passes.empty()) {
-            writeImage(path, width, height, rgba, frame_options);
+            writer.push([path, width, height, rgba = std::move(rgba), frame_options]() mutable {
+                if (const size_t bad = replaceNonFinite(rgba))
+                    std::fprintf(stderr, "bubble: warning: %s: %zu non-finite pixel values set to 0\n", path.c_str(), bad);
+                writeImage(path, width, height, rgba, frame_options);
+            });
         } else {
+            if (const size_t bad = replaceNonFinite(rgba))
+                std::fprintf(stderr, "bubble: warning: %s: %zu non-finite pixel values set to 0\n", path.c_str(), bad);
             // The beauty's RGBA, then each pass drawn again from the same state and camera.
             std::vector<std::string> channels = {"R", "G", "B", "A"};
             std::vector<std::vector<float>> layers;
@@ -270,7 +277,9 @@ int runRender(const Arguments& arguments) {
                 for (size_t k = 0; k < passes.size(); ++k)
                     for (size_t c = 0; c < passes[k]->channels.size(); ++c) pixels.push_back(layers[k][4 * p + c]);
             }
-            writeExrChannels(path, width, height, channels, pixels, frame_options.metadata, false);
+            writer.push([path, width, height, channels = std::move(channels), pixels = std::move(pixels), frame_options] {
+                writeExrChannels(path, width, height, channels, pixels, frame_options.metadata, false);
+            });
         }
         requireNoValidationErrors(context);
         if (progress) {
@@ -282,6 +291,7 @@ int runRender(const Arguments& arguments) {
                          std::string(size_t(30 - filled), '.').c_str(), done, to_render, eta);
         }
     }
+    writer.finish();
     if (progress) std::fprintf(stderr, "\n");
     if (video) {
         const std::string command = "ffmpeg -loglevel error -y -framerate " + settingNumber(sequence.fps.value_or(30.0)) +

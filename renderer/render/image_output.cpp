@@ -78,6 +78,8 @@ static void setRec709Chromaticities(OIIO::ImageSpec& spec) {
     spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), chromaticities);
 }
 
+constexpr size_t kSrgbTableSize = 16384;
+
 void writeImage(const std::string& path, int width, int height, const std::vector<float>& rgba,
                 const ImageWriteOptions& options) {
     if (rgba.size() != size_t(width) * height * 4)
@@ -101,15 +103,22 @@ void writeImage(const std::string& path, int width, int height, const std::vecto
         const float scale = wide ? 65535.0f : 255.0f;
         std::vector<uint16_t> wide_pixels(wide ? rgba.size() : 0);
         std::vector<uint8_t> narrow_pixels(wide ? 0 : rgba.size());
+        // 8-bit values from a table of the curve (within a fifth of a step of the exact one);
+        // 16-bit ones exactly.
+        static const std::vector<uint8_t> srgb8 = [] {
+            std::vector<uint8_t> table(kSrgbTableSize + 1);
+            for (size_t k = 0; k <= kSrgbTableSize; ++k) table[k] = uint8_t(std::lround(255.0f * linearToSrgb(float(k) / kSrgbTableSize)));
+            return table;
+        }();
         for (size_t i = 0; i < rgba.size(); ++i) {
-            const float encoded = (i % 4 == 3) ? std::clamp(rgba[i], 0.0f, 1.0f) : linearToSrgb(rgba[i]);
-            const auto value = std::lround(encoded * scale);
-            if (wide) wide_pixels[i] = uint16_t(value);
-            else narrow_pixels[i] = uint8_t(value);
+            const float c = std::clamp(rgba[i], 0.0f, 1.0f);
+            if (wide) wide_pixels[i] = uint16_t(std::lround(scale * ((i % 4 == 3) ? c : linearToSrgb(c))));
+            else narrow_pixels[i] = (i % 4 == 3) ? uint8_t(std::lround(255.0f * c)) : srgb8[size_t(c * kSrgbTableSize + 0.5f)];
         }
         OIIO::ImageSpec spec(width, height, 4, wide ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
         spec.attribute("oiio:ColorSpace", "sRGB");
         spec.attribute("oiio:UnassociatedAlpha", 1); // straight alpha, as PNG stores it
+        spec.attribute("png:compressionLevel", 1);   // for speed: a frame is written while the next is drawn
         for (const auto& [key, value] : options.metadata) spec.attribute(key, value);
         writeWithOiio(path, spec, spec.format,
                       wide ? static_cast<const void*>(wide_pixels.data()) : narrow_pixels.data());
