@@ -48,6 +48,7 @@ add_library(bubble_core STATIC
   render/image_output.cpp
   render/film_plot.cpp
   render/trace_plot.cpp
+  render/legend.cpp
   render/film_textures.cpp
   render/camera.cpp
   render/environment_map.cpp

@@ -7,6 +7,8 @@
 #include "fluid/fluid_state.h"
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
+#include "render/legend.h"
+#include "common/colormap.h"
 #include "app/scene_setup.h"
 #include "base/file_names.h"
 #include "base/work_queue.h"
@@ -203,6 +205,13 @@ int runRender(const Arguments& arguments) {
     const auto start = std::chrono::steady_clock::now();
     const double frame_seconds = double(sequence.steps_per_frame) * params.dt; // the shot's clock
     const int to_render = range_last - range_first + 1;
+    // The thickness and velocity views say what their colours mean.
+    std::optional<Legend> legend;
+    if (settings.debug_view == 1)
+        legend = Legend{"thickness (nm)", "0", settingNumber(settings.thickness_view_nm), [](float t) { return gpu::cubehelix(t); }};
+    if (settings.debug_view == 2)
+        legend = Legend{"speed (m/s; hue: direction)", "0", settingNumber(settings.speed_view * params.metres_per_unit),
+                        [](float t) { return glm::vec3(t); }};
     // Frames are encoded and written on a worker while the next one is simulated and drawn.
     WorkQueue writer(2);
     // Writing checkpoints, the flow runs to the shot's end, drawing only the range.
@@ -240,6 +249,7 @@ int runRender(const Arguments& arguments) {
             return values;
         };
         std::vector<float> rgba = exr ? readHdr() : output.readbackRgba(context);
+        if (legend) burnLegend(rgba, width, height, *legend);
         ImageWriteOptions frame_options = write_options;
         frame_options.metadata = frameMetadata(run, sequence.first_number + frame, burst.time(double(flow_steps) * params.dt));
         if (passes.empty()) {

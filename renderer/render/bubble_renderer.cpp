@@ -68,7 +68,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
         std::fprintf(stderr, "bubble: note: the device anti-aliases with %u samples, not %u\n", uint32_t(msaa_samples_), settings.samples);
     const uint32_t max_sets = 16;
     pool_ = vk::makeDescriptorPool(device, max_sets,
-                                   {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * max_sets},
+                                   {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3 * max_sets},
                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * max_sets},
                                     {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, max_sets}},
                                    VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT);
@@ -91,7 +91,8 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
                  vk::binding(2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
                  vk::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs),
                  vk::binding(4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
-                 vk::binding(5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, fs)});
+                 vk::binding(5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, fs),
+                 vk::binding(6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs)});
     environment_uniform_ = vk::Buffer(context, sizeof(gpu::EnvironmentUniform),
                                       VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::GpuOnly);
     tonemap_layout_ = vk::makeDescriptorSetLayout(device, {vk::binding(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs)});
@@ -174,6 +175,29 @@ void BubbleRenderer::updateSurface(const LimitSurface& surface) {
     const auto points = evaluator_->evaluate(*samples_);
     vertices_.clear();
     for (const auto& p : points) vertices_.push_back(glm::vec3(p.position));
+    // The patches view's colours: greedy over patches that share a point of the tessellation,
+    // so neighbours (across an edge or a corner) never match while 8 colours suffice.
+    const uint32_t side = t + 1, patches = uint32_t(surface.patchCount());
+    std::map<std::tuple<long, long, long>, std::vector<uint32_t>> at_point;
+    auto key = [](glm::vec3 v) { return std::make_tuple(std::lround(v.x * 1e4), std::lround(v.y * 1e4), std::lround(v.z * 1e4)); };
+    for (uint32_t p = 0; p < patches; ++p)
+        for (uint32_t k = 0; k < side * side; ++k)
+            if (k / side == 0 || k / side == t || k % side == 0 || k % side == t) at_point[key(vertices_[p * side * side + k])].push_back(p);
+    std::vector<std::vector<uint32_t>> neighbours(patches);
+    for (const auto& [point, ps] : at_point)
+        for (uint32_t a : ps)
+            for (uint32_t b : ps)
+                if (a != b) neighbours[a].push_back(b);
+    std::vector<uint32_t> colours(patches, 0);
+    for (uint32_t p = 0; p < patches; ++p) {
+        uint32_t taken = 0;
+        for (uint32_t q : neighbours[p])
+            if (q < p) taken |= 1u << colours[q];
+        uint32_t c = 0;
+        while (c < 8 && (taken & (1u << c))) ++c;
+        colours[p] = c % 8;
+    }
+    patch_colours_ = vk::makeBuffer(context_, colours, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     bubble_sets_.clear();
     vkResetDescriptorPool(context_.device(), pool_, 0);
     tonemap_set_ = VK_NULL_HANDLE;
@@ -193,6 +217,7 @@ VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state) {
     vk::writeImageDescriptor(device, set, 4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, environment_->cube().view(),
                              environment_->sampler(), read_only);
     vk::writeBufferDescriptor(device, set, 5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, environment_uniform_.descriptor());
+    vk::writeBufferDescriptor(device, set, 6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, patch_colours_.descriptor());
     bubble_sets_[fluid_state.get()] = set;
     return set;
 }
@@ -245,6 +270,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     gpu::EnvironmentUniform environment{};
     environment.turn = glm::vec4(std::cos(settings_.environment_rotation), std::sin(settings_.environment_rotation),
                                  settings_.environment_intensity, 0.0f);
+    environment.views = glm::vec4(settings_.thickness_view_nm, settings_.speed_view, 0.0f, 0.0f);
     environment.flags = (environment_->loaded() ? gpu::kEnvironmentMap : 0u) | (settings_.ground ? 0u : gpu::kNoGround) |
                         (settings_.transparent_background ? gpu::kTransparentBackground : 0u) |
                         (settings_.unit_background ? gpu::kUnitBackground : 0u);
@@ -304,7 +330,9 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     vk::transition(cmd, output_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     beginRendering(cmd, output_view, VK_NULL_HANDLE, extent, false);
-    gpu::TonemapPush tonemap{settings_.exposure, 0u};
+    // The debug views are display colours: no exposure, no filmic curve.
+    const bool debug_colours = settings_.debug_view >= 1 && settings_.debug_view <= 4;
+    gpu::TonemapPush tonemap{debug_colours ? 1.0f : settings_.exposure, debug_colours ? 1u : 0u};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_pipeline_layout_, 0, 1, &tonemap_set_, 0, nullptr);
     vkCmdPushConstants(cmd, tonemap_pipeline_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof tonemap, &tonemap);

@@ -35,6 +35,9 @@ struct RenderSettings {
     bool ground = true;
     bool transparent_background = false;
     bool unit_background = false; // one in every channel (the transmission pass)
+    // The debug views' full scales: thickness (nm) and speed (scene units / s).
+    float thickness_view_nm = 1200.0f;
+    float speed_view = 0.5f;
 };
 
 class BubbleRenderer {
@@ -75,7 +78,7 @@ private:
     float lut_texels_per_nm_;
     std::unique_ptr<GpuLimitEvaluator> evaluator_;
     std::unique_ptr<LimitSampleSet> samples_;
-    vk::Buffer index_buffer_, environment_uniform_;
+    vk::Buffer index_buffer_, environment_uniform_, patch_colours_;
     std::vector<glm::vec3> vertices_;
     std::vector<uint32_t> indices_;
     std::unique_ptr<vk::OffscreenTarget> target_;

@@ -32,6 +32,7 @@ struct DropletPush {
 // bubble's set, environment.h): its turn about +y and its brightness, and what it holds.
 struct EnvironmentUniform {
     vec4 turn;   // cos and sin of the turn, intensity, -
+    vec4 views;  // the debug views' full scales: thickness (nm), speed (scene units / s)
     uint flags;  // kEnvironmentMap, kNoGround, kTransparentBackground
     uint pad0, pad1, pad2;
 };

@@ -3,6 +3,7 @@
 #include "common/render.h"
 #include "common/film_lut.h"
 #include "common/fluid.h"
+#include "common/colormap.h"
 #include "environment.h"
 
 // The film: L = L_t (1 - k_r) + L_r k_r per channel. The framebuffer holds L_t (what lies
@@ -17,6 +18,9 @@ layout(location = 0) centroid in vec3 world;
 layout(location = 1) centroid in vec3 normal_in;
 layout(location = 2) centroid in vec2 uv;
 layout(location = 3) flat in int patch_id;
+layout(location = 4) centroid in vec3 tangent_u;
+layout(location = 5) centroid in vec3 tangent_v;
+layout(location = 6) flat in uint colour_index; // differs between neighbouring patches
 layout(location = 0, index = 0) out vec4 radiance;
 layout(location = 0, index = 1) out vec4 transmittance;
 
@@ -55,18 +59,28 @@ void main() {
     vec2 lut_uv = filmLutUv(h, cos_theta, pc.lut_info);
     vec3 kr = textureLod(environment_lut, lut_uv, lod).rgb;
     vec3 reflected = reflect(-view, n);
-    vec3 env = sceneEnvironment(reflected, pc.sun.xyz, 0.0);
+    vec3 surroundings = sceneEnvironment(reflected, pc.sun.xyz, 0.0);
     float lobe = pow(max(dot(reflected, pc.sun.xyz), 0.0), 400.0) * 400.0 * pc.sun.w;
     vec3 highlight = textureLod(highlight_lut, lut_uv, lod).rgb * lobe;
     // Alpha: the film's coverage, the light it takes from what is behind (over a transparent
     // background, premultiplied).
     float cover = dot(kr, vec3(1.0 / 3.0));
-    radiance = vec4(clamp(env * kr + highlight, vec3(0.0), vec3(kMaxRadiance)), cover);
+    radiance = vec4(clamp(surroundings * kr + highlight, vec3(0.0), vec3(kMaxRadiance)), cover);
     transmittance = vec4(1.0 - kr, 1.0 - cover);
     uint view_mode = pc.debug & 0xffu;
-    if (view_mode == 1u) { radiance = vec4(hue(h / 1500.0) * 0.8, 1.0); transmittance = vec4(0.0); }
-    if (view_mode == 2u) { radiance = vec4(abs(fluid.xy) * 4.0, 0.0, 1.0); transmittance = vec4(0.0); }
-    if (view_mode == 3u) { radiance = vec4(hue(float(patch_id) * 0.618), 1.0); transmittance = vec4(0.0); }
+    // Debug views: thickness on the colour map over [0, full scale]; the velocity in world space
+    // (direction as colour, brightness its speed over the full scale: no seam at patch edges);
+    // patches in colours that differ from their neighbours'.
+    // (Display colours, written linear: the frame's sRGB encoding gives them back.)
+    if (view_mode == 1u) { radiance = vec4(pow(cubehelix(h / env.views.x), vec3(2.2)), 1.0); transmittance = vec4(0.0); }
+    if (view_mode == 2u) {
+        vec3 velocity = fluid.x * tangent_u + fluid.y * tangent_v;
+        float speed = length(velocity);
+        vec3 direction = speed > 0.0 ? velocity / speed : vec3(0.0);
+        radiance = vec4(pow((0.5 + 0.5 * direction) * min(speed / env.views.y, 1.0), vec3(2.2)), 1.0);
+        transmittance = vec4(0.0);
+    }
+    if (view_mode == 3u) { radiance = vec4(hue(float(colour_index) / 7.0) * (colour_index == 7u ? 0.4 : 1.0), 1.0); transmittance = vec4(0.0); }
     if (view_mode == 4u) { radiance = vec4(kr * 4.0, 1.0); transmittance = vec4(0.0); }
     // Compositing passes (render --passes): the near side's data, linear and unscaled, or the
     // film's transmittance (over a background of one, the sides' product).

@@ -10,6 +10,10 @@ layout(location = 0) centroid out vec3 world; // centroid: MSAA edge pixels neve
 layout(location = 1) centroid out vec3 normal;
 layout(location = 2) centroid out vec2 uv;
 layout(location = 3) flat out int patch_id;
+layout(location = 4) centroid out vec3 tangent_u; // dP/du, dP/dv: the velocity view in world space
+layout(location = 5) centroid out vec3 tangent_v;
+layout(set = 0, binding = 6) readonly buffer PatchColours { uint patch_colour[]; };
+layout(location = 6) flat out uint colour_index;
 
 void main() {
     uint side = pc.tess + 1u;
@@ -20,5 +24,8 @@ void main() {
     world = position;
     uv = vec2(float(r % side), float(r / side)) / float(pc.tess);
     patch_id = int(p);
+    tangent_u = limit[3u * k + 1u].xyz;
+    tangent_v = limit[3u * k + 2u].xyz;
+    colour_index = patch_colour[p];
     gl_Position = pc.view_proj * vec4(position, 1.0);
 }
