@@ -123,6 +123,7 @@ std::vector<OptionSpec> environmentOptions() {
         {"--no-ground", "", "the built-in sky without its floor and pillars"},
         {"--environment-rotation", "DEG", "turn the environment about the vertical (default 0)"},
         {"--environment-intensity", "X", "scale its radiance (default 1)"},
+        {"--sun-from-environment", "", "the sun's direction and colour from the environment image's brightest region"},
         {"--samples", "N", "anti-aliasing: MSAA samples of the film, directions per pixel of the sky (default 4; 1: none)"},
     };
 }
@@ -137,6 +138,10 @@ std::string applyEnvironment(const ParsedArgs& args, const SceneSettings& scene,
         else throw UsageError("--background: '" + *background + "' is not sky, environment or none");
     }
     if (args.has("--no-ground")) settings.ground = false;
+    if (args.has("--sun-from-environment")) {
+        if (image.empty()) throw UsageError("--sun-from-environment: needs an environment image (--environment IMAGE or the scene's)");
+        settings.sun_from_environment = true;
+    }
     settings.environment_rotation = float(glm::radians(args.setting("environment_rotation", 0.0)));
     settings.environment_intensity = float(args.setting("environment_intensity", 1.0));
     settings.samples = uint32_t(args.integer("--samples", 4, 1, 64));

@@ -63,6 +63,15 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
                                        : std::make_unique<EnvironmentMap>(context, environment)),
       lut_texels_per_nm_(float((luts.params.thickness_samples - 1) / luts.params.max_thickness_nm)) {
     const VkDevice device = context.device();
+    if (settings_.sun_from_environment) {
+        const auto& sun = environment_->brightest();
+        if (!sun) throw std::runtime_error("--sun-from-environment: the environment image is black: it has no sun to take");
+        // From the map's frame into the world's: the inverse of the environment's turn.
+        const float c = std::cos(settings_.environment_rotation), s = std::sin(settings_.environment_rotation);
+        const glm::vec3 d = sun->direction;
+        settings_.sun_direction = glm::normalize(glm::vec3(c * d.x + s * d.z, d.y, -s * d.x + c * d.z));
+        settings_.sun_colour = sun->colour;
+    }
     msaa_samples_ = supportedSamples(context, std::max(settings.samples, 1u));
     if (msaa_samples_ != settings.samples)
         std::fprintf(stderr, "bubble: note: the device anti-aliases with %u samples, not %u\n", uint32_t(msaa_samples_), settings.samples);
@@ -271,6 +280,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     environment.turn = glm::vec4(std::cos(settings_.environment_rotation), std::sin(settings_.environment_rotation),
                                  settings_.environment_intensity, 0.0f);
     environment.views = glm::vec4(settings_.thickness_view_nm, settings_.speed_view, 0.0f, 0.0f);
+    environment.sun_colour = glm::vec4(settings_.sun_colour, 1.0f);
     environment.flags = (environment_->loaded() ? gpu::kEnvironmentMap : 0u) | (settings_.ground ? 0u : gpu::kNoGround) |
                         (settings_.transparent_background ? gpu::kTransparentBackground : 0u) |
                         (settings_.unit_background ? gpu::kUnitBackground : 0u);

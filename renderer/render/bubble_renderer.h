@@ -23,6 +23,8 @@ struct RenderSettings {
     float exposure = 1.0f;
     glm::vec3 sun_direction = glm::normalize(glm::vec3(0.4f, 0.75f, 0.55f));
     float sun_radiance = 1.0f;
+    glm::vec3 sun_colour{1.0f};       // the highlight's tint
+    bool sun_from_environment = false; // direction and colour from the environment image's brightest region
     uint32_t debug_view = 0;    // BubblePush::debug
     // The fluid state given to record() is a burst's drawn state (burst/gpu_burst.h): the film
     // is gone where its front has passed; `droplets` cells of droplets follow it (0: none).

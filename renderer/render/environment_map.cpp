@@ -49,6 +49,28 @@ EnvironmentMap::EnvironmentMap(vk::Context& context, const std::string& path, ui
     if (repaired)
         std::fprintf(stderr, "bubble: warning: %s: %zu non-finite or negative values in the environment set to 0\n",
                      path.c_str(), repaired);
+    // The sun: the brightest of 64 x 32 blocks (their mean, so one hot pixel does not win).
+    {
+        const int bx = std::max(1, spec.width / 64), by = std::max(1, spec.height / 32);
+        double best = 0;
+        for (int y0 = 0; y0 + by <= spec.height; y0 += by)
+            for (int x0 = 0; x0 + bx <= spec.width; x0 += bx) {
+                glm::dvec3 sum(0.0);
+                for (int y = y0; y < y0 + by; ++y)
+                    for (int x = x0; x < x0 + bx; ++x) {
+                        const float* p = &pixels[(size_t(y) * spec.width + x) * 3];
+                        sum += glm::dvec3(p[0], p[1], p[2]);
+                    }
+                const double luminance = glm::dot(sum, glm::dvec3(0.2126, 0.7152, 0.0722));
+                if (luminance <= best) continue;
+                best = luminance;
+                // The block's centre, the inverse of the look-up below.
+                const double longitude = ((x0 + 0.5 * bx) / spec.width - 0.5) * 2 * M_PI, colatitude = (y0 + 0.5 * by) / spec.height * M_PI;
+                const glm::vec3 direction(float(std::sin(colatitude) * std::cos(longitude)), float(std::cos(colatitude)),
+                                          float(std::sin(colatitude) * std::sin(longitude)));
+                brightest_ = Sun{direction, glm::vec3(sum / luminance)};
+            }
+    }
     const uint32_t size = face_size ? face_size : std::clamp(uint32_t(spec.width) / 4, 16u, 512u);
     auto texel = [&](int x, int y) {
         x = (x % spec.width + spec.width) % spec.width;

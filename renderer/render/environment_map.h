@@ -5,6 +5,7 @@
 
 #include <glm/glm.hpp>
 
+#include <optional>
 #include <string>
 
 namespace bubble {
@@ -19,12 +20,19 @@ public:
     const vk::Image& cube() const { return cube_; }
     VkSampler sampler() const { return sampler_; }
     bool loaded() const { return loaded_; }
+    // The image's brightest region (the mean over a 1/64 x 1/32 block of it, the brightest
+    // block): its direction in the map's frame and its colour, luminance 1 (a black image: none).
+    struct Sun {
+        glm::vec3 direction, colour;
+    };
+    const std::optional<Sun>& brightest() const { return brightest_; }
 
 private:
     void upload(vk::Context& context, const std::vector<std::vector<float>>& faces, uint32_t size);
     vk::Image cube_;
     vk::Sampler sampler_;
     bool loaded_ = false;
+    std::optional<Sun> brightest_;
 };
 
 // The direction through texel (x, y) of cube face `face` (Vulkan's +X, -X, +Y, -Y, +Z, -Z order).

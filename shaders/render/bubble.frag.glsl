@@ -61,7 +61,7 @@ void main() {
     vec3 reflected = reflect(-view, n);
     vec3 surroundings = sceneEnvironment(reflected, pc.sun.xyz, 0.0);
     float lobe = pow(max(dot(reflected, pc.sun.xyz), 0.0), 400.0) * 400.0 * pc.sun.w;
-    vec3 highlight = textureLod(highlight_lut, lut_uv, lod).rgb * lobe;
+    vec3 highlight = textureLod(highlight_lut, lut_uv, lod).rgb * lobe * env.sun_colour.rgb;
     // Alpha: the film's coverage, the light it takes from what is behind (over a transparent
     // background, premultiplied).
     float cover = dot(kr, vec3(1.0 / 3.0));

@@ -249,3 +249,44 @@ TEST_F(GpuTest, EquirectangularEnvironmentIsTheBackground) {
 
 } // namespace
 } // namespace bubble
+
+namespace bubble {
+namespace {
+
+// --sun-from-environment: a warm spot in a dim sky becomes the sun, its direction from where it
+// lies in the image (and the environment's turn), its tint from its colour.
+TEST_F(GpuTest, SunComesFromTheEnvironmentsBrightestRegion) {
+    const fs::path image = fs::path(BUBBLE_ARTIFACT_DIR) / "sun_test.exr";
+    fs::create_directories(image.parent_path());
+    const int w = 128, h = 64;
+    std::vector<float> rgba(size_t(w) * h * 4);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            // The spot at u = 0.75, v = 0.25: longitude +90 degrees (+z), 45 degrees above the horizon.
+            const bool spot = std::abs(x - 96) <= 2 && std::abs(y - 16) <= 2;
+            float* p = &rgba[(size_t(y) * w + x) * 4];
+            p[0] = spot ? 200.0f : 0.3f, p[1] = spot ? 150.0f : 0.4f, p[2] = spot ? 80.0f : 0.6f, p[3] = 1.0f;
+        }
+    writeImage(image.string(), w, h, rgba);
+    const SubdivisionSurface surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/cube.gltf");
+    RenderSettings settings;
+    settings.sun_from_environment = true;
+    BubbleRenderer renderer(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, settings,
+                            image.string());
+    const glm::vec3 d = renderer.settings().sun_direction;
+    EXPECT_NEAR(d.x, 0.0f, 0.05f);
+    EXPECT_NEAR(d.y, std::sqrt(0.5f), 0.05f);
+    EXPECT_NEAR(d.z, std::sqrt(0.5f), 0.05f);
+    const glm::vec3 c = renderer.settings().sun_colour;
+    EXPECT_NEAR(glm::dot(c, glm::vec3(0.2126f, 0.7152f, 0.0722f)), 1.0f, 1e-4f);
+    EXPECT_GT(c.r, c.b * 2.0f) << "its warm colour";
+    // Turned by 90 degrees about +y, the sun turns with it: from +z to +x.
+    settings.environment_rotation = float(M_PI / 2);
+    BubbleRenderer turned(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, settings,
+                          image.string());
+    EXPECT_NEAR(turned.settings().sun_direction.x, std::sqrt(0.5f), 0.05f);
+    EXPECT_NEAR(turned.settings().sun_direction.z, 0.0f, 0.05f);
+}
+
+} // namespace
+} // namespace bubble
