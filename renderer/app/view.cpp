@@ -297,6 +297,16 @@ int runView(const Arguments& arguments) {
         const PanelRequests requests = panel.build(params, burst_params, renderer.settings(), input.paused, status);
         if (requests.reset) frames.waitAll(); // another model: its operator is uploaded
         if (requests.flow_changed) solver.setParams(params);
+        if (requests.save_settings) {
+            const std::string out = savedScenePath(scene);
+            try {
+                saveSceneWithSettings(scene, out, {params, burst_params, renderer.settings().exposure});
+                std::printf("view: saved the settings to %s\n", out.c_str());
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "bubble: error: %s\n", e.what()); // the viewer goes on
+            }
+            std::fflush(stdout);
+        }
         if (requests.burst_here) {
             // Where the view's axis meets the film, else the film nearest the camera.
             glm::vec3 origin, direction;

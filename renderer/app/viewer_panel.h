@@ -33,6 +33,7 @@ struct PanelRequests {
     bool reset = false;         // restart the flow (new thickness range)
     bool flow_changed = false;  // FluidParams edited
     bool burst_here = false;    // poke the film where the view's centre meets it
+    bool save_settings = false; // write the settings into a copy of the scene (extras.bubble)
 };
 
 class ViewerPanel {

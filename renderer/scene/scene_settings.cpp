@@ -2,6 +2,8 @@
 
 #include "scene/gltf_model.h"
 #include "scene/setting_ranges.h"
+#include "scene/gltf_writer.h"
+#include "base/atomic_file.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -11,6 +13,7 @@
 #include <cstring>
 #include <iterator>
 #include <filesystem>
+#include <fstream>
 
 namespace bubble {
 
@@ -207,6 +210,55 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
 }
 
 } // namespace
+
+std::string savedScenePath(const std::string& path) {
+    const std::filesystem::path p(path);
+    return (p.parent_path() / (p.stem().string() + ".saved" + p.extension().string())).string();
+}
+
+void saveSceneWithSettings(const std::string& path, const std::string& out, const SavedSettings& settings) {
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in && !in.eof()) throw InputError(path + ": cannot read the scene to save its settings");
+    const bool glb = bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0;
+    std::string json_text = bytes, bin;
+    if (glb) { // header, then the JSON chunk, then (optionally) the BIN chunk
+        uint32_t json_length = 0;
+        std::memcpy(&json_length, bytes.data() + 12, 4);
+        if (20 + size_t(json_length) > bytes.size()) throw InputError(path + ": its JSON chunk runs past the end of the file");
+        json_text = bytes.substr(20, json_length);
+        if (20 + size_t(json_length) + 8 <= bytes.size()) {
+            uint32_t bin_length = 0;
+            std::memcpy(&bin_length, bytes.data() + 20 + json_length, 4);
+            bin = bytes.substr(20 + json_length + 8, bin_length);
+        }
+    }
+    nlohmann::json doc = nlohmann::json::parse(json_text, nullptr, false);
+    if (!doc.is_object()) throw InputError(path + ": not a glTF document");
+    const FluidParams& f = settings.fluid;
+    nlohmann::json b = nlohmann::json::object();
+    b["model"] = filmModelName(f.model);
+    b["resolution"] = f.resolution;
+    for (const PhysicsSetting& row : kPhysicsSettings)
+        if (f.*(row.member) >= 0) b[row.key] = f.*(row.member); // negative: the model's default, left to it
+    b["seed"] = f.seed;
+    b["thickness_min_nm"] = f.thickness_min_nm;
+    b["thickness_max_nm"] = f.thickness_max_nm;
+    b["uniform_surfactant"] = f.uniform_surfactant;
+    b["maccormack"] = f.maccormack;
+    b["exposure"] = settings.exposure;
+    b["burst_slowdown"] = settings.burst.slowdown;
+    b["droplets"] = settings.burst.droplets;
+    if (!doc.contains("scenes") || !doc["scenes"].is_array() || doc["scenes"].empty()) doc["scenes"] = {{{"nodes", nlohmann::json::array()}}};
+    const size_t scene = doc.value("scene", 0);
+    if (scene >= doc["scenes"].size()) throw InputError(path + ": scene " + std::to_string(scene) + " does not exist");
+    nlohmann::json& extras = doc["scenes"][scene]["extras"];
+    if (!extras.is_object()) extras = nlohmann::json::object();
+    const nlohmann::json before = extras.value("bubble", nlohmann::json::object());
+    if (before.contains("environment")) b["environment"] = before["environment"];
+    extras["bubble"] = b;
+    writeFileAtomically(out, glb ? glbBytes(doc.dump(), bin) : doc.dump(2) + "\n");
+}
 
 double SceneCamera::duration() const {
     double end = 0;

@@ -89,6 +89,19 @@ struct SceneFile {
     SceneSettings settings;
 };
 
+// The settings a run ended with, as a scene's extras.bubble (the keys readSettings takes).
+struct SavedSettings {
+    FluidParams fluid;
+    BurstParams burst;
+    float exposure = 1.0f;
+};
+// Writes a copy of scene `path` (.gltf or .glb) to `out` with its extras.bubble replaced by
+// `settings` (out beside the original keeps relative URIs working). Atomic; InputError when the
+// scene cannot be read back.
+void saveSceneWithSettings(const std::string& path, const std::string& out, const SavedSettings& settings);
+// Where the viewer saves: beside the scene, "NAME.saved.gltf" (or .glb).
+std::string savedScenePath(const std::string& path);
+
 // Throws InputError naming the file and the object or key on anything wrong.
 SceneFile loadSceneFile(const std::string& path, const GltfReadOptions& options = {});
 // The same from bytes in memory (the fuzz target's entry).

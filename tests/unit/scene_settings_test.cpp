@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 
@@ -252,6 +253,53 @@ TEST(SceneSettings, BadCameraAnimationsAreErrorsNamingThem) {
     doc["nodes"][size_t(node)]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 5, 1};
     doc = animate(doc, node, "translation", "LINEAR", {0, 1}, {0, 0, 5, 1, 0, 5});
     EXPECT_NE(errorOf(doc).find("given by a matrix"), std::string::npos) << errorOf(doc);
+}
+
+} // namespace
+} // namespace bubble
+
+namespace bubble {
+namespace {
+
+// The viewer's "save settings": a copy of the scene whose extras.bubble reads back as the
+// settings it was given, for .gltf and .glb alike (the geometry unchanged).
+TEST(SceneSettings, SavedSettingsReadBack) {
+    for (const char* name : {"cube.gltf", "cube.glb"}) {
+        const std::string scene = std::string(BUBBLE_SCENES_DIR) + "/" + name;
+        SavedSettings saved;
+        saved.fluid = loadSceneFile(scene).settings.fluid;
+        saved.fluid.model = FilmModel::Stam;
+        saved.fluid.resolution = 48;
+        saved.fluid.surfactant = 3e-6;
+        saved.fluid.air_flow = 0.05;
+        saved.fluid.viscosity = 2e-4;
+        saved.fluid.air_friction = -1; // the model's default: left out
+        saved.fluid.seed = 42;
+        saved.fluid.uniform_surfactant = true;
+        saved.burst.slowdown = 100;
+        saved.burst.droplets = false;
+        saved.exposure = 1.5f;
+        const std::string out = std::string(BUBBLE_ARTIFACT_DIR) + "/saved_" + name;
+        std::filesystem::create_directories(BUBBLE_ARTIFACT_DIR);
+        saveSceneWithSettings(scene, out, saved);
+        const SceneFile back = loadSceneFile(out);
+        const FluidParams& f = back.settings.fluid;
+        EXPECT_EQ(f.model, FilmModel::Stam) << name;
+        EXPECT_EQ(f.resolution, 48u);
+        EXPECT_TRUE(back.settings.has_resolution);
+        EXPECT_DOUBLE_EQ(f.surfactant, 3e-6);
+        EXPECT_DOUBLE_EQ(f.air_flow, 0.05);
+        EXPECT_DOUBLE_EQ(f.viscosity, 2e-4);
+        EXPECT_DOUBLE_EQ(f.air_friction, -1);
+        EXPECT_EQ(f.seed, 42u);
+        EXPECT_TRUE(f.uniform_surfactant);
+        EXPECT_DOUBLE_EQ(back.settings.burst.slowdown, 100);
+        EXPECT_FALSE(back.settings.burst.droplets);
+        EXPECT_FLOAT_EQ(back.settings.exposure, 1.5f);
+        EXPECT_TRUE(back.settings.warnings.empty()) << back.settings.warnings.front();
+        EXPECT_EQ(back.soup.faces.size(), loadSceneFile(scene).soup.faces.size()) << "the geometry stays";
+    }
+    EXPECT_EQ(savedScenePath("/a/b/bubble.gltf"), "/a/b/bubble.saved.gltf");
 }
 
 } // namespace
