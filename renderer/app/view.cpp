@@ -38,6 +38,7 @@ const CommandSpec kViewSpec{
         {"--size", "WxH", "initial window size (default 1280x720)"},
         {"--frames", "N", "quit after N frames (scripted runs)"},
         {"--screenshot", "FILE.png", "with --frames: save the last frame there before quitting"},
+        {"--screenshot-ui", "", "screenshots show the window as it is, the panel included"},
         {"--resolution", "N", "fluid cells per patch side (default 64 on a GPU, 32 on a CPU device)"},
         {"--exposure", "E", "exposure (default 1)"},
         allowOutsideUrisOption(),
@@ -221,6 +222,10 @@ int runView(const Arguments& arguments) {
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i)
         drawn_state.emplace_back(context, GpuBurstEngine::drawBytes(grid), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
     const vk::Buffer* last_drawn = nullptr;
+    // --screenshot-ui: what the window shows, copied from the swapchain image of the frame.
+    const bool screenshot_ui = args.has("--screenshot-ui");
+    if (screenshot_ui && !swapchain.readable()) throw std::runtime_error("--screenshot-ui: this display's swapchain cannot be read back");
+    vk::Buffer window_pixels;
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i) {
         VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
         VkSemaphore sem;
@@ -361,6 +366,19 @@ int runView(const Arguments& arguments) {
         renderer.record(cmd, state, grid.n, camera, swapchain.image(image), swapchain.view(image), extent);
         last_drawn = &state;
         panel.record(cmd, swapchain, image, retire);
+        const bool capture = screenshot_ui && (input.screenshot || (screenshot_path && presented + 1 == max_frames));
+        if (capture) {
+            window_pixels = vk::Buffer(context, VkDeviceSize(extent.width) * extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                       vk::MemoryUse::Readback);
+            vk::transition(cmd, swapchain.image(image), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                           VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+            VkBufferImageCopy region{};
+            region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            region.imageExtent = {extent.width, extent.height, 1};
+            vkCmdCopyImageToBuffer(cmd, swapchain.image(image), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, window_pixels, 1, &region);
+            vk::transition(cmd, swapchain.image(image), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                           VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+        }
         vk::transition(cmd, swapchain.image(image), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                        VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
         frames.submit(acquire_sem, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, swapchain.renderFinished(image));
@@ -386,8 +404,23 @@ int runView(const Arguments& arguments) {
             const std::string path = screenshot_path && presented == max_frames
                                          ? *screenshot_path
                                          : "out/screenshot_" + std::to_string(screenshots++) + ".png";
-            saveScreenshot(context, last_drawn ? *last_drawn : solver.currentState(), grid.n, surface.limit, luts,
-                           renderer.settings(), environment, camera, extent, path);
+            if (screenshot_ui) {
+                // 8-bit sRGB-encoded (the swapchain's format), blue first or red first.
+                const auto* bytes = static_cast<const uint8_t*>(window_pixels.mapped());
+                const bool bgra = swapchain.format() == VK_FORMAT_B8G8R8A8_SRGB || swapchain.format() == VK_FORMAT_B8G8R8A8_UNORM;
+                std::vector<float> rgba(size_t(extent.width) * extent.height * 4);
+                for (size_t i = 0; i < rgba.size(); ++i) {
+                    const size_t c = i % 4, source = bgra && c < 3 ? i - c + (2 - c) : i;
+                    const float v = bytes[source] / 255.0f;
+                    rgba[i] = c == 3 ? 1.0f : (v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f));
+                }
+                writeImage(path, int(extent.width), int(extent.height), rgba);
+                std::printf("view: saved %s\n", path.c_str());
+                std::fflush(stdout);
+            } else {
+                saveScreenshot(context, last_drawn ? *last_drawn : solver.currentState(), grid.n, surface.limit, luts,
+                               renderer.settings(), environment, camera, extent, path);
+            }
             input.screenshot = false;
         }
     }

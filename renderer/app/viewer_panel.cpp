@@ -157,8 +157,7 @@ PanelRequests ViewerPanel::build(FluidParams& params, BurstParams& burst, Render
     ImGui::Checkbox("paused (space)", &paused);
     ImGui::SameLine();
     requests.reset = ImGui::Button("reset flow (R)");
-    ImGui::SameLine();
-    requests.save_settings = ImGui::Button("save settings");
+    requests.save_settings = ImGui::Button("save settings (into NAME.saved.gltf)");
 
     if (ImGui::CollapsingHeader("flow", ImGuiTreeNodeFlags_DefaultOpen)) {
         bool changed = false;

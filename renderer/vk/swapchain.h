@@ -35,6 +35,8 @@ public:
     VkExtent2D extent() const { return extent_; }
     uint32_t imageCount() const { return uint32_t(images_.size()); }
     VkImage image(uint32_t i) const { return images_[i]; }
+    // Its images can be copied from (screenshots of what is on screen).
+    bool readable() const { return readable_; }
     VkImageView view(uint32_t i) const { return views_[i]; }
     VkSemaphore renderFinished(uint32_t i) const { return render_finished_[i]; }
     uint64_t generation() const { return generation_; }
@@ -45,6 +47,7 @@ private:
     Context& context_;
     VkSurfaceKHR surface_;
     VkSwapchainKHR swapchain_ = VK_NULL_HANDLE;
+    bool readable_ = false;
     VkFormat format_ = VK_FORMAT_UNDEFINED;
     VkColorSpaceKHR color_space_ = VK_COLOR_SPACE_SRGB_NONLINEAR_KHR;
     VkExtent2D extent_{};

@@ -129,6 +129,14 @@ else passed=$((passed + 1)); fi
 "$BUBBLE" view --validate --size 320x240 --frames 5 --screenshot "$SCRATCH/scripted.png" >/dev/null 2>&1 &&
     [[ -s "$SCRATCH/scripted.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: --screenshot"; }
 
+# --screenshot-ui: the window as it is, the panel over the top right (the offscreen screenshot
+# has the sky there).
+"$BUBBLE" view --validate --size 320x240 --frames 5 --screenshot-ui --screenshot "$SCRATCH/scripted_ui.png" >/dev/null 2>&1 &&
+    [[ -s "$SCRATCH/scripted_ui.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: --screenshot-ui"; }
+panel_shown=$("$CONVERT" "$SCRATCH/scripted.png" "$SCRATCH/scripted_ui.png" -crop 80x60+230+10 -compose difference \
+    -composite -colorspace gray -format "%[fx:int(255*mean)]" info:)
+expect_range "$panel_shown" 8 255 "--screenshot-ui shows the panel"
+
 # Keep the screenshots where people can look at them.
 if [[ -n ${BUBBLE_TEST_ARTIFACTS:-} ]]; then mkdir -p "$BUBBLE_TEST_ARTIFACTS" && cp "$SCRATCH"/*.png "$BUBBLE_TEST_ARTIFACTS/"; fi
 echo "$passed passed, $failed failed"
