@@ -77,8 +77,12 @@ xdotool mousemove 380 300 mousedown 1 mousemove 420 280 sleep 0.3 mousemove 460 
 # Resize from outside, as a window manager would: the swapchain must follow.
 window=$(xdotool search --sync --name '^bubble' | head -1)
 xdotool windowsize "$window" 400 300
-sleep 3
-screenshot "$SCRATCH/shot2.png"
+# A loaded machine may take a while to present at the new size: wait for the sky to show.
+for _ in $(seq 1 30); do
+    sleep 1
+    screenshot "$SCRATCH/shot2.png"
+    (($("$CONVERT" "$SCRATCH/shot2.png" -crop 20x20+10+10 -colorspace gray -format "%[fx:int(255*mean)]" info:) >= 200)) && break
+done
 expect_range "$(brightness "$SCRATCH/shot2.png" 10 10 20)" 200 255 "sky after resize"
 expect_range "$(brightness "$SCRATCH/shot2.png" 10 270 20)" 10 130 "ground after resize"
 expect_pixel "$SCRATCH/shot2.png" 600 450 0 0 0 0 "the old area is gone after resize"
