@@ -89,7 +89,6 @@ class ShotCamera {
 public:
     ShotCamera(const SceneSettings& scene, const ParsedArgs& args, const std::vector<glm::vec3>& surface_vertices, float aspect);
     OrbitCamera at(double seconds) const; // `seconds` into the shot
-    bool animated() const { return animation_.has_value(); }
 
 private:
     OrbitCamera still_;

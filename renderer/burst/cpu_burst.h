@@ -16,8 +16,6 @@ public:
     void subStep(const gpu::BurstPush& push) override;
     uint32_t swept() override { return swept_; }
     std::vector<glm::vec4> record() override { return record_; }
-    // Relax passes only (each with its ghosts), for tests of the front alone.
-    void relax(const gpu::BurstPush& push, int passes);
     // What burst_draw.comp writes: the drawn state of every cell, then every cell's droplet.
     std::vector<glm::vec4> drawn(const gpu::BurstPush& push);
 
@@ -25,6 +23,7 @@ public:
 
 private:
     template <typename Pass> void interiorPass(Pass pass);
+    void relax(const gpu::BurstPush& push, int passes); // each with its ghosts
     void fillGhosts();
 
     const FluidGrid& grid_;

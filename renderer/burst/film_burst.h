@@ -38,7 +38,6 @@ public:
     // Simulated time: the burst's start plus its clock, or `flow_time` before it starts.
     double time(double flow_time) const { return started() ? clock_.startTime() + clock_.clock() : flow_time; }
     const BurstClock& clock() const { return clock_; }
-    BurstEngine& engine() { return engine_; }
     void reset();
 
 private:
