@@ -55,24 +55,19 @@ std::string cellTable(const FluidGrid& grid, const FluidParams& params, const Fl
     const double s = params.metres_per_unit, inv_cells = 1.0 / (double(grid.n) * grid.n);
     const StateSlot g = stateSlot(stateField("surfactant"));
     char row[384];
-    for (uint32_t p = 0; p < grid.patches; ++p)
-        for (int y = 0; y < int(grid.n); ++y)
-            for (int x = 0; x < int(grid.n); ++x) {
-                const uint32_t i = grid.index(int(p), x, y);
-                const glm::vec4 c = state.cells[i], at = grid.cell_pos[i];
-                const glm::dvec3 u = worldVelocity(grid, params, i, c);
-                std::snprintf(row, sizeof row, "%u,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", p, x, y, at.x * s, at.y * s,
-                              at.z * s, at.w * inv_cells * s * s, c.z, state.cells[g.plane * grid.cellCount() + i][int(g.lane)],
-                              u.x, u.y, u.z);
-                csv += row;
-                csv.pop_back(); // the newline, after the arrival time
-                if (record[i].w != 0.0f) {
-                    std::snprintf(row, sizeof row, ",%.9g\n", burst.clock().startTime() + record[i].x);
-                    csv += row;
-                } else {
-                    csv += ",\n";
-                }
-            }
+    forEachInterior(grid, [&](int p, int x, int y, int index) {
+        const size_t i = size_t(index);
+        const glm::vec4 c = state.cells[i], at = grid.cell_pos[i];
+        const glm::dvec3 u = worldVelocity(grid, params, uint32_t(i), c);
+        std::snprintf(row, sizeof row, "%d,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,", p, x, y, at.x * s, at.y * s, at.z * s,
+                      at.w * inv_cells * s * s, c.z, state.cells[g.plane * grid.cellCount() + i][int(g.lane)], u.x, u.y, u.z);
+        csv += row;
+        if (record[i].w != 0.0f) {
+            std::snprintf(row, sizeof row, "%.9g", burst.clock().startTime() + record[i].x);
+            csv += row;
+        }
+        csv += "\n";
+    });
     return csv;
 }
 

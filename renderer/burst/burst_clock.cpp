@@ -34,16 +34,13 @@ std::optional<gpu::BurstPush> BurstClock::rupturePush() const {
 }
 
 gpu::BurstPush BurstClock::pokePush(glm::dvec3 world) const {
-    uint32_t nearest = 0;
+    int nearest = 0;
     double best = std::numeric_limits<double>::infinity();
-    for (uint32_t p = 0; p < grid_.patches; ++p)
-        for (int y = 0; y < int(grid_.n); ++y)
-            for (int x = 0; x < int(grid_.n); ++x) {
-                const uint32_t i = grid_.index(int(p), x, y);
-                const double d = glm::length(glm::dvec3(glm::vec3(grid_.cell_pos[i])) - world);
-                if (d < best) best = d, nearest = i;
-            }
-    const glm::vec4 at = grid_.cell_pos[nearest];
+    forEachInterior(grid_, [&](int, int, int, int i) {
+        const double d = glm::length(glm::dvec3(glm::vec3(grid_.cell_pos[size_t(i)])) - world);
+        if (d < best) best = d, nearest = i;
+    });
+    const glm::vec4 at = grid_.cell_pos[size_t(nearest)];
     gpu::BurstPush p = push(clock_);
     p.mode = gpu::kSeedPoint;
     p.origin = glm::vec4(glm::vec3(at), float(clock_));
@@ -68,13 +65,10 @@ void BurstClock::start(const std::vector<glm::vec4>& film, double now) {
     // faster than a cell per relax pass, its arrival times still converge, a sub-step later.
     std::vector<double> crossing;
     crossing.reserve(grid_.interiorCount());
-    for (uint32_t p = 0; p < grid_.patches; ++p)
-        for (int y = 0; y < int(grid_.n); ++y)
-            for (int x = 0; x < int(grid_.n); ++x) {
-                const uint32_t i = grid_.index(int(p), x, y);
-                const double side = std::min(glm::length(glm::vec3(grid_.cell_pu[i])), glm::length(glm::vec3(grid_.cell_pv[i]))) / grid_.n;
-                crossing.push_back(side / burstRimSpeed(base_, film[i]));
-            }
+    forEachInterior(grid_, [&](int, int, int, int i) {
+        const double side = std::min(glm::length(glm::vec3(grid_.cell_pu[size_t(i)])), glm::length(glm::vec3(grid_.cell_pv[size_t(i)]))) / grid_.n;
+        crossing.push_back(side / burstRimSpeed(base_, film[size_t(i)]));
+    });
     const auto percentile = crossing.begin() + long(crossing.size() / 100);
     std::nth_element(crossing.begin(), percentile, crossing.end());
     sub_step_ = 0.5 * *percentile;
@@ -100,21 +94,18 @@ BurstFigures burstFigures(const FluidGrid& grid, const FluidParams& fluid, const
     BurstFigures f;
     const double s = fluid.metres_per_unit, to_m3 = 1e-9 * s * s / (double(grid.n) * grid.n);
     double swept_area = 0, latest = 0;
-    for (uint32_t p = 0; p < grid.patches; ++p)
-        for (int y = 0; y < int(grid.n); ++y)
-            for (int x = 0; x < int(grid.n); ++x) {
-                const uint32_t i = grid.index(int(p), x, y);
-                const double area = grid.cell_pos[i].w; // x N^2, units^2
-                const glm::vec4 b = record[i];
-                f.rim_volume_m3 += b.y * area * to_m3;
-                if (b.w != 0.0f) {
-                    ++f.swept_cells;
-                    swept_area += area;
-                    latest = std::max(latest, double(b.x));
-                } else {
-                    f.film_volume_m3 += std::max(film[i].z, 0.0f) * area * to_m3;
-                }
-            }
+    forEachInterior(grid, [&](int, int, int, int i) {
+        const double area = grid.cell_pos[size_t(i)].w; // x N^2, units^2
+        const glm::vec4 b = record[size_t(i)];
+        f.rim_volume_m3 += b.y * area * to_m3;
+        if (b.w != 0.0f) {
+            ++f.swept_cells;
+            swept_area += area;
+            latest = std::max(latest, double(b.x));
+        } else {
+            f.film_volume_m3 += std::max(film[size_t(i)].z, 0.0f) * area * to_m3;
+        }
+    });
     f.area_fraction = swept_area / (grid.area * double(grid.n) * grid.n);
     if (clock.started() && f.swept_cells == grid.interiorCount()) f.gone_time_s = clock.startTime() + latest;
     return f;

@@ -81,9 +81,7 @@ template <typename Pass> void CpuBurstEngine::interiorPass(Pass pass) {
     k_->record = record_.data();
     k_->film = film_.data();
     next_ = record_;
-    for (uint32_t p = 0; p < grid_.patches; ++p)
-        for (int y = 0; y < int(grid_.n); ++y)
-            for (int x = 0; x < int(grid_.n); ++x) next_[grid_.index(int(p), x, y)] = pass(int(p), x, y);
+    forEachInterior(grid_, [&](int p, int x, int y, int i) { next_[size_t(i)] = pass(p, x, y); });
     record_.swap(next_);
 }
 

@@ -139,11 +139,6 @@ void CpuFluidSolver::vCycle() {
     }
 }
 
-template <typename F> void forEachInterior(const FluidGrid& g, F&& f) {
-    for (uint32_t p = 0; p < g.patches; ++p)
-        for (int y = 0; y < int(g.n); ++y)
-            for (int x = 0; x < int(g.n); ++x) f(int(p), x, y, int(g.index(int(p), x, y)));
-}
 
 // Every plane sampled where the velocity traces back to (the velocity's components turned),
 // then the forces on the velocity where `c` is given.

@@ -65,6 +65,13 @@ struct FluidGrid {
     size_t geometryBytes() const;
 };
 
+// f(patch, x, y, index) for every interior cell of the grid, patch by patch, row by row.
+template <typename F> void forEachInterior(const FluidGrid& g, F&& f) {
+    for (uint32_t p = 0; p < g.patches; ++p)
+        for (int y = 0; y < int(g.n); ++y)
+            for (int x = 0; x < int(g.n); ++x) f(int(p), x, y, int(g.index(int(p), x, y)));
+}
+
 // Cells a side of each multigrid level for a grid of n: n, then ceil(m / 2) each, down to two
 // cells a patch side.
 std::vector<uint32_t> multigridLevelSides(uint32_t n);

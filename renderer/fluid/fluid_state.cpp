@@ -115,15 +115,12 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params) {
     s.cells.assign(stateSize(grid), glm::vec4(0.0f));
     s.pressure.assign(grid.cellCount(), 0.0f);
     s.pressure_previous = s.pressure;
-    for (uint32_t p = 0; p < grid.patches; ++p)
-        for (int y = 0; y < int(grid.n); ++y)
-            for (int x = 0; x < int(grid.n); ++x) {
-                const uint32_t i = grid.index(int(p), x, y);
-                const glm::dvec3 w = glm::dvec3(glm::vec3(grid.cell_pos[i]));
-                const double noise = 0.65 * valueNoise(w * 2.5, params.seed) + 0.35 * valueNoise(w * 6.0, params.seed + 1);
-                const double h = params.thickness_min_nm + (params.thickness_max_nm - params.thickness_min_nm) * noise;
-                s.cells[i] = glm::vec4(0.0f, 0.0f, float(h), 0.0f);
-            }
+    forEachInterior(grid, [&](int, int, int, int i) {
+        const glm::dvec3 w = glm::dvec3(glm::vec3(grid.cell_pos[size_t(i)]));
+        const double noise = 0.65 * valueNoise(w * 2.5, params.seed) + 0.35 * valueNoise(w * 6.0, params.seed + 1);
+        const double h = params.thickness_min_nm + (params.thickness_max_nm - params.thickness_min_nm) * noise;
+        s.cells[size_t(i)] = glm::vec4(0.0f, 0.0f, float(h), 0.0f);
+    });
     s.volume_target = filmVolume(grid, s.cells);
     const double h_mean = grid.area > 0 ? s.volume_target / grid.area : 0.0;
     const StateSlot g = stateSlot(stateField("surfactant"));
@@ -140,12 +137,9 @@ namespace {
 double integral(const FluidGrid& grid, const std::vector<glm::vec4>& cells, StateSlot slot) {
     double v = 0;
     const double inv_cells = 1.0 / (double(grid.n) * grid.n);
-    for (uint32_t p = 0; p < grid.patches; ++p)
-        for (int y = 0; y < int(grid.n); ++y)
-            for (int x = 0; x < int(grid.n); ++x) {
-                const uint32_t i = grid.index(int(p), x, y);
-                v += double(cells[slot.plane * grid.cellCount() + i][int(slot.lane)]) * grid.cell_pos[i].w * inv_cells;
-            }
+    forEachInterior(grid, [&](int, int, int, int i) {
+        v += double(cells[slot.plane * grid.cellCount() + size_t(i)][int(slot.lane)]) * grid.cell_pos[size_t(i)].w * inv_cells;
+    });
     return v;
 }
 
@@ -175,22 +169,20 @@ FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const 
     f.thickness_max_nm = -INFINITY;
     for (size_t k = 0; k < cells.size(); ++k)
         for (int c = 0; c < 4; ++c) f.nonfinite += !std::isfinite(cells[k][c]);
-    for (uint32_t p = 0; p < grid.patches; ++p)
-        for (int y = 0; y < int(grid.n); ++y)
-            for (int x = 0; x < int(grid.n); ++x) {
-                const uint32_t i = grid.index(int(p), x, y);
-                const glm::vec4 c = cells[i];
-                const double a = grid.cell_pos[i].w * inv_cells * s2, h = c.z;
-                const glm::dvec3 u = worldVelocity(grid, params, i, c);
-                area += a;
-                f.volume_m3 += h * 1e-9 * a;
-                f.surfactant_mol += double(cells[g.plane * grid.cellCount() + i][int(g.lane)]) * a;
-                f.kinetic_energy_j += 0.5 * kLiquidDensity * h * 1e-9 * a * glm::dot(u, u);
-                f.thickness_min_nm = std::min(f.thickness_min_nm, h);
-                f.thickness_max_nm = std::max(f.thickness_max_nm, h);
-                if (h < params.rupture_nm) below += a;
-                if (h > above_nm) above += a;
-            }
+    forEachInterior(grid, [&](int, int, int, int index) {
+        const uint32_t i = uint32_t(index);
+        const glm::vec4 c = cells[i];
+        const double a = grid.cell_pos[i].w * inv_cells * s2, h = c.z;
+        const glm::dvec3 u = worldVelocity(grid, params, i, c);
+        area += a;
+        f.volume_m3 += h * 1e-9 * a;
+        f.surfactant_mol += double(cells[g.plane * grid.cellCount() + i][int(g.lane)]) * a;
+        f.kinetic_energy_j += 0.5 * kLiquidDensity * h * 1e-9 * a * glm::dot(u, u);
+        f.thickness_min_nm = std::min(f.thickness_min_nm, h);
+        f.thickness_max_nm = std::max(f.thickness_max_nm, h);
+        if (h < params.rupture_nm) below += a;
+        if (h > above_nm) above += a;
+    });
     if (area > 0) {
         f.thickness_mean_nm = f.volume_m3 * 1e9 / area;
         f.below_rupture_fraction = below / area;

@@ -18,11 +18,9 @@ inline std::unique_ptr<FluidScene> loadFluidScene(const char* name, uint32_t n) 
     return s;
 }
 
-// f(cell index) for every interior cell of the grid.
+// f(cell index) for every interior cell of the grid (forEachInterior without the coordinates).
 template <typename F> void forInterior(const FluidGrid& g, F&& f) {
-    for (uint32_t p = 0; p < g.patches; ++p)
-        for (int y = 0; y < int(g.n); ++y)
-            for (int x = 0; x < int(g.n); ++x) f(g.index(int(p), x, y));
+    forEachInterior(g, [&](int, int, int, int i) { f(uint32_t(i)); });
 }
 
 } // namespace bubble::testing
