@@ -75,12 +75,12 @@ void CpuBurstEngine::reset() {
     swept_ = 0;
 }
 
-// Runs pass(x, y, patch) -> new record over the interior cells, reading record_ and writing
-// next_, then makes next_ the record.
+// Runs pass(patch, x, y) -> new record over the interior cells, reading record_ and writing
+// next_, then makes next_ the record. Its ghosts are stale until fillGhosts, which follows
+// every pass and covers them all.
 template <typename Pass> void CpuBurstEngine::interiorPass(Pass pass) {
     k_->record = record_.data();
     k_->film = film_.data();
-    next_ = record_;
     forEachInterior(grid_, [&](int p, int x, int y, int i) { next_[size_t(i)] = pass(p, x, y); });
     record_.swap(next_);
 }
