@@ -124,7 +124,7 @@ std::vector<OptionSpec> environmentOptions() {
         {"--environment-rotation", "DEG", "turn the environment about the vertical (default 0)"},
         {"--environment-intensity", "X", "scale its radiance (default 1)"},
         {"--sun-from-environment", "", "the sun's direction and colour from the environment image's brightest region"},
-        {"--samples", "N", "anti-aliasing: MSAA samples of the film, directions per pixel of the sky (default 4; 1: none)"},
+        {"--samples", "N", "anti-aliasing: MSAA samples of the film and droplets (default 4; 1: none)"},
     };
 }
 

@@ -19,7 +19,7 @@ namespace bubble {
 
 struct RenderSettings {
     uint32_t tessellation = 16; // quads per patch side
-    uint32_t samples = 4;       // anti-aliasing: MSAA samples of the film and droplets, directions per pixel of the sky (1: none)
+    uint32_t samples = 4;       // anti-aliasing: MSAA samples of the film and droplets (1: none; the sky filters itself)
     float exposure = 1.0f;
     glm::vec3 sun_direction = glm::normalize(glm::vec3(0.4f, 0.75f, 0.55f));
     float sun_radiance = 1.0f;

@@ -294,8 +294,6 @@ void Context::createDevice(const ContextOptions& options) {
     features.features.shaderFloat64 = supported.shaderFloat64;
     features.features.dualSrcBlend = supported.dualSrcBlend;
     features.features.fillModeNonSolid = supported.fillModeNonSolid;
-    features.features.sampleRateShading = supported.sampleRateShading;
-    sample_rate_shading_ = supported.sampleRateShading;
 
     std::vector<const char*> extensions;
     if (options.present) extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);

@@ -56,8 +56,6 @@ public:
     const VkPhysicalDeviceDriverProperties& driverProperties() const { return driver_; }
     const std::vector<PhysicalDeviceSummary>& devicesFound() const { return devices_found_; }
     bool validationEnabled() const { return validation_enabled_; }
-    // The device shades multisampled fragments per sample when a pipeline asks (enabled if it can).
-    bool sampleRateShading() const { return sample_rate_shading_; }
 
     // Number of validation-layer errors reported so far, and the last message.
     uint32_t validationErrorCount() const;
@@ -92,7 +90,6 @@ private:
     VkPhysicalDeviceDriverProperties driver_{};
     VkPhysicalDeviceMemoryProperties memory_{};
     std::vector<PhysicalDeviceSummary> devices_found_;
-    bool sample_rate_shading_ = false;
     bool validation_enabled_ = false;
     CommandPool one_shot_pool_;
 };

@@ -153,8 +153,6 @@ Pipeline makeGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& desc)
     raster.lineWidth = 1.0f;
     VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     multisample.rasterizationSamples = desc.samples;
-    multisample.sampleShadingEnable = desc.min_sample_shading > 0.0f;
-    multisample.minSampleShading = desc.min_sample_shading;
     VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     depth.depthTestEnable = desc.depth_test;
     depth.depthWriteEnable = desc.depth_write;

@@ -48,7 +48,6 @@ struct GraphicsPipelineDesc {
     VkFormat color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
     VkFormat depth_format = VK_FORMAT_UNDEFINED; // no depth attachment
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT; // of the attachments
-    float min_sample_shading = 0.0f; // > 0: shaded per sample (needs the sampleRateShading feature)
     bool depth_test = false;
     bool depth_write = false;
     VkPipelineColorBlendAttachmentState blend = opaque();

@@ -34,7 +34,7 @@ struct EnvironmentUniform {
     vec4 turn;   // cos and sin of the turn, intensity, -
     vec4 views;  // the debug views' full scales: thickness (nm), speed (scene units / s)
     vec4 sun_colour; // the sun highlight's tint (rgb, luminance 1)
-    uint flags;  // kEnvironmentMap, kNoGround, kTransparentBackground
+    uint flags;  // kEnvironmentMap, kNoGround, kTransparentBackground, kUnitBackground
     uint pad0, pad1, pad2;
 };
 
