@@ -14,7 +14,6 @@
 #include "base/work_queue.h"
 #include "scene/setting_ranges.h"
 
-#include <Imath/half.h>
 
 #include <chrono>
 #include <filesystem>
@@ -242,11 +241,8 @@ int runRender(const Arguments& arguments) {
         });
         const std::string path = framePath(pattern, sequence.first_number + frame);
         auto readHdr = [&] {
-            const auto bytes = vk::readbackImage(context, renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-            std::vector<float> values(size_t(width) * height * 4);
-            const auto* h = reinterpret_cast<const Imath::half*>(bytes.data());
-            for (size_t i = 0; i < values.size(); ++i) values[i] = float(h[i]);
-            return values;
+            return vk::linearRgba(vk::readbackImage(context, renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
+                                  renderer.hdr().desc().format, size_t(width) * height);
         };
         std::vector<float> rgba = exr ? readHdr() : output.readbackRgba(context);
         if (legend) burnLegend(rgba, width, height, *legend);

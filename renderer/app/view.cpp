@@ -405,15 +405,15 @@ int runView(const Arguments& arguments) {
                                          ? *screenshot_path
                                          : "out/screenshot_" + std::to_string(screenshots++) + ".png";
             if (screenshot_ui) {
-                // 8-bit sRGB-encoded (the swapchain's format), blue first or red first.
-                const auto* bytes = static_cast<const uint8_t*>(window_pixels.mapped());
-                const bool bgra = swapchain.format() == VK_FORMAT_B8G8R8A8_SRGB || swapchain.format() == VK_FORMAT_B8G8R8A8_UNORM;
-                std::vector<float> rgba(size_t(extent.width) * extent.height * 4);
-                for (size_t i = 0; i < rgba.size(); ++i) {
-                    const size_t c = i % 4, source = bgra && c < 3 ? i - c + (2 - c) : i;
-                    const float v = bytes[source] / 255.0f;
-                    rgba[i] = c == 3 ? 1.0f : (v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f));
-                }
+                // The swapchain's 8-bit values are what the display shows, sRGB-encoded (a UNORM
+                // swapchain's too): decoded as the sRGB format of the same layout, opaque.
+                const auto* mapped = static_cast<const unsigned char*>(window_pixels.mapped());
+                const std::vector<unsigned char> bytes(mapped, mapped + window_pixels.size());
+                const VkFormat f = swapchain.format();
+                const bool bgra = f == VK_FORMAT_B8G8R8A8_SRGB || f == VK_FORMAT_B8G8R8A8_UNORM;
+                std::vector<float> rgba = vk::linearRgba(bytes, bgra ? VK_FORMAT_B8G8R8A8_SRGB : VK_FORMAT_R8G8B8A8_SRGB,
+                                                         size_t(extent.width) * extent.height);
+                for (size_t i = 3; i < rgba.size(); i += 4) rgba[i] = 1.0f;
                 writeImage(path, int(extent.width), int(extent.height), rgba);
                 std::printf("view: saved %s\n", path.c_str());
                 std::fflush(stdout);

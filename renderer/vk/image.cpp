@@ -210,32 +210,39 @@ float srgbToLinear(float c) {
 }
 } // namespace
 
-std::vector<float> OffscreenTarget::readbackRgba(Context& context) const {
-    const auto bytes = readbackImage(context, color_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-    const size_t pixels = size_t(width()) * height();
+std::vector<float> linearRgba(const std::vector<unsigned char>& bytes, VkFormat format, size_t pixels) {
     std::vector<float> rgba(pixels * 4);
-    switch (color_.desc().format) {
+    switch (format) {
     case VK_FORMAT_R16G16B16A16_SFLOAT: {
         const auto* h = reinterpret_cast<const Imath::half*>(bytes.data());
         for (size_t i = 0; i < rgba.size(); ++i) rgba[i] = float(h[i]);
         break;
     }
     case VK_FORMAT_R32G32B32A32_SFLOAT:
-        std::memcpy(rgba.data(), bytes.data(), bytes.size());
+        std::memcpy(rgba.data(), bytes.data(), rgba.size() * sizeof(float));
         break;
     case VK_FORMAT_R8G8B8A8_UNORM:
-    case VK_FORMAT_R8G8B8A8_SRGB: {
-        const bool srgb = color_.desc().format == VK_FORMAT_R8G8B8A8_SRGB;
+    case VK_FORMAT_R8G8B8A8_SRGB:
+    case VK_FORMAT_B8G8R8A8_UNORM:
+    case VK_FORMAT_B8G8R8A8_SRGB: {
+        const bool srgb = format == VK_FORMAT_R8G8B8A8_SRGB || format == VK_FORMAT_B8G8R8A8_SRGB;
+        const bool bgra = format == VK_FORMAT_B8G8R8A8_UNORM || format == VK_FORMAT_B8G8R8A8_SRGB;
         for (size_t i = 0; i < rgba.size(); ++i) {
-            const float v = bytes[i] / 255.0f;
-            rgba[i] = (srgb && i % 4 != 3) ? srgbToLinear(v) : v;
+            const size_t c = i % 4, source = bgra && c < 3 ? i - c + (2 - c) : i;
+            const float v = bytes[source] / 255.0f;
+            rgba[i] = (srgb && c != 3) ? srgbToLinear(v) : v;
         }
         break;
     }
     default:
-        throw std::runtime_error("readbackRgba: unsupported colour format");
+        throw std::runtime_error("linearRgba: unsupported colour format");
     }
     return rgba;
+}
+
+std::vector<float> OffscreenTarget::readbackRgba(Context& context) const {
+    return linearRgba(readbackImage(context, color_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL), color_.desc().format,
+                      size_t(width()) * height());
 }
 
 } // namespace bubble::vk

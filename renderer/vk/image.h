@@ -57,6 +57,9 @@ void uploadImageLevels(Context& context, const Image& image, const std::vector<s
 // Reads mip 0, layer 0 back as tightly packed pixels; the image must be in `layout`
 // and is left there. The image needs TRANSFER_SRC usage.
 std::vector<unsigned char> readbackImage(Context& context, const Image& image, VkImageLayout layout);
+// `pixels` texels of `format` as linear RGBA floats, row-major: half and 32-bit floats as they
+// are, 8-bit sRGB formats decoded, 8-bit UNORM as stored, blue-first formats reordered.
+std::vector<float> linearRgba(const std::vector<unsigned char>& bytes, VkFormat format, size_t pixels);
 
 // Colour (HDR by default) + depth attachments for offscreen drawing with dynamic rendering.
 class OffscreenTarget {
