@@ -118,34 +118,31 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     const auto droplet_vert = vk::loadShader(device, "render/droplet.vert");
     const auto droplet_frag = vk::loadShader(device, "render/droplet.frag");
 
-    vk::GraphicsPipelineDesc sky;
+    // The passes into the HDR target: its formats and samples.
+    vk::GraphicsPipelineDesc hdr_pass;
+    hdr_pass.color_format = kHdrFormat;
+    hdr_pass.depth_format = kDepthFormat;
+    hdr_pass.samples = msaa_samples_;
+
+    vk::GraphicsPipelineDesc sky = hdr_pass;
     sky.layout = sky_layout_;
     sky.vertex = fullscreen;
     sky.fragment = sky_frag;
-    sky.color_format = kHdrFormat;
-    sky.depth_format = kDepthFormat;
-    sky.samples = msaa_samples_;
     sky_ = vk::makeGraphicsPipeline(device, sky);
 
     // Droplets are opaque: drawn before the film, which blends over those behind it.
-    vk::GraphicsPipelineDesc droplets;
+    vk::GraphicsPipelineDesc droplets = hdr_pass;
     droplets.layout = droplet_layout_;
     droplets.vertex = droplet_vert;
     droplets.fragment = droplet_frag;
-    droplets.color_format = kHdrFormat;
-    droplets.depth_format = kDepthFormat;
-    droplets.samples = msaa_samples_;
     droplets.depth_test = true;
     droplets.depth_write = true;
     droplets_ = vk::makeGraphicsPipeline(device, droplets);
 
-    vk::GraphicsPipelineDesc film;
+    vk::GraphicsPipelineDesc film = hdr_pass;
     film.layout = bubble_pipeline_layout_;
     film.vertex = bubble_vert;
     film.fragment = bubble_frag;
-    film.color_format = kHdrFormat;
-    film.depth_format = kDepthFormat;
-    film.samples = msaa_samples_;
     film.depth_test = true;
     film.depth_write = false; // a transparent film: each side blends over what is behind it
     film.blend = {};
