@@ -233,10 +233,10 @@ int runRender(const Arguments& arguments) {
         if (frame < range_first || frame > range_last) continue; // the flow outside the range: no frame
         renderer.settings().burst = burst.started();
         renderer.settings().droplets = burst.started() && burst_params.droplets ? uint32_t(grid.cellCount()) : 0u;
+        const vk::Buffer& drawn = burst.started() ? burst_drawn : solver.currentState();
         context.submitOnce([&](VkCommandBuffer cmd) {
             if (burst.started()) burst_engine.recordDraw(cmd, burst.clock().push(burst.clock().clock()), burst_drawn);
-            renderer.record(cmd, burst.started() ? burst_drawn : solver.currentState(), grid.n, camera, output.color().get(),
-                            output.color().view(), {uint32_t(width), uint32_t(height)});
+            renderer.record(cmd, drawn, grid.n, camera, output.color().get(), output.color().view(), {uint32_t(width), uint32_t(height)});
             vk::transition(cmd, output.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
         });
         const std::string path = framePath(pattern, sequence.first_number + frame);
@@ -248,15 +248,17 @@ int runRender(const Arguments& arguments) {
         if (legend) burnLegend(rgba, width, height, *legend);
         ImageWriteOptions frame_options = write_options;
         frame_options.metadata = frameMetadata(run, sequence.first_number + frame, burst.time(double(flow_steps) * params.dt));
+        auto repair = [](const std::string& file, std::vector<float>& pixels) {
+            if (const size_t bad = replaceNonFinite(pixels))
+                std::fprintf(stderr, "bubble: warning: %s: %zu non-finite pixel values set to 0\n", file.c_str(), bad);
+        };
         if (passes.empty()) {
-            writer.push([path, width, height, rgba = std::move(rgba), frame_options]() mutable {
-                if (const size_t bad = replaceNonFinite(rgba))
-                    std::fprintf(stderr, "bubble: warning: %s: %zu non-finite pixel values set to 0\n", path.c_str(), bad);
+            writer.push([path, width, height, rgba = std::move(rgba), frame_options, repair]() mutable {
+                repair(path, rgba);
                 writeImage(path, width, height, rgba, frame_options);
             });
         } else {
-            if (const size_t bad = replaceNonFinite(rgba))
-                std::fprintf(stderr, "bubble: warning: %s: %zu non-finite pixel values set to 0\n", path.c_str(), bad);
+            repair(path, rgba);
             // The beauty's RGBA, then each pass drawn again from the same state and camera.
             std::vector<std::string> channels = {"R", "G", "B", "A"};
             std::vector<std::vector<float>> layers;
@@ -268,8 +270,8 @@ int runRender(const Arguments& arguments) {
                 s.unit_background = pass->unit_background;
                 if (!pass->droplets) s.droplets = 0;
                 context.submitOnce([&](VkCommandBuffer cmd) {
-                    renderer.record(cmd, burst.started() ? burst_drawn : solver.currentState(), grid.n, camera, output.color().get(),
-                                    output.color().view(), {uint32_t(width), uint32_t(height)});
+                    renderer.record(cmd, drawn, grid.n, camera, output.color().get(), output.color().view(),
+                                    {uint32_t(width), uint32_t(height)});
                 });
                 renderer.settings() = beauty;
                 layers.push_back(readHdr());

@@ -277,23 +277,25 @@ int runView(const Arguments& arguments) {
             camera.distance *= std::pow(0.9f, float(input.scroll));
             input.scroll = 0;
         }
+        // The film's point under window position (x, y) in pixels, if the ray there meets it.
+        auto filmAt = [&](double x, double y) -> std::optional<glm::vec3> {
+            glm::vec3 origin, direction;
+            camera.ray(float(x) / extent.width, float(y) / extent.height, aspect, origin, direction);
+            const float t = pick(renderer.vertices(), renderer.indices(), origin, direction);
+            return t > 0 ? std::optional(origin + t * direction) : std::nullopt;
+        };
         std::optional<glm::vec3> poke;
         if (input.burst_click) {
-            glm::vec3 origin, direction;
-            camera.ray(float(input.burst_click->x) / extent.width, float(input.burst_click->y) / extent.height, aspect, origin, direction);
-            if (const float t = pick(renderer.vertices(), renderer.indices(), origin, direction); t > 0) poke = origin + t * direction;
+            poke = filmAt(input.burst_click->x, input.burst_click->y);
             input.burst_click.reset();
         } else if (input.burst_armed) {
             // No stirring while a burst is armed.
         } else if (mouse_free && glfwGetMouseButton(window.get(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS && (dx != 0 || dy != 0)) {
-            glm::vec3 origin, direction;
-            camera.ray(float(mx) / extent.width, float(my) / extent.height, aspect, origin, direction);
-            const float t = pick(renderer.vertices(), renderer.indices(), origin, direction);
-            if (t > 0) {
+            if (const auto grabbed = filmAt(mx, my)) {
                 const glm::mat4 v = camera.view();
                 const glm::vec3 right(v[0][0], v[1][0], v[2][0]), up(v[0][1], v[1][1], v[2][1]);
                 const glm::vec3 drag = (dx * right - dy * up) * (40.0f * radius / float(extent.height));
-                step_input.splats.push_back({origin + t * direction, 0.18f * radius, drag / std::max(float(params.dt), 1e-3f)});
+                step_input.splats.push_back({*grabbed, 0.18f * radius, drag / std::max(float(params.dt), 1e-3f)});
             }
         }
         if (input.debug_view >= 0) renderer.settings().debug_view = uint32_t(input.debug_view);
@@ -314,10 +316,7 @@ int runView(const Arguments& arguments) {
         }
         if (requests.burst_here) {
             // Where the view's axis meets the film, else the film nearest the camera.
-            glm::vec3 origin, direction;
-            camera.ray(0.5f, 0.5f, aspect, origin, direction);
-            const float t = pick(renderer.vertices(), renderer.indices(), origin, direction);
-            poke = t > 0 ? origin + t * direction : camera.position();
+            poke = filmAt(0.5 * extent.width, 0.5 * extent.height).value_or(camera.position());
         }
         const bool fresh = input.reset || requests.reset;
         if (fresh) {
