@@ -9,6 +9,9 @@
 #include <cstring>
 #include <functional>
 #include <iostream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #ifndef BUBBLE_VERSION
 #define BUBBLE_VERSION "unknown"
@@ -74,6 +77,13 @@ int main(int argc, char** argv) {
     // Past a file-size limit, a write should fail (and be reported, the partial file removed)
     // rather than kill the process with the temporary file left behind.
     std::signal(SIGXFSZ, SIG_IGN);
+#if defined(__GLIBC__)
+    // Frames are large buffers allocated and freed every frame (readback, conversion, encoding).
+    // Kept in the heap once freed, the next frame reuses their pages instead of mapping fresh
+    // ones: touching a new page costs about 10 us in a virtual machine, 75 ms a 1280x720 frame.
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
     try {
         return dispatch(argc, argv);
     } catch (const UsageError& e) {

@@ -7,6 +7,7 @@
 #include <Imath/half.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -227,10 +228,16 @@ std::vector<float> linearRgba(const std::vector<unsigned char>& bytes, VkFormat 
     case VK_FORMAT_B8G8R8A8_SRGB: {
         const bool srgb = format == VK_FORMAT_R8G8B8A8_SRGB || format == VK_FORMAT_B8G8R8A8_SRGB;
         const bool bgra = format == VK_FORMAT_B8G8R8A8_UNORM || format == VK_FORMAT_B8G8R8A8_SRGB;
+        // The curve once per code, not once per channel of every pixel.
+        static const std::array<float, 256> decoded = [] {
+            std::array<float, 256> table{};
+            for (size_t v = 0; v < table.size(); ++v) table[v] = srgbToLinear(float(v) / 255.0f);
+            return table;
+        }();
         for (size_t i = 0; i < rgba.size(); ++i) {
             const size_t c = i % 4, source = bgra && c < 3 ? i - c + (2 - c) : i;
-            const float v = bytes[source] / 255.0f;
-            rgba[i] = (srgb && c != 3) ? srgbToLinear(v) : v;
+            const uint8_t v = bytes[source];
+            rgba[i] = (srgb && c != 3) ? decoded[v] : float(v) / 255.0f;
         }
         break;
     }
