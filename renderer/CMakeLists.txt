@@ -51,6 +51,7 @@ add_library(bubble_core STATIC
   render/legend.cpp
   render/film_textures.cpp
   render/camera.cpp
+  render/detail_levels.cpp
   render/environment_map.cpp
   render/bubble_renderer.cpp
   export/thickness_atlas.cpp

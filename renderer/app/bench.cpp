@@ -195,6 +195,32 @@ std::vector<BenchFigure> bubbleRates(vk::Context& context) {
     return figures;
 }
 
+// The viewer's loop on the 54-patch bubble at 1280x720: a flow step (its own settings, the
+// viewer's CPU-device resolution) and a frame, past the flow's start-up.
+std::vector<BenchFigure> bubbleViewRate(vk::Context& context) {
+    const SceneFile scene = loadSceneFile((std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string());
+    const SubdivisionSurface surface = buildSubdivisionSurface(scene.soup, "bubble.gltf");
+    FluidParams params = scene.settings.fluid;
+    params.resolution = 32;
+    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    GpuFluidSolver solver(context, grid, params);
+    BubbleRenderer renderer(context, surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT);
+    glm::vec3 centre;
+    float radius;
+    boundingSphere(renderer.vertices(), centre, radius);
+    const OrbitCamera camera = frameSphere(centre, radius);
+    vk::OffscreenTarget target(context, 1280, 720);
+    const double ms = medianOf(10, 11, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        context.submitOnce([&](VkCommandBuffer cmd) {
+            solver.recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles);
+            renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
+        });
+        return secondsSince(start) * 1e3;
+    });
+    return {{"view.fps.bubble.1280x720", 1000.0 / ms, "fps", 11}};
+}
+
 // A mesh of thousands of patches (a torus of 64 x 32 quads) at 16 cells a side: where the
 // pressure solve's coarsest level holds 8,192 cells and a whole-surface coupling.
 std::vector<BenchFigure> manyPatchRates(vk::Context& context) {
@@ -393,6 +419,7 @@ std::vector<BenchGroup> allBenchmarks() {
              simulateRates},
             {{"simulate.steps_per_s.bubble.32", "simulate.steps_per_s.bubble.32.cpu_reference", "simulate.steps_per_s.bubble.32.stam"},
              bubbleRates},
+            {{"view.fps.bubble.1280x720"}, bubbleViewRate},
             {{"simulate.steps_per_s.torus2048.16", "simulate.steps_per_s.torus2048.16.cpu_reference"}, manyPatchRates},
             {{"export.seconds_per_frame.bubble.64", "render.seconds_per_frame.bubble.64", "export.frame_cost_vs_render.bubble.64"},
              exportCosts},

@@ -38,7 +38,7 @@ const CommandSpec kRenderSpec{
         {"--out", "PATTERN", "output file; %04d takes the frame number (default out/frame_%04d.png)"},
         {"--orbit", "DEGREES", "camera turns this much over the sequence (default 0)"},
         {"--exposure", "E", "exposure before the tone map (default 1)"},
-        {"--tessellation", "N", "quads per patch side (default 16)"},
+        {"--tessellation", "N", "quads per patch side at most (default 16; fewer where --detail-error allows)"},
         {"--debug-view", "NAME", "shaded (default), thickness, velocity, patches or kr"},
         {"--png-bits", "8|16", "PNG bit depth (default 8)"},
         {"--video", "FILE.mp4", "also encode the frames with ffmpeg (PNG frames only)"},

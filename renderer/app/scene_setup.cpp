@@ -125,6 +125,7 @@ std::vector<OptionSpec> environmentOptions() {
         {"--environment-intensity", "X", "scale its radiance (default 1)"},
         {"--sun-from-environment", "", "the sun's direction and colour from the environment image's brightest region"},
         {"--samples", "N", "anti-aliasing: MSAA samples of the film and droplets (default 4; 1: none)"},
+        {"--detail-error", "PX", "fewer quads per patch where that moves the film by at most PX pixels on screen (default 1.5; 0: always --tessellation)"},
     };
 }
 
@@ -145,6 +146,10 @@ std::string applyEnvironment(const ParsedArgs& args, const SceneSettings& scene,
     settings.environment_rotation = float(glm::radians(args.setting("environment_rotation", 0.0)));
     settings.environment_intensity = float(args.setting("environment_intensity", 1.0));
     settings.samples = uint32_t(args.integer("--samples", 4, 1, 64));
+    const double detail_error = args.number("--detail-error", settings.detail_error_px);
+    if (!(detail_error >= 0.0 && detail_error <= 100.0))
+        throw UsageError("--detail-error: " + settingNumber(detail_error) + " is outside 0 to 100 pixels");
+    settings.detail_error_px = float(detail_error);
     return image;
 }
 

@@ -82,15 +82,8 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
                                     {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, max_sets}},
                                    VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT);
     evaluator_ = std::make_unique<GpuLimitEvaluator>(context, surface);
-    updateSurface(surface);
-    const uint32_t t = settings_.tessellation, side = t + 1;
-    for (int p = 0; p < surface.patchCount(); ++p)
-        for (uint32_t j = 0; j < t; ++j)
-            for (uint32_t i = 0; i < t; ++i) {
-                const uint32_t a = uint32_t(p) * side * side + j * side + i, b = a + 1, c = a + side + 1, d = a + side;
-                indices_.insert(indices_.end(), {a, b, c, a, c, d});
-            }
-    index_buffer_ = vk::makeBuffer(context, indices_, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    updateSurface(surface); // the levels of detail too: the index buffer holds them all
+    index_buffer_ = vk::makeBuffer(context, detail_.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
     hdr_sampler_ = vk::makeSampler(device, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, 0.0f);
 
     const auto fs = VK_SHADER_STAGE_FRAGMENT_BIT, vs = VK_SHADER_STAGE_VERTEX_BIT;
@@ -181,6 +174,8 @@ void BubbleRenderer::updateSurface(const LimitSurface& surface) {
     const auto points = evaluator_->evaluate(*samples_);
     vertices_.clear();
     for (const auto& p : points) vertices_.push_back(glm::vec3(p.position));
+    detail_ = buildDetailLevels(vertices_, uint32_t(surface.patchCount()), t);
+    indices_.assign(detail_.indices.begin(), detail_.indices.begin() + detail_.levels[0].index_count);
     // The patches view's colours: greedy over patches that share a point of the tessellation,
     // so neighbours (across an edge or a corner) never match while 8 colours suffice.
     const uint32_t side = t + 1, patches = uint32_t(surface.patchCount());
@@ -323,13 +318,22 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     push.tess = settings_.tessellation;
     push.debug = settings_.debug_view | (settings_.burst ? gpu::kBurstDrawn : 0u);
     push.thickness_scale = 1.0f;
+    const float pixels_per_unit = float(extent.height) / (2.0f * std::tan(0.5f * camera.fov_y));
+    drawn_level_ = chooseDetailLevel(detail_, eye, pixels_per_unit, settings_.detail_error_px);
+    const DetailLevels::Level& level = detail_.levels[drawn_level_];
     vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
     for (VkPipeline side : {far_side_.get(), near_side_.get()}) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, side);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bubble_pipeline_layout_, 0, 1, &set, 0, nullptr);
         vkCmdPushConstants(cmd, bubble_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                            sizeof push, &push);
-        vkCmdDrawIndexed(cmd, uint32_t(indices_.size()), 1, 0, 0, 0);
+        // The near side keeps the triangles facing the eye (the pipelines cull the others).
+        const bool near = side == near_side_.get();
+        if (settings_.cull_patches)
+            for (const IndexRange& r : facingRanges(detail_, drawn_level_, vertices_, eye, near))
+                vkCmdDrawIndexed(cmd, r.count, 1, r.first, 0, 0);
+        else
+            vkCmdDrawIndexed(cmd, level.index_count, 1, level.first_index, 0, 0);
     }
     vkCmdEndRendering(cmd);
 

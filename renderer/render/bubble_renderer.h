@@ -4,6 +4,7 @@
 // map into the output. The film is the limit surface tessellated on the GPU, its thickness read
 // from the fluid grids.
 #include "render/camera.h"
+#include "render/detail_levels.h"
 #include "render/environment_map.h"
 #include "render/film_textures.h"
 #include "subdiv/limit_surface_gpu.h"
@@ -18,7 +19,11 @@
 namespace bubble {
 
 struct RenderSettings {
-    uint32_t tessellation = 16; // quads per patch side
+    uint32_t tessellation = 16; // quads per patch side, at most
+    // A coarser tessellation (detail_levels.h) where it moves the surface by at most this many
+    // pixels on screen; 0: always `tessellation`.
+    float detail_error_px = 1.5f;
+    bool cull_patches = true; // each side of the film drawn from the patches that have triangles on it
     uint32_t samples = 4;       // anti-aliasing: MSAA samples of the film and droplets (1: none; the sky filters itself)
     float exposure = 1.0f;
     glm::vec3 sun_direction = glm::normalize(glm::vec3(0.4f, 0.75f, 0.55f));
@@ -64,6 +69,8 @@ public:
     const std::vector<glm::vec3>& vertices() const { return vertices_; }
     const std::vector<uint32_t>& indices() const { return indices_; }
     uint32_t tessellation() const { return settings_.tessellation; }
+    // Quads per patch side that the last frame drew.
+    uint32_t drawnTessellation() const { return settings_.tessellation / detail_.levels[drawn_level_].step; }
     // How an offscreen target replaced after a resize is destroyed: through `retire` (the
     // viewer's frame ring) once the frames in flight are done with it. Unset, the renderer
     // waits for the device.
@@ -82,7 +89,9 @@ private:
     std::unique_ptr<LimitSampleSet> samples_;
     vk::Buffer index_buffer_, environment_uniform_, patch_colours_;
     std::vector<glm::vec3> vertices_;
-    std::vector<uint32_t> indices_;
+    std::vector<uint32_t> indices_; // the finest level's
+    DetailLevels detail_;           // every level's triangles in index_buffer_
+    uint32_t drawn_level_ = 0;
     std::unique_ptr<vk::OffscreenTarget> target_;
     VkSampleCountFlagBits msaa_samples_ = VK_SAMPLE_COUNT_1_BIT; // what the device gives of settings.samples
     vk::Image msaa_color_, msaa_depth_;                     // with msaa_samples_ > 1: resolved into target_

@@ -16,6 +16,7 @@ expect 2 "bubble: error: unknown option '--bogus'" -- "$BUBBLE" render --bogus
 expect 2 "bubble: error: --size: expected WIDTHxHEIGHT" -- "$BUBBLE" render --size 12by4
 expect 2 "bubble: error: --frames: .* is outside" -- "$BUBBLE" render --frames 0
 expect 2 "bubble: error: --frames: expected an integer" -- "$BUBBLE" render --frames two
+expect 2 "bubble: error: --detail-error: -1 is outside 0 to 100 pixels" -- "$BUBBLE" render --detail-error -1
 expect 2 "bubble: error: --out: .* has no %d" -- "$BUBBLE" render --frames 2 --out "$SCRATCH/one.png"
 expect 2 "bubble: error: --out: .* one %d" -- "$BUBBLE" render --out "$SCRATCH/f_%s.png"
 expect 2 "bubble: error: --filter: no benchmark figure" -- "$BUBBLE" bench --filter nothing.here

@@ -181,6 +181,30 @@ TEST_F(GpuTest, AntiAliasedEdgesAreNearerASupersampledReference) {
     EXPECT_LT(with, 0.7 * without);
 }
 
+// The film's levels of detail and patch culling (render/detail_levels.h) on the 54-patch bubble:
+// culling leaves the picture as it was, pixel for pixel; a far view draws a coarser level that
+// changes it, but by little.
+TEST_F(GpuTest, PatchCullingKeepsThePictureAndFarViewsDrawCoarserLevels) {
+    auto meanDifference = [](const Frame& a, const Frame& b) {
+        double sum = 0;
+        for (size_t i = 0; i < a.rgba.size(); ++i) sum += std::abs(a.rgba[i] - b.rgba[i]);
+        return sum / double(a.rgba.size());
+    };
+    RenderSettings finest, culled;
+    finest.detail_error_px = culled.detail_error_px = 0.0f;
+    finest.cull_patches = false;
+    EXPECT_EQ(meanDifference(renderScene(context(), "bubble.gltf", finest, nullptr, nullptr, false),
+                             renderScene(context(), "bubble.gltf", culled, nullptr, nullptr, false)),
+              0.0);
+    auto far = [](OrbitCamera& c) { c.distance *= 3.0f; };
+    const RenderSettings adaptive; // the defaults
+    const double difference = meanDifference(renderScene(context(), "bubble.gltf", finest, far, nullptr, false),
+                                             renderScene(context(), "bubble.gltf", adaptive, far, nullptr, false));
+    std::printf("far view: mean difference %.5f from the finest level\n", difference);
+    EXPECT_GT(difference, 0.0) << "a coarser level was drawn";
+    EXPECT_LT(difference, 0.002);
+}
+
 TEST_F(GpuTest, GoldenRingFilm) {
     // An open film is mostly see-through: the thickness view shows its geometry and flow.
     RenderSettings thickness_view;

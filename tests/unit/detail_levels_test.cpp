@@ -1,0 +1,117 @@
+// The film's levels of detail (render/detail_levels.h) on a sphere made of six patches, where
+// the chord error has a closed form: which level a view takes, and the patch culling that keeps
+// every triangle facing (or facing away from) the eye.
+#include "render/detail_levels.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace bubble {
+namespace {
+
+constexpr uint32_t kPatches = 6, kQuads = 16;
+
+// A cube's faces blown onto the unit sphere, counter-clockwise seen from outside.
+std::vector<glm::vec3> spherePatches() {
+    const glm::mat4 turns[kPatches] = {glm::mat4(1.0f),
+                                       glm::rotate(glm::mat4(1.0f), glm::radians(90.0f), {1, 0, 0}),
+                                       glm::rotate(glm::mat4(1.0f), glm::radians(-90.0f), {1, 0, 0}),
+                                       glm::rotate(glm::mat4(1.0f), glm::radians(180.0f), {1, 0, 0}),
+                                       glm::rotate(glm::mat4(1.0f), glm::radians(90.0f), {0, 1, 0}),
+                                       glm::rotate(glm::mat4(1.0f), glm::radians(-90.0f), {0, 1, 0})};
+    std::vector<glm::vec3> vertices;
+    for (const glm::mat4& turn : turns)
+        for (uint32_t j = 0; j <= kQuads; ++j)
+            for (uint32_t i = 0; i <= kQuads; ++i) {
+                const glm::vec3 on_face(2.0f * i / kQuads - 1.0f, 2.0f * j / kQuads - 1.0f, 1.0f);
+                vertices.push_back(glm::vec3(turn * glm::vec4(glm::normalize(on_face), 1.0f)));
+            }
+    return vertices;
+}
+
+TEST(DetailLevels, CoarserLevelsStrayAsChordsOfTheSphere) {
+    const DetailLevels d = buildDetailLevels(spherePatches(), kPatches, kQuads);
+    ASSERT_EQ(d.levels.size(), 4u); // 16, 8, 4 and 2 quads a side
+    for (size_t k = 0; k < d.levels.size(); ++k) {
+        EXPECT_EQ(d.levels[k].step, 1u << k);
+        const uint32_t quads = kQuads >> k;
+        EXPECT_EQ(d.levels[k].index_count, kPatches * quads * quads * 6);
+        for (uint32_t p = 0; p < kPatches; ++p) {
+            if (k == 0) {
+                EXPECT_EQ(d.levels[k].patch_error[p], 0.0f);
+                continue;
+            }
+            // A chord of angle a lies 1 - cos(a / 2) inside the unit sphere at its middle; a
+            // triangle's sides and diagonal span up to about sqrt(2) quads of the face's 90 degrees.
+            const double angle = 0.5 * M_PI / quads;
+            EXPECT_GT(d.levels[k].patch_error[p], 1.0 - std::cos(0.5 * angle)) << "level " << k;
+            EXPECT_LT(d.levels[k].patch_error[p], 1.0 - std::cos(0.5 * 1.6 * std::sqrt(2.0) * angle)) << "level " << k;
+        }
+    }
+    // Each patch's bounds hold its vertices, and not much more (a face spans 90 degrees).
+    const std::vector<glm::vec3> vertices = spherePatches();
+    const uint32_t per_patch = (kQuads + 1) * (kQuads + 1);
+    for (uint32_t p = 0; p < kPatches; ++p) {
+        const glm::vec4 b = d.patch_bounds[p];
+        for (uint32_t k = 0; k < per_patch; ++k) EXPECT_LE(glm::length(vertices[p * per_patch + k] - glm::vec3(b)), b.w * 1.0001f);
+        EXPECT_LT(b.w, std::sqrt(2.0f) * std::sin(float(M_PI) / 4.0f) * 1.01f);
+    }
+}
+
+TEST(DetailLevels, TheViewTakesTheCoarsestLevelWithinTheError) {
+    const DetailLevels d = buildDetailLevels(spherePatches(), kPatches, kQuads);
+    const float pixels_per_unit = 1000.0f;
+    uint32_t previous = 0;
+    for (float distance : {2.0f, 5.0f, 20.0f, 80.0f, 400.0f}) {
+        const glm::vec3 eye(0.0f, 0.0f, distance);
+        const uint32_t level = chooseDetailLevel(d, eye, pixels_per_unit, 1.0f);
+        EXPECT_GE(level, previous) << "farther away, never finer";
+        previous = level;
+        // Within the error everywhere, and the next level would not be.
+        for (uint32_t p = 0; p < kPatches; ++p) {
+            const float nearest = glm::length(glm::vec3(d.patch_bounds[p]) - eye) - d.patch_bounds[p].w;
+            EXPECT_LE(d.levels[level].patch_error[p] * pixels_per_unit / nearest, 1.0f);
+        }
+        if (level + 1 < d.levels.size()) {
+            float worst = 0.0f;
+            for (uint32_t p = 0; p < kPatches; ++p)
+                worst = std::max(worst, d.levels[level + 1].patch_error[p] * pixels_per_unit /
+                                            (glm::length(glm::vec3(d.patch_bounds[p]) - eye) - d.patch_bounds[p].w));
+            EXPECT_GT(worst, 1.0f);
+        }
+    }
+    EXPECT_EQ(chooseDetailLevel(d, {0, 0, 2}, pixels_per_unit, 1.0f), 0u);
+    EXPECT_EQ(chooseDetailLevel(d, {0, 0, 400}, pixels_per_unit, 1.0f), 3u);
+    EXPECT_EQ(chooseDetailLevel(d, {0, 0, 400}, pixels_per_unit, 0.0f), 0u) << "0 turns it off";
+    EXPECT_EQ(chooseDetailLevel(d, {0, 0, 0}, pixels_per_unit, 1e6f), 0u) << "inside the bounds";
+}
+
+TEST(DetailLevels, EachSideDrawsThePatchesHoldingItsTriangles) {
+    const std::vector<glm::vec3> vertices = spherePatches();
+    const DetailLevels d = buildDetailLevels(vertices, kPatches, kQuads);
+    const glm::vec3 eye(0.2f, 0.3f, 3.0f); // beyond the +z face (patch 0); -z is patch 3
+    for (uint32_t level = 0; level < d.levels.size(); ++level)
+        for (bool towards : {true, false}) {
+            const std::vector<IndexRange> ranges = facingRanges(d, level, vertices, eye, towards);
+            auto drawn = [&](uint32_t k) {
+                for (const IndexRange& r : ranges)
+                    if (k >= r.first && k < r.first + r.count) return true;
+                return false;
+            };
+            const DetailLevels::Level& l = d.levels[level];
+            uint32_t count = 0;
+            for (const IndexRange& r : ranges) count += r.count;
+            EXPECT_EQ(count, 5 * l.index_count / kPatches) << "all patches but the opposite face";
+            EXPECT_EQ(drawn(l.first_index + 3 * l.index_count / kPatches), !towards) << "the -z face";
+            EXPECT_EQ(drawn(l.first_index), towards) << "the +z face";
+            for (uint32_t k = l.first_index; k < l.first_index + l.index_count; k += 3) {
+                const glm::vec3 a = vertices[d.indices[k]], b = vertices[d.indices[k + 1]], c = vertices[d.indices[k + 2]];
+                const float facing = glm::dot(glm::cross(b - a, c - a), eye - a);
+                if (towards ? facing > 0 : facing < 0) EXPECT_TRUE(drawn(k)) << "triangle " << k;
+            }
+        }
+}
+
+} // namespace
+} // namespace bubble
