@@ -319,8 +319,8 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     push.debug = settings_.debug_view | (settings_.burst ? gpu::kBurstDrawn : 0u);
     push.thickness_scale = 1.0f;
     const float pixels_per_unit = float(extent.height) / (2.0f * std::tan(0.5f * camera.fov_y));
-    drawn_level_ = chooseDetailLevel(detail_, eye, pixels_per_unit, settings_.detail_error_px);
-    const DetailLevels::Level& level = detail_.levels[drawn_level_];
+    const uint32_t drawn_level = chooseDetailLevel(detail_, eye, pixels_per_unit, settings_.detail_error_px);
+    const DetailLevels::Level& level = detail_.levels[drawn_level];
     vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
     for (VkPipeline side : {far_side_.get(), near_side_.get()}) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, side);
@@ -330,7 +330,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         // The near side keeps the triangles facing the eye (the pipelines cull the others).
         const bool near = side == near_side_.get();
         if (settings_.cull_patches)
-            for (const IndexRange& r : facingRanges(detail_, drawn_level_, vertices_, eye, near))
+            for (const IndexRange& r : facingRanges(detail_, drawn_level, vertices_, eye, near))
                 vkCmdDrawIndexed(cmd, r.count, 1, r.first, 0, 0);
         else
             vkCmdDrawIndexed(cmd, level.index_count, 1, level.first_index, 0, 0);

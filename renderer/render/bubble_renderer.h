@@ -69,8 +69,6 @@ public:
     const std::vector<glm::vec3>& vertices() const { return vertices_; }
     const std::vector<uint32_t>& indices() const { return indices_; }
     uint32_t tessellation() const { return settings_.tessellation; }
-    // Quads per patch side that the last frame drew.
-    uint32_t drawnTessellation() const { return settings_.tessellation / detail_.levels[drawn_level_].step; }
     // How an offscreen target replaced after a resize is destroyed: through `retire` (the
     // viewer's frame ring) once the frames in flight are done with it. Unset, the renderer
     // waits for the device.
@@ -91,7 +89,6 @@ private:
     std::vector<glm::vec3> vertices_;
     std::vector<uint32_t> indices_; // the finest level's
     DetailLevels detail_;           // every level's triangles in index_buffer_
-    uint32_t drawn_level_ = 0;
     std::unique_ptr<vk::OffscreenTarget> target_;
     VkSampleCountFlagBits msaa_samples_ = VK_SAMPLE_COUNT_1_BIT; // what the device gives of settings.samples
     vk::Image msaa_color_, msaa_depth_;                     // with msaa_samples_ > 1: resolved into target_
