@@ -4,6 +4,7 @@
 #include "vk/context.h"
 #include "vk/pipeline.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -108,6 +109,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     const auto bubble_vert = vk::loadShader(device, "render/bubble.vert");
     const auto bubble_frag = vk::loadShader(device, "render/bubble.frag");
     const auto tonemap_frag = vk::loadShader(device, "render/tonemap.frag");
+    const auto background_frag = vk::loadShader(device, "render/background.frag");
     const auto droplet_vert = vk::loadShader(device, "render/droplet.vert");
     const auto droplet_frag = vk::loadShader(device, "render/droplet.frag");
 
@@ -117,11 +119,21 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     hdr_pass.depth_format = kDepthFormat;
     hdr_pass.samples = msaa_samples_;
 
+    // The sky into the HDR pass, or into the single-sampled background image; the copy of that
+    // into the HDR pass.
     vk::GraphicsPipelineDesc sky = hdr_pass;
     sky.layout = sky_layout_;
     sky.vertex = fullscreen;
     sky.fragment = sky_frag;
     sky_ = vk::makeGraphicsPipeline(device, sky);
+    sky.depth_format = VK_FORMAT_UNDEFINED;
+    sky.samples = VK_SAMPLE_COUNT_1_BIT;
+    sky_kept_ = vk::makeGraphicsPipeline(device, sky);
+    vk::GraphicsPipelineDesc background_copy = hdr_pass;
+    background_copy.layout = tonemap_pipeline_layout_; // one image, as the tone map reads
+    background_copy.vertex = fullscreen;
+    background_copy.fragment = background_frag;
+    background_copy_ = vk::makeGraphicsPipeline(device, background_copy);
 
     // Droplets are opaque: drawn before the film, which blends over those behind it.
     vk::GraphicsPipelineDesc droplets = hdr_pass;
@@ -201,7 +213,7 @@ void BubbleRenderer::updateSurface(const LimitSurface& surface) {
     patch_colours_ = vk::makeBuffer(context_, colours, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     bubble_sets_.clear();
     vkResetDescriptorPool(context_.device(), pool_, 0);
-    tonemap_set_ = VK_NULL_HANDLE;
+    tonemap_set_ = background_set_ = VK_NULL_HANDLE; // ensureTarget makes them again
 }
 
 VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state) {
@@ -224,20 +236,22 @@ VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state) {
 }
 
 void BubbleRenderer::ensureTarget(VkExtent2D extent) {
-    if (target_ && target_->width() == extent.width && target_->height() == extent.height) return;
+    if (target_ && target_->width() == extent.width && target_->height() == extent.height && tonemap_set_) return;
     // The old target and its tone-map set may still be in use by a frame in flight.
     if (retire_ && target_) {
         auto old = std::make_shared<std::unique_ptr<vk::OffscreenTarget>>(std::move(target_));
-        auto old_msaa = std::make_shared<std::pair<vk::Image, vk::Image>>(std::move(msaa_color_), std::move(msaa_depth_));
+        auto old_images = std::make_shared<std::array<vk::Image, 3>>(
+            std::array<vk::Image, 3>{std::move(msaa_color_), std::move(msaa_depth_), std::move(background_)});
         const VkDevice device = context_.device();
         const VkDescriptorPool pool = pool_;
-        const VkDescriptorSet set = tonemap_set_;
-        retire_([old, old_msaa, device, pool, set]() mutable {
-            if (set) vkFreeDescriptorSets(device, pool, 1, &set);
+        const std::array<VkDescriptorSet, 2> sets{tonemap_set_, background_set_};
+        retire_([old, old_images, device, pool, sets]() mutable {
+            for (VkDescriptorSet set : sets)
+                if (set) vkFreeDescriptorSets(device, pool, 1, &set);
             old.reset();
-            old_msaa.reset();
+            old_images.reset();
         });
-        tonemap_set_ = VK_NULL_HANDLE;
+        tonemap_set_ = background_set_ = VK_NULL_HANDLE;
     } else {
         context_.waitIdle();
     }
@@ -253,10 +267,18 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
         depth.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT;
         msaa_depth_ = vk::Image(context_, depth);
     }
-    if (tonemap_set_) vkFreeDescriptorSets(context_.device(), pool_, 1, &tonemap_set_);
-    tonemap_set_ = vk::allocateDescriptorSet(context_.device(), pool_, tonemap_layout_);
-    vk::writeImageDescriptor(context_.device(), tonemap_set_, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                             target_->color().view(), hdr_sampler_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    vk::ImageDesc background{extent.width, extent.height};
+    background.format = kHdrFormat;
+    background.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    background_ = vk::Image(context_, background);
+    kept_background_key_.clear(); // drawn before its first use
+    // The tone map reads the HDR target, the background's copy the background.
+    for (auto [set, image] : {std::pair{&tonemap_set_, &target_->color()}, std::pair{&background_set_, static_cast<const vk::Image*>(&background_)}}) {
+        if (*set) vkFreeDescriptorSets(context_.device(), pool_, 1, set);
+        *set = vk::allocateDescriptorSet(context_.device(), pool_, tonemap_layout_);
+        vk::writeImageDescriptor(context_.device(), *set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, image->view(),
+                                 hdr_sampler_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    }
 }
 
 void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, uint32_t fluid_n,
@@ -281,6 +303,32 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     vkCmdUpdateBuffer(cmd, environment_uniform_, 0, sizeof environment, &environment);
     vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, shaders, VK_ACCESS_2_UNIFORM_READ_BIT);
 
+    // The background (sky.frag) shows the camera, the sun, the environment's controls and the
+    // size. While they change it is drawn into each frame; once they hold still for a frame it
+    // is drawn into the kept image (after the frames before have read it), which later frames
+    // copy at a fraction of the cost: the same value in every sample, as the sky shades once a
+    // pixel.
+    const gpu::SkyPush sky{glm::inverse(view_proj), glm::vec4(eye, 1.0f), glm::vec4(settings_.sun_direction, settings_.sun_radiance)};
+    std::vector<unsigned char> key(sizeof sky + sizeof environment + sizeof extent);
+    std::memcpy(key.data(), &sky, sizeof sky);
+    std::memcpy(key.data() + sizeof sky, &environment, sizeof environment);
+    std::memcpy(key.data() + sizeof sky + sizeof environment, &extent, sizeof extent);
+    auto drawSky = [&](VkPipeline pipeline) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_layout_, 0, 1, &set, 0, nullptr);
+        vkCmdPushConstants(cmd, sky_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof sky, &sky);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+    };
+    if (key != kept_background_key_ && key == last_background_key_) {
+        kept_background_key_ = key;
+        vk::transition(cmd, background_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+        beginRendering(cmd, background_.view(), VK_NULL_HANDLE, extent, false);
+        drawSky(sky_kept_);
+        vkCmdEndRendering(cmd);
+        vk::transition(cmd, background_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    }
+    last_background_key_ = key;
+
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT) { // drawn multisampled, averaged into the target
         vk::transition(cmd, msaa_color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
@@ -290,11 +338,13 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         vk::transition(cmd, target_->depth(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
         beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, true);
     }
-    gpu::SkyPush sky{glm::inverse(view_proj), glm::vec4(eye, 1.0f), glm::vec4(settings_.sun_direction, settings_.sun_radiance)};
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_layout_, 0, 1, &set, 0, nullptr);
-    vkCmdPushConstants(cmd, sky_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof sky, &sky);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
+    if (key == kept_background_key_) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, background_copy_);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_pipeline_layout_, 0, 1, &background_set_, 0, nullptr);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+    } else {
+        drawSky(sky_);
+    }
 
     if (settings_.burst && settings_.droplets > 0) {
         gpu::DropletPush droplet{};

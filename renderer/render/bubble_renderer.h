@@ -1,8 +1,8 @@
 #pragma once
-// The bubble pass: sky, then the film's far side, then its near side, into an HDR target with
-// dual-source blending (L = L_t (1 - k_r) + L_r k_r per channel), then exposure and a filmic tone
-// map into the output. The film is the limit surface tessellated on the GPU, its thickness read
-// from the fluid grids.
+// The bubble pass: sky (kept while the camera holds still), then the film's far side, then its
+// near side, into an HDR target with dual-source blending (L = L_t (1 - k_r) + L_r k_r per
+// channel), then exposure and a filmic tone map into the output. The film is the limit surface
+// tessellated on the GPU, its thickness read from the fluid grids.
 #include "render/camera.h"
 #include "render/detail_levels.h"
 #include "render/environment_map.h"
@@ -96,7 +96,12 @@ private:
     vk::Sampler hdr_sampler_;
     vk::DescriptorSetLayout bubble_layout_, tonemap_layout_;
     vk::PipelineLayout bubble_pipeline_layout_, sky_layout_, droplet_layout_, tonemap_pipeline_layout_;
-    vk::Pipeline sky_, droplets_, far_side_, near_side_, tonemap_;
+    vk::Pipeline sky_, sky_kept_, background_copy_, droplets_, far_side_, near_side_, tonemap_;
+    // The background (sky.frag) kept single-sampled, and what it was drawn with (camera, sun,
+    // environment, size): a frame with the same copies it instead of drawing it again.
+    vk::Image background_;
+    VkDescriptorSet background_set_ = VK_NULL_HANDLE;
+    std::vector<unsigned char> kept_background_key_, last_background_key_;
     vk::DescriptorPool pool_;
     std::map<VkBuffer, VkDescriptorSet> bubble_sets_;
     VkDescriptorSet tonemap_set_ = VK_NULL_HANDLE;

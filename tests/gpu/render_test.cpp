@@ -181,6 +181,41 @@ TEST_F(GpuTest, AntiAliasedEdgesAreNearerASupersampledReference) {
     EXPECT_LT(with, 0.7 * without);
 }
 
+// The background is drawn into each frame while the camera moves and kept once it holds still
+// (bubble_renderer.h): frames that copy the kept one match the frame that drew it, to the bit,
+// also after the camera moved away and came back.
+TEST_F(GpuTest, KeptBackgroundGivesTheSamePixelsAsDrawingIt) {
+    const SubdivisionSurface surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/cube.gltf");
+    FluidParams params;
+    params.resolution = 16;
+    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    GpuFluidSolver solver(context(), grid, params);
+    BubbleRenderer renderer(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT);
+    glm::vec3 centre;
+    float radius;
+    boundingSphere(renderer.vertices(), centre, radius);
+    const OrbitCamera still = frameSphere(centre, radius);
+    OrbitCamera moved = still;
+    moved.yaw += 0.3f;
+    vk::OffscreenTarget target(context(), 160, 120);
+    auto frame = [&](const OrbitCamera& camera) {
+        context().submitOnce([&](VkCommandBuffer cmd) {
+            renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {160, 120});
+        });
+        return vk::readbackImage(context(), renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    };
+    const auto drawn = frame(still);  // drawn into the frame
+    const auto kept = frame(still);   // drawn into the kept image, copied
+    const auto copied = frame(still); // copied
+    const auto other = frame(moved);
+    frame(still);
+    const auto back = frame(still);
+    EXPECT_TRUE(kept == drawn);
+    EXPECT_TRUE(copied == drawn);
+    EXPECT_TRUE(back == drawn);
+    EXPECT_FALSE(other == drawn) << "the moved camera sees another picture";
+}
+
 // The film's levels of detail and patch culling (render/detail_levels.h) on the 54-patch bubble:
 // culling leaves the picture as it was, pixel for pixel; a far view draws a coarser level that
 // changes it, but by little.
