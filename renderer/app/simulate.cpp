@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <unistd.h>
 
 namespace bubble {
@@ -41,6 +42,12 @@ const CommandSpec kSimulateSpec{
         {"--dump-cells", "FILE.csv", "every interior cell at the end: position, area, thickness, surfactant, velocity (SI), burst arrival time"},
         {"--save-state", "FILE", "write a checkpoint after the last step"},
         {"--load-state", "FILE", "resume from a checkpoint"},
+        {"--save-state-every", "K", "a checkpoint every K frames of a shot, to --state-pattern: what `render --frame-range` resumes from"},
+        {"--state-pattern", "PATTERN", "checkpoint files, %d the frame number; frame f is the flow after --prewarm + f x --steps-per-frame steps"},
+        {"--steps-per-frame", "K", "the shot's flow steps between frames (default 1)"},
+        {"--fps", "F", "the shot's frames per simulated second instead: the steps between frames follow from --dt"},
+        {"--prewarm", "K", "the shot's flow steps before its first frame (default 30)"},
+        {"--first-number", "N", "the shot's first frame number (default 0)"},
         {"--cpu", "", "run the CPU reference instead of the GPU"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
@@ -99,10 +106,22 @@ int runSimulate(const Arguments& arguments) {
     if (auto plot = args.get("--trace-plot")) checkOutputPath("--trace-plot", *plot, {".png"});
     if (auto cells = args.get("--dump-cells")) checkOutputPath("--dump-cells", *cells, {".csv"});
     const long trace_every = args.integer("--trace-every", 10, 1, 100000000);
+    // Checkpoints of a shot's frames, numbered and spaced as `render --save-state-every` writes them.
+    const long save_every = args.integer("--save-state-every", 0, 1, 100000000);
+    const auto state_pattern = args.get("--state-pattern");
+    if (save_every > 0 && !state_pattern) throw UsageError("--save-state-every: needs --state-pattern PATTERN");
+    if (state_pattern && save_every == 0) throw UsageError("--state-pattern: needs --save-state-every K");
+    FrameSequence shot = frameSequence(args);
+    if (state_pattern) {
+        checkFramePattern("--state-pattern", *state_pattern, 2);
+        checkOutputPath("--state-pattern", framePath(*state_pattern, shot.first_number), {});
+    }
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const FluidParams params = fluidParamsFromArgs(args, scene_file.settings.fluid);
     const BurstParams burst_params = burstFromArgs(args, scene_file.settings.burst);
+    shot.followFps(params.dt);
+    if (save_every > 0 && shot.steps_per_frame == 0) throw UsageError("--save-state-every: needs --steps-per-frame of 1 or more");
 
     const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
     MemoryEstimate{0, uint64_t(surface.limit.patchCount()) * (params.resolution + 2) * (params.resolution + 2), 0}.check(args);
@@ -169,6 +188,20 @@ int runSimulate(const Arguments& arguments) {
     double iterations = 0;
     const bool progress = isatty(STDERR_FILENO);
     long flow_steps = 0;
+    // After the shot's step `total` (its prewarm included): its frame's checkpoint, if it is
+    // one to write (not while the film bursts: checkpoints hold no burst).
+    long checkpoints = 0;
+    auto saveFrameState = [&](uint64_t total) {
+        if (save_every == 0 || burst.started() || total < uint64_t(shot.prewarm)) return;
+        const uint64_t since = total - uint64_t(shot.prewarm);
+        if (since % uint64_t(shot.steps_per_frame) != 0 || (since / uint64_t(shot.steps_per_frame)) % uint64_t(save_every) != 0)
+            return;
+        const long frame = long(since / uint64_t(shot.steps_per_frame)) + shot.first_number;
+        if (frame > std::numeric_limits<int>::max()) return;
+        saveFluidState(framePath(*state_pattern, int(frame)), solver->state(), info);
+        ++checkpoints;
+    };
+    if (!args.has("--load-state")) saveFrameState(start.steps); // a resumed state is already written
     for (long s = 0; s < steps; ++s) {
         StepReport report;
         if (burst.started()) {
@@ -183,6 +216,7 @@ int runSimulate(const Arguments& arguments) {
             if (gpu_burst) gpu_burst->setFilm(gpu->currentState());
             else host_film = solver->state().cells;
             burst.afterFlowStep(start.time + double(flow_steps) * params.dt, film_cells);
+            saveFrameState(start.steps + uint64_t(flow_steps));
         }
         if (tracing && ((s + 1) % trace_every == 0 || s + 1 == steps)) traceRow(s + 1, solver->state(), report.pressure_cycles);
         if (progress && (s % 10 == 0 || s + 1 == steps)) std::fprintf(stderr, "\rbubble: step %ld/%ld", s + 1, steps);
@@ -238,6 +272,7 @@ int runSimulate(const Arguments& arguments) {
         {"nonfinite", last.nonfinite},
         {"ms_per_step_median", median(step_ms)},
         {"gpu_memory_bytes", gpu ? gpu->gpuBytes() : size_t(0)},
+        {"checkpoints_written", checkpoints}, // --save-state-every
     });
     if (last.above_nm_fraction > 0)
         std::fprintf(stderr, "bubble: warning: %.1f%% of the film is thicker than the colour table's %.0f nm (drawn with its last colour)\n",

@@ -175,6 +175,15 @@ for f in 1002 1004 1005 1006; do
     check "frame $f from a checkpoint is the whole shot's, byte for byte" cmp -s "$SCRATCH/farm/whole_$f.png" "$SCRATCH/farm/part_$f.png"
 done
 check "a range writes only its frames" test ! -e "$SCRATCH/farm/part_1001.png" -a ! -e "$SCRATCH/farm/part_1003.png"
+# The same shot's checkpoints written by simulate (its flow alone, no frames drawn).
+rm "$SCRATCH"/farm/state_*
+expect 0 '"checkpoints_written": 3' -- "$BUBBLE" simulate --resolution 32 --steps 16 --steps-per-frame 3 --prewarm 4 --first-number 1001 \
+    --save-state-every 2 --state-pattern "$SCRATCH/farm/state_%04d.bin"
+check "simulate numbers checkpoints by the shot's frames" test -s "$SCRATCH/farm/state_1003.bin" -a -s "$SCRATCH/farm/state_1005.bin" -a ! -e "$SCRATCH/farm/state_1002.bin"
+expect 0 "resuming at frame 1005 from" -- "$BUBBLE" render "${shot[@]}" --frame-range 1006:1006 --out "$SCRATCH/farm/sim_%04d.png"
+check "a frame resumed from simulate's checkpoint is the whole shot's, byte for byte" cmp -s "$SCRATCH/farm/whole_1006.png" "$SCRATCH/farm/sim_1006.png"
+expect 2 "--state-pattern: needs --save-state-every K" -- "$BUBBLE" simulate --steps 1 --state-pattern "$SCRATCH/farm/x_%d.bin"
+expect 2 "--save-state-every: needs --steps-per-frame of 1 or more" -- "$BUBBLE" simulate --steps 1 --steps-per-frame 0 --save-state-every 1 --state-pattern "$SCRATCH/farm/x_%d.bin"
 expect 2 "state_1003.bin: checkpoint was written with --seed 1, this run has 9" -- "$BUBBLE" render "${shot[@]}" --frame-range 1004:1004 --seed 9 --out "$SCRATCH/farm/other_%04d.png"
 expect 2 "--frame-range: 1:3 is outside the shot's frames 1001:1006" -- "$BUBBLE" render "${shot[@]}" --frame-range 1:3
 expect 2 "--frame-range: '5-7' is not A:B" -- "$BUBBLE" render --frame-range 5-7
