@@ -16,7 +16,7 @@ constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
 // `resolve`: the single-sample image a multisampled `color` is averaged into at the end.
 void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent, bool clear,
-                    VkImageView resolve = VK_NULL_HANDLE) {
+                    VkImageView resolve = VK_NULL_HANDLE, bool depth_tested = true) {
     VkRenderingAttachmentInfo c{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     c.imageView = color;
     c.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
@@ -30,7 +30,7 @@ void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, V
     VkRenderingAttachmentInfo d{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     d.imageView = depth;
     d.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    d.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    d.loadOp = depth_tested ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
     d.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
     d.clearValue.depthStencil = {1.0f, 0};
     VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
@@ -149,6 +149,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     film.vertex = bubble_vert;
     film.fragment = bubble_frag;
     film.depth_test = true;
+    film.dynamic_depth_test = true; // only droplets write depth: without them the test is skipped
     film.depth_write = false; // a transparent film: each side blends over what is behind it
     film.blend = {};
     film.blend.blendEnable = VK_TRUE;
@@ -329,14 +330,16 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     }
     last_background_key_ = key;
 
+    // Droplets are the only depth the film is tested against: without them, no depth is kept.
+    const bool droplets = settings_.burst && settings_.droplets > 0;
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT) { // drawn multisampled, averaged into the target
         vk::transition(cmd, msaa_color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
         vk::transition(cmd, msaa_depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-        beginRendering(cmd, msaa_color_.view(), msaa_depth_.view(), extent, true, target_->color().view());
+        beginRendering(cmd, msaa_color_.view(), msaa_depth_.view(), extent, true, target_->color().view(), droplets);
     } else {
         vk::transition(cmd, target_->depth(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-        beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, true);
+        beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, true, VK_NULL_HANDLE, droplets);
     }
     if (key == kept_background_key_) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, background_copy_);
@@ -346,7 +349,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         drawSky(sky_);
     }
 
-    if (settings_.burst && settings_.droplets > 0) {
+    if (droplets) {
         gpu::DropletPush droplet{};
         droplet.view_proj = view_proj;
         // Three quarters of a pixel: the smallest radius drawn, per unit of distance.
@@ -372,6 +375,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     const uint32_t drawn_level = chooseDetailLevel(detail_, eye, pixels_per_unit, settings_.detail_error_px);
     const DetailLevels::Level& level = detail_.levels[drawn_level];
     vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
+    vkCmdSetDepthTestEnable(cmd, droplets ? VK_TRUE : VK_FALSE);
     for (VkPipeline side : {far_side_.get(), near_side_.get()}) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, side);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bubble_pipeline_layout_, 0, 1, &set, 0, nullptr);

@@ -50,6 +50,7 @@ struct GraphicsPipelineDesc {
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT; // of the attachments
     bool depth_test = false;
     bool depth_write = false;
+    bool dynamic_depth_test = false; // depth_test set while recording (vkCmdSetDepthTestEnable)
     VkPipelineColorBlendAttachmentState blend = opaque();
     const SpecializationConstants* fragment_spec = nullptr;
 
