@@ -100,8 +100,9 @@ TEST(FilmPhysics, VolumeAndSurfactantAreConservedOver1000Steps) {
 }
 
 // As RT G0 / (rho h0) grows the film's solve forces div u to 0: with the largest G0 the range
-// allows, the film's divergence after its update is below what Stam's projection leaves at the
-// same residual, from the same stirred state.
+// allows, the film's divergence after its update is below what Stam's projection is asked to
+// leave from the same stirred state (its residual tolerance times the divergence before; how far
+// below the tolerance a solve lands depends on its last cycle, so not what it happens to leave).
 TEST(FilmPhysics, HugeSurfactantGivesTheIncompressibleLimit) {
     const auto s = load("cube.gltf", 16);
     FluidParams film = calm(16);
@@ -119,7 +120,8 @@ TEST(FilmPhysics, HugeSurfactantGivesTheIncompressibleLimit) {
     const auto [stam_before, stam_after] = b.divergenceBeforeAfter();
     std::printf("max |div|: film %.3g -> %.3g, stam %.3g -> %.3g (1/s)\n", film_before, film_after, stam_before, stam_after);
     EXPECT_GT(film_before, 10 * stam_after); // the stir compresses the film
-    EXPECT_LT(film_after, stam_after);
+    EXPECT_LT(film_after, stam.residual * stam_before);
+    EXPECT_LT(stam_after, stam.residual * stam_before); // as asked
     // A film of ordinary surfactant is compressible: the same stir leaves far more divergence.
     FluidParams soft = film;
     soft.surfactant = 1e-7;

@@ -484,8 +484,8 @@ TEST(Fluid, VCycleScheduleIsOneTableWithAContiguousCoarsePart) {
         const MultigridSchedule schedule = buildMultigridSchedule(grid, coarse);
         const auto& stages = schedule.stages;
         // Two sweeps on the grid, restriction and sweep on each coarser level but the coarsest,
-        // its solve, and prolongation and sweep back up.
-        ASSERT_EQ(stages.size(), 2 + 2 * size_t(levels - 1) - 1 + grid.coarse_sweeps + 2 * size_t(levels - 1)) << coarse;
+        // its solve, and prolongation and sweep back up, two more sweeps on the finest two.
+        ASSERT_EQ(stages.size(), 2 + 2 * size_t(levels - 1) - 1 + grid.coarse_sweeps + 2 * size_t(levels - 1) + 4) << coarse;
         for (size_t k = 0; k < stages.size(); ++k) {
             const bool inside = k >= schedule.coarse_first && k < schedule.coarse_first + schedule.coarse_count;
             EXPECT_EQ(inside, int(stages[k].level) >= coarse) << "stage " << k << ", coarse part from level " << coarse;
