@@ -26,7 +26,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <sys/resource.h>
+#include <fstream>
+#include <thread>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -368,10 +369,19 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
         s.droplets = 0;
         figures.push_back({"view.fps.burst.960x540", 1000.0 / ms, "fps", 11});
     }
-    // Child `bubble render` runs: the peak RSS of one frame from wait4, and the cost of a frame
-    // of a 24-frame PNG sequence of the bubble (its wall time less a 1-frame run's, over 23).
+    // Child `bubble render` runs: the peak RSS of one frame, and the cost of a frame of a
+    // 24-frame PNG sequence of the bubble (its wall time less a 1-frame run's, over 23). The
+    // peak is the child's own VmHWM, read while it runs: its ru_maxrss would start from this
+    // process's size at the fork (the kernel folds the old address space's peak in at exec).
     const auto scratch = std::filesystem::temp_directory_path() / ("bubble_bench_" + std::to_string(getpid()));
-    auto runRender = [&](std::vector<std::string> options, struct rusage* usage) {
+    auto peakKiB = [](pid_t pid) {
+        std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+        std::string line;
+        while (std::getline(status, line))
+            if (line.rfind("VmHWM:", 0) == 0) return std::strtol(line.c_str() + 6, nullptr, 10);
+        return 0L;
+    };
+    auto runRender = [&](std::vector<std::string> options, long* peak_kib) {
         const auto start = std::chrono::steady_clock::now();
         const pid_t child = fork();
         if (child == 0) {
@@ -383,14 +393,17 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
             _exit(127);
         }
         int status = 0;
-        struct rusage ignored {};
-        const bool ok = child > 0 && wait4(child, &status, 0, usage ? usage : &ignored) == child && WIFEXITED(status) &&
-                        WEXITSTATUS(status) == 0;
+        pid_t done = 0;
+        while (child > 0 && (done = waitpid(child, &status, peak_kib ? WNOHANG : 0)) == 0) {
+            *peak_kib = std::max(*peak_kib, peakKiB(child)); // it only grows: the last read is within 10 ms of the end
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+        const bool ok = child > 0 && done == child && WIFEXITED(status) && WEXITSTATUS(status) == 0;
         return ok ? secondsSince(start) : -1.0;
     };
-    struct rusage usage {};
-    if (runRender({"--size", "1280x720", "--out", (scratch / "rss.png").string()}, &usage) > 0)
-        figures.push_back({"render.peak_rss_mb", usage.ru_maxrss / 1024.0, "MiB", 1});
+    long peak_kib = 0;
+    if (runRender({"--size", "1280x720", "--out", (scratch / "rss.png").string()}, &peak_kib) > 0 && peak_kib > 0)
+        figures.push_back({"render.peak_rss_mb", peak_kib / 1024.0, "MiB", 1});
     const std::string bubble = (std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string();
     const double one = runRender({bubble, "--size", "1280x720", "--prewarm", "0", "--out", (scratch / "one.png").string()}, nullptr);
     const double sequence = runRender({bubble, "--size", "1280x720", "--prewarm", "0", "--frames", "24", "--out",
