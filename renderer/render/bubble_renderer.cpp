@@ -376,18 +376,17 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     const DetailLevels::Level& level = detail_.levels[drawn_level];
     vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
     vkCmdSetDepthTestEnable(cmd, droplets ? VK_TRUE : VK_FALSE);
-    for (VkPipeline side : {far_side_.get(), near_side_.get()}) {
+    // The far side keeps the triangles facing away from the eye, the near side those facing it
+    // (the pipelines cull the others).
+    const FacingRanges facing = settings_.cull_patches ? facingRanges(detail_, drawn_level, vertices_, eye)
+                                                       : FacingRanges{{{level.first_index, level.index_count}},
+                                                                      {{level.first_index, level.index_count}}};
+    for (auto [side, ranges] : {std::pair{far_side_.get(), &facing.away}, std::pair{near_side_.get(), &facing.towards}}) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, side);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bubble_pipeline_layout_, 0, 1, &set, 0, nullptr);
         vkCmdPushConstants(cmd, bubble_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                            sizeof push, &push);
-        // The near side keeps the triangles facing the eye (the pipelines cull the others).
-        const bool near = side == near_side_.get();
-        if (settings_.cull_patches)
-            for (const IndexRange& r : facingRanges(detail_, drawn_level, vertices_, eye, near))
-                vkCmdDrawIndexed(cmd, r.count, 1, r.first, 0, 0);
-        else
-            vkCmdDrawIndexed(cmd, level.index_count, 1, level.first_index, 0, 0);
+        for (const IndexRange& r : *ranges) vkCmdDrawIndexed(cmd, r.count, 1, r.first, 0, 0);
     }
     vkCmdEndRendering(cmd);
 

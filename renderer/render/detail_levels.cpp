@@ -63,24 +63,27 @@ uint32_t chooseDetailLevel(const DetailLevels& d, glm::vec3 eye, float pixels_pe
     return 0;
 }
 
-std::vector<IndexRange> facingRanges(const DetailLevels& d, uint32_t level, const std::vector<glm::vec3>& vertices,
-                                     glm::vec3 eye, bool towards) {
+FacingRanges facingRanges(const DetailLevels& d, uint32_t level, const std::vector<glm::vec3>& vertices, glm::vec3 eye) {
     const DetailLevels::Level& l = d.levels[level];
     const uint32_t patches = uint32_t(d.patch_bounds.size());
     const uint32_t per_patch = patches > 0 ? l.index_count / patches : 0;
-    std::vector<IndexRange> ranges;
+    FacingRanges ranges;
+    auto add = [&](std::vector<IndexRange>& side, uint32_t first) {
+        if (!side.empty() && side.back().first + side.back().count == first) side.back().count += per_patch;
+        else side.push_back({first, per_patch});
+    };
     for (uint32_t p = 0; p < patches; ++p) {
         const uint32_t first = l.first_index + p * per_patch;
-        bool drawn = false;
-        for (uint32_t k = first; k < first + per_patch && !drawn; k += 3) {
+        bool towards = false, away = false;
+        for (uint32_t k = first; k < first + per_patch && !(towards && away); k += 3) {
             const glm::vec3 a = vertices[d.indices[k]], b = vertices[d.indices[k + 1]], c = vertices[d.indices[k + 2]];
             const glm::vec3 n = glm::cross(b - a, c - a), to_eye = eye - a;
             const float facing = glm::dot(n, to_eye), edge_on = 1e-3f * glm::length(n) * glm::length(to_eye);
-            drawn = towards ? facing >= -edge_on : facing <= edge_on;
+            towards = towards || facing >= -edge_on;
+            away = away || facing <= edge_on;
         }
-        if (!drawn) continue;
-        if (!ranges.empty() && ranges.back().first + ranges.back().count == first) ranges.back().count += per_patch;
-        else ranges.push_back({first, per_patch});
+        if (towards) add(ranges.towards, first);
+        if (away) add(ranges.away, first);
     }
     return ranges;
 }

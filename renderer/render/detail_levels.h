@@ -34,14 +34,16 @@ DetailLevels buildDetailLevels(const std::vector<glm::vec3>& vertices, uint32_t 
 uint32_t chooseDetailLevel(const DetailLevels& levels, glm::vec3 eye, float pixels_per_unit, float max_error_px);
 
 // The index ranges (first, count) of `level` that hold every triangle facing `eye` (towards:
-// the side that faces it, counter-clockwise as seen from it) or facing away, in runs of whole
-// patches: the film's near and far sides each draw only the patches that have such triangles,
-// about half of them on a round bubble, and nothing the rasterizer would have kept is left out
-// (triangles seen within a small angle of edge-on count as both).
+// counter-clockwise as seen from it) and every one facing away, in runs of whole patches: the
+// film's near and far sides each draw only the patches that have such triangles, about half of
+// them on a round bubble, and nothing the rasterizer would have kept is left out (triangles
+// seen within a small angle of edge-on count as both). One pass over the triangles for both.
 struct IndexRange {
     uint32_t first, count;
 };
-std::vector<IndexRange> facingRanges(const DetailLevels& levels, uint32_t level, const std::vector<glm::vec3>& vertices,
-                                     glm::vec3 eye, bool towards);
+struct FacingRanges {
+    std::vector<IndexRange> towards, away;
+};
+FacingRanges facingRanges(const DetailLevels& levels, uint32_t level, const std::vector<glm::vec3>& vertices, glm::vec3 eye);
 
 } // namespace bubble

@@ -93,7 +93,8 @@ TEST(DetailLevels, EachSideDrawsThePatchesHoldingItsTriangles) {
     const glm::vec3 eye(0.2f, 0.3f, 3.0f); // beyond the +z face (patch 0); -z is patch 3
     for (uint32_t level = 0; level < d.levels.size(); ++level)
         for (bool towards : {true, false}) {
-            const std::vector<IndexRange> ranges = facingRanges(d, level, vertices, eye, towards);
+            const FacingRanges facing = facingRanges(d, level, vertices, eye);
+            const std::vector<IndexRange>& ranges = towards ? facing.towards : facing.away;
             auto drawn = [&](uint32_t k) {
                 for (const IndexRange& r : ranges)
                     if (k >= r.first && k < r.first + r.count) return true;
