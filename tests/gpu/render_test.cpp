@@ -270,18 +270,26 @@ TEST_F(GpuTest, UniformFilmRendersTheReflectanceTheTablesPredict) {
     }
 }
 
-TEST_F(GpuTest, EquirectangularEnvironmentIsTheBackground) {
-    // Upper hemisphere red, lower blue: the sky above the horizon must come out red.
-    const fs::path image = fs::path(BUBBLE_ARTIFACT_DIR) / "env_test.exr";
+// An opaque equirectangular image in the test artefacts, pixel (x, y) of colour(x, y).
+fs::path writeEnvironmentImage(const char* name, int w, int h, const std::function<glm::vec3(int, int)>& colour) {
+    const fs::path image = fs::path(BUBBLE_ARTIFACT_DIR) / name;
     fs::create_directories(image.parent_path());
-    const int w = 64, h = 32;
     std::vector<float> rgba(size_t(w) * h * 4);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
+            const glm::vec3 c = colour(x, y);
             float* p = &rgba[(size_t(y) * w + x) * 4];
-            p[0] = y < h / 2 ? 0.8f : 0.0f, p[1] = 0.0f, p[2] = y < h / 2 ? 0.0f : 0.8f, p[3] = 1.0f;
+            p[0] = c.r, p[1] = c.g, p[2] = c.b, p[3] = 1.0f;
         }
     writeImage(image.string(), w, h, rgba);
+    return image;
+}
+
+TEST_F(GpuTest, EquirectangularEnvironmentIsTheBackground) {
+    // Upper hemisphere red, lower blue: the sky above the horizon must come out red.
+    const fs::path image = writeEnvironmentImage("env_test.exr", 64, 32, [](int, int y) {
+        return y < 16 ? glm::vec3(0.8f, 0.0f, 0.0f) : glm::vec3(0.0f, 0.0f, 0.8f);
+    });
     const SubdivisionSurface surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/cube.gltf");
     const FluidGrid grid = buildFluidGrid(surface, 16);
     GpuFluidSolver solver(context(), grid, FluidParams{});
@@ -315,18 +323,11 @@ namespace {
 // --sun-from-environment: a warm spot in a dim sky becomes the sun, its direction from where it
 // lies in the image (and the environment's turn), its tint from its colour.
 TEST_F(GpuTest, SunComesFromTheEnvironmentsBrightestRegion) {
-    const fs::path image = fs::path(BUBBLE_ARTIFACT_DIR) / "sun_test.exr";
-    fs::create_directories(image.parent_path());
-    const int w = 128, h = 64;
-    std::vector<float> rgba(size_t(w) * h * 4);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            // The spot at u = 0.75, v = 0.25: longitude +90 degrees (+z), 45 degrees above the horizon.
-            const bool spot = std::abs(x - 96) <= 2 && std::abs(y - 16) <= 2;
-            float* p = &rgba[(size_t(y) * w + x) * 4];
-            p[0] = spot ? 200.0f : 0.3f, p[1] = spot ? 150.0f : 0.4f, p[2] = spot ? 80.0f : 0.6f, p[3] = 1.0f;
-        }
-    writeImage(image.string(), w, h, rgba);
+    const fs::path image = writeEnvironmentImage("sun_test.exr", 128, 64, [](int x, int y) {
+        // The spot at u = 0.75, v = 0.25: longitude +90 degrees (+z), 45 degrees above the horizon.
+        const bool spot = std::abs(x - 96) <= 2 && std::abs(y - 16) <= 2;
+        return spot ? glm::vec3(200.0f, 150.0f, 80.0f) : glm::vec3(0.3f, 0.4f, 0.6f);
+    });
     const SubdivisionSurface surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/cube.gltf");
     RenderSettings settings;
     settings.sun_from_environment = true;
