@@ -15,12 +15,12 @@ constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
 // `resolve`: the single-sample image a multisampled `color` is averaged into at the end.
-void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent, bool clear,
+void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent, VkAttachmentLoadOp load,
                     VkImageView resolve = VK_NULL_HANDLE, bool depth_tested = true) {
     VkRenderingAttachmentInfo c{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     c.imageView = color;
     c.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    c.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    c.loadOp = load;
     c.storeOp = resolve ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
     if (resolve) {
         c.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
@@ -109,7 +109,6 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     const auto bubble_vert = vk::loadShader(device, "render/bubble.vert");
     const auto bubble_frag = vk::loadShader(device, "render/bubble.frag");
     const auto tonemap_frag = vk::loadShader(device, "render/tonemap.frag");
-    const auto background_frag = vk::loadShader(device, "render/background.frag");
     const auto droplet_vert = vk::loadShader(device, "render/droplet.vert");
     const auto droplet_frag = vk::loadShader(device, "render/droplet.frag");
 
@@ -119,21 +118,14 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     hdr_pass.depth_format = kDepthFormat;
     hdr_pass.samples = msaa_samples_;
 
-    // The sky into the HDR pass, or into the single-sampled background image; the copy of that
-    // into the HDR pass.
+    // The sky into the HDR pass, or into the kept background image (no depth).
     vk::GraphicsPipelineDesc sky = hdr_pass;
     sky.layout = sky_layout_;
     sky.vertex = fullscreen;
     sky.fragment = sky_frag;
     sky_ = vk::makeGraphicsPipeline(device, sky);
     sky.depth_format = VK_FORMAT_UNDEFINED;
-    sky.samples = VK_SAMPLE_COUNT_1_BIT;
     sky_kept_ = vk::makeGraphicsPipeline(device, sky);
-    vk::GraphicsPipelineDesc background_copy = hdr_pass;
-    background_copy.layout = tonemap_pipeline_layout_; // one image, as the tone map reads
-    background_copy.vertex = fullscreen;
-    background_copy.fragment = background_frag;
-    background_copy_ = vk::makeGraphicsPipeline(device, background_copy);
 
     // Droplets are opaque: drawn before the film, which blends over those behind it.
     vk::GraphicsPipelineDesc droplets = hdr_pass;
@@ -214,7 +206,7 @@ void BubbleRenderer::updateSurface(const LimitSurface& surface) {
     patch_colours_ = vk::makeBuffer(context_, colours, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     bubble_sets_.clear();
     vkResetDescriptorPool(context_.device(), pool_, 0);
-    tonemap_set_ = background_set_ = VK_NULL_HANDLE; // ensureTarget makes them again
+    tonemap_set_ = VK_NULL_HANDLE; // ensureTarget makes it again
 }
 
 VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state) {
@@ -245,14 +237,13 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
             std::array<vk::Image, 3>{std::move(msaa_color_), std::move(msaa_depth_), std::move(background_)});
         const VkDevice device = context_.device();
         const VkDescriptorPool pool = pool_;
-        const std::array<VkDescriptorSet, 2> sets{tonemap_set_, background_set_};
-        retire_([old, old_images, device, pool, sets]() mutable {
-            for (VkDescriptorSet set : sets)
-                if (set) vkFreeDescriptorSets(device, pool, 1, &set);
+        const VkDescriptorSet set = tonemap_set_;
+        retire_([old, old_images, device, pool, set]() mutable {
+            if (set) vkFreeDescriptorSets(device, pool, 1, &set);
             old.reset();
             old_images.reset();
         });
-        tonemap_set_ = background_set_ = VK_NULL_HANDLE;
+        tonemap_set_ = VK_NULL_HANDLE;
     } else {
         context_.waitIdle();
     }
@@ -260,7 +251,7 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
     if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT) {
         vk::ImageDesc color{extent.width, extent.height};
         color.format = kHdrFormat;
-        color.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT;
+        color.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT; // the kept background's copy
         color.samples = msaa_samples_;
         msaa_color_ = vk::Image(context_, color);
         vk::ImageDesc depth = color;
@@ -270,16 +261,15 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
     }
     vk::ImageDesc background{extent.width, extent.height};
     background.format = kHdrFormat;
-    background.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    background.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    background.samples = msaa_samples_; // as the frame's: copied into it whole
     background_ = vk::Image(context_, background);
     kept_background_key_.clear(); // drawn before its first use
-    // The tone map reads the HDR target, the background's copy the background.
-    for (auto [set, image] : {std::pair{&tonemap_set_, &target_->color()}, std::pair{&background_set_, static_cast<const vk::Image*>(&background_)}}) {
-        if (*set) vkFreeDescriptorSets(context_.device(), pool_, 1, set);
-        *set = vk::allocateDescriptorSet(context_.device(), pool_, tonemap_layout_);
-        vk::writeImageDescriptor(context_.device(), *set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, image->view(),
-                                 hdr_sampler_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    }
+    // The tone map reads the HDR target.
+    if (tonemap_set_) vkFreeDescriptorSets(context_.device(), pool_, 1, &tonemap_set_);
+    tonemap_set_ = vk::allocateDescriptorSet(context_.device(), pool_, tonemap_layout_);
+    vk::writeImageDescriptor(context_.device(), tonemap_set_, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, target_->color().view(),
+                             hdr_sampler_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }
 
 void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, uint32_t fluid_n,
@@ -307,8 +297,8 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     // The background (sky.frag) shows the camera, the sun, the environment's controls and the
     // size. While they change it is drawn into each frame; once they hold still for a frame it
     // is drawn into the kept image (after the frames before have read it), which later frames
-    // copy at a fraction of the cost: the same value in every sample, as the sky shades once a
-    // pixel.
+    // copy whole, samples and all: a plain copy, where drawing the sky or even shading a copy of
+    // it into every sample costs CPU drivers a good part of a frame.
     const gpu::SkyPush sky{glm::inverse(view_proj), glm::vec4(eye, 1.0f), glm::vec4(settings_.sun_direction, settings_.sun_radiance)};
     std::vector<unsigned char> key(sizeof sky + sizeof environment + sizeof extent);
     std::memcpy(key.data(), &sky, sizeof sky);
@@ -323,31 +313,40 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     if (key != kept_background_key_ && key == last_background_key_) {
         kept_background_key_ = key;
         vk::transition(cmd, background_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-        beginRendering(cmd, background_.view(), VK_NULL_HANDLE, extent, false);
+        beginRendering(cmd, background_.view(), VK_NULL_HANDLE, extent, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
         drawSky(sky_kept_);
         vkCmdEndRendering(cmd);
-        vk::transition(cmd, background_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        vk::transition(cmd, background_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     }
     last_background_key_ = key;
+    const bool kept = key == kept_background_key_;
 
     // Droplets are the only depth the film is tested against: without them, no depth is kept.
     const bool droplets = settings_.burst && settings_.droplets > 0;
-    vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT) { // drawn multisampled, averaged into the target
-        vk::transition(cmd, msaa_color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    const bool multisampled = msaa_samples_ != VK_SAMPLE_COUNT_1_BIT; // drawn multisampled, averaged into the target
+    const vk::Image& drawn = multisampled ? msaa_color_ : target_->color();
+    if (kept) {
+        vk::transition(cmd, drawn, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+        VkImageCopy whole{};
+        whole.srcSubresource = whole.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        whole.extent = {extent.width, extent.height, 1};
+        vkCmdCopyImage(cmd, background_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, drawn.get(),
+                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &whole);
+        vk::transition(cmd, drawn, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    } else {
+        vk::transition(cmd, drawn, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    }
+    // The background covers every pixel: the frame is not cleared first.
+    const VkAttachmentLoadOp load = kept ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    if (multisampled) {
+        vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
         vk::transition(cmd, msaa_depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-        beginRendering(cmd, msaa_color_.view(), msaa_depth_.view(), extent, true, target_->color().view(), droplets);
+        beginRendering(cmd, msaa_color_.view(), msaa_depth_.view(), extent, load, target_->color().view(), droplets);
     } else {
         vk::transition(cmd, target_->depth(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-        beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, true, VK_NULL_HANDLE, droplets);
+        beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, load, VK_NULL_HANDLE, droplets);
     }
-    if (key == kept_background_key_) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, background_copy_);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_pipeline_layout_, 0, 1, &background_set_, 0, nullptr);
-        vkCmdDraw(cmd, 3, 1, 0, 0);
-    } else {
-        drawSky(sky_);
-    }
+    if (!kept) drawSky(sky_);
 
     if (droplets) {
         gpu::DropletPush droplet{};
@@ -393,7 +392,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     vk::transition(cmd, output_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    beginRendering(cmd, output_view, VK_NULL_HANDLE, extent, false);
+    beginRendering(cmd, output_view, VK_NULL_HANDLE, extent, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
     // The debug views are display colours: no exposure, no filmic curve.
     const bool debug_colours = settings_.debug_view >= 1 && settings_.debug_view <= 4;
     gpu::TonemapPush tonemap{debug_colours ? 1.0f : settings_.exposure, debug_colours ? 1u : 0u};

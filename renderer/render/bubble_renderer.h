@@ -96,11 +96,10 @@ private:
     vk::Sampler hdr_sampler_;
     vk::DescriptorSetLayout bubble_layout_, tonemap_layout_;
     vk::PipelineLayout bubble_pipeline_layout_, sky_layout_, droplet_layout_, tonemap_pipeline_layout_;
-    vk::Pipeline sky_, sky_kept_, background_copy_, droplets_, far_side_, near_side_, tonemap_;
-    // The background (sky.frag) kept single-sampled, and what it was drawn with (camera, sun,
+    vk::Pipeline sky_, sky_kept_, droplets_, far_side_, near_side_, tonemap_;
+    // The background (sky.frag) kept with the frame's samples, and what it was drawn with (camera, sun,
     // environment, size): a frame with the same copies it instead of drawing it again.
     vk::Image background_;
-    VkDescriptorSet background_set_ = VK_NULL_HANDLE;
     std::vector<unsigned char> kept_background_key_, last_background_key_;
     vk::DescriptorPool pool_;
     std::map<VkBuffer, VkDescriptorSet> bubble_sets_;

@@ -162,7 +162,7 @@ OffscreenTarget::OffscreenTarget(Context& context, uint32_t width, uint32_t heig
                                  VkFormat color_format, VkFormat depth_format) {
     ImageDesc color{width, height};
     color.format = color_format;
-    color.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+    color.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
                   VK_IMAGE_USAGE_SAMPLED_BIT;
     color_ = Image(context, color);
     ImageDesc depth{width, height};

@@ -190,30 +190,35 @@ TEST_F(GpuTest, KeptBackgroundGivesTheSamePixelsAsDrawingIt) {
     params.resolution = 16;
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     GpuFluidSolver solver(context(), grid, params);
-    BubbleRenderer renderer(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT);
-    glm::vec3 centre;
-    float radius;
-    boundingSphere(renderer.vertices(), centre, radius);
-    const OrbitCamera still = frameSphere(centre, radius);
-    OrbitCamera moved = still;
-    moved.yaw += 0.3f;
-    vk::OffscreenTarget target(context(), 160, 120);
-    auto frame = [&](const OrbitCamera& camera) {
-        context().submitOnce([&](VkCommandBuffer cmd) {
-            renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {160, 120});
-        });
-        return vk::readbackImage(context(), renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    };
-    const auto drawn = frame(still);  // drawn into the frame
-    const auto kept = frame(still);   // drawn into the kept image, copied
-    const auto copied = frame(still); // copied
-    const auto other = frame(moved);
-    frame(still);
-    const auto back = frame(still);
-    EXPECT_TRUE(kept == drawn);
-    EXPECT_TRUE(copied == drawn);
-    EXPECT_TRUE(back == drawn);
-    EXPECT_FALSE(other == drawn) << "the moved camera sees another picture";
+    for (uint32_t samples : {4u, 1u}) { // the kept image copied into the samples, or into the frame itself
+        SCOPED_TRACE("samples " + std::to_string(samples));
+        RenderSettings settings;
+        settings.samples = samples;
+        BubbleRenderer renderer(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, settings);
+        glm::vec3 centre;
+        float radius;
+        boundingSphere(renderer.vertices(), centre, radius);
+        const OrbitCamera still = frameSphere(centre, radius);
+        OrbitCamera moved = still;
+        moved.yaw += 0.3f;
+        vk::OffscreenTarget target(context(), 160, 120);
+        auto frame = [&](const OrbitCamera& camera) {
+            context().submitOnce([&](VkCommandBuffer cmd) {
+                renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {160, 120});
+            });
+            return vk::readbackImage(context(), renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        };
+        const auto drawn = frame(still);  // drawn into the frame
+        const auto kept = frame(still);   // drawn into the kept image, copied
+        const auto copied = frame(still); // copied
+        const auto other = frame(moved);
+        frame(still);
+        const auto back = frame(still);
+        EXPECT_TRUE(kept == drawn);
+        EXPECT_TRUE(copied == drawn);
+        EXPECT_TRUE(back == drawn);
+        EXPECT_FALSE(other == drawn) << "the moved camera sees another picture";
+    }
 }
 
 // The film's levels of detail and patch culling (render/detail_levels.h) on the 54-patch bubble:
