@@ -7,7 +7,8 @@
 // over the cells each coarse cell holds (A and b are integrals over cells), and corrections
 // come back bilinearly. A pass covers its level's interior cells and then its ghost entries: a ghost
 // computes again what its sources get and takes their mean, so ghosts are current after
-// every pass without a fill pass of their own.
+// every pass without a fill pass of their own (where a level's ghosts have a dispatch of their
+// own, after its interior cells, they read that mean from what the sources got instead).
 #ifndef BUBBLE_COMMON_MULTIGRID_KERNELS_H
 #define BUBBLE_COMMON_MULTIGRID_KERNELS_H
 #include "fluid.h"

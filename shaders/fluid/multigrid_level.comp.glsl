@@ -3,7 +3,8 @@
 // One multigrid pass over a level, pressure -> pressure_out: a pipeline per kind of pass
 // (smooth, restrict or prolong) and per part of the level it covers (fluid.h): all of it
 // (interior cells, then ghost entries, over multigridRows(n) rows), or its interior cells alone
-// (straight-line code: CPU drivers run both sides of a branch), or its ghost entries alone.
+// (straight-line code: CPU drivers run both sides of a branch), or its ghost entries alone,
+// dispatched after the interior cells and reading what those got.
 // A Chebyshev sweep of the coarsest level (mg.weight > 0, where that level is too large for
 // the coarse cycle's one workgroup) blends with the iterate two sweeps back, which the buffer
 // it writes still holds at the item's own target.
@@ -25,10 +26,14 @@ void main() {
         int i = int(mg.base) + fluidIndex(mg.n, int(gl_GlobalInvocationID.z), int(gl_GlobalInvocationID.x), int(gl_GlobalInvocationID.y));
         writeItem(i, multigridSourceValue(kPassKind, mg, MultigridItem(i, kMultigridSelf, 1u), i));
     } else if (kPassPart == kLevelGhosts) {
+        // After the interior pass: each ghost the mean of what its sources got there, which is
+        // what computing the pass again at each source gives (blend included), for a few loads.
         uint k = flatInvocation();
         if (k >= mg.patches * (4u * mg.n + 4u)) return;
         GhostEntry e = loadGhostEntry(mg.ghost_first + k);
-        writeItem(int(e.ghost), multigridItemValue(kPassKind, mg, MultigridItem(int(e.ghost), e.first, e.count)));
+        float sum = 0.0;
+        for (uint s = 0u; s < e.count; ++s) sum += pressure_out[loadGhostSource(e.first + s).cell];
+        pressure_out[e.ghost] = sum / float(e.count);
     } else {
         MultigridItem item = multigridItem(mg, gl_GlobalInvocationID.x, gl_GlobalInvocationID.y, gl_GlobalInvocationID.z);
         if (item.count > 0u) writeItem(item.target, multigridItemValue(kPassKind, mg, item));
