@@ -31,12 +31,14 @@ void runStage(uint kind, MultigridStage stage) {
     bool flip = (stage.flags & kStageFlipped) != 0u;
     bool older_is_zero = (stage.flags & kStageOlderIsZero) != 0u;
     mg_flip = flip;
-    uint per_patch = m.n * multigridRows(m.n);
+    // The interior cells first; then each ghost entry the mean of what its sources got, which
+    // is what computing the pass again at each source gives (blend included): on these small
+    // levels ghost entries outnumber the cells.
+    uint per_patch = m.n * m.n;
     for (uint k = gl_LocalInvocationIndex; k < per_patch * m.patches; k += BUBBLE_FLUID_WORKGROUP) {
         ivec2 patch_item = quotientRemainder(int(k), int(per_patch));
         ivec2 row_column = quotientRemainder(patch_item.y, int(m.n));
         MultigridItem item = multigridItem(m, uint(row_column.y), uint(row_column.x), uint(patch_item.x));
-        if (item.count == 0u) continue;
         float value = multigridItemValue(kind, m, item);
         if (stage.weight > 0.0f) {
             float older = older_is_zero ? 0.0f : (flip ? pressure[item.target] : pressure_out[item.target]);
@@ -44,6 +46,18 @@ void runStage(uint kind, MultigridStage stage) {
         }
         if (flip) pressure[item.target] = value;
         else pressure_out[item.target] = value;
+    }
+    memoryBarrierBuffer();
+    barrier();
+    for (uint k = gl_LocalInvocationIndex; k < m.patches * (4u * m.n + 4u); k += BUBBLE_FLUID_WORKGROUP) {
+        GhostEntry e = loadGhostEntry(m.ghost_first + k);
+        float sum = 0.0;
+        for (uint s = 0u; s < e.count; ++s) {
+            uint c = loadGhostSource(e.first + s).cell;
+            sum += flip ? pressure[c] : pressure_out[c];
+        }
+        if (flip) pressure[e.ghost] = sum / float(e.count);
+        else pressure_out[e.ghost] = sum / float(e.count);
     }
     memoryBarrierBuffer();
     barrier();
