@@ -88,6 +88,20 @@ GhostSource loadGhostSource(uint k) {
 #include "common/film_kernels.h"
 #include "common/multigrid_kernels.h"
 
+#ifdef BUBBLE_MULTIGRID
+// A multigrid pass's ghost entry once its sources have their new values: their mean in the
+// buffer the pass writes (pressure where `into_pressure`, else pressure_out). It is what
+// computing the pass again at each source gives, for a few loads.
+float ghostMeanOfWritten(GhostEntry e, bool into_pressure) {
+    float sum = 0.0;
+    for (uint s = 0u; s < e.count; ++s) {
+        uint c = loadGhostSource(e.first + s).cell;
+        sum += into_pressure ? pressure[c] : pressure_out[c];
+    }
+    return sum / float(e.count);
+}
+#endif
+
 // A 1-D dispatch (ghost entries): this invocation's number.
 uint flatInvocation() { return gl_WorkGroupID.x * BUBBLE_FLUID_WORKGROUP + gl_LocalInvocationIndex; }
 

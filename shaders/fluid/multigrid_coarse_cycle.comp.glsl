@@ -31,9 +31,8 @@ void runStage(uint kind, MultigridStage stage) {
     bool flip = (stage.flags & kStageFlipped) != 0u;
     bool older_is_zero = (stage.flags & kStageOlderIsZero) != 0u;
     mg_flip = flip;
-    // The interior cells first; then each ghost entry the mean of what its sources got, which
-    // is what computing the pass again at each source gives (blend included): on these small
-    // levels ghost entries outnumber the cells.
+    // The interior cells first; then each ghost entry from what its sources got (blend
+    // included, bindings.h): on these small levels ghost entries outnumber the cells.
     uint per_patch = m.n * m.n;
     for (uint k = gl_LocalInvocationIndex; k < per_patch * m.patches; k += BUBBLE_FLUID_WORKGROUP) {
         ivec2 patch_item = quotientRemainder(int(k), int(per_patch));
@@ -51,13 +50,9 @@ void runStage(uint kind, MultigridStage stage) {
     barrier();
     for (uint k = gl_LocalInvocationIndex; k < m.patches * (4u * m.n + 4u); k += BUBBLE_FLUID_WORKGROUP) {
         GhostEntry e = loadGhostEntry(m.ghost_first + k);
-        float sum = 0.0;
-        for (uint s = 0u; s < e.count; ++s) {
-            uint c = loadGhostSource(e.first + s).cell;
-            sum += flip ? pressure[c] : pressure_out[c];
-        }
-        if (flip) pressure[e.ghost] = sum / float(e.count);
-        else pressure_out[e.ghost] = sum / float(e.count);
+        float value = ghostMeanOfWritten(e, flip);
+        if (flip) pressure[e.ghost] = value;
+        else pressure_out[e.ghost] = value;
     }
     memoryBarrierBuffer();
     barrier();

@@ -26,14 +26,11 @@ void main() {
         int i = int(mg.base) + fluidIndex(mg.n, int(gl_GlobalInvocationID.z), int(gl_GlobalInvocationID.x), int(gl_GlobalInvocationID.y));
         writeItem(i, multigridSourceValue(kPassKind, mg, MultigridItem(i, kMultigridSelf, 1u), i));
     } else if (kPassPart == kLevelGhosts) {
-        // After the interior pass: each ghost the mean of what its sources got there, which is
-        // what computing the pass again at each source gives (blend included), for a few loads.
+        // After the interior pass: each ghost from what its sources got there (blend included).
         uint k = flatInvocation();
         if (k >= mg.patches * (4u * mg.n + 4u)) return;
         GhostEntry e = loadGhostEntry(mg.ghost_first + k);
-        float sum = 0.0;
-        for (uint s = 0u; s < e.count; ++s) sum += pressure_out[loadGhostSource(e.first + s).cell];
-        pressure_out[e.ghost] = sum / float(e.count);
+        pressure_out[e.ghost] = ghostMeanOfWritten(e, false);
     } else {
         MultigridItem item = multigridItem(mg, gl_GlobalInvocationID.x, gl_GlobalInvocationID.y, gl_GlobalInvocationID.z);
         if (item.count > 0u) writeItem(item.target, multigridItemValue(kPassKind, mg, item));
