@@ -269,6 +269,7 @@ int runSimulate(const Arguments& arguments) {
         {"multigrid_levels", grid.levels.size()},
         {"coarse_sweeps", grid.coarse_sweeps},
         {"diffusion_sweeps", diffusionWeights(grid, params).size()},
+        {"diffusion_radius", diffusionRadius(grid, params)},
         {"nonfinite", last.nonfinite},
         {"ms_per_step_median", median(step_ms)},
         {"gpu_memory_bytes", gpu ? gpu->gpuBytes() : size_t(0)},

@@ -378,6 +378,103 @@ void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance) 
     grid.coarse_sweeps = uint32_t(std::max(sweeps, 3)) | 1u; // odd: the result lands where the V-cycle reads it
 }
 
+namespace {
+
+// The largest |eigenvalue| of the symmetric tridiagonal matrix with `diagonal` and
+// `off` (off[j] between j and j + 1): bisection on Sturm sequence counts.
+double tridiagonalRadius(const std::vector<double>& diagonal, const std::vector<double>& off) {
+    const size_t m = diagonal.size();
+    double bound = 0; // Gershgorin
+    for (size_t j = 0; j < m; ++j)
+        bound = std::max(bound, std::abs(diagonal[j]) + (j > 0 ? std::abs(off[j - 1]) : 0.0) +
+                                    (j + 1 < m ? std::abs(off[j]) : 0.0));
+    auto below = [&](double x) { // eigenvalues under x
+        int count = 0;
+        double q = 1;
+        for (size_t j = 0; j < m; ++j) {
+            q = diagonal[j] - x - (j > 0 ? off[j - 1] * off[j - 1] / q : 0.0);
+            if (q == 0) q = 1e-300;
+            count += q < 0;
+        }
+        return count;
+    };
+    auto extreme = [&](int rank) { // the eigenvalue of this rank from the bottom
+        double lo = -bound, hi = bound;
+        for (int k = 0; k < 100; ++k) {
+            const double mid = 0.5 * (lo + hi);
+            (below(mid) > rank ? hi : lo) = mid;
+        }
+        return 0.5 * (lo + hi);
+    };
+    return std::max(std::abs(extreme(0)), std::abs(extreme(int(m) - 1)));
+}
+
+} // namespace
+
+double diffusionSweepRadius(const FluidGrid& grid, double kappa_dt, double ceiling) {
+    // Lanczos on the sweep J x = (I + C D)^-1 C N x of the homogeneous problem (I + C A) x = 0,
+    // N = D - A: J is self-adjoint in the inner product weighted by C^-1 + D (A is symmetric), so
+    // the tridiagonal matrix's extreme eigenvalues approach J's from inside, and far faster than
+    // a power iteration's ratio does near 1.
+    const size_t cells = stateSize(grid);
+    std::vector<double> weight(cells, 0.0);
+    forEachInterior(grid, [&](int, int, int, int i) {
+        const double c = kappa_dt * double(grid.n) * grid.n / grid.cell_pos[size_t(i)].w, d = 1.0 / grid.coef[size_t(i)].w;
+        for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane)
+            weight[size_t(i + statePlaneOffset(grid.n, grid.patches, plane))] = grid.coef[size_t(i)].w > 0 ? 1.0 / c + d : 0.0;
+    });
+    auto inner = [&](const std::vector<vec4>& a, const std::vector<vec4>& b) {
+        double sum = 0;
+        for (size_t i = 0; i < cells; ++i) sum += weight[i] * double(dot(a[i], b[i]));
+        return sum;
+    };
+    Kernels k;
+    const vec4 kappa = vec4(float(kappa_dt)), zeros(0);
+    std::vector<vec4> zero(cells, zeros);
+    auto sweep = [&](std::vector<vec4>& x, std::vector<vec4>& out) {
+        k.bind(grid, x.data(), zero.data(), nullptr, nullptr);
+        for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
+            const int offset = statePlaneOffset(grid.n, grid.patches, plane);
+            for (size_t g = 0; g < grid.ghostCount(); ++g)
+                x[grid.ghosts[g].ghost + size_t(offset)] = k.ghostValue(grid.ghosts[g], offset, plane == 0);
+            forEachInterior(grid, [&](int, int, int, int i) { out[size_t(i + offset)] = k.diffuseJacobi(grid.n, kappa, i, offset); });
+        }
+    };
+    // A smooth start (the largest eigenvalue is the smoothest mode's) with noise for the rest.
+    std::vector<vec4> v(cells, zeros), previous(cells, zeros), w(cells, zeros);
+    uint64_t seed = 0x2545F4914F6CDD1Dull;
+    forEachInterior(grid, [&](int, int, int, int i) {
+        for (int c = 0; c < 4; ++c) {
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            v[size_t(i)][c] = 1.0f + float(seed >> 40) / float(1 << 24) - 0.5f;
+        }
+    });
+    double norm = std::sqrt(inner(v, v));
+    if (norm <= 0) return 0.0;
+    for (vec4& e : v) e /= float(norm);
+    std::vector<double> diagonal, off;
+    double rho = 0;
+    for (int j = 0; j < 200; ++j) {
+        sweep(v, w);
+        const double alpha = inner(w, v), beta = off.empty() ? 0.0 : off.back();
+        for (size_t i = 0; i < cells; ++i) w[i] -= float(alpha) * v[i] + float(beta) * previous[i];
+        diagonal.push_back(alpha);
+        const double next = std::sqrt(inner(w, w));
+        if (j % 5 == 4 || next <= 1e-12) {
+            const double estimate = tridiagonalRadius(diagonal, off);
+            // Settled once five more steps move it by under 1e-4 of 1 - rho, the part the
+            // Chebyshev weights depend on.
+            const bool settled = std::abs(estimate - rho) < 1e-4 * (1.0 - estimate);
+            rho = estimate;
+            if (settled || rho >= ceiling || next <= 1e-12) break;
+        }
+        off.push_back(next);
+        std::swap(previous, v);
+        for (size_t i = 0; i < cells; ++i) v[i] = w[i] / float(next);
+    }
+    return rho;
+}
+
 std::pair<double, double> CpuFluidSolver::divergenceBeforeAfter() {
     return measureDivergence(grid_, params_, before_projection_, state_.pressure);
 }

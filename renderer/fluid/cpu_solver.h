@@ -18,6 +18,13 @@ std::pair<double, double> measureDivergence(const FluidGrid& grid, const FluidPa
 // grid.coarse_rho and grid.coarse_sweeps. buildFluidGrid calls it.
 void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance);
 
+// The spectral radius of the implicit diffusion's Jacobi sweep with every component diffusing
+// at kappa_dt (diffusivity times dt, scene units^2), from Lanczos iterations of the sweep
+// itself as the CPU reference runs it, ghosts and their rotations included; they stop early
+// once past `ceiling`. The estimate rises towards the radius from below; Chebyshev weights
+// from any value under 1 still damp every mode.
+double diffusionSweepRadius(const FluidGrid& grid, double kappa_dt, double ceiling = 1.0);
+
 class CpuFluidSolver : public FluidSolver {
 public:
     CpuFluidSolver(const FluidGrid& grid, const FluidParams& params);

@@ -170,12 +170,6 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
                 const float diagonal = g.face_u[i].x + g.face_u[i + 1].x + g.face_v[i].x + g.face_v[i + s].x +
                                        0.5f * (corner[i] - corner[i + 1] - corner[i + s] + corner[i + s + 1]);
                 g.coef[i].w = diagonal > 0.0f ? 1.0f / diagonal : 0.0f; // 0: a cell with no neighbours
-                g.diffusion_stiffness = std::max(g.diffusion_stiffness, double(n) * n * diagonal / g.cell_pos[i].w);
-                // Off the diagonal: the faces' terms, and each corner's a12 / 2 to the cell across it.
-                const double off = double(g.face_u[i].x) + g.face_u[i + 1].x + g.face_v[i].x + g.face_v[i + s].x +
-                                   0.5 * (std::abs(corner[i]) + std::abs(corner[i + 1]) + std::abs(corner[i + s]) +
-                                          std::abs(corner[i + s + 1]));
-                if (diagonal > 0.0f) g.diffusion_spread = std::max(g.diffusion_spread, off / diagonal);
             }
 
     // Edges for the advection's traces.

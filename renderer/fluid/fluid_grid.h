@@ -7,6 +7,9 @@
 
 #include "common/fluid.h"
 
+#include <map>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 namespace bubble {
@@ -49,10 +52,13 @@ struct FluidGrid {
     std::vector<gpu::GhostSource> sources;
     uint32_t coarse_sweeps = 0; // Chebyshev-accelerated Jacobi sweeps that solve the coarsest level
     double coarse_rho = 0;      // the spectral radius of its damped Jacobi sweep (planCoarseSolve)
-    // For the implicit diffusion's sweep plan: the max of N^2 A_ii / sqrt g (c A_ii per kappa dt),
-    // and the max of sum_j |A_ij| / A_ii over j != i (1 without the corner terms).
-    double diffusion_stiffness = 0;
-    double diffusion_spread = 1;
+    // The implicit diffusion's sweep radius per rung of kappa dt (diffusionWeights): measured
+    // when first asked for, shared by this grid's copies and every solver on it.
+    struct DiffusionRadii {
+        std::mutex mutex;
+        std::map<int, double> by_rung;
+    };
+    std::shared_ptr<DiffusionRadii> diffusion_radii = std::make_shared<DiffusionRadii>();
 
     uint32_t stride() const { return uint32_t(gpu::fluidStride(n)); }
     uint32_t cellsPerPatch() const { return uint32_t(gpu::fluidCellsPerPatch(n)); }

@@ -40,7 +40,8 @@ struct FluidParams {
     // The solver.
     double thickness_diffusion = 1e-4; // scene units^2 / s, of thickness and surfactant alike
     int max_diffusion_sweeps = 12;     // sweeps of the implicit diffusion, at most
-    double diffusion_tolerance = 1e-3; // their error bound, relative to the diffusion's change
+    // Their error bound on the slowest mode, relative to the diffusion's change (README: why 0.35).
+    double diffusion_tolerance = 0.35;
     double residual = 1e-3;     // relative residual of the pressure (or surfactant) solve
     int max_pressure_cycles = 20;       // multigrid V-cycles per step, at most
     double smoother_weight = 0.8;       // damped Jacobi in the V-cycle

@@ -1,5 +1,6 @@
 #include "fluid/step_plan.h"
 
+#include "fluid/cpu_solver.h"
 #include "fluid/state_fields.h"
 
 #include <algorithm>
@@ -11,10 +12,14 @@ namespace bubble {
 
 using namespace bubble::gpu;
 
-int chebyshevSweeps(double rho, double tolerance, int max_sweeps) {
+double chebyshevErrorBound(double rho, int sweeps) {
     const double r = rho / (1.0 + std::sqrt(1.0 - rho * rho));
+    return 2.0 * std::pow(r, sweeps) / (1.0 + std::pow(r, 2 * sweeps));
+}
+
+int chebyshevSweeps(double rho, double tolerance, int max_sweeps) {
     int sweeps = 1;
-    while (sweeps < max_sweeps && 2.0 * std::pow(r, sweeps) / (1.0 + std::pow(r, 2 * sweeps)) > tolerance) ++sweeps;
+    while (sweeps < max_sweeps && chebyshevErrorBound(rho, sweeps) > tolerance) ++sweeps;
     return sweeps;
 }
 
@@ -49,17 +54,33 @@ std::array<AirWave, BUBBLE_AIR_WAVES> airWaves(const FluidParams& params) {
 
 uint32_t forcesMode(const FluidParams& params) { return params.model == FilmModel::Stam ? 1u : 2u; }
 
-// Jacobi on (I + c A) x = b contracts the error by at most rho = max c S_i / (1 + c A_ii) per
-// sweep (Gershgorin; S_i the row's off-diagonal sum), bounded here by
-// [k / (1 + k)] * spread with k the largest c A_ii. Chebyshev acceleration of it leaves
-// 2 r^k / (1 + r^2k) of the first guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2));
-// the first guess (x = b) is off by the diffusion's own change, and the sweeps stop once
-// `diffusion_tolerance` of it is left.
+// Chebyshev weights for radii nearer 1 would gain little, and an estimate past 1 none.
+constexpr double kMaxDiffusionRadius = 0.99;
+
+double diffusionKappaDt(const FluidParams& params) {
+    return std::max(sceneViscosity(params), params.thickness_diffusion) * params.dt;
+}
+
+// Measured on the rung of kappa dt at or above it (eight a factor of two): a larger kappa dt
+// has the larger radius, so the rung's bounds it, and a slider's drag measures a few rungs,
+// not one radius a frame.
+double diffusionRadius(const FluidGrid& grid, const FluidParams& params) {
+    const double kappa = diffusionKappaDt(params);
+    if (kappa <= 0) return 0.0;
+    const int rung = int(std::ceil(8.0 * std::log2(kappa)));
+    std::lock_guard<std::mutex> lock(grid.diffusion_radii->mutex);
+    auto [it, added] = grid.diffusion_radii->by_rung.try_emplace(rung, 0.0);
+    if (added) it->second = std::min(kMaxDiffusionRadius, diffusionSweepRadius(grid, std::exp2(rung / 8.0), kMaxDiffusionRadius));
+    return it->second;
+}
+
+// The first guess (x = b) is off by the diffusion's own change; the sweeps stop once
+// `diffusion_tolerance` of it is left, or at the cap. The radius is measured: Gershgorin's
+// bound, which the stiffest cells set, is past 1 on the 54-patch bubble at 32, where the
+// sweep's own radius is 0.969.
 std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params) {
-    const double kappa = std::max(sceneViscosity(params), params.thickness_diffusion) * params.dt;
-    if (kappa <= 0 || params.max_diffusion_sweeps <= 0) return {};
-    const double k = kappa * grid.diffusion_stiffness;
-    const double rho = std::min(0.99, k / (1.0 + k) * grid.diffusion_spread);
+    if (diffusionKappaDt(params) <= 0 || params.max_diffusion_sweeps <= 0) return {};
+    const double rho = diffusionRadius(grid, params);
     const int sweeps = chebyshevSweeps(rho, params.diffusion_tolerance, params.max_diffusion_sweeps);
     std::vector<float> weights;
     double w = 1.0;

@@ -45,13 +45,20 @@ uint32_t forcesMode(const FluidParams& params);
 // table diffuses (its diffusivities are the viscosity and the thickness diffusion).
 std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params);
 
+// The Jacobi radius those weights are for: the sweep's own at the larger diffusivity
+// (diffusionSweepRadius, measured once per grid and rung of it), at most 0.99; 0 where
+// nothing diffuses.
+double diffusionRadius(const FluidGrid& grid, const FluidParams& params);
+
 // The push constants of a multigrid pass of `kind` (kMultigridSmooth, ...) on `level`; a
 // restriction reads the finer level besides, a prolongation the coarser.
 gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, uint32_t kind);
 
-// Chebyshev-accelerated Jacobi of spectral radius rho leaves 2 r^k / (1 + r^2k) of the first
-// guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2)): the sweeps that leave at most
-// `tolerance` of it, from 1 up to `max_sweeps`.
+// Chebyshev-accelerated Jacobi of spectral radius rho leaves at most 2 r^k / (1 + r^2k) of the
+// first guess's error after k sweeps, r = rho / (1 + sqrt(1 - rho^2)).
+double chebyshevErrorBound(double rho, int sweeps);
+
+// The sweeps that leave at most `tolerance` of it, from 1 up to `max_sweeps`.
 int chebyshevSweeps(double rho, double tolerance, int max_sweeps);
 
 // The weights of Chebyshev semi-iteration on Jacobi sweeps of spectral radius rho (Golub and

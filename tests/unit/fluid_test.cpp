@@ -245,17 +245,35 @@ void setRotation(const FluidGrid& g, FluidState& st) {
 }
 
 // The implicit diffusion's Chebyshev sweeps stop within their bound: against a solve a million
-// times tighter, what is left is under the tolerance of the diffusion's own change.
+// times tighter, what is left of the diffusion's own change is under Chebyshev's bound for the
+// measured radius and the sweeps taken, and that is under the tolerance (1e-3 for Stam's weak
+// diffusion; the default for the stiff film on the 54-patch bubble and the cube at 64, which
+// weights for Gershgorin's bound, 0.99 there, could not meet in 12 sweeps). Weights for a
+// radius below the sweep's own would leave more than the bound.
 TEST(Fluid, DiffusionSweepsMeetTheirBound) {
-    for (uint32_t n : {32u, 64u}) {
-        const auto s = load("cube.gltf", n);
-        FluidParams p = still(n);
-        p.viscosity = 2e-3; // stiff: several sweeps even at 32
-        p.thickness_diffusion = 1e-3;
+    struct Case {
+        const char* scene;
+        uint32_t n;
+        bool stam;
+    };
+    for (const Case& c : {Case{"cube.gltf", 32, true}, Case{"cube.gltf", 64, true}, Case{"bubble.gltf", 32, false},
+                          Case{"cube.gltf", 64, false}}) {
+        const auto s = load(c.scene, c.n);
+        FluidParams p;
+        if (c.stam) {
+            p = still(c.n);
+            p.viscosity = 2e-3; // stiff: several sweeps even at 32
+            p.thickness_diffusion = 1e-3;
+            p.diffusion_tolerance = 1e-3;
+        }
+        p.resolution = c.n;
         FluidParams tight = p;
         tight.diffusion_tolerance = 1e-9;
         tight.max_diffusion_sweeps = 400;
-        ASSERT_LT(diffusionWeights(s->grid, p).size(), diffusionWeights(s->grid, tight).size());
+        const int sweeps = int(diffusionWeights(s->grid, p).size());
+        ASSERT_LT(sweeps, int(diffusionWeights(s->grid, tight).size()));
+        const double bound = chebyshevErrorBound(diffusionRadius(s->grid, p), sweeps);
+        EXPECT_LE(bound, p.diffusion_tolerance) << c.scene << " " << c.n;
         CpuFluidSolver a(s->grid, p), b(s->grid, tight);
         FluidState start = a.state();
         setRotation(s->grid, start);
@@ -266,14 +284,39 @@ TEST(Fluid, DiffusionSweepsMeetTheirBound) {
         const FluidState x = a.state(), reference = b.state();
         double error = 0, change = 0;
         forInterior(s->grid, [&](uint32_t i) {
-            const glm::vec4 e = x.cells[i] - reference.cells[i], c = reference.cells[i] - start.cells[i];
+            const glm::vec4 e = x.cells[i] - reference.cells[i], d = reference.cells[i] - start.cells[i];
             error += glm::dot(e, e);
-            change += glm::dot(c, c);
+            change += glm::dot(d, d);
         });
         ASSERT_GT(change, 0.0);
-        std::printf("n %u: %zu sweeps leave %.2e of the change\n", n, diffusionWeights(s->grid, p).size(),
-                    std::sqrt(error / change));
-        EXPECT_LT(std::sqrt(error / change), p.diffusion_tolerance) << n;
+        std::printf("%s at %u: %d sweeps at radius %.4f leave %.2e of the change (bound %.2e)\n", c.scene, c.n, sweeps,
+                    diffusionRadius(s->grid, p), std::sqrt(error / change), bound);
+        EXPECT_LT(std::sqrt(error / change), bound) << c.scene << " " << c.n;
+    }
+}
+
+// The measured radius of the diffusion's Jacobi sweep J = (I + C D)^-1 C N (A = D - N, C the
+// cells' kappa dt N^2 / sqrt g) between two closed forms: at least the Rayleigh quotient of a
+// uniform h (A 1 = 0, so it is sum D / sum (D + C^-1)), at most max c d / (1 + c d) (A is
+// positive semi-definite). Gershgorin's bound, which the weights used before, is past 1 on
+// the bubble.
+TEST(Fluid, DiffusionSweepRadiusLiesBetweenClosedFormBounds) {
+    for (auto [scene, n] : {std::pair{"bubble.gltf", 32u}, std::pair{"cube.gltf", 64u}, std::pair{"torus.gltf", 32u},
+                            std::pair{"ring_film.gltf", 48u}}) {
+        const auto s = load(scene, n);
+        const double kappa_dt = 1e-3;
+        double diagonal = 0, shifted = 0, upper = 0;
+        forInterior(s->grid, [&](uint32_t i) {
+            const double d = 1.0 / s->grid.coef[i].w, c = kappa_dt * double(n) * n / s->grid.cell_pos[i].w;
+            diagonal += d;
+            shifted += d + 1.0 / c;
+            upper = std::max(upper, c * d / (1.0 + c * d));
+        });
+        const double rho = diffusionSweepRadius(s->grid, kappa_dt), lower = diagonal / shifted;
+        std::printf("%s at %u: %.5f <= %.5f <= %.5f\n", scene, n, lower, rho, upper);
+        EXPECT_GE(rho, lower - 1e-4) << scene;
+        EXPECT_LE(rho, upper + 1e-4) << scene;
+        EXPECT_LT(upper - lower, 0.1) << scene; // the bounds mean something
     }
 }
 
