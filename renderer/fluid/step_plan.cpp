@@ -54,12 +54,17 @@ std::array<AirWave, BUBBLE_AIR_WAVES> airWaves(const FluidParams& params) {
 
 uint32_t forcesMode(const FluidParams& params) { return params.model == FilmModel::Stam ? 1u : 2u; }
 
-// Chebyshev weights for radii nearer 1 would gain little, and an estimate past 1 none.
+namespace {
+
+// The weights need a radius under 1. Past 0.99 (stiff settings, where the sweep cap meets no
+// tolerance anyway) they take 0.99, which still damps every mode.
 constexpr double kMaxDiffusionRadius = 0.99;
 
 double diffusionKappaDt(const FluidParams& params) {
     return std::max(sceneViscosity(params), params.thickness_diffusion) * params.dt;
 }
+
+} // namespace
 
 // Measured on the rung of kappa dt at or above it (eight a factor of two): a larger kappa dt
 // has the larger radius, so the rung's bounds it, and a slider's drag measures a few rungs,
