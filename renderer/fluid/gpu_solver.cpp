@@ -22,10 +22,12 @@ constexpr uint32_t kCoarseCycleItems = 1024;
 // A coarsest level of more items than this (thousands of patches) is swept by dispatches over
 // the whole device instead: one workgroup would take its tens of sweeps alone.
 constexpr uint32_t kCoarseCycleMaxItems = 8192;
-// A level this many cells a side or more is covered in two dispatches, interior cells and
-// ghost entries: CPU drivers run a kernel that mixes them (a branch) on both paths for every
-// cell.
-constexpr uint32_t kSplitLevelCells = 32;
+// A level of this many interior cells or more is covered in two dispatches, interior cells
+// and ghost entries: CPU drivers run a kernel that mixes them (a branch) on both paths for every
+// cell, and a ghost entry of a whole-level pass computes the pass again at each of its sources
+// (a restriction: the residual of every fine cell a source holds) where the ghost dispatch
+// takes their mean. Below it the second dispatch's fixed cost outweighs the saving.
+constexpr uint32_t kSplitLevelCells = 4096;
 
 
 // Where a pass reads what an earlier one wrote: compute shaders, through storage or texel views.
@@ -282,7 +284,7 @@ void GpuFluidSolver::recordStage(VkCommandBuffer cmd, const gpu::MultigridStage&
         dispatchIndirect(cmd, levelKernel(stage.kind, part), binding, &m, sizeof m,
                          offsetof(gpu::SolverControl, level_args) + sizeof(uint32_t) * gpu::levelArgsIndex(part, stage.level));
     };
-    if (m.n >= kSplitLevelCells) {
+    if (m.patches * m.n * m.n >= kSplitLevelCells) {
         gated(gpu::kLevelInterior);
         gated(gpu::kLevelGhosts);
     } else {
