@@ -246,10 +246,10 @@ void setRotation(const FluidGrid& g, FluidState& st) {
 
 // The implicit diffusion's Chebyshev sweeps stop within their bound: against a solve a million
 // times tighter, what is left of the diffusion's own change is under Chebyshev's bound for the
-// measured radius and the sweeps taken, and that is under the tolerance (1e-3 for Stam's weak
-// diffusion; the default for the stiff film on the 54-patch bubble and the cube at 64, which
-// weights for Gershgorin's bound, 0.99 there, could not meet in 12 sweeps). Weights for a
-// radius below the sweep's own would leave more than the bound.
+// measured radius and the sweeps taken, and that is under the tolerance (1e-3 in Stam's model
+// with its viscosity raised to 2e-3; the default for the film on the 54-patch bubble and the
+// cube at 64, which weights for Gershgorin's bound, 0.99 there, could not meet in 12 sweeps).
+// Weights for a radius below the sweep's own would leave more than the bound.
 TEST(Fluid, DiffusionSweepsMeetTheirBound) {
     struct Case {
         const char* scene;
