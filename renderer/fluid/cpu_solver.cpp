@@ -102,14 +102,27 @@ FluidState CpuFluidSolver::state() { return state_; }
 
 int CpuFluidSolver::planeOffset(uint32_t plane) const { return statePlaneOffset(grid_.n, grid_.patches, plane); }
 
-void CpuFluidSolver::fillGhosts(std::vector<vec4>& cells) {
-    k_->bind(grid_, cells.data(), nullptr, nullptr, nullptr);
+namespace {
+
+// Every plane's ghost cells of `cells` from their sources (k is bound to them).
+void fillStateGhosts(Kernels& k, const FluidGrid& grid, std::vector<vec4>& cells) {
+    k.bind(grid, cells.data(), nullptr, nullptr, nullptr);
     for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
-        const int offset = planeOffset(plane);
-        for (size_t k = 0; k < grid_.ghostCount(); ++k)
-            cells[grid_.ghosts[k].ghost + size_t(offset)] = k_->ghostValue(grid_.ghosts[k], offset, plane == 0);
+        const int offset = statePlaneOffset(grid.n, grid.patches, plane);
+        for (size_t g = 0; g < grid.ghostCount(); ++g)
+            cells[grid.ghosts[g].ghost + size_t(offset)] = k.ghostValue(grid.ghosts[g], offset, plane == 0);
     }
 }
+
+// The start vectors' noise, in [-0.5, 0.5): a 64-bit LCG's top 24 bits.
+float centredNoise(uint64_t& state) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return float(state >> 40) / float(1 << 24) - 0.5f;
+}
+
+} // namespace
+
+void CpuFluidSolver::fillGhosts(std::vector<vec4>& cells) { fillStateGhosts(*k_, grid_, cells); }
 
 // A multigrid pass over one level, as the GPU runs it: every item's target gets the mean over
 // its sources of what the pass computes there, written to `out`.
@@ -346,10 +359,7 @@ void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance) 
     const size_t first = level.base, count = size_t(grid.patches) * (level.n + 2) * (level.n + 2);
     std::vector<float> x(grid.allLevelsCellCount(), 0.0f), y = x, zero = x;
     uint64_t seed = 0x9E3779B97F4A7C15ull;
-    for (size_t i = first; i < first + count; ++i) {
-        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
-        x[i] = float(seed >> 40) / float(1 << 24) - 0.5f;
-    }
+    for (size_t i = first; i < first + count; ++i) x[i] = centredNoise(seed);
     FluidParams params;
     params.smoother_weight = smoother_weight;
     const MultigridPush m = multigridPush(grid, params, int(grid.levels.size()) - 1, kMultigridSmooth);
@@ -419,9 +429,10 @@ double diffusionSweepRadius(const FluidGrid& grid, double kappa_dt, double ceili
     const size_t cells = stateSize(grid);
     std::vector<double> weight(cells, 0.0);
     forEachInterior(grid, [&](int, int, int, int i) {
+        if (grid.coef[size_t(i)].w <= 0) return; // a cell with no neighbours takes no part
         const double c = kappa_dt * double(grid.n) * grid.n / grid.cell_pos[size_t(i)].w, d = 1.0 / grid.coef[size_t(i)].w;
         for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane)
-            weight[size_t(i + statePlaneOffset(grid.n, grid.patches, plane))] = grid.coef[size_t(i)].w > 0 ? 1.0 / c + d : 0.0;
+            weight[size_t(i + statePlaneOffset(grid.n, grid.patches, plane))] = 1.0 / c + d;
     });
     auto inner = [&](const std::vector<vec4>& a, const std::vector<vec4>& b) {
         double sum = 0;
@@ -432,11 +443,10 @@ double diffusionSweepRadius(const FluidGrid& grid, double kappa_dt, double ceili
     const vec4 kappa = vec4(float(kappa_dt)), zeros(0);
     std::vector<vec4> zero(cells, zeros);
     auto sweep = [&](std::vector<vec4>& x, std::vector<vec4>& out) {
+        fillStateGhosts(k, grid, x);
         k.bind(grid, x.data(), zero.data(), nullptr, nullptr);
         for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
             const int offset = statePlaneOffset(grid.n, grid.patches, plane);
-            for (size_t g = 0; g < grid.ghostCount(); ++g)
-                x[grid.ghosts[g].ghost + size_t(offset)] = k.ghostValue(grid.ghosts[g], offset, plane == 0);
             forEachInterior(grid, [&](int, int, int, int i) { out[size_t(i + offset)] = k.diffuseJacobi(grid.n, kappa, i, offset); });
         }
     };
@@ -444,10 +454,7 @@ double diffusionSweepRadius(const FluidGrid& grid, double kappa_dt, double ceili
     std::vector<vec4> v(cells, zeros), previous(cells, zeros), w(cells, zeros);
     uint64_t seed = 0x2545F4914F6CDD1Dull;
     forEachInterior(grid, [&](int, int, int, int i) {
-        for (int c = 0; c < 4; ++c) {
-            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
-            v[size_t(i)][c] = 1.0f + float(seed >> 40) / float(1 << 24) - 0.5f;
-        }
+        for (int c = 0; c < 4; ++c) v[size_t(i)][c] = 1.0f + centredNoise(seed);
     });
     double norm = std::sqrt(inner(v, v));
     if (norm <= 0) return 0.0;
