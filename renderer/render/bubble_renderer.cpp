@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace bubble {
 
@@ -14,9 +15,12 @@ namespace {
 constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
+VkRect2D wholeFrame(VkExtent2D extent) { return {{0, 0}, extent}; }
+
+// `area`: the part of the frame of size `extent` drawn (and resolved); the viewport is the frame's.
 // `resolve`: the single-sample image a multisampled `color` is averaged into at the end.
-void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent, VkAttachmentLoadOp load,
-                    VkImageView resolve = VK_NULL_HANDLE, bool depth_tested = true) {
+void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent, VkRect2D area,
+                    VkAttachmentLoadOp load, VkImageView resolve = VK_NULL_HANDLE, bool depth_tested = true) {
     VkRenderingAttachmentInfo c{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     c.imageView = color;
     c.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
@@ -34,17 +38,33 @@ void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, V
     d.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
     d.clearValue.depthStencil = {1.0f, 0};
     VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    info.renderArea = {{0, 0}, extent};
+    info.renderArea = area;
     info.layerCount = 1;
     info.colorAttachmentCount = 1;
     info.pColorAttachments = &c;
     info.pDepthAttachment = depth ? &d : nullptr;
     vkCmdBeginRendering(cmd, &info);
     VkViewport viewport{0, 0, float(extent.width), float(extent.height), 0, 1};
-    VkRect2D scissor{{0, 0}, extent};
     vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vkCmdSetScissor(cmd, 0, 1, &area);
 }
+// The pixels the film's tessellation can touch in a frame of size `extent`: its vertices'
+// projections, grown by a pixel (the triangles between lie in their hull); the whole frame when
+// one lies behind the eye. At least one pixel, so the area stays a valid render area.
+VkRect2D screenBounds(const std::vector<glm::vec3>& vertices, const glm::mat4& view_proj, VkExtent2D extent) {
+    glm::vec2 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
+    for (const glm::vec3& v : vertices) {
+        const glm::vec4 clip = view_proj * glm::vec4(v, 1.0f);
+        if (clip.w < 1e-4f) return wholeFrame(extent);
+        const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+        lo = glm::min(lo, ndc), hi = glm::max(hi, ndc);
+    }
+    const glm::vec2 size(extent.width, extent.height);
+    const glm::ivec2 first = glm::clamp(glm::ivec2(glm::floor((0.5f * lo + 0.5f) * size)) - 1, glm::ivec2(0), glm::ivec2(size) - 1);
+    const glm::ivec2 last = glm::clamp(glm::ivec2(glm::ceil((0.5f * hi + 0.5f) * size)) + 1, first + 1, glm::ivec2(size));
+    return {{first.x, first.y}, {uint32_t(last.x - first.x), uint32_t(last.y - first.y)}};
+}
+
 // The most samples up to `wanted` that the device renders colour and depth with.
 VkSampleCountFlagBits supportedSamples(const vk::Context& context, uint32_t wanted) {
     const VkPhysicalDeviceLimits& limits = context.properties().limits;
@@ -126,6 +146,8 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     sky_ = vk::makeGraphicsPipeline(device, sky);
     sky.depth_format = VK_FORMAT_UNDEFINED;
     sky_kept_ = vk::makeGraphicsPipeline(device, sky);
+    sky.samples = VK_SAMPLE_COUNT_1_BIT; // outside the film's bounds
+    sky_single_ = vk::makeGraphicsPipeline(device, sky);
 
     // Droplets are opaque: drawn before the film, which blends over those behind it.
     vk::GraphicsPipelineDesc droplets = hdr_pass;
@@ -233,8 +255,8 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
     // The old target and its tone-map set may still be in use by a frame in flight.
     if (retire_ && target_) {
         auto old = std::make_shared<std::unique_ptr<vk::OffscreenTarget>>(std::move(target_));
-        auto old_images = std::make_shared<std::array<vk::Image, 3>>(
-            std::array<vk::Image, 3>{std::move(msaa_color_), std::move(msaa_depth_), std::move(background_)});
+        auto old_images = std::make_shared<std::array<vk::Image, 4>>(std::array<vk::Image, 4>{
+            std::move(msaa_color_), std::move(msaa_depth_), std::move(background_), std::move(single_background_)});
         const VkDevice device = context_.device();
         const VkDescriptorPool pool = pool_;
         const VkDescriptorSet set = tonemap_set_;
@@ -264,6 +286,10 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
     background.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     background.samples = msaa_samples_; // as the frame's: copied into it whole
     background_ = vk::Image(context_, background);
+    if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT) {
+        background.samples = VK_SAMPLE_COUNT_1_BIT;
+        single_background_ = vk::Image(context_, background);
+    }
     kept_background_key_.clear(); // drawn before its first use
     // The tone map reads the HDR target.
     if (tonemap_set_) vkFreeDescriptorSets(context_.device(), pool_, 1, &tonemap_set_);
@@ -296,9 +322,9 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
 
     // The background (sky.frag) shows the camera, the sun, the environment's controls and the
     // size. While they change it is drawn into each frame; once they hold still for a frame it
-    // is drawn into the kept image (after the frames before have read it), which later frames
-    // copy whole, samples and all: a plain copy, where drawing the sky or even shading a copy of
-    // it into every sample costs CPU drivers a good part of a frame.
+    // is drawn into the kept images (after the frames before have read them), which later frames
+    // copy: a plain copy, where drawing the sky or even shading a copy of it into every sample
+    // costs CPU drivers a good part of a frame.
     const gpu::SkyPush sky{glm::inverse(view_proj), glm::vec4(eye, 1.0f), glm::vec4(settings_.sun_direction, settings_.sun_radiance)};
     std::vector<unsigned char> key(sizeof sky + sizeof environment + sizeof extent);
     std::memcpy(key.data(), &sky, sizeof sky);
@@ -310,41 +336,69 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         vkCmdPushConstants(cmd, sky_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof sky, &sky);
         vkCmdDraw(cmd, 3, 1, 0, 0);
     };
+    const bool multisampled = msaa_samples_ != VK_SAMPLE_COUNT_1_BIT; // drawn multisampled, averaged into the target
+    auto drawKept = [&](const vk::Image& image, VkPipeline pipeline) {
+        vk::transition(cmd, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+        beginRendering(cmd, image.view(), VK_NULL_HANDLE, extent, wholeFrame(extent), VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+        drawSky(pipeline);
+        vkCmdEndRendering(cmd);
+        vk::transition(cmd, image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    };
     if (key != kept_background_key_ && key == last_background_key_) {
         kept_background_key_ = key;
-        vk::transition(cmd, background_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-        beginRendering(cmd, background_.view(), VK_NULL_HANDLE, extent, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
-        drawSky(sky_kept_);
-        vkCmdEndRendering(cmd);
-        vk::transition(cmd, background_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+        drawKept(background_, sky_kept_);
+        if (multisampled) drawKept(single_background_, sky_single_);
     }
     last_background_key_ = key;
     const bool kept = key == kept_background_key_;
+    auto copyKept = [&](const vk::Image& from, const vk::Image& to, VkRect2D area) {
+        vk::transition(cmd, to, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+        VkImageCopy region{};
+        region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.srcOffset = region.dstOffset = {area.offset.x, area.offset.y, 0};
+        region.extent = {area.extent.width, area.extent.height, 1};
+        vkCmdCopyImage(cmd, from.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, to.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+        vk::transition(cmd, to, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    };
 
     // Droplets are the only depth the film is tested against: without them, no depth is kept.
     const bool droplets = settings_.burst && settings_.droplets > 0;
-    const bool multisampled = msaa_samples_ != VK_SAMPLE_COUNT_1_BIT; // drawn multisampled, averaged into the target
-    const vk::Image& drawn = multisampled ? msaa_color_ : target_->color();
-    if (kept) {
-        vk::transition(cmd, drawn, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
-        VkImageCopy whole{};
-        whole.srcSubresource = whole.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        whole.extent = {extent.width, extent.height, 1};
-        vkCmdCopyImage(cmd, background_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, drawn.get(),
-                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &whole);
-        vk::transition(cmd, drawn, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    } else {
-        vk::transition(cmd, drawn, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    // Multisampled, only the film's part of the frame needs the samples (the background filters
+    // itself, and its samples in a pixel are equal): the rest of the target is the single-sample
+    // background, and the samples are drawn and resolved in the film's bounds. Droplets fly off
+    // anywhere.
+    const VkRect2D area = multisampled && settings_.samples_in_film_bounds && !droplets
+                              ? screenBounds(vertices_, view_proj, extent)
+                              : wholeFrame(extent);
+    const bool whole = area.extent.width == extent.width && area.extent.height == extent.height;
+    if (multisampled && !whole) {
+        if (kept) {
+            copyKept(single_background_, target_->color(), wholeFrame(extent));
+        } else {
+            vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+            beginRendering(cmd, target_->color().view(), VK_NULL_HANDLE, extent, wholeFrame(extent), VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+            drawSky(sky_single_);
+            vkCmdEndRendering(cmd);
+            // The resolve writes over it.
+            const VkPipelineStageFlags2 output = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+            vk::memoryBarrier(cmd, output, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, output, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+        }
+    } else if (multisampled) {
+        vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     }
+    const vk::Image& drawn = multisampled ? msaa_color_ : target_->color();
+    if (kept)
+        copyKept(background_, drawn, area);
+    else
+        vk::transition(cmd, drawn, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     // The background covers every pixel: the frame is not cleared first.
     const VkAttachmentLoadOp load = kept ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
     if (multisampled) {
-        vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
         vk::transition(cmd, msaa_depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-        beginRendering(cmd, msaa_color_.view(), msaa_depth_.view(), extent, load, target_->color().view(), droplets);
+        beginRendering(cmd, msaa_color_.view(), msaa_depth_.view(), extent, area, load, target_->color().view(), droplets);
     } else {
         vk::transition(cmd, target_->depth(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-        beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, load, VK_NULL_HANDLE, droplets);
+        beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, area, load, VK_NULL_HANDLE, droplets);
     }
     if (!kept) drawSky(sky_);
 
@@ -392,7 +446,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     vk::transition(cmd, output_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    beginRendering(cmd, output_view, VK_NULL_HANDLE, extent, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+    beginRendering(cmd, output_view, VK_NULL_HANDLE, extent, wholeFrame(extent), VK_ATTACHMENT_LOAD_OP_DONT_CARE);
     // The debug views are display colours: no exposure, no filmic curve.
     const bool debug_colours = settings_.debug_view >= 1 && settings_.debug_view <= 4;
     gpu::TonemapPush tonemap{debug_colours ? 1.0f : settings_.exposure, debug_colours ? 1u : 0u};

@@ -25,6 +25,7 @@ struct RenderSettings {
     float detail_error_px = 1.5f;
     bool cull_patches = true; // each side of the film drawn from the patches that have triangles on it
     uint32_t samples = 4;       // anti-aliasing: MSAA samples of the film and droplets (1: none; the sky filters itself)
+    bool samples_in_film_bounds = true; // the samples only where the film can be on screen (the same picture)
     float exposure = 1.0f;
     glm::vec3 sun_direction = glm::normalize(glm::vec3(0.4f, 0.75f, 0.55f));
     float sun_radiance = 1.0f;
@@ -96,10 +97,11 @@ private:
     vk::Sampler hdr_sampler_;
     vk::DescriptorSetLayout bubble_layout_, tonemap_layout_;
     vk::PipelineLayout bubble_pipeline_layout_, sky_layout_, droplet_layout_, tonemap_pipeline_layout_;
-    vk::Pipeline sky_, sky_kept_, droplets_, far_side_, near_side_, tonemap_;
-    // The background (sky.frag) kept with the frame's samples, and what it was drawn with (camera, sun,
-    // environment, size): a frame with the same copies it instead of drawing it again.
-    vk::Image background_;
+    vk::Pipeline sky_, sky_kept_, sky_single_, droplets_, far_side_, near_side_, tonemap_;
+    // The background (sky.frag) kept with the frame's samples (and, multisampled, with one, for
+    // outside the film's bounds), and what it was drawn with (camera, sun, environment, size): a
+    // frame with the same copies it instead of drawing it again.
+    vk::Image background_, single_background_;
     std::vector<unsigned char> kept_background_key_, last_background_key_;
     vk::DescriptorPool pool_;
     std::map<VkBuffer, VkDescriptorSet> bubble_sets_;

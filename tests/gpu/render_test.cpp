@@ -221,6 +221,42 @@ TEST_F(GpuTest, KeptBackgroundGivesTheSamePixelsAsDrawingIt) {
     }
 }
 
+// Multisampled, the samples are drawn and resolved only inside the film's projected bounds, the
+// rest of the frame being the single-sample background (bubble_renderer.h): the same pixels, to
+// the bit, as drawing every pixel with samples, whether the background is drawn or kept, with
+// the film in the middle, partly outside the frame, or around the eye.
+TEST_F(GpuTest, SamplesInTheFilmsBoundsGiveTheSamePixels) {
+    const SubdivisionSurface surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/bubble.gltf");
+    FluidParams params;
+    params.resolution = 16;
+    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    GpuFluidSolver solver(context(), grid, params);
+    RenderSettings bounded, whole;
+    whole.samples_in_film_bounds = false;
+    BubbleRenderer bounded_renderer(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, bounded);
+    BubbleRenderer whole_renderer(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, whole);
+    glm::vec3 centre;
+    float radius;
+    boundingSphere(bounded_renderer.vertices(), centre, radius);
+    const OrbitCamera framed = frameSphere(centre, radius);
+    OrbitCamera aside = framed; // the film partly beyond the frame's right edge
+    aside.target -= 0.8f * radius * glm::normalize(glm::vec3(glm::inverse(framed.view())[0]));
+    OrbitCamera inside = framed; // the eye within the film
+    inside.distance = 0.2f * radius;
+    vk::OffscreenTarget target(context(), 160, 120);
+    auto frame = [&](BubbleRenderer& renderer, const OrbitCamera& camera) {
+        context().submitOnce([&](VkCommandBuffer cmd) {
+            renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {160, 120});
+        });
+        return vk::readbackImage(context(), renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    };
+    for (const auto& [name, camera] : {std::pair{"framed", framed}, std::pair{"aside", aside}, std::pair{"inside", inside}})
+        for (const char* background : {"drawn", "kept", "copied"}) {
+            SCOPED_TRACE(std::string(name) + ", background " + background);
+            EXPECT_TRUE(frame(bounded_renderer, camera) == frame(whole_renderer, camera));
+        }
+}
+
 // The film's levels of detail and patch culling (render/detail_levels.h) on the 54-patch bubble:
 // culling leaves the picture as it was, pixel for pixel; a far view draws a coarser level that
 // changes it, but by little.
