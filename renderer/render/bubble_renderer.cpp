@@ -126,8 +126,8 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
 
     const auto fullscreen = vk::loadShader(device, "render/fullscreen.vert");
     const auto sky_frag = vk::loadShader(device, "render/sky.frag");
-    const auto bubble_vert = vk::loadShader(device, "render/bubble.vert");
-    const auto bubble_frag = vk::loadShader(device, "render/bubble.frag");
+    film_vertex_ = vk::loadShader(device, "render/bubble.vert");
+    film_fragment_ = vk::loadShader(device, "render/bubble.frag");
     const auto tonemap_frag = vk::loadShader(device, "render/tonemap.frag");
     const auto droplet_vert = vk::loadShader(device, "render/droplet.vert");
     const auto droplet_frag = vk::loadShader(device, "render/droplet.frag");
@@ -139,10 +139,13 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     hdr_pass.samples = msaa_samples_;
 
     // The sky into the HDR pass, or into the kept background image (no depth).
+    vk::SpecializationConstants environment_source;
+    environment_source.add(0, uint32_t(environment_->loaded())); // environment.h
     vk::GraphicsPipelineDesc sky = hdr_pass;
     sky.layout = sky_layout_;
     sky.vertex = fullscreen;
     sky.fragment = sky_frag;
+    sky.fragment_spec = &environment_source;
     sky_ = vk::makeGraphicsPipeline(device, sky);
     sky.depth_format = VK_FORMAT_UNDEFINED;
     sky_kept_ = vk::makeGraphicsPipeline(device, sky);
@@ -154,14 +157,37 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     droplets.layout = droplet_layout_;
     droplets.vertex = droplet_vert;
     droplets.fragment = droplet_frag;
+    droplets.fragment_spec = &environment_source;
     droplets.depth_test = true;
     droplets.depth_write = true;
     droplets_ = vk::makeGraphicsPipeline(device, droplets);
 
-    vk::GraphicsPipelineDesc film = hdr_pass;
+
+    vk::GraphicsPipelineDesc tonemap;
+    tonemap.layout = tonemap_pipeline_layout_;
+    tonemap.vertex = fullscreen;
+    tonemap.fragment = tonemap_frag;
+    tonemap.color_format = output_format;
+    tonemap_ = vk::makeGraphicsPipeline(device, tonemap);
+
+}
+
+BubbleRenderer::~BubbleRenderer() = default;
+
+// The film's pipelines for a view (render.h's kFilmView), made when it is first drawn: each
+// view's code compiled alone.
+const BubbleRenderer::FilmPipelines& BubbleRenderer::filmPipelines(uint32_t view) {
+    if (auto it = film_pipelines_.find(view); it != film_pipelines_.end()) return it->second;
+    vk::GraphicsPipelineDesc film;
+    film.color_format = kHdrFormat;
+    film.depth_format = kDepthFormat;
+    film.samples = msaa_samples_;
     film.layout = bubble_pipeline_layout_;
-    film.vertex = bubble_vert;
-    film.fragment = bubble_frag;
+    film.vertex = film_vertex_;
+    film.fragment = film_fragment_;
+    vk::SpecializationConstants constants;
+    constants.add(0, uint32_t(environment_->loaded())).add(1, view); // environment.h, bubble.frag
+    film.fragment_spec = &constants;
     film.depth_test = true;
     film.dynamic_depth_test = true; // only droplets write depth: without them the test is skipped
     film.depth_write = false; // a transparent film: each side blends over what is behind it
@@ -174,21 +200,13 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     film.blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_SRC1_ALPHA;
     film.blend.alphaBlendOp = VK_BLEND_OP_ADD;
     film.blend.colorWriteMask = 0xf;
+    FilmPipelines made;
     film.cull = VK_CULL_MODE_FRONT_BIT; // far side first
-    far_side_ = vk::makeGraphicsPipeline(device, film);
+    made.far_side = vk::makeGraphicsPipeline(context_.device(), film);
     film.cull = VK_CULL_MODE_BACK_BIT;
-    near_side_ = vk::makeGraphicsPipeline(device, film);
-
-    vk::GraphicsPipelineDesc tonemap;
-    tonemap.layout = tonemap_pipeline_layout_;
-    tonemap.vertex = fullscreen;
-    tonemap.fragment = tonemap_frag;
-    tonemap.color_format = output_format;
-    tonemap_ = vk::makeGraphicsPipeline(device, tonemap);
-
+    made.near_side = vk::makeGraphicsPipeline(context_.device(), film);
+    return film_pipelines_.emplace(view, std::move(made)).first->second;
 }
-
-BubbleRenderer::~BubbleRenderer() = default;
 
 void BubbleRenderer::updateSurface(const LimitSurface& surface) {
     const uint32_t t = settings_.tessellation;
@@ -312,7 +330,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
                                  settings_.environment_intensity, 0.0f);
     environment.views = glm::vec4(settings_.thickness_view_nm, settings_.speed_view, 0.0f, 0.0f);
     environment.sun_colour = glm::vec4(settings_.sun_colour, 1.0f);
-    environment.flags = (environment_->loaded() ? gpu::kEnvironmentMap : 0u) | (settings_.ground ? 0u : gpu::kNoGround) |
+    environment.flags = (settings_.ground ? 0u : gpu::kNoGround) |
                         (settings_.transparent_background ? gpu::kTransparentBackground : 0u) |
                         (settings_.unit_background ? gpu::kUnitBackground : 0u);
     const VkPipelineStageFlags2 shaders = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
@@ -422,7 +440,6 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     push.lut_info = glm::vec4(film_.info().x, film_.info().y, film_.info().z, lut_texels_per_nm_);
     push.n = fluid_n;
     push.tess = settings_.tessellation;
-    push.debug = settings_.debug_view | (settings_.burst ? gpu::kBurstDrawn : 0u);
     push.thickness_scale = 1.0f;
     const float pixels_per_unit = float(extent.height) / (2.0f * std::tan(0.5f * camera.fov_y));
     const uint32_t drawn_level = chooseDetailLevel(detail_, eye, pixels_per_unit, settings_.detail_error_px);
@@ -434,7 +451,8 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     const FacingRanges facing = settings_.cull_patches ? facingRanges(detail_, drawn_level, vertices_, eye)
                                                        : FacingRanges{{{level.first_index, level.index_count}},
                                                                       {{level.first_index, level.index_count}}};
-    for (auto [side, ranges] : {std::pair{far_side_.get(), &facing.away}, std::pair{near_side_.get(), &facing.towards}}) {
+    const FilmPipelines& film = filmPipelines(settings_.debug_view | (settings_.burst ? gpu::kBurstDrawn : 0u));
+    for (auto [side, ranges] : {std::pair{film.far_side.get(), &facing.away}, std::pair{film.near_side.get(), &facing.towards}}) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, side);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bubble_pipeline_layout_, 0, 1, &set, 0, nullptr);
         vkCmdPushConstants(cmd, bubble_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,

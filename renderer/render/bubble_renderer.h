@@ -31,7 +31,7 @@ struct RenderSettings {
     float sun_radiance = 1.0f;
     glm::vec3 sun_colour{1.0f};       // the highlight's tint
     bool sun_from_environment = false; // direction and colour from the environment image's brightest region
-    uint32_t debug_view = 0;    // BubblePush::debug
+    uint32_t debug_view = 0;    // render.h's view number (kFilmView)
     // The fluid state given to record() is a burst's drawn state (burst/gpu_burst.h): the film
     // is gone where its front has passed; `droplets` cells of droplets follow it (0: none).
     bool burst = false;
@@ -97,7 +97,13 @@ private:
     vk::Sampler hdr_sampler_;
     vk::DescriptorSetLayout bubble_layout_, tonemap_layout_;
     vk::PipelineLayout bubble_pipeline_layout_, sky_layout_, droplet_layout_, tonemap_pipeline_layout_;
-    vk::Pipeline sky_, sky_kept_, sky_single_, droplets_, far_side_, near_side_, tonemap_;
+    vk::Pipeline sky_, sky_kept_, sky_single_, droplets_, tonemap_;
+    struct FilmPipelines {
+        vk::Pipeline far_side, near_side;
+    };
+    const FilmPipelines& filmPipelines(uint32_t view);
+    vk::ShaderModule film_vertex_, film_fragment_;
+    std::map<uint32_t, FilmPipelines> film_pipelines_; // by view
     // The background (sky.frag) kept with the frame's samples (and, multisampled, with one, for
     // outside the film's bounds), and what it was drawn with (camera, sun, environment, size): a
     // frame with the same copies it instead of drawing it again.

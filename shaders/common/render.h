@@ -13,9 +13,8 @@ struct BubblePush {
     vec4 lut_info;  // film tables: W, H, max thickness nm, texels per nm (for the prefilter)
     uint n;         // fluid cells per patch side
     uint tess;      // quads per patch side of the tessellation
-    uint debug;     // bits 0-7: 0 shaded, 1 thickness, 2 velocity, 3 patches, 4 k_r;
-                    // bit 9: the state is a burst's drawn one (its w: the front's signed distance)
     float thickness_scale; // multiplies the fluid's thickness (1)
+    uint pad0;
 };
 
 // The droplets a bursting film sheds (burst_kernels.h's burstDroplet), drawn as spheres facing
@@ -34,7 +33,7 @@ struct EnvironmentUniform {
     vec4 turn;   // cos and sin of the turn, intensity, -
     vec4 views;  // the debug views' full scales: thickness (nm), speed (scene units / s)
     vec4 sun_colour; // the sun highlight's tint (rgb, luminance 1)
-    uint flags;  // kEnvironmentMap, kNoGround, kTransparentBackground, kUnitBackground
+    uint flags;  // kNoGround, kTransparentBackground, kUnitBackground
     uint pad0, pad1, pad2;
 };
 
@@ -44,13 +43,15 @@ struct SkyPush {
     vec4 sun;
 };
 
+// What the film shows, a constant of its pipeline (bubble.frag): bits 0-7 the view (0 shaded,
+// 1 thickness, 2 velocity, 3 patches, 4 k_r, then the compositing passes below); kBurstDrawn:
+// the state is a burst's drawn one (its w: the front's signed distance).
 BUBBLE_CONST uint kBurstDrawn = 512u;
-// BubblePush::debug's view numbers of the compositing passes (after the debug views 0-4).
+// The view numbers of the compositing passes.
 BUBBLE_CONST uint kPassThickness = 5u;    // nm
 BUBBLE_CONST uint kPassNormal = 6u;       // world, towards the camera
 BUBBLE_CONST uint kPassDepth = 7u;        // distance along the view axis, scene units
 BUBBLE_CONST uint kPassTransmission = 8u; // per channel, of both sides
-BUBBLE_CONST uint kEnvironmentMap = 1u;        // the cube map from an image, else the procedural sky
 BUBBLE_CONST uint kNoGround = 2u;              // the procedural sky without its floor and pillars
 BUBBLE_CONST uint kTransparentBackground = 4u; // the background is not drawn: alpha is the film's coverage
 BUBBLE_CONST uint kUnitBackground = 8u;        // the background is one in every channel (the transmission pass)

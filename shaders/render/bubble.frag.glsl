@@ -14,6 +14,8 @@ layout(set = 0, binding = 0) readonly buffer State { vec4 state[]; };
 layout(set = 0, binding = 1) uniform sampler2D highlight_lut;
 layout(set = 0, binding = 2) uniform sampler2D environment_lut;
 layout(push_constant) uniform Push { BubblePush pc; };
+// What the film shows (render.h): one pipeline each, so that only its own view's code runs.
+layout(constant_id = 1) const uint kFilmView = 0u;
 layout(location = 0) centroid in vec3 world;
 layout(location = 1) centroid in vec3 normal_in;
 layout(location = 2) centroid in vec2 uv;
@@ -67,7 +69,7 @@ void main() {
     float cover = dot(kr, vec3(1.0 / 3.0));
     radiance = vec4(clamp(surroundings * kr + highlight, vec3(0.0), vec3(kMaxRadiance)), cover);
     transmittance = vec4(1.0 - kr, 1.0 - cover);
-    uint view_mode = pc.debug & 0xffu;
+    const uint view_mode = kFilmView & 0xffu;
     // Debug views: thickness on the colour map over [0, full scale]; the velocity in world space
     // (direction as colour, brightness its speed over the full scale: no seam at patch edges);
     // patches in colours that differ from their neighbours'.
@@ -91,7 +93,7 @@ void main() {
     // A bursting film is gone where the front has passed (w < 0): the background shows through
     // untouched, and the edge covers the pixel by the front's distance over the pixel's
     // footprint (from the grid's gradient, as the table's level).
-    if ((pc.debug & kBurstDrawn) != 0u) {
+    if ((kFilmView & kBurstDrawn) != 0u) {
         float footprint = abs(ds_du.w) * duv.x + abs(ds_dv.w) * duv.y;
         float coverage = clamp(fluid.w / max(footprint, 1e-9) + 0.5, 0.0, 1.0);
         if (coverage <= 0.0) discard;

@@ -36,15 +36,18 @@ vec3 environmentRadiance(vec3 d, vec3 sun, float sun_scale, bool ground) {
 
 // The scene's environment: the cube map made from its image when it has one, else the sky
 // above, turned about +y and scaled as the uniform says (the sun's disc in the procedural sky
-// stays where the light is).
+// stays where the light is). Which of the two is a constant of the pipeline: a CPU driver runs
+// both sides of a branch in every pixel, so only the one taken is compiled.
+layout(constant_id = 0) const bool kEnvironmentMapped = false;
 layout(set = 0, binding = 4) uniform samplerCube environment_map;
 layout(set = 0, binding = 5) uniform Environment { EnvironmentUniform env; };
 vec3 turnEnvironment(vec3 d) { return vec3(env.turn.x * d.x - env.turn.y * d.z, d.y, env.turn.y * d.x + env.turn.x * d.z); }
 vec3 sceneEnvironment(vec3 d, vec3 sun, float sun_scale) {
     vec3 e = turnEnvironment(d);
-    // Both looked up outside the branch (derivatives): the map at the level its footprint asks.
-    vec3 mapped = texture(environment_map, e).rgb;
-    vec3 procedural = environmentRadiance(e, turnEnvironment(sun), sun_scale, (env.flags & kNoGround) == 0u);
-    vec3 radiance = (env.flags & kEnvironmentMap) != 0u ? mapped : procedural;
+    vec3 radiance;
+    if (kEnvironmentMapped)
+        radiance = texture(environment_map, e).rgb; // at the level its footprint asks
+    else
+        radiance = environmentRadiance(e, turnEnvironment(sun), sun_scale, (env.flags & kNoGround) == 0u);
     return radiance * env.turn.z;
 }
