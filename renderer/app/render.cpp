@@ -174,7 +174,7 @@ int runRender(const Arguments& arguments) {
     // frame moves its clock on by the frame's time over the slowdown.
     GpuBurstEngine burst_engine(context, grid);
     FilmBurst burst(grid, params, burst_params, burst_engine);
-    const vk::Buffer burst_drawn(context, GpuBurstEngine::drawBytes(grid), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+    const vk::Buffer burst_drawn(context, GpuBurstEngine::drawBytes(grid), GpuBurstEngine::kDrawUsage, vk::MemoryUse::GpuOnly);
     long flow_steps = 0;
     int burst_frame = -1;
     auto flowStep = [&] {

@@ -220,7 +220,7 @@ int runView(const Arguments& arguments) {
     // this one is drawn and never write what it reads.
     std::vector<vk::Buffer> drawn_state;
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i)
-        drawn_state.emplace_back(context, GpuBurstEngine::drawBytes(grid), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+        drawn_state.emplace_back(context, GpuBurstEngine::drawBytes(grid), GpuBurstEngine::kDrawUsage, vk::MemoryUse::GpuOnly);
     const vk::Buffer* last_drawn = nullptr;
     // --screenshot-ui: what the window shows, copied from the swapchain image of the frame.
     const bool screenshot_ui = args.has("--screenshot-ui");

@@ -118,7 +118,7 @@ void GpuBurstEngine::recordDraw(VkCommandBuffer cmd, const gpu::BurstPush& push,
     dispatch(cmd, Draw, push, &dst);
     vk::memoryBarrier(cmd, kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+                      VK_ACCESS_2_SHADER_READ_BIT); // storage (droplets) and texels (the film)
 }
 
 uint32_t GpuBurstEngine::seed(const gpu::BurstPush& push) {

@@ -39,6 +39,8 @@ public:
     // in the viewer, as of the frames that have finished).
     uint32_t seeded() const;
     static VkDeviceSize drawBytes(const FluidGrid& grid) { return 2 * grid.cellCount() * sizeof(glm::vec4); }
+    // What `dst` is made with: written here, read by the film's shader as texels.
+    static constexpr VkBufferUsageFlags kDrawUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
 
 private:
     enum Kernel { Seed, Relax, Ghosts, Give, Take, Draw, KernelCount };

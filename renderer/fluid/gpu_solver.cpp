@@ -142,7 +142,7 @@ void GpuFluidSolver::recordHandOff(VkCommandBuffer cmd) {
     vk::memoryBarrier(cmd, kComputeStage, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
                           VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
-                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_HOST_READ_BIT);
+                      VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_HOST_READ_BIT);
 }
 
 void GpuFluidSolver::recordCopyForDrawing(VkCommandBuffer cmd, const vk::Buffer& dst) {
@@ -157,7 +157,7 @@ void GpuFluidSolver::recordCopyForDrawing(VkCommandBuffer cmd, const vk::Buffer&
     vkCmdCopyBuffer(cmd, src, dst, 1, &region);
     VkBufferMemoryBarrier2 after = vk::bufferBarrier(dst, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                                      VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                                     VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+                                                     VK_ACCESS_2_SHADER_READ_BIT); // storage (droplets) and texels (the film)
     vk::bufferBarriers(cmd, &after, 1);
 }
 

@@ -98,7 +98,8 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
         std::fprintf(stderr, "bubble: note: the device anti-aliases with %u samples, not %u\n", uint32_t(msaa_samples_), settings.samples);
     const uint32_t max_sets = 16;
     pool_ = vk::makeDescriptorPool(device, max_sets,
-                                   {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3 * max_sets},
+                                   {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, max_sets},
+                                    {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 3 * max_sets},
                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * max_sets},
                                     {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, max_sets}},
                                    VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT);
@@ -108,14 +109,17 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     hdr_sampler_ = vk::makeSampler(device, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, 0.0f);
 
     const auto fs = VK_SHADER_STAGE_FRAGMENT_BIT, vs = VK_SHADER_STAGE_VERTEX_BIT;
+    // What the film reads per vertex or pixel, it reads as texels: lavapipe fetches those for all
+    // lanes at once, where it loads from a storage buffer lane by lane.
     bubble_layout_ = vk::makeDescriptorSetLayout(
-        device, {vk::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fs | vs), // the droplets' vertices read it too
+        device, {vk::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fs | vs), // the droplets' state
                  vk::binding(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
                  vk::binding(2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
-                 vk::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs),
+                 vk::binding(3, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, vs),
                  vk::binding(4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
                  vk::binding(5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, fs),
-                 vk::binding(6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs)});
+                 vk::binding(6, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, vs),
+                 vk::binding(7, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, fs)});
     environment_uniform_ = vk::Buffer(context, sizeof(gpu::EnvironmentUniform),
                                       VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::GpuOnly);
     tonemap_layout_ = vk::makeDescriptorSetLayout(device, {vk::binding(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs)});
@@ -243,28 +247,36 @@ void BubbleRenderer::updateSurface(const LimitSurface& surface) {
         while (c < 8 && (taken & (1u << c))) ++c;
         colours[p] = c % 8;
     }
-    patch_colours_ = vk::makeBuffer(context_, colours, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    patch_colours_ = vk::makeBuffer(context_, colours, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    patch_colour_view_ = vk::makeBufferView(context_.device(), patch_colours_, VK_FORMAT_R32_UINT);
+    limit_view_ = vk::makeBufferView(context_.device(), samples_->results(), VK_FORMAT_R32G32B32A32_SFLOAT);
+    patches_ = patches;
     bubble_sets_.clear();
     vkResetDescriptorPool(context_.device(), pool_, 0);
     tonemap_set_ = VK_NULL_HANDLE; // ensureTarget makes it again
 }
 
-VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state) {
-    if (auto it = bubble_sets_.find(fluid_state.get()); it != bubble_sets_.end()) return it->second;
+VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state, uint32_t fluid_n) {
+    if (auto it = bubble_sets_.find({fluid_state.get(), fluid_n}); it != bubble_sets_.end()) return it->second.set;
     const VkDevice device = context_.device();
     const VkDescriptorSet set = vk::allocateDescriptorSet(device, pool_, bubble_layout_);
+    // The film reads the cells (the first plane) as texels.
+    const VkDeviceSize cells = std::min<VkDeviceSize>(VkDeviceSize(patches_) * (fluid_n + 2) * (fluid_n + 2),
+                                                      fluid_state.size() / sizeof(glm::vec4));
+    vk::BufferView cell_view = vk::makeBufferView(device, fluid_state, VK_FORMAT_R32G32B32A32_SFLOAT, cells * sizeof(glm::vec4));
     const auto read_only = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     vk::writeBufferDescriptor(device, set, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fluid_state.descriptor());
     vk::writeImageDescriptor(device, set, 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, film_.highlight().view(),
                              film_.sampler(), read_only);
     vk::writeImageDescriptor(device, set, 2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, film_.environment().view(),
                              film_.sampler(), read_only);
-    vk::writeBufferDescriptor(device, set, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, samples_->results().descriptor());
+    vk::writeTexelBufferDescriptor(device, set, 3, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, limit_view_);
     vk::writeImageDescriptor(device, set, 4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, environment_->cube().view(),
                              environment_->sampler(), read_only);
     vk::writeBufferDescriptor(device, set, 5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, environment_uniform_.descriptor());
-    vk::writeBufferDescriptor(device, set, 6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, patch_colours_.descriptor());
-    bubble_sets_[fluid_state.get()] = set;
+    vk::writeTexelBufferDescriptor(device, set, 6, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, patch_colour_view_);
+    vk::writeTexelBufferDescriptor(device, set, 7, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, cell_view);
+    bubble_sets_[{fluid_state.get(), fluid_n}] = {set, std::move(cell_view)};
     return set;
 }
 
@@ -322,7 +334,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     const float aspect = float(extent.width) / float(extent.height);
     const glm::mat4 view_proj = camera.projection(aspect) * camera.view();
     const glm::vec3 eye = camera.position();
-    const VkDescriptorSet set = bubbleSet(fluid_state);
+    const VkDescriptorSet set = bubbleSet(fluid_state, fluid_n);
 
     // The environment's controls, after the frames before have read them.
     gpu::EnvironmentUniform environment{};

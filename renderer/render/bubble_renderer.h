@@ -77,7 +77,7 @@ public:
 
 private:
     void ensureTarget(VkExtent2D extent);
-    VkDescriptorSet bubbleSet(const vk::Buffer& fluid_state);
+    VkDescriptorSet bubbleSet(const vk::Buffer& fluid_state, uint32_t fluid_n);
 
     vk::Context& context_;
     RenderSettings settings_;
@@ -87,6 +87,8 @@ private:
     std::unique_ptr<GpuLimitEvaluator> evaluator_;
     std::unique_ptr<LimitSampleSet> samples_;
     vk::Buffer index_buffer_, environment_uniform_, patch_colours_;
+    vk::BufferView limit_view_, patch_colour_view_; // the tessellation's limit points and the patches' colours, as texels
+    uint32_t patches_ = 0;
     std::vector<glm::vec3> vertices_;
     std::vector<uint32_t> indices_; // the finest level's
     DetailLevels detail_;           // every level's triangles in index_buffer_
@@ -110,7 +112,12 @@ private:
     vk::Image background_, single_background_;
     std::vector<unsigned char> kept_background_key_, last_background_key_;
     vk::DescriptorPool pool_;
-    std::map<VkBuffer, VkDescriptorSet> bubble_sets_;
+    // The film's set for each state buffer drawn (and its grid's side), with the buffer's cells as texels.
+    struct StateSet {
+        VkDescriptorSet set;
+        vk::BufferView cells;
+    };
+    std::map<std::pair<VkBuffer, uint32_t>, StateSet> bubble_sets_;
     VkDescriptorSet tonemap_set_ = VK_NULL_HANDLE;
 };
 

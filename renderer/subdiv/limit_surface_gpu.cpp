@@ -24,7 +24,7 @@ LimitSampleSet::LimitSampleSet(vk::Context& context, const LimitSurface& surface
     }
     records_ = vk::makeBuffer(context, records, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     results_ = vk::Buffer(context, std::max<VkDeviceSize>(1, samples.size()) * 3 * sizeof(glm::vec4),
-                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
                           vk::MemoryUse::GpuOnly);
 }
 

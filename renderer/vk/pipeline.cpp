@@ -243,12 +243,12 @@ void writeTexelBufferDescriptor(VkDevice device, VkDescriptorSet set, uint32_t b
     vkUpdateDescriptorSets(device, 1, &write, 0, nullptr);
 }
 
-BufferView makeBufferView(VkDevice device, VkBuffer buffer, VkFormat format) {
+BufferView makeBufferView(VkDevice device, VkBuffer buffer, VkFormat format, VkDeviceSize range) {
     VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
     info.buffer = buffer;
     info.format = format;
     info.offset = 0;
-    info.range = VK_WHOLE_SIZE;
+    info.range = range;
     VkBufferView view;
     VK_CHECK(vkCreateBufferView(device, &info, nullptr, &view));
     return BufferView(device, view);

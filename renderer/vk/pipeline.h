@@ -80,7 +80,7 @@ void writeBufferDescriptor(VkDevice device, VkDescriptorSet set, uint32_t bindin
 void writeTexelBufferDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
                                 VkBufferView view);
 // A view of the whole of `buffer` as texels of `format`.
-BufferView makeBufferView(VkDevice device, VkBuffer buffer, VkFormat format);
+BufferView makeBufferView(VkDevice device, VkBuffer buffer, VkFormat format, VkDeviceSize range = VK_WHOLE_SIZE);
 void writeImageDescriptor(VkDevice device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
                           VkImageView view, VkSampler sampler, VkImageLayout layout);
 

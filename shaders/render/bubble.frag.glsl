@@ -10,7 +10,7 @@
 // behind); dual-source blending multiplies it by the second output, the transmittance.
 // L_r: the environment in the mirror direction times the per-channel k_r, plus the sun's
 // spectral highlight from its table.
-layout(set = 0, binding = 0) readonly buffer State { vec4 state[]; };
+layout(set = 0, binding = 7) uniform samplerBuffer cells; // the state's cells
 layout(set = 0, binding = 1) uniform sampler2D highlight_lut;
 layout(set = 0, binding = 2) uniform sampler2D environment_lut;
 layout(push_constant) uniform Push { BubblePush pc; };
@@ -35,7 +35,8 @@ vec4 fluidAt(int p, vec2 at, out vec4 ds_du, out vec4 ds_dv) {
     vec2 g0 = min(floor(g), vec2(fn - 1.0));
     vec2 t = g - g0;
     int i = fluidIndex(pc.n, p, int(g0.x), int(g0.y));
-    vec4 s00 = state[i], s10 = state[i + 1], s01 = state[i + stride], s11 = state[i + stride + 1];
+    vec4 s00 = texelFetch(cells, i), s10 = texelFetch(cells, i + 1);
+    vec4 s01 = texelFetch(cells, i + stride), s11 = texelFetch(cells, i + stride + 1);
     ds_du = fn * mix(s10 - s00, s11 - s01, t.y);
     ds_dv = fn * mix(s01 - s00, s11 - s10, t.x);
     return mix(mix(s00, s10, t.x), mix(s01, s11, t.x), t.y);

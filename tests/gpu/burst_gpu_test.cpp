@@ -78,7 +78,7 @@ TEST_F(GpuTest, BurstPassesMatchCpu) {
 
     // The drawn state, ghosts included, and the droplets.
     const gpu::BurstPush at = clock.push(clock.clock());
-    const vk::Buffer drawn(context(), GpuBurstEngine::drawBytes(grid), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+    const vk::Buffer drawn(context(), GpuBurstEngine::drawBytes(grid), GpuBurstEngine::kDrawUsage, vk::MemoryUse::GpuOnly);
     context().submitOnce([&](VkCommandBuffer cmd) { gpu.recordDraw(cmd, at, drawn); });
     const auto gpu_drawn = vk::downloadVector<glm::vec4>(context(), drawn);
     const auto cpu_drawn = cpu.drawn(at);

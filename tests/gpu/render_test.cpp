@@ -47,7 +47,7 @@ Frame renderScene(vk::Context& context, const char* scene, RenderSettings settin
         for (int i = 0; i < 10; ++i) solver.step({});
     }
     GpuBurstEngine burst_engine(context, grid);
-    const vk::Buffer burst_drawn(context, GpuBurstEngine::drawBytes(grid), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+    const vk::Buffer burst_drawn(context, GpuBurstEngine::drawBytes(grid), GpuBurstEngine::kDrawUsage, vk::MemoryUse::GpuOnly);
     FilmBurst burst(grid, params, BurstParams{}, burst_engine);
     if (burst_seconds > 0) {
         burst_engine.setFilm(solver.currentState());
