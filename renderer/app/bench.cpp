@@ -350,7 +350,7 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
         GpuBurstEngine engine(context, grid);
         const BurstParams burst_params;
         FilmBurst burst(grid, params, burst_params, engine);
-        const vk::Buffer drawn(context, GpuBurstEngine::drawBytes(grid), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::GpuOnly);
+        const vk::Buffer drawn(context, GpuBurstEngine::drawBytes(grid), GpuBurstEngine::kDrawUsage, vk::MemoryUse::GpuOnly);
         engine.setFilm(solver.currentState());
         burst.poke(glm::dvec3(0, 2, 0), solver.time(), [&] { return solver.state().cells; });
         RenderSettings& s = renderer.settings();
