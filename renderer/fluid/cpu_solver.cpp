@@ -72,6 +72,7 @@ vec4 Kernels::loadStencil(int i) { return a.grid->coef[size_t(i)]; }
 vec4 Kernels::loadOperator(int i) { return a.op[i]; }
 vec4 Kernels::loadCellCoefficients(int i) { return a.cell_coefficients[i]; }
 AirWave Kernels::loadAirWave(uint k) { return a.air[k]; }
+uint Kernels::passMode(FluidPush pc) { return pc.mode; }
 uvec4 Kernels::loadPatchEdges(int patch_id) { return a.grid->edges[size_t(patch_id)]; }
 GhostEntry Kernels::loadGhostEntry(uint k) { return a.grid->ghosts[k]; }
 GhostSource Kernels::loadGhostSource(uint k) { return a.grid->sources[k]; }

@@ -15,19 +15,20 @@ constexpr uint32_t bit(uint32_t binding) { return 1u << binding; }
 struct KernelEntry {
     const char* shader;
     uint32_t writes;
+    uint32_t modes = 0; // FluidPush::mode 0 .. modes - 1 each get a pipeline of their own
 };
 
 // In FluidKernel's order, up to the level passes.
 constexpr KernelEntry kKernels[] = {
     {"fluid/fill_ghosts.comp", bit(BUBBLE_BINDING_STATE_IN)},
     {"fluid/fill_ghosts_scalar.comp", bit(BUBBLE_BINDING_PRESSURE)},
-    {"fluid/advect.comp", bit(BUBBLE_BINDING_STATE_OUT)},
+    {"fluid/advect.comp", bit(BUBBLE_BINDING_STATE_OUT), 3},
     {"fluid/diffuse.comp", bit(BUBBLE_BINDING_STATE_OUT)},
-    {"fluid/divergence.comp", bit(BUBBLE_BINDING_RHS) | bit(BUBBLE_BINDING_PARTIALS)},
+    {"fluid/divergence.comp", bit(BUBBLE_BINDING_RHS) | bit(BUBBLE_BINDING_PARTIALS), 2},
     {"fluid/residual.comp", bit(BUBBLE_BINDING_PARTIALS)},
     {"fluid/volume.comp", bit(BUBBLE_BINDING_PARTIALS)},
     {"fluid/finish_reduction.comp", bit(BUBBLE_BINDING_CONTROL)},
-    {"fluid/subtract_gradient.comp", bit(BUBBLE_BINDING_STATE_OUT) | bit(BUBBLE_BINDING_PARTIALS)},
+    {"fluid/subtract_gradient.comp", bit(BUBBLE_BINDING_STATE_OUT) | bit(BUBBLE_BINDING_PARTIALS), 2},
     {"fluid/apply_volume.comp", bit(BUBBLE_BINDING_STATE_IN)},
     {"fluid/maccormack.comp", bit(BUBBLE_BINDING_STATE_OUT)},
     {"fluid/multigrid_coarse_cycle.comp",
@@ -42,6 +43,11 @@ constexpr uint32_t kKinds[] = {gpu::kMultigridSmooth, gpu::kMultigridRestrict, g
 constexpr uint32_t kParts[] = {gpu::kLevelWhole, gpu::kLevelInterior, gpu::kLevelGhosts};
 
 } // namespace
+
+VkPipeline FluidPipelines::get(FluidKernel kernel, uint32_t mode) const {
+    const auto it = mode_pipelines_.find({kernel, mode});
+    return it != mode_pipelines_.end() ? it->second.get() : pipelines_[uint32_t(kernel)].get();
+}
 
 FluidKernel levelKernel(uint32_t kind, uint32_t part) { return FluidKernel(uint32_t(FluidKernel::Level) + 3 * part + kind); }
 
@@ -58,8 +64,15 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
     // Every pass's push constants fit the larger of the two structs.
     static_assert(sizeof(gpu::FluidPush) >= sizeof(gpu::MultigridPush));
     layout_ = vk::makePipelineLayout(context, {set_layout}, sizeof(gpu::FluidPush), VK_SHADER_STAGE_COMPUTE_BIT);
-    for (uint32_t k = 0; k < uint32_t(FluidKernel::Level); ++k)
-        pipelines_[k] = vk::makeComputePipeline(device, layout_, vk::loadShader(device, kKernels[k].shader));
+    for (uint32_t k = 0; k < uint32_t(FluidKernel::Level); ++k) {
+        const auto shader = vk::loadShader(device, kKernels[k].shader);
+        pipelines_[k] = vk::makeComputePipeline(device, layout_, shader);
+        for (uint32_t mode = 0; mode < kKernels[k].modes; ++mode) {
+            vk::SpecializationConstants constants;
+            constants.add(0, mode); // bindings.h's kPassMode
+            mode_pipelines_[{FluidKernel(k), mode}] = vk::makeComputePipeline(device, layout_, shader, &constants);
+        }
+    }
     const auto level_shader = vk::loadShader(device, "fluid/multigrid_level.comp");
     for (uint32_t part : kParts)
         for (uint32_t kind : kKinds) {

@@ -4,6 +4,7 @@
 #include "vk/handle.h"
 
 #include <cstdint>
+#include <map>
 
 namespace bubble {
 
@@ -28,11 +29,15 @@ class FluidPipelines {
 public:
     FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_layout);
     VkPipeline operator[](FluidKernel kernel) const { return pipelines_[uint32_t(kernel)]; }
+    // The kernel's pipeline for FluidPush::mode `mode`: its own where the kernel has one per
+    // mode, else the one that reads the mode.
+    VkPipeline get(FluidKernel kernel, uint32_t mode) const;
     VkPipelineLayout layout() const { return layout_; }
 
 private:
     vk::PipelineLayout layout_;
     vk::Pipeline pipelines_[uint32_t(FluidKernel::Count)];
+    std::map<std::pair<FluidKernel, uint32_t>, vk::Pipeline> mode_pipelines_;
 };
 
 } // namespace bubble

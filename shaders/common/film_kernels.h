@@ -50,10 +50,10 @@ vec4 filmForces(FluidPush pc, FilmConstants f, vec4 s, int i) {
     return vec4(b.x, b.y, s.z, s.w);
 }
 
-// The step's forces on the advected state s of cell i, by the model the push's mode names (1:
-// Stam's, 2: the film's; a push constant, so CPU drivers branch once per dispatch).
+// The step's forces on the advected state s of cell i, by the model the pass's mode names (1:
+// Stam's, 2: the film's).
 vec4 forcesOn(FluidPush pc, FilmConstants f, vec4 s, int i) {
-    return pc.mode == 2u ? filmForces(pc, f, s, i) : addForces(pc, s, i);
+    return passMode(pc) == 2u ? filmForces(pc, f, s, i) : addForces(pc, s, i);
 }
 
 // ---- the implicit surfactant solve --------------------------------------------------------

@@ -248,6 +248,7 @@ BUBBLE_CONST uint kEdgeBoundary = 0u;
 BUBBLE_CONST uint kModelStam = 0u;             // incompressible flow, thickness drained and buoyant
 BUBBLE_CONST uint kModelChemomechanical = 1u;  // compressible film held up by its surfactant
 BUBBLE_CONST uint kMultigridSelf = 0xffffffffu; // a multigrid item that is its own source
+BUBBLE_CONST uint kAnyPassMode = 0xffffffffu;   // a pass's pipeline that reads FluidPush::mode
 // What a multigrid level pass computes.
 BUBBLE_CONST uint kMultigridSmooth = 0u;   // one damped Jacobi sweep
 BUBBLE_CONST uint kMultigridRestrict = 1u; // the finer level's residual as right-hand side, and the first sweep from zero

@@ -24,6 +24,7 @@ vec4 loadOperator(int i); // the multigrid's operator, any level: a11, a22, a12 
 vec4 loadCellCoefficients(int i); // the film's Marangoni coefficient and compressibility, any level (film_kernels.h)
 uvec4 loadPatchEdges(int patch_id); // per edge: neighbour + 1 (0: boundary) in bits 0..19, transform in 20..31
 AirWave loadAirWave(uint k); // the ambient air flow's waves (SolverControl)
+uint passMode(FluidPush pc); // pc.mode, or the pipeline's own constant for it (fluid/bindings.h)
 GhostEntry loadGhostEntry(uint k);
 GhostSource loadGhostSource(uint k);
 

@@ -45,8 +45,13 @@ layout(set = 0, binding = BUBBLE_BINDING_T_SOURCES) uniform usamplerBuffer t_sou
 
 #ifdef BUBBLE_MULTIGRID
 layout(push_constant) uniform Push { MultigridPush mg; };
+uint passMode(FluidPush p) { return p.mode; }
 #else
 layout(push_constant) uniform Push { FluidPush pc; };
+// The pass's mode, where its pipeline is made for one (fluid_pipelines.cpp): a constant, so
+// the other modes' code is compiled out (CPU drivers run both sides of a branch).
+layout(constant_id = 0) const uint kPassMode = kAnyPassMode;
+uint passMode(FluidPush p) { return kPassMode != kAnyPassMode ? kPassMode : p.mode; }
 #endif
 
 // The accessors of fluid_access.h over these bindings.

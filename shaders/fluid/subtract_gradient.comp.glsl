@@ -11,7 +11,7 @@ void main() {
     if (i >= 0) {
         ivec3 c = interiorCoords();
         vec4 updated;
-        if (pc.mode == 1u) {
+        if (passMode(pc) == 1u) {
             updated = filmUpdate(pc.n, control.film, c.x, c.y, c.z);
         } else {
             // kappa goes as 1 / h_mean^2 (passCoefficients): from the push's mean to the current one.
