@@ -48,6 +48,16 @@ void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, V
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &area);
 }
+
+// The passes into the HDR target: its formats and samples.
+vk::GraphicsPipelineDesc hdrPass(VkSampleCountFlagBits samples) {
+    vk::GraphicsPipelineDesc pass;
+    pass.color_format = kHdrFormat;
+    pass.depth_format = kDepthFormat;
+    pass.samples = samples;
+    return pass;
+}
+
 // The pixels the film's tessellation can touch in a frame of size `extent`: its vertices'
 // projections, grown by a pixel (the triangles between lie in their hull); the whole frame when
 // one lies behind the eye. At least one pixel, so the area stays a valid render area.
@@ -136,16 +146,10 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     const auto droplet_vert = vk::loadShader(device, "render/droplet.vert");
     const auto droplet_frag = vk::loadShader(device, "render/droplet.frag");
 
-    // The passes into the HDR target: its formats and samples.
-    vk::GraphicsPipelineDesc hdr_pass;
-    hdr_pass.color_format = kHdrFormat;
-    hdr_pass.depth_format = kDepthFormat;
-    hdr_pass.samples = msaa_samples_;
-
     // The sky into the HDR pass, or into the kept background image (no depth).
     vk::SpecializationConstants environment_source;
     environment_source.add(0, uint32_t(environment_->loaded())); // environment.h
-    vk::GraphicsPipelineDesc sky = hdr_pass;
+    vk::GraphicsPipelineDesc sky = hdrPass(msaa_samples_);
     sky.layout = sky_layout_;
     sky.vertex = fullscreen;
     sky.fragment = sky_frag;
@@ -157,7 +161,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     sky_single_ = vk::makeGraphicsPipeline(device, sky);
 
     // Droplets are opaque: drawn before the film, which blends over those behind it.
-    vk::GraphicsPipelineDesc droplets = hdr_pass;
+    vk::GraphicsPipelineDesc droplets = hdrPass(msaa_samples_);
     droplets.layout = droplet_layout_;
     droplets.vertex = droplet_vert;
     droplets.fragment = droplet_frag;
@@ -166,14 +170,12 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     droplets.depth_write = true;
     droplets_ = vk::makeGraphicsPipeline(device, droplets);
 
-
     vk::GraphicsPipelineDesc tonemap;
     tonemap.layout = tonemap_pipeline_layout_;
     tonemap.vertex = fullscreen;
     tonemap.fragment = tonemap_frag;
     tonemap.color_format = output_format;
     tonemap_ = vk::makeGraphicsPipeline(device, tonemap);
-
 }
 
 BubbleRenderer::~BubbleRenderer() = default;
@@ -182,10 +184,7 @@ BubbleRenderer::~BubbleRenderer() = default;
 // view's code compiled alone.
 const BubbleRenderer::FilmPipelines& BubbleRenderer::filmPipelines(uint32_t view) {
     if (auto it = film_pipelines_.find(view); it != film_pipelines_.end()) return it->second;
-    vk::GraphicsPipelineDesc film;
-    film.color_format = kHdrFormat;
-    film.depth_format = kDepthFormat;
-    film.samples = msaa_samples_;
+    vk::GraphicsPipelineDesc film = hdrPass(msaa_samples_);
     film.layout = bubble_pipeline_layout_;
     film.vertex = film_vertex_;
     film.fragment = film_fragment_;

@@ -1,6 +1,7 @@
 // The bubble pass on lavapipe: golden images of two scenes (fixed seed and steps, a tolerance,
 // actual and diff images written on failure; scripts/approve_goldens.sh accepts new ones), and
 // physics to pixel: a uniform film renders the reflectance the film tables predict.
+#include "support/fluid_scene.h"
 #include "support/gpu_fixture.h"
 
 #include "burst/film_burst.h"
@@ -226,10 +227,11 @@ TEST_F(GpuTest, KeptBackgroundGivesTheSamePixelsAsDrawingIt) {
 // the bit, as drawing every pixel with samples, whether the background is drawn or kept, with
 // the film in the middle, partly outside the frame, or around the eye.
 TEST_F(GpuTest, SamplesInTheFilmsBoundsGiveTheSamePixels) {
-    const SubdivisionSurface surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/bubble.gltf");
+    const auto scene = testing::loadFluidScene("bubble.gltf", 16);
+    const SubdivisionSurface& surface = scene->surface;
+    const FluidGrid& grid = scene->grid;
     FluidParams params;
-    params.resolution = 16;
-    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    params.resolution = grid.n;
     GpuFluidSolver solver(context(), grid, params);
     RenderSettings bounded, whole;
     whole.samples_in_film_bounds = false;
