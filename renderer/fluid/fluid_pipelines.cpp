@@ -5,6 +5,8 @@
 #include "vk/pipeline.h"
 
 #include <iterator>
+#include <stdexcept>
+#include <string>
 
 namespace bubble {
 
@@ -15,7 +17,7 @@ constexpr uint32_t bit(uint32_t binding) { return 1u << binding; }
 struct KernelEntry {
     const char* shader;
     uint32_t writes;
-    uint32_t modes = 0; // FluidPush::mode 0 .. modes - 1 each get a pipeline of their own
+    uint32_t modes = 0; // FluidPush::mode 0 .. modes - 1 each get a pipeline of their own (and no other)
 };
 
 // In FluidKernel's order, up to the level passes.
@@ -45,8 +47,11 @@ constexpr uint32_t kParts[] = {gpu::kLevelWhole, gpu::kLevelInterior, gpu::kLeve
 } // namespace
 
 VkPipeline FluidPipelines::get(FluidKernel kernel, uint32_t mode) const {
-    const auto it = mode_pipelines_.find({kernel, mode});
-    return it != mode_pipelines_.end() ? it->second.get() : pipelines_[uint32_t(kernel)].get();
+    const uint32_t k = uint32_t(kernel);
+    if (k >= uint32_t(FluidKernel::Level) || kKernels[k].modes == 0) return pipelines_[k];
+    if (mode >= kKernels[k].modes)
+        throw std::logic_error(std::string(kKernels[k].shader) + " has no mode " + std::to_string(mode));
+    return mode_pipelines_.at({kernel, mode});
 }
 
 FluidKernel levelKernel(uint32_t kind, uint32_t part) { return FluidKernel(uint32_t(FluidKernel::Level) + 3 * part + kind); }
@@ -66,7 +71,7 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
     layout_ = vk::makePipelineLayout(context, {set_layout}, sizeof(gpu::FluidPush), VK_SHADER_STAGE_COMPUTE_BIT);
     for (uint32_t k = 0; k < uint32_t(FluidKernel::Level); ++k) {
         const auto shader = vk::loadShader(device, kKernels[k].shader);
-        pipelines_[k] = vk::makeComputePipeline(device, layout_, shader);
+        if (kKernels[k].modes == 0) pipelines_[k] = vk::makeComputePipeline(device, layout_, shader);
         for (uint32_t mode = 0; mode < kKernels[k].modes; ++mode) {
             vk::SpecializationConstants constants;
             constants.add(0, mode); // bindings.h's kPassMode

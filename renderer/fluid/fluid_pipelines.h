@@ -28,9 +28,10 @@ uint32_t writtenBindings(FluidKernel kernel);
 class FluidPipelines {
 public:
     FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_layout);
+    // A kernel without modes of its own (none for those that have them).
     VkPipeline operator[](FluidKernel kernel) const { return pipelines_[uint32_t(kernel)]; }
-    // The kernel's pipeline for FluidPush::mode `mode`: its own where the kernel has one per
-    // mode, else the one that reads the mode.
+    // The kernel's pipeline for FluidPush::mode `mode`: the mode's own where the kernel has one
+    // per mode (another mode throws), else its one pipeline, which reads the mode.
     VkPipeline get(FluidKernel kernel, uint32_t mode) const;
     VkPipelineLayout layout() const { return layout_; }
 

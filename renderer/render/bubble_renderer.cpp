@@ -157,8 +157,8 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     sky_ = vk::makeGraphicsPipeline(device, sky);
     sky.depth_format = VK_FORMAT_UNDEFINED;
     sky_kept_ = vk::makeGraphicsPipeline(device, sky);
-    sky.samples = VK_SAMPLE_COUNT_1_BIT; // outside the film's bounds
-    sky_single_ = vk::makeGraphicsPipeline(device, sky);
+    sky.samples = VK_SAMPLE_COUNT_1_BIT; // outside the film's bounds, multisampled
+    if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT) sky_single_ = vk::makeGraphicsPipeline(device, sky);
 
     // Droplets are opaque: drawn before the film, which blends over those behind it.
     vk::GraphicsPipelineDesc droplets = hdrPass(msaa_samples_);
