@@ -44,6 +44,13 @@ const CommandSpec kBenchSpec{"bench",
                              },
                              0};
 
+// The settings of the viewer and of PNG frames, which show the display image only.
+RenderSettings displayOnly() {
+    RenderSettings settings;
+    settings.whole_hdr = false;
+    return settings;
+}
+
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -205,7 +212,7 @@ std::vector<BenchFigure> bubbleViewRate(vk::Context& context) {
     params.resolution = 32;
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     GpuFluidSolver solver(context, grid, params);
-    BubbleRenderer renderer(context, surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT);
+    BubbleRenderer renderer(context, surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, displayOnly());
     glm::vec3 centre;
     float radius;
     boundingSphere(renderer.vertices(), centre, radius);
@@ -273,7 +280,7 @@ std::vector<BenchFigure> exportCosts(vk::Context& context) {
 
     const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
     const VkFormat format = VK_FORMAT_R16G16B16A16_SFLOAT;
-    BubbleRenderer renderer(context, surface.limit, luts, format);
+    BubbleRenderer renderer(context, surface.limit, luts, format, displayOnly());
     vk::OffscreenTarget target(context, 1280, 720, format);
     glm::vec3 centre;
     float radius;
@@ -306,14 +313,14 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
     params.resolution = 64;
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     GpuFluidSolver solver(context, grid, params);
-    BubbleRenderer renderer(context, surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT);
+    BubbleRenderer renderer(context, surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, displayOnly());
     glm::vec3 centre;
     float radius;
     boundingSphere(renderer.vertices(), centre, radius);
     const OrbitCamera camera = frameSphere(centre, radius);
     vk::GpuTimer timer(context, 2);
     // The bubble pass with its default anti-aliasing, and without (the cost of the samples).
-    RenderSettings no_aa;
+    RenderSettings no_aa = displayOnly();
     no_aa.samples = 1;
     BubbleRenderer aliased(context, surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, no_aa);
     for (auto [r, name] : {std::pair{&renderer, "render.frame_ms.cube.1280x720"}, std::pair{&aliased, "render.frame_ms.cube.1280x720.samples_1"}}) {

@@ -151,6 +151,7 @@ int runRender(const Arguments& arguments) {
     settings.exposure = float(args.setting("exposure", scene_settings.exposure));
     settings.tessellation = uint32_t(args.integer("--tessellation", 16, 1, 128));
     settings.debug_view = debugView(args.getOr("--debug-view", "shaded"));
+    settings.whole_hdr = exr; // EXR frames are the HDR image; PNG frames the display one
     const std::string environment = applyEnvironment(args, scene_settings, settings);
 
     const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);

@@ -206,6 +206,7 @@ int runView(const Arguments& arguments) {
     RenderSettings settings;
     applySceneLighting(scene_settings, settings);
     settings.exposure = float(args.setting("exposure", scene_settings.exposure));
+    settings.whole_hdr = false; // only the display image is shown
     const std::string environment = applyEnvironment(args, scene_settings, settings);
     BubbleRenderer renderer(context, surface.limit, luts, swapchain.format(), settings, environment);
     OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());

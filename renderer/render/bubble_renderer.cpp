@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 namespace bubble {
 
@@ -75,6 +76,23 @@ VkRect2D screenBounds(const std::vector<glm::vec3>& vertices, const glm::mat4& v
     return {{first.x, first.y}, {uint32_t(last.x - first.x), uint32_t(last.y - first.y)}};
 }
 
+// The parts of a frame of size `extent` outside `area`: the bands above and below it, and those
+// to its left and right.
+std::vector<VkRect2D> outside(VkRect2D area, VkExtent2D extent) {
+    const int32_t top = area.offset.y, bottom = area.offset.y + int32_t(area.extent.height);
+    const int32_t left = area.offset.x, right = area.offset.x + int32_t(area.extent.width);
+    const int32_t w = int32_t(extent.width), h = int32_t(extent.height);
+    std::vector<VkRect2D> parts;
+    auto add = [&](int32_t x0, int32_t y0, int32_t x1, int32_t y1) {
+        if (x1 > x0 && y1 > y0) parts.push_back({{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}});
+    };
+    add(0, 0, w, top);
+    add(0, bottom, w, h);
+    add(0, top, left, bottom);
+    add(right, top, w, bottom);
+    return parts;
+}
+
 // The most samples up to `wanted` that the device renders colour and depth with.
 VkSampleCountFlagBits supportedSamples(const vk::Context& context, uint32_t wanted) {
     const VkPhysicalDeviceLimits& limits = context.properties().limits;
@@ -94,6 +112,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
                                        : std::make_unique<EnvironmentMap>(context, environment)),
       lut_texels_per_nm_(float((luts.params.thickness_samples - 1) / luts.params.max_thickness_nm)) {
     const VkDevice device = context.device();
+    output_format_ = output_format;
     if (settings_.sun_from_environment) {
         const auto& sun = environment_->brightest();
         if (!sun) throw std::runtime_error("--sun-from-environment: the environment image is black: it has no sun to take");
@@ -284,17 +303,19 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
     // The old target and its tone-map set may still be in use by a frame in flight.
     if (retire_ && target_) {
         auto old = std::make_shared<std::unique_ptr<vk::OffscreenTarget>>(std::move(target_));
-        auto old_images = std::make_shared<std::array<vk::Image, 4>>(std::array<vk::Image, 4>{
-            std::move(msaa_color_), std::move(msaa_depth_), std::move(background_), std::move(single_background_)});
+        auto old_images = std::make_shared<std::array<vk::Image, 5>>(
+            std::array<vk::Image, 5>{std::move(msaa_color_), std::move(msaa_depth_), std::move(background_),
+                                     std::move(single_background_), std::move(kept_display_)});
         const VkDevice device = context_.device();
         const VkDescriptorPool pool = pool_;
-        const VkDescriptorSet set = tonemap_set_;
-        retire_([old, old_images, device, pool, set]() mutable {
-            if (set) vkFreeDescriptorSets(device, pool, 1, &set);
+        const std::array<VkDescriptorSet, 2> sets{tonemap_set_, kept_display_set_};
+        retire_([old, old_images, device, pool, sets]() mutable {
+            for (VkDescriptorSet set : sets)
+                if (set) vkFreeDescriptorSets(device, pool, 1, &set);
             old.reset();
             old_images.reset();
         });
-        tonemap_set_ = VK_NULL_HANDLE;
+        tonemap_set_ = kept_display_set_ = VK_NULL_HANDLE;
     } else {
         context_.waitIdle();
     }
@@ -315,16 +336,26 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
     background.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     background.samples = msaa_samples_; // as the frame's: copied into it whole
     background_ = vk::Image(context_, background);
+    // The tone map reads the HDR target, and the single-sample background for the kept display.
+    auto toneMapSet = [&](VkDescriptorSet& set, const vk::Image& image) {
+        if (set) vkFreeDescriptorSets(context_.device(), pool_, 1, &set);
+        set = vk::allocateDescriptorSet(context_.device(), pool_, tonemap_layout_);
+        vk::writeImageDescriptor(context_.device(), set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, image.view(), hdr_sampler_,
+                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    };
     if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT) {
         background.samples = VK_SAMPLE_COUNT_1_BIT;
+        background.usage |= VK_IMAGE_USAGE_SAMPLED_BIT;
         single_background_ = vk::Image(context_, background);
+        vk::ImageDesc display{extent.width, extent.height};
+        display.format = output_format_;
+        display.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+        kept_display_ = vk::Image(context_, display);
+        toneMapSet(kept_display_set_, single_background_);
     }
     kept_background_key_.clear(); // drawn before its first use
-    // The tone map reads the HDR target.
-    if (tonemap_set_) vkFreeDescriptorSets(context_.device(), pool_, 1, &tonemap_set_);
-    tonemap_set_ = vk::allocateDescriptorSet(context_.device(), pool_, tonemap_layout_);
-    vk::writeImageDescriptor(context_.device(), tonemap_set_, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, target_->color().view(),
-                             hdr_sampler_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    kept_display_key_.clear();
+    toneMapSet(tonemap_set_, target_->color());
 }
 
 void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, uint32_t fluid_n,
@@ -400,8 +431,13 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
                               ? screenBounds(vertices_, view_proj, extent)
                               : wholeFrame(extent);
     const bool whole = area.extent.width == extent.width && area.extent.height == extent.height;
+    // Outside the bounds the output can come from the kept background tone-mapped once, and the
+    // HDR target there is not needed (whole_hdr off).
+    const bool display_kept = multisampled && !whole && kept && !settings_.whole_hdr;
     if (multisampled && !whole) {
-        if (kept) {
+        if (display_kept) {
+            vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+        } else if (kept) {
             copyKept(single_background_, target_->color(), wholeFrame(extent));
         } else {
             vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
@@ -473,16 +509,51 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     vkCmdEndRendering(cmd);
 
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    vk::transition(cmd, output_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    beginRendering(cmd, output_view, VK_NULL_HANDLE, extent, wholeFrame(extent), VK_ATTACHMENT_LOAD_OP_DONT_CARE);
     // The debug views are display colours: no exposure, no filmic curve.
     const bool debug_colours = settings_.debug_view >= 1 && settings_.debug_view <= 4;
-    gpu::TonemapPush tonemap{debug_colours ? 1.0f : settings_.exposure, debug_colours ? 1u : 0u};
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_pipeline_layout_, 0, 1, &tonemap_set_, 0, nullptr);
-    vkCmdPushConstants(cmd, tonemap_pipeline_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof tonemap, &tonemap);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
+    const gpu::TonemapPush tonemap{debug_colours ? 1.0f : settings_.exposure, debug_colours ? 1u : 0u};
+    auto drawToneMap = [&](VkDescriptorSet from) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_pipeline_layout_, 0, 1, &from, 0, nullptr);
+        vkCmdPushConstants(cmd, tonemap_pipeline_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof tonemap, &tonemap);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+    };
+    if (display_kept) {
+        // The kept display, made when the background or the tone map changed; the output takes
+        // it outside the bounds and is tone-mapped inside them.
+        std::vector<unsigned char> display_key = key;
+        display_key.resize(key.size() + sizeof tonemap);
+        std::memcpy(display_key.data() + key.size(), &tonemap, sizeof tonemap);
+        if (display_key != kept_display_key_) {
+            kept_display_key_ = std::move(display_key);
+            vk::transition(cmd, single_background_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+            vk::transition(cmd, kept_display_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+            beginRendering(cmd, kept_display_.view(), VK_NULL_HANDLE, extent, wholeFrame(extent), VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+            drawToneMap(kept_display_set_);
+            vkCmdEndRendering(cmd);
+            vk::transition(cmd, kept_display_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+            vk::transition(cmd, single_background_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+        }
+        std::vector<VkImageCopy> regions;
+        for (const VkRect2D& part : outside(area, extent)) {
+            VkImageCopy region{};
+            region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            region.srcOffset = region.dstOffset = {part.offset.x, part.offset.y, 0};
+            region.extent = {part.extent.width, part.extent.height, 1};
+            regions.push_back(region);
+        }
+        vk::transition(cmd, output_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+        vkCmdCopyImage(cmd, kept_display_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, output_image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                       uint32_t(regions.size()), regions.data());
+        vk::transition(cmd, output_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                       VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+        beginRendering(cmd, output_view, VK_NULL_HANDLE, extent, area, VK_ATTACHMENT_LOAD_OP_LOAD);
+    } else {
+        vk::transition(cmd, output_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                       VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+        beginRendering(cmd, output_view, VK_NULL_HANDLE, extent, wholeFrame(extent), VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+    }
+    drawToneMap(tonemap_set_);
     vkCmdEndRendering(cmd);
 }
 

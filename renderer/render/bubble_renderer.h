@@ -26,6 +26,11 @@ struct RenderSettings {
     bool cull_patches = true; // each side of the film drawn from the patches that have triangles on it
     uint32_t samples = 4;       // anti-aliasing: MSAA samples of the film and droplets (1: none; the sky filters itself)
     bool samples_in_film_bounds = true; // the samples only where the film can be on screen (the same picture)
+    // hdr() holds the whole frame. Off (for callers that use only the output image: the viewer,
+    // PNG frames), a multisampled frame over a kept background leaves it as it is outside the
+    // film's bounds, and the output takes its pixels there from the background tone-mapped once:
+    // the same output, without a copy of the HDR background and three quarters of the tone map.
+    bool whole_hdr = true;
     float exposure = 1.0f;
     glm::vec3 sun_direction = glm::normalize(glm::vec3(0.4f, 0.75f, 0.55f));
     float sun_radiance = 1.0f;
@@ -57,10 +62,12 @@ public:
     ~BubbleRenderer();
 
     // Records the frame into `output_view` (in COLOR_ATTACHMENT_OPTIMAL afterwards; its previous
-    // contents are discarded). `fluid_state` is the solver's current state buffer.
+    // contents are discarded; it needs TRANSFER_DST usage). `fluid_state` is the solver's current
+    // state buffer.
     void record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, uint32_t fluid_n, const OrbitCamera& camera,
                 VkImage output_image, VkImageView output_view, VkExtent2D extent);
-    // The HDR (scene-referred, linear) image of the last frame, in SHADER_READ_ONLY_OPTIMAL.
+    // The HDR (scene-referred, linear) image of the last frame, in SHADER_READ_ONLY_OPTIMAL
+    // (with settings().whole_hdr off, only the film's part of it may be up to date).
     const vk::Image& hdr() const { return target_->color(); }
 
     RenderSettings& settings() { return settings_; }
@@ -111,6 +118,12 @@ private:
     // frame with the same copies it instead of drawing it again.
     vk::Image background_, single_background_;
     std::vector<unsigned char> kept_background_key_, last_background_key_;
+    // The single-sample background tone-mapped into the output's format, and the background key
+    // and tone map it was made with (whole_hdr off).
+    vk::Image kept_display_;
+    std::vector<unsigned char> kept_display_key_;
+    VkDescriptorSet kept_display_set_ = VK_NULL_HANDLE; // the tone map's, reading single_background_
+    VkFormat output_format_;
     vk::DescriptorPool pool_;
     // The film's set for each state buffer drawn (and its grid's side), with the buffer's cells as texels.
     struct StateSet {

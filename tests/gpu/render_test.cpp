@@ -14,6 +14,7 @@
 #include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
 
+#include <cstring>
 #include <filesystem>
 
 namespace bubble {
@@ -225,7 +226,9 @@ TEST_F(GpuTest, KeptBackgroundGivesTheSamePixelsAsDrawingIt) {
 // Multisampled, the samples are drawn and resolved only inside the film's projected bounds, the
 // rest of the frame being the single-sample background (bubble_renderer.h): the same pixels, to
 // the bit, as drawing every pixel with samples, whether the background is drawn or kept, with
-// the film in the middle, partly outside the frame, or around the eye.
+// the film in the middle, partly outside the frame, or around the eye. Without the whole HDR
+// image, the output outside the bounds comes from the kept background tone-mapped once: the
+// same output, to the bit, at two exposures.
 TEST_F(GpuTest, SamplesInTheFilmsBoundsGiveTheSamePixels) {
     const auto scene = testing::loadFluidScene("bubble.gltf", 16);
     const SubdivisionSurface& surface = scene->surface;
@@ -233,10 +236,13 @@ TEST_F(GpuTest, SamplesInTheFilmsBoundsGiveTheSamePixels) {
     FluidParams params;
     params.resolution = grid.n;
     GpuFluidSolver solver(context(), grid, params);
-    RenderSettings bounded, whole;
+    RenderSettings bounded, whole, display;
     whole.samples_in_film_bounds = false;
-    BubbleRenderer bounded_renderer(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, bounded);
-    BubbleRenderer whole_renderer(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, whole);
+    display.whole_hdr = false;
+    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
+    BubbleRenderer bounded_renderer(context(), surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, bounded);
+    BubbleRenderer whole_renderer(context(), surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, whole);
+    BubbleRenderer display_renderer(context(), surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, display);
     glm::vec3 centre;
     float radius;
     boundingSphere(bounded_renderer.vertices(), centre, radius);
@@ -246,16 +252,31 @@ TEST_F(GpuTest, SamplesInTheFilmsBoundsGiveTheSamePixels) {
     OrbitCamera inside = framed; // the eye within the film
     inside.distance = 0.2f * radius;
     vk::OffscreenTarget target(context(), 160, 120);
+    struct Frame {
+        std::vector<unsigned char> hdr, output;
+    };
     auto frame = [&](BubbleRenderer& renderer, const OrbitCamera& camera) {
         context().submitOnce([&](VkCommandBuffer cmd) {
+            // Magenta where the frame would leave the output as it was.
+            vk::transition(cmd, target.color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+            const VkClearColorValue magenta{{1.0f, 0.0f, 1.0f, 1.0f}};
+            const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+            vkCmdClearColorImage(cmd, target.color().get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &magenta, 1, &range);
             renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {160, 120});
+            vk::transition(cmd, target.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
         });
-        return vk::readbackImage(context(), renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        return Frame{vk::readbackImage(context(), renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
+                     vk::readbackImage(context(), target.color(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL)};
     };
     for (const auto& [name, camera] : {std::pair{"framed", framed}, std::pair{"aside", aside}, std::pair{"inside", inside}})
-        for (const char* background : {"drawn", "kept", "copied"}) {
+        for (const char* background : {"drawn", "kept", "copied", "copied, exposed anew"}) {
             SCOPED_TRACE(std::string(name) + ", background " + background);
-            EXPECT_TRUE(frame(bounded_renderer, camera) == frame(whole_renderer, camera));
+            const float exposure = background[std::strlen(background) - 1] == 'w' ? 2.0f : 1.0f;
+            for (BubbleRenderer* r : {&bounded_renderer, &whole_renderer, &display_renderer}) r->settings().exposure = exposure;
+            const Frame reference = frame(whole_renderer, camera), bounded_frame = frame(bounded_renderer, camera);
+            EXPECT_TRUE(bounded_frame.hdr == reference.hdr);
+            EXPECT_TRUE(bounded_frame.output == reference.output);
+            EXPECT_TRUE(frame(display_renderer, camera).output == reference.output);
         }
 }
 
