@@ -63,8 +63,11 @@ void main() {
     vec3 kr = textureLod(environment_lut, lut_uv, lod).rgb;
     vec3 reflected = reflect(-view, n);
     vec3 surroundings = sceneEnvironment(reflected, pc.sun.xyz, 0.0);
+    // The lobe's tail below a radiance of 1e-4 is cut; there the table is read at its finest
+    // level (and multiplied by zero), which lavapipe samples faster than between two levels.
     float lobe = pow(max(dot(reflected, pc.sun.xyz), 0.0), 400.0) * 400.0 * pc.sun.w;
-    vec3 highlight = textureLod(highlight_lut, lut_uv, lod).rgb * lobe * env.sun_colour.rgb;
+    if (!(lobe > 1e-4)) lobe = 0.0;
+    vec3 highlight = textureLod(highlight_lut, lut_uv, lobe > 0.0 ? lod : 0.0).rgb * lobe * env.sun_colour.rgb;
     // Alpha: the film's coverage, the light it takes from what is behind (over a transparent
     // background, premultiplied).
     float cover = dot(kr, vec3(1.0 / 3.0));
