@@ -142,15 +142,29 @@ void levelPass(Kernels& k, uint32_t kind, const MultigridPush& m, float* out, fl
             }
 }
 
+// |b - A x|^2 over the finest level's interior cells, x the bound iterate.
+double CpuFluidSolver::residualNorm2() const {
+    double r2 = 0;
+    forEachInterior(grid_, [&](int, int, int, int i) {
+        const float r = k_->multigridResidual(grid_.n, i);
+        r2 += double(r) * r;
+    });
+    return r2;
+}
+
 // One V-cycle on pressure_a_ (level 0 holds the iterate, rhs_ level 0 the right-hand side):
-// the schedule's stages, with the buffers the GPU's stages read and write.
-void CpuFluidSolver::vCycle() {
+// the schedule's stages, with the buffers the GPU's stages read and write. Returns what the
+// GPU's last stage measures: the residual^2 of the iterate it smooths.
+double CpuFluidSolver::vCycle() {
+    double r2 = 0;
     for (const MultigridStage& stage : schedule_.stages) {
         const bool flipped = (stage.flags & kStageFlipped) != 0;
         k_->bind(grid_, nullptr, nullptr, flipped ? pressure_b_.data() : pressure_a_.data(), rhs_.data());
+        if (&stage == &schedule_.stages.back()) r2 = residualNorm2();
         levelPass(*k_, stage.kind, multigridPush(grid_, params_, int(stage.level), stage.kind),
                   flipped ? pressure_a_.data() : pressure_b_.data(), stage.weight, (stage.flags & kStageOlderIsZero) != 0);
     }
+    return r2;
 }
 
 
@@ -264,25 +278,17 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
     state_.pressure_previous = state_.pressure;
     k_->bind(grid_, nullptr, nullptr, pressure_a_.data(), rhs_.data());
     for (size_t k = 0; k < grid_.ghostCount(); ++k) pressure_a_[grid_.ghosts[k].ghost] = k_->ghostScalar(grid_.ghosts[k]);
-    auto residual = [&] {
-        k_->bind(grid_, nullptr, nullptr, pressure_a_.data(), rhs_.data());
-        double r2 = 0;
-        forEachInterior(grid_, [&](int, int, int, int i) {
-            const float r = k_->multigridResidual(grid_.n, i);
-            r2 += double(r) * r;
-        });
-        return std::sqrt(r2 / b2);
-    };
-    // V-cycles until the relative residual or the cap, checked before the first and after
-    // each, as the GPU does with its indirect dispatches.
+    // V-cycles until the relative residual or the cap, checked before the first and in each
+    // (of the iterate its last smoothing starts from), as the GPU does with its indirect
+    // dispatches.
     report_.pressure_cycles = 0;
     report_.residual = 0;
     if (b2 > 0) {
-        report_.residual = residual();
+        k_->bind(grid_, nullptr, nullptr, pressure_a_.data(), rhs_.data());
+        report_.residual = std::sqrt(residualNorm2() / b2);
         while (report_.residual > params_.residual && report_.pressure_cycles < params_.max_pressure_cycles) {
-            vCycle();
+            report_.residual = std::sqrt(vCycle() / b2);
             ++report_.pressure_cycles;
-            report_.residual = residual();
         }
     }
     std::copy(pressure_a_.begin(), pressure_a_.begin() + ptrdiff_t(state_.pressure.size()), state_.pressure.begin());

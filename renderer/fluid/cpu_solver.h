@@ -50,7 +50,8 @@ private:
 
     int planeOffset(uint32_t plane) const;
     void fillGhosts(std::vector<glm::vec4>& cells);
-    void vCycle();
+    double vCycle();
+    double residualNorm2() const;
     void advectInto(std::vector<glm::vec4>& out, float dt, const PassCoefficients* forces);
     void advect(const PassCoefficients& c); // and the forces
     void diffuse(const PassCoefficients& c);

@@ -27,11 +27,10 @@ constexpr KernelEntry kKernels[] = {
     {"fluid/advect.comp", bit(BUBBLE_BINDING_STATE_OUT), 3},
     {"fluid/diffuse.comp", bit(BUBBLE_BINDING_STATE_OUT)},
     {"fluid/divergence.comp", bit(BUBBLE_BINDING_RHS) | bit(BUBBLE_BINDING_PARTIALS), 2},
-    {"fluid/residual.comp", bit(BUBBLE_BINDING_PARTIALS)},
     {"fluid/volume.comp", bit(BUBBLE_BINDING_PARTIALS)},
     {"fluid/finish_reduction.comp", bit(BUBBLE_BINDING_CONTROL)},
     {"fluid/subtract_gradient.comp", bit(BUBBLE_BINDING_STATE_OUT) | bit(BUBBLE_BINDING_PARTIALS), 2},
-    {"fluid/apply_volume.comp", bit(BUBBLE_BINDING_STATE_IN)},
+    {"fluid/apply_volume.comp", bit(BUBBLE_BINDING_STATE_IN) | bit(BUBBLE_BINDING_PARTIALS), 2},
     {"fluid/maccormack.comp", bit(BUBBLE_BINDING_STATE_OUT)},
     {"fluid/multigrid_coarse_cycle.comp",
      bit(BUBBLE_BINDING_PRESSURE) | bit(BUBBLE_BINDING_PRESSURE_OUT) | bit(BUBBLE_BINDING_RHS) | bit(BUBBLE_BINDING_CONTROL)},
@@ -56,12 +55,18 @@ VkPipeline FluidPipelines::get(FluidKernel kernel, uint32_t mode) const {
 
 FluidKernel levelKernel(uint32_t kind, uint32_t part) { return FluidKernel(uint32_t(FluidKernel::Level) + 3 * part + kind); }
 
+FluidKernel measuredSmoothKernel(uint32_t part) {
+    if (part == gpu::kLevelGhosts) throw std::logic_error("a level's ghost entries have no residual to measure");
+    return FluidKernel(uint32_t(FluidKernel::MeasuredSmooth) + (part == gpu::kLevelInterior ? 1 : 0));
+}
+
 uint32_t writtenBindings(FluidKernel kernel) {
     const uint32_t k = uint32_t(kernel);
     if (k < uint32_t(FluidKernel::Level)) return kKernels[k].writes;
     // Only restrictions store right-hand sides, but every level pipeline holds the store (its
     // kind is a specialization constant), and what a shader may write is what it writes.
-    return bit(BUBBLE_BINDING_PRESSURE_OUT) | bit(BUBBLE_BINDING_RHS);
+    const uint32_t writes = bit(BUBBLE_BINDING_PRESSURE_OUT) | bit(BUBBLE_BINDING_RHS);
+    return k >= uint32_t(FluidKernel::MeasuredSmooth) ? writes | bit(BUBBLE_BINDING_PARTIALS) : writes;
 }
 
 FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_layout) {
@@ -85,6 +90,12 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
             constants.add(0, kind).add(1, part);
             pipelines_[uint32_t(levelKernel(kind, part))] = vk::makeComputePipeline(device, layout_, level_shader, &constants);
         }
+    const auto measured_shader = vk::loadShader(device, "fluid/multigrid_smooth_measured.comp");
+    for (uint32_t part : {gpu::kLevelWhole, gpu::kLevelInterior}) {
+        vk::SpecializationConstants constants;
+        constants.add(1, part);
+        pipelines_[uint32_t(measuredSmoothKernel(part))] = vk::makeComputePipeline(device, layout_, measured_shader, &constants);
+    }
 }
 
 } // namespace bubble

@@ -13,14 +13,18 @@ class Context;
 }
 
 enum class FluidKernel : uint32_t {
-    Ghosts, GhostsScalar, Advect, Diffuse, Divergence, Residual, Volume, Finish, Subtract, ApplyVolume,
+    Ghosts, GhostsScalar, Advect, Diffuse, Divergence, Volume, Finish, Subtract, ApplyVolume,
     MacCormack, CoarseCycle, Extrapolate, FilmOperator, FilmRestrict,
     Level, // multigrid_level.comp: 3 kinds x 3 parts of a level (levelKernel)
-    Count = Level + 9
+    MeasuredSmooth = Level + 9, // multigrid_smooth_measured.comp: 2 parts (measuredSmoothKernel)
+    Count = MeasuredSmooth + 2
 };
 
 // The level pass of `kind` (kMultigridSmooth, ...) over `part` (kLevelWhole, ...) of a level.
 FluidKernel levelKernel(uint32_t kind, uint32_t part);
+// The smoothing over `part` (kLevelWhole or kLevelInterior) that also sums its squared residual
+// into the partials, per workgroup.
+FluidKernel measuredSmoothKernel(uint32_t part);
 
 // Bit b set: the kernel writes storage binding b.
 uint32_t writtenBindings(FluidKernel kernel);

@@ -30,6 +30,12 @@ constexpr uint32_t kCoarseCycleMaxItems = 8192;
 constexpr uint32_t kSplitLevelCells = 4096;
 
 
+// Whether a level's passes are two dispatches, interior cells and ghost entries.
+bool splitLevel(const FluidGrid& grid, uint32_t level) {
+    const uint32_t n = grid.levels.at(level).n;
+    return grid.patches * n * n >= kSplitLevelCells;
+}
+
 // Where a pass reads what an earlier one wrote: compute shaders, through storage or texel views.
 constexpr VkPipelineStageFlags2 kComputeStage = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
 constexpr VkAccessFlags2 kComputeReads =
@@ -80,6 +86,10 @@ glm::uvec3 GpuFluidSolver::interiorGroups() const { return bubble::interiorGroup
 uint32_t GpuFluidSolver::partialCount() const {
     const glm::uvec3 g = interiorGroups();
     return g.x * g.y * g.z;
+}
+
+uint32_t GpuFluidSolver::measuredPartialCount() const {
+    return splitLevel(grid_, 0) ? partialCount() : wholeFinestLevelGroups(grid_);
 }
 
 int GpuFluidSolver::spare(std::initializer_list<int> used) const {
@@ -277,17 +287,20 @@ void GpuFluidSolver::recordFilmOperator(VkCommandBuffer cmd) {
 
 // One stage of the V-cycle schedule as level dispatches, gated by the control buffer's
 // arguments (zero groups once the solve has converged).
-void GpuFluidSolver::recordStage(VkCommandBuffer cmd, const gpu::MultigridStage& stage) {
+// The cycle's last stage (a smoothing of the finest level) also sums its residual where
+// `measured`.
+void GpuFluidSolver::recordStage(VkCommandBuffer cmd, const gpu::MultigridStage& stage, bool measured) {
     Binding binding = onCurrent();
     binding.flip_pressure = (stage.flags & gpu::kStageFlipped) != 0;
     gpu::MultigridPush m = multigridPush(grid_, params_, int(stage.level), stage.kind);
     m.weight = stage.weight;
     m.stage_flags = stage.flags;
     auto gated = [&](uint32_t part) {
-        dispatchIndirect(cmd, levelKernel(stage.kind, part), binding, &m, sizeof m,
+        const FluidKernel kernel = measured && part != gpu::kLevelGhosts ? measuredSmoothKernel(part) : levelKernel(stage.kind, part);
+        dispatchIndirect(cmd, kernel, binding, &m, sizeof m,
                          offsetof(gpu::SolverControl, level_args) + sizeof(uint32_t) * gpu::levelArgsIndex(part, stage.level));
     };
-    if (m.patches * m.n * m.n >= kSplitLevelCells) {
+    if (splitLevel(grid_, stage.level)) {
         gated(gpu::kLevelInterior);
         gated(gpu::kLevelGhosts);
     } else {
@@ -296,10 +309,12 @@ void GpuFluidSolver::recordStage(VkCommandBuffer cmd, const gpu::MultigridStage&
 }
 
 void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& base, int cycles) {
-    gpu::FluidPush finish = base;
-    finish.patches = partialCount();
-    finish.mode = 1;
     const auto& stages = schedule_.stages;
+    if (stages.back().kind != gpu::kMultigridSmooth || stages.back().level != 0)
+        throw std::logic_error("the V-cycle must end in a smoothing of the finest level: it measures the residual");
+    gpu::FluidPush finish = base;
+    finish.patches = measuredPartialCount(); // the last stage's workgroups
+    finish.mode = 1;
     gpu::MultigridPush coarse{};
     if (schedule_.coarse_count > 0) {
         coarse = multigridPush(grid_, params_, schedule_.coarse_level, gpu::kMultigridRestrict);
@@ -310,8 +325,8 @@ void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& bas
         for (uint32_t s = 0; s < schedule_.coarse_first; ++s) recordStage(cmd, stages[s]);
         if (schedule_.coarse_count > 0)
             dispatchIndirect(cmd, FluidKernel::CoarseCycle, onCurrent(), &coarse, sizeof coarse, offsetof(gpu::SolverControl, single_args));
-        for (size_t s = schedule_.coarse_first + schedule_.coarse_count; s < stages.size(); ++s) recordStage(cmd, stages[s]);
-        dispatchIndirect(cmd, FluidKernel::Residual, onCurrent(), &base, sizeof base, offsetof(gpu::SolverControl, residual_args));
+        for (size_t s = schedule_.coarse_first + schedule_.coarse_count; s < stages.size(); ++s)
+            recordStage(cmd, stages[s], s + 1 == stages.size());
         dispatchIndirect(cmd, FluidKernel::Finish, onCurrent(), &finish, sizeof finish, offsetof(gpu::SolverControl, single_args));
     }
 }
@@ -340,10 +355,11 @@ void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& bas
     dispatch(cmd, FluidKernel::Finish, onCurrent(), finish, glm::uvec3(1));
     gpu::FluidPush apply = base;
     apply.coefficient = float(params_.evaporation);
+    const bool evaporating = params_.evaporation > 0;
+    apply.mode = evaporating ? 1 : 0; // then it sums the new volume, the next step's target
     dispatch(cmd, FluidKernel::ApplyVolume, onCurrent(), apply, interiorGroups());
     current_ghosts_filled_ = false;
-    if (params_.evaporation > 0) {
-        dispatch(cmd, FluidKernel::Volume, onCurrent(), base, interiorGroups());
+    if (evaporating) {
         finish.mode = 3;
         dispatch(cmd, FluidKernel::Finish, onCurrent(), finish, glm::uvec3(1));
     }

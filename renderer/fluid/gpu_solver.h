@@ -62,6 +62,7 @@ private:
     std::vector<float> levelZeroPressure();
     glm::uvec3 interiorGroups() const; // a pass over the interior cells, 8 x 8 tiles per patch
     uint32_t partialCount() const;      // the workgroups of such a pass
+    uint32_t measuredPartialCount() const; // those of the V-cycle's last pass, which measures the residual
     int spare(std::initializer_list<int> used) const;
     Binding passBinding(int in, int out, int b, int c = -1) const { return {in, out, b, c < 0 ? b : c, false}; }
     Binding onCurrent() const { return passBinding(current_, current_, current_); }
@@ -77,7 +78,7 @@ private:
     // its end (the gradient subtracted; with it the drainage and the film volume's sum).
     void recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPush& push);
     void recordFilmOperator(VkCommandBuffer cmd);
-    void recordStage(VkCommandBuffer cmd, const gpu::MultigridStage& stage);
+    void recordStage(VkCommandBuffer cmd, const gpu::MultigridStage& stage, bool measured = false);
     // `cycles` V-cycles of the schedule, each gated by the GPU's convergence check.
     void recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& push, int cycles);
     void recordProjectEnd(VkCommandBuffer cmd, const PassCoefficients& c);

@@ -39,9 +39,6 @@ void GpuFluidSolver::setState(const FluidState& state) {
         }
         control.level_layout[l] = {level.n, level.base, level.ghost_first, 0};
     }
-    control.residual_groups = interiorGroups().x;
-    control.residual_args[1] = interiorGroups().y;
-    control.residual_args[2] = interiorGroups().z;
     control.single_args[1] = control.single_args[2] = 1;
     control.max_iterations = uint32_t(params_.max_pressure_cycles);
     control.tolerance = float(params_.residual);

@@ -176,11 +176,9 @@ struct SolverControl {
     FilmConstants film;
     AirWave air_waves[BUBBLE_AIR_WAVES];
     uint level_args[3 * 3 * BUBBLE_FLUID_MAX_LEVELS];
-    uint residual_args[3];  // the residual over the finest level
     uint single_args[3];    // one group: the residual check, the coarse cycle
     uint level_groups[3 * BUBBLE_FLUID_MAX_LEVELS];
     LevelLayout level_layout[BUBBLE_FLUID_MAX_LEVELS];
-    uint residual_groups;
     uint levels;
     uint iterations;     // V-cycles done this step
     float residual;      // relative residual at the last check
@@ -216,10 +214,10 @@ static_assert(sizeof(bubble::gpu::FilmConstants) == 48);
 static_assert(sizeof(bubble::gpu::AirWave) == 32);
 #define BUBBLE_PLANE_BYTES (32 * BUBBLE_STATE_PLANES + 48 + 32 * BUBBLE_AIR_WAVES)
 static_assert(offsetof(bubble::gpu::SolverControl, level_args) == BUBBLE_PLANE_BYTES &&
-              offsetof(bubble::gpu::SolverControl, residual_args) == BUBBLE_PLANE_BYTES + 4 * 9 * BUBBLE_FLUID_MAX_LEVELS &&
-              offsetof(bubble::gpu::SolverControl, level_layout) == BUBBLE_PLANE_BYTES + 4 * (12 * BUBBLE_FLUID_MAX_LEVELS + 6) &&
-              offsetof(bubble::gpu::SolverControl, residual_groups) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 6) &&
-              sizeof(bubble::gpu::SolverControl) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 20));
+              offsetof(bubble::gpu::SolverControl, single_args) == BUBBLE_PLANE_BYTES + 4 * 9 * BUBBLE_FLUID_MAX_LEVELS &&
+              offsetof(bubble::gpu::SolverControl, level_layout) == BUBBLE_PLANE_BYTES + 4 * (12 * BUBBLE_FLUID_MAX_LEVELS + 3) &&
+              offsetof(bubble::gpu::SolverControl, levels) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 3) &&
+              sizeof(bubble::gpu::SolverControl) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 16));
 #undef BUBBLE_PLANE_BYTES
 #endif
 

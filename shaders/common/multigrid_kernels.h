@@ -91,10 +91,12 @@ float multigridInverseDiagonal(uint n, float omega, int i) {
     return 1.0f / max(diagonal, (diagonal + off) * (omega / 1.9f));
 }
 
-// One damped Jacobi update of cell i.
-float multigridSmooth(uint n, float omega, int i) {
-    return loadIterate(i) + omega * multigridResidual(n, i) * multigridInverseDiagonal(n, omega, i);
+// One damped Jacobi update of cell i from its residual.
+float multigridSmoothFrom(uint n, float omega, int i, float residual) {
+    return loadIterate(i) + omega * residual * multigridInverseDiagonal(n, omega, i);
 }
+
+float multigridSmooth(uint n, float omega, int i) { return multigridSmoothFrom(n, omega, i, multigridResidual(n, i)); }
 
 // The coarsest level's solve: damped Jacobi sweeps accelerated by Chebyshev semi-iteration
 // (Golub and Varga), x_k+1 = w_k+1 (J(x_k) - x_k-1) + x_k-1; the schedule holds the weights

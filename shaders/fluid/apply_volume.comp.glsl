@@ -1,15 +1,23 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // The corrections that keep the film's volume and its surfactant (fluid/state_fields.h says which
-// field takes which), then evaporation of thickness (coefficient, nm/s), never negative.
+// field takes which), then evaporation of thickness (coefficient, nm/s), never negative. Mode 1
+// (with evaporation) also sums the film's new volume and surfactant per workgroup, as the
+// volume pass would after it.
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
-    if (i < 0) return;
-    for (uint k = 0u; k < BUBBLE_STATE_PLANES; ++k) {
-        int j = i + statePlaneOffset(pc.n, pc.patches, k);
-        vec4 s = state_in[j] * correctionFactor(control.planes[k].correction, control.scale, control.surfactant_scale);
-        if (k == 0u) s.z = max(s.z - pc.coefficient * pc.dt, 0.0);
-        state_in[j] = s;
+    vec2 totals = vec2(0.0);
+    if (i >= 0) {
+        for (uint k = 0u; k < BUBBLE_STATE_PLANES; ++k) {
+            int j = i + statePlaneOffset(pc.n, pc.patches, k);
+            vec4 s = state_in[j] * correctionFactor(control.planes[k].correction, control.scale, control.surfactant_scale);
+            if (k == 0u) {
+                s.z = max(s.z - pc.coefficient * pc.dt, 0.0);
+                totals = cellTotals(s, i);
+            }
+            state_in[j] = s;
+        }
     }
+    if (passMode(pc) == 1u) reduceToPartials(totals);
 }

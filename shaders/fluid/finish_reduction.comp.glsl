@@ -13,7 +13,6 @@ void armPressureCycles(bool done) {
             uint k = levelArgsIndex(part, l);
             control.level_args[k] = done ? 0u : control.level_groups[k / 3u];
         }
-    control.residual_args[0] = done ? 0u : control.residual_groups;
     control.single_args[0] = done ? 0u : 1u;
 }
 
