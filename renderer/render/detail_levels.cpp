@@ -1,35 +1,58 @@
 #include "render/detail_levels.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace bubble {
+
+// The grid lines of a level of `quads` quads a side on level 0's t: round(k t / quads), made
+// symmetric (line quads - k at t minus line k's), so a patch edge has the same vertices whichever
+// way its two patches run along it, and the levels stay free of cracks.
+std::vector<uint32_t> levelLines(uint32_t t, uint32_t quads) {
+    std::vector<uint32_t> lines(quads + 1);
+    for (uint32_t k = 0; 2 * k <= quads; ++k) {
+        lines[k] = uint32_t(std::lround(double(k) * t / quads));
+        lines[quads - k] = t - lines[k];
+    }
+    return lines;
+}
 
 DetailLevels buildDetailLevels(const std::vector<glm::vec3>& vertices, uint32_t patches, uint32_t t) {
     DetailLevels d;
     d.tessellation = t;
     const uint32_t side = t + 1;
     auto vertex = [&](uint32_t p, uint32_t i, uint32_t j) { return vertices[size_t(p) * side * side + j * side + i]; };
-    for (uint32_t step = 1; step == 1 || (t % step == 0 && t / step >= 2); step *= 2) {
-        DetailLevels::Level level{step, uint32_t(d.indices.size()), 0, std::vector<float>(patches, 0.0f)};
-        const uint32_t quads = t / step;
+    // A fifth fewer quads a side from level to level, down to 2: the levels of a round bubble's
+    // view differ by about a third of their triangles, where halving left the coarsest level
+    // that fits the error with twice the triangles it needed.
+    std::vector<uint32_t> counts{t};
+    while (counts.back() > 2) counts.push_back(std::max(2u, std::min(counts.back() - 1, uint32_t(std::lround(counts.back() * 0.8)))));
+    for (uint32_t quads : counts) {
+        DetailLevels::Level level{levelLines(t, quads), uint32_t(d.indices.size()), 0, std::vector<float>(patches, 0.0f)};
+        const std::vector<uint32_t>& at = level.lines;
         for (uint32_t p = 0; p < patches; ++p) {
             for (uint32_t j = 0; j < quads; ++j)
                 for (uint32_t i = 0; i < quads; ++i) {
-                    const uint32_t a = p * side * side + j * step * side + i * step, b = a + step, c = a + step * side + step,
-                                   d_ = a + step * side;
+                    const uint32_t base = p * side * side;
+                    const uint32_t a = base + at[j] * side + at[i], b = base + at[j] * side + at[i + 1],
+                                   c = base + at[j + 1] * side + at[i + 1], d_ = base + at[j + 1] * side + at[i];
                     d.indices.insert(d.indices.end(), {a, b, c, a, c, d_});
                 }
             // Level 0's vertices against the triangles (a, b, c) and (a, c, d) of their quad.
             float error = 0.0f;
-            for (uint32_t j = 0; j <= t && step > 1; ++j)
+            uint32_t qj = 0;
+            for (uint32_t j = 0; j <= t && quads < t; ++j) {
+                while (qj + 1 < quads && at[qj + 1] <= j) ++qj;
+                uint32_t qi = 0;
                 for (uint32_t i = 0; i <= t; ++i) {
-                    const uint32_t qi = std::min(i / step, quads - 1), qj = std::min(j / step, quads - 1);
-                    const float u = float(i - qi * step) / float(step), v = float(j - qj * step) / float(step);
-                    const glm::vec3 a = vertex(p, qi * step, qj * step), b = vertex(p, qi * step + step, qj * step),
-                                    c = vertex(p, qi * step + step, qj * step + step), dv = vertex(p, qi * step, qj * step + step);
+                    while (qi + 1 < quads && at[qi + 1] <= i) ++qi;
+                    const float u = float(i - at[qi]) / float(at[qi + 1] - at[qi]), v = float(j - at[qj]) / float(at[qj + 1] - at[qj]);
+                    const glm::vec3 a = vertex(p, at[qi], at[qj]), b = vertex(p, at[qi + 1], at[qj]),
+                                    c = vertex(p, at[qi + 1], at[qj + 1]), dv = vertex(p, at[qi], at[qj + 1]);
                     const glm::vec3 on = u >= v ? a + u * (b - a) + v * (c - b) : a + v * (dv - a) + u * (c - dv);
                     error = std::max(error, glm::length(on - vertex(p, i, j)));
                 }
+            }
             level.patch_error[p] = error;
         }
         level.index_count = uint32_t(d.indices.size()) - level.first_index;

@@ -1,8 +1,10 @@
 #pragma once
-// Levels of detail of the tessellated film: level k draws every 2^k-th vertex of each patch's
-// (t + 1) x (t + 1) grid, so all levels share the vertices and one index buffer, and a frame
+// Levels of detail of the tessellated film: each level draws some of the grid lines of each
+// patch's (t + 1) x (t + 1) grid (about a fifth fewer a side than the level before, placed the
+// same from either end), so all levels share the vertices and one index buffer, and a frame
 // draws every patch at one level (no cracks between patches). lavapipe is bound by triangles:
-// the default bubble's 54 patches at 16 x 16 quads, both sides, are 55,000 triangles a frame.
+// the default bubble's 54 patches at 16 x 16 quads, both sides, are 55,000 triangles a frame,
+// and small triangles shade many pixels they do not cover.
 #include <glm/glm.hpp>
 
 #include <cstdint>
@@ -13,7 +15,7 @@ namespace bubble {
 struct DetailLevels {
     uint32_t tessellation = 0; // quads per patch side at level 0
     struct Level {
-        uint32_t step;        // vertices of level 0 per quad side
+        std::vector<uint32_t> lines; // the level 0 grid lines its quads' corners lie on, quads + 1 of them
         uint32_t first_index; // into indices
         uint32_t index_count;
         std::vector<float> patch_error; // per patch: the farthest its triangles lie from level 0's vertices (world units)
@@ -24,7 +26,7 @@ struct DetailLevels {
 };
 
 // The levels of `patches` patches of t x t quads whose vertices are `vertices` (patch-major,
-// row-major within a patch): t, t / 2, ... down to 2 quads a side while t divides evenly.
+// row-major within a patch): t quads a side, then about 0.8 times as many each level, down to 2.
 DetailLevels buildDetailLevels(const std::vector<glm::vec3>& vertices, uint32_t patches, uint32_t t);
 
 // The coarsest level whose triangles stray at most `max_error_px` pixels on screen from level

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace bubble {
@@ -32,10 +34,19 @@ std::vector<glm::vec3> spherePatches() {
 
 TEST(DetailLevels, CoarserLevelsStrayAsChordsOfTheSphere) {
     const DetailLevels d = buildDetailLevels(spherePatches(), kPatches, kQuads);
-    ASSERT_EQ(d.levels.size(), 4u); // 16, 8, 4 and 2 quads a side
+    ASSERT_EQ(d.levels.size(), 9u); // 16, 13, 10, 8, 6, 5, 4, 3 and 2 quads a side
     for (size_t k = 0; k < d.levels.size(); ++k) {
-        EXPECT_EQ(d.levels[k].step, 1u << k);
-        const uint32_t quads = kQuads >> k;
+        const std::vector<uint32_t>& lines = d.levels[k].lines;
+        const uint32_t quads = uint32_t(lines.size()) - 1;
+        if (k > 0) EXPECT_LT(quads, d.levels[k - 1].lines.size() - 1);
+        EXPECT_EQ(lines.front(), 0u);
+        uint32_t widest = 0;
+        for (uint32_t q = 0; q < quads; ++q) {
+            EXPECT_LT(lines[q], lines[q + 1]);
+            EXPECT_EQ(lines[q] + lines[quads - q], kQuads) << "the same lines from either end: no cracks";
+            widest = std::max(widest, lines[q + 1] - lines[q]);
+        }
+        EXPECT_LE(widest, (kQuads + quads - 1) / quads + 1);
         EXPECT_EQ(d.levels[k].index_count, kPatches * quads * quads * 6);
         for (uint32_t p = 0; p < kPatches; ++p) {
             if (k == 0) {
@@ -43,10 +54,11 @@ TEST(DetailLevels, CoarserLevelsStrayAsChordsOfTheSphere) {
                 continue;
             }
             // A chord of angle a lies 1 - cos(a / 2) inside the unit sphere at its middle; a
-            // triangle's sides and diagonal span up to about sqrt(2) quads of the face's 90 degrees.
-            const double angle = 0.5 * M_PI / quads;
+            // triangle's sides and diagonal span up to about sqrt(2) of the widest quads of the
+            // face's 90 degrees.
+            const double angle = 0.5 * M_PI / quads, widest_angle = 0.5 * M_PI * widest / kQuads;
             EXPECT_GT(d.levels[k].patch_error[p], 1.0 - std::cos(0.5 * angle)) << "level " << k;
-            EXPECT_LT(d.levels[k].patch_error[p], 1.0 - std::cos(0.5 * 1.6 * std::sqrt(2.0) * angle)) << "level " << k;
+            EXPECT_LT(d.levels[k].patch_error[p], 1.0 - std::cos(0.5 * 1.6 * std::sqrt(2.0) * widest_angle)) << "level " << k;
         }
     }
     // Each patch's bounds hold its vertices, and not much more (a face spans 90 degrees).
@@ -82,7 +94,7 @@ TEST(DetailLevels, TheViewTakesTheCoarsestLevelWithinTheError) {
         }
     }
     EXPECT_EQ(chooseDetailLevel(d, {0, 0, 2}, pixels_per_unit, 1.0f), 0u);
-    EXPECT_EQ(chooseDetailLevel(d, {0, 0, 400}, pixels_per_unit, 1.0f), 3u);
+    EXPECT_EQ(chooseDetailLevel(d, {0, 0, 400}, pixels_per_unit, 1.0f), d.levels.size() - 1);
     EXPECT_EQ(chooseDetailLevel(d, {0, 0, 400}, pixels_per_unit, 0.0f), 0u) << "0 turns it off";
     EXPECT_EQ(chooseDetailLevel(d, {0, 0, 0}, pixels_per_unit, 1e6f), 0u) << "inside the bounds";
 }
