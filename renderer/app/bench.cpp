@@ -2,6 +2,7 @@
 #include "app/bench.h"
 
 #include "app/commands.h"
+#include "app/scene_setup.h"
 #include "base/atomic_file.h"
 #include "export/film_gltf.h"
 #include "render/image_output.h"
@@ -204,7 +205,9 @@ std::vector<BenchFigure> bubbleRates(vk::Context& context) {
 }
 
 // The viewer's loop on the 54-patch bubble at 1280x720: a flow step (its own settings, the
-// viewer's CPU-device resolution) and a frame, past the flow's start-up.
+// viewer's CPU-device resolution) and a frame of the viewer's first view (the scene's camera and
+// lighting), past the flow's start-up; `.framed`: the bubble framed whole instead (a smaller
+// picture: the figure earlier versions reported).
 std::vector<BenchFigure> bubbleViewRate(vk::Context& context) {
     const SceneFile scene = loadSceneFile((std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string());
     const SubdivisionSurface surface = buildSubdivisionSurface(scene.soup, "bubble.gltf");
@@ -212,21 +215,28 @@ std::vector<BenchFigure> bubbleViewRate(vk::Context& context) {
     params.resolution = 32;
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     GpuFluidSolver solver(context, grid, params);
-    BubbleRenderer renderer(context, surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, displayOnly());
+    RenderSettings settings = displayOnly();
+    applySceneLighting(scene.settings, settings);
+    settings.exposure = float(scene.settings.exposure);
+    BubbleRenderer renderer(context, surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, settings);
     glm::vec3 centre;
     float radius;
     boundingSphere(renderer.vertices(), centre, radius);
-    const OrbitCamera camera = frameSphere(centre, radius);
     vk::OffscreenTarget target(context, 1280, 720);
-    const double ms = medianOf(10, 11, [&] {
-        const auto start = std::chrono::steady_clock::now();
-        context.submitOnce([&](VkCommandBuffer cmd) {
-            solver.recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles);
-            renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
+    std::vector<BenchFigure> figures;
+    for (const auto& [name, camera] : {std::pair{"view.fps.bubble.1280x720", sceneCamera(scene.settings, renderer.vertices())},
+                                       std::pair{"view.fps.bubble.1280x720.framed", frameSphere(centre, radius)}}) {
+        const double ms = medianOf(10, 11, [&] {
+            const auto start = std::chrono::steady_clock::now();
+            context.submitOnce([&](VkCommandBuffer cmd) {
+                solver.recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles);
+                renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
+            });
+            return secondsSince(start) * 1e3;
         });
-        return secondsSince(start) * 1e3;
-    });
-    return {{"view.fps.bubble.1280x720", 1000.0 / ms, "fps", 11}};
+        figures.push_back({name, 1000.0 / ms, "fps", 11});
+    }
+    return figures;
 }
 
 // A mesh of thousands of patches (a torus of 64 x 32 quads) at 16 cells a side: where the
@@ -439,7 +449,7 @@ std::vector<BenchGroup> allBenchmarks() {
              simulateRates},
             {{"simulate.steps_per_s.bubble.32", "simulate.steps_per_s.bubble.32.cpu_reference", "simulate.steps_per_s.bubble.32.stam"},
              bubbleRates},
-            {{"view.fps.bubble.1280x720"}, bubbleViewRate},
+            {{"view.fps.bubble.1280x720", "view.fps.bubble.1280x720.framed"}, bubbleViewRate},
             {{"simulate.steps_per_s.torus2048.16", "simulate.steps_per_s.torus2048.16.cpu_reference"}, manyPatchRates},
             {{"export.seconds_per_frame.bubble.64", "render.seconds_per_frame.bubble.64", "export.frame_cost_vs_render.bubble.64"},
              exportCosts},
