@@ -321,12 +321,12 @@ void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& bas
         coarse.stage_first = schedule_.coarse_first;
         coarse.stage_count = schedule_.coarse_count;
     }
+    auto stage = [&](size_t s) { recordStage(cmd, stages[s], s + 1 == stages.size()); };
     for (int cycle = 0; cycle < cycles; ++cycle) {
-        for (uint32_t s = 0; s < schedule_.coarse_first; ++s) recordStage(cmd, stages[s]);
+        for (uint32_t s = 0; s < schedule_.coarse_first; ++s) stage(s); // all of them where there is no coarse cycle
         if (schedule_.coarse_count > 0)
             dispatchIndirect(cmd, FluidKernel::CoarseCycle, onCurrent(), &coarse, sizeof coarse, offsetof(gpu::SolverControl, single_args));
-        for (size_t s = schedule_.coarse_first + schedule_.coarse_count; s < stages.size(); ++s)
-            recordStage(cmd, stages[s], s + 1 == stages.size());
+        for (size_t s = schedule_.coarse_first + schedule_.coarse_count; s < stages.size(); ++s) stage(s);
         dispatchIndirect(cmd, FluidKernel::Finish, onCurrent(), &finish, sizeof finish, offsetof(gpu::SolverControl, single_args));
     }
 }

@@ -354,14 +354,33 @@ double pressureDifferenceAfterOneCycle(vk::Context& context, const FluidGrid& gr
     return difference / scale;
 }
 
+// The residual a step reports after its one V-cycle (which the cycle's last pass measures):
+// the GPU's relative to the CPU reference's.
+double reportedResidualDifferenceAfterOneCycle(vk::Context& context, const FluidGrid& grid) {
+    FluidParams params;
+    params.resolution = grid.n;
+    params.max_pressure_cycles = 1;
+    params.residual = 0;
+    CpuFluidSolver cpu(grid, params);
+    GpuFluidSolver gpu(context, grid, params);
+    const StepReport a = cpu.step(stir()), b = gpu.step(stir());
+    EXPECT_EQ(a.pressure_cycles, 1);
+    EXPECT_EQ(b.pressure_cycles, 1);
+    EXPECT_GT(a.residual, 0.0);
+    EXPECT_LT(a.residual, 0.5) << "a cycle cuts the residual";
+    return std::abs(a.residual - b.residual) / a.residual;
+}
+
 TEST_F(GpuTest, OneVCycleMatchesCpuThroughTheCoarseCycleKernel) {
     const Scene s = load("cube.gltf", 16); // levels 16, 8, 4, 2: the kernel takes all but the first
     EXPECT_LT(pressureDifferenceAfterOneCycle(context(), s.grid), 1e-5);
+    EXPECT_LT(reportedResidualDifferenceAfterOneCycle(context(), s.grid), 1e-3);
 }
 
 TEST_F(GpuTest, OneVCycleMatchesCpuThroughTheSplitLevelPasses) {
     const Scene s = load("cube.gltf", 64);
     EXPECT_LT(pressureDifferenceAfterOneCycle(context(), s.grid), 1e-5);
+    EXPECT_LT(reportedResidualDifferenceAfterOneCycle(context(), s.grid), 1e-3);
 }
 
 TEST_F(GpuTest, OneVCycleMatchesCpuWithTheCoarsestLevelSweptByDispatches) {
@@ -370,6 +389,7 @@ TEST_F(GpuTest, OneVCycleMatchesCpuWithTheCoarsestLevelSweptByDispatches) {
     Scene s{buildSubdivisionSurface(soup, "torus 32 x 24"), {}};
     s.grid = buildFluidGrid(s.surface, 16);
     EXPECT_LT(pressureDifferenceAfterOneCycle(context(), s.grid), 1e-5);
+    EXPECT_LT(reportedResidualDifferenceAfterOneCycle(context(), s.grid), 1e-3);
 }
 
 } // namespace
