@@ -329,15 +329,21 @@ TEST_F(GpuTest, FluidOnMorePatchesMatchesCpu) {
     expectWithin(d, 1e-4);
 }
 
+// Settings under which a solve takes exactly one V-cycle.
+FluidParams oneCycle(const FluidGrid& grid) {
+    FluidParams params;
+    params.resolution = grid.n;
+    params.max_pressure_cycles = 1;
+    params.residual = 0;
+    return params;
+}
+
 // One V-cycle, stage for stage: with the cycle cap at 1 the pressure after the projection is
 // what one pass through the schedule gives, so a GPU stage that differs from the CPU
 // reference's (a level dispatch, the coarse cycle's loop over the table, a dispatched Chebyshev
 // sweep) shows here, where a converged solve would hide it.
 double pressureDifferenceAfterOneCycle(vk::Context& context, const FluidGrid& grid) {
-    FluidParams params;
-    params.resolution = grid.n;
-    params.max_pressure_cycles = 1;
-    params.residual = 0;
+    const FluidParams params = oneCycle(grid);
     CpuFluidSolver cpu(grid, params);
     GpuFluidSolver gpu(context, grid, params);
     cpu.runPass(FluidPass::Advect, stir());
@@ -357,10 +363,7 @@ double pressureDifferenceAfterOneCycle(vk::Context& context, const FluidGrid& gr
 // The residual a step reports after its one V-cycle (which the cycle's last pass measures):
 // the GPU's relative to the CPU reference's.
 double reportedResidualDifferenceAfterOneCycle(vk::Context& context, const FluidGrid& grid) {
-    FluidParams params;
-    params.resolution = grid.n;
-    params.max_pressure_cycles = 1;
-    params.residual = 0;
+    const FluidParams params = oneCycle(grid);
     CpuFluidSolver cpu(grid, params);
     GpuFluidSolver gpu(context, grid, params);
     const StepReport a = cpu.step(stir()), b = gpu.step(stir());
