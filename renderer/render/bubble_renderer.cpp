@@ -271,7 +271,7 @@ void BubbleRenderer::updateSurface(const LimitSurface& surface) {
     patches_ = patches;
     bubble_sets_.clear();
     vkResetDescriptorPool(context_.device(), pool_, 0);
-    tonemap_set_ = VK_NULL_HANDLE; // ensureTarget makes it again
+    tonemap_set_ = kept_display_set_ = VK_NULL_HANDLE; // the reset freed them; ensureTarget makes them again
 }
 
 VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state, uint32_t fluid_n) {

@@ -278,6 +278,14 @@ TEST_F(GpuTest, SamplesInTheFilmsBoundsGiveTheSamePixels) {
             EXPECT_TRUE(bounded_frame.output == reference.output);
             EXPECT_TRUE(frame(display_renderer, camera).output == reference.output);
         }
+    // The surface evaluated anew (as after the cage moves) resets the renderer's descriptor pool:
+    // its next frames, and the kept display, are made from sets allocated afresh.
+    display_renderer.updateSurface(surface.limit);
+    for (const char* background : {"drawn", "kept", "copied"}) {
+        SCOPED_TRACE(std::string("after the surface's update, background ") + background);
+        const Frame reference = frame(whole_renderer, framed);
+        EXPECT_TRUE(frame(display_renderer, framed).output == reference.output);
+    }
 }
 
 // The film's levels of detail and patch culling (render/detail_levels.h) on the 54-patch bubble:
