@@ -76,6 +76,9 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
       schedule_(buildMultigridSchedule(grid, coarseCycleLevel(grid))), resources_(context, grid, schedule_),
       pipelines_(context, resources_.setLayout()), timer_(context, 2) {
     if (grid.levels.size() > BUBBLE_FLUID_MAX_LEVELS) throw std::logic_error("GpuFluidSolver: too many grid levels");
+    const gpu::MultigridStage& last = schedule_.stages.back();
+    if (last.kind != gpu::kMultigridSmooth || last.level != 0)
+        throw std::logic_error("the V-cycle must end in a smoothing of the finest level: it measures the residual");
     setState(initialFluidState(grid, params));
 }
 
@@ -310,8 +313,6 @@ void GpuFluidSolver::recordStage(VkCommandBuffer cmd, const gpu::MultigridStage&
 
 void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& base, int cycles) {
     const auto& stages = schedule_.stages;
-    if (stages.back().kind != gpu::kMultigridSmooth || stages.back().level != 0)
-        throw std::logic_error("the V-cycle must end in a smoothing of the finest level: it measures the residual");
     gpu::FluidPush finish = base;
     finish.patches = measuredPartialCount(); // the last stage's workgroups
     finish.mode = 1;
