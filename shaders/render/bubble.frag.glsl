@@ -42,6 +42,9 @@ vec4 fluidAt(int p, vec2 at, out vec4 ds_du, out vec4 ds_dv) {
     return mix(mix(s00, s10, t.x), mix(s01, s11, t.x), t.y);
 }
 
+// x^400 = x^256 x^128 x^16, by squaring (environment.h).
+float power400(float x) { float x16 = power8(x) * power8(x), x128 = power8(x16); return x128 * x128 * x128 * x16; }
+
 vec3 hue(float t) { return clamp(abs(fract(t + vec3(0.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0); }
 
 void main() {
@@ -65,7 +68,7 @@ void main() {
     vec3 surroundings = sceneEnvironment(reflected, pc.sun.xyz, 0.0);
     // The lobe's tail below a radiance of 1e-4 is cut; there the table is read at its finest
     // level (and multiplied by zero), which lavapipe samples faster than between two levels.
-    float lobe = pow(max(dot(reflected, pc.sun.xyz), 0.0), 400.0) * 400.0 * pc.sun.w;
+    float lobe = power400(max(dot(reflected, pc.sun.xyz), 0.0)) * 400.0 * pc.sun.w;
     if (!(lobe > 1e-4)) lobe = 0.0;
     vec3 highlight = textureLod(highlight_lut, lut_uv, lobe > 0.0 ? lod : 0.0).rgb * lobe * env.sun_colour.rgb;
     // Alpha: the film's coverage, the light it takes from what is behind (over a transparent

@@ -3,20 +3,26 @@
 // pillars, the horizon) are box-filtered over the pixel's footprint from the derivatives of the
 // direction, taken before any branch, so one look-up per pixel is anti-aliased in the sky and in
 // the film's reflections alike (callers keep it in uniform control flow).
+// Whole powers by squaring: CPU drivers evaluate pow() as exp2(y log2(x)), two transcendentals.
+float power8(float x) { float x2 = x * x, x4 = x2 * x2; return x4 * x4; }
+float power40(float x) { float x8 = power8(x), x16 = x8 * x8; return x16 * x16 * x8; }
+float power64(float x) { return power8(power8(x)); }
 float filteredEdge(float distance, float width) { return clamp(distance / max(width, 1e-6) + 0.5, 0.0, 1.0); }
 vec3 environmentRadiance(vec3 d, vec3 sun, float sun_scale, bool ground) {
     d = normalize(d);
     vec3 zenith = vec3(0.35, 0.62, 1.6), horizon = vec3(1.9, 1.8, 1.65);
     vec3 sky = mix(horizon, zenith, pow(clamp(d.y, 0.0, 1.0), 0.45));
     float s = dot(d, sun);
-    sky += sun_scale * (60.0 * smoothstep(0.99985, 0.99995, s) + 0.25 * pow(max(s, 0.0), 64.0));
+    sky += sun_scale * (60.0 * smoothstep(0.99985, 0.99995, s) + 0.25 * power64(max(s, 0.0)));
     float azimuth = atan(d.z, d.x);
     vec2 p = d.xz / max(-d.y, 0.02) * 1.5;
     // Footprints: of the height, of the azimuth (across its seam at +-pi, the other side's),
     // and of the ground's tile coordinates.
     float wy = fwidth(d.y);
-    float waz = fwidth(azimuth * 2.5);
-    if (waz > 2.0) waz = fwidth(atan(-d.z, -d.x) * 2.5);
+    // The azimuth's footprint from the direction's (d azimuth = (x dz - z dx) / (x^2 + z^2)):
+    // no seam at +-pi and no second arc tangent.
+    vec3 dx = dFdx(d), dy = dFdy(d);
+    float waz = 2.5 * min((abs(d.x * dx.z - d.z * dx.x) + abs(d.x * dy.z - d.z * dy.x)) / max(d.x * d.x + d.z * d.z, 1e-12), 1e3);
     vec2 wp = fwidth(p);
     float above = filteredEdge(d.y, wy);
     if (!ground) return mix(mix(horizon, horizon * 0.35, pow(min(max(-d.y, 0.0), 1.0), 0.6)), sky, above); // a hazy ground-less horizon
@@ -30,7 +36,7 @@ vec3 environmentRadiance(vec3 d, vec3 sun, float sun_scale, bool ground) {
     vec2 q = 0.5 * wp + 1e-6;
     vec2 i = (abs(fract((p - q) * 0.5) - 0.5) - abs(fract((p + q) * 0.5) - 0.5)) / q;
     float checker = mix(0.5, 0.5 - 0.5 * i.x * i.y, smoothstep(0.03, 0.35, -d.y));
-    vec3 floor_radiance = mix(mix(vec3(0.025, 0.025, 0.03), vec3(0.09, 0.08, 0.07), checker), horizon * 0.3, pow(clamp(1.0 + d.y, 0.0, 1.0), 40.0));
+    vec3 floor_radiance = mix(mix(vec3(0.025, 0.025, 0.03), vec3(0.09, 0.08, 0.07), checker), horizon * 0.3, power40(clamp(1.0 + d.y, 0.0, 1.0)));
     return mix(floor_radiance, sky, above);
 }
 
