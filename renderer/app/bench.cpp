@@ -224,17 +224,22 @@ std::vector<BenchFigure> bubbleViewRate(vk::Context& context) {
     boundingSphere(renderer.vertices(), centre, radius);
     vk::OffscreenTarget target(context, 1280, 720);
     std::vector<BenchFigure> figures;
-    for (const auto& [name, camera] : {std::pair{"view.fps.bubble.1280x720", sceneCamera(scene.settings, renderer.vertices())},
-                                       std::pair{"view.fps.bubble.1280x720.framed", frameSphere(centre, radius)}}) {
-        const double ms = medianOf(10, 11, [&] {
-            const auto start = std::chrono::steady_clock::now();
-            context.submitOnce([&](VkCommandBuffer cmd) {
-                solver.recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles);
-                renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
+    for (const auto& [name, camera] : {std::pair{std::string("view.fps.bubble.1280x720"), sceneCamera(scene.settings, renderer.vertices())},
+                                       std::pair{std::string("view.fps.bubble.1280x720.framed"), frameSphere(centre, radius)}}) {
+        auto millisecondsOf = [&](int warmup, bool step, bool draw) {
+            return medianOf(warmup, 11, [&] {
+                const auto start = std::chrono::steady_clock::now();
+                context.submitOnce([&](VkCommandBuffer cmd) {
+                    if (step) solver.recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles);
+                    if (draw) renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
+                });
+                return secondsSince(start) * 1e3;
             });
-            return secondsSince(start) * 1e3;
-        });
-        figures.push_back({name, 1000.0 / ms, "fps", 11});
+        };
+        figures.push_back({name, 1000.0 / millisecondsOf(10, true, true), "fps", 11});
+        // Its two halves on their own: what a frame of the viewer spends where.
+        figures.push_back({name + ".step_ms", millisecondsOf(3, true, false), "ms", 11});
+        figures.push_back({name + ".frame_ms", millisecondsOf(3, false, true), "ms", 11});
     }
     return figures;
 }
@@ -449,7 +454,9 @@ std::vector<BenchGroup> allBenchmarks() {
              simulateRates},
             {{"simulate.steps_per_s.bubble.32", "simulate.steps_per_s.bubble.32.cpu_reference", "simulate.steps_per_s.bubble.32.stam"},
              bubbleRates},
-            {{"view.fps.bubble.1280x720", "view.fps.bubble.1280x720.framed"}, bubbleViewRate},
+            {{"view.fps.bubble.1280x720", "view.fps.bubble.1280x720.step_ms", "view.fps.bubble.1280x720.frame_ms",
+              "view.fps.bubble.1280x720.framed"},
+             bubbleViewRate},
             {{"simulate.steps_per_s.torus2048.16", "simulate.steps_per_s.torus2048.16.cpu_reference"}, manyPatchRates},
             {{"export.seconds_per_frame.bubble.64", "render.seconds_per_frame.bubble.64", "export.frame_cost_vs_render.bubble.64"},
              exportCosts},

@@ -49,6 +49,7 @@ const CommandSpec kSimulateSpec{
         {"--prewarm", "K", "the shot's flow steps before its first frame (default 30)"},
         {"--first-number", "N", "the shot's first frame number (default 0)"},
         {"--cpu", "", "run the CPU reference instead of the GPU"},
+        {"--profile", "", "GPU time per pass, in the stats (`gpu_passes`) and on stderr; its timestamps make the steps slower"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
     }),
@@ -130,6 +131,7 @@ int runSimulate(const Arguments& arguments) {
     FluidState start = args.has("--load-state") ? loadFluidState(*args.get("--load-state"), info)
                                                 : initialFluidState(grid, params);
 
+    if (args.has("--profile") && args.has("--cpu")) throw UsageError("--profile times the GPU's passes: not with --cpu");
     std::unique_ptr<vk::Context> context;
     std::unique_ptr<FluidSolver> solver;
     GpuFluidSolver* gpu = nullptr;
@@ -139,6 +141,7 @@ int runSimulate(const Arguments& arguments) {
         context = std::make_unique<vk::Context>(contextOptions(args));
         auto g = std::make_unique<GpuFluidSolver>(*context, grid, params);
         gpu = g.get();
+        gpu->setProfiling(args.has("--profile"));
         solver = std::move(g);
     }
     solver->setState(start);
@@ -275,6 +278,18 @@ int runSimulate(const Arguments& arguments) {
         {"gpu_memory_bytes", gpu ? gpu->gpuBytes() : size_t(0)},
         {"checkpoints_written", checkpoints}, // --save-state-every
     });
+    if (gpu && args.has("--profile")) {
+        const double steps_profiled = double(std::max<uint64_t>(gpu->profiledSteps(), 1));
+        nlohmann::json passes = nlohmann::json::array();
+        std::fprintf(stderr, "%-40s %5s %10s %11s\n", "pass", "level", "ms/step", "dispatches");
+        for (const GpuFluidSolver::PassTime& t : gpu->passTimes()) {
+            passes.push_back({{"pass", t.pass}, {"level", t.level}, {"ms_per_step", t.milliseconds / steps_profiled},
+                              {"dispatches_per_step", double(t.dispatches) / steps_profiled}});
+            std::fprintf(stderr, "%-40s %5s %10.3f %11.2f\n", t.pass.c_str(), t.level < 0 ? "" : std::to_string(t.level).c_str(),
+                         t.milliseconds / steps_profiled, double(t.dispatches) / steps_profiled);
+        }
+        stats["gpu_passes"] = passes;
+    }
     if (last.above_nm_fraction > 0)
         std::fprintf(stderr, "bubble: warning: %.1f%% of the film is thicker than the colour table's %.0f nm (drawn with its last colour)\n",
                      100 * last.above_nm_fraction, table_max_nm);

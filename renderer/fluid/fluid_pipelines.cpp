@@ -55,6 +55,20 @@ VkPipeline FluidPipelines::get(FluidKernel kernel, uint32_t mode) const {
 
 FluidKernel levelKernel(uint32_t kind, uint32_t part) { return FluidKernel(uint32_t(FluidKernel::Level) + 3 * part + kind); }
 
+std::string fluidKernelName(FluidKernel kernel) {
+    const uint32_t k = uint32_t(kernel);
+    auto shaderName = [](std::string path) { return path.substr(path.find('/') + 1, path.rfind(".comp") - path.find('/') - 1); };
+    if (k < uint32_t(FluidKernel::Level)) return shaderName(kKernels[k].shader);
+    static const char* const kinds[] = {"smooth", "restrict", "prolong"};
+    static const char* const parts[] = {"whole", "interior", "ghosts"};
+    if (k < uint32_t(FluidKernel::MeasuredSmooth)) {
+        const uint32_t index = k - uint32_t(FluidKernel::Level); // 3 part + kind (levelKernel)
+        return std::string("multigrid_") + kinds[index % 3] + "_" + parts[index / 3];
+    }
+    if (k < uint32_t(FluidKernel::Count)) return std::string("multigrid_smooth_measured_") + parts[k - uint32_t(FluidKernel::MeasuredSmooth)];
+    throw std::logic_error("fluidKernelName: no such kernel");
+}
+
 FluidKernel measuredSmoothKernel(uint32_t part) {
     if (part == gpu::kLevelGhosts) throw std::logic_error("a level's ghost entries have no residual to measure");
     return FluidKernel(uint32_t(FluidKernel::MeasuredSmooth) + (part == gpu::kLevelInterior ? 1 : 0));

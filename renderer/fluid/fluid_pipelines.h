@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <map>
+#include <string>
 
 namespace bubble {
 
@@ -25,6 +26,10 @@ FluidKernel levelKernel(uint32_t kind, uint32_t part);
 // The smoothing over `part` (kLevelWhole or kLevelInterior) that also sums its squared residual
 // into the partials, per workgroup.
 FluidKernel measuredSmoothKernel(uint32_t part);
+
+// Its name in profiles: the shader's, and for a level pass its kind and part
+// ("multigrid_smooth_interior").
+std::string fluidKernelName(FluidKernel kernel);
 
 // Bit b set: the kernel writes storage binding b.
 uint32_t writtenBindings(FluidKernel kernel);

@@ -30,6 +30,11 @@ constexpr uint32_t kCoarseCycleMaxItems = 8192;
 constexpr uint32_t kSplitLevelCells = 4096;
 
 
+// The multigrid level a pass works on, where its push constants are a level's (-1: none).
+int multigridLevelOf(const void* push, uint32_t push_size) {
+    return push_size == sizeof(gpu::MultigridPush) ? int(static_cast<const gpu::MultigridPush*>(push)->level) : -1;
+}
+
 // Whether a level's passes are two dispatches, interior cells and ghost entries.
 bool splitLevel(const FluidGrid& grid, uint32_t level) {
     const uint32_t n = grid.levels.at(level).n;
@@ -145,6 +150,7 @@ void GpuFluidSolver::dispatch(VkCommandBuffer cmd, FluidKernel kernel, const Bin
     bindKernel(cmd, kernel, binding, push, push_size);
     vkCmdDispatch(cmd, std::max(groups.x, 1u), std::max(groups.y, 1u), std::max(groups.z, 1u));
     barrierAfter(cmd, kernel, binding);
+    if (profiling_submission_) markProfile(cmd, kernel, multigridLevelOf(push, push_size));
 }
 
 void GpuFluidSolver::dispatchIndirect(VkCommandBuffer cmd, FluidKernel kernel, const Binding& binding, const void* push,
@@ -152,6 +158,48 @@ void GpuFluidSolver::dispatchIndirect(VkCommandBuffer cmd, FluidKernel kernel, c
     bindKernel(cmd, kernel, binding, push, push_size);
     vkCmdDispatchIndirect(cmd, resources_.control, offset);
     barrierAfter(cmd, kernel, binding);
+    if (profiling_submission_) markProfile(cmd, kernel, multigridLevelOf(push, push_size));
+}
+
+void GpuFluidSolver::setProfiling(bool on) {
+    if (on && !profile_timer_) profile_timer_ = std::make_unique<vk::GpuTimer>(context_, kProfileQueries);
+    profile_totals_.clear();
+    profiled_steps_ = 0;
+    profiling_ = on;
+}
+
+void GpuFluidSolver::beginProfiledSubmission(VkCommandBuffer cmd) {
+    if (!profiling_) return;
+    profile_marks_.clear();
+    profile_timer_->reset(cmd);
+    profile_timer_->write(cmd, 0);
+    profiling_submission_ = true;
+}
+
+void GpuFluidSolver::markProfile(VkCommandBuffer cmd, FluidKernel kernel, int level) {
+    // A submission holds at most kMaxCyclesPerSubmission V-cycles: far fewer dispatches.
+    if (profile_marks_.size() + 1 >= kProfileQueries) throw std::logic_error("GpuFluidSolver: too many dispatches to profile");
+    profile_marks_.emplace_back(kernel, level);
+    profile_timer_->write(cmd, uint32_t(profile_marks_.size()));
+}
+
+void GpuFluidSolver::collectProfile() {
+    if (!profiling_submission_) return;
+    profiling_submission_ = false;
+    if (profile_marks_.empty()) return;
+    const std::vector<uint64_t> t = profile_timer_->read(uint32_t(profile_marks_.size() + 1));
+    for (size_t k = 0; k < profile_marks_.size(); ++k) {
+        auto& [ms, dispatches] = profile_totals_[profile_marks_[k]];
+        ms += profile_timer_->milliseconds(t[k], t[k + 1]);
+        dispatches += 1;
+    }
+}
+
+std::vector<GpuFluidSolver::PassTime> GpuFluidSolver::passTimes() const {
+    std::vector<PassTime> times;
+    for (const auto& [key, total] : profile_totals_) times.push_back({fluidKernelName(key.first), key.second, total.first, total.second});
+    std::sort(times.begin(), times.end(), [](const PassTime& a, const PassTime& b) { return a.milliseconds > b.milliseconds; });
+    return times;
 }
 
 void GpuFluidSolver::recordHandOff(VkCommandBuffer cmd) {
@@ -407,21 +455,29 @@ StepReport GpuFluidSolver::step(const StepInput& input) {
     context_.submitOnce([&](VkCommandBuffer cmd) {
         timer_.reset(cmd);
         timer_.write(cmd, 0);
+        beginProfiledSubmission(cmd);
         recordBeforeProjection(cmd, c);
         recordProjectStart(cmd, c.push);
         recordCycles(cmd, c.push, first_batch);
         recordHandOff(cmd);
     });
-    while (control->single_args[0] != 0) // armed: above the tolerance and below the cap
+    collectProfile();
+    while (control->single_args[0] != 0) { // armed: above the tolerance and below the cap
         context_.submitOnce([&](VkCommandBuffer cmd) {
+            beginProfiledSubmission(cmd);
             recordCycles(cmd, c.push, 1);
             recordHandOff(cmd);
         });
+        collectProfile();
+    }
     context_.submitOnce([&](VkCommandBuffer cmd) {
+        beginProfiledSubmission(cmd);
         recordProjectEnd(cmd, c);
         recordAfterProjection(cmd, c);
         timer_.write(cmd, 1);
     });
+    collectProfile();
+    if (profiling_) ++profiled_steps_;
     const auto t = timer_.read(2);
     last_ms_ = timer_.milliseconds(t[0], t[1]);
     last_cycles_ = int(control->iterations);

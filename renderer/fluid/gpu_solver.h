@@ -9,6 +9,12 @@
 #include "fluid/multigrid_schedule.h"
 #include "vk/frames.h"
 
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
 namespace bubble {
 
 class GpuFluidSolver : public FluidSolver {
@@ -42,6 +48,20 @@ public:
     // The most V-cycles step() records in its first submission (it goes by the last step's
     // count; the GPU skips those not needed).
     static constexpr int kMaxCyclesPerSubmission = 8;
+
+    // GPU time per pass of step(), for finding where a step's time goes: with profiling on,
+    // every dispatch is followed by a timestamp, which costs time of its own (on lavapipe about
+    // 80 us each, a third more per step), so the step's own figure is for runs without it.
+    struct PassTime {
+        std::string pass; // the kernel's name (fluidKernelName)
+        int level;        // the multigrid level of a level or film operator pass, else -1
+        double milliseconds; // since profiling was turned on
+        uint64_t dispatches;
+    };
+    void setProfiling(bool on);
+    std::vector<PassTime> passTimes() const; // the most time first
+    uint64_t profiledSteps() const { return profiled_steps_; }
+    static constexpr uint32_t kProfileQueries = 2048; // timestamps a submission may take
 
 private:
     using Binding = GpuFluidResources::Binding;
@@ -110,6 +130,18 @@ private:
     int before_projection_ = -1; // the last projection's input, for divergenceBeforeAfter()
     vk::GpuTimer timer_;
     double last_ms_ = 0;
+
+    // Profiling (setProfiling): the dispatches of the submission being recorded, each with the
+    // timestamp after it; their times added up per (kernel, level) once it has run.
+    void beginProfiledSubmission(VkCommandBuffer cmd);
+    void markProfile(VkCommandBuffer cmd, FluidKernel kernel, int level);
+    void collectProfile();
+    std::unique_ptr<vk::GpuTimer> profile_timer_;
+    std::vector<std::pair<FluidKernel, int>> profile_marks_;
+    bool profiling_ = false;
+    bool profiling_submission_ = false;
+    std::map<std::pair<FluidKernel, int>, std::pair<double, uint64_t>> profile_totals_;
+    uint64_t profiled_steps_ = 0;
 };
 
 } // namespace bubble

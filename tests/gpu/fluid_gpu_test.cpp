@@ -121,6 +121,42 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
     }
 }
 
+// Profiling times every dispatch of a step, by pass and level, and leaves the flow as it is.
+TEST_F(GpuTest, ProfiledStepsTimeEveryPassAndGiveTheSameFlow) {
+    const Scene s = load("cube.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    GpuFluidSolver plain(context(), s.grid, params), profiled(context(), s.grid, params);
+    profiled.setProfiling(true);
+    uint64_t cycles = 0;
+    for (int step = 0; step < 3; ++step) {
+        plain.step(stir());
+        cycles += uint64_t(profiled.step(stir()).pressure_cycles);
+    }
+    const FluidState a = plain.state(), b = profiled.state();
+    EXPECT_EQ(a.cells, b.cells);
+    EXPECT_EQ(profiled.profiledSteps(), 3u);
+    std::map<std::pair<std::string, int>, uint64_t> dispatches;
+    auto count = [&](const std::string& pass, int level) { return dispatches[{pass, level}]; };
+    double total = 0;
+    for (const GpuFluidSolver::PassTime& t : profiled.passTimes()) {
+        EXPECT_GE(t.milliseconds, 0.0) << t.pass;
+        dispatches[{t.pass, t.level}] = t.dispatches;
+        total += t.milliseconds;
+    }
+    EXPECT_GT(total, 0.0);
+    EXPECT_EQ(count("advect", -1), 3u);
+    EXPECT_EQ(count("diffuse", -1), 3 * diffusionWeights(s.grid, params).size());
+    EXPECT_EQ(count("film_operator", 0), 3u);
+    EXPECT_EQ(count("subtract_gradient", -1), 3u);
+    // Each V-cycle ends in the finest level's measured smoothing (whole: 16 cells a side are one dispatch).
+    EXPECT_EQ(count("multigrid_smooth_measured_whole", 0), cycles);
+    profiled.setProfiling(false);
+    EXPECT_TRUE(profiled.passTimes().empty());
+    profiled.step({});
+    EXPECT_TRUE(profiled.passTimes().empty());
+}
+
 // Before any step the ghost ring already holds the neighbours' values: a frame drawn at
 // step 0 (render --prewarm 0, the viewer after R) shows no patch edges.
 TEST_F(GpuTest, FluidGhostsAreFilledBeforeTheFirstStep) {
