@@ -52,6 +52,7 @@ add_library(bubble_core STATIC
   render/film_textures.cpp
   render/camera.cpp
   render/detail_levels.cpp
+  render/highlight_reach.cpp
   render/environment_map.cpp
   render/bubble_renderer.cpp
   export/thickness_atlas.cpp

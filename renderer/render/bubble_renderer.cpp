@@ -240,8 +240,17 @@ void BubbleRenderer::updateSurface(const LimitSurface& surface) {
     samples_ = std::make_unique<LimitSampleSet>(context_, surface, samples);
     const auto points = evaluator_->evaluate(*samples_);
     vertices_.clear();
-    for (const auto& p : points) vertices_.push_back(glm::vec3(p.position));
+    std::vector<glm::vec3> normals;
+    for (const auto& p : points) {
+        vertices_.push_back(glm::vec3(p.position));
+        glm::dvec3 n(0.0);
+        normals.push_back(p.tryNormal(n) ? glm::vec3(n) : glm::vec3(0.0f)); // none: reaches nothing on its own
+    }
     detail_ = buildDetailLevels(vertices_, uint32_t(surface.patchCount()), t);
+    normals_ = std::move(normals);
+    // Room for every triangle of the finest level on both sides.
+    lit_indices_ = vk::Buffer(context_, 2 * detail_.levels[0].index_count * sizeof(uint32_t),
+                              VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::GpuOnly);
     indices_.assign(detail_.indices.begin(), detail_.indices.begin() + detail_.levels[0].index_count);
     // The patches view's colours: greedy over patches that share a point of the tessellation,
     // so neighbours (across an edge or a corner) never match while 8 colours suffice.
@@ -380,6 +389,37 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     vkCmdUpdateBuffer(cmd, environment_uniform_, 0, sizeof environment, &environment);
     vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, shaders, VK_ACCESS_2_UNIFORM_READ_BIT);
 
+    // The film's level of detail, the triangles each side keeps, and (in the shaded view) the
+    // sun's highlight in a pass of its own per side over the triangles it can reach
+    // (highlight_reach.h): the same picture for a small part of the table look-ups.
+    const float pixels_per_unit = float(extent.height) / (2.0f * std::tan(0.5f * camera.fov_y));
+    const uint32_t drawn_level = chooseDetailLevel(detail_, eye, pixels_per_unit, settings_.detail_error_px);
+    const DetailLevels::Level& level = detail_.levels[drawn_level];
+    // The far side keeps the triangles facing away from the eye, the near side those facing it
+    // (the pipelines cull the others).
+    const FacingRanges facing = settings_.cull_patches ? facingRanges(detail_, drawn_level, vertices_, eye)
+                                                       : FacingRanges{{{level.first_index, level.index_count}},
+                                                                      {{level.first_index, level.index_count}}};
+    // Where the highlight reaches much of the film (coarse triangles, a sun wide enough), the
+    // film's passes draw it: passes of its own would draw those triangles twice.
+    const bool may_split = settings_.highlight_apart && settings_.debug_view == 0 && !settings_.burst;
+    LitTriangles lit = may_split ? litTriangles(detail_, drawn_level, vertices_, normals_, eye, settings_.sun_direction,
+                                                settings_.sun_radiance)
+                                 : LitTriangles{};
+    const bool highlight_apart = may_split && 5 * (lit.far.size() + lit.near.size()) <= level.index_count;
+    if (!highlight_apart) lit = {};
+    if (!lit.far.empty() || !lit.near.empty()) {
+        std::vector<uint32_t> indices = lit.far;
+        indices.insert(indices.end(), lit.near.begin(), lit.near.end());
+        const VkPipelineStageFlags2 index_input = VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT;
+        vk::memoryBarrier(cmd, index_input, VK_ACCESS_2_INDEX_READ_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        constexpr size_t kUpdateBytes = 65536; // vkCmdUpdateBuffer's most
+        const size_t bytes = indices.size() * sizeof(uint32_t);
+        for (size_t at = 0; at < bytes; at += kUpdateBytes)
+            vkCmdUpdateBuffer(cmd, lit_indices_, at, std::min(kUpdateBytes, bytes - at), reinterpret_cast<const char*>(indices.data()) + at);
+        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, index_input, VK_ACCESS_2_INDEX_READ_BIT);
+    }
+
     // The background (sky.frag) shows the camera, the sun, the environment's controls and the
     // size. While they change it is drawn into each frame; once they hold still for a frame it
     // is drawn into the kept images (after the frames before have read them), which later frames
@@ -488,24 +528,29 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     push.n = fluid_n;
     push.tess = settings_.tessellation;
     push.thickness_scale = 1.0f;
-    const float pixels_per_unit = float(extent.height) / (2.0f * std::tan(0.5f * camera.fov_y));
-    const uint32_t drawn_level = chooseDetailLevel(detail_, eye, pixels_per_unit, settings_.detail_error_px);
-    const DetailLevels::Level& level = detail_.levels[drawn_level];
     vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
     vkCmdSetDepthTestEnable(cmd, droplets ? VK_TRUE : VK_FALSE);
-    // The far side keeps the triangles facing away from the eye, the near side those facing it
-    // (the pipelines cull the others).
-    const FacingRanges facing = settings_.cull_patches ? facingRanges(detail_, drawn_level, vertices_, eye)
-                                                       : FacingRanges{{{level.first_index, level.index_count}},
-                                                                      {{level.first_index, level.index_count}}};
-    const FilmPipelines& film = filmPipelines(settings_.debug_view | (settings_.burst ? gpu::kBurstDrawn : 0u));
-    for (auto [side, ranges] : {std::pair{film.far_side.get(), &facing.away}, std::pair{film.near_side.get(), &facing.towards}}) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, side);
+    const uint32_t view = settings_.debug_view | (settings_.burst ? gpu::kBurstDrawn : 0u);
+    const FilmPipelines& film = filmPipelines(view | (highlight_apart ? gpu::kHighlightApart : 0u));
+    auto drawSide = [&](VkPipeline pipeline, const std::vector<IndexRange>& ranges) {
+        if (ranges.empty()) return;
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bubble_pipeline_layout_, 0, 1, &set, 0, nullptr);
         vkCmdPushConstants(cmd, bubble_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                            sizeof push, &push);
-        for (const IndexRange& r : *ranges) vkCmdDrawIndexed(cmd, r.count, 1, r.first, 0, 0);
-    }
+        for (const IndexRange& r : ranges) vkCmdDrawIndexed(cmd, r.count, 1, r.first, 0, 0);
+    };
+    // Each side, then its highlight over the triangles it can reach (their indices in lit_indices_).
+    auto drawHighlight = [&](VkPipeline pipeline, uint32_t first, size_t count) {
+        if (count == 0) return;
+        vkCmdBindIndexBuffer(cmd, lit_indices_, 0, VK_INDEX_TYPE_UINT32);
+        drawSide(pipeline, {{first, uint32_t(count)}});
+        vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
+    };
+    drawSide(film.far_side, facing.away);
+    if (highlight_apart) drawHighlight(filmPipelines(view | gpu::kHighlightOnly).far_side, 0, lit.far.size());
+    drawSide(film.near_side, facing.towards);
+    if (highlight_apart) drawHighlight(filmPipelines(view | gpu::kHighlightOnly).near_side, uint32_t(lit.far.size()), lit.near.size());
     vkCmdEndRendering(cmd);
 
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);

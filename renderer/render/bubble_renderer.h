@@ -7,6 +7,7 @@
 #include "render/detail_levels.h"
 #include "render/environment_map.h"
 #include "render/film_textures.h"
+#include "render/highlight_reach.h"
 #include "subdiv/limit_surface_gpu.h"
 #include "vk/image.h"
 #include "vk/swapchain.h"
@@ -37,6 +38,9 @@ struct RenderSettings {
     glm::vec3 sun_colour{1.0f};       // the highlight's tint
     bool sun_from_environment = false; // direction and colour from the environment image's brightest region
     uint32_t debug_view = 0;    // render.h's view number (kFilmView)
+    // The sun's highlight drawn by passes of its own over the patches it can reach (the same
+    // picture, up to rounding: on CPU drivers the film's frame about a tenth faster).
+    bool highlight_apart = true;
     // The fluid state given to record() is a burst's drawn state (burst/gpu_burst.h): the film
     // is gone where its front has passed; `droplets` cells of droplets follow it (0: none).
     bool burst = false;
@@ -99,6 +103,8 @@ private:
     std::vector<glm::vec3> vertices_;
     std::vector<uint32_t> indices_; // the finest level's
     DetailLevels detail_;           // every level's triangles in index_buffer_
+    std::vector<glm::vec3> normals_; // per vertex, unit (zero where the limit surface has none)
+    vk::Buffer lit_indices_;         // the triangles the sun's highlight can reach, far side then near side
     std::unique_ptr<vk::OffscreenTarget> target_;
     VkSampleCountFlagBits msaa_samples_ = VK_SAMPLE_COUNT_1_BIT; // what the device gives of settings.samples
     vk::Image msaa_color_, msaa_depth_;                     // with msaa_samples_ > 1: resolved into target_

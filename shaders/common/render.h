@@ -47,6 +47,15 @@ struct SkyPush {
 // 1 thickness, 2 velocity, 3 patches, 4 k_r, then the compositing passes below); kBurstDrawn:
 // the state is a burst's drawn one (its w: the front's signed distance).
 BUBBLE_CONST uint kBurstDrawn = 512u;
+// The sun's highlight in passes of its own (bubble_renderer.cpp): kHighlightApart, the film
+// without it; kHighlightOnly, the highlight alone, added over the film's side just drawn (each
+// clamped to half of kMaxRadiance, so their sum stays within it).
+BUBBLE_CONST uint kHighlightApart = 1024u;
+BUBBLE_CONST uint kHighlightOnly = 2048u;
+// The sun's lobe on the film: 400 dot(r, sun)^400 sun radiance, r the mirror direction, cut
+// where it falls below kHighlightCut (the renderer finds the patches it can reach from that).
+BUBBLE_CONST float kHighlightExponent = 400.0;
+BUBBLE_CONST float kHighlightCut = 1e-4;
 // The view numbers of the compositing passes.
 BUBBLE_CONST uint kPassThickness = 5u;    // nm
 BUBBLE_CONST uint kPassNormal = 6u;       // world, towards the camera

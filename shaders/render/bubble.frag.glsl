@@ -42,7 +42,7 @@ vec4 fluidAt(int p, vec2 at, out vec4 ds_du, out vec4 ds_dv) {
     return mix(mix(s00, s10, t.x), mix(s01, s11, t.x), t.y);
 }
 
-// x^400 = x^256 x^128 x^16, by squaring (environment.h).
+// x^400 (kHighlightExponent) = x^256 x^128 x^16, by squaring (environment.h).
 float power400(float x) { float x16 = power8(x) * power8(x), x128 = power8(x16); return x128 * x128 * x128 * x16; }
 
 vec3 hue(float t) { return clamp(abs(fract(t + vec3(0.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0); }
@@ -68,14 +68,21 @@ void main() {
     vec3 surroundings = sceneEnvironment(reflected, pc.sun.xyz, 0.0);
     // The lobe's tail below a radiance of 1e-4 is cut; there the table is read at its finest
     // level (and multiplied by zero), which lavapipe samples faster than between two levels.
-    float lobe = power400(max(dot(reflected, pc.sun.xyz), 0.0)) * 400.0 * pc.sun.w;
-    if (!(lobe > 1e-4)) lobe = 0.0;
-    vec3 highlight = textureLod(highlight_lut, lut_uv, lobe > 0.0 ? lod : 0.0).rgb * lobe * env.sun_colour.rgb;
+    float lobe = power400(max(dot(reflected, pc.sun.xyz), 0.0)) * kHighlightExponent * pc.sun.w;
+    if (!(lobe > kHighlightCut)) lobe = 0.0;
+    vec3 highlight = vec3(0.0);
+    if ((kFilmView & kHighlightApart) == 0u)
+        highlight = textureLod(highlight_lut, lut_uv, lobe > 0.0 ? lod : 0.0).rgb * lobe * env.sun_colour.rgb;
     // Alpha: the film's coverage, the light it takes from what is behind (over a transparent
     // background, premultiplied).
     float cover = dot(kr, vec3(1.0 / 3.0));
-    radiance = vec4(clamp(surroundings * kr + highlight, vec3(0.0), vec3(kMaxRadiance)), cover);
+    const float max_radiance = (kFilmView & (kHighlightApart | kHighlightOnly)) != 0u ? 0.5 * kMaxRadiance : kMaxRadiance;
+    radiance = vec4(clamp(surroundings * kr + highlight, vec3(0.0), vec3(max_radiance)), cover);
     transmittance = vec4(1.0 - kr, 1.0 - cover);
+    if ((kFilmView & kHighlightOnly) != 0u) { // added to what the side's own pass left
+        radiance = vec4(clamp(highlight, vec3(0.0), vec3(max_radiance)), 0.0);
+        transmittance = vec4(1.0);
+    }
     const uint view_mode = kFilmView & 0xffu;
     // Debug views: thickness on the colour map over [0, full scale]; the velocity in world space
     // (direction as colour, brightness its speed over the full scale: no seam at patch edges);

@@ -312,6 +312,35 @@ TEST_F(GpuTest, PatchCullingKeepsThePictureAndFarViewsDrawCoarserLevels) {
     EXPECT_LT(difference, 0.002);
 }
 
+// The sun's highlight drawn in passes of its own over the triangles it can reach gives the
+// picture the film's passes give with it, on both sides of the film (HDR, up to the half-float
+// rounding of adding it in a pass of its own).
+TEST_F(GpuTest, HighlightInPassesOfItsOwnGivesTheSamePicture) {
+    RenderSettings together, apart, unlit;
+    together.highlight_apart = false;
+    unlit.sun_radiance = 0.0f;
+    for (RenderSettings* s : {&together, &apart, &unlit}) {
+        s->sun_direction = glm::normalize(glm::vec3(0.3f, 0.5f, 0.8f));
+        s->detail_error_px = 0.0f; // the finest triangles: the highlight reaches a few of them
+    }
+    const Frame a = renderScene(context(), "bubble.gltf", together, nullptr, nullptr, true);
+    const Frame b = renderScene(context(), "bubble.gltf", apart, nullptr, nullptr, true);
+    const Frame dark = renderScene(context(), "bubble.gltf", unlit, nullptr, nullptr, true);
+    double worst = 0;
+    size_t lit_pixels = 0, lit_left = 0, lit_right = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i) {
+        worst = std::max(worst, std::abs(double(a.rgba[i]) - b.rgba[i]) / std::max(1.0, std::abs(double(a.rgba[i]))));
+        if (i % 4 == 3 || !(a.rgba[i] - dark.rgba[i] > 0.05f)) continue;
+        ++lit_pixels;
+        ((i / 4) % size_t(a.width) < size_t(a.width) / 2 ? lit_left : lit_right) += 1;
+    }
+    std::printf("highlight: %zu lit channel values (%zu left, %zu right), worst relative difference %.2g\n", lit_pixels, lit_left,
+                lit_right, worst);
+    EXPECT_GT(lit_left, 0u) << "the far side's highlight is in view";
+    EXPECT_GT(lit_right, 0u) << "the near side's highlight is in view";
+    EXPECT_LT(worst, 2e-3);
+}
+
 TEST_F(GpuTest, GoldenRingFilm) {
     // An open film is mostly see-through: the thickness view shows its geometry and flow.
     RenderSettings thickness_view;

@@ -1,7 +1,11 @@
 // The film's levels of detail (render/detail_levels.h) on a sphere made of six patches, where
 // the chord error has a closed form: which level a view takes, and the patch culling that keeps
-// every triangle facing (or facing away from) the eye.
+// every triangle facing (or facing away from) the eye; and the triangles the sun's highlight
+// can reach (render/highlight_reach.h).
 #include "render/detail_levels.h"
+#include "render/highlight_reach.h"
+
+#include "common/render.h"
 
 #include <gtest/gtest.h>
 
@@ -124,6 +128,65 @@ TEST(DetailLevels, EachSideDrawsThePatchesHoldingItsTriangles) {
                 if (towards ? facing > 0 : facing < 0) EXPECT_TRUE(drawn(k)) << "triangle " << k;
             }
         }
+}
+
+// Every point of every triangle, shaded as bubble.frag does (normal and position interpolated
+// across the triangle, the mirror direction from them), where the lobe passes the cut lies in
+// a triangle the reach lists for that side; and the lists hold a small part of the triangles.
+TEST(HighlightReach, ListsEveryTriangleWhereTheLobeShows) {
+    const std::vector<glm::vec3> vertices = spherePatches();
+    std::vector<glm::vec3> normals;
+    for (const glm::vec3& v : vertices) normals.push_back(glm::normalize(v));
+    const DetailLevels d = buildDetailLevels(vertices, kPatches, kQuads);
+    const glm::vec3 eye(0.3f, 0.4f, 3.5f), sun = glm::normalize(glm::vec3(0.4f, 0.75f, 0.55f));
+    const float sun_radiance = 5.0f;
+    for (uint32_t level : {0u, 3u, 8u}) {
+        const LitTriangles lit = litTriangles(d, level, vertices, normals, eye, sun, sun_radiance);
+        auto listed = [](const std::vector<uint32_t>& side, const uint32_t* corners) {
+            for (size_t k = 0; k < side.size(); k += 3)
+                if (std::equal(corners, corners + 3, side.begin() + ptrdiff_t(k))) return true;
+            return false;
+        };
+        const DetailLevels::Level& l = d.levels[level];
+        size_t shown[2] = {0, 0};
+        constexpr int kSteps = 12;
+        for (uint32_t k = l.first_index; k < l.first_index + l.index_count; k += 3) {
+            const uint32_t* corners = &d.indices[k];
+            bool lobe_on[2] = {false, false};
+            for (int a = 0; a <= kSteps; ++a)
+                for (int b = 0; a + b <= kSteps; ++b) {
+                    const float wa = float(a) / kSteps, wb = float(b) / kSteps, wc = 1.0f - wa - wb;
+                    const glm::vec3 position = wa * vertices[corners[0]] + wb * vertices[corners[1]] + wc * vertices[corners[2]];
+                    const glm::vec3 normal = glm::normalize(wa * normals[corners[0]] + wb * normals[corners[1]] + wc * normals[corners[2]]);
+                    const glm::vec3 view = glm::normalize(eye - position);
+                    for (int side = 0; side < 2; ++side) {
+                        const glm::vec3 mirror = glm::reflect(-view, side == 0 ? normal : -normal);
+                        const float lobe = gpu::kHighlightExponent * sun_radiance *
+                                           std::pow(std::max(glm::dot(mirror, sun), 0.0f), gpu::kHighlightExponent);
+                        lobe_on[side] = lobe_on[side] || lobe > gpu::kHighlightCut;
+                    }
+                }
+            for (int side = 0; side < 2; ++side) {
+                if (!lobe_on[side]) continue;
+                ++shown[side];
+                EXPECT_TRUE(listed(side == 0 ? lit.near : lit.far, corners)) << "level " << level << ", side " << side << ", triangle " << k;
+            }
+        }
+        const size_t triangles = l.index_count / 3;
+        EXPECT_GT(shown[0], 0u) << "the near side shows the highlight at level " << level;
+        EXPECT_GT(shown[1], 0u) << "the far side shows the highlight at level " << level;
+        // The reach is conservative, not wasteful: a few times the triangles that show it, where
+        // they are small (at the coarsest level a triangle spans 45 degrees of the sphere).
+        for (int side = 0; side < 2; ++side) {
+            const size_t listed_count = (side == 0 ? lit.near : lit.far).size() / 3;
+            std::printf("level %u side %d: %zu of %zu triangles show the lobe, %zu listed\n", level, side, shown[side], triangles,
+                        listed_count);
+            if (level == 8) continue;
+            EXPECT_LE(listed_count, 6 * shown[side] + 8);
+            EXPECT_LT(listed_count, triangles / 6);
+        }
+    }
+    EXPECT_TRUE(litTriangles(d, 0, vertices, normals, eye, sun, 0.0f).near.empty()); // no sun, no highlight
 }
 
 } // namespace
