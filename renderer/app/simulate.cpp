@@ -101,6 +101,7 @@ int runSimulate(const Arguments& arguments) {
     }
     if (!args.has("--steps")) throw UsageError("--steps N is required");
     const long steps = args.integer("--steps", 0, 0, 100000000);
+    if (args.has("--profile") && args.has("--cpu")) throw UsageError("--profile times the GPU's passes: not with --cpu");
     if (auto stats = args.get("--stats")) checkOutputPath("--stats", *stats, {".json"});
     if (auto state = args.get("--save-state")) checkOutputPath("--save-state", *state, {});
     if (auto trace = args.get("--trace")) checkOutputPath("--trace", *trace, {".csv"});
@@ -131,7 +132,6 @@ int runSimulate(const Arguments& arguments) {
     FluidState start = args.has("--load-state") ? loadFluidState(*args.get("--load-state"), info)
                                                 : initialFluidState(grid, params);
 
-    if (args.has("--profile") && args.has("--cpu")) throw UsageError("--profile times the GPU's passes: not with --cpu");
     std::unique_ptr<vk::Context> context;
     std::unique_ptr<FluidSolver> solver;
     GpuFluidSolver* gpu = nullptr;
