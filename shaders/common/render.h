@@ -53,7 +53,7 @@ BUBBLE_CONST uint kBurstDrawn = 512u;
 BUBBLE_CONST uint kHighlightApart = 1024u;
 BUBBLE_CONST uint kHighlightOnly = 2048u;
 // The sun's lobe on the film: 400 dot(r, sun)^400 sun radiance, r the mirror direction, cut
-// where it falls below kHighlightCut (the renderer finds the patches it can reach from that).
+// where it falls below kHighlightCut (the renderer finds the triangles it can reach from that).
 BUBBLE_CONST float kHighlightExponent = 400.0;
 BUBBLE_CONST float kHighlightCut = 1e-4;
 // The view numbers of the compositing passes.

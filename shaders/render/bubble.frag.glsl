@@ -43,7 +43,10 @@ vec4 fluidAt(int p, vec2 at, out vec4 ds_du, out vec4 ds_dv) {
 }
 
 // x^400 (kHighlightExponent) = x^256 x^128 x^16, by squaring (environment.h).
-float power400(float x) { float x16 = power8(x) * power8(x), x128 = power8(x16); return x128 * x128 * x128 * x16; }
+float power400(float x) {
+    float x8 = power8(x), x16 = x8 * x8, x128 = power8(x16);
+    return x128 * x128 * x128 * x16;
+}
 
 vec3 hue(float t) { return clamp(abs(fract(t + vec3(0.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0); }
 

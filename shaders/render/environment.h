@@ -16,11 +16,10 @@ vec3 environmentRadiance(vec3 d, vec3 sun, float sun_scale, bool ground) {
     sky += sun_scale * (60.0 * smoothstep(0.99985, 0.99995, s) + 0.25 * power64(max(s, 0.0)));
     float azimuth = atan(d.z, d.x);
     vec2 p = d.xz / max(-d.y, 0.02) * 1.5;
-    // Footprints: of the height, of the azimuth (across its seam at +-pi, the other side's),
-    // and of the ground's tile coordinates.
+    // Footprints: of the height, of the azimuth (from the direction's: d azimuth =
+    // (x dz - z dx) / (x^2 + z^2), with no seam at +-pi and no second arc tangent), and of the
+    // ground's tile coordinates.
     float wy = fwidth(d.y);
-    // The azimuth's footprint from the direction's (d azimuth = (x dz - z dx) / (x^2 + z^2)):
-    // no seam at +-pi and no second arc tangent.
     vec3 dx = dFdx(d), dy = dFdy(d);
     float waz = 2.5 * min((abs(d.x * dx.z - d.z * dx.x) + abs(d.x * dy.z - d.z * dy.x)) / max(d.x * d.x + d.z * d.z, 1e-12), 1e3);
     vec2 wp = fwidth(p);
