@@ -86,37 +86,15 @@ uint32_t chooseDetailLevel(const DetailLevels& d, glm::vec3 eye, float pixels_pe
     return 0;
 }
 
-namespace {
-
-// A patch's triangles at a level, appended to `ranges` (joined to the run before where they follow it).
-void addPatch(std::vector<IndexRange>& ranges, uint32_t first, uint32_t count) {
-    if (!ranges.empty() && ranges.back().first + ranges.back().count == first) ranges.back().count += count;
-    else ranges.push_back({first, count});
-}
-
-} // namespace
-
-std::vector<IndexRange> patchRanges(const DetailLevels& d, uint32_t level, const std::vector<bool>& patches) {
-    const DetailLevels::Level& l = d.levels[level];
-    const uint32_t per_patch = d.patch_bounds.empty() ? 0 : l.index_count / uint32_t(d.patch_bounds.size());
-    std::vector<IndexRange> ranges;
-    for (uint32_t p = 0; p < patches.size(); ++p)
-        if (patches[p]) addPatch(ranges, l.first_index + p * per_patch, per_patch);
-    return ranges;
-}
-
-uint32_t quadSpan(const DetailLevels::Level& level) {
-    uint32_t span = 0;
-    for (size_t k = 0; k + 1 < level.lines.size(); ++k) span = std::max(span, level.lines[k + 1] - level.lines[k]);
-    return span;
-}
-
 FacingRanges facingRanges(const DetailLevels& d, uint32_t level, const std::vector<glm::vec3>& vertices, glm::vec3 eye) {
     const DetailLevels::Level& l = d.levels[level];
     const uint32_t patches = uint32_t(d.patch_bounds.size());
     const uint32_t per_patch = patches > 0 ? l.index_count / patches : 0;
     FacingRanges ranges;
-    auto add = [&](std::vector<IndexRange>& side, uint32_t first) { addPatch(side, first, per_patch); };
+    auto add = [&](std::vector<IndexRange>& side, uint32_t first) {
+        if (!side.empty() && side.back().first + side.back().count == first) side.back().count += per_patch;
+        else side.push_back({first, per_patch});
+    };
     for (uint32_t p = 0; p < patches; ++p) {
         const uint32_t first = l.first_index + p * per_patch;
         bool towards = false, away = false;

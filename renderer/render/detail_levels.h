@@ -48,10 +48,4 @@ struct FacingRanges {
 };
 FacingRanges facingRanges(const DetailLevels& levels, uint32_t level, const std::vector<glm::vec3>& vertices, glm::vec3 eye);
 
-// The index ranges of `level` that hold the patches marked in `patches`, in runs.
-std::vector<IndexRange> patchRanges(const DetailLevels& levels, uint32_t level, const std::vector<bool>& patches);
-
-// The most level-0 quads a side one quad of the level spans.
-uint32_t quadSpan(const DetailLevels::Level& level);
-
 } // namespace bubble

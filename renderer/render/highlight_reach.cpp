@@ -16,14 +16,16 @@ float angleBound(glm::vec3 a, glm::vec3 b) {
     return chord < 1.0f ? 1.05f * chord : float(M_PI);
 }
 
-} // namespace
-
+// How far from the sun (radians) a mirror direction may point and still show the lobe above
+// the cut (400 L d^400 > cut where d > (cut / (400 L))^(1/400)); negative where the sun is too
+// faint to show anywhere.
 float highlightReach(float sun_radiance) {
-    // 400 L d^400 > cut where d > (cut / (400 L))^(1/400).
     const float peak = gpu::kHighlightExponent * sun_radiance;
     if (!(peak > gpu::kHighlightCut)) return -1.0f;
     return std::acos(std::pow(gpu::kHighlightCut / peak, 1.0f / gpu::kHighlightExponent));
 }
+
+} // namespace
 
 LitTriangles litTriangles(const DetailLevels& d, uint32_t level, const std::vector<glm::vec3>& vertices,
                           const std::vector<glm::vec3>& normals, glm::vec3 eye, glm::vec3 sun_direction, float sun_radiance) {

@@ -25,8 +25,4 @@ struct LitTriangles {
 LitTriangles litTriangles(const DetailLevels& levels, uint32_t level, const std::vector<glm::vec3>& vertices,
                           const std::vector<glm::vec3>& normals, glm::vec3 eye, glm::vec3 sun_direction, float sun_radiance);
 
-// How far from the sun (radians) a mirror direction may point and still show the lobe above
-// the cut; negative where the sun is too faint to show anywhere.
-float highlightReach(float sun_radiance);
-
 } // namespace bubble
