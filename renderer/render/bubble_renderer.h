@@ -15,6 +15,7 @@
 #include "common/render.h"
 
 #include <map>
+#include <optional>
 #include <memory>
 
 namespace bubble {
@@ -38,8 +39,8 @@ struct RenderSettings {
     glm::vec3 sun_colour{1.0f};       // the highlight's tint
     bool sun_from_environment = false; // direction and colour from the environment image's brightest region
     uint32_t debug_view = 0;    // render.h's view number (kFilmView)
-    // The sun's highlight drawn by passes of its own over the patches it can reach (the same
-    // picture, up to rounding: on CPU drivers the film's frame about a tenth faster).
+    // The sun's highlight drawn by passes of its own over the triangles it can reach (the same
+    // picture, up to rounding: on lavapipe about 2 ms off a 30 ms frame).
     bool highlight_apart = true;
     // The fluid state given to record() is a burst's drawn state (burst/gpu_burst.h): the film
     // is gone where its front has passed; `droplets` cells of droplets follow it (0: none).
@@ -104,7 +105,18 @@ private:
     std::vector<uint32_t> indices_; // the finest level's
     DetailLevels detail_;           // every level's triangles in index_buffer_
     std::vector<glm::vec3> normals_; // per vertex, unit (zero where the limit surface has none)
-    vk::Buffer lit_indices_;         // the triangles the sun's highlight can reach, far side then near side
+    // The triangles the sun's highlight can reach (highlight_reach.h), for the view they were
+    // found for; lit_indices_ holds them (far side, then near side) once uploaded.
+    struct LitKey {
+        glm::vec3 eye, sun_direction;
+        float sun_radiance;
+        uint32_t level;
+        bool operator==(const LitKey&) const = default;
+    };
+    LitTriangles lit_;
+    std::optional<LitKey> lit_key_;
+    bool lit_uploaded_ = false;
+    vk::Buffer lit_indices_;
     std::unique_ptr<vk::OffscreenTarget> target_;
     VkSampleCountFlagBits msaa_samples_ = VK_SAMPLE_COUNT_1_BIT; // what the device gives of settings.samples
     vk::Image msaa_color_, msaa_depth_;                     // with msaa_samples_ > 1: resolved into target_

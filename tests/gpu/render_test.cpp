@@ -341,6 +341,48 @@ TEST_F(GpuTest, HighlightInPassesOfItsOwnGivesTheSamePicture) {
     EXPECT_LT(worst, 2e-3);
 }
 
+// The renderer keeps the lit triangles while the eye, the sun and the level hold still: after
+// the camera turns, or the sun moves, its frame is a fresh renderer's to the bit.
+TEST_F(GpuTest, HighlightFollowsTheCameraAndTheSun) {
+    const auto scene = testing::loadFluidScene("bubble.gltf", 16);
+    FluidParams params;
+    params.resolution = scene->grid.n;
+    GpuFluidSolver solver(context(), scene->grid, params);
+    RenderSettings settings;
+    settings.detail_error_px = 0.0f; // the finest triangles: the highlight is drawn apart
+    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
+    BubbleRenderer kept(context(), scene->surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, settings);
+    glm::vec3 centre;
+    float radius;
+    boundingSphere(kept.vertices(), centre, radius);
+    const OrbitCamera first = frameSphere(centre, radius);
+    OrbitCamera turned = first;
+    turned.yaw += 0.6f;
+    vk::OffscreenTarget target(context(), 160, 120);
+    auto frame = [&](BubbleRenderer& renderer, const OrbitCamera& camera) {
+        context().submitOnce([&](VkCommandBuffer cmd) {
+            renderer.record(cmd, solver.currentState(), scene->grid.n, camera, target.color().get(), target.color().view(), {160, 120});
+        });
+        return vk::readbackImage(context(), renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    };
+    const auto before = frame(kept, first);
+    EXPECT_TRUE(frame(kept, first) == before) << "a still view draws the same frame";
+    const glm::vec3 moved_sun = glm::normalize(glm::vec3(-0.5f, 0.6f, 0.6f));
+    for (const auto& [what, camera, sun] : {std::tuple{"the camera turned", turned, settings.sun_direction},
+                                            std::tuple{"the sun moved", turned, moved_sun}}) {
+        SCOPED_TRACE(what);
+        kept.settings().sun_direction = sun;
+        RenderSettings fresh_settings = settings;
+        fresh_settings.sun_direction = sun;
+        BubbleRenderer fresh(context(), scene->surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, fresh_settings);
+        frame(fresh, camera); // its background kept, as the other's is after one frame
+        const auto kept_frame = frame(kept, camera);
+        frame(kept, camera);
+        EXPECT_TRUE(frame(kept, camera) == frame(fresh, camera));
+        EXPECT_FALSE(kept_frame == before);
+    }
+}
+
 TEST_F(GpuTest, GoldenRingFilm) {
     // An open film is mostly see-through: the thickness view shows its geometry and flow.
     RenderSettings thickness_view;
