@@ -22,6 +22,11 @@ constexpr uint32_t groupsFor(size_t items) { return uint32_t((items + BUBBLE_FLU
 constexpr uint32_t tilesFor(uint32_t cells) { return (cells + BUBBLE_FLUID_TILE - 1) / BUBBLE_FLUID_TILE; }
 // A pass over the grid's interior cells: 8 x 8 tiles per patch, a workgroup each.
 inline glm::uvec3 interiorGroups(const FluidGrid& grid) { return {tilesFor(grid.n), tilesFor(grid.n), grid.patches}; }
+// A pass over the interior cells of a level of n cells a side in columns of BUBBLE_FLUID_ROWS
+// cells (fluid/columns.h): 8 x 8 tiles of columns per patch.
+inline glm::uvec3 columnGroups(uint32_t n, uint32_t patches) {
+    return {tilesFor(n), tilesFor((n + BUBBLE_FLUID_ROWS - 1) / BUBBLE_FLUID_ROWS), patches};
+}
 // The workgroups of a pass over the whole finest level, its ghost entries too (fluid.h's
 // multigridRows): where the V-cycle's last smoothing covers it in one dispatch.
 inline uint32_t wholeFinestLevelGroups(const FluidGrid& grid) {

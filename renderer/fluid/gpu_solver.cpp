@@ -97,7 +97,8 @@ uint32_t GpuFluidSolver::partialCount() const {
 }
 
 uint32_t GpuFluidSolver::measuredPartialCount() const {
-    return splitLevel(grid_, 0) ? partialCount() : wholeFinestLevelGroups(grid_);
+    const glm::uvec3 columns = columnGroups(grid_.n, grid_.patches);
+    return splitLevel(grid_, 0) ? columns.x * columns.y * columns.z : wholeFinestLevelGroups(grid_);
 }
 
 int GpuFluidSolver::spare(std::initializer_list<int> used) const {
@@ -295,7 +296,7 @@ void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const PassCoefficients& 
         if (sweep > 0) recordGhosts(cmd, x, base);
         gpu::FluidPush push = base;
         push.coefficient = weights[sweep];
-        dispatch(cmd, FluidKernel::Diffuse, passBinding(x, next, b, older), push, interiorGroups());
+        dispatch(cmd, FluidKernel::Diffuse, passBinding(x, next, b, older), push, columnGroups(grid_.n, grid_.patches));
         older = x;
         x = next;
         next = spare({b, older, x});

@@ -29,7 +29,7 @@ void GpuFluidSolver::setState(const FluidState& state) {
     for (uint32_t l = 0; l < control.levels; ++l) {
         const GridLevel& level = grid_.levels[l];
         const glm::uvec3 parts[3] = {{tilesFor(level.n), tilesFor(gpu::multigridRows(level.n)), grid_.patches}, // kLevelWhole
-                                     {tilesFor(level.n), tilesFor(level.n), grid_.patches},                     // kLevelInterior
+                                     columnGroups(level.n, grid_.patches),                                      // kLevelInterior
                                      {groupsFor(size_t(grid_.patches) * (4 * level.n + 4)), 1, 1}};             // kLevelGhosts
         for (uint32_t part = 0; part < 3; ++part) {
             const uint32_t k = gpu::levelArgsIndex(part, l);

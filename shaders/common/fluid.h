@@ -22,6 +22,9 @@
 // drivers such as lavapipe run lane by lane); 1-D passes number their 64 invocations.
 #define BUBBLE_FLUID_TILE 8
 #define BUBBLE_FLUID_WORKGROUP 64
+// Stencil passes over interior cells take a column of this many cells an invocation
+// (fluid/columns.h), so a tile covers 8 x 32 cells.
+#define BUBBLE_FLUID_ROWS 4
 #define BUBBLE_FLUID_MAX_SPLATS 2
 #define BUBBLE_FLUID_MAX_LEVELS 12
 #define BUBBLE_STATE_PLANES 1
@@ -253,7 +256,7 @@ BUBBLE_CONST uint kMultigridRestrict = 1u; // the finer level's residual as righ
 BUBBLE_CONST uint kMultigridProlong = 2u;  // the iterate plus the coarser level's correction
 // What part of a level a multigrid pass covers.
 BUBBLE_CONST uint kLevelWhole = 0u;    // interior cells and ghost entries
-BUBBLE_CONST uint kLevelInterior = 1u; // interior cells
+BUBBLE_CONST uint kLevelInterior = 1u; // interior cells, in columns (fluid/columns.h)
 BUBBLE_CONST uint kLevelGhosts = 2u;   // ghost entries
 BUBBLE_CONST uint kStageFlipped = 1u;
 BUBBLE_CONST uint kStageOlderIsZero = 2u;

@@ -30,21 +30,29 @@ float ghostScalar(GhostEntry e) {
 }
 
 // One Jacobi sweep of implicit diffusion (I + c A) x = b of cell i of the state plane at
-// `offset`, per component, c = kappa dt N^2 / sqrt(g), with x from loadState and b from
-// loadStateB (kappa 0: x = b, exactly).
-vec4 diffuseJacobi(uint n, vec4 kappa_dt, int i, int offset) {
+// `offset`, per component, c = kappa dt N^2 / sqrt(g), from x and (A x) there and the cell's
+// stencil, with b from loadStateB (kappa 0: x = b, exactly).
+vec4 diffuseJacobiFrom(uint n, vec4 kappa_dt, int i, int offset, vec4 x, vec4 form, vec4 stencil) {
     vec4 c = kappa_dt * (float(n) * float(n) / loadCellPosition(i).w);
-    float d = 1.0f / loadStencil(i).w;
-    return (loadStateB(i + offset) + c * (d * loadState(i + offset) - stateLaplacianForm(n, i, offset))) / (1.0f + c * d);
+    float d = 1.0f / stencil.w;
+    return (loadStateB(i + offset) + c * (d * x - form)) / (1.0f + c * d);
+}
+
+vec4 diffuseJacobi(uint n, vec4 kappa_dt, int i, int offset) {
+    return diffuseJacobiFrom(n, kappa_dt, i, offset, loadState(i + offset), stateLaplacianForm(n, i, offset), loadStencil(i));
 }
 
 // The same sweep with Chebyshev acceleration: omega (J(x_k) - x_k-1) + x_k-1, x_k-1 from
 // loadStateC (omega = 1: the plain Jacobi sweep).
-vec4 diffuseChebyshev(uint n, vec4 kappa_dt, float omega, int i, int offset) {
-    vec4 jacobi = diffuseJacobi(n, kappa_dt, i, offset);
+vec4 diffuseChebyshevFrom(uint n, vec4 kappa_dt, float omega, int i, int offset, vec4 x, vec4 form, vec4 stencil) {
+    vec4 jacobi = diffuseJacobiFrom(n, kappa_dt, i, offset, x, form, stencil);
     if (omega == 1.0f) return jacobi;
     vec4 older = loadStateC(i + offset);
     return omega * (jacobi - older) + older;
+}
+
+vec4 diffuseChebyshev(uint n, vec4 kappa_dt, float omega, int i, int offset) {
+    return diffuseChebyshevFrom(n, kappa_dt, omega, i, offset, loadState(i + offset), stateLaplacianForm(n, i, offset), loadStencil(i));
 }
 
 

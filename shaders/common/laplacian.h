@@ -10,28 +10,38 @@
 #include "fluid.h"
 #include "fluid_access.h"
 
-// (A f)_i for a field of type T read by LOAD(i + offset) (a state plane's offset; the stencil,
-// read by STENCIL, is the cell's). GLSL has no templates: the form is written once here and
-// defined below for the multigrid's iterate with its operator (float), the state's diffusion
-// with the grid's stencil (vec4), and the film's surfactant with the operator.
+// (A f)_i from the values around cell i (left, right, bottom, top and the four corners) and
+// the stencils of the cell and of its right, top and top-right neighbours, for a field of type
+// T. GLSL has no templates: the form is written once here and defined below for float (the
+// multigrid's iterate, the film's surfactant) and vec4 (the state's diffusion). Passes that
+// cover a column of cells load each value once and call it per cell (fluid/columns.h).
 // Corners: bottom-left (this cell is up-right of it), bottom-right, top-left, top-right. Du, Dv
 // at each: differences averaged over the corner's four cells; d(Du Dv)/df_i = Dv dDu/df_i +
 // Du dDv/df_i with dDu/df_i, dDv/df_i = +-1/2 by side.
-#define BUBBLE_LAPLACIAN_FORM(T, NAME, LOAD, STENCIL)                                                                \
+#define BUBBLE_LAPLACIAN_OF(T)                                                                                    \
+    T laplacianOf(T f, T fl, T fr, T fb, T ft, T fbl, T fbr, T ftl, T ftr, vec4 c, vec4 right, vec4 top,        \
+                  vec4 top_right) {                                                                               \
+        T result = c.x * (f - fl) + right.x * (f - fr) + c.y * (f - fb) + top.y * (f - ft);                        \
+        T du_bl = 0.5f * ((f - fl) + (fb - fbl)), dv_bl = 0.5f * ((f - fb) + (fl - fbl));                         \
+        T du_br = 0.5f * ((fr - f) + (fbr - fb)), dv_br = 0.5f * ((fr - fbr) + (f - fb));                         \
+        T du_tl = 0.5f * ((ft - ftl) + (f - fl)), dv_tl = 0.5f * ((ftl - fl) + (ft - f));                         \
+        T du_tr = 0.5f * ((ftr - ft) + (fr - f)), dv_tr = 0.5f * ((ftr - fr) + (ft - f));                         \
+        result += c.z * 0.5f * (dv_bl + du_bl) + right.z * 0.5f * (du_br - dv_br) + top.z * 0.5f * (dv_tl - du_tl) - \
+                  top_right.z * 0.5f * (dv_tr + du_tr);                                                            \
+        return result;                                                                                             \
+    }
+BUBBLE_LAPLACIAN_OF(float)
+BUBBLE_LAPLACIAN_OF(vec4)
+#undef BUBBLE_LAPLACIAN_OF
+
+// The form at cell i of a field read by LOAD(i + offset) (a state plane's offset; the stencil,
+// read by STENCIL, is the cell's).
+#define BUBBLE_LAPLACIAN_FORM(T, NAME, LOAD, STENCIL)                                                         \
     T NAME(uint n, int i, int offset) {                                                                       \
         int s = fluidStride(n), j = i + offset;                                                               \
-        T f = LOAD(j);                                                                                        \
-        T fl = LOAD(j - 1), fr = LOAD(j + 1), fb = LOAD(j - s), ft = LOAD(j + s);                             \
-        T fbl = LOAD(j - s - 1), fbr = LOAD(j - s + 1), ftl = LOAD(j + s - 1), ftr = LOAD(j + s + 1);         \
-        T result = STENCIL(i).x * (f - fl) + STENCIL(i + 1).x * (f - fr) + STENCIL(i).y * (f - fb) + \
-                   STENCIL(i + s).y * (f - ft);                                                           \
-        T du_bl = 0.5f * ((f - fl) + (fb - fbl)), dv_bl = 0.5f * ((f - fb) + (fl - fbl));                    \
-        T du_br = 0.5f * ((fr - f) + (fbr - fb)), dv_br = 0.5f * ((fr - fbr) + (f - fb));                    \
-        T du_tl = 0.5f * ((ft - ftl) + (f - fl)), dv_tl = 0.5f * ((ftl - fl) + (ft - f));                    \
-        T du_tr = 0.5f * ((ftr - ft) + (fr - f)), dv_tr = 0.5f * ((ftr - fr) + (ft - f));                    \
-        result += STENCIL(i).z * 0.5f * (dv_bl + du_bl) + STENCIL(i + 1).z * 0.5f * (du_br - dv_br) + \
-                  STENCIL(i + s).z * 0.5f * (dv_tl - du_tl) - STENCIL(i + s + 1).z * 0.5f * (dv_tr + du_tr); \
-        return result;                                                                                        \
+        return laplacianOf(LOAD(j), LOAD(j - 1), LOAD(j + 1), LOAD(j - s), LOAD(j + s), LOAD(j - s - 1),      \
+                           LOAD(j - s + 1), LOAD(j + s - 1), LOAD(j + s + 1), STENCIL(i), STENCIL(i + 1),     \
+                           STENCIL(i + s), STENCIL(i + s + 1));                                               \
     }
 
 // The surfactant's lane of plane 0 (fluid/state_fields.h pins it there).

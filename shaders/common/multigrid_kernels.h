@@ -69,35 +69,35 @@ ivec3 multigridCoords(uint n, uint base, int i) {
     return ivec3(patch_cell.x, row_column.y - 1, row_column.x - 1);
 }
 
-// b - A x at cell i, A the operator's (fluid.h): its stencil's form plus the diagonal term.
-float multigridResidual(uint n, int i) { return loadRhs(i) - laplacianForm(n, i, 0) - loadOperator(i).w * loadIterate(i); }
-
-// The diagonal of the operator's stencil form at cell i (laplacian.h's coefficient of f_i).
+// b - A x at cell i, A the operator's (fluid.h): its stencil's form plus the diagonal term c.w
+// (c the cell's operator), from x and the form there.
+float multigridResidualOf(float rhs, float form, vec4 c, float x) { return rhs - form - c.w * x; }
+float multigridResidual(uint n, int i) { return multigridResidualOf(loadRhs(i), laplacianForm(n, i, 0), loadOperator(i), loadIterate(i)); }
+// The diagonal of the operator's stencil form at a cell (laplacian.h's coefficient of f_i), from
+// the operators of the cell and of its right, top and top-right neighbours.
 float operatorStencilDiagonal(vec4 c, vec4 right, vec4 top, vec4 top_right) {
     return c.x + right.x + c.y + top.y + 0.5f * (c.z - right.z - top.z + top_right.z);
 }
-
-// The Jacobi diagonal of cell i for weight omega: A_ii, raised where the row's off-diagonal
+// The Jacobi diagonal of a cell for weight omega: A_ii, raised where the row's off-diagonal
 // sum would let omega D^-1 A reach 2 (Gershgorin: omega (A_ii + sum |A_ij|) / d <= 1.9), so
 // the smoother contracts on rows strongly skewed patches give (corners at high-valence
 // vertices), and leaves every other row as it is. Returns 1 / d (0 for a cell with no
 // neighbours, which keeps its value).
-float multigridInverseDiagonal(uint n, float omega, int i) {
-    int s = fluidStride(n);
-    vec4 c = loadOperator(i), right = loadOperator(i + 1), top = loadOperator(i + s), top_right = loadOperator(i + s + 1);
+float multigridInverseDiagonalOf(float omega, vec4 c, vec4 right, vec4 top, vec4 top_right) {
     float diagonal = operatorStencilDiagonal(c, right, top, top_right) + c.w;
     if (!(diagonal > 0.0f)) return 0.0f;
     float off = c.x + right.x + c.y + top.y + 0.5f * (abs(c.z) + abs(right.z) + abs(top.z) + abs(top_right.z));
     return 1.0f / max(diagonal, (diagonal + off) * (omega / 1.9f));
 }
-
+float multigridInverseDiagonal(uint n, float omega, int i) {
+    int s = fluidStride(n);
+    return multigridInverseDiagonalOf(omega, loadOperator(i), loadOperator(i + 1), loadOperator(i + s), loadOperator(i + s + 1));
+}
 // One damped Jacobi update of cell i from its residual.
 float multigridSmoothFrom(uint n, float omega, int i, float residual) {
     return loadIterate(i) + omega * residual * multigridInverseDiagonal(n, omega, i);
 }
-
 float multigridSmooth(uint n, float omega, int i) { return multigridSmoothFrom(n, omega, i, multigridResidual(n, i)); }
-
 // The coarsest level's solve: damped Jacobi sweeps accelerated by Chebyshev semi-iteration
 // (Golub and Varga), x_k+1 = w_k+1 (J(x_k) - x_k-1) + x_k-1; the schedule holds the weights
 // (fluid/multigrid_schedule.cpp).

@@ -2,13 +2,23 @@
 #extension GL_GOOGLE_include_directive : require
 // One Chebyshev-accelerated Jacobi sweep of implicit diffusion for every plane (each with its
 // own diffusivities; 0 carries a component through unchanged): x_k in state_in, b in state_b,
-// x_k-1 in state_c, the sweep's weight in `coefficient`.
+// x_k-1 in state_c, the sweep's weight in `coefficient`. A column of cells an invocation
+// (columns.h): the rows are computed first and stored after, since loads that follow a store
+// are not shared.
 #include "bindings.h"
+#include "columns.h"
 void main() {
-    int i = interiorIndex();
-    if (i < 0) return;
-    for (uint k = 0u; k < BUBBLE_STATE_PLANES; ++k) {
+    Column column = interiorColumn(pc.n, 0u);
+    int stride = fluidStride(pc.n);
+    [[unroll]] for (uint k = 0u; k < BUBBLE_STATE_PLANES; ++k) {
         int offset = statePlaneOffset(pc.n, pc.patches, k);
-        state_out[i + offset] = diffuseChebyshev(pc.n, control.planes[k].kappa_dt, pc.coefficient, i, offset);
+        vec4 kappa_dt = control.planes[k].kappa_dt;
+        VectorWindow window = stateWindow(column, stride, offset);
+        vec4 swept[BUBBLE_FLUID_ROWS];
+        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+            swept[r] = diffuseChebyshevFrom(pc.n, kappa_dt, pc.coefficient, columnCell(column, r, stride), offset,
+                                            window.middle[r + 1], windowForm(window, r), window.stencil[r]);
+        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+            if (r < column.rows) state_out[columnCell(column, r, stride) + offset] = swept[r];
     }
 }

@@ -3,13 +3,14 @@
 // One multigrid pass over a level, pressure -> pressure_out: a pipeline per kind of pass
 // (smooth, restrict or prolong) and per part of the level it covers (fluid.h): all of it
 // (interior cells, then ghost entries, over multigridRows(n) rows), or its interior cells alone
-// (straight-line code: CPU drivers run both sides of a branch), or its ghost entries alone,
+// in columns (straight-line code: CPU drivers run both sides of a branch), or its ghost entries alone,
 // dispatched after the interior cells and reading what those got.
 // A Chebyshev sweep of the coarsest level (mg.weight > 0, where that level is too large for
 // the coarse cycle's one workgroup) blends with the iterate two sweeps back, which the buffer
 // it writes still holds at the item's own target.
 #define BUBBLE_MULTIGRID
 #include "bindings.h"
+#include "columns.h"
 
 void writeItem(int target, float value) {
     if (mg.weight > 0.0) {
@@ -21,10 +22,25 @@ void writeItem(int target, float value) {
 layout(constant_id = 0) const uint kPassKind = kMultigridSmooth;
 layout(constant_id = 1) const uint kPassPart = kLevelWhole;
 void main() {
-    if (kPassPart == kLevelInterior) {
-        if (gl_GlobalInvocationID.x >= mg.n || gl_GlobalInvocationID.y >= mg.n) return;
-        int i = int(mg.base) + fluidIndex(mg.n, int(gl_GlobalInvocationID.z), int(gl_GlobalInvocationID.x), int(gl_GlobalInvocationID.y));
-        writeItem(i, multigridSourceValue(kPassKind, mg, MultigridItem(i, kMultigridSelf, 1u), i));
+    if (kPassPart == kLevelInterior) { // a column of cells (columns.h), computed before it is stored
+        Column column = interiorColumn(mg.n, mg.base);
+        if (column.rows == 0) return;
+        int stride = fluidStride(mg.n);
+        float values[BUBBLE_FLUID_ROWS];
+        if (kPassKind == kMultigridSmooth) {
+            ScalarWindow window = iterateWindow(column, stride);
+            [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) {
+                float residual;
+                values[r] = windowSmooth(window, r, columnCell(column, r, stride), mg.omega, residual);
+            }
+        } else {
+            [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) {
+                int i = columnCell(column, r, stride);
+                values[r] = multigridSourceValue(kPassKind, mg, MultigridItem(i, kMultigridSelf, 1u), i);
+            }
+        }
+        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+            if (r < column.rows) writeItem(columnCell(column, r, stride), values[r]);
     } else if (kPassPart == kLevelGhosts) {
         // After the interior pass: each ghost from what its sources got there (blend included).
         uint k = flatInvocation();

@@ -7,20 +7,30 @@
 // used, and the other level passes would write the partials.)
 #define BUBBLE_MULTIGRID
 #include "bindings.h"
+#include "columns.h"
 
 layout(constant_id = 1) const uint kPassPart = kLevelInterior;
 void main() {
-    float residual = 0.0;
+    float squares = 0.0;
     if (kPassPart == kLevelInterior) {
-        if (gl_GlobalInvocationID.x < mg.n && gl_GlobalInvocationID.y < mg.n) {
-            int i = int(mg.base) + fluidIndex(mg.n, int(gl_GlobalInvocationID.z), int(gl_GlobalInvocationID.x), int(gl_GlobalInvocationID.y));
-            residual = multigridResidual(mg.n, i);
-            pressure_out[i] = multigridSmoothFrom(mg.n, mg.omega, i, residual);
-        }
+        Column column = interiorColumn(mg.n, mg.base); // (columns.h) computed, then stored
+        int stride = fluidStride(mg.n);
+        ScalarWindow window = iterateWindow(column, stride);
+        float values[BUBBLE_FLUID_ROWS], residuals[BUBBLE_FLUID_ROWS];
+        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+            values[r] = windowSmooth(window, r, columnCell(column, r, stride), mg.omega, residuals[r]);
+        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+            if (r < column.rows) {
+                pressure_out[columnCell(column, r, stride)] = values[r];
+                squares += residuals[r] * residuals[r];
+            }
     } else {
         MultigridItem item = multigridItem(mg, gl_GlobalInvocationID.x, gl_GlobalInvocationID.y, gl_GlobalInvocationID.z);
         if (item.count > 0u) pressure_out[item.target] = multigridItemValue(kMultigridSmooth, mg, item);
-        if (item.first == kMultigridSelf && item.count > 0u) residual = multigridResidual(mg.n, item.target);
+        if (item.first == kMultigridSelf && item.count > 0u) {
+            float residual = multigridResidual(mg.n, item.target);
+            squares = residual * residual;
+        }
     }
-    reduceToPartials(vec2(residual * residual, 0.0));
+    reduceToPartials(vec2(squares, 0.0));
 }

@@ -210,6 +210,30 @@ TEST_P(FluidPassGpu, MatchesCpu) {
     expectWithin(d, 1e-5);
 }
 
+// Stencil passes take columns of BUBBLE_FLUID_ROWS cells (fluid/columns.h): at 18 cells a side
+// the top column of each patch has 2, and at the next level (9) 1, which the passes must
+// neither overrun into the ghost ring and the next patch nor leave out.
+TEST_F(GpuTest, FluidPassesOverShortColumnsMatchCpu) {
+    const Scene s = load("icosahedron.gltf", 18);
+    ASSERT_NE(s.grid.n % BUBBLE_FLUID_ROWS, 0u);
+    ASSERT_NE(s.grid.levels.at(1).n % BUBBLE_FLUID_ROWS, 0u);
+    FluidParams params;
+    params.resolution = 18;
+    CpuFluidSolver cpu(s.grid, params);
+    for (int i = 0; i < 3; ++i) cpu.step(stir());
+    const FluidState start = cpu.state();
+    for (FluidPass pass : {FluidPass::Diffuse, FluidPass::Project}) {
+        CpuFluidSolver reference(s.grid, params);
+        reference.setState(start);
+        GpuFluidSolver gpu(context(), s.grid, params);
+        gpu.setState(start);
+        reference.runPass(pass, stir());
+        gpu.runPass(pass, stir());
+        EXPECT_GT(compare(s.grid, start, gpu.state()).velocity, 1e-4);
+        expectWithin(compare(s.grid, reference.state(), gpu.state()), 1e-5);
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
                          ::testing::Combine(::testing::Values(FluidPass::Ghosts, FluidPass::Advect, FluidPass::Diffuse,
                                                               FluidPass::Project, FluidPass::Volume),

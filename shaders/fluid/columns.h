@@ -1,0 +1,91 @@
+// Stencil passes over a level's interior cells a column at a time: invocation (x, y, patch)
+// covers the BUBBLE_FLUID_ROWS cells (x, R y + r), r < R, of the patch that lie below its top
+// edge. Lavapipe fetches texels for a row of invocations at once but cannot share them between
+// neighbours: a pass of one cell an invocation loads each value of the 9-point stencil nine
+// times, a column loads the 3 x (R + 2) values and 2 x (R + 1) stencils around it once, and
+// then computes each cell with the shared kernels (laplacianOf). A diffusion sweep takes about
+// a quarter less time.
+#ifndef BUBBLE_FLUID_COLUMNS_H
+#define BUBBLE_FLUID_COLUMNS_H
+// [[unroll]]: lavapipe's compiler leaves some loops of constant trip count (even of one
+// iteration) rolled, and the arrays they index in memory.
+#extension GL_EXT_control_flow_attributes : require
+
+struct Column {
+    int first; // the index of its lowest cell
+    int rows;  // how many cells it has (0: the invocation is past the patch's edge)
+};
+
+// The invocation's column; one past the patch's edge has no rows and starts at a cell of the
+// patch, so that what it loads (and does not use) lies within the level.
+Column interiorColumn(uint n, uint base) {
+    uint x = gl_GlobalInvocationID.x, y = uint(BUBBLE_FLUID_ROWS) * gl_GlobalInvocationID.y;
+    int rows = x < n && y < n ? min(BUBBLE_FLUID_ROWS, int(n - y)) : 0;
+    return Column(int(base) + fluidIndex(n, int(gl_GlobalInvocationID.z), int(min(x, n - 1u)), int(min(y, n - 1u))), rows);
+}
+
+// The cell of row r of the column, r < rows; past them the last. A pass computes every row
+// in an unrolled loop and then stores those the column has: a loop that stops at `rows` keeps
+// its arrays in memory, and loads that follow a store are not shared; either takes up to twice
+// as long.
+int columnCell(Column c, int r, int stride) { return c.first + min(r, max(c.rows - 1, 0)) * stride; }
+
+// The values of a field in the three columns from the row below the column's first cell to
+// the row above its last (window row w: cell row w - 1, clamped to stay in the patch), and the
+// stencils of the column and of its right neighbour from its first row to the row above its last.
+#define BUBBLE_COLUMN_WINDOW(T, NAME)                                                                       \
+    struct NAME {                                                                                           \
+        T left[BUBBLE_FLUID_ROWS + 2], middle[BUBBLE_FLUID_ROWS + 2], right[BUBBLE_FLUID_ROWS + 2];         \
+        vec4 stencil[BUBBLE_FLUID_ROWS + 1], stencil_right[BUBBLE_FLUID_ROWS + 1];                          \
+    };
+BUBBLE_COLUMN_WINDOW(float, ScalarWindow)
+BUBBLE_COLUMN_WINDOW(vec4, VectorWindow)
+#undef BUBBLE_COLUMN_WINDOW
+
+#define BUBBLE_LOAD_WINDOW(WINDOW, c, stride, offset, LOAD, STENCIL)                                        \
+    for (int w = 0; w < BUBBLE_FLUID_ROWS + 2; ++w) {                                                        \
+        int j = c.first + (min(w, c.rows + 1) - 1) * stride + offset;                                        \
+        WINDOW.left[w] = LOAD(j - 1);                                                                        \
+        WINDOW.middle[w] = LOAD(j);                                                                          \
+        WINDOW.right[w] = LOAD(j + 1);                                                                       \
+    }                                                                                                        \
+    for (int w = 0; w < BUBBLE_FLUID_ROWS + 1; ++w) {                                                        \
+        int j = c.first + min(w, c.rows) * stride;                                                           \
+        WINDOW.stencil[w] = STENCIL(j);                                                                      \
+        WINDOW.stencil_right[w] = STENCIL(j + 1);                                                            \
+    }
+
+// The iterate and the operator around a column of a multigrid level.
+ScalarWindow iterateWindow(Column c, int stride) {
+    ScalarWindow window;
+    BUBBLE_LOAD_WINDOW(window, c, stride, 0, loadIterate, loadOperator)
+    return window;
+}
+
+// A state plane (its offset) and the grid's stencil around a column of the grid.
+VectorWindow stateWindow(Column c, int stride, int offset) {
+    VectorWindow window;
+    BUBBLE_LOAD_WINDOW(window, c, stride, offset, loadState, loadStencil)
+    return window;
+}
+#undef BUBBLE_LOAD_WINDOW
+
+// The Laplace-Beltrami form (laplacian.h) at row r of the column.
+#define BUBBLE_WINDOW_FORM(T, WINDOW)                                                                      \
+    T windowForm(WINDOW v, int r) {                                                                          \
+        return laplacianOf(v.middle[r + 1], v.left[r + 1], v.right[r + 1], v.middle[r], v.middle[r + 2],     \
+                           v.left[r], v.right[r], v.left[r + 2], v.right[r + 2], v.stencil[r],               \
+                           v.stencil_right[r], v.stencil[r + 1], v.stencil_right[r + 1]);                    \
+    }
+BUBBLE_WINDOW_FORM(float, ScalarWindow)
+BUBBLE_WINDOW_FORM(vec4, VectorWindow)
+#undef BUBBLE_WINDOW_FORM
+
+// One damped Jacobi sweep of the multigrid at row r of the column, and its residual before it.
+float windowSmooth(ScalarWindow v, int r, int i, float omega, out float residual) {
+    residual = multigridResidualOf(loadRhs(i), windowForm(v, r), v.stencil[r], v.middle[r + 1]);
+    return v.middle[r + 1] +
+           omega * residual * multigridInverseDiagonalOf(omega, v.stencil[r], v.stencil_right[r], v.stencil[r + 1], v.stencil_right[r + 1]);
+}
+
+#endif // BUBBLE_FLUID_COLUMNS_H
