@@ -88,9 +88,18 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
     // Every pass's push constants fit the larger of the two structs.
     static_assert(sizeof(gpu::FluidPush) >= sizeof(gpu::MultigridPush));
     layout_ = vk::makePipelineLayout(context, {set_layout}, sizeof(gpu::FluidPush), VK_SHADER_STAGE_COMPUTE_BIT);
+    // Column passes (fluid/columns.h) take workgroups of BUBBLE_FLUID_COLUMN_TILE rows
+    // (bindings.h's constant 2).
+    auto columnTile = [](vk::SpecializationConstants& constants) { constants.add(2, uint32_t(BUBBLE_FLUID_COLUMN_TILE)); };
     for (uint32_t k = 0; k < uint32_t(FluidKernel::Level); ++k) {
         const auto shader = vk::loadShader(device, kKernels[k].shader);
-        if (kKernels[k].modes == 0) pipelines_[k] = vk::makeComputePipeline(device, layout_, shader);
+        if (FluidKernel(k) == FluidKernel::Diffuse) {
+            vk::SpecializationConstants constants;
+            columnTile(constants);
+            pipelines_[k] = vk::makeComputePipeline(device, layout_, shader, &constants);
+        } else if (kKernels[k].modes == 0) {
+            pipelines_[k] = vk::makeComputePipeline(device, layout_, shader);
+        }
         for (uint32_t mode = 0; mode < kKernels[k].modes; ++mode) {
             vk::SpecializationConstants constants;
             constants.add(0, mode); // bindings.h's kPassMode
@@ -102,12 +111,14 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
         for (uint32_t kind : kKinds) {
             vk::SpecializationConstants constants;
             constants.add(0, kind).add(1, part);
+            if (part == gpu::kLevelInterior) columnTile(constants);
             pipelines_[uint32_t(levelKernel(kind, part))] = vk::makeComputePipeline(device, layout_, level_shader, &constants);
         }
     const auto measured_shader = vk::loadShader(device, "fluid/multigrid_smooth_measured.comp");
     for (uint32_t part : {gpu::kLevelWhole, gpu::kLevelInterior}) {
         vk::SpecializationConstants constants;
         constants.add(1, part);
+        if (part == gpu::kLevelInterior) columnTile(constants);
         pipelines_[uint32_t(measuredSmoothKernel(part))] = vk::makeComputePipeline(device, layout_, measured_shader, &constants);
     }
 }

@@ -23,9 +23,10 @@ constexpr uint32_t tilesFor(uint32_t cells) { return (cells + BUBBLE_FLUID_TILE 
 // A pass over the grid's interior cells: 8 x 8 tiles per patch, a workgroup each.
 inline glm::uvec3 interiorGroups(const FluidGrid& grid) { return {tilesFor(grid.n), tilesFor(grid.n), grid.patches}; }
 // A pass over the interior cells of a level of n cells a side in columns of BUBBLE_FLUID_ROWS
-// cells (fluid/columns.h): 8 x 8 tiles of columns per patch.
+// cells (fluid/columns.h): tiles of 8 x BUBBLE_FLUID_COLUMN_TILE columns per patch.
 inline glm::uvec3 columnGroups(uint32_t n, uint32_t patches) {
-    return {tilesFor(n), tilesFor((n + BUBBLE_FLUID_ROWS - 1) / BUBBLE_FLUID_ROWS), patches};
+    const uint32_t column_rows = (n + BUBBLE_FLUID_ROWS - 1) / BUBBLE_FLUID_ROWS;
+    return {tilesFor(n), (column_rows + BUBBLE_FLUID_COLUMN_TILE - 1) / BUBBLE_FLUID_COLUMN_TILE, patches};
 }
 // The workgroups of a pass over the whole finest level, its ghost entries too (fluid.h's
 // multigridRows): where the V-cycle's last smoothing covers it in one dispatch.

@@ -7,7 +7,8 @@
 #include "common/fluid.h"
 #include "common/fluid_access.h"
 
-layout(local_size_x = BUBBLE_FLUID_TILE, local_size_y = BUBBLE_FLUID_TILE) in;
+// Rows of a workgroup: specialization constant 2, BUBBLE_FLUID_COLUMN_TILE in column passes.
+layout(local_size_x = BUBBLE_FLUID_TILE, local_size_y = BUBBLE_FLUID_TILE, local_size_y_id = 2) in;
 
 // What passes write, or update in place: storage buffers.
 layout(set = 0, binding = BUBBLE_BINDING_STATE_IN) buffer StateIn { vec4 state_in[]; };
