@@ -93,7 +93,7 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
     auto columnTile = [](vk::SpecializationConstants& constants) { constants.add(2, uint32_t(BUBBLE_FLUID_COLUMN_TILE)); };
     for (uint32_t k = 0; k < uint32_t(FluidKernel::Level); ++k) {
         const auto shader = vk::loadShader(device, kKernels[k].shader);
-        if (FluidKernel(k) == FluidKernel::Diffuse) {
+        if (FluidKernel(k) == FluidKernel::Diffuse || FluidKernel(k) == FluidKernel::FilmOperator) {
             vk::SpecializationConstants constants;
             columnTile(constants);
             pipelines_[k] = vk::makeComputePipeline(device, layout_, shader, &constants);

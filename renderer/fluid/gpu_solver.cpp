@@ -333,7 +333,7 @@ void GpuFluidSolver::recordFilmOperator(VkCommandBuffer cmd) {
         if (l > 0)
             dispatch(cmd, FluidKernel::FilmRestrict, onCurrent(), &m, sizeof m,
                      glm::uvec3(tilesFor(m.n), tilesFor(gpu::multigridRows(m.n)), grid_.patches));
-        dispatch(cmd, FluidKernel::FilmOperator, onCurrent(), &m, sizeof m, glm::uvec3(tilesFor(m.n + 1), tilesFor(m.n + 1), grid_.patches));
+        dispatch(cmd, FluidKernel::FilmOperator, onCurrent(), &m, sizeof m, columnGroups(m.n + 1, grid_.patches)); // x, y in [0, n]
     }
 }
 

@@ -72,21 +72,29 @@ float filmCellMarangoni(FilmConstants f, bool grid_level, int i) {
     return grid_level ? filmMarangoni(f, loadState(i).z) : loadCellCoefficients(i).x;
 }
 
-// The operator (fluid.h) at cell (x, y), x and y in [0, n], of patch p on the level of m: the
-// grid's stencil weighted by the Marangoni coefficient at each face (the mean of its two cells)
-// and corner (of its four), the compression term on the diagonal of interior cells.
+// The operator's diagonal term at cell i, (x, y) on the level of m: the compression term of
+// interior cells.
+float filmDiagonal(MultigridPush m, FilmConstants f, int i, int x, int y) {
+    if (!(x < int(m.n) && y < int(m.n))) return 0.0f;
+    return m.level == 0u ? filmCompressibility(m.n, f, i, loadState(i).w) : loadCellCoefficients(i).y;
+}
+
+// The operator (fluid.h) at a cell of stencil c: the grid's stencil weighted by the Marangoni
+// coefficient at each face (the mean of its two cells: this one and its left or bottom
+// neighbour) and corner (of its four), and the diagonal term.
+vec4 filmOperatorOf(vec4 c, float k, float k_left, float k_bottom, float k_corner, float diagonal) {
+    return vec4(c.x * 0.5f * (k + k_left), c.y * 0.5f * (k + k_bottom), c.z * 0.25f * (k + k_left + k_bottom + k_corner),
+                diagonal);
+}
+
+// The operator at cell (x, y), x and y in [0, n], of patch p on the level of m.
 vec4 filmOperator(MultigridPush m, FilmConstants f, int p, int x, int y) {
     int s = fluidStride(m.n);
     int i = int(m.base) + fluidIndex(m.n, p, x, y);
     bool grid_level = m.level == 0u;
-    float k = filmCellMarangoni(f, grid_level, i), k_left = filmCellMarangoni(f, grid_level, i - 1);
-    float k_bottom = filmCellMarangoni(f, grid_level, i - s), k_corner = filmCellMarangoni(f, grid_level, i - s - 1);
-    vec4 c = loadStencil(i);
-    float diagonal = 0.0f;
-    if (x < int(m.n) && y < int(m.n))
-        diagonal = grid_level ? filmCompressibility(m.n, f, i, loadState(i).w) : loadCellCoefficients(i).y;
-    return vec4(c.x * 0.5f * (k + k_left), c.y * 0.5f * (k + k_bottom), c.z * 0.25f * (k + k_left + k_bottom + k_corner),
-                diagonal);
+    return filmOperatorOf(loadStencil(i), filmCellMarangoni(f, grid_level, i), filmCellMarangoni(f, grid_level, i - 1),
+                          filmCellMarangoni(f, grid_level, i - s), filmCellMarangoni(f, grid_level, i - s - 1),
+                          filmDiagonal(m, f, i, x, y));
 }
 
 // What the grid's interior cell i contributes to coarser levels: its Marangoni coefficient and
