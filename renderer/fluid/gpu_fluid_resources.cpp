@@ -12,7 +12,7 @@ namespace bubble {
 namespace {
 
 constexpr VkBufferUsageFlags kFluidBufferUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
-constexpr uint32_t kTexelBindings = BUBBLE_BINDINGS - BUBBLE_STORAGE_BINDINGS;
+constexpr uint32_t kTexelBindings = BUBBLE_BINDING_T_SOURCES + 1 - BUBBLE_STORAGE_BINDINGS;
 constexpr uint32_t kSetsPerPool = 64;
 
 template <typename T> vk::Buffer storage(vk::Context& context, const std::vector<T>& data) {
@@ -60,7 +60,8 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     const size_t partial_groups = std::max(size_t(groups.x) * groups.y * groups.z, size_t(wholeFinestLevelGroups(grid)));
     partials = vk::Buffer(context, 2 * partial_groups * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     // Host-visible: the host reads whether the pressure solve goes on.
-    control = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, vk::MemoryUse::Readback);
+    control = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                         vk::MemoryUse::Readback);
 
     constexpr VkFormat kVector = VK_FORMAT_R32G32B32A32_SFLOAT, kScalar = VK_FORMAT_R32_SFLOAT;
     for (int b = 0; b < kStateBuffers; ++b) state_views_[b] = vk::makeBufferView(device, state[b], kVector);
@@ -73,12 +74,14 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
         {&cell_pos_, kVector}, {&cell_inv_, kVector}, {&cell_pu_, kVector}, {&cell_pv_, kVector}, {&face_u_, kVector},
         {&face_v_, kVector}, {&coef_, kVector}, {&edges_, VK_FORMAT_R32G32B32A32_UINT},
         {&ghosts_, VK_FORMAT_R32G32B32A32_UINT}, {&sources_, VK_FORMAT_R32G32_UINT}};
-    static_assert(BUBBLE_BINDING_T_SOURCES - BUBBLE_BINDING_T_CELL_POS + 1 == kGridViews && BUBBLE_BINDING_T_SOURCES + 1 == BUBBLE_BINDINGS);
+    static_assert(BUBBLE_BINDING_T_SOURCES - BUBBLE_BINDING_T_CELL_POS + 1 == kGridViews && BUBBLE_BINDING_T_SOURCES + 1 == BUBBLE_BINDING_CONSTANTS);
     for (size_t k = 0; k < kGridViews; ++k) grid_views_[k] = vk::makeBufferView(device, *grid_arrays[k].first, grid_arrays[k].second);
 
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (uint32_t b = 0; b < BUBBLE_BINDINGS; ++b)
-        bindings.push_back(vk::binding(b, b < BUBBLE_STORAGE_BINDINGS ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER : VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+        bindings.push_back(vk::binding(b, b < BUBBLE_STORAGE_BINDINGS      ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
+                                          : b < BUBBLE_BINDING_CONSTANTS ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
+                                                                         : VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                                        VK_SHADER_STAGE_COMPUTE_BIT));
     VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     info.bindingCount = uint32_t(bindings.size());
@@ -111,7 +114,8 @@ VkDescriptorSet GpuFluidResources::set(const Binding& b) {
     if (pools_.empty() || sets_in_last_pool_ == kSetsPerPool) {
         pools_.push_back(vk::makeDescriptorPool(device, kSetsPerPool,
                                                 {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, BUBBLE_STORAGE_BINDINGS * kSetsPerPool},
-                                                 {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kTexelBindings * kSetsPerPool}}));
+                                                 {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kTexelBindings * kSetsPerPool},
+                                                 {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kSetsPerPool}}));
         sets_in_last_pool_ = 0;
     }
     const VkDescriptorSet s = vk::allocateDescriptorSet(device, pools_.back(), set_layout_);
@@ -128,6 +132,8 @@ VkDescriptorSet GpuFluidResources::set(const Binding& b) {
     };
     for (VkBufferView view : pass_views) writeView(view);
     for (const vk::BufferView& view : grid_views_) writeView(view);
+    vk::writeBufferDescriptor(device, s, BUBBLE_BINDING_CONSTANTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                              {control, 0, offsetof(gpu::SolverControl, level_args)});
     sets_[b] = s;
     return s;
 }

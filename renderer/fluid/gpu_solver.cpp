@@ -41,10 +41,11 @@ bool splitLevel(const FluidGrid& grid, uint32_t level) {
     return grid.patches * n * n >= kSplitLevelCells;
 }
 
-// Where a pass reads what an earlier one wrote: compute shaders, through storage or texel views.
+// Where a pass reads what an earlier one wrote: compute shaders, through storage, texel or
+// uniform views.
 constexpr VkPipelineStageFlags2 kComputeStage = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-constexpr VkAccessFlags2 kComputeReads =
-    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
+constexpr VkAccessFlags2 kComputeReads = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
+                                         VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_UNIFORM_READ_BIT;
 
 // The reductions add within subgroups first (bindings.h).
 void requireSubgroupArithmetic(const vk::Context& context) {

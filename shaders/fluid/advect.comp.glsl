@@ -10,7 +10,7 @@ void main() {
     ivec3 c = interiorCoords();
     PatchPoint at = advectionSource(pc.n, pc.dt, c.x, c.y, c.z);
     vec4 advected = sampleAt(pc.n, at, 0, true);
-    state_out[i] = passMode(pc) != 0u ? forcesOn(forcesPush(), control.film, advected, i) : advected;
+    state_out[i] = passMode(pc) != 0u ? forcesOn(forcesPush(), constants.film, advected, i) : advected;
     for (uint k = 1u; k < BUBBLE_STATE_PLANES; ++k) {
         int offset = statePlaneOffset(pc.n, pc.patches, k);
         state_out[i + offset] = sampleAt(pc.n, at, offset, false);

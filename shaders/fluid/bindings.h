@@ -43,6 +43,12 @@ layout(set = 0, binding = BUBBLE_BINDING_T_COEF) uniform samplerBuffer t_coef;
 layout(set = 0, binding = BUBBLE_BINDING_T_EDGES) uniform usamplerBuffer t_edges;
 layout(set = 0, binding = BUBBLE_BINDING_T_GHOSTS) uniform usamplerBuffer t_ghosts;
 layout(set = 0, binding = BUBBLE_BINDING_T_SOURCES) uniform usamplerBuffer t_sources;
+// SolverControl's first members, which passes only read (written in the command stream).
+layout(set = 0, binding = BUBBLE_BINDING_CONSTANTS, std140) uniform Constants {
+    StatePlaneCoefficients planes[BUBBLE_STATE_PLANES];
+    FilmConstants film;
+    AirWave air_waves[BUBBLE_AIR_WAVES];
+} constants;
 
 #ifdef BUBBLE_MULTIGRID
 layout(push_constant) uniform Push { MultigridPush mg; };
@@ -81,7 +87,7 @@ vec4 loadStencil(int i) { return texelFetch(t_coef, i); }
 vec4 loadOperator(int i) { return texelFetch(t_operator, i); }
 vec4 loadCellCoefficients(int i) { return texelFetch(t_cell_coefficients, i); }
 uvec4 loadPatchEdges(int patch_id) { return texelFetch(t_edges, patch_id); }
-AirWave loadAirWave(uint k) { return control.air_waves[k]; }
+AirWave loadAirWave(uint k) { return constants.air_waves[k]; }
 GhostEntry loadGhostEntry(uint k) {
     uvec4 e = texelFetch(t_ghosts, int(k));
     return GhostEntry(e.x, e.y, e.z, e.w);

@@ -12,7 +12,7 @@ void main() {
     int stride = fluidStride(pc.n);
     [[unroll]] for (uint k = 0u; k < BUBBLE_STATE_PLANES; ++k) {
         int offset = statePlaneOffset(pc.n, pc.patches, k);
-        vec4 kappa_dt = control.planes[k].kappa_dt;
+        vec4 kappa_dt = constants.planes[k].kappa_dt;
         VectorWindow window = stateWindow(column, stride, offset);
         vec4 swept[BUBBLE_FLUID_ROWS];
         [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)

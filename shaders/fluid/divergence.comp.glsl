@@ -9,7 +9,7 @@ void main() {
     int i = interiorIndex();
     vec2 squares = vec2(0.0);
     if (i >= 0) {
-        vec2 b = passMode(pc) == 1u ? filmRhs(pc.n, control.film, i) : vec2(-netFlux(pc.n, i) / float(pc.n));
+        vec2 b = passMode(pc) == 1u ? filmRhs(pc.n, constants.film, i) : vec2(-netFlux(pc.n, i) / float(pc.n));
         rhs[i] = b.x;
         float r = b.x - laplacianForm(pc.n, i, 0) - loadOperator(i).w * loadPressure(i);
         squares = vec2(b.y * b.y, r * r);

@@ -20,14 +20,14 @@ void main() {
     float k[BUBBLE_FLUID_ROWS + 1], k_left[BUBBLE_FLUID_ROWS + 1];
     [[unroll]] for (int w = 0; w < BUBBLE_FLUID_ROWS + 1; ++w) {
         int j = first + (min(w, rows) - 1) * stride;
-        k[w] = filmCellMarangoni(control.film, grid_level, j);
-        k_left[w] = filmCellMarangoni(control.film, grid_level, j - 1);
+        k[w] = filmCellMarangoni(constants.film, grid_level, j);
+        k_left[w] = filmCellMarangoni(constants.film, grid_level, j - 1);
     }
     vec4 operators[BUBBLE_FLUID_ROWS];
     float diagonals[BUBBLE_FLUID_ROWS];
     [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) {
         int row = min(r, rows - 1), i = first + row * stride;
-        diagonals[r] = filmDiagonal(mg, control.film, i, x, y + row);
+        diagonals[r] = filmDiagonal(mg, constants.film, i, x, y + row);
         operators[r] = filmOperatorOf(loadStencil(i), k[r + 1], k_left[r + 1], k[r], k_left[r], diagonals[r]);
     }
     [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)

@@ -6,7 +6,7 @@
 void main() {
     int i = interiorIndex();
     if (i < 0) return;
-    state_out[i] = forcesOn(forcesPush(), control.film, maccormackCorrect(pc.n, i), i);
+    state_out[i] = forcesOn(forcesPush(), constants.film, maccormackCorrect(pc.n, i), i);
     for (uint k = 1u; k < BUBBLE_STATE_PLANES; ++k) {
         int offset = statePlaneOffset(pc.n, pc.patches, k);
         state_out[i + offset] = maccormackCorrect(pc.n, i + offset);

@@ -12,7 +12,7 @@ void main() {
         ivec3 c = interiorCoords();
         vec4 updated;
         if (passMode(pc) == 1u) {
-            updated = filmUpdate(pc.n, control.film, c.x, c.y, c.z);
+            updated = filmUpdate(pc.n, constants.film, c.x, c.y, c.z);
         } else {
             // kappa goes as 1 / h_mean^2 (passCoefficients): from the push's mean to the current one.
             float h_ratio = pc.h_reference > 0.0 ? pc.h_reference / currentMeanThickness() : 1.0;
