@@ -11,7 +11,8 @@ void main() {
     if (i >= 0) {
         for (uint k = 0u; k < BUBBLE_STATE_PLANES; ++k) {
             int j = i + statePlaneOffset(pc.n, pc.patches, k);
-            vec4 s = state_in[j] * correctionFactor(constants.planes[k].correction, control.scale, control.surfactant_scale);
+            // Read through the texel view (lavapipe fetches it for all lanes at once), then written.
+            vec4 s = loadState(j) * correctionFactor(constants.planes[k].correction, control.scale, control.surfactant_scale);
             if (k == 0u) {
                 s.z = max(s.z - pc.coefficient * pc.dt, 0.0);
                 totals = cellTotals(s, i);
