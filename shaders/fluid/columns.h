@@ -88,4 +88,30 @@ float windowSmooth(ScalarWindow v, int r, int i, float omega, out float residual
            omega * residual * multigridInverseDiagonalOf(omega, v.stencil[r], v.stencil_right[r], v.stencil[r + 1], v.stencil_right[r + 1]);
 }
 
+// The multigrid's residual b - A x at row r of the column.
+float windowResidual(ScalarWindow v, int r, int i) { return multigridResidualOf(loadRhs(i), windowForm(v, r), v.stencil[r], v.middle[r + 1]); }
+
+// A restriction's right-hand sides for the interior column of the level of m where the finer
+// level has twice its cells a side: coarse cell (X, Y) holds fine cells 2X, 2X + 1 by 2Y, 2Y + 1
+// (multigrid_kernels.h's ownedFineRange), so the column's fine cells are two columns of 2R,
+// each loaded as two windows (restrictedResidual computes the same sums cell by cell).
+void halvedResiduals(MultigridPush m, Column coarse, out float sums[BUBBLE_FLUID_ROWS]) {
+    int x = int(gl_GlobalInvocationID.x), y = BUBBLE_FLUID_ROWS * int(gl_GlobalInvocationID.y), p = int(gl_GlobalInvocationID.z);
+    int fine_stride = fluidStride(m.other_n);
+    [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) sums[r] = 0.0;
+    [[unroll]] for (int half_ = 0; half_ < 2; ++half_) {
+        int fine_y = min(2 * y + BUBBLE_FLUID_ROWS * half_, int(m.other_n) - 1);
+        int rows = clamp(2 * coarse.rows - BUBBLE_FLUID_ROWS * half_, 0, BUBBLE_FLUID_ROWS);
+        Column left = Column(int(m.other_base) + fluidIndex(m.other_n, p, 2 * x, fine_y), rows);
+        Column right = Column(left.first + 1, rows);
+        ScalarWindow left_window = iterateWindow(left, fine_stride), right_window = iterateWindow(right, fine_stride);
+        // Summed in restrictedResidual's order: along x, then y.
+        [[unroll]] for (int q = 0; q < BUBBLE_FLUID_ROWS; ++q) {
+            int r = (BUBBLE_FLUID_ROWS * half_ + q) / 2;
+            sums[r] += windowResidual(left_window, q, columnCell(left, q, fine_stride));
+            sums[r] += windowResidual(right_window, q, columnCell(right, q, fine_stride));
+        }
+    }
+}
+
 #endif // BUBBLE_FLUID_COLUMNS_H

@@ -33,6 +33,14 @@ void main() {
                 float residual;
                 values[r] = windowSmooth(window, r, columnCell(column, r, stride), mg.omega, residual);
             }
+        } else if (kPassKind == kMultigridRestrict && mg.other_n == 2u * mg.n) {
+            float sums[BUBBLE_FLUID_ROWS];
+            halvedResiduals(mg, column, sums);
+            [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) {
+                int i = columnCell(column, r, stride);
+                if (r < column.rows) storeRhs(i, sums[r]);
+                values[r] = mg.omega * sums[r] * multigridInverseDiagonal(mg.n, mg.omega, i); // multigridSourceValue's
+            }
         } else {
             [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) {
                 int i = columnCell(column, r, stride);

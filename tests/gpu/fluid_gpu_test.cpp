@@ -212,7 +212,8 @@ TEST_P(FluidPassGpu, MatchesCpu) {
 
 // Stencil passes take columns of BUBBLE_FLUID_ROWS cells (fluid/columns.h): at 18 cells a side
 // the top column of each patch has 2, and at the next level (9) 1, which the passes must
-// neither overrun into the ghost ring and the next patch nor leave out.
+// neither overrun into the ghost ring and the next patch nor leave out. The restriction to that
+// level (which halves exactly) sums its fine cells in windows of their own (halvedResiduals).
 TEST_F(GpuTest, FluidPassesOverShortColumnsMatchCpu) {
     const Scene s = load("icosahedron.gltf", 18);
     ASSERT_NE(s.grid.n % BUBBLE_FLUID_ROWS, 0u);
