@@ -264,7 +264,8 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
     fillGhosts(state_.cells);
     before_projection_ = state_.cells;
     if (film) buildFilmOperator(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_);
-    k_->bind(grid_, state_.cells.data(), nullptr, nullptr, nullptr);
+    // The pressure is read with the rest of projectionAround (the last step's), and not used.
+    k_->bind(grid_, state_.cells.data(), nullptr, state_.pressure.data(), nullptr);
     double b2 = 0;
     forEachInterior(grid_, [&](int, int, int, int i) {
         const vec2 b = film ? k_->filmRhs(grid_.n, c.film, i) : vec2(-k_->netFlux(grid_.n, i) / float(grid_.n));

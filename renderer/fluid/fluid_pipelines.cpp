@@ -103,6 +103,7 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
         for (uint32_t mode = 0; mode < kKernels[k].modes; ++mode) {
             vk::SpecializationConstants constants;
             constants.add(0, mode); // bindings.h's kPassMode
+            if (FluidKernel(k) == FluidKernel::Divergence || FluidKernel(k) == FluidKernel::Subtract) columnTile(constants);
             mode_pipelines_[{FluidKernel(k), mode}] = vk::makeComputePipeline(device, layout_, shader, &constants);
         }
     }

@@ -97,9 +97,13 @@ uint32_t GpuFluidSolver::partialCount() const {
     return g.x * g.y * g.z;
 }
 
+uint32_t GpuFluidSolver::columnPartialCount() const {
+    const glm::uvec3 g = columnGroups(grid_.n, grid_.patches);
+    return g.x * g.y * g.z;
+}
+
 uint32_t GpuFluidSolver::measuredPartialCount() const {
-    const glm::uvec3 columns = columnGroups(grid_.n, grid_.patches);
-    return splitLevel(grid_, 0) ? columns.x * columns.y * columns.z : wholeFinestLevelGroups(grid_);
+    return splitLevel(grid_, 0) ? columnPartialCount() : wholeFinestLevelGroups(grid_);
 }
 
 int GpuFluidSolver::spare(std::initializer_list<int> used) const {
@@ -319,9 +323,9 @@ void GpuFluidSolver::recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPus
     if (film) recordFilmOperator(cmd);
     gpu::FluidPush rhs = base;
     rhs.mode = film ? 1 : 0;
-    dispatch(cmd, FluidKernel::Divergence, onCurrent(), rhs, interiorGroups());
+    dispatch(cmd, FluidKernel::Divergence, onCurrent(), rhs, columnGroups(grid_.n, grid_.patches));
     gpu::FluidPush finish = base;
-    finish.patches = partialCount(); // the finishing pass counts partials
+    finish.patches = columnPartialCount(); // the finishing pass counts partials
     finish.mode = 0;
     dispatch(cmd, FluidKernel::Finish, onCurrent(), finish, glm::uvec3(1));
 }
@@ -388,7 +392,7 @@ void GpuFluidSolver::recordProjectEnd(VkCommandBuffer cmd, const PassCoefficient
     gpu::FluidPush drain = c.push;
     drain.coefficient = c.drain_kappa;
     drain.mode = params_.model == FilmModel::Chemomechanical ? 1 : 0;
-    dispatch(cmd, FluidKernel::Subtract, passBinding(current_, out, out), drain, interiorGroups());
+    dispatch(cmd, FluidKernel::Subtract, passBinding(current_, out, out), drain, columnGroups(grid_.n, grid_.patches));
     setCurrent(out);
 }
 
@@ -401,7 +405,7 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const PassCoefficients& 
 void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& base, bool volume_summed) {
     if (!volume_summed) dispatch(cmd, FluidKernel::Volume, onCurrent(), base, interiorGroups());
     gpu::FluidPush finish = base;
-    finish.patches = partialCount();
+    finish.patches = volume_summed ? columnPartialCount() : partialCount(); // the film's update's, or the volume pass's
     finish.mode = 2;
     dispatch(cmd, FluidKernel::Finish, onCurrent(), finish, glm::uvec3(1));
     gpu::FluidPush apply = base;
@@ -411,6 +415,7 @@ void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& bas
     dispatch(cmd, FluidKernel::ApplyVolume, onCurrent(), apply, interiorGroups());
     current_ghosts_filled_ = false;
     if (evaporating) {
+        finish.patches = partialCount(); // apply_volume's
         finish.mode = 3;
         dispatch(cmd, FluidKernel::Finish, onCurrent(), finish, glm::uvec3(1));
     }

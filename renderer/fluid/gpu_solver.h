@@ -82,6 +82,7 @@ private:
     std::vector<float> levelZeroPressure();
     glm::uvec3 interiorGroups() const; // a pass over the interior cells, 8 x 8 tiles per patch
     uint32_t partialCount() const;      // the workgroups of such a pass
+    uint32_t columnPartialCount() const; // those of a pass over them in columns (fluid/columns.h)
     uint32_t measuredPartialCount() const; // those of the V-cycle's last pass, which measures the residual
     int spare(std::initializer_list<int> used) const;
     Binding passBinding(int in, int out, int b, int c = -1) const { return {in, out, b, c < 0 ? b : c, false}; }

@@ -131,12 +131,16 @@ vec4 filmCoefficientsItem(MultigridPush m, MultigridItem item) {
 // diagonal term (x); and the size of its three terms (y), which the solve's tolerance is
 // relative to: near the balance they cancel, and a tolerance relative to what is left would
 // chase rounding.
-vec2 filmRhs(uint n, FilmConstants f, int i) {
-    int s = fluidStride(n);
-    float flow = netFlux(n, i) / float(n), marangoni = surfactantForm(n, i, 0);
-    float gravity = gravityFluxU(n, f, i + 1) - gravityFluxU(n, f, i) + gravityFluxV(n, f, i + s) - gravityFluxV(n, f, i);
+vec2 filmRhsOf(uint n, FilmConstants f, ProjectionAround a) {
+    vec4 w0 = a.state[0], w1 = a.state[1], w2 = a.state[2], w3 = a.state[3], w4 = a.state[4], w5 = a.state[5];
+    vec4 w6 = a.state[6], w7 = a.state[7], w8 = a.state[8];
+    float flow = aroundNetFlux(a) / float(n);
+    float marangoni = laplacianOf(w4.w, w3.w, w5.w, w1.w, w7.w, w0.w, w2.w, w6.w, w8.w, a.op[0], a.op[1], a.op[2], a.op[3]);
+    vec4 g = aroundGravityFluxes(f, a);
+    float gravity = g.y - g.x + g.w - g.z;
     return vec2(-(flow - gravity + marangoni), abs(flow) + abs(gravity) + abs(marangoni));
 }
+vec2 filmRhs(uint n, FilmConstants f, int i) { return filmRhsOf(n, f, projectionAround(n, i)); }
 
 // ---- the update ---------------------------------------------------------------------------
 
@@ -145,13 +149,13 @@ vec2 filmRhs(uint n, FilmConstants f, int i) {
 // linearisation of exp(-dt div u) would go negative past dt div u = 1, which only a film far
 // from any balance reaches (the ranges' extremes): the factor is held to [1/4, 4] a step, and
 // the corrections of the step's last pass restore the totals.
-vec4 filmUpdate(uint n, FilmConstants f, int pid, int x, int y) {
-    int i = fluidIndex(n, pid, x, y);
-    vec4 faces = projectedFaceVelocities(n, i, true, f);
-    vec4 here = loadState(i);
-    float compression = here.w > f.surfactant_floor ? clamp((here.w + loadPressure(i)) / here.w, 0.25f, 4.0f) : 1.0f;
+vec4 filmUpdateOf(uint n, FilmConstants f, ProjectionAround a) {
+    vec4 faces = projectedFaceVelocitiesOf(n, true, f, a);
+    vec4 here = a.state[4];
+    float compression = here.w > f.surfactant_floor ? clamp((here.w + a.pressure[4]) / here.w, 0.25f, 4.0f) : 1.0f;
     return vec4(0.5f * (faces.x + faces.y), 0.5f * (faces.z + faces.w), max(here.z * compression, 0.0f),
                 max(here.w * compression, 0.0f));
 }
+vec4 filmUpdate(uint n, FilmConstants f, int pid, int x, int y) { return filmUpdateOf(n, f, projectionAround(n, fluidIndex(n, pid, x, y))); }
 
 #endif // BUBBLE_COMMON_FILM_KERNELS_H

@@ -180,9 +180,11 @@ vec4 maccormackCorrect(uint n, int i) {
 
 // ---- projection ---------------------------------------------------------------------------
 
-// Face flux sqrt(g) u^a on the left (u) or bottom (v) face of cell i, from the two cells' mean.
-float faceFluxU(int i) { return loadFaceU(i).y * 0.5f * (loadState(i - 1).x + loadState(i).x); }
-float faceFluxV(int i, int s) { return loadFaceV(i).y * 0.5f * (loadState(i - s).y + loadState(i).y); }
+// Face flux sqrt(g) u^a through a face of metric factor `face` (the face array's y), from the
+// two cells' mean; on the left (u) or bottom (v) face of cell i.
+float faceFluxOf(float face, float minus, float plus) { return face * 0.5f * (minus + plus); }
+float faceFluxU(int i) { return faceFluxOf(loadFaceU(i).y, loadState(i - 1).x, loadState(i).x); }
+float faceFluxV(int i, int s) { return faceFluxOf(loadFaceV(i).y, loadState(i - s).y, loadState(i).y); }
 
 // Outward sum of face fluxes of cell i (N / sqrt(g) times this is the divergence).
 float netFlux(uint n, int i) {
@@ -190,25 +192,36 @@ float netFlux(uint n, int i) {
     return faceFluxU(i + 1) - faceFluxU(i) + faceFluxV(i + s, s) - faceFluxV(i, s);
 }
 
-// The flux of the gradient of a scalar read by LOAD through the left (u) face of cell i with the
-// stencil read by STENCIL, consistent with its form (laplacian.h): F = a11 (f_R - f_L) + 1/2
-// (a12 Dv) at the face's two end corners; through the bottom (v) face the same with a22. For
-// the pressure and the film's surfactant with the multigrid's operator, and the film's gravity.
-#define BUBBLE_OPERATOR_FLUX(NAME_U, NAME_V, LOAD, STENCIL)                                                                 \
-    float NAME_U(uint n, int i) {                                                                                        \
-        int s = fluidStride(n);                                                                                          \
-        float dv_bottom = 0.5f * ((LOAD(i - 1) - LOAD(i - s - 1)) + (LOAD(i) - LOAD(i - s)));                           \
-        float dv_top = 0.5f * ((LOAD(i + s - 1) - LOAD(i - 1)) + (LOAD(i + s) - LOAD(i)));                              \
-        return STENCIL(i).x * (LOAD(i) - LOAD(i - 1)) + 0.5f * (STENCIL(i).z * dv_bottom + STENCIL(i + s).z * dv_top); \
-    }                                                                                                                    \
-    float NAME_V(uint n, int i) {                                                                                        \
-        int s = fluidStride(n);                                                                                          \
-        float du_left = 0.5f * ((LOAD(i - s) - LOAD(i - s - 1)) + (LOAD(i) - LOAD(i - 1)));                             \
-        float du_right = 0.5f * ((LOAD(i - s + 1) - LOAD(i - s)) + (LOAD(i + 1) - LOAD(i)));                            \
-        return STENCIL(i).y * (LOAD(i) - LOAD(i - s)) + 0.5f * (STENCIL(i).z * du_left + STENCIL(i + 1).z * du_right); \
+// The flux of the gradient of a scalar through the left (u) face of a cell, consistent with its
+// form (laplacian.h): F = a11 (f - l) + 1/2 (a12 Dv) at the face's two end corners, from the
+// values at the cell (f), left of it (l), below and above them (b, bl, t, tl) and the stencils of
+// the cell (c) and of the one above it (top). Through the bottom (v) face the same with a22, the
+// values right of the cell (r, br) and the stencil of its right neighbour.
+float operatorFluxUOf(float f, float l, float b, float bl, float t, float tl, vec4 c, vec4 top) {
+    float dv_bottom = 0.5f * ((l - bl) + (f - b));
+    float dv_top = 0.5f * ((tl - l) + (t - f));
+    return c.x * (f - l) + 0.5f * (c.z * dv_bottom + top.z * dv_top);
+}
+float operatorFluxVOf(float f, float b, float l, float bl, float r, float br, vec4 c, vec4 right) {
+    float du_left = 0.5f * ((b - bl) + (f - l));
+    float du_right = 0.5f * ((br - b) + (r - f));
+    return c.y * (f - b) + 0.5f * (c.z * du_left + right.z * du_right);
+}
+
+// Those fluxes through the left (u) or bottom (v) face of cell i of a scalar read by LOAD with
+// the stencil read by STENCIL: for the pressure and the film's surfactant with the multigrid's
+// operator, and the film's gravity.
+#define BUBBLE_OPERATOR_FLUX(NAME_U, NAME_V, LOAD, STENCIL)                                                      \
+    float NAME_U(uint n, int i) {                                                                             \
+        int s = fluidStride(n);                                                                               \
+        return operatorFluxUOf(LOAD(i), LOAD(i - 1), LOAD(i - s), LOAD(i - s - 1), LOAD(i + s), LOAD(i + s - 1), \
+                               STENCIL(i), STENCIL(i + s));                                                   \
+    }                                                                                                         \
+    float NAME_V(uint n, int i) {                                                                             \
+        int s = fluidStride(n);                                                                               \
+        return operatorFluxVOf(LOAD(i), LOAD(i - s), LOAD(i - 1), LOAD(i - s - 1), LOAD(i + 1), LOAD(i - s + 1), \
+                               STENCIL(i), STENCIL(i + 1));                                                   \
     }
-BUBBLE_OPERATOR_FLUX(pressureFluxU, pressureFluxV, loadPressure, loadOperator)
-BUBBLE_OPERATOR_FLUX(surfactantFluxU, surfactantFluxV, loadStateSurfactant, loadOperator)
 // The gradient of height through a face with the grid's own stencil (the film's gravity).
 float loadCellHeight(int i) { return loadCellInverseMetric(i).w; }
 BUBBLE_OPERATOR_FLUX(heightFluxU, heightFluxV, loadCellHeight, loadStencil)
@@ -230,22 +243,79 @@ float gravityFluxV(uint n, FilmConstants f, int i) {
     return filmFaceWeight(f, loadState(i - fluidStride(n)).z, loadState(i).z) * heightFluxV(n, i);
 }
 
-// The velocities on the four faces of cell i (left, right, bottom, top) after the projection:
+// What the projection's face fluxes read around a cell: the state, pressure and height at the
+// cell and its eight neighbours, [3 (dy + 1) + dx + 1]; the operator's and the grid's stencils
+// of the cell and of its right, top and top-right neighbours; the metric factors of its left,
+// right, bottom and top faces. A column pass loads each once for all its cells (fluid/columns.h).
+struct ProjectionAround {
+    vec4 state[9];
+    float pressure[9];
+    float height[9];
+    vec4 op[4];
+    vec4 coef[4];
+    vec4 faces;
+};
+
+ProjectionAround projectionAround(uint n, int i) {
+    int s = fluidStride(n);
+    ProjectionAround a;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            int j = i + dy * s + dx, k = 3 * (dy + 1) + dx + 1;
+            a.state[k] = loadState(j);
+            a.pressure[k] = loadPressure(j);
+            a.height[k] = loadCellHeight(j);
+        }
+    int corners[4] = {i, i + 1, i + s, i + s + 1};
+    for (int k = 0; k < 4; ++k) {
+        a.op[k] = loadOperator(corners[k]);
+        a.coef[k] = loadStencil(corners[k]);
+    }
+    a.faces = vec4(loadFaceU(i).y, loadFaceU(i + 1).y, loadFaceV(i).y, loadFaceV(i + s).y);
+    return a;
+}
+
+// A scalar's fluxes through the cell's left, right, bottom and top faces (operatorFlux*Of).
+vec4 aroundFluxes(float v[9], vec4 st[4]) {
+    return vec4(operatorFluxUOf(v[4], v[3], v[1], v[0], v[7], v[6], st[0], st[2]),
+                operatorFluxUOf(v[5], v[4], v[2], v[1], v[8], v[7], st[1], st[3]),
+                operatorFluxVOf(v[4], v[1], v[3], v[0], v[5], v[2], st[0], st[1]),
+                operatorFluxVOf(v[7], v[4], v[6], v[3], v[8], v[5], st[2], st[3]));
+}
+
+// The face fluxes of the velocity through those faces (faceFluxOf), and their net outward sum.
+vec4 aroundFaceFluxes(ProjectionAround a) {
+    return vec4(faceFluxOf(a.faces.x, a.state[3].x, a.state[4].x), faceFluxOf(a.faces.y, a.state[4].x, a.state[5].x),
+                faceFluxOf(a.faces.z, a.state[1].y, a.state[4].y), faceFluxOf(a.faces.w, a.state[4].y, a.state[7].y));
+}
+float aroundNetFlux(ProjectionAround a) {
+    vec4 flux = aroundFaceFluxes(a);
+    return flux.y - flux.x + flux.w - flux.z;
+}
+
+// The film's gravity through the four faces (gravityFlux*).
+vec4 aroundGravityFluxes(FilmConstants f, ProjectionAround a) {
+    vec4 height = aroundFluxes(a.height, a.coef);
+    return vec4(filmFaceWeight(f, a.state[3].z, a.state[4].z) * height.x, filmFaceWeight(f, a.state[4].z, a.state[5].z) * height.y,
+                filmFaceWeight(f, a.state[1].z, a.state[4].z) * height.z, filmFaceWeight(f, a.state[4].z, a.state[7].z) * height.w);
+}
+
+// The velocities on the four faces of a cell (left, right, bottom, top) after the projection:
 // each face flux loses N times the operator's flux of the pressure; for the film (its solve
 // gave the pressure as the surfactant's change), of the surfactant and of gravity's potential
 // too (film_kernels.h).
-vec4 projectedFaceVelocities(uint n, int i, bool film, FilmConstants f) {
-    int s = fluidStride(n);
-    float fn = float(n);
-    float fl = pressureFluxU(n, i), fr = pressureFluxU(n, i + 1), fb = pressureFluxV(n, i), ft = pressureFluxV(n, i + s);
+vec4 projectedFaceVelocitiesOf(uint n, bool film, FilmConstants f, ProjectionAround a) {
+    vec4 flux = aroundFluxes(a.pressure, a.op);
     if (film) {
-        fl += surfactantFluxU(n, i) + gravityFluxU(n, f, i);
-        fr += surfactantFluxU(n, i + 1) + gravityFluxU(n, f, i + 1);
-        fb += surfactantFluxV(n, i) + gravityFluxV(n, f, i);
-        ft += surfactantFluxV(n, i + s) + gravityFluxV(n, f, i + s);
+        float surfactant[9];
+        for (int k = 0; k < 9; ++k) surfactant[k] = a.state[k].w;
+        flux += aroundFluxes(surfactant, a.op) + aroundGravityFluxes(f, a);
     }
-    return vec4((faceFluxU(i) - fn * fl) / loadFaceU(i).y, (faceFluxU(i + 1) - fn * fr) / loadFaceU(i + 1).y,
-                (faceFluxV(i, s) - fn * fb) / loadFaceV(i).y, (faceFluxV(i + s, s) - fn * ft) / loadFaceV(i + s).y);
+    return (aroundFaceFluxes(a) - float(n) * flux) / a.faces;
+}
+
+vec4 projectedFaceVelocities(uint n, int i, bool film, FilmConstants f) {
+    return projectedFaceVelocitiesOf(n, film, f, projectionAround(n, i));
 }
 
 // Velocity after the projection: the cell takes the mean of its two faces' velocities per

@@ -42,14 +42,16 @@ BUBBLE_COLUMN_WINDOW(float, ScalarWindow)
 BUBBLE_COLUMN_WINDOW(vec4, VectorWindow)
 #undef BUBBLE_COLUMN_WINDOW
 
-#define BUBBLE_LOAD_WINDOW(WINDOW, c, stride, offset, LOAD, STENCIL)                                        \
-    for (int w = 0; w < BUBBLE_FLUID_ROWS + 2; ++w) {                                                        \
+#define BUBBLE_LOAD_VALUES(WINDOW, c, stride, offset, LOAD)                                                 \
+    [[unroll]] for (int w = 0; w < BUBBLE_FLUID_ROWS + 2; ++w) {                                                        \
         int j = c.first + (min(w, c.rows + 1) - 1) * stride + offset;                                        \
         WINDOW.left[w] = LOAD(j - 1);                                                                        \
         WINDOW.middle[w] = LOAD(j);                                                                          \
         WINDOW.right[w] = LOAD(j + 1);                                                                       \
-    }                                                                                                        \
-    for (int w = 0; w < BUBBLE_FLUID_ROWS + 1; ++w) {                                                        \
+    }
+#define BUBBLE_LOAD_WINDOW(WINDOW, c, stride, offset, LOAD, STENCIL)                                        \
+    BUBBLE_LOAD_VALUES(WINDOW, c, stride, offset, LOAD)                                                      \
+    [[unroll]] for (int w = 0; w < BUBBLE_FLUID_ROWS + 1; ++w) {                                                        \
         int j = c.first + min(w, c.rows) * stride;                                                           \
         WINDOW.stencil[w] = STENCIL(j);                                                                      \
         WINDOW.stencil_right[w] = STENCIL(j + 1);                                                            \
@@ -68,7 +70,59 @@ VectorWindow stateWindow(Column c, int stride, int offset) {
     BUBBLE_LOAD_WINDOW(window, c, stride, offset, loadState, loadStencil)
     return window;
 }
+
+// What the projection reads around a column of the grid (fluid_kernels.h's ProjectionAround):
+// the state with the grid's stencils, the pressure with the operator's, the height, and the
+// metric factors of the cells' left and right faces (a row each) and bottom faces (to the row
+// above the last).
+struct ProjectionWindows {
+    VectorWindow state;
+    ScalarWindow pressure;
+    ScalarWindow height; // its values only: the stencils are the state window's
+    float face_left[BUBBLE_FLUID_ROWS], face_right[BUBBLE_FLUID_ROWS], face_bottom[BUBBLE_FLUID_ROWS + 1];
+};
+
+ProjectionWindows projectionWindows(Column c, int stride) {
+    ProjectionWindows windows;
+    windows.state = stateWindow(c, stride, 0);
+    windows.pressure = iterateWindow(c, stride);
+    BUBBLE_LOAD_VALUES(windows.height, c, stride, 0, loadCellHeight)
+    [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) {
+        int i = columnCell(c, r, stride);
+        windows.face_left[r] = loadFaceU(i).y;
+        windows.face_right[r] = loadFaceU(i + 1).y;
+    }
+    [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS + 1; ++r) windows.face_bottom[r] = loadFaceV(c.first + min(r, c.rows) * stride).y;
+    return windows;
+}
+
+// ProjectionAround of row r of the column.
+ProjectionAround aroundInWindows(ProjectionWindows v, int r) {
+    ProjectionAround a;
+    [[unroll]] for (int dy = 0; dy < 3; ++dy) {
+        a.state[3 * dy] = v.state.left[r + dy];
+        a.state[3 * dy + 1] = v.state.middle[r + dy];
+        a.state[3 * dy + 2] = v.state.right[r + dy];
+        a.pressure[3 * dy] = v.pressure.left[r + dy];
+        a.pressure[3 * dy + 1] = v.pressure.middle[r + dy];
+        a.pressure[3 * dy + 2] = v.pressure.right[r + dy];
+        a.height[3 * dy] = v.height.left[r + dy];
+        a.height[3 * dy + 1] = v.height.middle[r + dy];
+        a.height[3 * dy + 2] = v.height.right[r + dy];
+    }
+    a.op[0] = v.pressure.stencil[r];
+    a.op[1] = v.pressure.stencil_right[r];
+    a.op[2] = v.pressure.stencil[r + 1];
+    a.op[3] = v.pressure.stencil_right[r + 1];
+    a.coef[0] = v.state.stencil[r];
+    a.coef[1] = v.state.stencil_right[r];
+    a.coef[2] = v.state.stencil[r + 1];
+    a.coef[3] = v.state.stencil_right[r + 1];
+    a.faces = vec4(v.face_left[r], v.face_right[r], v.face_bottom[r], v.face_bottom[r + 1]);
+    return a;
+}
 #undef BUBBLE_LOAD_WINDOW
+#undef BUBBLE_LOAD_VALUES
 
 // The Laplace-Beltrami form (laplacian.h) at row r of the column.
 #define BUBBLE_WINDOW_FORM(T, WINDOW)                                                                      \
