@@ -22,13 +22,12 @@ MultigridPush stagePush(MultigridStage stage) {
     return m;
 }
 
-// One stage of `kind` by the whole workgroup (called with `kind` constant, as
+// One stage of `kind` by the whole workgroup (called with `kind` and `flip` constant, as
 // multigridSourceValue wants). A Chebyshev sweep (weight > 0) blends the Jacobi value with the
 // iterate two sweeps back, which the buffer it writes still holds (at the item's own cell; a
 // ghost's is the mean of its sources', so the blend commutes with the mean).
-void runStage(uint kind, MultigridStage stage) {
+void runStage(uint kind, MultigridStage stage, bool flip) {
     MultigridPush m = stagePush(stage);
-    bool flip = (stage.flags & kStageFlipped) != 0u;
     bool older_is_zero = (stage.flags & kStageOlderIsZero) != 0u;
     mg_flip = flip;
     // The interior cells first; then each ghost entry from what its sources got (blend
@@ -61,8 +60,18 @@ void runStage(uint kind, MultigridStage stage) {
 void main() {
     for (uint s = mg.stage_first; s < mg.stage_first + mg.stage_count; ++s) {
         MultigridStage stage = schedule[s];
-        if (stage.kind == kMultigridSmooth) runStage(kMultigridSmooth, stage);
-        else if (stage.kind == kMultigridRestrict) runStage(kMultigridRestrict, stage);
-        else runStage(kMultigridProlong, stage);
+        // The flip as a constant too: loadIterate then loads from one buffer, not both (lavapipe
+        // loads storage buffers lane by lane): 10% off the cycle.
+        bool flip = (stage.flags & kStageFlipped) != 0u;
+        if (stage.kind == kMultigridSmooth) {
+            if (flip) runStage(kMultigridSmooth, stage, true);
+            else runStage(kMultigridSmooth, stage, false);
+        } else if (stage.kind == kMultigridRestrict) {
+            if (flip) runStage(kMultigridRestrict, stage, true);
+            else runStage(kMultigridRestrict, stage, false);
+        } else {
+            if (flip) runStage(kMultigridProlong, stage, true);
+            else runStage(kMultigridProlong, stage, false);
+        }
     }
 }
