@@ -41,7 +41,7 @@ vec2 airVelocity(FilmConstants f, float time, int i) {
 
 // State s of cell i after the stirring, its velocity then replaced by
 // b = (h u* + c u_air) / (h + c): the implicit solve's right-hand side velocity. Gravity acts in
-// the solve, on the faces, as the gradient of a potential (gravityFluxU): so the film can come
+// the solve, on the faces, as the gradient of a potential (aroundGravityFluxes): so the film can come
 // to rest where it balances the Marangoni term, with no circulation left by the grid.
 vec4 filmForces(FluidPush pc, FilmConstants f, vec4 s, int i) {
     vec2 u = vec2(s.x, s.y) + pc.dt * splatForce(pc, i);

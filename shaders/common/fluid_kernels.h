@@ -196,7 +196,8 @@ float netFlux(uint n, int i) {
 // form (laplacian.h): F = a11 (f - l) + 1/2 (a12 Dv) at the face's two end corners, from the
 // values at the cell (f), left of it (l), below and above them (b, bl, t, tl) and the stencils of
 // the cell (c) and of the one above it (top). Through the bottom (v) face the same with a22, the
-// values right of the cell (r, br) and the stencil of its right neighbour.
+// values right of the cell (r, br) and the stencil of its right neighbour. For the pressure and
+// the film's surfactant with the multigrid's operator, the height with the grid's stencil.
 float operatorFluxUOf(float f, float l, float b, float bl, float t, float tl, vec4 c, vec4 top) {
     float dv_bottom = 0.5f * ((l - bl) + (f - b));
     float dv_top = 0.5f * ((tl - l) + (t - f));
@@ -208,39 +209,18 @@ float operatorFluxVOf(float f, float b, float l, float bl, float r, float br, ve
     return c.y * (f - b) + 0.5f * (c.z * du_left + right.z * du_right);
 }
 
-// Those fluxes through the left (u) or bottom (v) face of cell i of a scalar read by LOAD with
-// the stencil read by STENCIL: for the pressure and the film's surfactant with the multigrid's
-// operator, and the film's gravity.
-#define BUBBLE_OPERATOR_FLUX(NAME_U, NAME_V, LOAD, STENCIL)                                                      \
-    float NAME_U(uint n, int i) {                                                                             \
-        int s = fluidStride(n);                                                                               \
-        return operatorFluxUOf(LOAD(i), LOAD(i - 1), LOAD(i - s), LOAD(i - s - 1), LOAD(i + s), LOAD(i + s - 1), \
-                               STENCIL(i), STENCIL(i + s));                                                   \
-    }                                                                                                         \
-    float NAME_V(uint n, int i) {                                                                             \
-        int s = fluidStride(n);                                                                               \
-        return operatorFluxVOf(LOAD(i), LOAD(i - s), LOAD(i - 1), LOAD(i - s - 1), LOAD(i + 1), LOAD(i - s + 1), \
-                               STENCIL(i), STENCIL(i + 1));                                                   \
-    }
-// The gradient of height through a face with the grid's own stencil (the film's gravity).
+// The height, whose gradient through a face (with the grid's own stencil) is the film's gravity.
 float loadCellHeight(int i) { return loadCellInverseMetric(i).w; }
-BUBBLE_OPERATOR_FLUX(heightFluxU, heightFluxV, loadCellHeight, loadStencil)
-#undef BUBBLE_OPERATOR_FLUX
 
 // The pressure solve's first guess from the last two solves (linear in time: 2 p - p_previous;
 // exact in float, whatever the rounding mode of 2 p).
 float extrapolatedPressure(float p, float previous) { return 2.0f * p - previous; }
 
 // The film's gravity per face: its velocity loses w grad(g H), w = dt h_f / (h_f + c) with
-// h_f the mean of the face's two cells and H the height (film_kernels.h). Through the left (u)
-// and bottom (v) faces of cell i.
+// h_f the mean of the face's two cells and H the height (film_kernels.h).
 float filmFaceWeight(FilmConstants f, float h_minus, float h_plus) {
     float h = max(0.5f * (h_minus + h_plus), 0.0f);
     return f.dt * f.gravity * h / max(h + f.friction_nm, 1e-3f);
-}
-float gravityFluxU(uint n, FilmConstants f, int i) { return filmFaceWeight(f, loadState(i - 1).z, loadState(i).z) * heightFluxU(n, i); }
-float gravityFluxV(uint n, FilmConstants f, int i) {
-    return filmFaceWeight(f, loadState(i - fluidStride(n)).z, loadState(i).z) * heightFluxV(n, i);
 }
 
 // What the projection's face fluxes read around a cell: the state, pressure and height at the

@@ -44,12 +44,8 @@ BUBBLE_LAPLACIAN_OF(vec4)
                            STENCIL(i + s), STENCIL(i + s + 1));                                               \
     }
 
-// The surfactant's lane of plane 0 (fluid/state_fields.h pins it there).
-float loadStateSurfactant(int i) { return loadState(i).w; }
-
 BUBBLE_LAPLACIAN_FORM(float, laplacianForm, loadIterate, loadOperator)
 BUBBLE_LAPLACIAN_FORM(vec4, stateLaplacianForm, loadState, loadStencil)
-BUBBLE_LAPLACIAN_FORM(float, surfactantForm, loadStateSurfactant, loadOperator)
 #undef BUBBLE_LAPLACIAN_FORM
 
 #endif // BUBBLE_COMMON_LAPLACIAN_H
