@@ -3,8 +3,9 @@
 // edge. Lavapipe fetches texels for a row of invocations at once but cannot share them between
 // neighbours: a pass of one cell an invocation loads each value of the 9-point stencil nine
 // times, a column loads the 3 x (R + 2) values and 2 x (R + 1) stencils around it once, and
-// then computes each cell with the shared kernels (laplacianOf). A diffusion sweep takes about
-// a quarter less time.
+// then computes each cell with the shared kernels (laplacianOf, the *Of forms), which the CPU
+// reference calls with what it loads per cell. The diffusion's sweeps, the multigrid's interior
+// passes, the film's operator and the projection's two passes take 30-45% less time so.
 #ifndef BUBBLE_FLUID_COLUMNS_H
 #define BUBBLE_FLUID_COLUMNS_H
 // [[unroll]]: lavapipe's compiler leaves some loops of constant trip count (even of one
@@ -43,7 +44,7 @@ BUBBLE_COLUMN_WINDOW(vec4, VectorWindow)
 #undef BUBBLE_COLUMN_WINDOW
 
 #define BUBBLE_LOAD_VALUES(WINDOW, c, stride, offset, LOAD)                                                 \
-    [[unroll]] for (int w = 0; w < BUBBLE_FLUID_ROWS + 2; ++w) {                                                        \
+    [[unroll]] for (int w = 0; w < BUBBLE_FLUID_ROWS + 2; ++w) {                                             \
         int j = c.first + (min(w, c.rows + 1) - 1) * stride + offset;                                        \
         WINDOW.left[w] = LOAD(j - 1);                                                                        \
         WINDOW.middle[w] = LOAD(j);                                                                          \
@@ -51,7 +52,7 @@ BUBBLE_COLUMN_WINDOW(vec4, VectorWindow)
     }
 #define BUBBLE_LOAD_WINDOW(WINDOW, c, stride, offset, LOAD, STENCIL)                                        \
     BUBBLE_LOAD_VALUES(WINDOW, c, stride, offset, LOAD)                                                      \
-    [[unroll]] for (int w = 0; w < BUBBLE_FLUID_ROWS + 1; ++w) {                                                        \
+    [[unroll]] for (int w = 0; w < BUBBLE_FLUID_ROWS + 1; ++w) {                                             \
         int j = c.first + min(w, c.rows) * stride;                                                           \
         WINDOW.stencil[w] = STENCIL(j);                                                                      \
         WINDOW.stencil_right[w] = STENCIL(j + 1);                                                            \
@@ -135,15 +136,15 @@ BUBBLE_WINDOW_FORM(float, ScalarWindow)
 BUBBLE_WINDOW_FORM(vec4, VectorWindow)
 #undef BUBBLE_WINDOW_FORM
 
-// One damped Jacobi sweep of the multigrid at row r of the column, and its residual before it.
+// The multigrid's residual b - A x at row r (cell i) of the column.
+float windowResidual(ScalarWindow v, int r, int i) { return multigridResidualOf(loadRhs(i), windowForm(v, r), v.stencil[r], v.middle[r + 1]); }
+
+// One damped Jacobi sweep there (multigridSmoothFrom), and the residual before it.
 float windowSmooth(ScalarWindow v, int r, int i, float omega, out float residual) {
-    residual = multigridResidualOf(loadRhs(i), windowForm(v, r), v.stencil[r], v.middle[r + 1]);
+    residual = windowResidual(v, r, i);
     return v.middle[r + 1] +
            omega * residual * multigridInverseDiagonalOf(omega, v.stencil[r], v.stencil_right[r], v.stencil[r + 1], v.stencil_right[r + 1]);
 }
-
-// The multigrid's residual b - A x at row r of the column.
-float windowResidual(ScalarWindow v, int r, int i) { return multigridResidualOf(loadRhs(i), windowForm(v, r), v.stencil[r], v.middle[r + 1]); }
 
 // A restriction's right-hand sides for the interior column of the level of m where the finer
 // level has twice its cells a side: coarse cell (X, Y) holds fine cells 2X, 2X + 1 by 2Y, 2Y + 1
