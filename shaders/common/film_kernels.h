@@ -131,7 +131,7 @@ vec4 filmCoefficientsItem(MultigridPush m, MultigridItem item) {
 // diagonal term (x); and the size of its three terms (y), which the solve's tolerance is
 // relative to: near the balance they cancel, and a tolerance relative to what is left would
 // chase rounding.
-vec2 filmRhsOf(uint n, FilmConstants f, ProjectionAround a) {
+vec2 filmRhsOf(uint n, FilmConstants f, BUBBLE_IN(ProjectionAround) a) {
     vec4 w0 = a.state[0], w1 = a.state[1], w2 = a.state[2], w3 = a.state[3], w4 = a.state[4], w5 = a.state[5];
     vec4 w6 = a.state[6], w7 = a.state[7], w8 = a.state[8];
     float flow = aroundNetFlux(a) / float(n);
@@ -149,7 +149,7 @@ vec2 filmRhs(uint n, FilmConstants f, int i) { return filmRhsOf(n, f, projection
 // linearisation of exp(-dt div u) would go negative past dt div u = 1, which only a film far
 // from any balance reaches (the ranges' extremes): the factor is held to [1/4, 4] a step, and
 // the corrections of the step's last pass restore the totals.
-vec4 filmUpdateOf(uint n, FilmConstants f, ProjectionAround a) {
+vec4 filmUpdateOf(uint n, FilmConstants f, BUBBLE_IN(ProjectionAround) a) {
     vec4 faces = projectedFaceVelocitiesOf(n, true, f, a);
     vec4 here = a.state[4];
     float compression = here.w > f.surfactant_floor ? clamp((here.w + a.pressure[4]) / here.w, 0.25f, 4.0f) : 1.0f;

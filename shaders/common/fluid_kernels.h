@@ -256,7 +256,7 @@ ProjectionAround projectionAround(uint n, int i) {
 }
 
 // A scalar's fluxes through the cell's left, right, bottom and top faces (operatorFlux*Of).
-vec4 aroundFluxes(float v[9], vec4 st[4]) {
+vec4 aroundFluxes(const float v[9], const vec4 st[4]) {
     return vec4(operatorFluxUOf(v[4], v[3], v[1], v[0], v[7], v[6], st[0], st[2]),
                 operatorFluxUOf(v[5], v[4], v[2], v[1], v[8], v[7], st[1], st[3]),
                 operatorFluxVOf(v[4], v[1], v[3], v[0], v[5], v[2], st[0], st[1]),
@@ -264,17 +264,17 @@ vec4 aroundFluxes(float v[9], vec4 st[4]) {
 }
 
 // The face fluxes of the velocity through those faces (faceFluxOf), and their net outward sum.
-vec4 aroundFaceFluxes(ProjectionAround a) {
+vec4 aroundFaceFluxes(BUBBLE_IN(ProjectionAround) a) {
     return vec4(faceFluxOf(a.faces.x, a.state[3].x, a.state[4].x), faceFluxOf(a.faces.y, a.state[4].x, a.state[5].x),
                 faceFluxOf(a.faces.z, a.state[1].y, a.state[4].y), faceFluxOf(a.faces.w, a.state[4].y, a.state[7].y));
 }
-float aroundNetFlux(ProjectionAround a) {
+float aroundNetFlux(BUBBLE_IN(ProjectionAround) a) {
     vec4 flux = aroundFaceFluxes(a);
     return flux.y - flux.x + flux.w - flux.z;
 }
 
 // The film's gravity through the four faces (gravityFlux*).
-vec4 aroundGravityFluxes(FilmConstants f, ProjectionAround a) {
+vec4 aroundGravityFluxes(FilmConstants f, BUBBLE_IN(ProjectionAround) a) {
     vec4 height = aroundFluxes(a.height, a.coef);
     return vec4(filmFaceWeight(f, a.state[3].z, a.state[4].z) * height.x, filmFaceWeight(f, a.state[4].z, a.state[5].z) * height.y,
                 filmFaceWeight(f, a.state[1].z, a.state[4].z) * height.z, filmFaceWeight(f, a.state[4].z, a.state[7].z) * height.w);
@@ -284,7 +284,7 @@ vec4 aroundGravityFluxes(FilmConstants f, ProjectionAround a) {
 // each face flux loses N times the operator's flux of the pressure; for the film (its solve
 // gave the pressure as the surfactant's change), of the surfactant and of gravity's potential
 // too (film_kernels.h).
-vec4 projectedFaceVelocitiesOf(uint n, bool film, FilmConstants f, ProjectionAround a) {
+vec4 projectedFaceVelocitiesOf(uint n, bool film, FilmConstants f, BUBBLE_IN(ProjectionAround) a) {
     vec4 flux = aroundFluxes(a.pressure, a.op);
     if (film) {
         float surfactant[9];

@@ -10,11 +10,13 @@
 #define BUBBLE_GPU_END }
 #define BUBBLE_CONST constexpr
 #define BUBBLE_INLINE inline // a function both languages compile, in a header
+#define BUBBLE_IN(T) const T& // a large struct argument: GLSL copies in, C++ need not
 #else
 #define BUBBLE_GPU_BEGIN
 #define BUBBLE_GPU_END
 #define BUBBLE_CONST const
 #define BUBBLE_INLINE
+#define BUBBLE_IN(T) T
 #endif
 
 #endif

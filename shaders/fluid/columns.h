@@ -27,8 +27,8 @@ Column interiorColumn(uint n, uint base) {
 
 // The cell of row r of the column, r < rows; past them the last. A pass computes every row
 // in an unrolled loop and then stores those the column has: a loop that stops at `rows` keeps
-// its arrays in memory, and loads that follow a store are not shared; either takes up to twice
-// as long.
+// its arrays in memory, and loads that follow a store are not shared; either took a diffusion
+// sweep several times as long.
 int columnCell(Column c, int r, int stride) { return c.first + min(r, max(c.rows - 1, 0)) * stride; }
 
 // The values of a field in the three columns from the row below the column's first cell to
