@@ -26,8 +26,10 @@ constexpr uint32_t kCoarseCycleMaxItems = 8192;
 // and ghost entries: CPU drivers run a kernel that mixes them (a branch) on both paths for every
 // cell, and a ghost entry of a whole-level pass computes the pass again at each of its sources
 // (a restriction: the residual of every fine cell a source holds) where the ghost dispatch
-// takes their mean. Below it the second dispatch's fixed cost outweighs the saving.
-constexpr uint32_t kSplitLevelCells = 4096;
+// takes their mean. Below it the second dispatch's fixed cost outweighs the saving. (4,096
+// before the interior passes took columns: since, the bubble's third level, 3,456 cells at 8 a
+// side, gains from the split too, 2% of a step.)
+constexpr uint32_t kSplitLevelCells = 2048;
 
 
 // The multigrid level a pass works on, where its push constants are a level's (-1: none).
