@@ -28,6 +28,23 @@ struct Frame {
     std::vector<float> rgba; // display-referred (PNG) or HDR, linear
 };
 
+// The camera that frames the renderer's whole surface.
+OrbitCamera framedCamera(const BubbleRenderer& renderer) {
+    glm::vec3 centre;
+    float radius;
+    boundingSphere(renderer.vertices(), centre, radius);
+    return frameSphere(centre, radius);
+}
+
+// The film in `state` drawn by `renderer` into `target`: the renderer's HDR image.
+std::vector<unsigned char> hdrFrame(vk::Context& context, BubbleRenderer& renderer, const vk::Buffer& state, uint32_t n,
+                                    const OrbitCamera& camera, const vk::OffscreenTarget& target) {
+    context.submitOnce([&](VkCommandBuffer cmd) {
+        renderer.record(cmd, state, n, camera, target.color().get(), target.color().view(), {target.width(), target.height()});
+    });
+    return vk::readbackImage(context, renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+}
+
 // burst_seconds > 0: the film poked on its side facing the camera after the steps, drawn that
 // long into its burst.
 Frame renderScene(vk::Context& context, const char* scene, RenderSettings settings,
@@ -61,10 +78,7 @@ Frame renderScene(vk::Context& context, const char* scene, RenderSettings settin
     const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
     settings.tessellation = 12;
     BubbleRenderer renderer(context, surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, settings);
-    glm::vec3 centre;
-    float radius;
-    boundingSphere(renderer.vertices(), centre, radius);
-    OrbitCamera camera = frameSphere(centre, radius);
+    OrbitCamera camera = framedCamera(renderer);
     if (adjust_camera) adjust_camera(camera);
     const uint32_t w = 320 * scale, h = 240 * scale;
     vk::OffscreenTarget target(context, w, h);
@@ -197,19 +211,11 @@ TEST_F(GpuTest, KeptBackgroundGivesTheSamePixelsAsDrawingIt) {
         RenderSettings settings;
         settings.samples = samples;
         BubbleRenderer renderer(context(), surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, settings);
-        glm::vec3 centre;
-        float radius;
-        boundingSphere(renderer.vertices(), centre, radius);
-        const OrbitCamera still = frameSphere(centre, radius);
+        const OrbitCamera still = framedCamera(renderer);
         OrbitCamera moved = still;
         moved.yaw += 0.3f;
         vk::OffscreenTarget target(context(), 160, 120);
-        auto frame = [&](const OrbitCamera& camera) {
-            context().submitOnce([&](VkCommandBuffer cmd) {
-                renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {160, 120});
-            });
-            return vk::readbackImage(context(), renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-        };
+        auto frame = [&](const OrbitCamera& camera) { return hdrFrame(context(), renderer, solver.currentState(), grid.n, camera, target); };
         const auto drawn = frame(still);  // drawn into the frame
         const auto kept = frame(still);   // drawn into the kept image, copied
         const auto copied = frame(still); // copied
@@ -352,18 +358,12 @@ TEST_F(GpuTest, HighlightFollowsTheCameraAndTheSun) {
     settings.detail_error_px = 0.0f; // the finest triangles: the highlight is drawn apart
     const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
     BubbleRenderer kept(context(), scene->surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, settings);
-    glm::vec3 centre;
-    float radius;
-    boundingSphere(kept.vertices(), centre, radius);
-    const OrbitCamera first = frameSphere(centre, radius);
+    const OrbitCamera first = framedCamera(kept);
     OrbitCamera turned = first;
     turned.yaw += 0.6f;
     vk::OffscreenTarget target(context(), 160, 120);
     auto frame = [&](BubbleRenderer& renderer, const OrbitCamera& camera) {
-        context().submitOnce([&](VkCommandBuffer cmd) {
-            renderer.record(cmd, solver.currentState(), scene->grid.n, camera, target.color().get(), target.color().view(), {160, 120});
-        });
-        return vk::readbackImage(context(), renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        return hdrFrame(context(), renderer, solver.currentState(), scene->grid.n, camera, target);
     };
     const auto before = frame(kept, first);
     EXPECT_TRUE(frame(kept, first) == before) << "a still view draws the same frame";
