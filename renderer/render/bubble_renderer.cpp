@@ -554,10 +554,11 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         drawSide(pipeline, {{first, uint32_t(count)}});
         vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
     };
+    const FilmPipelines* highlight = highlight_apart ? &filmPipelines(view | gpu::kHighlightOnly) : nullptr;
     drawSide(film.far_side, facing.away);
-    if (highlight_apart) drawHighlight(filmPipelines(view | gpu::kHighlightOnly).far_side, 0, lit.far.size());
+    if (highlight) drawHighlight(highlight->far_side, 0, lit.far.size());
     drawSide(film.near_side, facing.towards);
-    if (highlight_apart) drawHighlight(filmPipelines(view | gpu::kHighlightOnly).near_side, uint32_t(lit.far.size()), lit.near.size());
+    if (highlight) drawHighlight(highlight->near_side, uint32_t(lit.far.size()), lit.near.size());
     vkCmdEndRendering(cmd);
 
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
