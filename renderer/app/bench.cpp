@@ -136,15 +136,25 @@ std::vector<BenchFigure> meshBuild(vk::Context&) {
     return {{"mesh.build_ms.10k_faces", ms, "ms", 5}};
 }
 
+// The bubble's film is past its start-up after this many steps (5 simulated seconds): from a
+// fresh film its solve takes two V-cycles a step for about 2.5 s, then one (1.08 a step on
+// average over a minute of film), where the cube's film settles within 25 steps.
+constexpr int kBubbleStartUpSteps = 300;
+
 // Steps per second of the flow on the GPU (`name`) and of the CPU reference (name.cpu_reference)
-// in the same run; the GPU solver is left for more figures.
+// in the same run, after `warmup` steps; with `start_up` > 0 also the GPU's over the film's first
+// steps (name.start_up, the median of `runs` after `start_up`), on the way there. The GPU solver
+// is left for more figures.
 std::unique_ptr<GpuFluidSolver> stepRates(vk::Context& context, const FluidGrid& grid, const FluidParams& params,
-                                          const std::string& name, int warmup, int runs, std::vector<BenchFigure>& figures) {
+                                          const std::string& name, int warmup, int runs, std::vector<BenchFigure>& figures,
+                                          int start_up = 0) {
     auto gpu = std::make_unique<GpuFluidSolver>(context, grid, params);
-    const double gpu_ms = medianOf(warmup, runs, [&] {
+    auto gpuStep = [&] {
         gpu->step({});
         return gpu->lastStepMilliseconds();
-    });
+    };
+    if (start_up > 0) figures.push_back({name + ".start_up", 1000.0 / medianOf(start_up, runs, gpuStep), "steps/s", runs});
+    const double gpu_ms = medianOf(std::max(0, warmup - (start_up > 0 ? start_up + runs : 0)), runs, gpuStep);
     figures.push_back({name, 1000.0 / gpu_ms, "steps/s", runs});
     CpuFluidSolver cpu(grid, params);
     const double cpu_ms = medianOf(warmup, runs, [&] {
@@ -189,7 +199,8 @@ std::vector<BenchFigure> simulateRates(vk::Context& context) {
     return figures;
 }
 
-// The 54-patch bubble at the viewer's CPU-device resolution, both models.
+// The 54-patch bubble at the viewer's CPU-device resolution, both models: the film past its
+// start-up, and (.start_up) over its first steps.
 std::vector<BenchFigure> bubbleRates(vk::Context& context) {
     std::vector<BenchFigure> figures;
     const SceneFile scene = loadSceneFile((std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string());
@@ -197,7 +208,7 @@ std::vector<BenchFigure> bubbleRates(vk::Context& context) {
     FluidParams params = scene.settings.fluid; // its own physical settings
     params.resolution = 32;
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
-    stepRates(context, grid, params, "simulate.steps_per_s.bubble.32", 20, 31, figures);
+    stepRates(context, grid, params, "simulate.steps_per_s.bubble.32", kBubbleStartUpSteps, 31, figures, 20);
     params.model = FilmModel::Stam;
     params.viscosity = params.gravity = -1; // its own defaults
     stepRates(context, grid, params, "simulate.steps_per_s.bubble.32.stam", 20, 31, figures);
@@ -206,7 +217,7 @@ std::vector<BenchFigure> bubbleRates(vk::Context& context) {
 
 // The viewer's loop on the 54-patch bubble at 1280x720: a flow step (its own settings, the
 // viewer's CPU-device resolution) and a frame of the viewer's first view (the scene's camera and
-// lighting), past the flow's start-up; `.framed`: the bubble framed whole instead (a smaller
+// lighting), past the flow's start-up (kBubbleStartUpSteps); `.framed`: the bubble framed whole instead (a smaller
 // picture: the figure earlier versions reported).
 std::vector<BenchFigure> bubbleViewRate(vk::Context& context) {
     const SceneFile scene = loadSceneFile((std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string());
@@ -215,6 +226,7 @@ std::vector<BenchFigure> bubbleViewRate(vk::Context& context) {
     params.resolution = 32;
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     GpuFluidSolver solver(context, grid, params);
+    for (int i = 0; i < kBubbleStartUpSteps; ++i) solver.step({});
     RenderSettings settings = displayOnly();
     applySceneLighting(scene.settings, settings);
     settings.exposure = float(scene.settings.exposure);
@@ -452,7 +464,7 @@ std::vector<BenchGroup> allBenchmarks() {
             {{"mesh.build_ms.10k_faces"}, meshBuild},
             {{"simulate.steps_per_s.cube.64", "simulate.steps_per_s.cube.64.cpu_reference", "simulate.gpu_memory_mb.cube.64"},
              simulateRates},
-            {{"simulate.steps_per_s.bubble.32", "simulate.steps_per_s.bubble.32.cpu_reference", "simulate.steps_per_s.bubble.32.stam"},
+            {{"simulate.steps_per_s.bubble.32", "simulate.steps_per_s.bubble.32.start_up", "simulate.steps_per_s.bubble.32.cpu_reference", "simulate.steps_per_s.bubble.32.stam"},
              bubbleRates},
             {{"view.fps.bubble.1280x720", "view.fps.bubble.1280x720.step_ms", "view.fps.bubble.1280x720.frame_ms",
               "view.fps.bubble.1280x720.framed"},

@@ -17,8 +17,11 @@ namespace bubble {
 namespace {
 
 // A level whose passes have at most this many items (cells and ghosts) runs within the coarse
-// cycle's one workgroup: on CPU drivers a dispatch's fixed cost outweighs so little work.
-constexpr uint32_t kCoarseCycleItems = 1024;
+// cycle's one workgroup: on CPU drivers a dispatch's fixed cost outweighs so little work. (1,024
+// before: the bubble's 4-cell level, 1,944 items, then took four dispatches a cycle, 0.4 ms
+// more a cycle at `bubble.32`; the cube's 16-cell level at 32, 1,728 items, costs the same
+// either way.)
+constexpr uint32_t kCoarseCycleItems = 2048;
 // A coarsest level of more items than this (thousands of patches) is swept by dispatches over
 // the whole device instead: one workgroup would take its tens of sweeps alone.
 constexpr uint32_t kCoarseCycleMaxItems = 8192;
