@@ -73,6 +73,7 @@ vec4 Kernels::loadOperator(int i) { return a.op[i]; }
 vec4 Kernels::loadCellCoefficients(int i) { return a.cell_coefficients[i]; }
 AirWave Kernels::loadAirWave(uint k) { return a.air[k]; }
 uint Kernels::passMode(FluidPush pc) { return pc.mode; }
+uint Kernels::splatCount(FluidPush pc) { return pc.splat_count; }
 uvec4 Kernels::loadPatchEdges(int patch_id) { return a.grid->edges[size_t(patch_id)]; }
 GhostEntry Kernels::loadGhostEntry(uint k) { return a.grid->ghosts[k]; }
 GhostSource Kernels::loadGhostSource(uint k) { return a.grid->sources[k]; }

@@ -4,6 +4,7 @@
 #include "vk/context.h"
 #include "vk/pipeline.h"
 
+#include <algorithm>
 #include <iterator>
 #include <stdexcept>
 #include <string>
@@ -17,25 +18,27 @@ constexpr uint32_t bit(uint32_t binding) { return 1u << binding; }
 struct KernelEntry {
     const char* shader;
     uint32_t writes;
-    uint32_t modes = 0; // FluidPush::mode 0 .. modes - 1 each get a pipeline of their own (and no other)
+    uint32_t modes = 0;   // FluidPush::mode 0 .. modes - 1 each get a pipeline of their own (and no other)
+    bool columns = false; // a column pass (fluid/columns.h): workgroups of BUBBLE_FLUID_COLUMN_TILE rows
+    bool stirs = false;   // it adds the splats' forces: a pipeline of its own for steps without any
 };
 
 // In FluidKernel's order, up to the level passes.
 constexpr KernelEntry kKernels[] = {
     {"fluid/fill_ghosts.comp", bit(BUBBLE_BINDING_STATE_IN)},
     {"fluid/fill_ghosts_scalar.comp", bit(BUBBLE_BINDING_PRESSURE)},
-    {"fluid/advect.comp", bit(BUBBLE_BINDING_STATE_OUT), 3},
-    {"fluid/diffuse.comp", bit(BUBBLE_BINDING_STATE_OUT)},
-    {"fluid/divergence.comp", bit(BUBBLE_BINDING_RHS) | bit(BUBBLE_BINDING_PARTIALS), 2},
+    {"fluid/advect.comp", bit(BUBBLE_BINDING_STATE_OUT), 3, false, true},
+    {"fluid/diffuse.comp", bit(BUBBLE_BINDING_STATE_OUT), 0, true},
+    {"fluid/divergence.comp", bit(BUBBLE_BINDING_RHS) | bit(BUBBLE_BINDING_PARTIALS), 2, true},
     {"fluid/volume.comp", bit(BUBBLE_BINDING_PARTIALS)},
     {"fluid/finish_reduction.comp", bit(BUBBLE_BINDING_CONTROL)},
-    {"fluid/subtract_gradient.comp", bit(BUBBLE_BINDING_STATE_OUT) | bit(BUBBLE_BINDING_PARTIALS), 2},
+    {"fluid/subtract_gradient.comp", bit(BUBBLE_BINDING_STATE_OUT) | bit(BUBBLE_BINDING_PARTIALS), 2, true},
     {"fluid/apply_volume.comp", bit(BUBBLE_BINDING_STATE_IN) | bit(BUBBLE_BINDING_PARTIALS), 2},
-    {"fluid/maccormack.comp", bit(BUBBLE_BINDING_STATE_OUT)},
+    {"fluid/maccormack.comp", bit(BUBBLE_BINDING_STATE_OUT), 0, false, true},
     {"fluid/multigrid_coarse_cycle.comp",
      bit(BUBBLE_BINDING_PRESSURE) | bit(BUBBLE_BINDING_PRESSURE_OUT) | bit(BUBBLE_BINDING_RHS) | bit(BUBBLE_BINDING_CONTROL)},
     {"fluid/extrapolate_pressure.comp", bit(BUBBLE_BINDING_PRESSURE) | bit(BUBBLE_BINDING_PRESSURE_PREVIOUS)},
-    {"fluid/film_operator.comp", bit(BUBBLE_BINDING_OPERATOR) | bit(BUBBLE_BINDING_CELL_COEFFICIENTS)},
+    {"fluid/film_operator.comp", bit(BUBBLE_BINDING_OPERATOR) | bit(BUBBLE_BINDING_CELL_COEFFICIENTS), 0, true},
     {"fluid/film_restrict.comp", bit(BUBBLE_BINDING_CELL_COEFFICIENTS)},
 };
 static_assert(std::size(kKernels) == uint32_t(FluidKernel::Level));
@@ -45,12 +48,13 @@ constexpr uint32_t kParts[] = {gpu::kLevelWhole, gpu::kLevelInterior, gpu::kLeve
 
 } // namespace
 
-VkPipeline FluidPipelines::get(FluidKernel kernel, uint32_t mode) const {
+VkPipeline FluidPipelines::get(FluidKernel kernel, uint32_t mode, bool stirred) const {
     const uint32_t k = uint32_t(kernel);
-    if (k >= uint32_t(FluidKernel::Level) || kKernels[k].modes == 0) return pipelines_[k];
-    if (mode >= kKernels[k].modes)
-        throw std::logic_error(std::string(kKernels[k].shader) + " has no mode " + std::to_string(mode));
-    return mode_pipelines_.at({kernel, mode});
+    if (k >= uint32_t(FluidKernel::Level)) return pipelines_[k];
+    const KernelEntry& entry = kKernels[k];
+    if (entry.modes > 0 && mode >= entry.modes)
+        throw std::logic_error(std::string(entry.shader) + " has no mode " + std::to_string(mode));
+    return pipelines_by_mode_.at({kernel, entry.modes > 0 ? mode : gpu::kAnyPassMode, stirred || !entry.stirs});
 }
 
 FluidKernel levelKernel(uint32_t kind, uint32_t part) { return FluidKernel(uint32_t(FluidKernel::Level) + 3 * part + kind); }
@@ -92,20 +96,20 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
     // (bindings.h's constant 2).
     auto columnTile = [](vk::SpecializationConstants& constants) { constants.add(2, uint32_t(BUBBLE_FLUID_COLUMN_TILE)); };
     for (uint32_t k = 0; k < uint32_t(FluidKernel::Level); ++k) {
-        const auto shader = vk::loadShader(device, kKernels[k].shader);
-        if (FluidKernel(k) == FluidKernel::Diffuse || FluidKernel(k) == FluidKernel::FilmOperator) {
-            vk::SpecializationConstants constants;
-            columnTile(constants);
-            pipelines_[k] = vk::makeComputePipeline(device, layout_, shader, &constants);
-        } else if (kKernels[k].modes == 0) {
-            pipelines_[k] = vk::makeComputePipeline(device, layout_, shader);
-        }
-        for (uint32_t mode = 0; mode < kKernels[k].modes; ++mode) {
-            vk::SpecializationConstants constants;
-            constants.add(0, mode); // bindings.h's kPassMode
-            if (FluidKernel(k) == FluidKernel::Divergence || FluidKernel(k) == FluidKernel::Subtract) columnTile(constants);
-            mode_pipelines_[{FluidKernel(k), mode}] = vk::makeComputePipeline(device, layout_, shader, &constants);
-        }
+        const KernelEntry& entry = kKernels[k];
+        const auto shader = vk::loadShader(device, entry.shader);
+        // A pipeline per mode (bindings.h's kPassMode, constant 0) where the kernel has modes,
+        // and per stirring (kStirred, constant 3) where it adds the splats.
+        for (uint32_t mode = 0; mode < std::max(entry.modes, 1u); ++mode)
+            for (bool stirred : {true, false}) {
+                if (!stirred && !entry.stirs) continue;
+                vk::SpecializationConstants constants;
+                if (entry.modes > 0) constants.add(0, mode);
+                if (!stirred) constants.add(3, 0u);
+                if (entry.columns) columnTile(constants);
+                pipelines_by_mode_[{FluidKernel(k), entry.modes > 0 ? mode : gpu::kAnyPassMode, stirred}] =
+                    vk::makeComputePipeline(device, layout_, shader, constants.entries.empty() ? nullptr : &constants);
+            }
     }
     const auto level_shader = vk::loadShader(device, "fluid/multigrid_level.comp");
     for (uint32_t part : kParts)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <tuple>
 
 namespace bubble {
 
@@ -37,17 +38,19 @@ uint32_t writtenBindings(FluidKernel kernel);
 class FluidPipelines {
 public:
     FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_layout);
-    // A kernel without modes of its own (none for those that have them).
+    // A multigrid level pass (from FluidKernel::Level on).
     VkPipeline operator[](FluidKernel kernel) const { return pipelines_[uint32_t(kernel)]; }
     // The kernel's pipeline for FluidPush::mode `mode`: the mode's own where the kernel has one
-    // per mode (another mode throws), else its one pipeline, which reads the mode.
-    VkPipeline get(FluidKernel kernel, uint32_t mode) const;
+    // per mode (another mode throws), else its one pipeline, which reads the mode; for a step
+    // that adds no splats (`stirred` false), the one without their loop where the kernel adds
+    // them.
+    VkPipeline get(FluidKernel kernel, uint32_t mode, bool stirred = true) const;
     VkPipelineLayout layout() const { return layout_; }
 
 private:
     vk::PipelineLayout layout_;
-    vk::Pipeline pipelines_[uint32_t(FluidKernel::Count)];
-    std::map<std::pair<FluidKernel, uint32_t>, vk::Pipeline> mode_pipelines_;
+    vk::Pipeline pipelines_[uint32_t(FluidKernel::Count)]; // the level passes'
+    std::map<std::tuple<FluidKernel, uint32_t, bool>, vk::Pipeline> pipelines_by_mode_; // (kernel, mode, stirred), before them
 };
 
 } // namespace bubble

@@ -120,9 +120,11 @@ int GpuFluidSolver::spare(std::initializer_list<int> used) const {
 void GpuFluidSolver::bindKernel(VkCommandBuffer cmd, FluidKernel kernel, const Binding& binding, const void* push,
                                 uint32_t push_size) {
     const VkDescriptorSet set = resources_.set(binding);
-    // Kernels before the level passes take FluidPush, whose mode may pick a pipeline of its own.
-    const bool fluid_push = kernel < FluidKernel::Level && push_size == sizeof(gpu::FluidPush);
-    const VkPipeline pipeline = fluid_push ? pipelines_.get(kernel, static_cast<const gpu::FluidPush*>(push)->mode) : pipelines_[kernel];
+    // A FluidPush's mode may pick a pipeline of its own, and so may a step without splats.
+    const auto* fluid_push = push_size == sizeof(gpu::FluidPush) ? static_cast<const gpu::FluidPush*>(push) : nullptr;
+    const VkPipeline pipeline = kernel >= FluidKernel::Level ? pipelines_[kernel]
+                                : fluid_push ? pipelines_.get(kernel, fluid_push->mode, fluid_push->splat_count > 0)
+                                             : pipelines_.get(kernel, 0);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_.layout(), 0, 1, &set, 0, nullptr);
     vkCmdPushConstants(cmd, pipelines_.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_size, push);

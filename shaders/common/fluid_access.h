@@ -25,6 +25,7 @@ vec4 loadCellCoefficients(int i); // the film's Marangoni coefficient and compre
 uvec4 loadPatchEdges(int patch_id); // per edge: neighbour + 1 (0: boundary) in bits 0..19, transform in 20..31
 AirWave loadAirWave(uint k); // the ambient air flow's waves (SolverControl)
 uint passMode(FluidPush pc); // pc.mode, or the pipeline's own constant for it (fluid/bindings.h)
+uint splatCount(FluidPush pc); // pc.splat_count, or 0 in a pipeline made for steps without stirring (fluid/bindings.h)
 GhostEntry loadGhostEntry(uint k);
 GhostSource loadGhostSource(uint k);
 

@@ -69,7 +69,7 @@ vec2 raiseIndex(int i, vec3 w) {
 vec2 splatForce(FluidPush pc, int i) {
     vec3 position = vec3(loadCellPosition(i));
     vec2 force = vec2(0.0f);
-    for (uint k = 0u; k < pc.splat_count; ++k) {
+    for (uint k = 0u; k < splatCount(pc); ++k) {
         vec3 d = position - vec3(pc.splat_pos[k]);
         float r = pc.splat_pos[k].w;
         float w = exp(-dot(d, d) / (r * r));

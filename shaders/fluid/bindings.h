@@ -60,6 +60,11 @@ layout(push_constant) uniform Push { FluidPush pc; };
 layout(constant_id = 0) const uint kPassMode = kAnyPassMode;
 uint passMode(FluidPush p) { return kPassMode != kAnyPassMode ? kPassMode : p.mode; }
 #endif
+// Whether the pass's pipeline is made for a step that stirs (constant 3): without, the splats'
+// loop is compiled out. lavapipe runs a loop's body once under a lane mask even where no lane
+// takes it: the splats' loop with none to add cost 0.45 ms of the advection at `bubble.32`.
+layout(constant_id = 3) const bool kStirred = true;
+uint splatCount(FluidPush p) { return kStirred ? p.splat_count : 0u; }
 
 // The accessors of fluid_access.h over these bindings.
 vec4 loadState(int i) { return texelFetch(t_state_in, i); }
