@@ -17,11 +17,13 @@ namespace bubble {
 namespace {
 
 // A level whose passes have at most this many items (cells and ghosts) runs within the coarse
-// cycle's one workgroup: on CPU drivers a dispatch's fixed cost outweighs so little work. (1,024
-// before: the bubble's 4-cell level, 1,944 items, then took four dispatches a cycle, 0.4 ms
-// more a cycle at `bubble.32`; the cube's 16-cell level at 32, 1,728 items, costs the same
-// either way.)
-constexpr uint32_t kCoarseCycleItems = 2048;
+// cycle's one workgroup: on CPU drivers a dispatch's fixed cost outweighs so little work.
+constexpr uint32_t kCoarseCycleItems = 1024;
+// So does one of up to twice as many whose ghost entries outnumber its cells (4 cells a patch
+// side or fewer), which a whole-level dispatch computes the pass again for at each source: the
+// bubble's 4-cell level (1,944 items) in the coarse cycle takes 0.4 ms off a V-cycle at
+// `bubble.32`, where the cube's 16-cell level (1,728) would add 0.1 ms to a step at 64.
+constexpr uint32_t kCoarseCycleGhostlyItems = 2048;
 // A coarsest level of more items than this (thousands of patches) is swept by dispatches over
 // the whole device instead: one workgroup would take its tens of sweeps alone.
 constexpr uint32_t kCoarseCycleMaxItems = 8192;
@@ -67,9 +69,13 @@ void requireSubgroupArithmetic(const vk::Context& context) {
 // one workgroup, at least level 1; the level count where even the coarsest is too large.
 int coarseCycleLevel(const FluidGrid& grid) {
     auto items = [&](size_t level) { return size_t(grid.levels[level].n) * gpu::multigridRows(grid.levels[level].n) * grid.patches; };
+    auto inCoarseCycle = [&](size_t level) {
+        const uint32_t n = grid.levels[level].n;
+        return items(level) <= (4 * n + 4 > n * n ? kCoarseCycleGhostlyItems : kCoarseCycleItems);
+    };
     int level = int(grid.levels.size()) - 1;
     if (items(size_t(level)) > kCoarseCycleMaxItems) return level + 1;
-    while (level > 1 && items(size_t(level - 1)) <= kCoarseCycleItems) level -= 1;
+    while (level > 1 && inCoarseCycle(size_t(level - 1))) level -= 1;
     return level;
 }
 
