@@ -162,6 +162,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     film_vertex_ = vk::loadShader(device, "render/bubble.vert");
     film_fragment_ = vk::loadShader(device, "render/bubble.frag");
     const auto tonemap_frag = vk::loadShader(device, "render/tonemap.frag");
+    const auto tonemap_samples_frag = vk::loadShader(device, "render/tonemap_samples.frag");
     const auto droplet_vert = vk::loadShader(device, "render/droplet.vert");
     const auto droplet_frag = vk::loadShader(device, "render/droplet.frag");
 
@@ -195,6 +196,13 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     tonemap.fragment = tonemap_frag;
     tonemap.color_format = output_format;
     tonemap_ = vk::makeGraphicsPipeline(device, tonemap);
+    if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT && (context.properties().limits.sampledImageColorSampleCounts & msaa_samples_)) {
+        vk::SpecializationConstants samples;
+        samples.add(0, uint32_t(msaa_samples_)); // tonemap_samples.frag's kSamples
+        tonemap.fragment = tonemap_samples_frag;
+        tonemap.fragment_spec = &samples;
+        tonemap_samples_ = vk::makeGraphicsPipeline(device, tonemap);
+    }
 }
 
 BubbleRenderer::~BubbleRenderer() = default;
@@ -281,7 +289,7 @@ void BubbleRenderer::updateSurface(const LimitSurface& surface) {
     patches_ = patches;
     bubble_sets_.clear();
     vkResetDescriptorPool(context_.device(), pool_, 0);
-    tonemap_set_ = kept_display_set_ = VK_NULL_HANDLE; // the reset freed them; ensureTarget makes them again
+    tonemap_set_ = kept_display_set_ = samples_set_ = VK_NULL_HANDLE; // the reset freed them; ensureTarget makes them again
 }
 
 VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state, uint32_t fluid_n) {
@@ -318,14 +326,14 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
                                      std::move(single_background_), std::move(kept_display_)});
         const VkDevice device = context_.device();
         const VkDescriptorPool pool = pool_;
-        const std::array<VkDescriptorSet, 2> sets{tonemap_set_, kept_display_set_};
+        const std::array<VkDescriptorSet, 3> sets{tonemap_set_, kept_display_set_, samples_set_};
         retire_([old, old_images, device, pool, sets]() mutable {
             for (VkDescriptorSet set : sets)
                 if (set) vkFreeDescriptorSets(device, pool, 1, &set);
             old.reset();
             old_images.reset();
         });
-        tonemap_set_ = kept_display_set_ = VK_NULL_HANDLE;
+        tonemap_set_ = kept_display_set_ = samples_set_ = VK_NULL_HANDLE;
     } else {
         context_.waitIdle();
     }
@@ -334,6 +342,7 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
         vk::ImageDesc color{extent.width, extent.height};
         color.format = kHdrFormat;
         color.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT; // the kept background's copy
+        if (tonemap_samples_) color.usage |= VK_IMAGE_USAGE_SAMPLED_BIT;
         color.samples = msaa_samples_;
         msaa_color_ = vk::Image(context_, color);
         vk::ImageDesc depth = color;
@@ -362,6 +371,7 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
         display.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
         kept_display_ = vk::Image(context_, display);
         toneMapSet(kept_display_set_, single_background_);
+        if (tonemap_samples_) toneMapSet(samples_set_, msaa_color_);
     }
     kept_background_key_.clear(); // drawn before its first use
     kept_display_key_.clear();
@@ -481,6 +491,9 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     // Outside the bounds the output can come from the kept background tone-mapped once, and the
     // HDR target there is not needed (whole_hdr off).
     const bool display_kept = multisampled && !whole && kept && !settings_.whole_hdr;
+    // A display frame takes the film's part straight from the samples, with no resolve into the
+    // HDR target (every display frame, so that its pixels do not depend on what was kept).
+    const bool tone_map_samples = multisampled && !settings_.whole_hdr && tonemap_samples_;
     if (multisampled && !whole) {
         if (display_kept) {
             vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
@@ -491,7 +504,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
             beginRendering(cmd, target_->color().view(), VK_NULL_HANDLE, extent, wholeFrame(extent), VK_ATTACHMENT_LOAD_OP_DONT_CARE);
             drawSky(sky_single_);
             vkCmdEndRendering(cmd);
-            // The resolve writes over it.
+            // The resolve, where there is one, writes over it.
             const VkPipelineStageFlags2 output = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
             vk::memoryBarrier(cmd, output, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, output, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
         }
@@ -507,7 +520,8 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     const VkAttachmentLoadOp load = kept ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
     if (multisampled) {
         vk::transition(cmd, msaa_depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
-        beginRendering(cmd, msaa_color_.view(), msaa_depth_.view(), extent, area, load, target_->color().view(), droplets);
+        beginRendering(cmd, msaa_color_.view(), msaa_depth_.view(), extent, area, load,
+                       tone_map_samples ? VK_NULL_HANDLE : target_->color().view(), droplets);
     } else {
         vk::transition(cmd, target_->depth(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
         beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, area, load, VK_NULL_HANDLE, droplets);
@@ -562,11 +576,13 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     vkCmdEndRendering(cmd);
 
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    if (tone_map_samples)
+        vk::transition(cmd, msaa_color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     // The debug views are display colours: no exposure, no filmic curve.
     const bool debug_colours = settings_.debug_view >= 1 && settings_.debug_view <= 4;
     const gpu::TonemapPush tonemap{debug_colours ? 1.0f : settings_.exposure, debug_colours ? 1u : 0u};
-    auto drawToneMap = [&](VkDescriptorSet from) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_);
+    auto drawToneMap = [&](VkDescriptorSet from, VkPipeline pipeline) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_pipeline_layout_, 0, 1, &from, 0, nullptr);
         vkCmdPushConstants(cmd, tonemap_pipeline_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof tonemap, &tonemap);
         vkCmdDraw(cmd, 3, 1, 0, 0);
@@ -582,7 +598,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
             vk::transition(cmd, single_background_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
             vk::transition(cmd, kept_display_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
             beginRendering(cmd, kept_display_.view(), VK_NULL_HANDLE, extent, wholeFrame(extent), VK_ATTACHMENT_LOAD_OP_DONT_CARE);
-            drawToneMap(kept_display_set_);
+            drawToneMap(kept_display_set_, tonemap_);
             vkCmdEndRendering(cmd);
             vk::transition(cmd, kept_display_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
             vk::transition(cmd, single_background_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
@@ -606,7 +622,13 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
                        VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
         beginRendering(cmd, output_view, VK_NULL_HANDLE, extent, wholeFrame(extent), VK_ATTACHMENT_LOAD_OP_DONT_CARE);
     }
-    drawToneMap(tonemap_set_);
+    // The HDR target's tone-mapped over the pass's area, but where the samples give all of it;
+    // then theirs over the film's bounds.
+    if (!(tone_map_samples && (display_kept || whole))) drawToneMap(tonemap_set_, tonemap_);
+    if (tone_map_samples) {
+        vkCmdSetScissor(cmd, 0, 1, &area);
+        drawToneMap(samples_set_, tonemap_samples_);
+    }
     vkCmdEndRendering(cmd);
 }
 

@@ -72,7 +72,7 @@ public:
     void record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, uint32_t fluid_n, const OrbitCamera& camera,
                 VkImage output_image, VkImageView output_view, VkExtent2D extent);
     // The HDR (scene-referred, linear) image of the last frame, in SHADER_READ_ONLY_OPTIMAL
-    // (with settings().whole_hdr off, only the film's part of it may be up to date).
+    // (with settings().whole_hdr off it may not be up to date: the display image is).
     const vk::Image& hdr() const { return target_->color(); }
 
     RenderSettings& settings() { return settings_; }
@@ -124,7 +124,9 @@ private:
     vk::Sampler hdr_sampler_;
     vk::DescriptorSetLayout bubble_layout_, tonemap_layout_;
     vk::PipelineLayout bubble_pipeline_layout_, sky_layout_, droplet_layout_, tonemap_pipeline_layout_;
-    vk::Pipeline sky_, sky_kept_, sky_single_, droplets_, tonemap_;
+    // tonemap_samples_: the tone map from the multisampled target itself (tonemap_samples.frag),
+    // where the output needs no resolved HDR image; null where the device cannot sample it.
+    vk::Pipeline sky_, sky_kept_, sky_single_, droplets_, tonemap_, tonemap_samples_;
     struct FilmPipelines {
         vk::Pipeline far_side, near_side;
     };
@@ -141,6 +143,7 @@ private:
     vk::Image kept_display_;
     std::vector<unsigned char> kept_display_key_;
     VkDescriptorSet kept_display_set_ = VK_NULL_HANDLE; // the tone map's, reading single_background_
+    VkDescriptorSet samples_set_ = VK_NULL_HANDLE;      // tonemap_samples_'s, reading msaa_color_
     VkFormat output_format_;
     vk::DescriptorPool pool_;
     // The film's set for each state buffer drawn (and its grid's side), with the buffer's cells as texels.

@@ -16,6 +16,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 namespace bubble {
 namespace {
@@ -233,8 +234,10 @@ TEST_F(GpuTest, KeptBackgroundGivesTheSamePixelsAsDrawingIt) {
 // rest of the frame being the single-sample background (bubble_renderer.h): the same pixels, to
 // the bit, as drawing every pixel with samples, whether the background is drawn or kept, with
 // the film in the middle, partly outside the frame, or around the eye. Without the whole HDR
-// image, the output outside the bounds comes from the kept background tone-mapped once: the
-// same output, to the bit, at two exposures.
+// image, the output outside the bounds comes from the kept background tone-mapped once and the
+// film's part is tone-mapped from the samples themselves, with no resolve: the same output, to
+// the bit, whatever was kept, at two exposures; and the whole HDR image's tone-mapped but for
+// the rounding of its resolve (half floats).
 TEST_F(GpuTest, SamplesInTheFilmsBoundsGiveTheSamePixels) {
     const auto scene = testing::loadFluidScene("bubble.gltf", 16);
     const SubdivisionSurface& surface = scene->surface;
@@ -274,6 +277,15 @@ TEST_F(GpuTest, SamplesInTheFilmsBoundsGiveTheSamePixels) {
         return Frame{vk::readbackImage(context(), renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
                      vk::readbackImage(context(), target.color(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL)};
     };
+    // The largest difference between two outputs' display values (half floats).
+    auto largestDifference = [](const std::vector<unsigned char>& a, const std::vector<unsigned char>& b) {
+        const auto* x = reinterpret_cast<const Imath::half*>(a.data());
+        const auto* y = reinterpret_cast<const Imath::half*>(b.data());
+        float largest = 0.0f;
+        for (size_t i = 0; i < a.size() / sizeof(Imath::half); ++i) largest = std::max(largest, std::abs(float(x[i]) - float(y[i])));
+        return largest;
+    };
+    std::map<std::pair<std::string, float>, std::vector<unsigned char>> display_drawn; // by camera and exposure
     for (const auto& [name, camera] : {std::pair{"framed", framed}, std::pair{"aside", aside}, std::pair{"inside", inside}})
         for (const char* background : {"drawn", "kept", "copied", "copied, exposed anew"}) {
             SCOPED_TRACE(std::string(name) + ", background " + background);
@@ -282,15 +294,18 @@ TEST_F(GpuTest, SamplesInTheFilmsBoundsGiveTheSamePixels) {
             const Frame reference = frame(whole_renderer, camera), bounded_frame = frame(bounded_renderer, camera);
             EXPECT_TRUE(bounded_frame.hdr == reference.hdr);
             EXPECT_TRUE(bounded_frame.output == reference.output);
-            EXPECT_TRUE(frame(display_renderer, camera).output == reference.output);
+            const Frame display = frame(display_renderer, camera);
+            const auto [first, added] = display_drawn.try_emplace({name, exposure}, display.output);
+            EXPECT_TRUE(display.output == first->second) << "the display frame depends on what was kept";
+            EXPECT_LT(largestDifference(display.output, reference.output), 4e-3f);
         }
     // The surface evaluated anew (as after the cage moves) resets the renderer's descriptor pool:
     // its next frames, and the kept display, are made from sets allocated afresh.
     display_renderer.updateSurface(surface.limit);
+    display_renderer.settings().exposure = 1.0f;
     for (const char* background : {"drawn", "kept", "copied"}) {
         SCOPED_TRACE(std::string("after the surface's update, background ") + background);
-        const Frame reference = frame(whole_renderer, framed);
-        EXPECT_TRUE(frame(display_renderer, framed).output == reference.output);
+        EXPECT_TRUE(frame(display_renderer, framed).output == display_drawn.at({"framed", 1.0f}));
     }
 }
 
