@@ -217,8 +217,8 @@ std::vector<BenchFigure> bubbleRates(vk::Context& context) {
 
 // The viewer's loop on the 54-patch bubble at 1280x720: a flow step (its own settings, the
 // viewer's CPU-device resolution) and a frame of the viewer's first view (the scene's camera and
-// lighting), past the flow's start-up (kBubbleStartUpSteps); `.framed`: the bubble framed whole instead (a smaller
-// picture: the figure earlier versions reported).
+// lighting), past the flow's start-up (kBubbleStartUpSteps); `.framed`: the bubble framed whole
+// instead (a smaller picture: the figure earlier versions reported).
 std::vector<BenchFigure> bubbleViewRate(vk::Context& context) {
     const SceneFile scene = loadSceneFile((std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string());
     const SubdivisionSurface surface = buildSubdivisionSurface(scene.soup, "bubble.gltf");
