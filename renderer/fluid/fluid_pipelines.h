@@ -38,12 +38,10 @@ uint32_t writtenBindings(FluidKernel kernel);
 class FluidPipelines {
 public:
     FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_layout);
-    // A multigrid level pass (from FluidKernel::Level on).
-    VkPipeline operator[](FluidKernel kernel) const { return pipelines_[uint32_t(kernel)]; }
     // The kernel's pipeline for FluidPush::mode `mode`: the mode's own where the kernel has one
     // per mode (another mode throws), else its one pipeline, which reads the mode; for a step
     // that adds no splats (`stirred` false), the one without their loop where the kernel adds
-    // them.
+    // them. A multigrid level pass (from FluidKernel::Level on) has one pipeline.
     VkPipeline get(FluidKernel kernel, uint32_t mode, bool stirred = true) const;
     VkPipelineLayout layout() const { return layout_; }
 

@@ -128,9 +128,8 @@ void GpuFluidSolver::bindKernel(VkCommandBuffer cmd, FluidKernel kernel, const B
     const VkDescriptorSet set = resources_.set(binding);
     // A FluidPush's mode may pick a pipeline of its own, and so may a step without splats.
     const auto* fluid_push = push_size == sizeof(gpu::FluidPush) ? static_cast<const gpu::FluidPush*>(push) : nullptr;
-    const VkPipeline pipeline = kernel >= FluidKernel::Level ? pipelines_[kernel]
-                                : fluid_push ? pipelines_.get(kernel, fluid_push->mode, fluid_push->splat_count > 0)
-                                             : pipelines_.get(kernel, 0);
+    const VkPipeline pipeline = fluid_push ? pipelines_.get(kernel, fluid_push->mode, fluid_push->splat_count > 0)
+                                           : pipelines_.get(kernel, 0);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_.layout(), 0, 1, &set, 0, nullptr);
     vkCmdPushConstants(cmd, pipelines_.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_size, push);
