@@ -91,7 +91,7 @@ vk::Context& checkedDevice(vk::Context& context, const FluidGrid& grid) {
 GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, const FluidParams& params)
     : context_(checkedDevice(context, grid)), grid_(grid), params_(params),
       schedule_(buildMultigridSchedule(grid, coarseCycleLevel(grid))), resources_(context, grid, schedule_),
-      pipelines_(context, resources_.setLayout()), timer_(context, 2) {
+      pipelines_(context, resources_.setLayout()), timer_(context, 3) {
     if (grid.levels.size() > BUBBLE_FLUID_MAX_LEVELS) throw std::logic_error("GpuFluidSolver: too many grid levels");
     const gpu::MultigridStage& last = schedule_.stages.back();
     if (last.kind != gpu::kMultigridSmooth || last.level != 0)
@@ -179,6 +179,24 @@ void GpuFluidSolver::dispatchIndirect(VkCommandBuffer cmd, FluidKernel kernel, c
     if (profiling_submission_) markProfile(cmd, kernel, multigridLevelOf(push, push_size));
 }
 
+glm::uvec3 GpuFluidSolver::endGroups(uint32_t shape) const {
+    switch (shape) {
+    case gpu::kEndColumns: return columnGroups(grid_.n, grid_.patches);
+    case gpu::kEndInterior: return interiorGroups();
+    case gpu::kEndGhosts: return {groupsFor(grid_.ghostCount()), 1, 1};
+    default: return {1, 1, 1};
+    }
+}
+
+void GpuFluidSolver::dispatchEnd(VkCommandBuffer cmd, FluidKernel kernel, const Binding& binding, const gpu::FluidPush& push,
+                                 uint32_t shape, bool gated) {
+    if (!gated) return dispatch(cmd, kernel, binding, push, endGroups(shape));
+    recording_gate_ = kGatedEnd;
+    dispatchIndirect(cmd, kernel, binding, &push, sizeof push,
+                     offsetof(gpu::SolverControl, end_args) + sizeof(uint32_t) * 3 * shape);
+    recording_gate_ = kUngated;
+}
+
 void GpuFluidSolver::setProfiling(bool on) {
     if (on && !profile_timer_) profile_timer_ = std::make_unique<vk::GpuTimer>(context_, kProfileQueries);
     profile_totals_.clear();
@@ -197,17 +215,20 @@ void GpuFluidSolver::beginProfiledSubmission(VkCommandBuffer cmd) {
 void GpuFluidSolver::markProfile(VkCommandBuffer cmd, FluidKernel kernel, int level) {
     // A submission holds at most kMaxCyclesPerSubmission V-cycles: far fewer dispatches.
     if (profile_marks_.size() + 1 >= kProfileQueries) throw std::logic_error("GpuFluidSolver: too many dispatches to profile");
-    profile_marks_.emplace_back(kernel, level);
+    profile_marks_.push_back({kernel, level, recording_gate_});
     profile_timer_->write(cmd, uint32_t(profile_marks_.size()));
 }
 
-void GpuFluidSolver::collectProfile() {
+void GpuFluidSolver::collectProfile(bool end_ran) {
     if (!profiling_submission_) return;
     profiling_submission_ = false;
     if (profile_marks_.empty()) return;
     const std::vector<uint64_t> t = profile_timer_->read(uint32_t(profile_marks_.size() + 1));
+    const int cycles_ran = int(static_cast<const gpu::SolverControl*>(resources_.control.mapped())->iterations);
     for (size_t k = 0; k < profile_marks_.size(); ++k) {
-        auto& [ms, dispatches] = profile_totals_[profile_marks_[k]];
+        const ProfileMark& mark = profile_marks_[k];
+        if (mark.gate >= cycles_ran || (mark.gate == kGatedEnd && !end_ran)) continue;
+        auto& [ms, dispatches] = profile_totals_[{mark.kernel, mark.level}];
         ms += profile_timer_->milliseconds(t[k], t[k + 1]);
         dispatches += 1;
     }
@@ -267,16 +288,24 @@ void GpuFluidSolver::recordPlaneCoefficients(VkCommandBuffer cmd, const PassCoef
     vk::bufferBarriers(cmd, &barrier, 1);
 }
 
+void GpuFluidSolver::restore(const RecordingCursor& c) {
+    current_ = c.current;
+    before_projection_ = c.before_projection;
+    current_ghosts_filled_ = c.ghosts_filled;
+    steps_ = c.steps;
+    time_ = c.time;
+}
+
 void GpuFluidSolver::setCurrent(int buffer) {
     current_ = buffer;
     current_ghosts_filled_ = false;
 }
 
-void GpuFluidSolver::recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& base) {
+void GpuFluidSolver::recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& base, bool gated) {
     if (buffer == current_) current_ghosts_filled_ = true;
     gpu::FluidPush push = base;
     push.mode = uint32_t(grid_.ghostCount());
-    dispatch(cmd, FluidKernel::Ghosts, passBinding(buffer, buffer, buffer), push, glm::uvec3(groupsFor(grid_.ghostCount()), 1, 1));
+    dispatchEnd(cmd, FluidKernel::Ghosts, passBinding(buffer, buffer, buffer), push, gpu::kEndGhosts, gated);
 }
 
 void GpuFluidSolver::recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& base) {
@@ -322,6 +351,7 @@ void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const PassCoefficients& 
 }
 
 void GpuFluidSolver::recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPush& base) {
+    cycles_recorded_ = 0;
     recordGhosts(cmd, current_, base);
     // The first guess extrapolates the last two solves; its ghosts filled once more, then every
     // multigrid pass keeps them current. The divergence pass measures its residual too.
@@ -390,21 +420,23 @@ void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& bas
     }
     auto stage = [&](size_t s) { recordStage(cmd, stages[s], s + 1 == stages.size()); };
     for (int cycle = 0; cycle < cycles; ++cycle) {
+        recording_gate_ = cycles_recorded_++;
         for (uint32_t s = 0; s < schedule_.coarse_first; ++s) stage(s); // all of them where there is no coarse cycle
         if (schedule_.coarse_count > 0)
             dispatchIndirect(cmd, FluidKernel::CoarseCycle, onCurrent(), &coarse, sizeof coarse, offsetof(gpu::SolverControl, single_args));
         for (size_t s = schedule_.coarse_first + schedule_.coarse_count; s < stages.size(); ++s) stage(s);
         dispatchIndirect(cmd, FluidKernel::Finish, onCurrent(), &finish, sizeof finish, offsetof(gpu::SolverControl, single_args));
     }
+    recording_gate_ = kUngated;
 }
 
-void GpuFluidSolver::recordProjectEnd(VkCommandBuffer cmd, const PassCoefficients& c) {
+void GpuFluidSolver::recordProjectEnd(VkCommandBuffer cmd, const PassCoefficients& c, bool gated) {
     before_projection_ = current_; // left as it is until the next step's passes
     const int out = spare({current_});
     gpu::FluidPush drain = c.push;
     drain.coefficient = c.drain_kappa;
     drain.mode = params_.model == FilmModel::Chemomechanical ? 1 : 0;
-    dispatch(cmd, FluidKernel::Subtract, passBinding(current_, out, out), drain, columnGroups(grid_.n, grid_.patches));
+    dispatchEnd(cmd, FluidKernel::Subtract, passBinding(current_, out, out), drain, gpu::kEndColumns, gated);
     setCurrent(out);
 }
 
@@ -414,22 +446,22 @@ void GpuFluidSolver::recordProject(VkCommandBuffer cmd, const PassCoefficients& 
     recordProjectEnd(cmd, c);
 }
 
-void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& base, bool volume_summed) {
-    if (!volume_summed) dispatch(cmd, FluidKernel::Volume, onCurrent(), base, interiorGroups());
+void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& base, bool volume_summed, bool gated) {
+    if (!volume_summed) dispatchEnd(cmd, FluidKernel::Volume, onCurrent(), base, gpu::kEndInterior, gated);
     gpu::FluidPush finish = base;
     finish.patches = volume_summed ? columnPartialCount() : partialCount(); // the film's update's, or the volume pass's
     finish.mode = 2;
-    dispatch(cmd, FluidKernel::Finish, onCurrent(), finish, glm::uvec3(1));
+    dispatchEnd(cmd, FluidKernel::Finish, onCurrent(), finish, gpu::kEndSingle, gated);
     gpu::FluidPush apply = base;
     apply.coefficient = float(params_.evaporation);
     const bool evaporating = params_.evaporation > 0;
     apply.mode = evaporating ? 1 : 0; // then it sums the new volume, the next step's target
-    dispatch(cmd, FluidKernel::ApplyVolume, onCurrent(), apply, interiorGroups());
+    dispatchEnd(cmd, FluidKernel::ApplyVolume, onCurrent(), apply, gpu::kEndInterior, gated);
     current_ghosts_filled_ = false;
     if (evaporating) {
         finish.patches = partialCount(); // apply_volume's
         finish.mode = 3;
-        dispatch(cmd, FluidKernel::Finish, onCurrent(), finish, glm::uvec3(1));
+        dispatchEnd(cmd, FluidKernel::Finish, onCurrent(), finish, gpu::kEndSingle, gated);
     }
 }
 
@@ -455,22 +487,26 @@ void GpuFluidSolver::recordBeforeProjection(VkCommandBuffer cmd, const PassCoeff
     recordDiffuse(cmd, c);
 }
 
-void GpuFluidSolver::recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c) {
-    recordVolume(cmd, c.push, true);
-    recordGhosts(cmd, current_, c.push);
+void GpuFluidSolver::recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c, bool gated) {
+    recordVolume(cmd, c.push, true, gated);
+    recordGhosts(cmd, current_, c.push, gated);
     recordHandOff(cmd); // the state for drawing, the control buffer's figures for the host
     steps_ += 1;
     time_ += params_.dt;
 }
 
 StepReport GpuFluidSolver::step(const StepInput& input) {
-    // The V-cycles go in batches while the GPU says the solve goes on (the control buffer is
-    // host-visible): the first one cycle short of what the last step needed, then one at a
-    // time, so a step is mostly three submissions and no cycle is recorded in vain (a gated
-    // cycle's empty dispatches cost about as much as a submission's round trip on CPU drivers).
+    // One submission a step where it can be: the V-cycles the last step needed and one more,
+    // each gated by the GPU's convergence check, then the projection's end, gated to run once
+    // they have stopped. Where they have not (the solve needs more cycles than that), the end
+    // did nothing: the cycles go on one a submission while the GPU says the solve goes on (the
+    // control buffer is host-visible), and the end follows. On lavapipe a submission's round
+    // trip costs about 0.9 ms of a 16 ms step at `bubble.32`, a gated cycle's empty dispatches
+    // under 0.1.
     const PassCoefficients c = coefficientsFor(input);
     const auto* control = static_cast<const gpu::SolverControl*>(resources_.control.mapped());
-    const int first_batch = std::clamp(last_cycles_ - 1, 1, kMaxCyclesPerSubmission);
+    const int first_batch = std::clamp(last_cycles_ + 1, 2, kMaxCyclesPerSubmission);
+    RecordingCursor before_end{};
     context_.submitOnce([&](VkCommandBuffer cmd) {
         timer_.reset(cmd);
         timer_.write(cmd, 0);
@@ -478,27 +514,36 @@ StepReport GpuFluidSolver::step(const StepInput& input) {
         recordBeforeProjection(cmd, c);
         recordProjectStart(cmd, c.push);
         recordCycles(cmd, c.push, first_batch);
-        recordHandOff(cmd);
-    });
-    collectProfile();
-    while (control->single_args[0] != 0) { // armed: above the tolerance and below the cap
-        context_.submitOnce([&](VkCommandBuffer cmd) {
-            beginProfiledSubmission(cmd);
-            recordCycles(cmd, c.push, 1);
-            recordHandOff(cmd);
-        });
-        collectProfile();
-    }
-    context_.submitOnce([&](VkCommandBuffer cmd) {
-        beginProfiledSubmission(cmd);
-        recordProjectEnd(cmd, c);
-        recordAfterProjection(cmd, c);
+        before_end = cursor();
+        recordProjectEnd(cmd, c, true);
+        recordAfterProjection(cmd, c, true);
         timer_.write(cmd, 1);
     });
-    collectProfile();
+    const bool end_ran = control->single_args[0] == 0; // the cycles stopped (armed: above the tolerance, below the cap)
+    collectProfile(end_ran);
+    uint32_t last_query = 1;
+    if (!end_ran) {
+        restore(before_end);
+        do {
+            context_.submitOnce([&](VkCommandBuffer cmd) {
+                beginProfiledSubmission(cmd);
+                recordCycles(cmd, c.push, 1);
+                recordHandOff(cmd);
+            });
+            collectProfile();
+        } while (control->single_args[0] != 0);
+        context_.submitOnce([&](VkCommandBuffer cmd) {
+            beginProfiledSubmission(cmd);
+            recordProjectEnd(cmd, c);
+            recordAfterProjection(cmd, c);
+            timer_.write(cmd, 2);
+        });
+        collectProfile();
+        last_query = 2;
+    }
     if (profiling_) ++profiled_steps_;
-    const auto t = timer_.read(2);
-    last_ms_ = timer_.milliseconds(t[0], t[1]);
+    const auto t = timer_.read(last_query + 1);
+    last_ms_ = timer_.milliseconds(t[0], t[last_query]);
     last_cycles_ = int(control->iterations);
     if (params_.evaporation > 0) volume_target_ = control->volume_target;
     return {int(control->iterations), double(control->residual), double(control->volume)};

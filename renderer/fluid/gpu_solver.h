@@ -45,8 +45,8 @@ public:
     double lastStepMilliseconds() const { return last_ms_; }
     double time() const { return time_; }
     size_t gpuBytes() const { return resources_.bytes(); }
-    // The most V-cycles step() records in its first submission (it goes by the last step's
-    // count; the GPU skips those not needed).
+    // The most V-cycles step() records in its first submission (one more than the last step
+    // needed; the GPU skips those not needed).
     static constexpr int kMaxCyclesPerSubmission = 8;
 
     // GPU time per pass of step(), for finding where a step's time goes: with profiling on,
@@ -73,6 +73,11 @@ private:
     // Gated by the GPU: the groups come from the control buffer at `offset`.
     void dispatchIndirect(VkCommandBuffer cmd, FluidKernel kernel, const Binding& binding, const void* push,
                           uint32_t push_size, VkDeviceSize offset);
+    // A dispatch of one of the projection's end's shapes (gpu::kEnd*); `gated`: only once the
+    // V-cycles recorded before it have stopped (SolverControl::end_args).
+    void dispatchEnd(VkCommandBuffer cmd, FluidKernel kernel, const Binding& binding, const gpu::FluidPush& push,
+                     uint32_t shape, bool gated);
+    glm::uvec3 endGroups(uint32_t shape) const;
     void bindKernel(VkCommandBuffer cmd, FluidKernel kernel, const Binding& binding, const void* push, uint32_t push_size);
     // What the kernel wrote, made visible to the passes after it (and to indirect dispatch,
     // where it wrote the control buffer).
@@ -88,13 +93,14 @@ private:
     Binding passBinding(int in, int out, int b, int c = -1) const { return {in, out, b, c < 0 ? b : c, false}; }
     Binding onCurrent() const { return passBinding(current_, current_, current_); }
 
-    void recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& push);
+    void recordGhosts(VkCommandBuffer cmd, int buffer, const gpu::FluidPush& push, bool gated = false);
     void recordAdvect(VkCommandBuffer cmd, const gpu::FluidPush& push); // and the forces
     void recordDiffuse(VkCommandBuffer cmd, const PassCoefficients& c);
     // The field table's per-plane coefficients into the control buffer, for the passes after.
     void recordPlaneCoefficients(VkCommandBuffer cmd, const PassCoefficients& c);
     void recordBeforeProjection(VkCommandBuffer cmd, const PassCoefficients& c);
-    void recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c);
+    // gated: the end of a projection whose V-cycles may not have stopped (dispatchEnd).
+    void recordAfterProjection(VkCommandBuffer cmd, const PassCoefficients& c, bool gated = false);
     // The projection: its start (first guess, right-hand side, armed V-cycles), V-cycles, and
     // its end (the gradient subtracted; with it the drainage and the film volume's sum).
     void recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPush& push);
@@ -102,10 +108,10 @@ private:
     void recordStage(VkCommandBuffer cmd, const gpu::MultigridStage& stage, bool measured = false);
     // `cycles` V-cycles of the schedule, each gated by the GPU's convergence check.
     void recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& push, int cycles);
-    void recordProjectEnd(VkCommandBuffer cmd, const PassCoefficients& c);
+    void recordProjectEnd(VkCommandBuffer cmd, const PassCoefficients& c, bool gated = false);
     void recordProject(VkCommandBuffer cmd, const PassCoefficients& c, int cycles);
     // volume_summed: the projection's last pass has summed the film volume already.
-    void recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& push, bool volume_summed);
+    void recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& push, bool volume_summed, bool gated = false);
     PassCoefficients coefficientsFor(const StepInput& input) const;
 
     vk::Context& context_;
@@ -129,16 +135,34 @@ private:
     bool current_ghosts_filled_ = false; // state[current_]'s ghost cells are up to date
     void setCurrent(int buffer);         // a pass's result becomes the state, its ghosts stale
     int before_projection_ = -1; // the last projection's input, for divergenceBeforeAfter()
-    vk::GpuTimer timer_;
+    // Where recording stands, to go back to where a gated end did not run.
+    struct RecordingCursor {
+        int current, before_projection;
+        bool ghosts_filled;
+        uint64_t steps;
+        double time;
+    };
+    RecordingCursor cursor() const { return {current_, before_projection_, current_ghosts_filled_, steps_, time_}; }
+    void restore(const RecordingCursor& c);
+    vk::GpuTimer timer_; // a step's start, its first submission's end, the end of the last where there are more
     double last_ms_ = 0;
 
     // Profiling (setProfiling): the dispatches of the submission being recorded, each with the
     // timestamp after it; their times added up per (kernel, level) once it has run.
+    // Gated dispatches that did nothing are left out: the marks know the V-cycle (its number in
+    // the step) or the gated end they belong to, and the step how many cycles ran.
+    static constexpr int kUngated = -1, kGatedEnd = -2;
+    struct ProfileMark {
+        FluidKernel kernel;
+        int level, gate;
+    };
     void beginProfiledSubmission(VkCommandBuffer cmd);
     void markProfile(VkCommandBuffer cmd, FluidKernel kernel, int level);
-    void collectProfile();
+    void collectProfile(bool end_ran = true);
     std::unique_ptr<vk::GpuTimer> profile_timer_;
-    std::vector<std::pair<FluidKernel, int>> profile_marks_;
+    std::vector<ProfileMark> profile_marks_;
+    int recording_gate_ = kUngated;
+    int cycles_recorded_ = 0; // this step's, before the cycles being recorded
     bool profiling_ = false;
     bool profiling_submission_ = false;
     std::map<std::pair<FluidKernel, int>, std::pair<double, uint64_t>> profile_totals_;

@@ -40,6 +40,12 @@ void GpuFluidSolver::setState(const FluidState& state) {
         control.level_layout[l] = {level.n, level.base, level.ghost_first, 0};
     }
     control.single_args[1] = control.single_args[2] = 1;
+    for (uint32_t shape = 0; shape < BUBBLE_END_DISPATCHES; ++shape) {
+        const glm::uvec3 groups = endGroups(shape);
+        control.end_groups[shape] = groups.x;
+        control.end_args[3 * shape + 1] = groups.y;
+        control.end_args[3 * shape + 2] = groups.z;
+    }
     control.max_iterations = uint32_t(params_.max_pressure_cycles);
     control.tolerance = float(params_.residual);
     control.volume_target = float(state.volume_target);

@@ -29,6 +29,7 @@
 #define BUBBLE_FLUID_COLUMN_TILE 4
 #define BUBBLE_FLUID_MAX_SPLATS 2
 #define BUBBLE_FLUID_MAX_LEVELS 12
+#define BUBBLE_END_DISPATCHES 4 // the shapes of the projection's end's dispatches (kEnd*)
 #define BUBBLE_STATE_PLANES 1
 #define BUBBLE_AIR_WAVES 8 // plane waves of the ambient air flow's stream function
 
@@ -201,6 +202,11 @@ struct SolverControl {
     float surfactant;        // the surfactant's total before its correction
     float surfactant_scale;  // its correction factor
     float surfactant_target; // what its total must be
+    // The projection's end (the gradient's subtraction and the passes after it, kEnd*) where a
+    // submission records it behind V-cycles that may not suffice: its dispatches' arguments,
+    // zero groups while the solve goes on, and the x counts they take once it has stopped.
+    uint end_args[3 * BUBBLE_END_DISPATCHES];
+    uint end_groups[BUBBLE_END_DISPATCHES];
 };
 
 BUBBLE_GPU_END
@@ -226,7 +232,7 @@ static_assert(offsetof(bubble::gpu::SolverControl, level_args) == BUBBLE_PLANE_B
               offsetof(bubble::gpu::SolverControl, single_args) == BUBBLE_PLANE_BYTES + 4 * 9 * BUBBLE_FLUID_MAX_LEVELS &&
               offsetof(bubble::gpu::SolverControl, level_layout) == BUBBLE_PLANE_BYTES + 4 * (12 * BUBBLE_FLUID_MAX_LEVELS + 3) &&
               offsetof(bubble::gpu::SolverControl, levels) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 3) &&
-              sizeof(bubble::gpu::SolverControl) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 16));
+              sizeof(bubble::gpu::SolverControl) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 16 + 4 * BUBBLE_END_DISPATCHES));
 #undef BUBBLE_PLANE_BYTES
 #endif
 
@@ -265,6 +271,12 @@ BUBBLE_CONST uint kLevelWhole = 0u;    // interior cells and ghost entries
 BUBBLE_CONST uint kLevelInterior = 1u; // interior cells, in columns (fluid/columns.h)
 BUBBLE_CONST uint kLevelGhosts = 2u;   // ghost entries
 BUBBLE_CONST uint kStageFlipped = 1u;
+// The shapes of the projection's end's dispatches (SolverControl::end_args).
+BUBBLE_CONST uint kEndColumns = 0u;  // over the interior cells in columns
+BUBBLE_CONST uint kEndInterior = 1u; // over the interior cells in 8 x 8 tiles
+BUBBLE_CONST uint kEndGhosts = 2u;   // over the ghost entries
+BUBBLE_CONST uint kEndSingle = 3u;   // one workgroup
+
 BUBBLE_CONST uint kStageOlderIsZero = 2u;
 
 // Where the indirect arguments of a pass over `part` of `level` start in SolverControl's

@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // One workgroup sums the partials and acts on the totals (mode): 0 stores |b|^2 and arms the
 // pressure's V-cycles unless the first guess meets the tolerance; 1 counts a V-cycle, checks
-// the residual and stops the cycles once it is below tolerance or at the cap;
+// the residual and stops the cycles once it is below tolerance or at the cap (both open the
+// projection's end's gated dispatches once the cycles stop, and close them while they go on);
 // 2 sets the volume's and the surfactant's correction factors; 3 sets the volume target (after
 // evaporation).
 #include "bindings.h"
@@ -14,6 +15,7 @@ void armPressureCycles(bool done) {
             control.level_args[k] = done ? 0u : control.level_groups[k / 3u];
         }
     control.single_args[0] = done ? 0u : 1u;
+    for (uint k = 0u; k < uint(BUBBLE_END_DISPATCHES); ++k) control.end_args[3u * k] = done ? control.end_groups[k] : 0u;
 }
 
 void main() {

@@ -157,6 +157,35 @@ TEST_F(GpuTest, ProfiledStepsTimeEveryPassAndGiveTheSameFlow) {
     EXPECT_TRUE(profiled.passTimes().empty());
 }
 
+// step() records the V-cycles the last step needed and one more, then the projection's end,
+// gated to run once the cycles stop. A solve that needs more (a tight tolerance from a fresh
+// film) finds the end not run, goes on a cycle a submission and ends the step then: the flow
+// is the CPU's, and the profile counts each pass that ran once.
+TEST_F(GpuTest, StepsWhoseSolveOutrunsTheirFirstSubmissionMatchCpu) {
+    const Scene s = load("cube.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    params.residual = 1e-5;
+    CpuFluidSolver cpu(s.grid, params);
+    GpuFluidSolver gpu(context(), s.grid, params);
+    gpu.setProfiling(true);
+    int cycles = 0;
+    for (int step = 0; step < 4; ++step) {
+        const StepReport rc = cpu.step(stir());
+        const StepReport rg = gpu.step(stir());
+        // The first step records two cycles: more than that went past its first submission.
+        if (step == 0) EXPECT_GT(rg.pressure_cycles, 2);
+        EXPECT_NEAR(rc.pressure_cycles, rg.pressure_cycles, 1) << "step " << step;
+        expectWithin(compare(s.grid, cpu.state(), gpu.state()), 5e-5, "step " + std::to_string(step));
+        cycles += rg.pressure_cycles;
+    }
+    std::map<std::pair<std::string, int>, uint64_t> dispatches;
+    for (const GpuFluidSolver::PassTime& t : gpu.passTimes()) dispatches[{t.pass, t.level}] = t.dispatches;
+    EXPECT_EQ((dispatches[{"subtract_gradient", -1}]), 4u);
+    EXPECT_EQ((dispatches[{"apply_volume", -1}]), 4u);
+    EXPECT_EQ((dispatches[{"multigrid_smooth_measured_whole", 0}]), uint64_t(cycles));
+}
+
 // Before any step the ghost ring already holds the neighbours' values: a frame drawn at
 // step 0 (render --prewarm 0, the viewer after R) shows no patch edges.
 TEST_F(GpuTest, FluidGhostsAreFilledBeforeTheFirstStep) {
