@@ -91,7 +91,14 @@ CpuFluidSolver::~CpuFluidSolver() = default;
 
 void CpuFluidSolver::setState(const FluidState& state) {
     if (state.cells.size() != stateSize(grid_)) throw std::invalid_argument("CpuFluidSolver::setState: wrong size");
+    const size_t coarse_first = grid_.cellCount(); // the coarser levels follow the grid's cells
+    if (!state.coarse_film_coefficients.empty() && state.coarse_film_coefficients.size() != grid_.allLevelsCellCount() - coarse_first)
+        throw std::invalid_argument("CpuFluidSolver::setState: wrong film coefficient size");
     state_ = state;
+    state_.coarse_film_coefficients.clear(); // held in cell_coefficients_
+    for (size_t i = 0; i < state.coarse_film_coefficients.size(); ++i)
+        cell_coefficients_[coarse_first + i] = vec4(state.coarse_film_coefficients[i], 0.0f, 0.0f);
+    film_coarse_ = {!state.coarse_film_coefficients.empty(), false};
     scratch_a_.assign(state.cells.size(), vec4(0));
     scratch_b_ = scratch_c_ = before_projection_ = scratch_a_;
     rhs_.assign(grid_.allLevelsCellCount(), 0.0f);
@@ -100,7 +107,13 @@ void CpuFluidSolver::setState(const FluidState& state) {
     fillGhosts(state_.cells); // what is drawn before the first step has no seams
 }
 
-FluidState CpuFluidSolver::state() { return state_; }
+FluidState CpuFluidSolver::state() {
+    FluidState s = state_;
+    if (film_coarse_.coefficients_held)
+        for (size_t i = grid_.cellCount(); i < grid_.allLevelsCellCount(); ++i)
+            s.coarse_film_coefficients.emplace_back(cell_coefficients_[i].x, cell_coefficients_[i].y);
+    return s;
+}
 
 int CpuFluidSolver::planeOffset(uint32_t plane) const { return statePlaneOffset(grid_.n, grid_.patches, plane); }
 
@@ -235,14 +248,17 @@ void CpuFluidSolver::diffuse(const PassCoefficients& c) {
     if (x != &state_.cells) std::swap(state_.cells, *x);
 }
 
+// The film's operator on the grid (and its cell coefficients), then on the coarser levels what
+// `work` says.
 void buildFilmOperator(Kernels& k, const FluidGrid& grid, const FilmConstants& film, const vec4* state,
-                       std::vector<vec4>& op, std::vector<vec4>& cell_coefficients) {
+                       std::vector<vec4>& op, std::vector<vec4>& cell_coefficients, FilmCoarseLevels::Work work) {
     k.bind(grid, state, nullptr, nullptr, nullptr);
     k.a.cell_coefficients = cell_coefficients.data();
     FluidParams params;
-    for (size_t l = 0; l < grid.levels.size(); ++l) {
+    const size_t levels = work == FilmCoarseLevels::Keep ? 1 : grid.levels.size();
+    for (size_t l = 0; l < levels; ++l) {
         const MultigridPush m = multigridPush(grid, params, int(l), l == 0 ? kMultigridSmooth : kMultigridRestrict);
-        if (l > 0) // its cell coefficients from the finer level's, ghosts included
+        if (l > 0 && work == FilmCoarseLevels::Restrict) // its cell coefficients from the finer level's, ghosts included
             for (uint p = 0; p < m.patches; ++p)
                 for (uint y = 0; y < multigridRows(m.n); ++y)
                     for (uint x = 0; x < m.n; ++x) {
@@ -264,7 +280,7 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
     const bool film = params_.model == FilmModel::Chemomechanical;
     fillGhosts(state_.cells);
     before_projection_ = state_.cells;
-    if (film) buildFilmOperator(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_);
+    if (film) buildFilmOperator(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_, film_coarse_.next(state_.steps));
     // The pressure is read with the rest of projectionAround (the last step's), and not used.
     k_->bind(grid_, state_.cells.data(), nullptr, state_.pressure.data(), nullptr);
     double b2 = 0;
@@ -288,9 +304,16 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
     if (b2 > 0) {
         k_->bind(grid_, nullptr, nullptr, pressure_a_.data(), rhs_.data());
         report_.residual = std::sqrt(residualNorm2() / b2);
+        bool rebuilt = false;
         while (report_.residual > params_.residual && report_.pressure_cycles < params_.max_pressure_cycles) {
+            const double before = report_.residual;
             report_.residual = std::sqrt(vCycle() / b2);
             ++report_.pressure_cycles;
+            if (film && !rebuilt && report_.residual > params_.residual && report_.pressure_cycles < params_.max_pressure_cycles &&
+                coarseLevelsStale(float(before), float(report_.residual))) {
+                buildFilmOperator(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_, FilmCoarseLevels::Restrict);
+                rebuilt = true;
+            }
         }
     }
     std::copy(pressure_a_.begin(), pressure_a_.begin() + ptrdiff_t(state_.pressure.size()), state_.pressure.begin());
@@ -350,7 +373,7 @@ std::pair<double, double> measureDivergence(const FluidGrid& grid, const FluidPa
     std::vector<vec4> op = grid.laplacian_operator, cell_coefficients(grid.allLevelsCellCount(), vec4(0));
     const bool film = params.model == FilmModel::Chemomechanical;
     const FilmConstants constants = passCoefficients(grid, params, FluidState{}, {}).film;
-    if (film) buildFilmOperator(k, grid, constants, before_projection.data(), op, cell_coefficients);
+    if (film) buildFilmOperator(k, grid, constants, before_projection.data(), op, cell_coefficients, FilmCoarseLevels::Restrict);
     k.a = {&grid, before_projection.data(), nullptr, nullptr, pressure.data(), nullptr, op.data(), cell_coefficients.data()};
     double before = 0, after = 0;
     forEachInterior(grid, [&](int, int, int, int i) {

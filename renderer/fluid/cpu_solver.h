@@ -45,6 +45,7 @@ private:
     std::vector<glm::vec4> scratch_a_, scratch_b_, scratch_c_, before_projection_;
     std::vector<float> rhs_, pressure_a_, pressure_b_; // every multigrid level
     std::vector<glm::vec4> operator_, cell_coefficients_; // the multigrid's operator and the film's coefficients, every level
+    FilmCoarseLevels film_coarse_;
     std::unique_ptr<Kernels> k_;
     StepReport report_;
 

@@ -49,8 +49,9 @@ double valueNoise(glm::dvec3 p, uint64_t seed) {
 
 constexpr char kMagic[8] = {'B', 'U', 'B', 'F', 'L', 'O', 'W', '\0'};
 // 3: whole-file checksum, geometry fingerprint, physics settings; 4: the field table's planes;
-// 5: the chemomechanical film's settings and the model
-constexpr uint32_t kVersion = 5;
+// 5: the chemomechanical film's settings and the model; 6: the film's cell coefficients of the
+// coarser multigrid levels
+constexpr uint32_t kVersion = 6;
 
 uint64_t checksum(const void* data, size_t bytes, uint64_t h = 1469598103934665603ull) {
     const auto* p = static_cast<const unsigned char*>(data);
@@ -77,7 +78,7 @@ struct Header {
     uint64_t field_table; // fieldTableFingerprint: which fields the state planes hold
     double physics[kPhysicsCount];
     double surfactant_target;
-    uint64_t cell_count, pressure_count;
+    uint64_t cell_count, pressure_count, coefficient_count; // coefficient_count: 0 or the coarser levels' cells
     uint64_t file_checksum; // FNV-1a of the whole file with this field zero
 };
 
@@ -195,6 +196,7 @@ CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params) 
     CheckpointInfo info;
     info.patches = grid.patches;
     info.resolution = grid.n;
+    info.coarse_cells = grid.allLevelsCellCount() - grid.cellCount();
     info.seed = params.seed;
     info.geometry_fingerprint = checksum(grid.cell_pos.data(), grid.cell_pos.size() * sizeof(glm::vec4));
     info.film_area = grid.area;
@@ -225,12 +227,16 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     for (size_t k = 0; k < kPhysicsCount; ++k) h.physics[k] = info.physics.*physicsMember(k);
     h.cell_count = state.cells.size();
     h.pressure_count = state.pressure.size();
+    h.coefficient_count = state.coarse_film_coefficients.size();
+    if (h.coefficient_count != 0 && h.coefficient_count != info.coarse_cells)
+        throw std::logic_error("saveFluidState: film coefficients for another grid");
     // The header's place first, filled in once the payload's checksum is known: one copy of the state.
     std::string file(sizeof h, '\0');
     auto append = [&](const auto& v) { file.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0])); };
     append(state.cells);
     append(state.pressure);
     append(state.pressure_previous);
+    append(state.coarse_film_coefficients);
     h.file_checksum = fileChecksum(h, std::string_view(file).substr(sizeof h));
     std::memcpy(file.data(), &h, sizeof h);
     writeFileAtomically(path, file);
@@ -248,9 +254,11 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
              " cells is out of range (corrupt file)");
     const size_t cells = size_t(h.patches) * (h.resolution + 2) * (h.resolution + 2);
     const size_t state_size = cells * BUBBLE_STATE_PLANES;
-    if (h.cell_count != state_size || h.pressure_count != cells) fail("checkpoint sizes are inconsistent");
+    // The coarser levels hold fewer cells than the grid; the grid's check below pins their count.
+    if (h.cell_count != state_size || h.pressure_count != cells || h.coefficient_count >= cells)
+        fail("checkpoint sizes are inconsistent");
     const std::string_view payload = std::string_view(bytes).substr(sizeof h);
-    const size_t payload_bytes = state_size * sizeof(glm::vec4) + 2 * cells * sizeof(float);
+    const size_t payload_bytes = state_size * sizeof(glm::vec4) + 2 * cells * sizeof(float) + h.coefficient_count * sizeof(glm::vec2);
     if (payload.size() < payload_bytes) fail("checkpoint is truncated");
     if (payload.size() > payload_bytes) fail("checkpoint has trailing bytes");
     if (fileChecksum(h, payload) != h.file_checksum) fail("checkpoint checksum does not match (corrupt file)");
@@ -259,6 +267,7 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     if (h.patches != expected.patches || h.resolution != expected.resolution)
         fail("checkpoint is for " + std::to_string(h.patches) + " patches at " + std::to_string(h.resolution) +
              " cells, the scene has " + std::to_string(expected.patches) + " patches at " + std::to_string(expected.resolution));
+    if (h.coefficient_count != 0 && h.coefficient_count != expected.coarse_cells) fail("checkpoint sizes are inconsistent");
     if (h.field_table != fieldTableFingerprint())
         fail("checkpoint holds other state fields than this bubble's (written by another version)");
     if (h.geometry_fingerprint != expected.geometry_fingerprint)
@@ -295,11 +304,15 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     std::memcpy(s.cells.data(), p, state_bytes);
     std::memcpy(s.pressure.data(), p + state_bytes, cells * sizeof(float));
     std::memcpy(s.pressure_previous.data(), p + state_bytes + cells * sizeof(float), cells * sizeof(float));
+    s.coarse_film_coefficients.resize(h.coefficient_count);
+    std::memcpy(s.coarse_film_coefficients.data(), p + state_bytes + 2 * cells * sizeof(float), h.coefficient_count * sizeof(glm::vec2));
     for (const auto& c : s.cells)
         if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w))
             fail("checkpoint holds non-finite values");
     for (size_t i = 0; i < cells; ++i)
         if (!std::isfinite(s.pressure[i]) || !std::isfinite(s.pressure_previous[i])) fail("checkpoint holds non-finite values");
+    for (const glm::vec2& c : s.coarse_film_coefficients)
+        if (!std::isfinite(c.x) || !std::isfinite(c.y)) fail("checkpoint holds non-finite values");
     return s;
 }
 

@@ -16,6 +16,11 @@ struct FluidState {
     std::vector<glm::vec4> cells;
     std::vector<float> pressure;   // the last solve's pressure
     std::vector<float> pressure_previous; // the one before: the next solve starts from 2 p - p_previous
+    // The film's Marangoni coefficient and compression term per cell of the coarser multigrid
+    // levels, level 1 on (FluidGrid::levels), that their operators are built from
+    // (FilmCoarseLevels); empty where there are none (a fresh film, Stam's model): the next
+    // step restricts them.
+    std::vector<glm::vec2> coarse_film_coefficients;
     double volume_target = 0;      // what the volume correction keeps
     double surfactant_target = 0;  // what the surfactant's correction keeps (mol/m^2 x scene units^2)
     uint64_t steps = 0;
@@ -57,6 +62,7 @@ glm::dvec3 worldVelocity(const FluidGrid& grid, const FluidParams& params, uint3
 // edited is refused) and the physics settings that shape the flow.
 struct CheckpointInfo {
     uint32_t patches = 0, resolution = 0;
+    size_t coarse_cells = 0; // of the multigrid's coarser levels (FluidState::coarse_film_coefficients)
     uint64_t seed = 0;
     uint64_t geometry_fingerprint = 0;
     double film_area = 0;

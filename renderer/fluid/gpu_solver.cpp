@@ -215,7 +215,7 @@ void GpuFluidSolver::beginProfiledSubmission(VkCommandBuffer cmd) {
 void GpuFluidSolver::markProfile(VkCommandBuffer cmd, FluidKernel kernel, int level) {
     // A submission holds at most kMaxCyclesPerSubmission V-cycles: far fewer dispatches.
     if (profile_marks_.size() + 1 >= kProfileQueries) throw std::logic_error("GpuFluidSolver: too many dispatches to profile");
-    profile_marks_.push_back({kernel, level, recording_gate_});
+    profile_marks_.push_back({kernel, level, recording_gate_, rebuilding_stale_levels_});
     profile_timer_->write(cmd, uint32_t(profile_marks_.size()));
 }
 
@@ -224,10 +224,13 @@ void GpuFluidSolver::collectProfile(bool end_ran) {
     profiling_submission_ = false;
     if (profile_marks_.empty()) return;
     const std::vector<uint64_t> t = profile_timer_->read(uint32_t(profile_marks_.size() + 1));
-    const int cycles_ran = int(static_cast<const gpu::SolverControl*>(resources_.control.mapped())->iterations);
+    const auto* control = static_cast<const gpu::SolverControl*>(resources_.control.mapped());
+    const int cycles_ran = int(control->iterations);
     for (size_t k = 0; k < profile_marks_.size(); ++k) {
         const ProfileMark& mark = profile_marks_[k];
-        if (mark.gate >= cycles_ran || (mark.gate == kGatedEnd && !end_ran)) continue;
+        if (mark.gate >= cycles_ran || (mark.gate == kGatedEnd && !end_ran) ||
+            (mark.stale_rebuild && int(control->film_rebuilt) != mark.gate))
+            continue;
         auto& [ms, dispatches] = profile_totals_[{mark.kernel, mark.level}];
         ms += profile_timer_->milliseconds(t[k], t[k + 1]);
         dispatches += 1;
@@ -372,16 +375,33 @@ void GpuFluidSolver::recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPus
     dispatch(cmd, FluidKernel::Finish, onCurrent(), finish, glm::uvec3(1));
 }
 
-// The film's operator on every level from the state (its ghosts filled): the grid's, then each
-// coarser level's coefficients restricted and its operator (film_kernels.h).
+// The film's operator from the state (its ghosts filled): the grid's, then what FilmCoarseLevels
+// says of the coarser levels: each one's coefficients restricted, and its operator
+// (film_kernels.h).
 void GpuFluidSolver::recordFilmOperator(VkCommandBuffer cmd) {
-    for (size_t l = 0; l < grid_.levels.size(); ++l) {
-        const gpu::MultigridPush m = multigridPush(grid_, params_, int(l), l == 0 ? gpu::kMultigridSmooth : gpu::kMultigridRestrict);
-        if (l > 0)
-            dispatch(cmd, FluidKernel::FilmRestrict, onCurrent(), &m, sizeof m,
-                     glm::uvec3(tilesFor(m.n), tilesFor(gpu::multigridRows(m.n)), grid_.patches));
-        dispatch(cmd, FluidKernel::FilmOperator, onCurrent(), &m, sizeof m, columnGroups(m.n + 1, grid_.patches)); // x, y in [0, n]
-    }
+    const FilmCoarseLevels::Work work = film_coarse_.next(steps_);
+    recordFilmLevel(cmd, 0, false, false);
+    if (work == FilmCoarseLevels::Keep) return;
+    for (uint32_t l = 1; l < grid_.levels.size(); ++l) recordFilmLevel(cmd, l, work == FilmCoarseLevels::Restrict, false);
+}
+
+glm::uvec3 GpuFluidSolver::filmGroups(uint32_t pass, uint32_t level) const {
+    const uint32_t n = grid_.levels.at(level).n;
+    return pass == 0 ? glm::uvec3(tilesFor(n), tilesFor(gpu::multigridRows(n)), grid_.patches)
+                     : columnGroups(n + 1, grid_.patches); // the operator's cells: x, y in [0, n]
+}
+
+void GpuFluidSolver::recordFilmLevel(VkCommandBuffer cmd, uint32_t level, bool restricted, bool gated) {
+    const gpu::MultigridPush m = multigridPush(grid_, params_, int(level), level == 0 ? gpu::kMultigridSmooth : gpu::kMultigridRestrict);
+    auto pass = [&](FluidKernel kernel, uint32_t index) {
+        if (gated)
+            dispatchIndirect(cmd, kernel, onCurrent(), &m, sizeof m,
+                             offsetof(gpu::SolverControl, film_args) + sizeof(uint32_t) * gpu::filmArgsIndex(index, level));
+        else
+            dispatch(cmd, kernel, onCurrent(), &m, sizeof m, filmGroups(index, level));
+    };
+    if (restricted) pass(FluidKernel::FilmRestrict, 0);
+    pass(FluidKernel::FilmOperator, 1);
 }
 
 // One stage of the V-cycle schedule as level dispatches, gated by the control buffer's
@@ -419,8 +439,15 @@ void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& bas
         coarse.stage_count = schedule_.coarse_count;
     }
     auto stage = [&](size_t s) { recordStage(cmd, stages[s], s + 1 == stages.size()); };
+    const bool film = params_.model == FilmModel::Chemomechanical;
     for (int cycle = 0; cycle < cycles; ++cycle) {
-        recording_gate_ = cycles_recorded_++;
+        recording_gate_ = cycles_recorded_;
+        if (film && cycles_recorded_ > 0) { // where the last cycle found the film's coarser levels stale
+            rebuilding_stale_levels_ = true;
+            for (uint32_t l = 1; l < grid_.levels.size(); ++l) recordFilmLevel(cmd, l, true, true);
+            rebuilding_stale_levels_ = false;
+        }
+        ++cycles_recorded_;
         for (uint32_t s = 0; s < schedule_.coarse_first; ++s) stage(s); // all of them where there is no coarse cycle
         if (schedule_.coarse_count > 0)
             dispatchIndirect(cmd, FluidKernel::CoarseCycle, onCurrent(), &coarse, sizeof coarse, offsetof(gpu::SolverControl, single_args));

@@ -105,6 +105,10 @@ private:
     // its end (the gradient subtracted; with it the drainage and the film volume's sum).
     void recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPush& push);
     void recordFilmOperator(VkCommandBuffer cmd);
+    // The film's restriction (where `restricted`) and operator on `level`; gated: where the V-cycle
+    // just done found the coarser levels stale (SolverControl::film_args).
+    void recordFilmLevel(VkCommandBuffer cmd, uint32_t level, bool restricted, bool gated);
+    glm::uvec3 filmGroups(uint32_t pass, uint32_t level) const; // pass 0: the restriction, 1: the operator
     void recordStage(VkCommandBuffer cmd, const gpu::MultigridStage& stage, bool measured = false);
     // `cycles` V-cycles of the schedule, each gated by the GPU's convergence check.
     void recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& push, int cycles);
@@ -131,6 +135,7 @@ private:
     std::array<gpu::AirWave, BUBBLE_AIR_WAVES> recorded_air_{};
     bool planes_recorded_ = false;
 
+    FilmCoarseLevels film_coarse_; // the film operator's coarser levels: built, and from what
     int current_ = 0;
     bool current_ghosts_filled_ = false; // state[current_]'s ghost cells are up to date
     void setCurrent(int buffer);         // a pass's result becomes the state, its ghosts stale
@@ -155,6 +160,7 @@ private:
     struct ProfileMark {
         FluidKernel kernel;
         int level, gate;
+        bool stale_rebuild; // the film's coarser levels rebuilt before cycle `gate`, if it found them stale
     };
     void beginProfiledSubmission(VkCommandBuffer cmd);
     void markProfile(VkCommandBuffer cmd, FluidKernel kernel, int level);
@@ -162,6 +168,7 @@ private:
     std::unique_ptr<vk::GpuTimer> profile_timer_;
     std::vector<ProfileMark> profile_marks_;
     int recording_gate_ = kUngated;
+    bool rebuilding_stale_levels_ = false;
     int cycles_recorded_ = 0; // this step's, before the cycles being recorded
     bool profiling_ = false;
     bool profiling_submission_ = false;

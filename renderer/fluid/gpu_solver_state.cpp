@@ -18,6 +18,16 @@ void GpuFluidSolver::setState(const FluidState& state) {
         throw std::invalid_argument("GpuFluidSolver::setState: wrong previous pressure size");
     vk::upload(context_, resources_.pressure, state.pressure.data(), state.pressure.size() * sizeof(float));
     vk::upload(context_, resources_.pressure_previous, state.pressure_previous.data(), state.pressure_previous.size() * sizeof(float));
+    const size_t coarse_first = grid_.cellCount(); // the coarser levels follow the grid's cells
+    if (!state.coarse_film_coefficients.empty()) {
+        if (state.coarse_film_coefficients.size() != grid_.allLevelsCellCount() - coarse_first)
+            throw std::invalid_argument("GpuFluidSolver::setState: wrong film coefficient size");
+        std::vector<glm::vec4> coefficients;
+        for (const glm::vec2& c : state.coarse_film_coefficients) coefficients.emplace_back(c, 0.0f, 0.0f);
+        vk::upload(context_, resources_.cell_coefficients, coefficients.data(), coefficients.size() * sizeof(glm::vec4),
+                   coarse_first * sizeof(glm::vec4));
+    }
+    film_coarse_ = {!state.coarse_film_coefficients.empty(), false};
     volume_target_ = state.volume_target;
     surfactant_target_ = state.surfactant_target;
     steps_ = state.steps;
@@ -40,6 +50,14 @@ void GpuFluidSolver::setState(const FluidState& state) {
         control.level_layout[l] = {level.n, level.base, level.ghost_first, 0};
     }
     control.single_args[1] = control.single_args[2] = 1;
+    for (uint32_t l = 1; l < control.levels; ++l)
+        for (uint32_t pass = 0; pass < 2; ++pass) {
+            const glm::uvec3 groups = filmGroups(pass, l);
+            const uint32_t k = gpu::filmArgsIndex(pass, l);
+            control.film_groups[k / 3] = groups.x;
+            control.film_args[k + 1] = groups.y;
+            control.film_args[k + 2] = groups.z;
+        }
     for (uint32_t shape = 0; shape < BUBBLE_END_DISPATCHES; ++shape) {
         const glm::uvec3 groups = endGroups(shape);
         control.end_groups[shape] = groups.x;
@@ -62,6 +80,13 @@ FluidState GpuFluidSolver::state() {
     s.cells = vk::downloadVector<glm::vec4>(context_, resources_.state[current_]);
     s.pressure = levelZeroPressure();
     s.pressure_previous = vk::downloadVector<float>(context_, resources_.pressure_previous);
+    if (film_coarse_.coefficients_held) {
+        const size_t coarse_first = grid_.cellCount();
+        std::vector<glm::vec4> coefficients(grid_.allLevelsCellCount() - coarse_first);
+        vk::download(context_, resources_.cell_coefficients, coefficients.data(), coefficients.size() * sizeof(glm::vec4),
+                     coarse_first * sizeof(glm::vec4));
+        for (const glm::vec4& c : coefficients) s.coarse_film_coefficients.emplace_back(c.x, c.y);
+    }
     // Steps recorded by recordStep (all done now) leave the host's copy of the target behind.
     if (params_.evaporation > 0) volume_target_ = static_cast<const gpu::SolverControl*>(resources_.control.mapped())->volume_target;
     s.volume_target = volume_target_;
@@ -74,9 +99,11 @@ FluidState GpuFluidSolver::state() {
 void GpuFluidSolver::setParams(const FluidParams& params) {
     const bool back_to_stam = params.model == FilmModel::Stam && params_.model != FilmModel::Stam;
     params_ = params;
-    if (back_to_stam)
+    if (back_to_stam) {
         vk::upload(context_, resources_.operator_stencils, grid_.laplacian_operator.data(),
                    grid_.laplacian_operator.size() * sizeof(glm::vec4));
+        film_coarse_.built = false; // the film's coefficients stay, for its coarser levels once it is back
+    }
 }
 
 std::pair<double, double> GpuFluidSolver::divergenceBeforeAfter() {

@@ -50,6 +50,33 @@ std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& pa
 // nothing diffuses.
 double diffusionRadius(const FluidGrid& grid, const FluidParams& params);
 
+// The film's operator on the coarser multigrid levels is the V-cycle's coarse correction only:
+// the grid's own operator, built anew every step, is what the solve's residual is measured
+// with. So the coarser levels' cell coefficients are restricted from the grid's (and their
+// operators built) every kFilmCoarseInterval steps of the run's step count, and kept in
+// between; a V-cycle that finds them stale (fluid.h's coarseLevelsStale: the film changed fast)
+// has them restricted from the step's own before the next cycle. At `bubble.32` that takes
+// 8 dispatches, 1.7 ms, off three steps in four. The coefficients belong to the state
+// (FluidState::coarse_film_coefficients), so a run resumed from a checkpoint builds the same.
+inline constexpr uint64_t kFilmCoarseInterval = 4;
+
+// What a step does with the film operator's coarser levels before its V-cycles; both solvers
+// keep one of these.
+struct FilmCoarseLevels {
+    enum Work {
+        Keep,     // use them as they are
+        Build,    // their operators from the cell coefficients held (after a resume)
+        Restrict, // their cell coefficients restricted from the grid's, then their operators
+    };
+    bool coefficients_held = false; // their cell coefficients, restricted at some step
+    bool built = false;             // their operators, from those
+    Work next(uint64_t step) {
+        const Work work = !coefficients_held || step % kFilmCoarseInterval == 0 ? Restrict : built ? Keep : Build;
+        coefficients_held = built = true;
+        return work;
+    }
+};
+
 // The push constants of a multigrid pass of `kind` (kMultigridSmooth, ...) on `level`; a
 // restriction reads the finer level besides, a prolongation the coarser.
 gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, uint32_t kind);

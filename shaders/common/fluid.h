@@ -207,6 +207,12 @@ struct SolverControl {
     // zero groups while the solve goes on, and the x counts they take once it has stopped.
     uint end_args[3 * BUBBLE_END_DISPATCHES];
     uint end_groups[BUBBLE_END_DISPATCHES];
+    // The film operator's coarser levels restricted and built anew within the solve, once a
+    // V-cycle has found them stale: the two dispatches of each level (filmArgsIndex), zero
+    // groups unless it just has, and the x counts they take then.
+    uint film_args[3 * 2 * BUBBLE_FLUID_MAX_LEVELS];
+    uint film_groups[2 * BUBBLE_FLUID_MAX_LEVELS];
+    uint film_rebuilt; // the V-cycles done when this step's solve found them stale (0: it has not)
 };
 
 BUBBLE_GPU_END
@@ -232,7 +238,8 @@ static_assert(offsetof(bubble::gpu::SolverControl, level_args) == BUBBLE_PLANE_B
               offsetof(bubble::gpu::SolverControl, single_args) == BUBBLE_PLANE_BYTES + 4 * 9 * BUBBLE_FLUID_MAX_LEVELS &&
               offsetof(bubble::gpu::SolverControl, level_layout) == BUBBLE_PLANE_BYTES + 4 * (12 * BUBBLE_FLUID_MAX_LEVELS + 3) &&
               offsetof(bubble::gpu::SolverControl, levels) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 3) &&
-              sizeof(bubble::gpu::SolverControl) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 16 + 4 * BUBBLE_END_DISPATCHES));
+              sizeof(bubble::gpu::SolverControl) ==
+                  BUBBLE_PLANE_BYTES + 4 * (24 * BUBBLE_FLUID_MAX_LEVELS + 17 + 4 * BUBBLE_END_DISPATCHES));
 #undef BUBBLE_PLANE_BYTES
 #endif
 
@@ -279,9 +286,16 @@ BUBBLE_CONST uint kEndSingle = 3u;   // one workgroup
 
 BUBBLE_CONST uint kStageOlderIsZero = 2u;
 
+// Whether a V-cycle that took the relative residual from `before` to `after` found the film
+// operator's coarser levels stale (FilmCoarseLevels): a cycle leaves about a tenth of it with
+// levels of its own step, and with stale ones, where the film changed fast, it may grow.
+BUBBLE_INLINE bool coarseLevelsStale(float before, float after) { return after > 0.5f * before; }
+
 // Where the indirect arguments of a pass over `part` of `level` start in SolverControl's
 // level_args (and its x count in level_groups, divided by 3).
 BUBBLE_INLINE uint levelArgsIndex(uint part, uint level) { return 3u * (part * uint(BUBBLE_FLUID_MAX_LEVELS) + level); }
+// The same in film_args for the film's restriction (pass 0) or operator (1) of `level`.
+BUBBLE_INLINE uint filmArgsIndex(uint pass, uint level) { return 3u * (2u * level + pass); }
 
 // Signed permutation m (columns m0, m1) from its packed form: entries + 1 in 2 bits each.
 BUBBLE_INLINE ivec2 transformColumn(uint code, uint column) {

@@ -3,7 +3,8 @@
 // One workgroup sums the partials and acts on the totals (mode): 0 stores |b|^2 and arms the
 // pressure's V-cycles unless the first guess meets the tolerance; 1 counts a V-cycle, checks
 // the residual and stops the cycles once it is below tolerance or at the cap (both open the
-// projection's end's gated dispatches once the cycles stop, and close them while they go on);
+// projection's end's gated dispatches once the cycles stop, and close them while they go on;
+// a cycle that finds the film operator's coarser levels stale opens their rebuilding, once);
 // 2 sets the volume's and the surfactant's correction factors; 3 sets the volume target (after
 // evaporation).
 #include "bindings.h"
@@ -36,12 +37,18 @@ void main() {
             control.rhs_norm2 = total;
             control.iterations = 0u;
             total = bubble_reduce[0].y; // the first guess's residual
+            control.film_rebuilt = 0u;
         } else {
             control.iterations += 1u;
         }
+        float before = control.residual;
         control.residual = control.rhs_norm2 > 0.0 ? sqrt(total / control.rhs_norm2) : 0.0;
-        armPressureCycles(!(control.rhs_norm2 > 0.0) || control.residual <= control.tolerance ||
-                          control.iterations >= control.max_iterations);
+        bool done = !(control.rhs_norm2 > 0.0) || control.residual <= control.tolerance ||
+                    control.iterations >= control.max_iterations;
+        armPressureCycles(done);
+        bool stale = pc.mode == 1u && !done && control.film_rebuilt == 0u && coarseLevelsStale(before, control.residual);
+        if (stale) control.film_rebuilt = control.iterations;
+        for (uint k = 0u; k < 2u * control.levels; ++k) control.film_args[3u * k] = stale ? control.film_groups[k] : 0u;
     } else if (pc.mode == 2u) {
         control.volume = total;
         control.scale = total > 0.0 ? control.volume_target / total : 1.0;

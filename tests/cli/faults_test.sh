@@ -53,11 +53,11 @@ import struct, sys
 b = bytearray(open(sys.argv[1], "rb").read())
 exec(sys.argv[3])
 if sys.argv[4]:  # a valid checksum over the edited file: what a bug, not a flipped bit, would write
-    struct.pack_into("<Q", b, 216, 0)
+    struct.pack_into("<Q", b, 224, 0)  # the header's file_checksum
     h = 1469598103934665603
     for x in b:
         h = ((h ^ x) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
-    struct.pack_into("<Q", b, 216, h)
+    struct.pack_into("<Q", b, 224, h)
 open(sys.argv[2], "wb").write(b)
 EOF
 }
@@ -69,6 +69,8 @@ edit_checkpoint many_steps.bin 'struct.pack_into("<Q", b, 32, 2**64 - 1)' resum
 expect 2 "step count 18446744073709551615 is out of range" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/many_steps.bin"
 edit_checkpoint other_fields.bin 'b[72] ^= 0x01' resum  # the field table's fingerprint
 expect 2 "other_fields.bin: checkpoint holds other state fields" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/other_fields.bin"
+edit_checkpoint few_coefficients.bin 'struct.pack_into("<Q", b, 216, 5)' resum  # the coarser levels' coefficient count
+expect 2 "few_coefficients.bin: checkpoint has trailing bytes" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/few_coefficients.bin"
 edit_checkpoint zero_volume.bin 'struct.pack_into("<d", b, 48, 0.0)' resum
 expect 2 "film volume 0 is not a positive volume" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/zero_volume.bin"
 scene scaled.gltf 'd["nodes"][0]["scale"] = [2.0, 2.0, 2.0]'

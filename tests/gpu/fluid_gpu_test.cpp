@@ -186,6 +186,40 @@ TEST_F(GpuTest, StepsWhoseSolveOutrunsTheirFirstSubmissionMatchCpu) {
     EXPECT_EQ((dispatches[{"multigrid_smooth_measured_whole", 0}]), uint64_t(cycles));
 }
 
+// The film operator's coarser levels are kept between the steps that restrict them anew
+// (kFilmCoarseInterval); a film that changes fast (a long time step, little surfactant, a hard
+// stir) makes them stale within a step, and the V-cycle that finds so has them rebuilt from the
+// step's own coefficients before the next. Both solvers decide alike, and the flow stays finite.
+TEST_F(GpuTest, StaleCoarseFilmLevelsAreRebuiltWithinTheSolveAsCpuDoes) {
+    const Scene s = load("icosahedron.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    params.surfactant = 1e-9;
+    params.gravity = 100;
+    params.air_flow = 0;
+    params.viscosity = 0.01;
+    params.dt = 0.1;
+    CpuFluidSolver cpu(s.grid, params);
+    GpuFluidSolver gpu(context(), s.grid, params);
+    gpu.setProfiling(true);
+    StepInput stir;
+    stir.splats.push_back({glm::vec3(0.8f, 0.3f, 0.2f), 0.4f, glm::vec3(0.0f, 300.0f, -200.0f)});
+    const int steps = 3; // within the interval: only the first restricts them in any case
+    for (int step = 0; step < steps; ++step) {
+        const StepReport rc = cpu.step(stir), rg = gpu.step(stir);
+        EXPECT_EQ(rc.pressure_cycles, rg.pressure_cycles) << "step " << step;
+        EXPECT_LT(rg.residual, params.residual) << "step " << step;
+        // Past two such steps the two solvers' rounding has grown apart as fast even where
+        // every step restricts them (kFilmCoarseInterval 1): the flow is that sensitive.
+        if (step < 2) expectWithin(compare(s.grid, cpu.state(), gpu.state()), 5e-5, "step " + std::to_string(step));
+    }
+    EXPECT_EQ(filmFigures(s.grid, params, gpu.state().cells).nonfinite, 0);
+    uint64_t restricted = 0;
+    for (const GpuFluidSolver::PassTime& t : gpu.passTimes())
+        if (t.pass == "film_restrict" && t.level == 1) restricted = t.dispatches;
+    EXPECT_EQ(restricted, uint64_t(steps)); // at the first step, and within the solve of each of the others
+}
+
 // Before any step the ghost ring already holds the neighbours' values: a frame drawn at
 // step 0 (render --prewarm 0, the viewer after R) shows no patch edges.
 TEST_F(GpuTest, FluidGhostsAreFilledBeforeTheFirstStep) {
@@ -326,7 +360,7 @@ TEST_F(GpuTest, SwitchingTheModelOnARunningSolverMatchesAFreshOne) {
     cpu.setState(gpu.state());
     stepBoth(cpu, gpu, 3, "stam after the film");
     expectWithin(compare(s.grid, cpu.state(), gpu.state()), 1e-5, "stam after the film");
-    gpu.setParams(film); // and on to the film again: its operator is rebuilt every step
+    gpu.setParams(film); // and on to the film again: its coarser levels built from the coefficients it held
     CpuFluidSolver again(s.grid, film);
     again.setState(gpu.state());
     stepBoth(again, gpu, 3, "the film after stam");
