@@ -280,7 +280,8 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
     const bool film = params_.model == FilmModel::Chemomechanical;
     fillGhosts(state_.cells);
     before_projection_ = state_.cells;
-    if (film) buildFilmOperator(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_, film_coarse_.next(state_.steps));
+    const FilmCoarseLevels::Work coarse_work = film ? film_coarse_.next(state_.steps) : FilmCoarseLevels::Keep;
+    if (film) buildFilmOperator(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_, coarse_work);
     // The pressure is read with the rest of projectionAround (the last step's), and not used.
     k_->bind(grid_, state_.cells.data(), nullptr, state_.pressure.data(), nullptr);
     double b2 = 0;
@@ -304,13 +305,13 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
     if (b2 > 0) {
         k_->bind(grid_, nullptr, nullptr, pressure_a_.data(), rhs_.data());
         report_.residual = std::sqrt(residualNorm2() / b2);
-        bool rebuilt = false;
+        bool rebuilt = coarse_work == FilmCoarseLevels::Restrict; // this step's own already
         while (report_.residual > params_.residual && report_.pressure_cycles < params_.max_pressure_cycles) {
             const double before = report_.residual;
             report_.residual = std::sqrt(vCycle() / b2);
             ++report_.pressure_cycles;
             if (film && !rebuilt && report_.residual > params_.residual && report_.pressure_cycles < params_.max_pressure_cycles &&
-                coarseLevelsStale(float(before), float(report_.residual))) {
+                coarseLevelsStale(float(before), float(report_.residual), uint32_t(report_.pressure_cycles))) {
                 buildFilmOperator(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_, FilmCoarseLevels::Restrict);
                 rebuilt = true;
             }

@@ -365,24 +365,26 @@ void GpuFluidSolver::recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPus
     ghosts.mode = uint32_t(grid_.ghostCount());
     dispatch(cmd, FluidKernel::GhostsScalar, onCurrent(), ghosts, glm::uvec3(groupsFor(grid_.ghostCount()), 1, 1));
     const bool film = params_.model == FilmModel::Chemomechanical;
-    if (film) recordFilmOperator(cmd);
+    const bool own_coarse_levels = film && recordFilmOperator(cmd) == FilmCoarseLevels::Restrict;
     gpu::FluidPush rhs = base;
     rhs.mode = film ? 1 : 0;
     dispatch(cmd, FluidKernel::Divergence, onCurrent(), rhs, columnGroups(grid_.n, grid_.patches));
     gpu::FluidPush finish = base;
     finish.patches = columnPartialCount(); // the finishing pass counts partials
     finish.mode = 0;
+    finish.coefficient = own_coarse_levels ? 1.0f : 0.0f; // nothing for the solve to rebuild
     dispatch(cmd, FluidKernel::Finish, onCurrent(), finish, glm::uvec3(1));
 }
 
 // The film's operator from the state (its ghosts filled): the grid's, then what FilmCoarseLevels
 // says of the coarser levels: each one's coefficients restricted, and its operator
 // (film_kernels.h).
-void GpuFluidSolver::recordFilmOperator(VkCommandBuffer cmd) {
+FilmCoarseLevels::Work GpuFluidSolver::recordFilmOperator(VkCommandBuffer cmd) {
     const FilmCoarseLevels::Work work = film_coarse_.next(steps_);
     recordFilmLevel(cmd, 0, false, false);
-    if (work == FilmCoarseLevels::Keep) return;
-    for (uint32_t l = 1; l < grid_.levels.size(); ++l) recordFilmLevel(cmd, l, work == FilmCoarseLevels::Restrict, false);
+    if (work != FilmCoarseLevels::Keep)
+        for (uint32_t l = 1; l < grid_.levels.size(); ++l) recordFilmLevel(cmd, l, work == FilmCoarseLevels::Restrict, false);
+    return work;
 }
 
 glm::uvec3 GpuFluidSolver::filmGroups(uint32_t pass, uint32_t level) const {

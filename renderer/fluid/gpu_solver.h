@@ -104,7 +104,7 @@ private:
     // The projection: its start (first guess, right-hand side, armed V-cycles), V-cycles, and
     // its end (the gradient subtracted; with it the drainage and the film volume's sum).
     void recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPush& push);
-    void recordFilmOperator(VkCommandBuffer cmd);
+    FilmCoarseLevels::Work recordFilmOperator(VkCommandBuffer cmd);
     // The film's restriction (where `restricted`) and operator on `level`; gated: where the V-cycle
     // just done found the coarser levels stale (SolverControl::film_args).
     void recordFilmLevel(VkCommandBuffer cmd, uint32_t level, bool restricted, bool gated);

@@ -212,7 +212,7 @@ struct SolverControl {
     // groups unless it just has, and the x counts they take then.
     uint film_args[3 * 2 * BUBBLE_FLUID_MAX_LEVELS];
     uint film_groups[2 * BUBBLE_FLUID_MAX_LEVELS];
-    uint film_rebuilt; // the V-cycles done when this step's solve found them stale (0: it has not)
+    uint film_rebuilt; // the V-cycles done when this step's solve found them stale (0: it has not; kFilmLevelsCurrent)
 };
 
 BUBBLE_GPU_END
@@ -278,6 +278,8 @@ BUBBLE_CONST uint kLevelWhole = 0u;    // interior cells and ghost entries
 BUBBLE_CONST uint kLevelInterior = 1u; // interior cells, in columns (fluid/columns.h)
 BUBBLE_CONST uint kLevelGhosts = 2u;   // ghost entries
 BUBBLE_CONST uint kStageFlipped = 1u;
+// SolverControl::film_rebuilt where the step restricted the film's coarser levels itself.
+BUBBLE_CONST uint kFilmLevelsCurrent = 0xffffffffu;
 // The shapes of the projection's end's dispatches (SolverControl::end_args).
 BUBBLE_CONST uint kEndColumns = 0u;  // over the interior cells in columns
 BUBBLE_CONST uint kEndInterior = 1u; // over the interior cells in 8 x 8 tiles
@@ -286,10 +288,13 @@ BUBBLE_CONST uint kEndSingle = 3u;   // one workgroup
 
 BUBBLE_CONST uint kStageOlderIsZero = 2u;
 
-// Whether a V-cycle that took the relative residual from `before` to `after` found the film
-// operator's coarser levels stale (FilmCoarseLevels): a cycle leaves about a tenth of it with
-// levels of its own step, and with stale ones, where the film changed fast, it may grow.
-BUBBLE_INLINE bool coarseLevelsStale(float before, float after) { return after > 0.5f * before; }
+// Whether the solve, going on after its V-cycle number `cycles` took the relative residual from
+// `before` to `after`, has the film operator's coarser levels rebuilt from the step's own
+// coefficients before the next (FilmCoarseLevels): where that cycle left more than half of it
+// (about a tenth with levels of the step's own; with stale ones, where the film changed fast, it
+// may grow), or where the solve goes past two cycles (kept levels cost a long solve more cycles
+// than their rebuilding, a third of a cycle, costs).
+BUBBLE_INLINE bool coarseLevelsStale(float before, float after, uint cycles) { return after > 0.5f * before || cycles >= 2u; }
 
 // Where the indirect arguments of a pass over `part` of `level` start in SolverControl's
 // level_args (and its x count in level_groups, divided by 3).

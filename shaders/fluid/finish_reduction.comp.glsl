@@ -37,7 +37,8 @@ void main() {
             control.rhs_norm2 = total;
             control.iterations = 0u;
             total = bubble_reduce[0].y; // the first guess's residual
-            control.film_rebuilt = 0u;
+            // coefficient 1: the film's coarser levels are this step's own, nothing to rebuild
+            control.film_rebuilt = pc.coefficient > 0.0 ? kFilmLevelsCurrent : 0u;
         } else {
             control.iterations += 1u;
         }
@@ -46,7 +47,7 @@ void main() {
         bool done = !(control.rhs_norm2 > 0.0) || control.residual <= control.tolerance ||
                     control.iterations >= control.max_iterations;
         armPressureCycles(done);
-        bool stale = pc.mode == 1u && !done && control.film_rebuilt == 0u && coarseLevelsStale(before, control.residual);
+        bool stale = pc.mode == 1u && !done && control.film_rebuilt == 0u && coarseLevelsStale(before, control.residual, control.iterations);
         if (stale) control.film_rebuilt = control.iterations;
         for (uint k = 0u; k < 2u * control.levels; ++k) control.film_args[3u * k] = stale ? control.film_groups[k] : 0u;
     } else if (pc.mode == 2u) {
