@@ -278,6 +278,7 @@ BUBBLE_CONST uint kLevelWhole = 0u;    // interior cells and ghost entries
 BUBBLE_CONST uint kLevelInterior = 1u; // interior cells, in columns (fluid/columns.h)
 BUBBLE_CONST uint kLevelGhosts = 2u;   // ghost entries
 BUBBLE_CONST uint kStageFlipped = 1u;
+BUBBLE_CONST uint kStageOlderIsZero = 2u;
 // SolverControl::film_rebuilt where the step restricted the film's coarser levels itself.
 BUBBLE_CONST uint kFilmLevelsCurrent = 0xffffffffu;
 // The shapes of the projection's end's dispatches (SolverControl::end_args).
@@ -285,8 +286,6 @@ BUBBLE_CONST uint kEndColumns = 0u;  // over the interior cells in columns
 BUBBLE_CONST uint kEndInterior = 1u; // over the interior cells in 8 x 8 tiles
 BUBBLE_CONST uint kEndGhosts = 2u;   // over the ghost entries
 BUBBLE_CONST uint kEndSingle = 3u;   // one workgroup
-
-BUBBLE_CONST uint kStageOlderIsZero = 2u;
 
 // Whether the solve, going on after its V-cycle number `cycles` took the relative residual from
 // `before` to `after`, has the film operator's coarser levels rebuilt from the step's own
