@@ -91,8 +91,8 @@ CpuFluidSolver::~CpuFluidSolver() = default;
 
 void CpuFluidSolver::setState(const FluidState& state) {
     if (state.cells.size() != stateSize(grid_)) throw std::invalid_argument("CpuFluidSolver::setState: wrong size");
-    const size_t coarse_first = grid_.cellCount(); // the coarser levels follow the grid's cells
-    if (!state.coarse_film_coefficients.empty() && state.coarse_film_coefficients.size() != grid_.allLevelsCellCount() - coarse_first)
+    const size_t coarse_first = grid_.cellCount();
+    if (!state.coarse_film_coefficients.empty() && state.coarse_film_coefficients.size() != grid_.coarseLevelsCellCount())
         throw std::invalid_argument("CpuFluidSolver::setState: wrong film coefficient size");
     state_ = state;
     state_.coarse_film_coefficients.clear(); // held in cell_coefficients_
@@ -248,31 +248,49 @@ void CpuFluidSolver::diffuse(const PassCoefficients& c) {
     if (x != &state_.cells) std::swap(state_.cells, *x);
 }
 
+// The film's operator on `level` (on the grid, from the state, with its cell coefficients),
+// where `restricted` after that level's cell coefficients from the finer level's, ghosts
+// included; k is bound to the state and the coefficients.
+void buildFilmLevel(Kernels& k, const FluidGrid& grid, const FilmConstants& film, size_t level, bool restricted,
+                    std::vector<vec4>& op, std::vector<vec4>& cell_coefficients) {
+    const MultigridPush m = multigridPush(grid, FluidParams{}, int(level), level == 0 ? kMultigridSmooth : kMultigridRestrict);
+    if (restricted)
+        for (uint p = 0; p < m.patches; ++p)
+            for (uint y = 0; y < multigridRows(m.n); ++y)
+                for (uint x = 0; x < m.n; ++x) {
+                    const MultigridItem item = k.multigridItem(m, x, y, p);
+                    if (item.count > 0) cell_coefficients[size_t(item.target)] = k.filmCoefficientsItem(m, item);
+                }
+    for (int p = 0; p < int(m.patches); ++p)
+        for (int y = 0; y <= int(m.n); ++y)
+            for (int x = 0; x <= int(m.n); ++x) {
+                const size_t i = size_t(int(m.base) + fluidIndex(m.n, p, x, y));
+                op[i] = k.filmOperator(m, film, p, x, y);
+                if (level == 0 && x < int(m.n) && y < int(m.n)) cell_coefficients[i] = k.filmCellCoefficients(m.n, film, int(i));
+            }
+}
+
+void bindFilm(Kernels& k, const FluidGrid& grid, const vec4* state, std::vector<vec4>& cell_coefficients) {
+    k.bind(grid, state, nullptr, nullptr, nullptr);
+    k.a.cell_coefficients = cell_coefficients.data();
+}
+
+// The film's coarser levels' operators, their cell coefficients first restricted from the
+// grid's where `restricted` (as the GPU's gated rebuild within the solve does).
+void buildCoarseFilmLevels(Kernels& k, const FluidGrid& grid, const FilmConstants& film, const vec4* state,
+                           std::vector<vec4>& op, std::vector<vec4>& cell_coefficients, bool restricted) {
+    bindFilm(k, grid, state, cell_coefficients);
+    for (size_t l = 1; l < grid.levels.size(); ++l) buildFilmLevel(k, grid, film, l, restricted, op, cell_coefficients);
+}
+
 // The film's operator on the grid (and its cell coefficients), then on the coarser levels what
 // `work` says.
 void buildFilmOperator(Kernels& k, const FluidGrid& grid, const FilmConstants& film, const vec4* state,
                        std::vector<vec4>& op, std::vector<vec4>& cell_coefficients, FilmCoarseLevels::Work work) {
-    k.bind(grid, state, nullptr, nullptr, nullptr);
-    k.a.cell_coefficients = cell_coefficients.data();
-    FluidParams params;
-    const size_t levels = work == FilmCoarseLevels::Keep ? 1 : grid.levels.size();
-    for (size_t l = 0; l < levels; ++l) {
-        const MultigridPush m = multigridPush(grid, params, int(l), l == 0 ? kMultigridSmooth : kMultigridRestrict);
-        if (l > 0 && work == FilmCoarseLevels::Restrict) // its cell coefficients from the finer level's, ghosts included
-            for (uint p = 0; p < m.patches; ++p)
-                for (uint y = 0; y < multigridRows(m.n); ++y)
-                    for (uint x = 0; x < m.n; ++x) {
-                        const MultigridItem item = k.multigridItem(m, x, y, p);
-                        if (item.count > 0) cell_coefficients[size_t(item.target)] = k.filmCoefficientsItem(m, item);
-                    }
-        for (int p = 0; p < int(m.patches); ++p)
-            for (int y = 0; y <= int(m.n); ++y)
-                for (int x = 0; x <= int(m.n); ++x) {
-                    const size_t i = size_t(int(m.base) + fluidIndex(m.n, p, x, y));
-                    op[i] = k.filmOperator(m, film, p, x, y);
-                    if (l == 0 && x < int(m.n) && y < int(m.n)) cell_coefficients[i] = k.filmCellCoefficients(m.n, film, int(i));
-                }
-    }
+    bindFilm(k, grid, state, cell_coefficients);
+    buildFilmLevel(k, grid, film, 0, false, op, cell_coefficients);
+    if (work != FilmCoarseLevels::Keep)
+        buildCoarseFilmLevels(k, grid, film, state, op, cell_coefficients, work == FilmCoarseLevels::Restrict);
 }
 
 void CpuFluidSolver::project(const PassCoefficients& c) {
@@ -311,8 +329,8 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
             report_.residual = std::sqrt(vCycle() / b2);
             ++report_.pressure_cycles;
             if (film && !rebuilt && report_.residual > params_.residual && report_.pressure_cycles < params_.max_pressure_cycles &&
-                coarseLevelsStale(float(before), float(report_.residual), uint32_t(report_.pressure_cycles))) {
-                buildFilmOperator(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_, FilmCoarseLevels::Restrict);
+                rebuildsCoarseFilmLevels(float(before), float(report_.residual), uint32_t(report_.pressure_cycles))) {
+                buildCoarseFilmLevels(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_, true);
                 rebuilt = true;
             }
         }

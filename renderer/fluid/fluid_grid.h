@@ -66,6 +66,7 @@ struct FluidGrid {
     size_t interiorCount() const { return size_t(patches) * n * n; }
     size_t ghostCount() const { return size_t(patches) * (4 * n + 4); } // level 0 entries, first in `ghosts`
     size_t allLevelsCellCount() const { return coef.size(); }
+    size_t coarseLevelsCellCount() const { return allLevelsCellCount() - cellCount(); } // they follow the grid's cells
     uint32_t index(int patch, int x, int y) const { return uint32_t(gpu::fluidIndex(n, patch, x, y)); } // fluid.h's index
     // Bytes of all the grid's arrays (what the GPU holds for geometry).
     size_t geometryBytes() const;

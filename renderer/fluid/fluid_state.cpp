@@ -196,7 +196,7 @@ CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params) 
     CheckpointInfo info;
     info.patches = grid.patches;
     info.resolution = grid.n;
-    info.coarse_cells = grid.allLevelsCellCount() - grid.cellCount();
+    info.coarse_cells = grid.coarseLevelsCellCount();
     info.seed = params.seed;
     info.geometry_fingerprint = checksum(grid.cell_pos.data(), grid.cell_pos.size() * sizeof(glm::vec4));
     info.film_area = grid.area;

@@ -18,9 +18,9 @@ void GpuFluidSolver::setState(const FluidState& state) {
         throw std::invalid_argument("GpuFluidSolver::setState: wrong previous pressure size");
     vk::upload(context_, resources_.pressure, state.pressure.data(), state.pressure.size() * sizeof(float));
     vk::upload(context_, resources_.pressure_previous, state.pressure_previous.data(), state.pressure_previous.size() * sizeof(float));
-    const size_t coarse_first = grid_.cellCount(); // the coarser levels follow the grid's cells
+    const size_t coarse_first = grid_.cellCount();
     if (!state.coarse_film_coefficients.empty()) {
-        if (state.coarse_film_coefficients.size() != grid_.allLevelsCellCount() - coarse_first)
+        if (state.coarse_film_coefficients.size() != grid_.coarseLevelsCellCount())
             throw std::invalid_argument("GpuFluidSolver::setState: wrong film coefficient size");
         std::vector<glm::vec4> coefficients;
         for (const glm::vec2& c : state.coarse_film_coefficients) coefficients.emplace_back(c, 0.0f, 0.0f);
@@ -35,35 +35,29 @@ void GpuFluidSolver::setState(const FluidState& state) {
     last_cycles_ = 1;
     planes_recorded_ = false; // the upload below clears them
     gpu::SolverControl control{};
+    // A gated dispatch's arguments at args[k]: its y and z counts now, its x count kept in
+    // groups[k / 3] for the GPU to open it with.
+    auto gatedArgs = [](uint32_t* args, uint32_t* groups, uint32_t k, glm::uvec3 counts) {
+        groups[k / 3] = counts.x;
+        args[k + 1] = counts.y;
+        args[k + 2] = counts.z;
+    };
     control.levels = uint32_t(grid_.levels.size());
     for (uint32_t l = 0; l < control.levels; ++l) {
         const GridLevel& level = grid_.levels[l];
         const glm::uvec3 parts[3] = {{tilesFor(level.n), tilesFor(gpu::multigridRows(level.n)), grid_.patches}, // kLevelWhole
                                      columnGroups(level.n, grid_.patches),                                      // kLevelInterior
                                      {groupsFor(size_t(grid_.patches) * (4 * level.n + 4)), 1, 1}};             // kLevelGhosts
-        for (uint32_t part = 0; part < 3; ++part) {
-            const uint32_t k = gpu::levelArgsIndex(part, l);
-            control.level_groups[k / 3] = parts[part].x;
-            control.level_args[k + 1] = parts[part].y;
-            control.level_args[k + 2] = parts[part].z;
-        }
+        for (uint32_t part = 0; part < 3; ++part)
+            gatedArgs(control.level_args, control.level_groups, gpu::levelArgsIndex(part, l), parts[part]);
         control.level_layout[l] = {level.n, level.base, level.ghost_first, 0};
     }
     control.single_args[1] = control.single_args[2] = 1;
     for (uint32_t l = 1; l < control.levels; ++l)
-        for (uint32_t pass = 0; pass < 2; ++pass) {
-            const glm::uvec3 groups = filmGroups(pass, l);
-            const uint32_t k = gpu::filmArgsIndex(pass, l);
-            control.film_groups[k / 3] = groups.x;
-            control.film_args[k + 1] = groups.y;
-            control.film_args[k + 2] = groups.z;
-        }
-    for (uint32_t shape = 0; shape < BUBBLE_END_DISPATCHES; ++shape) {
-        const glm::uvec3 groups = endGroups(shape);
-        control.end_groups[shape] = groups.x;
-        control.end_args[3 * shape + 1] = groups.y;
-        control.end_args[3 * shape + 2] = groups.z;
-    }
+        for (uint32_t pass = 0; pass < 2; ++pass)
+            gatedArgs(control.film_args, control.film_groups, gpu::filmArgsIndex(pass, l), filmGroups(pass, l));
+    for (uint32_t shape = 0; shape < BUBBLE_END_DISPATCHES; ++shape)
+        gatedArgs(control.end_args, control.end_groups, 3 * shape, endGroups(shape));
     control.max_iterations = uint32_t(params_.max_pressure_cycles);
     control.tolerance = float(params_.residual);
     control.volume_target = float(state.volume_target);
@@ -82,7 +76,7 @@ FluidState GpuFluidSolver::state() {
     s.pressure_previous = vk::downloadVector<float>(context_, resources_.pressure_previous);
     if (film_coarse_.coefficients_held) {
         const size_t coarse_first = grid_.cellCount();
-        std::vector<glm::vec4> coefficients(grid_.allLevelsCellCount() - coarse_first);
+        std::vector<glm::vec4> coefficients(grid_.coarseLevelsCellCount());
         vk::download(context_, resources_.cell_coefficients, coefficients.data(), coefficients.size() * sizeof(glm::vec4),
                      coarse_first * sizeof(glm::vec4));
         for (const glm::vec4& c : coefficients) s.coarse_film_coefficients.emplace_back(c.x, c.y);

@@ -293,7 +293,7 @@ BUBBLE_CONST uint kEndSingle = 3u;   // one workgroup
 // (about a tenth with levels of the step's own; with stale ones, where the film changed fast, it
 // may grow), or where the solve goes past two cycles (kept levels cost a long solve more cycles
 // than their rebuilding, a third of a cycle, costs).
-BUBBLE_INLINE bool coarseLevelsStale(float before, float after, uint cycles) { return after > 0.5f * before || cycles >= 2u; }
+BUBBLE_INLINE bool rebuildsCoarseFilmLevels(float before, float after, uint cycles) { return after > 0.5f * before || cycles >= 2u; }
 
 // Where the indirect arguments of a pass over `part` of `level` start in SolverControl's
 // level_args (and its x count in level_groups, divided by 3).

@@ -47,7 +47,7 @@ void main() {
         bool done = !(control.rhs_norm2 > 0.0) || control.residual <= control.tolerance ||
                     control.iterations >= control.max_iterations;
         armPressureCycles(done);
-        bool stale = pc.mode == 1u && !done && control.film_rebuilt == 0u && coarseLevelsStale(before, control.residual, control.iterations);
+        bool stale = pc.mode == 1u && !done && control.film_rebuilt == 0u && rebuildsCoarseFilmLevels(before, control.residual, control.iterations);
         if (stale) control.film_rebuilt = control.iterations;
         for (uint k = 0u; k < 2u * control.levels; ++k) control.film_args[3u * k] = stale ? control.film_groups[k] : 0u;
     } else if (pc.mode == 2u) {
