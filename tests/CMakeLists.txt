@@ -48,6 +48,14 @@ add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_te
 add_test(NAME cli.broken_gltf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/broken_gltf_test.sh $<TARGET_FILE:bubble>
          ${CMAKE_SOURCE_DIR}/scenes)
 add_test(NAME cli.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh $<TARGET_FILE:bubble> ${CMAKE_SOURCE_DIR}/scenes)
+# The second round of faults, by area: what is read, what is written, the flow's bounds.
+foreach(area reads writes flow)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_${area}.sh)
+        add_test(NAME cli.faults.${area} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_${area}.sh $<TARGET_FILE:bubble>
+                 ${CMAKE_SOURCE_DIR}/scenes)
+        set_tests_properties(cli.faults.${area} PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
+    endif()
+endforeach()
 # The loader tests under ASan+UBSan, and the loader fuzzed for a while, in a build of their own.
 add_test(NAME loader.sanitized_and_fuzzed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitized_loader_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitized)

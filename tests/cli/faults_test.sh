@@ -1,24 +1,7 @@
 #!/usr/bin/env bash
 # The faults found by trying to break `bubble`, each on the real binary: exit status, message,
 # and that no output file was damaged or left half-written.
-set -u
-BUBBLE=${1:?usage: faults_test.sh PATH_TO_BUBBLE SCENES_DIR}
-SCENES=${2:?}
-SCRATCH=$(mktemp -d)
-trap 'rm -rf "$SCRATCH"' EXIT
-source "$(dirname "$0")/expect.sh"
-
-no_temporaries() { ! ls -A "$1" | grep -q '\.tmp'; }
-
-# scene VARIANT.gltf 'python expression editing d (the cube's JSON)': a variant of the cube.
-scene() {
-    /usr/bin/env python3 - "$SCENES/cube.gltf" "$SCRATCH/$1" "$2" <<'EOF'
-import json, sys
-d = json.load(open(sys.argv[1]))
-exec(sys.argv[3])
-json.dump(d, open(sys.argv[2], "w"))
-EOF
-}
+source "$(dirname "$0")/faults_common.sh"
 
 # 1. Degenerate geometry is bad input found at load, on every command (was: abort, exit 134).
 python3 "$(dirname "$0")/make_broken_gltf.py" "$SCENES" "$SCRATCH/broken" >/dev/null
