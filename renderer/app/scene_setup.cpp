@@ -37,8 +37,10 @@ std::vector<OptionSpec> physicsOptions() {
     };
     for (const PhysicsSetting& s : kPhysicsSettings) options.push_back({settingFlag(s.key), s.value, s.help});
     options.push_back({"--residual", "R", "relative residual of the pressure or surfactant solve (default 1e-3)"});
-    options.push_back({"--uniform-surfactant", "", "start with G0 everywhere (a saturated surface), not G0 h / h_mean"});
-    options.push_back({"--maccormack", "", "MacCormack advection with a limiter (sharper bands)"});
+    options.push_back({"--uniform-surfactant", "", "start with G0 everywhere, a surface saturated from the solution (the default)"});
+    options.push_back({"--proportional-surfactant", "", "start with G0 h / h_mean instead (a dilute solution: G / h uniform)"});
+    options.push_back({"--maccormack", "", "MacCormack advection with a limiter, sharper bands (the default)"});
+    options.push_back({"--semi-lagrangian", "", "plain semi-Lagrangian advection instead (smoother, cheaper)"});
     options.push_back({"--seed-faithful", "", "the seed paper's passive density (stam, no drainage, no buoyancy)"});
     return options;
 }
@@ -76,8 +78,14 @@ FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams p) {
         p.seed_faithful = true;
         p.model = FilmModel::Stam;
     }
+    if (args.has("--maccormack") && args.has("--semi-lagrangian"))
+        throw UsageError("--maccormack and --semi-lagrangian: give one advection");
+    if (args.has("--uniform-surfactant") && args.has("--proportional-surfactant"))
+        throw UsageError("--uniform-surfactant and --proportional-surfactant: give one initial surfactant");
     if (args.has("--maccormack")) p.maccormack = true;
+    if (args.has("--semi-lagrangian")) p.maccormack = false;
     if (args.has("--uniform-surfactant")) p.uniform_surfactant = true;
+    if (args.has("--proportional-surfactant")) p.uniform_surfactant = false;
     return p;
 }
 

@@ -165,14 +165,15 @@ int runSimulate(const Arguments& arguments) {
     // The trace: a row before the first step and every trace_every steps after it.
     const bool tracing = args.has("--trace") || args.has("--trace-plot");
     std::string trace_csv = "step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,"
-                            "pressure_cycles,burst_area_fraction,burst_time_s\n";
+                            "pressure_cycles,burst_area_fraction,burst_time_s,thickness_gradient_nm_per_mm,enstrophy\n";
     std::vector<double> trace_time;
-    std::vector<std::vector<double>> trace_columns(8); // the row's figures after the time
+    std::vector<std::vector<double>> trace_columns(10); // the row's figures after the time
     auto traceRow = [&](long step, const FluidState& state, int cycles) {
         const FilmFigures f = filmFigures(grid, params, state.cells);
         const BurstFigures b = burstFigures(grid, params, burst.clock(), burst_engine->record(), state.cells);
         const double row[] = {burst.time(state.time), f.volume_m3, f.surfactant_mol, f.kinetic_energy_j, f.thickness_min_nm,
-                              f.thickness_mean_nm, f.thickness_max_nm, double(cycles), b.area_fraction};
+                              f.thickness_mean_nm, f.thickness_max_nm, double(cycles), b.area_fraction,
+                              f.thickness_gradient_nm_per_mm, f.enstrophy_m2_per_s2};
         char text[512];
         std::snprintf(text, sizeof text, "%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,", step, row[0], row[1], row[2], row[3],
                       row[4], row[5], row[6], cycles, row[8]);
@@ -181,7 +182,8 @@ int runSimulate(const Arguments& arguments) {
             std::snprintf(text, sizeof text, "%.9g", *b.gone_time_s);
             trace_csv += text;
         }
-        trace_csv += "\n";
+        std::snprintf(text, sizeof text, ",%.9g,%.9g\n", row[9], row[10]);
+        trace_csv += text;
         trace_time.push_back(row[0]);
         for (size_t c = 0; c < trace_columns.size(); ++c) trace_columns[c].push_back(row[c + 1]);
     };
@@ -256,6 +258,8 @@ int runSimulate(const Arguments& arguments) {
         {"thickness_max_nm", last.thickness_max_nm},
         {"thickness_below_rupture_fraction", last.below_rupture_fraction},
         {"thickness_above_table_fraction", last.above_nm_fraction},
+        {"thickness_gradient_nm_per_mm", last.thickness_gradient_nm_per_mm},
+        {"enstrophy", last.enstrophy_m2_per_s2}, // m^2/s^2: the vorticity squared over the film's area
         {"rupture_nm", params.rupture_nm},
         // The burst: when it began (null: it did not), the surface its front has swept, when
         // the film was gone (null: not yet), and the liquid its rim holds.
@@ -299,6 +303,8 @@ int runSimulate(const Arguments& arguments) {
         writeTracePlot(*path, trace_time,
                        {{"film thickness (nm)", {"min", "mean", "max"}, {trace_columns[3], trace_columns[4], trace_columns[5]}},
                         {"kinetic energy (J)", {"kinetic energy"}, {trace_columns[2]}},
+                        {"thickness gradient (nm/mm)", {"mean"}, {trace_columns[8]}},
+                        {"enstrophy (m^2/s^2)", {"enstrophy"}, {trace_columns[9]}},
                         {"volume (m^3)", {"film volume"}, {trace_columns[0]}},
                         {"surfactant (mol)", {"surfactant"}, {trace_columns[1]}},
                         {"multigrid V-cycles per step", {"cycles"}, {trace_columns[6]}},

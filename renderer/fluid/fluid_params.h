@@ -24,10 +24,12 @@ struct FluidParams {
     double gravity = -1;        // m/s^2, along the scene's -y
     double temperature = 298.15;  // K
     double surfactant = 1e-6;   // mean surface concentration G0, mol/m^2 (initially G0 h / h_mean)
-    bool uniform_surfactant = false; // initially G0 everywhere instead: thickness differences carry no Marangoni force
+    // Initially G0 everywhere (a surface saturated from a solution above the CMC: thickness
+    // differences carry no Marangoni force at the start), else G0 h / h_mean (G / h uniform).
+    bool uniform_surfactant = true;
     double air_friction = -1;   // kg/(m^2 s), per unit area of film and unit velocity against the air
     double air_flow = 0.03;     // RMS speed of the ambient air flow, m/s (0: none)
-    double air_scale = 0.03;    // its eddy size, m
+    double air_scale = 0.03;    // its largest eddies' size, m (smaller ones follow: step_plan.cpp airWaves)
     double evaporation = 0.0;   // nm/s
     double rupture_nm = 10.0;   // the film ruptures below this thickness (0: never)
     double thickness_min_nm = 200.0; // initial thickness range
@@ -38,14 +40,15 @@ struct FluidParams {
     double drainage = 0.02;     // h^3 lubrication flux scale, scene units / s at the mean thickness
     bool seed_faithful = false; // thickness as a passive density: no drainage, no buoyancy
     // The solver.
-    double thickness_diffusion = 1e-4; // scene units^2 / s, of thickness and surfactant alike
+    // m^2/s, of thickness and surfactant alike: a surfactant's molecular surface diffusivity.
+    double thickness_diffusion = 1e-9;
     int max_diffusion_sweeps = 12;     // sweeps of the implicit diffusion, at most
     // Their error bound on the slowest mode, relative to the diffusion's change (README: why 0.35).
     double diffusion_tolerance = 0.35;
     double residual = 1e-3;     // relative residual of the pressure (or surfactant) solve
     int max_pressure_cycles = 20;       // multigrid V-cycles per step, at most
     double smoother_weight = 0.8;       // damped Jacobi in the V-cycle
-    bool maccormack = false;    // MacCormack advection with a limiter: sharper bands
+    bool maccormack = true;     // MacCormack advection with a limiter (else semi-Lagrangian): sharper bands
 };
 
 // Physical constants of the film (film-physics.md section 1).
@@ -72,9 +75,12 @@ inline double airFriction(const FluidParams& params, double bubble_size_m) {
     if (params.air_friction >= 0) return params.air_friction;
     return 2.0 * kAirDensity * std::sqrt(kAirViscosity * 1.0 / std::max(bubble_size_m, 1e-6));
 }
-// The viscosity in scene units^2/s.
+// The viscosity and the thickness's diffusivity in scene units^2/s.
 inline double sceneViscosity(const FluidParams& params) {
     return modelViscosity(params) / (params.metres_per_unit * params.metres_per_unit);
+}
+inline double sceneThicknessDiffusion(const FluidParams& params) {
+    return params.thickness_diffusion / (params.metres_per_unit * params.metres_per_unit);
 }
 
 } // namespace bubble

@@ -33,6 +33,9 @@ double lattice(int64_t x, int64_t y, int64_t z, uint64_t seed) {
     return double(h >> 11) / double(1ull << 53);
 }
 
+// The finest scale of a freshly blown film's thickness variation (film-physics.md section 6).
+constexpr double kFinestInitialThicknessM = 2e-3;
+
 // Smooth value noise in [0, 1] over world position.
 double valueNoise(glm::dvec3 p, uint64_t seed) {
     const glm::dvec3 f = glm::floor(p);
@@ -116,10 +119,32 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params) {
     s.cells.assign(stateSize(grid), glm::vec4(0.0f));
     s.pressure.assign(grid.cellCount(), 0.0f);
     s.pressure_previous = s.pressure;
+    // A freshly blown film varies on every scale, from the bubble's size down to millimetres, and
+    // its liquid has begun to gather at the bottom (film-physics.md section 6): octaves of noise a
+    // factor of two apart whose amplitudes follow the Obukhov-Corrsin spectrum of a scalar stirred
+    // by turbulent air (differences over a distance r grow as r^(1/3)), the finest at 2 mm or
+    // three cells, whichever the grid resolves, over a trend thicker towards the bottom; the
+    // result is stretched onto the thickness range.
+    const double s_m = params.metres_per_unit;
+    const double largest = std::max(grid.extent * s_m / 2.0, 1e-6);
+    const double cell = grid.interiorCount() ? std::sqrt(grid.area / double(grid.interiorCount())) * s_m : largest;
+    const double finest = std::min(largest, std::max(kFinestInitialThicknessM, 3.0 * cell));
+    std::vector<double> raw(s.cells.size(), 0.0);
+    double low = INFINITY, high = -INFINITY;
     forEachInterior(grid, [&](int, int, int, int i) {
-        const glm::dvec3 w = glm::dvec3(glm::vec3(grid.cell_pos[size_t(i)]));
-        const double noise = 0.65 * valueNoise(w * 2.5, params.seed) + 0.35 * valueNoise(w * 6.0, params.seed + 1);
-        const double h = params.thickness_min_nm + (params.thickness_max_nm - params.thickness_min_nm) * noise;
+        const glm::dvec3 w = glm::dvec3(glm::vec3(grid.cell_pos[size_t(i)])) * s_m;
+        const double height = glm::dot(w, -grid.gravity_direction) / largest;
+        double v = -0.5 * height;
+        uint64_t octave = 0;
+        for (double wavelength = largest; wavelength >= finest * 0.999; wavelength /= 2.0, ++octave)
+            v += std::cbrt(wavelength / largest) * (valueNoise(w / wavelength, params.seed + octave) - 0.5);
+        raw[size_t(i)] = v;
+        low = std::min(low, v);
+        high = std::max(high, v);
+    });
+    forEachInterior(grid, [&](int, int, int, int i) {
+        const double t = high > low ? (raw[size_t(i)] - low) / (high - low) : 0.5;
+        const double h = params.thickness_min_nm + (params.thickness_max_nm - params.thickness_min_nm) * t;
         s.cells[size_t(i)] = glm::vec4(0.0f, 0.0f, float(h), 0.0f);
     });
     s.volume_target = filmVolume(grid, s.cells);
@@ -184,6 +209,35 @@ FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const 
         if (h < params.rupture_nm) below += a;
         if (h > above_nm) above += a;
     });
+    // Over each quad of neighbouring cell centres (x, y) to (x + 1, y + 1) of a patch: the
+    // thickness's gradient from its two edge differences, and the vorticity from the velocity's
+    // circulation around the quad (Stokes), both in world units.
+    double gradient_area = 0, gradient_sum = 0;
+    for (uint32_t p = 0; p < grid.patches; ++p)
+        for (int y = 0; y + 1 < int(grid.n); ++y)
+            for (int x = 0; x + 1 < int(grid.n); ++x) {
+                const uint32_t corner[4] = {grid.index(int(p), x, y), grid.index(int(p), x + 1, y), grid.index(int(p), x + 1, y + 1),
+                                            grid.index(int(p), x, y + 1)};
+                glm::dvec3 position[4], velocity[4];
+                for (int k = 0; k < 4; ++k) {
+                    position[k] = params.metres_per_unit * glm::dvec3(glm::vec3(grid.cell_pos[corner[k]]));
+                    velocity[k] = worldVelocity(grid, params, corner[k], cells[corner[k]]);
+                }
+                const glm::dvec3 along_x = position[1] - position[0], along_y = position[3] - position[0];
+                const double quad_area = glm::length(glm::cross(along_x, along_y));
+                if (!(quad_area > 0)) continue;
+                const double dx_mm = 1e3 * glm::length(along_x), dy_mm = 1e3 * glm::length(along_y);
+                const double gx = (double(cells[corner[1]].z) - cells[corner[0]].z) / dx_mm;
+                const double gy = (double(cells[corner[3]].z) - cells[corner[0]].z) / dy_mm;
+                gradient_sum += std::sqrt(gx * gx + gy * gy) * quad_area;
+                gradient_area += quad_area;
+                double circulation = 0;
+                for (int k = 0; k < 4; ++k)
+                    circulation += 0.5 * glm::dot(velocity[k] + velocity[(k + 1) % 4], position[(k + 1) % 4] - position[k]);
+                const double vorticity = circulation / quad_area;
+                f.enstrophy_m2_per_s2 += vorticity * vorticity * quad_area;
+            }
+    if (gradient_area > 0) f.thickness_gradient_nm_per_mm = gradient_sum / gradient_area;
     if (area > 0) {
         f.thickness_mean_nm = f.volume_m3 * 1e9 / area;
         f.below_rupture_fraction = below / area;

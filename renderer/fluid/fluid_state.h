@@ -49,6 +49,10 @@ struct FilmFigures {
     double thickness_min_nm = 0, thickness_mean_nm = 0, thickness_max_nm = 0;
     double below_rupture_fraction = 0; // of the area thinner than the rupture thickness (0 where it is off)
     double above_nm_fraction = 0;      // of the area thicker than `above_nm`
+    // What the eye reads: the thickness's change between neighbouring cells of a patch per mm,
+    // area-weighted; and the enstrophy, the integral of the vorticity squared over the film.
+    double thickness_gradient_nm_per_mm = 0;
+    double enstrophy_m2_per_s2 = 0;
     long nonfinite = 0;                // values in the state
 };
 FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells,

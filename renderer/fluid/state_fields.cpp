@@ -19,7 +19,7 @@ std::array<gpu::StatePlaneCoefficients, BUBBLE_STATE_PLANES> statePlaneCoefficie
     for (const StateField& f : kStateFields)
         for (uint32_t c = f.component; c < f.component + f.count; ++c) {
             const double kappa = f.diffusion == FieldDiffusion::Viscosity            ? sceneViscosity(params)
-                                 : f.diffusion == FieldDiffusion::ThicknessDiffusion ? params.thickness_diffusion
+                                 : f.diffusion == FieldDiffusion::ThicknessDiffusion ? sceneThicknessDiffusion(params)
                                                                                       : 0.0;
             planes[c / 4].kappa_dt[int(c % 4)] = float(kappa * params.dt);
             planes[c / 4].correction[int(c % 4)] = float(int(f.total));

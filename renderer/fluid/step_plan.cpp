@@ -29,6 +29,11 @@ double chebyshevWeight(double rho, uint32_t k, double previous) {
     return 1.0 / (1.0 - 0.25 * rho * rho * previous);
 }
 
+namespace {
+constexpr int kAirOctaves = 4;
+static_assert(BUBBLE_AIR_WAVES % kAirOctaves == 0);
+} // namespace
+
 std::array<AirWave, BUBBLE_AIR_WAVES> airWaves(const FluidParams& params) {
     std::array<AirWave, BUBBLE_AIR_WAVES> waves{};
     uint64_t state = params.seed * 0x9E3779B97F4A7C15ull + 0xA17F10Eull; // SplitMix64 from the seed
@@ -39,12 +44,24 @@ std::array<AirWave, BUBBLE_AIR_WAVES> airWaves(const FluidParams& params) {
         z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
         return double((z ^ (z >> 31)) >> 11) / double(1ull << 53);
     };
-    const double s = params.metres_per_unit, speed = params.air_flow / s;
-    const double amplitude = speed / std::sqrt(double(BUBBLE_AIR_WAVES) / 3.0);
-    for (AirWave& w : waves) {
+    // Room air carries a spectrum of eddies: octaves a factor of two apart from air_scale down,
+    // each of BUBBLE_AIR_WAVES / kAirOctaves waves. Kolmogorov's inertial range gives an eddy of
+    // size L the speed ~ L^(1/3), and each drifts at its own rate ~ speed / L, so the small ones
+    // strain the film fastest. The octaves' speeds add up to an RMS of air_flow.
+    const double s = params.metres_per_unit;
+    constexpr int per_octave = BUBBLE_AIR_WAVES / kAirOctaves;
+    double weights = 0;
+    for (int o = 0; o < kAirOctaves; ++o) weights += std::pow(2.0, -2.0 * o / 3.0);
+    for (int k = 0; k < BUBBLE_AIR_WAVES; ++k) {
+        AirWave& w = waves[size_t(k)];
+        const int octave = k / per_octave;
+        const double size = params.air_scale * std::pow(0.5, octave); // m
+        const double speed = params.air_flow * std::sqrt(std::pow(2.0, -2.0 * octave / 3.0) / weights);
+        // Each wave's RMS speed along the surface is its amplitude / sqrt(3): amplitude sqrt(3 / n) an octave.
+        const double amplitude = speed / s * std::sqrt(3.0 / per_octave);
         const double z = 2.0 * random() - 1.0, azimuth = 2.0 * M_PI * random(), r = std::sqrt(std::max(1.0 - z * z, 0.0));
-        const double wavenumber = 2.0 * M_PI * s / params.air_scale * (0.75 + 0.5 * random());
-        const double omega = params.air_flow / params.air_scale * (0.5 + random());
+        const double wavenumber = 2.0 * M_PI * s / size * (0.75 + 0.5 * random());
+        const double omega = speed / size * (0.5 + random());
         w.wave = vec4(float(r * std::cos(azimuth) * wavenumber), float(r * std::sin(azimuth) * wavenumber), float(z * wavenumber),
                       float(2.0 * M_PI * random()));
         w.rate = vec4(float(omega), float(amplitude / wavenumber), 0.0f, 0.0f);
@@ -61,7 +78,7 @@ namespace {
 constexpr double kMaxDiffusionRadius = 0.99;
 
 double diffusionKappaDt(const FluidParams& params) {
-    return std::max(sceneViscosity(params), params.thickness_diffusion) * params.dt;
+    return std::max(sceneViscosity(params), sceneThicknessDiffusion(params)) * params.dt;
 }
 
 } // namespace
