@@ -206,15 +206,17 @@ void CpuFluidSolver::advect(const PassCoefficients& c) {
         fillGhosts(scratch_a_); // hat, stepped back into scratch_b_
         k_->bind(grid_, scratch_a_.data(), nullptr, nullptr, nullptr);
         advectInto(scratch_b_, -push.dt, nullptr);
-        // In place over the original: the correction reads it only at the cell it writes.
+        // In place over hat: the correction reads hat and tilde only at the cell it writes (the
+        // original around the departure point).
         k_->bind(grid_, state_.cells.data(), scratch_a_.data(), nullptr, nullptr);
         k_->a.state_c = scratch_b_.data();
-        forEachInterior(grid_, [&](int, int, int, int i) {
-            state_.cells[size_t(i)] = k_->forcesOn(push, c.film, k_->maccormackCorrect(grid_.n, i), i);
+        forEachInterior(grid_, [&](int p, int x, int y, int i) {
+            const PatchPoint at = k_->advectionSource(grid_.n, push.dt, p, x, y);
+            const vec4 corrected = k_->maccormackCorrect(grid_.n, at, i, 0, true);
             for (uint32_t plane = 1; plane < BUBBLE_STATE_PLANES; ++plane)
-                state_.cells[size_t(i + planeOffset(plane))] = k_->maccormackCorrect(grid_.n, i + planeOffset(plane));
+                scratch_a_[size_t(i + planeOffset(plane))] = k_->maccormackCorrect(grid_.n, at, i, planeOffset(plane), false);
+            scratch_a_[size_t(i)] = k_->forcesOn(push, c.film, corrected, i);
         });
-        return;
     }
     std::swap(state_.cells, scratch_a_);
 }

@@ -92,18 +92,30 @@ vec4 addForces(FluidPush pc, vec4 s, int i) {
 
 // ---- advection ----------------------------------------------------------------------------
 
-// Bilinear sample of the state plane at `offset` at parameter point p of `pid` (p within the
-// ghost band).
-vec4 sampleState(uint n, int pid, vec2 p, int offset) {
+// The four cells a bilinear sample at parameter point p of `pid` mixes (p within the ghost
+// band): the first one's index and the weights along x and y.
+struct BilinearCells {
+    int first;
+    vec2 t;
+};
+
+BilinearCells bilinearCells(uint n, int pid, vec2 p) {
     float fn = float(n);
     if (!(p.x == p.x) || !(p.y == p.y)) p = vec2(0.5f); // a NaN trace must not index memory
     vec2 g = clamp(p * fn - vec2(0.5f), vec2(-1.0f), vec2(fn));
     vec2 g0 = min(floor(g), vec2(fn - 1.0f));
-    vec2 t = g - g0;
-    int x0 = int(g0.x), y0 = int(g0.y);
-    int i = fluidIndex(n, pid, x0, y0) + offset;
+    BilinearCells c;
+    c.first = fluidIndex(n, pid, int(g0.x), int(g0.y));
+    c.t = g - g0;
+    return c;
+}
+
+// Bilinear sample of the state plane at `offset` at parameter point p of `pid`.
+vec4 sampleState(uint n, int pid, vec2 p, int offset) {
+    BilinearCells c = bilinearCells(n, pid, p);
+    int i = c.first + offset;
     int s = fluidStride(n);
-    return mix(mix(loadState(i), loadState(i + 1), t.x), mix(loadState(i + s), loadState(i + s + 1), t.x), t.y);
+    return mix(mix(loadState(i), loadState(i + 1), c.t.x), mix(loadState(i + s), loadState(i + s + 1), c.t.x), c.t.y);
 }
 
 // Where parameter point p of `pid` lies once the atlas is followed: the patch to sample, the
@@ -161,21 +173,39 @@ PatchPoint advectionSource(uint n, float dt, int pid, int x, int y) {
     return locateAcrossPatches(n, pid, back);
 }
 
-// MacCormack's correction of a semi-Lagrangian step: with hat = the forward step of the
-// original STATE (in STATE_B) and tilde = hat stepped back (in STATE_C), take
-// hat + (original - tilde) / 2, limited to the range of hat's 3 x 3 neighbourhood so it makes
-// no new extrema (thickness never undershoots, bands stay sharp).
-vec4 maccormackCorrect(uint n, int i) {
+// The range of the state plane at `offset` over the four cells a sample at `at` mixes, the
+// velocity's components in this patch's frame.
+struct StateRange {
+    vec4 lo;
+    vec4 hi;
+};
+
+StateRange stateRangeAt(uint n, PatchPoint at, int offset, bool velocity) {
+    BilinearCells c = bilinearCells(n, at.source, at.p);
     int s = fluidStride(n);
-    vec4 hat = loadStateB(i);
-    vec4 lo = hat, hi = hat;
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-            vec4 v = loadStateB(i + dy * s + dx);
-            lo = min(lo, v);
-            hi = max(hi, v);
+    StateRange r;
+    r.lo = vec4(3.0e38f);
+    r.hi = vec4(-3.0e38f);
+    for (int k = 0; k < 4; ++k) {
+        vec4 v = loadState(c.first + offset + (k & 1) + (k >> 1) * s);
+        if (velocity && at.crossed) {
+            vec2 uv = applyTransformInverse(at.code, vec2(v.x, v.y));
+            v = vec4(uv.x, uv.y, v.z, v.w);
         }
-    return clamp(hat + 0.5f * (loadState(i) - loadStateC(i)), lo, hi);
+        r.lo = min(r.lo, v);
+        r.hi = max(r.hi, v);
+    }
+    return r;
+}
+
+// MacCormack's correction of a semi-Lagrangian step from the original STATE: with hat = its
+// forward step (in STATE_B) and tilde = hat stepped back (in STATE_C), take
+// hat + (original - tilde) / 2, limited to the range of the original's cells at the departure
+// point `at` (Selle et al. 2008), so it makes no new extrema: thickness never undershoots and
+// bands stay sharp.
+vec4 maccormackCorrect(uint n, PatchPoint at, int i, int offset, bool velocity) {
+    StateRange r = stateRangeAt(n, at, offset, velocity);
+    return clamp(loadStateB(i + offset) + 0.5f * (loadState(i + offset) - loadStateC(i + offset)), r.lo, r.hi);
 }
 
 // ---- projection ---------------------------------------------------------------------------

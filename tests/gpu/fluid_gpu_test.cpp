@@ -145,7 +145,8 @@ TEST_F(GpuTest, ProfiledStepsTimeEveryPassAndGiveTheSameFlow) {
         total += t.milliseconds;
     }
     EXPECT_GT(total, 0.0);
-    EXPECT_EQ(count("advect", -1), 3u);
+    EXPECT_EQ(count("advect", -1), 6u); // MacCormack's: forward and back
+    EXPECT_EQ(count("maccormack", -1), 3u);
     EXPECT_EQ(count("diffuse", -1), 3 * diffusionWeights(s.grid, params).size());
     EXPECT_EQ(count("film_operator", 0), 3u);
     EXPECT_EQ(count("subtract_gradient", -1), 3u);

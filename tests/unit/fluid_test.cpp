@@ -245,6 +245,46 @@ void setRotation(const FluidGrid& g, FluidState& st) {
     });
 }
 
+// Transport that keeps detail: the initial thickness carried once around the round bubble by a
+// rigid rotation about y (no viscosity, diffusion or forces, so the exact answer is the start)
+// keeps at least 80% of its mean gradient with MacCormack's scheme, and the rotation's kinetic
+// energy after 5 s is reported for both schemes (it is an exact steady flow of the inviscid
+// equations: what it loses, the scheme took).
+TEST(Fluid, MacCormackCarriesThicknessOnceAroundKeepingItsGradient) {
+    const auto s = load("bubble.gltf", 32);
+    constexpr int kSteps = 240;
+    double kept[2] = {};
+    for (bool maccormack : {false, true}) {
+        FluidParams p = still(32);
+        p.maccormack = maccormack;
+        p.dt = 2.0 * M_PI / kSteps; // one turn at 1 rad/s
+        CpuFluidSolver solver(s->grid, p);
+        FluidState start = solver.state();
+        setRotation(s->grid, start);
+        solver.setState(start);
+        const FilmFigures before = filmFigures(s->grid, p, start.cells);
+        double energy_5s = 0;
+        for (int i = 0; i < kSteps; ++i) {
+            solver.step({});
+            if (i + 1 == int(std::lround(5.0 / p.dt))) energy_5s = filmFigures(s->grid, p, solver.state().cells).kinetic_energy_j;
+        }
+        const FluidState end = solver.state();
+        const FilmFigures after = filmFigures(s->grid, p, end.cells);
+        double l1 = 0, norm = 0;
+        forInterior(s->grid, [&](uint32_t i) {
+            l1 += std::abs(double(end.cells[i].z) - start.cells[i].z) * s->grid.cell_pos[i].w;
+            norm += std::abs(double(start.cells[i].z)) * s->grid.cell_pos[i].w;
+        });
+        kept[maccormack] = after.thickness_gradient_nm_per_mm / before.thickness_gradient_nm_per_mm;
+        std::printf("%s: %.1f%% of the mean thickness gradient kept after one turn, L1 error %.2e, kinetic energy after 5 s "
+                    "%.4f of the start\n",
+                    maccormack ? "MacCormack" : "semi-Lagrangian", 100 * kept[maccormack], l1 / norm,
+                    energy_5s / before.kinetic_energy_j);
+    }
+    EXPECT_GE(kept[1], 0.8);
+    EXPECT_GT(kept[1], kept[0]);
+}
+
 // The implicit diffusion's Chebyshev sweeps stop within their bound: against a solve a million
 // times tighter, what is left of the diffusion's own change is under Chebyshev's bound for the
 // measured radius and the sweeps taken, and that is under the tolerance (1e-3 in Stam's model
