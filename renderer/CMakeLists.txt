@@ -76,7 +76,7 @@ target_link_libraries(bubble_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::
 add_dependencies(bubble_core bubble_shaders)
 
 # The command-line parser on its own, so unit tests can use it without the window system.
-add_library(bubble_cli STATIC app/cli.cpp)
+add_library(bubble_cli STATIC app/cli.cpp app/output_files.cpp app/standard_output.cpp)
 target_include_directories(bubble_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(bubble

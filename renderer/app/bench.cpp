@@ -483,6 +483,8 @@ int runBench(const Arguments& arguments) {
         return kExitOk;
     }
     const std::string prefix = args.getOr("--filter", "");
+    if (args.has("--filter") && prefix.empty())
+        throw UsageError("--filter: the prefix is empty (leave --filter out to run every benchmark)");
     const bool json = args.has("--json");
     vk::Context context(contextOptions(args));
 

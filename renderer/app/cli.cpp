@@ -179,11 +179,15 @@ void checkFramePattern(const std::string& option, const std::string& pattern, in
         return;
     }
     // Exactly one integer conversion such as %d or %04d, nothing else printf would read.
-    size_t i = pos + 1;
+    // Zeros after the % are printf's zero-padding flag; the digits after them the width.
+    size_t i = pattern.find_first_not_of('0', pos + 1);
+    const size_t width_start = std::min(i, pattern.size());
     while (i < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[i]))) ++i;
     if (i >= pattern.size() || pattern[i] != 'd' || pattern.find('%', i) != std::string::npos)
         throw UsageError(option + ": '" + pattern + "' must contain one %d (or %04d) and no other %");
-    if (i - pos - 1 > 2) throw UsageError(option + ": '" + pattern + "': the frame number's width is at most 99 digits (%04d)");
+    if (i - width_start > 2)
+        throw UsageError(option + ": '" + pattern + "': the frame number's width is at most 99 digits, not " +
+                         pattern.substr(width_start, i - width_start));
 }
 
 } // namespace bubble

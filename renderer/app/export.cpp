@@ -1,6 +1,7 @@
 // `bubble export`: the simulated film as glTF (.glb per frame, KHR_materials_iridescence with a
 // thickness texture), thickness maps for compositing packages, and the UV'd mesh once.
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "app/scene_setup.h"
 #include "base/atomic_file.h"
 #include "base/file_names.h"
@@ -87,20 +88,18 @@ int runExport(const Arguments& arguments) {
     FrameSequence sequence = frameSequence(args);
     const int frames = sequence.frames;
     const std::string pattern = args.getOr("--out", "out/film_%04d.glb");
-    checkFramePattern("--out", pattern, frames);
-    checkOutputPath("--out", framePath(pattern, sequence.first_number), {".glb"});
+    const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
+    OutputFiles files;
+    files.input("the scene", scene);
+    files.pattern("--out", pattern, sequence.first_number, frames, {".glb"});
     const auto maps = args.get("--thickness-maps");
-    if (maps) {
-        checkFramePattern("--thickness-maps", *maps, frames);
-        checkOutputPath("--thickness-maps", framePath(*maps, sequence.first_number), {".exr", ".png"});
-    }
+    if (maps) files.pattern("--thickness-maps", *maps, sequence.first_number, frames, {".exr", ".png"});
     const auto mesh_out = args.get("--mesh-out");
-    if (mesh_out) checkOutputPath("--mesh-out", *mesh_out, {".glb", ".obj"});
+    if (mesh_out) files.output("--mesh-out", *mesh_out, {".glb", ".obj"});
     const uint32_t tessellation = uint32_t(args.integer("--tessellation", 16, 1, 128));
     const int texture_bits = int(args.integer("--texture-bits", 16, 8, 16));
     if (texture_bits != 8 && texture_bits != 16) throw UsageError("--texture-bits: must be 8 or 16");
 
-    const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const SceneSettings& scene_settings = scene_file.settings;
     const FluidParams params = sequenceFluidParams(scene_settings, args);

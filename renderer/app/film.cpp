@@ -1,12 +1,16 @@
 // `bubble film`: design and check films: reflectance spectra, colours, and the lookup tables.
 #include "app/commands.h"
+#include "app/output_files.h"
+#include "app/standard_output.h"
 #include "film/film_lut.h"
 #include "render/film_plot.h"
 #include "render/image_output.h"
+#include "scene/setting_ranges.h"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 namespace bubble {
@@ -42,14 +46,16 @@ const CommandSpec kRgbSpec{"film rgb", "--thickness-nm START:STOP:STEP|LIST --co
                             kIorOption, kIlluminantOption, kObserverOption, kMaxRowsOption},
                            0};
 
+// The help's defaults are the bake's own (FilmLutParams).
+const FilmLutParams kLutDefaults{};
 const CommandSpec kLutSpec{"film lut", "--out FILE.exr [--plot FILE.png] [options]",
                            "Bake the lookup tables the renderer uses and write them: an EXR with channels\n"
                            "highlight.{R,G,B} and environment.{R,G,B}, columns = thickness 0..max, rows = cos theta 0..1.",
                            {{"--out", "FILE.exr", "where to write the tables"},
                             {"--plot", "FILE.png", "also write a labelled chart of the colours"},
-                            {"--max-thickness-nm", "NM", "thickness range of the table (default 1500)"},
-                            {"--thickness-samples", "N", "columns (default 1024)"},
-                            {"--angle-samples", "N", "rows (default 128)"},
+                            {"--max-thickness-nm", "NM", "thickness range of the table (default " + settingNumber(kLutDefaults.max_thickness_nm) + ")"},
+                            {"--thickness-samples", "N", "columns (default " + std::to_string(kLutDefaults.thickness_samples) + ")"},
+                            {"--angle-samples", "N", "rows (default " + std::to_string(kLutDefaults.angle_samples) + ")"},
                             kIorOption, kIlluminantOption, kObserverOption, kMaxRowsOption},
                            0};
 
@@ -144,10 +150,12 @@ int runReflectance(const Arguments& arguments) {
     const double ior = iorOption(args);
     checkRowCount(args, double(thickness.size()) * double(cosines.size()) * double(wavelengths.size()));
     std::printf("thickness_nm,cos_theta,wavelength_nm,R\n");
-    for (double d : thickness)
+    for (double d : thickness) {
         for (double c : cosines)
             for (double l : wavelengths)
                 std::printf("%.10g,%.10g,%.10g,%.10g\n", d, c, l, filmReflectance(d, c, l, ior).unpolarised());
+        checkStandardOutput(); // rows nobody receives are not worth computing
+    }
     return kExitOk;
 }
 
@@ -160,11 +168,13 @@ int runRgb(const Arguments& arguments) {
     const Colorimetry colorimetry = colorimetryOption(args);
     checkRowCount(args, double(thickness.size()) * double(cosines.size()));
     std::printf("thickness_nm,cos_theta,r,g,b\n");
-    for (double d : thickness)
+    for (double d : thickness) {
         for (double c : cosines) {
             const Rgb rgb = filmHighlightRgb(colorimetry, d, c, ior);
             std::printf("%.10g,%.10g,%.8g,%.8g,%.8g\n", d, c, rgb[0], rgb[1], rgb[2]);
         }
+        checkStandardOutput();
+    }
     return kExitOk;
 }
 
@@ -173,10 +183,12 @@ int runLut(const Arguments& arguments) {
     if (wantsHelp(args, kLutSpec)) return kExitOk;
     const auto out = args.get("--out");
     if (!out) throw UsageError("--out FILE.exr is required");
-    if (out->size() < 4 || out->substr(out->size() - 4) != ".exr") throw UsageError("--out: '" + *out + "' must end in .exr");
     const auto plot = args.get("--plot");
-    if (plot && (plot->size() < 4 || plot->substr(plot->size() - 4) != ".png"))
-        throw UsageError("--plot: '" + *plot + "' must end in .png");
+    OutputFiles files; // every output checked before the first is written
+    files.output("--out", *out, {".exr"});
+    if (plot) files.output("--plot", *plot, {".png"});
+    if (const auto illuminant = args.get("--illuminant"); illuminant && std::filesystem::exists(*illuminant))
+        files.input("--illuminant", *illuminant); // an SPD file, not a CIE name
     FilmLutParams params;
     params.ior = iorOption(args);
     params.max_thickness_nm = args.number("--max-thickness-nm", params.max_thickness_nm);

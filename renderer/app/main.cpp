@@ -1,5 +1,6 @@
 // bubble: soap-bubble film flow and thin-film colour on Vulkan.
 #include "app/commands.h"
+#include "app/standard_output.h"
 #include "scene/input_error.h"
 #include "vk/check.h"
 
@@ -84,8 +85,11 @@ int main(int argc, char** argv) {
     mallopt(M_MMAP_THRESHOLD, 256 << 20);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif
+    reserveStandardStreams();
     try {
-        return dispatch(argc, argv);
+        const int status = dispatch(argc, argv);
+        finishStandardOutput();
+        return status;
     } catch (const UsageError& e) {
         std::fprintf(stderr, "bubble: error: %s\n", e.what());
         return kExitUsage;

@@ -1,5 +1,6 @@
 // `bubble mesh FILE`: what a glTF base mesh becomes, as JSON, and optionally the limit surface.
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "app/scene_setup.h"
 #include "base/atomic_file.h"
 #include "export/film_gltf.h"
@@ -63,7 +64,9 @@ int runMesh(const Arguments& arguments) {
     SurfaceOptions options;
     options.isolation_level = int(args.integer("--isolation", 3, 1, 10));
 
-    if (auto obj = args.get("--obj")) checkOutputPath("--obj", *obj, {".obj"});
+    OutputFiles files;
+    files.input("the mesh", path);
+    if (auto obj = args.get("--obj")) files.output("--obj", *obj, {".obj"});
     GltfReadOptions read_options;
     read_options.allow_outside_uris = args.has("--allow-outside-uris");
     const PolygonSoup soup = loadGltf(path, read_options);

@@ -1,5 +1,6 @@
 // `bubble render`: frames of the bubble drawn offscreen, read back and written as PNG or EXR.
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "film/film_lut.h"
 #include "burst/film_burst.h"
 #include "burst/gpu_burst.h"
@@ -104,8 +105,11 @@ int runRender(const Arguments& arguments) {
     FrameSequence sequence = frameSequence(args);
     const int frames = sequence.frames;
     const std::string pattern = args.getOr("--out", "out/frame_%04d.png");
-    checkFramePattern("--out", pattern, frames);
-    checkOutputPath("--out", framePath(pattern, sequence.first_number), {".png", ".exr"});
+    const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
+    OutputFiles files;
+    files.input("the scene", scene);
+    files.input("--environment", args.getOr("--environment", ""));
+    files.pattern("--out", pattern, sequence.first_number, frames, {".png", ".exr"});
     ImageWriteOptions write_options;
     write_options.png_bits = int(args.integer("--png-bits", 8, 8, 16));
     if (write_options.png_bits != 8 && write_options.png_bits != 16) throw UsageError("--png-bits: must be 8 or 16");
@@ -129,20 +133,17 @@ int runRender(const Arguments& arguments) {
     const long save_every = args.integer("--save-state-every", 0, 1, 100000000);
     const auto state_pattern = args.get("--state-pattern");
     if (save_every > 0 && !state_pattern) throw UsageError("--save-state-every: needs --state-pattern PATTERN");
-    if (state_pattern) {
-        checkFramePattern("--state-pattern", *state_pattern, 2);
-        checkOutputPath("--state-pattern", framePath(*state_pattern, sequence.first_number), {});
-    }
+    if (state_pattern) files.pattern("--state-pattern", *state_pattern, sequence.first_number, std::max(frames, 2), {});
     if (video && exr) throw UsageError("--video: needs PNG frames, not EXR");
     if (video && args.has("--frame-range")) throw UsageError("--video: encodes a whole shot, not a --frame-range");
     const std::vector<const CompositingPass*> passes = args.has("--passes") ? compositingPasses(*args.get("--passes"))
                                                                             : std::vector<const CompositingPass*>{};
     if (!passes.empty() && !exr) throw UsageError("--passes: needs EXR frames (--out PATTERN.exr)");
-    if (video) checkOutputPath("--video", *video, {".mp4", ".mov", ".mkv", ".webm"});
+    if (video) files.output("--video", *video, {".mp4", ".mov", ".mkv", ".webm"});
     if (video && !haveFfmpeg()) throw std::runtime_error("--video: ffmpeg is not installed (Debian package ffmpeg)");
-    const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const SceneSettings& scene_settings = scene_file.settings;
+    if (!args.has("--environment")) files.input("the scene's environment", scene_settings.environment);
     const FluidParams params = sequenceFluidParams(scene_settings, args);
     const BurstParams burst_params = burstFromArgs(args, scene_settings.burst);
     sequence.followFps(params.dt);

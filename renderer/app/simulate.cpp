@@ -1,5 +1,6 @@
 // `bubble simulate`: the surface flow headless, with statistics and checkpoints.
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "film/film_lut.h"
 #include "fluid/cpu_solver.h"
 #include "fluid/gpu_solver.h"
@@ -102,11 +103,15 @@ int runSimulate(const Arguments& arguments) {
     if (!args.has("--steps")) throw UsageError("--steps N is required");
     const long steps = args.integer("--steps", 0, 0, 100000000);
     if (args.has("--profile") && args.has("--cpu")) throw UsageError("--profile times the GPU's passes: not with --cpu");
-    if (auto stats = args.get("--stats")) checkOutputPath("--stats", *stats, {".json"});
-    if (auto state = args.get("--save-state")) checkOutputPath("--save-state", *state, {});
-    if (auto trace = args.get("--trace")) checkOutputPath("--trace", *trace, {".csv"});
-    if (auto plot = args.get("--trace-plot")) checkOutputPath("--trace-plot", *plot, {".png"});
-    if (auto cells = args.get("--dump-cells")) checkOutputPath("--dump-cells", *cells, {".csv"});
+    const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
+    OutputFiles files;
+    files.input("the scene", scene);
+    files.input("--load-state", args.getOr("--load-state", ""));
+    if (auto stats = args.get("--stats")) files.output("--stats", *stats, {".json"});
+    if (auto state = args.get("--save-state")) files.output("--save-state", *state, {});
+    if (auto trace = args.get("--trace")) files.output("--trace", *trace, {".csv"});
+    if (auto plot = args.get("--trace-plot")) files.output("--trace-plot", *plot, {".png"});
+    if (auto cells = args.get("--dump-cells")) files.output("--dump-cells", *cells, {".csv"});
     const long trace_every = args.integer("--trace-every", 10, 1, 100000000);
     // Checkpoints of a shot's frames, numbered and spaced as `render --save-state-every` writes them.
     const long save_every = args.integer("--save-state-every", 0, 1, 100000000);
@@ -114,11 +119,8 @@ int runSimulate(const Arguments& arguments) {
     if (save_every > 0 && !state_pattern) throw UsageError("--save-state-every: needs --state-pattern PATTERN");
     if (state_pattern && save_every == 0) throw UsageError("--state-pattern: needs --save-state-every K");
     FrameSequence shot = frameSequence(args);
-    if (state_pattern) {
-        checkFramePattern("--state-pattern", *state_pattern, 2);
-        checkOutputPath("--state-pattern", framePath(*state_pattern, shot.first_number), {});
-    }
-    const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
+    if (state_pattern) // the frames a run may reach: any number from the first on
+        files.pattern("--state-pattern", *state_pattern, shot.first_number, std::numeric_limits<int>::max() - long(shot.first_number), {});
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const FluidParams params = fluidParamsFromArgs(args, scene_file.settings.fluid);
     const BurstParams burst_params = burstFromArgs(args, scene_file.settings.burst);

@@ -1,5 +1,6 @@
 // `bubble view`: the interactive viewer in a GLFW window.
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "app/viewer_panel.h"
 #include "burst/film_burst.h"
 #include "burst/gpu_burst.h"
@@ -122,10 +123,14 @@ int runView(const Arguments& arguments) {
     const long max_frames = args.integer("--frames", 0, 1, 100000000); // absent: until the window closes
     const auto screenshot_path = args.get("--screenshot");
     if (screenshot_path && max_frames == 0) throw UsageError("--screenshot needs --frames N");
-    if (screenshot_path) checkOutputPath("--screenshot", *screenshot_path, {".png", ".exr"});
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
+    OutputFiles files;
+    files.input("the scene", scene);
+    files.input("--environment", args.getOr("--environment", ""));
+    if (screenshot_path) files.output("--screenshot", *screenshot_path, {".png", ".exr"});
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const SceneSettings& scene_settings = scene_file.settings;
+    if (!args.has("--environment")) files.input("the scene's environment", scene_settings.environment);
     const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
 
     GlfwSession glfw;
