@@ -18,6 +18,9 @@ const OptionSpec& maxMemoryOption() {
     return option;
 }
 
+// --steps-per-frame's range, which --fps's steps a frame obey too.
+constexpr long kMaxStepsPerFrame = 100000;
+
 std::vector<OptionSpec> frameSequenceOptions() {
     return {
         {"--frames", "N", "number of frames (default 1)"},
@@ -73,11 +76,30 @@ FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams p) {
     p.seed = uint64_t(args.setting("seed", double(p.seed)));
     p.residual = args.setting("residual", p.residual);
     if (args.has("--seed-faithful")) {
+        if (args.getOr("--model", "stam") != "stam")
+            throw UsageError("--seed-faithful: the seed paper's film is Stam's model, not --model " + *args.get("--model"));
         p.seed_faithful = true;
         p.model = FilmModel::Stam;
     }
     if (args.has("--maccormack")) p.maccormack = true;
     if (args.has("--uniform-surfactant")) p.uniform_surfactant = true;
+    // A film with no liquid has nothing to flow, and no checkpoint of it could be read back.
+    if (!(p.thickness_max_nm > 0))
+        throw UsageError(std::string(args.has("--thickness-nm") ? "--thickness-nm" : "the scene's thickness_max_nm") + ": " +
+                         settingNumber(p.thickness_max_nm) + " nm everywhere is a film of no volume (give it a thickness above 0)");
+    // A flag the run's model does not read is a mistake worth a word, not an error: scripts
+    // switch --model and keep the rest.
+    const bool stam = p.model == FilmModel::Stam;
+    const char* only_chemomechanical[] = {"temperature", "air_friction", "air_flow", "air_scale"};
+    const char* only_stam[] = {"drainage", "buoyancy"};
+    for (const char* key : only_chemomechanical)
+        if (stam && args.has(settingFlag(key)))
+            std::fprintf(stderr, "bubble: warning: %s is a setting of the chemomechanical model: Stam's model ignores it\n",
+                         settingFlag(key).c_str());
+    for (const char* key : only_stam)
+        if (args.has(settingFlag(key)) && (!stam || p.seed_faithful))
+            std::fprintf(stderr, "bubble: warning: %s is a setting of Stam's model: %s ignores it\n", settingFlag(key).c_str(),
+                         p.seed_faithful ? "--seed-faithful (no drainage, no buoyancy)" : "the chemomechanical model");
     return p;
 }
 
@@ -183,7 +205,7 @@ BurstParams burstFromArgs(const ParsedArgs& args, BurstParams burst) {
 FrameSequence frameSequence(const ParsedArgs& args) {
     FrameSequence sequence;
     sequence.frames = int(args.integer("--frames", 1, 1, 1000000));
-    sequence.steps_per_frame = args.integer("--steps-per-frame", 1, 0, 100000);
+    sequence.steps_per_frame = args.integer("--steps-per-frame", 1, 0, kMaxStepsPerFrame);
     sequence.prewarm = args.integer("--prewarm", 30, 0, 1000000);
     sequence.first_number = int(args.integer("--first-number", 0, 0, 100000000));
     if (args.has("--fps")) {
@@ -196,6 +218,10 @@ FrameSequence frameSequence(const ParsedArgs& args) {
 void FrameSequence::followFps(double dt) {
     if (!fps) return;
     const double steps = 1.0 / (*fps * dt);
+    if (!(steps <= double(kMaxStepsPerFrame)))
+        throw UsageError("--fps " + settingNumber(*fps) + " with --dt " + settingNumber(dt) + " s makes " + settingNumber(std::round(steps)) +
+                         " steps a frame, over --steps-per-frame's limit of " + std::to_string(kMaxStepsPerFrame) +
+                         ": raise --fps or --dt");
     steps_per_frame = std::max(1L, std::lround(steps));
     if (std::abs(double(steps_per_frame) / steps - 1.0) > 0.01)
         std::fprintf(stderr, "bubble: warning: --fps %g with dt %g s: %ld steps a frame make %.4g frames a second\n", *fps, dt,

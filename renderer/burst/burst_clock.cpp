@@ -72,6 +72,8 @@ void BurstClock::start(const std::vector<glm::vec4>& film, double now) {
     const auto percentile = crossing.begin() + long(crossing.size() / 100);
     std::nth_element(crossing.begin(), percentile, crossing.end());
     sub_step_ = 0.5 * *percentile;
+    const double slowest = *std::max_element(crossing.begin(), crossing.end());
+    crossing_sub_steps_ = slowest / sub_step_ < double(kMaxSubSteps) ? std::max(1L, long(std::ceil(slowest / sub_step_))) : kMaxSubSteps;
 }
 
 void BurstClock::reset() {
@@ -79,13 +81,21 @@ void BurstClock::reset() {
     start_time_ = clock_ = 0;
 }
 
+void BurstClock::advance(double seconds, const std::function<bool(const gpu::BurstPush&)>& sub_step) {
+    if (!started_ || seconds <= 0) return;
+    const double start = clock_, end = clock_ + seconds, steps_needed = std::ceil(seconds / sub_step_ - 1e-9);
+    const long steps = steps_needed < double(kMaxSubSteps) ? std::max(1L, long(steps_needed)) : kMaxSubSteps;
+    clock_ = end;
+    for (long k = 1; k <= steps; ++k)
+        if (!sub_step(push(k == steps ? end : start + seconds * double(k) / double(steps)))) break;
+}
+
 std::vector<gpu::BurstPush> BurstClock::advance(double seconds) {
     std::vector<gpu::BurstPush> pushes;
-    if (!started_ || seconds <= 0) return pushes;
-    const double end = clock_ + seconds;
-    const long steps = std::max(1L, long(std::ceil(seconds / sub_step_ - 1e-9)));
-    for (long k = 1; k <= steps; ++k) pushes.push_back(push(k == steps ? end : clock_ + seconds * double(k) / double(steps)));
-    clock_ = end;
+    advance(seconds, [&](const gpu::BurstPush& p) {
+        pushes.push_back(p);
+        return true;
+    });
     return pushes;
 }
 
@@ -106,7 +116,8 @@ BurstFigures burstFigures(const FluidGrid& grid, const FluidParams& fluid, const
             f.film_volume_m3 += std::max(film[size_t(i)].z, 0.0f) * area * to_m3;
         }
     });
-    f.area_fraction = swept_area / (grid.area * double(grid.n) * grid.n);
+    // The cells' areas sum to the film's only to rounding: a fraction, so at most 1.
+    f.area_fraction = std::clamp(swept_area / (grid.area * double(grid.n) * grid.n), 0.0, 1.0);
     if (clock.started() && f.swept_cells == grid.interiorCount()) f.gone_time_s = clock.startTime() + latest;
     return f;
 }

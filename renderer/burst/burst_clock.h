@@ -8,6 +8,7 @@
 
 #include "common/burst.h"
 
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -36,8 +37,16 @@ public:
     // stay as they are from here on): its sub-step follows from the film's fastest rim.
     void start(const std::vector<glm::vec4>& film, double now);
     void reset();
-    // The pushes of the sub-steps that take the clock `seconds` further.
+    // The pushes of the sub-steps that take the clock `seconds` further: at most
+    // kMaxSubSteps, longer ones past that (the front then lags, and catches up as the arrival
+    // times converge).
     std::vector<gpu::BurstPush> advance(double seconds);
+    // The same one push at a time, while `sub_step` returns true; the clock goes all the way.
+    void advance(double seconds, const std::function<bool(const gpu::BurstPush&)>& sub_step);
+    // Sub-steps the slowest cell's rim takes to cross it, at least one: a front that sweeps
+    // no new cell in more has stopped (what is left is out of its reach).
+    long crossingSubSteps() const { return crossing_sub_steps_; }
+    static constexpr long kMaxSubSteps = 1 << 14;
     gpu::BurstPush push(double clock) const; // the passes' push at burst time `clock`
 
 private:
@@ -46,6 +55,7 @@ private:
     gpu::BurstPush base_{};
     bool started_ = false, scheduled_done_ = false;
     double start_time_ = 0, clock_ = 0, sub_step_ = 0;
+    long crossing_sub_steps_ = 1;
 };
 
 // What a burst record says, in SI units.

@@ -18,6 +18,7 @@ bool FilmBurst::afterFlowStep(double now, const FilmCells& film) {
 void FilmBurst::poke(glm::dvec3 world, double now, const FilmCells& film) {
     if (!started()) clock_.start(film(), now);
     engine_.seed(clock_.pokePush(world));
+    idle_sub_steps_ = 0;
 }
 
 bool FilmBurst::ruptureFound(double now, uint32_t seeded_cells, const FilmCells& film) {
@@ -33,12 +34,23 @@ std::vector<gpu::BurstPush> FilmBurst::plan(double seconds) {
 }
 
 void FilmBurst::advance(double seconds) {
-    for (const gpu::BurstPush& p : plan(seconds)) engine_.subStep(p);
+    // Each sub-step costs the same whatever the bubble's size, and a small bubble bursts in a
+    // small fraction of a step: stop when the front does.
+    uint32_t swept = engine_.swept();
+    clock_.advance(seconds, [&](const gpu::BurstPush& p) {
+        if (swept == grid_.interiorCount() || idle_sub_steps_ > 2 * clock_.crossingSubSteps() + BUBBLE_BURST_RELAX_PASSES) return false;
+        engine_.subStep(p);
+        const uint32_t now = engine_.swept();
+        idle_sub_steps_ = now == swept ? idle_sub_steps_ + 1 : 0;
+        swept = now;
+        return true;
+    });
 }
 
 void FilmBurst::reset() {
     clock_.reset();
     engine_.reset();
+    idle_sub_steps_ = 0;
 }
 
 } // namespace bubble

@@ -29,7 +29,8 @@ public:
     // the next frames: true once the GPU has found a rupture, when the burst starts at `now`.
     bool ruptureFound(double now, uint32_t seeded_cells, const FilmCells& film);
     std::optional<gpu::BurstPush> rupturePush() const { return started() ? std::nullopt : clock_.rupturePush(); }
-    // The burst's clock `seconds` further, in sub-steps (no passes once the film is gone).
+    // The burst's clock `seconds` further, in sub-steps while its front moves: none once the
+    // film is gone, nor once the front has swept no cell for longer than the slowest cell takes.
     void advance(double seconds);
     // The same, for a caller that records the sub-steps itself: their pushes.
     std::vector<gpu::BurstPush> plan(double seconds);
@@ -44,6 +45,7 @@ private:
     const FluidGrid& grid_;
     BurstClock clock_;
     BurstEngine& engine_;
+    long idle_sub_steps_ = 0; // since the front last swept a cell
 };
 
 } // namespace bubble

@@ -3,6 +3,7 @@
 // extras.bubble keys: a value is refused the same way wherever it comes from, before any work.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <string_view>
 
@@ -60,9 +61,13 @@ inline const SettingRange& settingRange(std::string_view key) {
     throw std::logic_error("no range for setting " + std::string(key));
 }
 
+// The shortest of %g's forms that reads back as `x`: 0.10000001 is not shown as the bound 0.1.
 inline std::string settingNumber(double x) {
     char text[32];
-    std::snprintf(text, sizeof text, "%g", x);
+    for (int digits = 6; digits <= 17; ++digits) {
+        std::snprintf(text, sizeof text, "%.*g", digits, x);
+        if (std::strtod(text, nullptr) == x) break;
+    }
     return text;
 }
 
