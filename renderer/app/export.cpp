@@ -45,18 +45,24 @@ const CommandSpec kExportSpec{
 // Thickness maps step by 0.1 nm in a 16-bit PNG: 0 to 6553.5 nm.
 constexpr double kPngMapNmPerStep = 0.1;
 
-void writeThicknessMap(const std::string& path, const ThicknessAtlas& atlas, const std::string& scene, double time_s) {
+// Returns the fraction of its texels clipped at the PNG's 6553.5 nm (0 for an EXR).
+double writeThicknessMap(const std::string& path, const ThicknessAtlas& atlas, const std::string& scene, double time_s) {
     const AtlasLayout& l = atlas.layout;
     if (lowerExtension(path) == ".exr") {
         writeExrChannels(path, int(l.width), int(l.height), {"thickness"}, atlas.thickness_nm,
                          {{"bubble:units", "nm"}, {"bubble:scene", scene}, {"bubble:time_s", std::to_string(time_s)}}, true);
-        return;
+        return 0.0;
     }
     std::vector<uint16_t> grey(atlas.thickness_nm.size());
-    for (size_t i = 0; i < grey.size(); ++i)
-        grey[i] = uint16_t(std::lround(std::clamp(atlas.thickness_nm[i] / kPngMapNmPerStep, 0.0, 65535.0)));
+    size_t clipped = 0;
+    for (size_t i = 0; i < grey.size(); ++i) {
+        const double steps = atlas.thickness_nm[i] / kPngMapNmPerStep;
+        clipped += steps > 65535.0;
+        grey[i] = uint16_t(std::lround(std::clamp(steps, 0.0, 65535.0)));
+    }
     const auto png = encodePng(path, int(l.width), int(l.height), 1, 16, grey);
     writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    return grey.empty() ? 0.0 : double(clipped) / double(grey.size());
 }
 
 void writeObjWithUvs(const std::string& path, const FilmMesh& mesh) {
@@ -131,6 +137,7 @@ int runExport(const Arguments& arguments) {
 
     for (long s = 0; s < sequence.prewarm; ++s) solver.step({});
     nlohmann::json last;
+    double maps_clipped = 0; // the largest fraction of a PNG map's texels past its range
     for (int frame = 0; frame < frames; ++frame) {
         for (long s = 0; s < (frame == 0 ? 0 : sequence.steps_per_frame); ++s) solver.step({});
         const FluidState state = solver.state();
@@ -138,7 +145,7 @@ int runExport(const Arguments& arguments) {
         FilmTexture texture;
         writeFileAtomically(framePath(pattern, sequence.first_number + frame),
                             filmFrameGlb(mesh, grid, state, scene_settings.film_ior, view, texture_bits, atlas, texture));
-        if (maps) writeThicknessMap(framePath(*maps, sequence.first_number + frame), atlas, scene, state.time);
+        if (maps) maps_clipped = std::max(maps_clipped, writeThicknessMap(framePath(*maps, sequence.first_number + frame), atlas, scene, state.time));
         last = {{"file", framePath(pattern, sequence.first_number + frame)},
                 {"time_s", state.time},
                 {"thickness_min_nm", atlas.min_nm},
@@ -154,7 +161,12 @@ int runExport(const Arguments& arguments) {
                                     {"triangles", mesh.indices.size() / 3},
                                     {"atlas", {atlas_layout.width, atlas_layout.height}},
                                     {"texture_bits", texture_bits},
+                                    {"thickness_map_clipped_fraction", maps_clipped},
                                     {"last_frame", last}};
+    if (maps_clipped > 0)
+        std::fprintf(stderr, "bubble: warning: --thickness-maps: a PNG map holds at most %.1f nm (0.1 nm a step); up to %.1f%% of a "
+                             "frame's texels are thicker and hold that (an .exr map keeps every value)\n",
+                     65535 * kPngMapNmPerStep, 100 * maps_clipped);
     std::printf("%s\n", summary.dump(2).c_str());
     return kExitOk;
 }

@@ -89,6 +89,18 @@ std::vector<const CompositingPass*> compositingPasses(const std::string& list) {
     return out;
 }
 
+// The thickness pass is drawn into half floats, which end at 65504: a thicker film is written
+// as that. Says so (true) where any covered pixel holds it.
+bool warnThicknessClipped(const std::string& path, const std::vector<float>& rgba) {
+    size_t covered = 0, clipped = 0;
+    for (size_t p = 0; p + 3 < rgba.size(); p += 4)
+        if (rgba[p + 3] > 0) ++covered, clipped += rgba[p] >= 65504.0f;
+    if (clipped == 0) return false;
+    std::fprintf(stderr, "bubble: warning: %s: the thickness pass holds at most 65504 nm (half floats): %.1f%% of the film's pixels are thicker and read 65504\n",
+                 path.c_str(), 100.0 * double(clipped) / double(covered));
+    return true;
+}
+
 bool haveFfmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
 
 } // namespace
@@ -187,7 +199,8 @@ int runRender(const Arguments& arguments) {
     };
     // Where the run starts: the latest checkpoint at or before the range's first frame (it holds
     // the flow after that frame's steps), else the shot's start and its prewarm.
-    const CheckpointInfo info = checkpointInfo(grid, params);
+    CheckpointInfo info = checkpointInfo(grid, params);
+    info.shot = sequence.timing();
     int start_frame = 0;
     bool resumed = false;
     if (state_pattern && args.has("--frame-range"))
@@ -213,6 +226,7 @@ int runRender(const Arguments& arguments) {
     if (settings.debug_view == 2)
         legend = Legend{"speed (m/s; hue: direction)", "0", settingNumber(settings.speed_view * params.metres_per_unit),
                         [](float t) { return glm::vec3(t); }};
+    bool warned_thickness_clipped = false; // once a run
     // Frames are encoded and written on a worker while the next one is simulated and drawn.
     WorkQueue writer(2);
     // Writing checkpoints, the flow runs to the shot's end, drawing only the range.
@@ -278,6 +292,8 @@ int runRender(const Arguments& arguments) {
                 renderer.settings() = beauty;
                 layers.push_back(readHdr());
                 replaceNonFinite(layers.back());
+                if (pass->view == gpu::kPassThickness && !warned_thickness_clipped)
+                    warned_thickness_clipped = warnThicknessClipped(path, layers.back());
                 channels.insert(channels.end(), pass->channels.begin(), pass->channels.end());
             }
             std::vector<float> pixels;

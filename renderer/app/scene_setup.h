@@ -4,6 +4,7 @@
 // bubble).
 #include "app/cli.h"
 #include "film/film_lut.h"
+#include "fluid/fluid_state.h"
 #include "render/bubble_renderer.h"
 #include "scene/scene_settings.h"
 
@@ -59,6 +60,7 @@ struct FrameSequence {
     std::optional<double> fps;
     // With --fps: the steps per frame that time step dt gives (once the scene's dt is known).
     void followFps(double dt);
+    ShotTiming timing() const { return {uint64_t(steps_per_frame), uint64_t(prewarm), uint64_t(first_number)}; }
 };
 FrameSequence frameSequence(const ParsedArgs& args);
 // The scene's flow settings with --resolution (default 32: quick on a CPU device) and the physics flags.

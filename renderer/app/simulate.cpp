@@ -6,6 +6,7 @@
 #include "fluid/gpu_solver.h"
 #include "base/atomic_file.h"
 #include "scene/input_error.h"
+#include "scene/setting_ranges.h"
 #include "app/scene_setup.h"
 #include "fluid/state_fields.h"
 #include "render/trace_plot.h"
@@ -131,8 +132,13 @@ int runSimulate(const Arguments& arguments) {
     MemoryEstimate{0, uint64_t(surface.limit.patchCount()) * (params.resolution + 2) * (params.resolution + 2), 0}.check(args);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     const CheckpointInfo info = checkpointInfo(grid, params);
-    FluidState start = args.has("--load-state") ? loadFluidState(*args.get("--load-state"), info)
+    CheckpointInfo frame_info = info; // the shot's frames record its timing, and resume only it
+    if (save_every > 0) frame_info.shot = shot.timing();
+    FluidState start = args.has("--load-state") ? loadFluidState(*args.get("--load-state"), frame_info)
                                                 : initialFluidState(grid, params);
+    for (const char* initial : {"--thickness-nm", "--uniform-surfactant"}) // what the initial film is, which a resume does not make
+        if (args.has("--load-state") && args.has(initial))
+            std::fprintf(stderr, "bubble: warning: %s sets the initial film: the checkpoint's film wins (--load-state)\n", initial);
 
     std::unique_ptr<vk::Context> context;
     std::unique_ptr<FluidSolver> solver;
@@ -192,7 +198,7 @@ int runSimulate(const Arguments& arguments) {
     std::vector<double> step_ms;
     double iterations = 0;
     const bool progress = isatty(STDERR_FILENO);
-    long flow_steps = 0;
+    long flow_steps = 0, capped_steps = 0; // capped: the solve stopped at its V-cycle cap short of --residual
     // After the shot's step `total` (its prewarm included): its frame's checkpoint, if it is
     // one to write (not while the film bursts: checkpoints hold no burst).
     long checkpoints = 0;
@@ -203,7 +209,7 @@ int runSimulate(const Arguments& arguments) {
             return;
         const long frame = long(since / uint64_t(shot.steps_per_frame)) + shot.first_number;
         if (frame > std::numeric_limits<int>::max()) return;
-        saveFluidState(framePath(*state_pattern, int(frame)), solver->state(), info);
+        saveFluidState(framePath(*state_pattern, int(frame)), solver->state(), frame_info);
         ++checkpoints;
     };
     if (!args.has("--load-state")) saveFrameState(start.steps); // a resumed state is already written
@@ -217,6 +223,7 @@ int runSimulate(const Arguments& arguments) {
             const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
             step_ms.push_back(gpu ? gpu->lastStepMilliseconds() : wall_ms);
             iterations += report.pressure_cycles;
+            if (report.pressure_cycles >= params.max_pressure_cycles && report.residual > params.residual) ++capped_steps;
             ++flow_steps;
             if (gpu_burst) gpu_burst->setFilm(gpu->currentState());
             else host_film = solver->state().cells;
@@ -271,6 +278,7 @@ int runSimulate(const Arguments& arguments) {
         {"divergence_before_projection", div_before},
         {"divergence_after_projection", div_after},
         {"pressure_cycles_mean", flow_steps > 0 ? iterations / double(flow_steps) : 0.0},
+        {"pressure_cap_steps", capped_steps},
         {"multigrid_levels", grid.levels.size()},
         {"coarse_sweeps", grid.coarse_sweeps},
         {"diffusion_sweeps", diffusionWeights(grid, params).size()},
@@ -292,6 +300,10 @@ int runSimulate(const Arguments& arguments) {
         }
         stats["gpu_passes"] = passes;
     }
+    if (capped_steps > 0)
+        std::fprintf(stderr, "bubble: warning: the pressure solve stopped at its cap of %d V-cycles short of --residual %s on %ld of %ld "
+                             "steps (pressure_cap_steps)\n",
+                     params.max_pressure_cycles, settingNumber(params.residual).c_str(), capped_steps, flow_steps);
     if (last.above_nm_fraction > 0)
         std::fprintf(stderr, "bubble: warning: %.1f%% of the film is thicker than the colour table's %.0f nm (drawn with its last colour)\n",
                      100 * last.above_nm_fraction, table_max_nm);

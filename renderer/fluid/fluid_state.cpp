@@ -50,8 +50,8 @@ double valueNoise(glm::dvec3 p, uint64_t seed) {
 constexpr char kMagic[8] = {'B', 'U', 'B', 'F', 'L', 'O', 'W', '\0'};
 // 3: whole-file checksum, geometry fingerprint, physics settings; 4: the field table's planes;
 // 5: the chemomechanical film's settings and the model; 6: the film's cell coefficients of the
-// coarser multigrid levels
-constexpr uint32_t kVersion = 6;
+// coarser multigrid levels; 7: the shot's timing
+constexpr uint32_t kVersion = 7;
 
 uint64_t checksum(const void* data, size_t bytes, uint64_t h = 1469598103934665603ull) {
     const auto* p = static_cast<const unsigned char*>(data);
@@ -80,6 +80,8 @@ struct Header {
     double surfactant_target;
     uint64_t cell_count, pressure_count, coefficient_count; // coefficient_count: 0 or the coarser levels' cells
     uint64_t file_checksum; // FNV-1a of the whole file with this field zero
+    uint64_t shot_recorded; // 1: a shot's frame, with its timing (ShotTiming) below
+    uint64_t shot_steps_per_frame, shot_prewarm, shot_first_number;
 };
 
 // The field table's layout (names and components, state_fields.h): a state written with another
@@ -228,6 +230,12 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     h.cell_count = state.cells.size();
     h.pressure_count = state.pressure.size();
     h.coefficient_count = state.coarse_film_coefficients.size();
+    if (info.shot) {
+        h.shot_recorded = 1;
+        h.shot_steps_per_frame = info.shot->steps_per_frame;
+        h.shot_prewarm = info.shot->prewarm;
+        h.shot_first_number = info.shot->first_number;
+    }
     if (h.coefficient_count != 0 && h.coefficient_count != info.coarse_cells)
         throw std::logic_error("saveFluidState: film coefficients for another grid");
     // The header's place first, filled in once the payload's checksum is known: one copy of the state.
@@ -245,10 +253,14 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
 FluidState parseFluidState(const std::string& path, const std::string& bytes, const CheckpointInfo& expected) {
     auto fail = [&](const std::string& what) -> void { throw InputError(path + ": " + what); };
     Header h{};
-    if (bytes.size() < sizeof h || std::memcmp(bytes.data(), kMagic, 8) != 0) fail("not a bubble flow checkpoint");
-    std::memcpy(&h, bytes.data(), sizeof h);
+    if (bytes.size() < sizeof kMagic + sizeof h.version || std::memcmp(bytes.data(), kMagic, 8) != 0) fail("not a bubble flow checkpoint");
+    // The version first: another version's header has another size.
+    std::memcpy(&h.version, bytes.data() + sizeof kMagic, sizeof h.version);
     if (h.version != kVersion)
-        fail("checkpoint version " + std::to_string(h.version) + ", this bubble reads version " + std::to_string(kVersion));
+        fail("checkpoint version " + std::to_string(h.version) + ", this bubble reads version " + std::to_string(kVersion) +
+             (h.version < kVersion ? " (written by an older bubble: run the flow again to write it)" : ""));
+    if (bytes.size() < sizeof h) fail("checkpoint is truncated");
+    std::memcpy(&h, bytes.data(), sizeof h);
     if (!settingProblem(settingRange("resolution"), h.resolution).empty() || h.patches == 0 || h.patches > (1u << 24))
         fail("checkpoint grid of " + std::to_string(h.patches) + " patches at " + std::to_string(h.resolution) +
              " cells is out of range (corrupt file)");
@@ -280,6 +292,17 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
         if (h.physics[k] != want)
             fail("checkpoint was written with " + physicsName(k) + " " + number(h.physics[k]) +
                  ", this run has " + number(want));
+    }
+    if (h.shot_recorded > 1) fail("checkpoint's shot record is corrupt");
+    if (h.shot_recorded && expected.shot) {
+        const std::pair<const char*, uint64_t> written[] = {{"--steps-per-frame", h.shot_steps_per_frame},
+                                                            {"--prewarm", h.shot_prewarm},
+                                                            {"--first-number", h.shot_first_number}};
+        const uint64_t wanted[] = {expected.shot->steps_per_frame, expected.shot->prewarm, expected.shot->first_number};
+        for (size_t k = 0; k < 3; ++k)
+            if (written[k].second != wanted[k])
+                fail(std::string("checkpoint is a frame of a shot with ") + written[k].first + " " + std::to_string(written[k].second) +
+                     ", this run's shot has " + std::to_string(wanted[k]) + " (its frames would come at other times)");
     }
     if (h.flags != physicsFlags(expected.physics))
         fail(std::string("checkpoint was written with --model ") + (h.flags & 4 ? "stam" : "chemomechanical") + ", " +

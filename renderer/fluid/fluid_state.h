@@ -5,6 +5,7 @@
 #include "fluid/fluid_params.h"
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,11 @@ glm::dvec3 worldVelocity(const FluidGrid& grid, const FluidParams& params, uint3
 // What a checkpoint must match to be resumed: the grid, the geometry it was built on (a
 // fingerprint of every cell's world position and area, so the same mesh moved, scaled or
 // edited is refused) and the physics settings that shape the flow.
+// The timing of the shot whose frames checkpoints hold (--state-pattern): frame f is the flow
+// after prewarm + (f - first_number) x steps_per_frame steps.
+struct ShotTiming {
+    uint64_t steps_per_frame = 0, prewarm = 0, first_number = 0;
+};
 struct CheckpointInfo {
     uint32_t patches = 0, resolution = 0;
     size_t coarse_cells = 0; // of the multigrid's coarser levels (FluidState::coarse_film_coefficients)
@@ -67,6 +73,9 @@ struct CheckpointInfo {
     uint64_t geometry_fingerprint = 0;
     double film_area = 0;
     FluidParams physics;
+    // Written as a shot's frame: recorded; resumed as one: a checkpoint of another timing is
+    // refused (one written outside a shot has none to compare).
+    std::optional<ShotTiming> shot;
 };
 CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params);
 
