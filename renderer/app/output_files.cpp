@@ -13,12 +13,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Absolute, with every link and ".." of the part that exists resolved.
+// Absolute, with every link and ".." of its folder resolved. Not a link in the last place:
+// files are written by renaming onto their name, which replaces the link, not what it names.
 std::string resolved(const std::string& path) {
     std::error_code ec;
-    fs::path p = fs::weakly_canonical(fs::absolute(path.empty() ? fs::path(".") : fs::path(path), ec), ec);
-    if (ec) p = fs::absolute(path, ec).lexically_normal();
-    return p.string();
+    const fs::path absolute = fs::absolute(path.empty() ? fs::path(".") : fs::path(path), ec).lexically_normal();
+    if (!absolute.has_filename()) return fs::weakly_canonical(absolute, ec).string();
+    fs::path folder = fs::weakly_canonical(absolute.parent_path(), ec);
+    if (ec) folder = absolute.parent_path();
+    return (folder / absolute.filename()).string();
 }
 
 std::string expand(const std::string& conversion, long number) {
@@ -95,8 +98,6 @@ void OutputFiles::add(Entry entry) {
     auto shared = [&](const Entry& a, const Entry& b) -> std::optional<std::string> {
         if (a.conversion.empty()) {
             if (names(b, a.prefix)) return a.prefix;
-            std::error_code ec;
-            if (b.conversion.empty() && fs::exists(a.prefix, ec) && fs::equivalent(a.prefix, b.prefix, ec)) return a.prefix;
             return std::nullopt;
         }
         std::vector<long> numbers = {a.first, a.last};
