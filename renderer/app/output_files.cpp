@@ -32,11 +32,12 @@ std::string expand(const std::string& conversion, long number) {
 
 } // namespace
 
-void OutputFiles::input(const std::string& what, const std::string& path) {
+void OutputFiles::input(const std::string& what, const std::string& path, const std::string& except) {
     if (path.empty()) return;
     Entry e;
     e.what = what;
     e.input = true;
+    e.except = except;
     e.prefix = resolved(path);
     e.given = path;
     add(e);
@@ -110,6 +111,7 @@ void OutputFiles::add(Entry entry) {
     };
     for (const Entry& other : entries_) {
         if (entry.input && other.input) continue;
+        if ((entry.input && entry.except == other.what) || (other.input && other.except == entry.what)) continue;
         std::optional<std::string> name = shared(entry, other);
         if (!name) name = shared(other, entry);
         if (!name) continue;

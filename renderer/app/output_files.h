@@ -11,8 +11,9 @@ namespace bubble {
 class OutputFiles {
 public:
     // A file the command reads, which no output may overwrite; `what` names it ("the scene",
-    // "--load-state").
-    void input(const std::string& what, const std::string& path);
+    // "--load-state"). `except`: an output that may name it (a shot's checkpoints, resumed from
+    // one of their own, are written only after it).
+    void input(const std::string& what, const std::string& path, const std::string& except = "");
     // A file the command writes, one of `extensions` (none given: any).
     void output(const std::string& option, const std::string& path, std::initializer_list<const char*> extensions);
     // Files numbered by a pattern with one %d (checkFramePattern's rules for `count` frames),
@@ -24,6 +25,7 @@ private:
     struct Entry {
         std::string what;
         bool input = false;
+        std::string except; // an input's output that may name it
         std::string prefix;     // resolved; the whole name where there is no conversion
         std::string conversion; // "%04d", or empty
         std::string suffix;

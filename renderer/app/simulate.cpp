@@ -107,7 +107,7 @@ int runSimulate(const Arguments& arguments) {
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     OutputFiles files;
     files.input("the scene", scene);
-    files.input("--load-state", args.getOr("--load-state", ""));
+    files.input("--load-state", args.getOr("--load-state", ""), "--state-pattern");
     if (auto stats = args.get("--stats")) files.output("--stats", *stats, {".json"});
     if (auto state = args.get("--save-state")) files.output("--save-state", *state, {});
     if (auto trace = args.get("--trace")) files.output("--trace", *trace, {".csv"});

@@ -78,7 +78,7 @@ expect 2 "--thickness-nm: '1:2' is not START:STOP:STEP" -- "$BUBBLE" film rgb --
 expect 2 "--thickness-nm: step must be positive" -- "$BUBBLE" film rgb --thickness-nm 1:2:0 --cos-theta 1
 expect 2 "--wavelength-nm is required" -- "$BUBBLE" film reflectance --thickness-nm 1 --cos-theta 1
 expect 2 "--ior: 0.5 is outside" -- "$BUBBLE" film reflectance --thickness-nm 1 --cos-theta 1 --wavelength-nm 500 --ior 0.5
-expect 2 "--out: .* must end in .exr" -- "$BUBBLE" film lut --out "$SCRATCH/lut.png"
+expect 2 "--out: .* is not a .exr file" -- "$BUBBLE" film lut --out "$SCRATCH/lut.png"
 expect 2 "unknown film command 'colour'" -- "$BUBBLE" film colour
 expect 0 "film.lut_bake_ms" -- "$BUBBLE" bench --json --filter film.
 

@@ -23,6 +23,9 @@ expect 2 "--out would overwrite the scene '.*X.glb'" -- "$BUBBLE" export "$S/X.g
 expect 2 "--mesh-out would overwrite the scene" -- "$BUBBLE" export "$S/X.glb" --mesh-out "$S/again/X.glb"
 check "the input scene is intact" cmp -s "$S/X.glb" "$S/X_before.glb"
 expect 0 '"steps": 1' -- "${SIM[@]}" --trace "$S/t.csv" --dump-cells "$S/d.csv" # distinct files still work
+"${SIM[@]}" --save-state-every 1 --state-pattern "$S/k_%d.bin" --prewarm 0 >/dev/null 2>&1
+expect 2 "--save-state would overwrite --load-state '.*k_1.bin'" -- "${SIM[@]}" --load-state "$S/k_1.bin" --save-state "$S/k_1.bin"
+expect 0 '"checkpoints_written": 1' -- "${SIM[@]}" --load-state "$S/k_1.bin" --save-state-every 1 --state-pattern "$S/k_%d.bin" --prewarm 0
 
 # 2. Standard output checked: a lost write is exit 1 with the reason.
 expect 1 "error: standard output: No space left on device" -- bash -c "'$BUBBLE' simulate --steps 1 --resolution 16 >/dev/full"
