@@ -1,5 +1,6 @@
 // `bubble render`: frames of the bubble drawn offscreen, read back and written as PNG or EXR.
 #include "app/commands.h"
+#include "app/output_files.h"
 #include "film/film_lut.h"
 #include "burst/film_burst.h"
 #include "burst/gpu_burst.h"
@@ -88,6 +89,18 @@ std::vector<const CompositingPass*> compositingPasses(const std::string& list) {
     return out;
 }
 
+// The thickness pass is drawn into half floats, which end at 65504: a thicker film is written
+// as that. Says so (true) where any covered pixel holds it.
+bool warnThicknessClipped(const std::string& path, const std::vector<float>& rgba) {
+    size_t covered = 0, clipped = 0;
+    for (size_t p = 0; p + 3 < rgba.size(); p += 4)
+        if (rgba[p + 3] > 0) ++covered, clipped += rgba[p] >= 65504.0f;
+    if (clipped == 0) return false;
+    std::fprintf(stderr, "bubble: warning: %s: the thickness pass holds at most 65504 nm (half floats): %.1f%% of the film's pixels are thicker and read 65504\n",
+                 path.c_str(), 100.0 * double(clipped) / double(covered));
+    return true;
+}
+
 bool haveFfmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
 
 } // namespace
@@ -104,8 +117,11 @@ int runRender(const Arguments& arguments) {
     FrameSequence sequence = frameSequence(args);
     const int frames = sequence.frames;
     const std::string pattern = args.getOr("--out", "out/frame_%04d.png");
-    checkFramePattern("--out", pattern, frames);
-    checkOutputPath("--out", framePath(pattern, sequence.first_number), {".png", ".exr"});
+    const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
+    OutputFiles files;
+    files.input("the scene", scene);
+    files.input("--environment", args.getOr("--environment", ""));
+    files.pattern("--out", pattern, sequence.first_number, frames, {".png", ".exr"});
     ImageWriteOptions write_options;
     write_options.png_bits = int(args.integer("--png-bits", 8, 8, 16));
     if (write_options.png_bits != 8 && write_options.png_bits != 16) throw UsageError("--png-bits: must be 8 or 16");
@@ -129,20 +145,17 @@ int runRender(const Arguments& arguments) {
     const long save_every = args.integer("--save-state-every", 0, 1, 100000000);
     const auto state_pattern = args.get("--state-pattern");
     if (save_every > 0 && !state_pattern) throw UsageError("--save-state-every: needs --state-pattern PATTERN");
-    if (state_pattern) {
-        checkFramePattern("--state-pattern", *state_pattern, 2);
-        checkOutputPath("--state-pattern", framePath(*state_pattern, sequence.first_number), {});
-    }
+    if (state_pattern) files.pattern("--state-pattern", *state_pattern, sequence.first_number, std::max(frames, 2), {});
     if (video && exr) throw UsageError("--video: needs PNG frames, not EXR");
     if (video && args.has("--frame-range")) throw UsageError("--video: encodes a whole shot, not a --frame-range");
     const std::vector<const CompositingPass*> passes = args.has("--passes") ? compositingPasses(*args.get("--passes"))
                                                                             : std::vector<const CompositingPass*>{};
     if (!passes.empty() && !exr) throw UsageError("--passes: needs EXR frames (--out PATTERN.exr)");
-    if (video) checkOutputPath("--video", *video, {".mp4", ".mov", ".mkv", ".webm"});
+    if (video) files.output("--video", *video, {".mp4", ".mov", ".mkv", ".webm"});
     if (video && !haveFfmpeg()) throw std::runtime_error("--video: ffmpeg is not installed (Debian package ffmpeg)");
-    const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     const SceneFile scene_file = loadSceneWithWarnings(scene, args);
     const SceneSettings& scene_settings = scene_file.settings;
+    if (!args.has("--environment")) files.input("the scene's environment", scene_settings.environment);
     const FluidParams params = sequenceFluidParams(scene_settings, args);
     const BurstParams burst_params = burstFromArgs(args, scene_settings.burst);
     sequence.followFps(params.dt);
@@ -186,7 +199,8 @@ int runRender(const Arguments& arguments) {
     };
     // Where the run starts: the latest checkpoint at or before the range's first frame (it holds
     // the flow after that frame's steps), else the shot's start and its prewarm.
-    const CheckpointInfo info = checkpointInfo(grid, params);
+    CheckpointInfo info = checkpointInfo(grid, params);
+    info.shot = sequence.timing();
     int start_frame = 0;
     bool resumed = false;
     if (state_pattern && args.has("--frame-range"))
@@ -212,6 +226,7 @@ int runRender(const Arguments& arguments) {
     if (settings.debug_view == 2)
         legend = Legend{"speed (m/s; hue: direction)", "0", settingNumber(settings.speed_view * params.metres_per_unit),
                         [](float t) { return glm::vec3(t); }};
+    bool warned_thickness_clipped = false; // once a run
     // Frames are encoded and written on a worker while the next one is simulated and drawn.
     WorkQueue writer(2);
     // Writing checkpoints, the flow runs to the shot's end, drawing only the range.
@@ -277,6 +292,8 @@ int runRender(const Arguments& arguments) {
                 renderer.settings() = beauty;
                 layers.push_back(readHdr());
                 replaceNonFinite(layers.back());
+                if (pass->view == gpu::kPassThickness && !warned_thickness_clipped)
+                    warned_thickness_clipped = warnThicknessClipped(path, layers.back());
                 channels.insert(channels.end(), pass->channels.begin(), pass->channels.end());
             }
             std::vector<float> pixels;
