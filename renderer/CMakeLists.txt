@@ -2,6 +2,7 @@
 # so the sanitizer build and the fuzz target compile just this.
 add_library(bubble_geometry STATIC
   base/atomic_file.cpp
+  base/input_file.cpp
   scene/gltf_loader.cpp
   scene/gltf_model.cpp
   scene/scene_settings.cpp

@@ -109,11 +109,19 @@ double iorOption(const ParsedArgs& args) {
 Colorimetry colorimetryOption(const ParsedArgs& args) {
     const std::string observer = args.getOr("--observer", "2");
     if (observer != "2" && observer != "10") throw UsageError("--observer: must be 2 or 10, got '" + observer + "'");
+    // Only the illuminant's own problems are the flag's: the matching functions are the data
+    // folder's, and without the flag the default D65 is too.
+    const std::string name = args.getOr("--illuminant", "D65");
+    Spectrum illuminant;
     try {
-        return Colorimetry(args.getOr("--illuminant", "D65"),
-                           observer == "2" ? Observer::Cie1931_2deg : Observer::Cie1964_10deg);
+        illuminant = loadIlluminant(name);
     } catch (const SpectralDataError& e) {
-        throw UsageError(std::string("--illuminant: ") + e.what());
+        throw UsageError(args.has("--illuminant") ? std::string("--illuminant: ") + e.what() : e.what());
+    }
+    try {
+        return Colorimetry(illuminant, name, observer == "2" ? Observer::Cie1931_2deg : Observer::Cie1964_10deg);
+    } catch (const SpectralDataError& e) {
+        throw UsageError(e.what());
     }
 }
 

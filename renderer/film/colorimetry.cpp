@@ -21,11 +21,13 @@ Rgb xyzToLinearSrgb(const Xyz& xyz) {
 }
 
 Colorimetry::Colorimetry(const std::string& illuminant, Observer observer)
-    : illuminant_(loadIlluminant(illuminant)) {
+    : Colorimetry(loadIlluminant(illuminant), illuminant, observer) {}
+
+Colorimetry::Colorimetry(const Spectrum& illuminant, const std::string& name, Observer observer) : illuminant_(illuminant) {
     const ColourMatchingFunctions cmf = loadColourMatchingFunctions(observer);
     double y_white = 0;
     for (int i = 0; i < kSpectrumSamples; ++i) y_white += illuminant_[i] * cmf.y[i];
-    if (!(y_white > 0)) throw SpectralDataError("illuminant '" + illuminant + "' has no power in 380-780 nm");
+    if (!(y_white > 0)) throw SpectralDataError("illuminant '" + name + "' has no power in 380-780 nm");
     const double k = 1.0 / y_white; // a perfect reflector gets Y = 1
     for (int i = 0; i < kSpectrumSamples; ++i) {
         const Xyz w{k * illuminant_[i] * cmf.x[i], k * illuminant_[i] * cmf.y[i], k * illuminant_[i] * cmf.z[i]};

@@ -16,6 +16,8 @@ class Colorimetry {
 public:
     // `illuminant`: a CIE name colord ships (D65, A, F2, ...) or a two-column SPD file.
     explicit Colorimetry(const std::string& illuminant = "D65", Observer observer = Observer::Cie1931_2deg);
+    // An illuminant already loaded; `name` is for messages.
+    Colorimetry(const Spectrum& illuminant, const std::string& name, Observer observer);
 
     // Colour of light from the illuminant reflected with spectral reflectance R(lambda).
     Xyz xyzOfReflectance(const Spectrum& reflectance) const;

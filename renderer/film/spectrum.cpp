@@ -1,11 +1,12 @@
 #include "film/spectrum.h"
 
+#include "base/input_file.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -31,6 +32,15 @@ std::string trim(const std::string& s) {
     return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
 }
 
+// Under base/input_file.h's rule: spectral tables are text of a few kilobytes.
+std::string readSpectralFile(const std::string& path, const std::string& what) {
+    constexpr uint64_t kMaxSpectralFileBytes = uint64_t(16) << 20;
+    std::string bytes;
+    if (const std::string problem = readInputFile(path, what, kMaxSpectralFileBytes, bytes); !problem.empty())
+        throw SpectralDataError(path + ": " + problem);
+    return bytes;
+}
+
 std::string upper(std::string s) {
     std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::toupper(c); });
     return s;
@@ -39,8 +49,7 @@ std::string upper(std::string s) {
 } // namespace
 
 SampledSpectra readCgats(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw SpectralDataError(path + ": cannot open spectral data file");
+    std::istringstream in(readSpectralFile(path, "a CGATS spectral data file"));
     std::map<std::string, std::string> keywords;
     SampledSpectra out;
     std::string line;
@@ -104,8 +113,7 @@ SampledSpectra readCgats(const std::string& path) {
 }
 
 SampledSpectra readTwoColumnSpd(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw SpectralDataError(path + ": cannot open SPD file");
+    std::istringstream in(readSpectralFile(path, "an SPD file"));
     SampledSpectra out;
     out.sets.resize(1);
     std::string line;
@@ -187,6 +195,9 @@ Spectrum loadIlluminant(const std::string& name_or_path) {
         return resample(data, 0, cie);
     }
     if (std::filesystem::exists(name_or_path)) return resample(readTwoColumnSpd(name_or_path), 0, name_or_path);
+    if (!looks_like_path && !std::filesystem::is_directory(colordDirectory() + "/illuminant"))
+        throw SpectralDataError(colordDirectory() + "/illuminant: the CIE data folder does not exist, so illuminant '" +
+                                name_or_path + "' cannot be read (Debian package colord-data, or set BUBBLE_COLORD_DIR)");
     std::string known;
     for (const auto& n : availableIlluminants()) known += (known.empty() ? "" : ", ") + n;
     throw SpectralDataError("unknown illuminant '" + name_or_path + "': not one of " +

@@ -3,6 +3,7 @@
 #include "fluid/state_fields.h"
 
 #include "base/atomic_file.h"
+#include "base/input_file.h"
 #include "scene/input_error.h"
 #include "scene/scene_settings.h"
 #include "scene/setting_ranges.h"
@@ -13,7 +14,6 @@
 #include <iterator>
 #include <string_view>
 #include <cstring>
-#include <fstream>
 
 namespace bubble {
 
@@ -317,18 +317,9 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
 }
 
 FluidState loadFluidState(const std::string& path, const CheckpointInfo& expected) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot open the checkpoint");
-    in.seekg(0, std::ios::end);
-    const std::streamoff size = in.tellg();
-    if (size < 0) throw InputError(path + ": cannot read the checkpoint (not a regular file?)");
     // Refuse before reading what no grid could fill: 1024 cells a side on 100k patches.
     const uint64_t limit = uint64_t(24) << 32; // 96 GiB: larger than any grid bubble builds here
-    if (uint64_t(size) > limit) throw InputError(path + ": checkpoint is too large to be one");
-    in.seekg(0);
-    std::string bytes(size_t(size), '\0');
-    if (!in.read(bytes.data(), size)) throw InputError(path + ": cannot read the checkpoint");
-    return parseFluidState(path, bytes, expected);
+    return parseFluidState(path, readInputFile(path, "a checkpoint", limit), expected);
 }
 
 } // namespace bubble

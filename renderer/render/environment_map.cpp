@@ -1,10 +1,12 @@
 #include "render/environment_map.h"
 
+#include "base/input_file.h"
 #include "scene/input_error.h"
 #include "vk/context.h"
 #include "vk/pipeline.h"
 
 #include <Imath/half.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -31,7 +33,10 @@ glm::vec3 cubeFaceDirection(int face, float x, float y, uint32_t size) {
 }
 
 EnvironmentMap::EnvironmentMap(vk::Context& context, const std::string& path, uint32_t face_size) {
-    auto in = OIIO::ImageInput::open(path);
+    // Read under the one file rule, then decoded from memory: OpenImageIO opens nothing itself.
+    const std::string bytes = readInputFile(path, "an environment image");
+    OIIO::Filesystem::IOMemReader memory(bytes.data(), bytes.size());
+    auto in = OIIO::ImageInput::open(path, nullptr, &memory);
     if (!in) throw InputError(path + ": cannot read the environment image: " + OIIO::geterror());
     const OIIO::ImageSpec spec = in->spec();
     if (spec.width < 4 || spec.height < 2 || std::abs(spec.width - 2 * spec.height) > 1)

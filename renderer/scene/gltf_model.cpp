@@ -1,12 +1,13 @@
 #include "scene/gltf_model.h"
 
+#include "base/input_file.h"
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 namespace bubble::gltf {
 
@@ -52,8 +53,8 @@ glm::dmat4 localTransform(const Validator& check, const tinygltf::Node& node, co
 
 namespace {
 
-// tinygltf's file access, made safe: no shell expansion of names, no directories or devices,
-// no file larger than the limit, nothing outside the scene's folder unless allowed.
+// tinygltf's file access, made safe: no shell expansion of names, and base/input_file.h's rule
+// (regular files within the limit, inside the scene's folder unless allowed).
 struct FileAccess {
     std::filesystem::path base_dir;
     GltfReadOptions options;
@@ -66,38 +67,16 @@ bool fileExists(const std::string& path, void*) {
 
 std::string expandNothing(const std::string& path, void*) { return path; }
 
-// Reads a regular file of at most max_bytes into `out`: empty on success, else what is wrong.
-std::string readRegularFile(const std::filesystem::path& file, uint64_t max_bytes, std::vector<unsigned char>& out) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) return "is not a regular file";
-    const uintmax_t size = fs::file_size(file, ec);
-    if (ec) return "cannot be read: " + ec.message();
-    if (size > max_bytes) return "is " + std::to_string(size) + " bytes, over the limit of " + std::to_string(max_bytes);
-    std::ifstream in(file, std::ios::binary);
-    out.resize(size_t(size));
-    if (!in || !in.read(reinterpret_cast<char*>(out.data()), std::streamsize(size))) return "cannot be read";
-    return {};
-}
-
 bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-    namespace fs = std::filesystem;
     const auto& access = *static_cast<const FileAccess*>(user);
-    std::error_code ec;
     auto refuse = [&](const std::string& why) {
         if (err) *err += "'" + path + "' " + why + "\n";
         return false;
     };
-    const fs::path file = fs::weakly_canonical(fs::path(path), ec);
-    if (ec) return refuse("cannot be resolved: " + ec.message());
-    if (!access.options.allow_outside_uris) {
-        const fs::path base = fs::weakly_canonical(access.base_dir, ec);
-        const fs::path relative = file.lexically_relative(base);
-        if (ec || relative.empty() || *relative.begin() == "..")
-            return refuse("lies outside the scene's folder " + base.string() +
-                          " (an absolute or ../ URI; --allow-outside-uris permits it)");
-    }
-    const std::string problem = readRegularFile(file, access.options.max_file_bytes, *out);
+    std::string problem;
+    const std::string file = fileInsideFolder(path, access.base_dir.string(), access.options.allow_outside_uris, problem);
+    if (file.empty()) return refuse(problem);
+    problem = readInputFile(file, "a file a glTF scene names", access.options.max_file_bytes, *out);
     return problem.empty() || refuse(problem);
 }
 
@@ -126,18 +105,16 @@ tinygltf::Model readModel(const std::string& name, const std::string& base_dir, 
 }
 
 tinygltf::Model readModelFile(const std::string& path, const GltfReadOptions& options) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::file_status status = fs::status(path, ec);
-    if (!fs::exists(status)) throw InputError(path + ": no such file");
-    if (fs::is_directory(status)) throw InputError(path + ": is a directory, not a glTF file");
-    if (!fs::is_regular_file(status)) throw InputError(path + ": is not a regular file (a device or a pipe?)");
     std::vector<unsigned char> bytes;
-    if (const std::string problem = readRegularFile(path, options.max_file_bytes, bytes); !problem.empty())
-        throw InputError(path + ": the file " + problem);
+    if (const std::string problem = readInputFile(path, "a glTF file", options.max_file_bytes, bytes); !problem.empty())
+        throw InputError(path + ": " + problem);
     if (bytes.empty()) throw InputError(path + ": the file is empty");
-    const std::string base_dir = fs::path(path).parent_path().string();
-    return readModel(path, base_dir.empty() ? "." : base_dir, bytes.data(), bytes.size(), options);
+    return readModel(path, sceneFolder(path), bytes.data(), bytes.size(), options);
+}
+
+std::string sceneFolder(const std::string& path) {
+    const std::string folder = std::filesystem::path(path).parent_path().string();
+    return folder.empty() ? "." : folder;
 }
 
 std::vector<int> rootNodes(const Validator& check, const tinygltf::Model& model) {

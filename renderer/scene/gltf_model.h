@@ -110,6 +110,8 @@ glm::dmat4 localTransform(const Validator& check, const tinygltf::Node& node, co
 tinygltf::Model readModel(const std::string& name, const std::string& base_dir, const unsigned char* data, size_t size,
                           const GltfReadOptions& options);
 tinygltf::Model readModelFile(const std::string& path, const GltfReadOptions& options);
+// The folder the files a scene names resolve against and must stay inside.
+std::string sceneFolder(const std::string& path);
 
 // The geometry of a model already read: every index and byte range checked.
 PolygonSoup buildSoup(const std::string& file, const tinygltf::Model& model);

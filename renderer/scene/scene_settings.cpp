@@ -4,6 +4,7 @@
 #include "scene/setting_ranges.h"
 #include "scene/gltf_writer.h"
 #include "base/atomic_file.h"
+#include "base/input_file.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -13,7 +14,6 @@
 #include <cstring>
 #include <iterator>
 #include <filesystem>
-#include <fstream>
 
 namespace bubble {
 
@@ -77,8 +77,9 @@ void readCameraAnimation(const gltf::Validator& check, const tinygltf::Model& mo
     if (n.scale.size() == 3) camera.scale = glm::dvec3(n.scale[0], n.scale[1], n.scale[2]);
 }
 
-// `path` names the file in messages and resolves the environment image.
-SceneSettings readSettings(const std::string& path, const tinygltf::Model& model) {
+// `path` names the file in messages; the environment image resolves against `base_dir`.
+SceneSettings readSettings(const std::string& path, const tinygltf::Model& model, const std::string& base_dir,
+                           const GltfReadOptions& options) {
     gltf::Validator check(path, model);
     SceneSettings s;
     for (const auto& [node, world] : gltf::worldTransforms(check, model)) {
@@ -182,9 +183,12 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
                     (key == "maccormack" ? f.maccormack : f.uniform_surfactant) = v.Get<bool>();
                 } else if (key == "environment") {
                     if (!v.IsString() || v.Get<std::string>().empty()) check.fail(where, "must be an image file name");
+                    // A file the scene names: the scene folder's rule, as for its buffers.
                     const std::filesystem::path image(v.Get<std::string>());
-                    s.environment = image.is_absolute() ? image.string()
-                                                        : (std::filesystem::path(path).parent_path() / image).string();
+                    std::string problem;
+                    s.environment = fileInsideFolder((std::filesystem::path(base_dir) / image).string(), base_dir,
+                                                     options.allow_outside_uris, problem);
+                    if (s.environment.empty()) check.fail(where, "'" + image.string() + "' " + problem);
                 }
                 else if (key == "burst_at") {
                     if (!v.IsArray() || v.ArrayLen() != 3) check.fail(where, "must be [x, y, z], a point in the scene");
@@ -217,9 +221,7 @@ std::string savedScenePath(const std::string& path) {
 }
 
 void saveSceneWithSettings(const std::string& path, const std::string& out, const SavedSettings& settings) {
-    std::ifstream in(path, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (!in && !in.eof()) throw InputError(path + ": cannot read the scene to save its settings");
+    const std::string bytes = readInputFile(path, "a glTF file");
     const bool glb = bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0;
     std::string json_text = bytes, bin;
     if (glb) { // header, then the JSON chunk, then (optionally) the BIN chunk
@@ -326,14 +328,14 @@ std::optional<FilmModel> filmModelNamed(const std::string& name) {
 SceneFile loadSceneFile(const std::string& path, const GltfReadOptions& options) {
     const tinygltf::Model model = gltf::readModelFile(path, options);
     PolygonSoup soup = gltf::buildSoup(path, model); // validates the scene graph first
-    return {std::move(soup), readSettings(path, model)};
+    return {std::move(soup), readSettings(path, model, gltf::sceneFolder(path), options)};
 }
 
 SceneFile sceneFileFromMemory(const std::string& name, const unsigned char* data, size_t size,
                               const std::string& base_dir, const GltfReadOptions& options) {
     const tinygltf::Model model = gltf::readModel(name, base_dir, data, size, options);
     PolygonSoup soup = gltf::buildSoup(name, model);
-    return {std::move(soup), readSettings(name, model)};
+    return {std::move(soup), readSettings(name, model, base_dir, options)};
 }
 
 } // namespace bubble

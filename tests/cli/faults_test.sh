@@ -138,7 +138,7 @@ check "no OBJ from a refused run" test ! -e "$SCRATCH/grid.obj"
 
 # 10. Paths: a folder as the scene, URIs that leave the scene's folder.
 expect 2 "bubble: error: $SCENES: is a directory, not a glTF file" -- "$BUBBLE" simulate --steps 1 "$SCENES"
-expect 2 "uri_dot.gltf: not a readable glTF file: .* is not a regular file" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/broken/uri_dot.gltf"
+expect 2 "uri_dot.gltf: not a readable glTF file: .* is a directory, not a file a glTF scene names" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/broken/uri_dot.gltf"
 expect 2 "lies outside the scene's folder" -- "$BUBBLE" render --size 16x16 "$SCRATCH/broken/uri_parent.gltf"
 mkdir -p "$SCRATCH/inner/scene"
 scene inner/scene/outside.gltf 'import base64; d["buffers"][0]["uri"] = "../cube.bin"; open(sys.argv[2].rsplit("/", 2)[0] + "/cube.bin", "wb").write(base64.b64decode(json.load(open(sys.argv[1]))["buffers"][0]["uri"].split(",", 1)[1]))'

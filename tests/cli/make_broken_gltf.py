@@ -74,7 +74,7 @@ emit("node_mesh.gltf", r"nodes\[0\]: mesh 3 does not exist", variant(lambda d: d
 emit("node_cycle.gltf", r"nodes\[0\]: is reached twice", variant(lambda d: d["nodes"][0].update(children=[0])))
 emit("bad_scene.gltf", r"default scene 4 does not exist", variant(lambda d: d.update(scene=4)))
 emit("huge_scene_index.gltf", r"default scene 1000000 does not exist", variant(lambda d: d.update(scene=1000000)))
-emit("uri_dot.gltf", r"'.*/\.' is not a regular file", variant(lambda d: d["buffers"][0].update(uri=".")))
+emit("uri_dot.gltf", r"'.*/\.' is a directory", variant(lambda d: d["buffers"][0].update(uri=".")))
 emit("uri_parent.gltf", r"lies outside the scene's folder .*--allow-outside-uris",
      variant(lambda d: d["buffers"][0].update(uri="../../../../etc/passwd")))
 # tinygltf resolves an absolute URI under the scene's folder: it cannot reach /etc either.

@@ -588,7 +588,7 @@ TEST_F(Checkpoints, BrokenFilesAreClearErrors) {
             EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
         }
     };
-    expectError(path("missing.bin"), "cannot open", info);
+    expectError(path("missing.bin"), "missing.bin: no such file", info);
     CheckpointInfo finer = info;
     finer.resolution = 32;
     expectError(good, "checkpoint is for 6 patches at 16 cells, the scene has 6 patches at 32", finer);

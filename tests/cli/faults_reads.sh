@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# What bubble reads (issue 35): one file rule for every file (a regular file within a size
+# limit, a scene's files inside its folder), bounded parsing, indices and scene keys checked
+# as the flags are, and the device's limits checked before the work.
+source "$(dirname "$0")/faults_common.sh"
+
+# hdr FILE WIDTH HEIGHT [R G B]: an uncompressed Radiance image of one colour (RGBE bytes).
+hdr() {
+    /usr/bin/env python3 - "$@" <<'PYEOF'
+import sys
+path, w, h = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+rgbe = bytes(int(v) for v in sys.argv[4:8]) if len(sys.argv) > 4 else bytes([128, 128, 128, 129])
+with open(path, "wb") as f:
+    f.write(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y %d +X %d\n" % (h, w))
+    if w * h < 1 << 20:
+        f.write(rgbe * (w * h))
+PYEOF
+}
+render16=("$BUBBLE" render --size 16x16 --resolution 16 --prewarm 0)
+
+# 1. The scene's environment image obeys the scene folder's rule, as its buffers do; every
+#    file read is a regular file (no directory, device or pipe: no hang) within a limit.
+mkdir -p "$SCRATCH/a/b/scene/sub"
+hdr "$SCRATCH/a/outside.hdr" 8 4
+hdr "$SCRATCH/a/b/scene/inside.hdr" 8 4
+mkfifo "$SCRATCH/fifo" "$SCRATCH/a/b/scene/fifo.hdr"
+ln -s ../../outside.hdr "$SCRATCH/a/b/scene/link.hdr"
+ln -s /dev/zero "$SCRATCH/a/b/scene/zero.hdr"
+environment_scene() { # environment_scene NAME URI: the cube in a/b/scene with that environment
+    scene "a/b/scene/$1.gltf" "d['scenes'][0].setdefault('extras', {})['bubble'] = {'environment': '$2'}"
+}
+environment_scene up ../../outside.hdr
+environment_scene absolute "$SCRATCH/a/outside.hdr"
+environment_scene through_sub sub/../../../outside.hdr
+environment_scene link link.hdr
+environment_scene passwd ../../../etc/passwd
+environment_scene zero zero.hdr
+for name in up absolute through_sub link passwd zero; do
+    expect 2 "$name.gltf: scene.extras.bubble.environment: '.*' lies outside the scene's folder .*--allow-outside-uris" -- \
+        "${render16[@]}" "$SCRATCH/a/b/scene/$name.gltf" --out "$SCRATCH/$name.png"
+    check "no frame from the refused $name.gltf" test ! -e "$SCRATCH/$name.png"
+done
+# Every command that reads the scene applies it, reading the image or not.
+expect 2 "up.gltf: .*lies outside the scene's folder" -- "$BUBBLE" simulate --steps 1 --resolution 16 "$SCRATCH/a/b/scene/up.gltf"
+expect 0 "" -- "${render16[@]}" "$SCRATCH/a/b/scene/up.gltf" --allow-outside-uris --out "$SCRATCH/up.png"
+environment_scene inside inside.hdr
+expect 0 "" -- "${render16[@]}" "$SCRATCH/a/b/scene/inside.gltf" --out "$SCRATCH/inside.png"
+environment_scene pipe fifo.hdr
+expect 2 "fifo.hdr: is not a regular file \(a device or a pipe\?\), not an environment image" -- \
+    "${render16[@]}" "$SCRATCH/a/b/scene/pipe.gltf" --out "$SCRATCH/pipe.png"
+# Files named on the command line: not bound to a folder, but regular files all the same.
+mkdir -p "$SCRATCH/folder.hdr"
+for file in /dev/zero "$SCRATCH/fifo"; do
+    expect 2 "$file: is not a regular file \(a device or a pipe\?\), not an environment image" -- \
+        "${render16[@]}" --environment "$file" --out "$SCRATCH/env.png"
+    expect 2 "$file: is not a regular file \(a device or a pipe\?\), not a checkpoint" -- \
+        "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$file"
+    expect 2 "^bubble: error: --illuminant: $file: is not a regular file \(a device or a pipe\?\), not an SPD file" -- \
+        "$BUBBLE" film rgb --thickness-nm 500 --cos-theta 1 --illuminant "$file"
+    expect 2 "$file: is not a regular file \(a device or a pipe\?\), not a glTF file" -- \
+        "$BUBBLE" mesh "$file"
+done
+expect 2 "folder.hdr: is a directory, not an environment image" -- "${render16[@]}" --environment "$SCRATCH/folder.hdr" --out "$SCRATCH/env.png"
+expect 2 "folder.hdr: is a directory, not a checkpoint" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/folder.hdr"
+expect 2 "--illuminant: .*folder.hdr: is a directory, not an SPD file" -- \
+    "$BUBBLE" film rgb --thickness-nm 500 --cos-theta 1 --illuminant "$SCRATCH/folder.hdr"
+# The CIE data: a missing folder is named as such, not blamed on a flag that was not given.
+expect 2 "^bubble: error: $SCRATCH/none/illuminant: the CIE data folder does not exist, so illuminant 'D65' cannot be read" -- \
+    env BUBBLE_COLORD_DIR="$SCRATCH/none" "$BUBBLE" film rgb --thickness-nm 500 --cos-theta 1
+mkdir -p "$SCRATCH/colord_folder/illuminant/CIE-D65.sp" "$SCRATCH/colord_pipe/cmf"
+expect 2 "^bubble: error: $SCRATCH/colord_folder/illuminant/CIE-D65.sp: is a directory, not a CGATS spectral data file" -- \
+    env BUBBLE_COLORD_DIR="$SCRATCH/colord_folder" "$BUBBLE" film rgb --thickness-nm 500 --cos-theta 1
+cp -r "${BUBBLE_COLORD_DIR:-/usr/share/colord}/illuminant" "$SCRATCH/colord_pipe/"
+mkfifo "$SCRATCH/colord_pipe/cmf/CIE1931-2deg-XYZ.cmf"
+expect 2 "^bubble: error: $SCRATCH/colord_pipe/cmf/CIE1931-2deg-XYZ.cmf: is not a regular file" -- \
+    env BUBBLE_COLORD_DIR="$SCRATCH/colord_pipe" "$BUBBLE" film rgb --thickness-nm 500 --cos-theta 1
+# The scene itself, and a pipe as the scene.
+expect 2 "fifo: is not a regular file \(a device or a pipe\?\), not a glTF file" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/fifo"
+finish
