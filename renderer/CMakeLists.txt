@@ -5,6 +5,7 @@ add_library(bubble_geometry STATIC
   base/input_file.cpp
   scene/gltf_loader.cpp
   scene/gltf_model.cpp
+  scene/gltf_json.cpp
   scene/scene_settings.cpp
   scene/base_mesh.cpp
   scene/gltf_writer.cpp

@@ -86,6 +86,7 @@ bool writeNothing(std::string*, const std::string&, const std::vector<unsigned c
 
 tinygltf::Model readModel(const std::string& name, const std::string& base_dir, const unsigned char* data, size_t size,
                           const GltfReadOptions& options) {
+    checkJson(name, data, size);
     FileAccess access{base_dir, options};
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skipImage, nullptr);

@@ -106,6 +106,10 @@ private:
 // A node's local matrix (matrix, or translation * rotation * scale), every entry finite.
 glm::dmat4 localTransform(const Validator& check, const tinygltf::Node& node, const std::string& where);
 
+// Before tinygltf reads `data`: its JSON nests no deeper than a limit and every index field is a
+// whole number tinygltf's int holds (it would wrap), naming the JSON path.
+void checkJson(const std::string& name, const unsigned char* data, size_t size);
+
 // External files resolve against `base_dir` and, unless allowed, must stay inside it.
 tinygltf::Model readModel(const std::string& name, const std::string& base_dir, const unsigned char* data, size_t size,
                           const GltfReadOptions& options);

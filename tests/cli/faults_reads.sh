@@ -76,4 +76,23 @@ expect 2 "^bubble: error: $SCRATCH/colord_pipe/cmf/CIE1931-2deg-XYZ.cmf: is not 
     env BUBBLE_COLORD_DIR="$SCRATCH/colord_pipe" "$BUBBLE" film rgb --thickness-nm 500 --cos-theta 1
 # The scene itself, and a pipe as the scene.
 expect 2 "fifo: is not a regular file \(a device or a pipe\?\), not a glTF file" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/fifo"
+
+# 2. JSON nested 20,000 deep: refused before anything recurses, on every command that reads
+#    a scene (was: SIGSEGV). The broken glTF set (and so the fuzz corpus) holds more.
+python3 "$(dirname "$0")/make_broken_gltf.py" "$SCENES" "$SCRATCH/broken" >/dev/null
+deep=$SCRATCH/broken/deep_extras.gltf
+for command in "mesh" "simulate --steps 1 --resolution 16" "render --size 16x16 --resolution 16 --prewarm 0 --out $SCRATCH/deep.png" \
+               "export --resolution 16 --out $SCRATCH/deep.glb"; do
+    expect 2 "deep_extras.gltf: the JSON nests arrays and objects deeper than 64 levels" -- $BUBBLE $command "$deep"
+done
+expect 2 "deep_brackets.gltf: the JSON nests arrays and objects deeper than 64 levels" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/broken/deep_brackets.gltf"
+
+# 3. Indices are whole numbers tinygltf's int holds, named by their JSON path (was: 2^32 read
+#    index 0, 2^32 + 1 was "default scene 1").
+expect 2 "index_wraps_position.gltf: meshes\[0\]\.primitives\[0\]\.attributes\.POSITION: index 4294967296 is out of range" -- \
+    "$BUBBLE" simulate --steps 1 --resolution 16 "$SCRATCH/broken/index_wraps_position.gltf"
+expect 2 "scene_index_2_32_1.gltf: scene: index 4294967297 is out of range" -- \
+    "$BUBBLE" render --size 16x16 --resolution 16 "$SCRATCH/broken/scene_index_2_32_1.gltf"
+expect 2 "scene_index_negative.gltf: scene: index -2 is negative" -- "$BUBBLE" mesh "$SCRATCH/broken/scene_index_negative.gltf"
+
 finish

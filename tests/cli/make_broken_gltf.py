@@ -174,3 +174,21 @@ d["meshes"][0]["primitives"][0] = {"attributes": {"POSITION": 0}, "mode": 4}
 emit("non_indexed.gltf", "OK", d, blob_override=bytearray(flat))
 # Images do not matter to geometry: one whose URI names a folder is neither read nor a crash.
 emit("image_uri_dot.gltf", "OK", variant(lambda d: d.update(images=[{"uri": "."}])))
+
+# Deep nesting: refused before anything recurses (was: a stack overflow in the JSON conversion).
+emit("deep_brackets.gltf", r"nests arrays and objects deeper than 64 levels", raw=b"[" * 40000)
+deep = json.dumps(variant(lambda d: d.update(extras="DEEP"))).replace('"DEEP"', "[" * 20000 + "]" * 20000)
+emit("deep_extras.gltf", r"nests arrays and objects deeper than 64 levels", raw=deep.encode())
+chunk = b"[" * 20000 + b"]" * 20000
+emit("deep_chunk.glb", r"nests arrays and objects deeper than 64 levels",
+     raw=struct.pack("<4sII", b"glTF", 2, 20 + len(chunk)) + struct.pack("<I4s", len(chunk), b"JSON") + chunk)
+# Huge, negative and fractional indices: refused by their JSON path (was: wrapped modulo 2^32).
+emit("index_wraps_position.gltf", r"meshes\[0\]\.primitives\[0\]\.attributes\.POSITION: index 4294967296 is out of range",
+     variant(lambda d: prim(d)["attributes"].update(POSITION=pos_acc + 2**32)))
+emit("index_wraps_mesh.gltf", r"nodes\[0\]\.mesh: index 4294967296 is out of range", variant(lambda d: d["nodes"][0].update(mesh=2**32)))
+for name, value, message in (("2_31", 2**31, "index 2147483648 is out of range"), ("2_32_1", 2**32 + 1, "index 4294967297 is out of range"),
+                             ("negative", -2, "index -2 is negative"), ("1e10", 1e10, r"index 10000000000\.0 is out of range"),
+                             ("fraction", 0.5, r"0\.5 is not a whole number"), ("string", "0", r'must be an index \(a whole number\), not "0"')):
+    emit(f"scene_index_{name}.gltf", "scene: " + message, variant(lambda d: d.update(scene=value)))
+emit("index_children_huge.gltf", r"nodes\[0\]\.children\[0\]: index 18446744073709551615 is out of range",
+     variant(lambda d: d["nodes"][0].update(children=[2**64 - 1])))
