@@ -84,16 +84,23 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
     SceneSettings s;
     for (const auto& [node, world] : gltf::worldTransforms(check, model)) {
         const tinygltf::Node& n = model.nodes[size_t(node)];
-        if (!s.camera && n.camera >= 0 && size_t(n.camera) < model.cameras.size() &&
-            model.cameras[size_t(n.camera)].type == "perspective") {
+        const std::string node_name = "nodes[" + std::to_string(node) + "]";
+        if (n.camera >= 0 && size_t(n.camera) >= model.cameras.size())
+            check.fail(node_name, "camera " + std::to_string(n.camera) + " does not exist (" + std::to_string(model.cameras.size()) +
+                                      " cameras)");
+        if (!s.camera && n.camera >= 0 && model.cameras[size_t(n.camera)].type == "perspective") {
             const glm::dvec3 position(world * glm::dvec4(0, 0, 0, 1));
             const glm::dvec3 view_axis(world * glm::dvec4(0, 0, -1, 0));
-            if (!(glm::length(view_axis) > 1e-12))
-                check.fail("nodes[" + std::to_string(node) + "]", "the camera's transform has no view direction (a scale of 0?)");
+            if (!(glm::length(view_axis) > 1e-12)) check.fail(node_name, "the camera's transform has no view direction (a scale of 0?)");
+            // The flags' ranges: --camera-position's for the place, --fov's (degrees) for yfov.
+            for (int k = 0; k < 3; ++k)
+                if (const std::string problem = settingProblem(settingRange("camera"), position[k]); !problem.empty())
+                    check.fail(node_name, "the camera's position " + std::string(1, "xyz"[k]) + " = " + problem);
             const glm::dvec3 forward = glm::normalize(view_axis);
             const double yfov = model.cameras[size_t(n.camera)].perspective.yfov;
-            if (!(yfov > 0 && yfov < 3.1))
-                check.fail("cameras[" + std::to_string(n.camera) + "]", "yfov must be in (0, 3.1) radians, got " + std::to_string(yfov));
+            if (const std::string problem = settingProblem(settingRange("fov"), glm::degrees(yfov)); !problem.empty())
+                check.fail("cameras[" + std::to_string(n.camera) + "].perspective.yfov",
+                           settingNumber(yfov) + " rad: " + problem + " (as --fov)");
             s.camera = SceneCamera{glm::vec3(position), glm::vec3(forward), float(yfov)};
             readCameraAnimation(check, model, node, *s.camera);
             if (s.camera->animated()) {
@@ -127,12 +134,6 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
             check.fail(where, std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
         return x;
     };
-    auto setting = [&](const tinygltf::Value& v, const std::string& where, const char* key) {
-        if (!v.IsNumber()) check.fail(where, "must be a number");
-        const std::string problem = settingProblem(settingRange(key), v.GetNumberAsDouble());
-        if (!problem.empty()) check.fail(where, problem);
-        return v.GetNumberAsDouble();
-    };
     for (size_t m = 0; m < model.materials.size(); ++m) {
         const auto ext = model.materials[m].extensions.find("KHR_materials_iridescence");
         if (ext == model.materials[m].extensions.end()) continue;
@@ -150,20 +151,25 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
     }
     if (!model.scenes.empty()) {
         const tinygltf::Scene& scene = model.scenes[size_t(std::max(model.defaultScene, 0))]; // index checked by buildSoup
-        // tinygltf leaves out null values (and objects left empty by that): find them in the original JSON.
+        // Read from the original JSON: tinygltf leaves out null values and empty objects, and
+        // casts integers to int (a seed of 2^63 became 0).
         const auto original = nlohmann::json::parse(scene.extras_json_string, nullptr, false);
         if (original.is_object() && original.contains("bubble")) {
-            if (!original["bubble"].is_object()) check.fail("scene.extras.bubble", "must be an object");
-            for (const auto& [key, value] : original["bubble"].items())
-                if (value.is_null()) check.fail("scene.extras.bubble." + key, "is null; give a value or leave the key out");
-        }
-        const tinygltf::Value& extras = scene.extras;
-        if (extras.IsObject() && extras.Has("bubble")) {
-            const tinygltf::Value& b = extras.Get("bubble");
-            if (!b.IsObject()) check.fail("scene.extras.bubble", "must be an object");
-            for (const std::string& key : b.Keys()) {
+            const nlohmann::json& b = original["bubble"];
+            if (!b.is_object()) check.fail("scene.extras.bubble", "must be an object");
+            auto setting = [&](const nlohmann::json& v, const std::string& where, const char* key) {
+                if (!v.is_number()) check.fail(where, "must be a number, not " + v.dump());
+                const std::string problem = settingProblem(settingRange(key), v.get<double>());
+                if (!problem.empty()) check.fail(where, problem);
+                return v.get<double>();
+            };
+            auto flag = [&](const nlohmann::json& v, const std::string& where) {
+                if (!v.is_boolean()) check.fail(where, "must be true or false, not " + v.dump());
+                return v.get<bool>();
+            };
+            for (const auto& [key, v] : b.items()) {
                 const std::string where = "scene.extras.bubble." + key;
-                const tinygltf::Value& v = b.Get(key);
+                if (v.is_null()) check.fail(where, "is null; give a value or leave the key out");
                 FluidParams& f = s.fluid;
                 if (key == "resolution") {
                     f.resolution = uint32_t(setting(v, where, "resolution"));
@@ -173,34 +179,30 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
                            row != std::end(kPhysicsSettings)) {
                     f.*(row->member) = setting(v, where, row->key);
                 } else if (key == "model") {
-                    const auto model = v.IsString() ? filmModelNamed(v.Get<std::string>()) : std::nullopt;
+                    const auto model = v.is_string() ? filmModelNamed(v.get<std::string>()) : std::nullopt;
                     if (!model) check.fail(where, "must be \"chemomechanical\" or \"stam\"");
                     f.model = *model;
                 } else if (key == "seed") f.seed = uint64_t(setting(v, where, "seed"));
                 else if (key == "exposure") s.exposure = float(setting(v, where, "exposure"));
-                else if (key == "maccormack" || key == "uniform_surfactant") {
-                    if (!v.IsBool()) check.fail(where, "must be true or false");
-                    (key == "maccormack" ? f.maccormack : f.uniform_surfactant) = v.Get<bool>();
-                } else if (key == "environment") {
-                    if (!v.IsString() || v.Get<std::string>().empty()) check.fail(where, "must be an image file name");
+                else if (key == "maccormack") f.maccormack = flag(v, where);
+                else if (key == "uniform_surfactant") f.uniform_surfactant = flag(v, where);
+                else if (key == "environment") {
+                    if (!v.is_string() || v.get<std::string>().empty()) check.fail(where, "must be an image file name");
                     // A file the scene names: the scene folder's rule, as for its buffers.
-                    const std::filesystem::path image(v.Get<std::string>());
+                    const std::filesystem::path image(v.get<std::string>());
                     std::string problem;
                     s.environment = fileInsideFolder((std::filesystem::path(base_dir) / image).string(), base_dir,
                                                      options.allow_outside_uris, problem);
                     if (s.environment.empty()) check.fail(where, "'" + image.string() + "' " + problem);
                 }
                 else if (key == "burst_at") {
-                    if (!v.IsArray() || v.ArrayLen() != 3) check.fail(where, "must be [x, y, z], a point in the scene");
+                    if (!v.is_array() || v.size() != 3) check.fail(where, "must be [x, y, z], a point in the scene");
                     glm::dvec3 at;
-                    for (int k = 0; k < 3; ++k) at[k] = setting(v.Get(k), where + "[" + std::to_string(k) + "]", "burst_at");
+                    for (int k = 0; k < 3; ++k) at[k] = setting(v[size_t(k)], where + "[" + std::to_string(k) + "]", "burst_at");
                     s.burst.at = at;
                 } else if (key == "burst_time") s.burst.time = setting(v, where, "burst_time");
                 else if (key == "burst_slowdown") s.burst.slowdown = setting(v, where, "burst_slowdown");
-                else if (key == "droplets") {
-                    if (!v.IsBool()) check.fail(where, "must be true or false");
-                    s.burst.droplets = v.Get<bool>();
-                }
+                else if (key == "droplets") s.burst.droplets = flag(v, where);
                 else if (key == "thickness_min_nm") f.thickness_min_nm = setting(v, where, "thickness_min_nm");
                 else if (key == "thickness_max_nm") f.thickness_max_nm = setting(v, where, "thickness_max_nm");
                 else s.warnings.push_back(path + ": " + where + " is not a bubble setting (ignored)");

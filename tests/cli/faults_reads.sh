@@ -95,4 +95,27 @@ expect 2 "scene_index_2_32_1.gltf: scene: index 4294967297 is out of range" -- \
     "$BUBBLE" render --size 16x16 --resolution 16 "$SCRATCH/broken/scene_index_2_32_1.gltf"
 expect 2 "scene_index_negative.gltf: scene: index -2 is negative" -- "$BUBBLE" mesh "$SCRATCH/broken/scene_index_negative.gltf"
 
+# 4. Scene keys go through the flags' range table: the camera as --fov and --camera-position,
+#    a node's camera that exists, and keys of the wrong type or beyond the range refused.
+with_camera='d["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.7, "znear": 0.01}}]; d["nodes"].append({"camera": 0, "translation": [0, 0, 5]}); d["scenes"][0]["nodes"].append(1)'
+scene yfov.gltf "$with_camera; d['cameras'][0]['perspective']['yfov'] = 1e-30"
+expect 2 "yfov.gltf: cameras\[0\]\.perspective\.yfov: 1e-30 rad: .* is outside \[1, 170\] degrees \(as --fov\)" -- \
+    "${render16[@]}" "$SCRATCH/yfov.gltf" --out "$SCRATCH/yfov.png"
+scene far_camera.gltf "$with_camera; d['nodes'][1]['translation'] = [1e30, 0, 5]"
+expect 2 "far_camera.gltf: nodes\[1\]: the camera's position x = 1e\+30 is outside \[-1e\+06, 1e\+06\] scene units" -- \
+    "${render16[@]}" "$SCRATCH/far_camera.gltf" --out "$SCRATCH/far.png"
+scene no_camera.gltf "$with_camera; d['nodes'][1]['camera'] = 5"
+expect 2 "no_camera.gltf: nodes\[1\]: camera 5 does not exist \(1 cameras\)" -- "$BUBBLE" simulate --steps 1 --resolution 16 "$SCRATCH/no_camera.gltf"
+scene good_camera.gltf "$with_camera"
+expect 0 "" -- "${render16[@]}" "$SCRATCH/good_camera.gltf" --out "$SCRATCH/good_camera.png"
+for key in resolution viscosity burst_at seed droplets; do
+    scene "empty_$key.gltf" "d['scenes'][0]['extras'] = {'bubble': {'$key': {}}}"
+    expect 2 "empty_$key.gltf: scene.extras.bubble.$key: must be .*, not \{\}|empty_$key.gltf: scene.extras.bubble.$key: must be \[x, y, z\]" -- \
+        "$BUBBLE" simulate --steps 1 "$SCRATCH/empty_$key.gltf"
+done
+scene big_seed.gltf "d['scenes'][0]['extras'] = {'bubble': {'seed': 2**63}}"
+expect 2 "big_seed.gltf: scene.extras.bubble.seed: 9.22337e\+18 is outside \[0, 9e\+15\]" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/big_seed.gltf"
+scene good_seed.gltf "d['scenes'][0]['extras'] = {'bubble': {'seed': 9 * 10**15}}"
+expect 0 '"seed": 9000000000000000' -- "$BUBBLE" simulate --steps 1 --resolution 16 "$SCRATCH/good_seed.gltf"
+
 finish

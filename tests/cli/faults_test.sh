@@ -89,7 +89,7 @@ expect 2 "--seed: 1.5 is not a whole number" -- "$BUBBLE" render --seed 1.5
 scene camera_scale.gltf 'd["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}}]; d["nodes"].append({"camera": 0, "scale": [0, 0, 0]}); d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)'
 expect 2 "nodes\[1\]: the camera's transform has no view direction" -- "$BUBBLE" render --size 16x16 "$SCRATCH/camera_scale.gltf"
 scene camera_fov.gltf 'd["cameras"] = [{"type": "perspective", "perspective": {"yfov": 3.12, "znear": 0.1}}]; d["nodes"].append({"camera": 0}); d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)'
-expect 2 "cameras\[0\]: yfov must be in \(0, 3.1\) radians" -- "$BUBBLE" render --size 16x16 "$SCRATCH/camera_fov.gltf"
+expect 2 "cameras\[0\]\.perspective\.yfov: 3\.12 rad: .* is outside \[1, 170\] degrees" -- "$BUBBLE" render --size 16x16 "$SCRATCH/camera_fov.gltf"
 scene sun.gltf 'd["extensionsUsed"] = ["KHR_lights_punctual"]; d["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional", "intensity": -3}]}}; d["nodes"].append({"extensions": {"KHR_lights_punctual": {"light": 0}}}); d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)'
 expect 2 "lights\[0\]: intensity -3.* is outside \[0, 1e6\]" -- "$BUBBLE" render --size 16x16 "$SCRATCH/sun.gltf"
 scene swapped.gltf 'd["scenes"][0]["extras"] = {"bubble": {"thickness_min_nm": 500, "thickness_max_nm": 100}}'
