@@ -139,6 +139,7 @@ std::string applyEnvironment(const ParsedArgs& args, const SceneSettings& scene,
         else throw UsageError("--background: '" + *background + "' is not sky, environment or none");
     }
     if (args.has("--no-ground")) settings.ground = false;
+    settings.max_memory_bytes = maxMemoryBytes(args); // the image's own, checked as it is read
     if (args.has("--sun-from-environment")) {
         if (image.empty()) throw UsageError("--sun-from-environment: needs an environment image (--environment IMAGE or the scene's)");
         settings.sun_from_environment = true;
@@ -208,14 +209,19 @@ FluidParams sequenceFluidParams(const SceneSettings& scene, const ParsedArgs& ar
     return params;
 }
 
+double maxMemoryBytes(const ParsedArgs& args) {
+    const double limit_gb = args.number("--max-memory-gb", 8.0);
+    if (!(limit_gb > 0 && limit_gb < 1e6)) throw UsageError("--max-memory-gb: must be in (0, 1e6)");
+    return limit_gb * 1e9;
+}
+
 void MemoryEstimate::check(const ParsedArgs& args) const {
     // Bytes per item, measured on the cube (gpu_memory_bytes) with CPU copies and headroom.
     constexpr double kBytesPerPixel = 48, kBytesPerCell = 512, kBytesPerVertex = 96;
     const double image = double(image_pixels) * kBytesPerPixel, fluid = double(fluid_cells) * kBytesPerCell,
                  surface = double(surface_vertices) * kBytesPerVertex;
     const double total = image + fluid + surface;
-    const double limit_gb = args.number("--max-memory-gb", 8.0);
-    if (!(limit_gb > 0 && limit_gb < 1e6)) throw UsageError("--max-memory-gb: must be in (0, 1e6)");
+    const double limit_gb = maxMemoryBytes(args) / 1e9;
     if (total <= limit_gb * 1e9) return;
     char text[320];
     std::snprintf(text, sizeof text,

@@ -74,6 +74,9 @@ struct MemoryEstimate {
     void check(const ParsedArgs& args) const;
 };
 
+// --max-memory-gb in bytes (default 8 GB).
+double maxMemoryBytes(const ParsedArgs& args);
+
 // The scene file read once (geometry and settings), its warnings printed; honours
 // --allow-outside-uris.
 SceneFile loadSceneWithWarnings(const std::string& scene, const ParsedArgs& args);

@@ -1,5 +1,6 @@
 #include "render/bubble_renderer.h"
 
+#include "scene/input_error.h"
 #include "vk/check.h"
 #include "vk/context.h"
 #include "vk/pipeline.h"
@@ -109,13 +110,13 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
                                VkFormat output_format, const RenderSettings& settings, const std::string& environment)
     : context_(context), settings_(settings), film_(context, luts),
       environment_(environment.empty() ? std::make_unique<EnvironmentMap>(context)
-                                       : std::make_unique<EnvironmentMap>(context, environment)),
+                                       : std::make_unique<EnvironmentMap>(context, environment, settings.max_memory_bytes)),
       lut_texels_per_nm_(float((luts.params.thickness_samples - 1) / luts.params.max_thickness_nm)) {
     const VkDevice device = context.device();
     output_format_ = output_format;
     if (settings_.sun_from_environment) {
         const auto& sun = environment_->brightest();
-        if (!sun) throw std::runtime_error("--sun-from-environment: the environment image is black: it has no sun to take");
+        if (!sun) throw InputError("--sun-from-environment: " + environment + ": the environment image is black: it has no sun to take");
         // From the map's frame into the world's: the inverse of the environment's turn.
         const float c = std::cos(settings_.environment_rotation), s = std::sin(settings_.environment_rotation);
         const glm::vec3 d = sun->direction;

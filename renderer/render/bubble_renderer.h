@@ -37,6 +37,8 @@ struct RenderSettings {
     glm::vec3 sun_direction = glm::normalize(glm::vec3(0.4f, 0.75f, 0.55f));
     float sun_radiance = 1.0f;
     glm::vec3 sun_colour{1.0f};       // the highlight's tint
+    // What decoding the environment image may take (--max-memory-gb), refused before it is allocated.
+    double max_memory_bytes = 8e9;
     bool sun_from_environment = false; // direction and colour from the environment image's brightest region
     uint32_t debug_view = 0;    // render.h's view number (kFilmView)
     // The sun's highlight drawn by passes of its own over the triangles it can reach (the same

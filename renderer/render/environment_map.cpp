@@ -18,6 +18,7 @@ namespace bubble {
 
 namespace {
 constexpr float kHalfMax = 65504.0f;
+constexpr float kFilterMax = 1e30f;
 } // namespace
 
 glm::vec3 cubeFaceDirection(int face, float x, float y, uint32_t size) {
@@ -32,7 +33,7 @@ glm::vec3 cubeFaceDirection(int face, float x, float y, uint32_t size) {
     }
 }
 
-EnvironmentMap::EnvironmentMap(vk::Context& context, const std::string& path, uint32_t face_size) {
+EnvironmentMap::EnvironmentMap(vk::Context& context, const std::string& path, double max_memory_bytes, uint32_t face_size) {
     // Read under the one file rule, then decoded from memory: OpenImageIO opens nothing itself.
     const std::string bytes = readInputFile(path, "an environment image");
     OIIO::Filesystem::IOMemReader memory(bytes.data(), bytes.size());
@@ -42,18 +43,31 @@ EnvironmentMap::EnvironmentMap(vk::Context& context, const std::string& path, ui
     if (spec.width < 4 || spec.height < 2 || std::abs(spec.width - 2 * spec.height) > 1)
         throw InputError(path + ": an equirectangular environment must be twice as wide as high, not " +
                          std::to_string(spec.width) + "x" + std::to_string(spec.height));
+    // The header's size, before anything is allocated for it: RGB floats here and as many in
+    // the decoder's buffers.
+    const double bytes_needed = double(spec.width) * double(spec.height) * 3 * sizeof(float) * 2;
+    if (bytes_needed > max_memory_bytes) {
+        char text[200];
+        std::snprintf(text, sizeof text, ": the environment image is %dx%d pixels: decoding it would need about %.1f GB, over the "
+                      "limit of %g GB (--max-memory-gb)", spec.width, spec.height, bytes_needed / 1e9, max_memory_bytes / 1e9);
+        throw InputError(path + text);
+    }
     std::vector<float> pixels(size_t(spec.width) * spec.height * 3);
     if (!in->read_image(0, 0, 0, std::min(3, spec.nchannels), OIIO::TypeDesc::FLOAT, pixels.data(), 3 * sizeof(float)))
         throw InputError(path + ": cannot read the environment image: " + in->geterror());
     if (spec.nchannels < 3)
         for (size_t i = 0; i < size_t(spec.width) * spec.height; ++i) pixels[i * 3 + 1] = pixels[i * 3 + 2] = pixels[i * 3];
     // NaN, Inf or negative radiance would spread through the prefilter into every reflection.
-    size_t repaired = 0;
+    // Finite values stay (up to FLT_MAX), bounded far above the half floats' range so the
+    // filtering's sums cannot overflow.
+    size_t non_finite = 0, negative = 0;
     for (float& c : pixels)
-        if (!(c >= 0 && c <= 3.0e38f)) c = 0.0f, ++repaired;
-    if (repaired)
-        std::fprintf(stderr, "bubble: warning: %s: %zu non-finite or negative values in the environment set to 0\n",
-                     path.c_str(), repaired);
+        if (!std::isfinite(c)) c = 0.0f, ++non_finite;
+        else if (c < 0) c = 0.0f, ++negative;
+        else c = std::min(c, kFilterMax);
+    if (non_finite || negative)
+        std::fprintf(stderr, "bubble: warning: %s: %zu non-finite and %zu negative values in the environment set to 0\n",
+                     path.c_str(), non_finite, negative);
     // The sun: the brightest of 64 x 32 blocks (their mean, so one hot pixel does not win).
     {
         const int bx = std::max(1, spec.width / 64), by = std::max(1, spec.height / 32);

@@ -12,8 +12,9 @@ namespace bubble {
 
 class EnvironmentMap {
 public:
-    // Throws InputError naming the file when it cannot be read or is not 2:1.
-    EnvironmentMap(vk::Context& context, const std::string& path, uint32_t face_size = 0);
+    // Throws InputError naming the file when it cannot be read, is not 2:1, or its decoded
+    // pixels would take more than `max_memory_bytes`.
+    EnvironmentMap(vk::Context& context, const std::string& path, double max_memory_bytes, uint32_t face_size = 0);
     // A 1x1 black placeholder: the procedural sky is used instead.
     explicit EnvironmentMap(vk::Context& context);
 

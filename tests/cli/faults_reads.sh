@@ -118,4 +118,25 @@ expect 2 "big_seed.gltf: scene.extras.bubble.seed: 9.22337e\+18 is outside \[0, 
 scene good_seed.gltf "d['scenes'][0]['extras'] = {'bubble': {'seed': 9 * 10**15}}"
 expect 0 '"seed": 9000000000000000' -- "$BUBBLE" simulate --steps 1 --resolution 16 "$SCRATCH/good_seed.gltf"
 
+# 5. The environment image: its header's size against --max-memory-gb before anything is
+#    allocated (was: std::bad_alloc, exit 1); FLT_MAX is finite (was: zeroed as non-finite); a
+#    black image gives --sun-from-environment nothing: bad input, exit 2 (was 1).
+hdr "$SCRATCH/huge.hdr" 200000 100000
+expect 2 "huge.hdr: the environment image is 200000x100000 pixels: decoding it would need about 480.0 GB, over the limit of 8 GB \(--max-memory-gb\)" -- \
+    "${render16[@]}" --environment "$SCRATCH/huge.hdr" --out "$SCRATCH/huge.png"
+pfm() { # pfm FILE FIRST_PIXEL_RED: an 8x4 float image (Portable Float Map), grey but its first pixel
+    python3 -c 'import struct, sys; px = [float(sys.argv[2]), 0, 0] + [0.5] * 93; open(sys.argv[1], "wb").write(b"PF\n8 4\n-1.0\n" + struct.pack("<96f", *px))' "$@"
+}
+pfm "$SCRATCH/flt_max.pfm" 3.4028234663852886e38
+pfm "$SCRATCH/nan.pfm" nan
+output=$("${render16[@]}" --environment "$SCRATCH/flt_max.pfm" --out "$SCRATCH/flt_max.png" 2>&1)
+check "FLT_MAX environment pixels are finite: no warning, a frame" bash -c '[[ -s $1 ]] && ! grep -q "non-finite" <<<"$2"' _ "$SCRATCH/flt_max.png" "$output"
+expect 0 "nan.pfm: 1 non-finite and 0 negative values in the environment set to 0" -- \
+    "${render16[@]}" --environment "$SCRATCH/nan.pfm" --out "$SCRATCH/nan.png"
+hdr "$SCRATCH/black.hdr" 8 4 0 0 0 0
+expect 2 "^bubble: error: --sun-from-environment: .*black.hdr: the environment image is black" -- \
+    "${render16[@]}" --environment "$SCRATCH/black.hdr" --sun-from-environment --out "$SCRATCH/black.png"
+expect 2 "^bubble: error: --illuminant: /dev/zero: is not a regular file" -- \
+    "$BUBBLE" film rgb --thickness-nm 500 --cos-theta 1 --illuminant /dev/zero
+
 finish
