@@ -275,6 +275,11 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
              number(expected.film_area) + "): another mesh, or the same one moved, scaled or edited");
     if (h.seed != expected.seed)
         fail("checkpoint was written with --seed " + std::to_string(h.seed) + ", this run has " + std::to_string(expected.seed));
+    // The model first: its defaults make the physics differ too, which is not the cause.
+    const auto modelName = [](uint32_t flags) { return flags & 4 ? "stam" : "chemomechanical"; };
+    if ((h.flags & 4) != (physicsFlags(expected.physics) & 4))
+        fail(std::string("checkpoint was written with --model ") + modelName(h.flags) + ", this run has --model " +
+             modelName(physicsFlags(expected.physics)));
     for (size_t k = 0; k < kPhysicsCount; ++k) {
         const double want = expected.physics.*physicsMember(k);
         if (h.physics[k] != want)
@@ -282,7 +287,7 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
                  ", this run has " + number(want));
     }
     if (h.flags != physicsFlags(expected.physics))
-        fail(std::string("checkpoint was written with --model ") + (h.flags & 4 ? "stam" : "chemomechanical") + ", " +
+        fail(std::string("checkpoint was written with --model ") + modelName(h.flags) + ", " +
              (h.flags & 1 ? "with" : "without") + " --seed-faithful and " + (h.flags & 2 ? "with" : "without") +
              " --maccormack; this run differs");
     if (!(std::isfinite(h.time) && h.time >= 0 && h.time < 1e12)) fail("checkpoint time " + number(h.time) + " s is not a valid time");

@@ -139,4 +139,9 @@ expect 2 "^bubble: error: --sun-from-environment: .*black.hdr: the environment i
 expect 2 "^bubble: error: --illuminant: /dev/zero: is not a regular file" -- \
     "$BUBBLE" film rgb --thickness-nm 500 --cos-theta 1 --illuminant /dev/zero
 
+# A checkpoint of the other model says so (was: a viscosity difference, the model's default).
+"$BUBBLE" simulate --steps 1 --resolution 16 --save-state "$SCRATCH/chemomechanical.bin" >/dev/null 2>&1
+expect 2 "chemomechanical.bin: checkpoint was written with --model chemomechanical, this run has --model stam" -- \
+    "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/chemomechanical.bin" --model stam
+
 finish
