@@ -10,6 +10,7 @@
 namespace bubble {
 
 std::vector<LimitPoint> tessellatedLimitPoints(vk::Context& context, const LimitSurface& surface, int tessellation) {
+    requireTessellationLimits(context, uint64_t(surface.patchCount()), uint32_t(tessellation));
     GpuLimitEvaluator evaluator(context, surface);
     std::vector<SurfaceSample> samples;
     for (int p = 0; p < surface.patchCount(); ++p)

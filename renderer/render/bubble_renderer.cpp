@@ -241,6 +241,7 @@ const BubbleRenderer::FilmPipelines& BubbleRenderer::filmPipelines(uint32_t view
 
 void BubbleRenderer::updateSurface(const LimitSurface& surface) {
     const uint32_t t = settings_.tessellation;
+    requireTessellationLimits(context_, uint64_t(surface.patchCount()), t);
     std::vector<SurfaceSample> samples;
     for (int p = 0; p < surface.patchCount(); ++p)
         for (uint32_t j = 0; j <= t; ++j)

@@ -1,5 +1,6 @@
 #include "subdiv/limit_surface_gpu.h"
 
+#include "scene/input_error.h"
 #include "vk/check.h"
 #include "vk/context.h"
 #include "vk/pipeline.h"
@@ -13,6 +14,32 @@ std::vector<glm::vec4> toFloat4(const std::vector<glm::dvec3>& points) {
     return out;
 }
 } // namespace
+
+void requireTessellationLimits(const vk::Context& context, uint64_t patches, uint32_t tessellation) {
+    const VkPhysicalDeviceLimits& limits = context.properties().limits;
+    struct Need {
+        const char* limit;
+        uint64_t have;
+        uint64_t (*need)(uint64_t samples);
+    };
+    const Need needs[] = {
+        {"maxStorageBufferRange", limits.maxStorageBufferRange, [](uint64_t s) { return s * 3 * sizeof(glm::vec4); }},
+        {"maxTexelBufferElements", limits.maxTexelBufferElements, [](uint64_t s) { return s * 3; }},
+        {"maxComputeWorkGroupCount[0]", limits.maxComputeWorkGroupCount[0],
+         [](uint64_t s) { return (s + BUBBLE_LIMIT_WORKGROUP - 1) / BUBBLE_LIMIT_WORKGROUP; }},
+    };
+    const auto samples = [&](uint64_t t) { return patches * (t + 1) * (t + 1); };
+    for (const Need& need : needs) {
+        const uint64_t wanted = need.need(samples(tessellation));
+        if (wanted <= need.have) continue;
+        uint32_t fits = tessellation;
+        while (fits > 0 && need.need(samples(fits)) > need.have) --fits;
+        throw InputError("the surface on " + std::to_string(patches) + " patches at --tessellation " + std::to_string(tessellation) +
+                         " needs " + need.limit + " of " + std::to_string(wanted) + "; " + context.properties().deviceName +
+                         " has " + std::to_string(need.have) +
+                         (fits ? " (--tessellation " + std::to_string(fits) + " fits)" : " (no tessellation fits: use fewer patches)"));
+    }
+}
 
 LimitSampleSet::LimitSampleSet(vk::Context& context, const LimitSurface& surface,
                                const std::vector<SurfaceSample>& samples)

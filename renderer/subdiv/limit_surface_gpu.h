@@ -33,6 +33,12 @@ private:
     vk::Buffer results_;
 };
 
+// `patches` patches at `tessellation` quads a side, (t + 1)^2 samples each, checked against the
+// device before anything is allocated, as the flow checks its own (fluid/device_limits.h): the
+// results' storage binding and texel view, and the dispatch's workgroups. Throws InputError
+// (exit 2) naming the limit and the largest tessellation that fits.
+void requireTessellationLimits(const vk::Context& context, uint64_t patches, uint32_t tessellation);
+
 class GpuLimitEvaluator {
 public:
     GpuLimitEvaluator(vk::Context& context, const LimitSurface& surface);

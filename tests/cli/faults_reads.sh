@@ -144,4 +144,26 @@ expect 2 "^bubble: error: --illuminant: /dev/zero: is not a regular file" -- \
 expect 2 "chemomechanical.bin: checkpoint was written with --model chemomechanical, this run has --model stam" -- \
     "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/chemomechanical.bin" --model stam
 
+# 6. The tessellation checked against the device before the work, as the flow's limits are,
+#    naming the limit and the largest tessellation that fits (was: a validation error).
+expect 2 "the surface on 60 patches at --tessellation 256 needs maxStorageBufferRange of 190221120; .* has [0-9]+ \(--tessellation [0-9]+ fits\)" -- \
+    "$BUBBLE" mesh "$SCENES/icosahedron.gltf" --tessellation 256 --obj "$SCRATCH/icosahedron.obj"
+check "no OBJ from the refused tessellation" test ! -e "$SCRATCH/icosahedron.obj"
+python3 - "$SCRATCH/grid.gltf" <<'PYEOF'
+import base64, json, struct, sys
+n = 100  # 10,000 quads
+pos = b"".join(struct.pack("<3f", i / n, j / n, 0) for j in range(n + 1) for i in range(n + 1))
+idx = b"".join(struct.pack("<6I", a, a + 1, a + n + 2, a, a + n + 2, a + n + 1) for a in (j * (n + 1) + i for j in range(n) for i in range(n)))
+data = "data:application/octet-stream;base64," + base64.b64encode(pos + idx).decode()
+json.dump({"asset": {"version": "2.0"}, "buffers": [{"uri": data, "byteLength": len(pos) + len(idx)}],
+           "bufferViews": [{"buffer": 0, "byteLength": len(pos)}, {"buffer": 0, "byteOffset": len(pos), "byteLength": len(idx)}],
+           "accessors": [{"bufferView": 0, "componentType": 5126, "count": (n + 1) ** 2, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                         {"bufferView": 1, "componentType": 5125, "count": 6 * n * n, "type": "SCALAR"}],
+           "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}], "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]},
+          open(sys.argv[1], "w"))
+PYEOF
+expect 2 "at --tessellation 32 needs max[A-Za-z]+(\[0\])? of [0-9]+; .* \(--tessellation [0-9]+ fits\)" -- \
+    "${render16[@]}" "$SCRATCH/grid.gltf" --tessellation 32 --out "$SCRATCH/grid.png"
+check "no frame from the refused tessellation" test ! -e "$SCRATCH/grid.png"
+
 finish
