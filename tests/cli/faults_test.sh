@@ -67,7 +67,7 @@ oiiotool --pattern constant:color=0.5,0.6,0.9 128x64 3 --box:color=200000,180000
 expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 160x90 --prewarm 2 --environment "$SCRATCH/sun.exr" --out "$SCRATCH/sun_frame.exr"
 check "no NaN or Inf in the EXR frame" bash -c "oiiotool --stats '$SCRATCH/sun_frame.exr' | grep -E 'NanCount|InfCount' | grep -qvE ': (0 )+\$' && exit 1 || exit 0"
 oiiotool --pattern constant:color=0.5,0.5,0.5 64x32 3 --box:color=nan,nan,nan:fill=1 4,4,8,8 -d float -o "$SCRATCH/nan_env.exr" >/dev/null 2>&1
-expect 0 "nan_env.exr: [0-9]+ non-finite or negative values in the environment set to 0" -- \
+expect 0 "nan_env.exr: [0-9]+ non-finite and [0-9]+ negative values in the environment set to 0" -- \
     "$BUBBLE" render --size 32x16 --prewarm 0 --environment "$SCRATCH/nan_env.exr" --out "$SCRATCH/nan_env_frame.png"
 
 # 6. The pressure solve at high valence: finite, converged (was: 28,088 non-finite values at 16).
