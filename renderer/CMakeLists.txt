@@ -2,8 +2,10 @@
 # so the sanitizer build and the fuzz target compile just this.
 add_library(bubble_geometry STATIC
   base/atomic_file.cpp
+  base/input_file.cpp
   scene/gltf_loader.cpp
   scene/gltf_model.cpp
+  scene/gltf_json.cpp
   scene/scene_settings.cpp
   scene/base_mesh.cpp
   scene/gltf_writer.cpp

@@ -3,6 +3,7 @@
 #include "fluid/state_fields.h"
 
 #include "base/atomic_file.h"
+#include "base/input_file.h"
 #include "scene/input_error.h"
 #include "scene/scene_settings.h"
 #include "scene/setting_ranges.h"
@@ -13,7 +14,6 @@
 #include <iterator>
 #include <string_view>
 #include <cstring>
-#include <fstream>
 
 namespace bubble {
 
@@ -341,6 +341,11 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
              number(expected.film_area) + "): another mesh, or the same one moved, scaled or edited");
     if (h.seed != expected.seed)
         fail("checkpoint was written with --seed " + std::to_string(h.seed) + ", this run has " + std::to_string(expected.seed));
+    // The model first: its defaults make the physics differ too, which is not the cause.
+    const auto modelName = [](uint32_t flags) { return flags & 4 ? "stam" : "chemomechanical"; };
+    if ((h.flags & 4) != (physicsFlags(expected.physics) & 4))
+        fail(std::string("checkpoint was written with --model ") + modelName(h.flags) + ", this run has --model " +
+             modelName(physicsFlags(expected.physics)));
     for (size_t k = 0; k < kPhysicsCount; ++k) {
         const double want = expected.physics.*physicsMember(k);
         if (h.physics[k] != want)
@@ -359,7 +364,7 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
                      ", this run's shot has " + std::to_string(wanted[k]) + " (its frames would come at other times)");
     }
     if (h.flags != physicsFlags(expected.physics))
-        fail(std::string("checkpoint was written with --model ") + (h.flags & 4 ? "stam" : "chemomechanical") + ", " +
+        fail(std::string("checkpoint was written with --model ") + modelName(h.flags) + ", " +
              (h.flags & 1 ? "with" : "without") + " --seed-faithful and " + (h.flags & 2 ? "with" : "without") +
              " --maccormack; this run differs");
     if (!(std::isfinite(h.time) && h.time >= 0 && h.time < 1e12)) fail("checkpoint time " + number(h.time) + " s is not a valid time");
@@ -394,18 +399,9 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
 }
 
 FluidState loadFluidState(const std::string& path, const CheckpointInfo& expected) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot open the checkpoint");
-    in.seekg(0, std::ios::end);
-    const std::streamoff size = in.tellg();
-    if (size < 0) throw InputError(path + ": cannot read the checkpoint (not a regular file?)");
     // Refuse before reading what no grid could fill: 1024 cells a side on 100k patches.
     const uint64_t limit = uint64_t(24) << 32; // 96 GiB: larger than any grid bubble builds here
-    if (uint64_t(size) > limit) throw InputError(path + ": checkpoint is too large to be one");
-    in.seekg(0);
-    std::string bytes(size_t(size), '\0');
-    if (!in.read(bytes.data(), size)) throw InputError(path + ": cannot read the checkpoint");
-    return parseFluidState(path, bytes, expected);
+    return parseFluidState(path, readInputFile(path, "a checkpoint", limit), expected);
 }
 
 } // namespace bubble

@@ -67,7 +67,7 @@ oiiotool --pattern constant:color=0.5,0.6,0.9 128x64 3 --box:color=200000,180000
 expect 0 "wrote 1 frame" -- "$BUBBLE" render --size 160x90 --prewarm 2 --environment "$SCRATCH/sun.exr" --out "$SCRATCH/sun_frame.exr"
 check "no NaN or Inf in the EXR frame" bash -c "oiiotool --stats '$SCRATCH/sun_frame.exr' | grep -E 'NanCount|InfCount' | grep -qvE ': (0 )+\$' && exit 1 || exit 0"
 oiiotool --pattern constant:color=0.5,0.5,0.5 64x32 3 --box:color=nan,nan,nan:fill=1 4,4,8,8 -d float -o "$SCRATCH/nan_env.exr" >/dev/null 2>&1
-expect 0 "nan_env.exr: [0-9]+ non-finite or negative values in the environment set to 0" -- \
+expect 0 "nan_env.exr: [0-9]+ non-finite and [0-9]+ negative values in the environment set to 0" -- \
     "$BUBBLE" render --size 32x16 --prewarm 0 --environment "$SCRATCH/nan_env.exr" --out "$SCRATCH/nan_env_frame.png"
 
 # 6. The pressure solve at high valence: finite, converged (was: 28,088 non-finite values at 16).
@@ -89,7 +89,7 @@ expect 2 "--seed: 1.5 is not a whole number" -- "$BUBBLE" render --seed 1.5
 scene camera_scale.gltf 'd["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}}]; d["nodes"].append({"camera": 0, "scale": [0, 0, 0]}); d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)'
 expect 2 "nodes\[1\]: the camera's transform has no view direction" -- "$BUBBLE" render --size 16x16 "$SCRATCH/camera_scale.gltf"
 scene camera_fov.gltf 'd["cameras"] = [{"type": "perspective", "perspective": {"yfov": 3.12, "znear": 0.1}}]; d["nodes"].append({"camera": 0}); d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)'
-expect 2 "cameras\[0\]: yfov must be in \(0, 3.1\) radians" -- "$BUBBLE" render --size 16x16 "$SCRATCH/camera_fov.gltf"
+expect 2 "cameras\[0\]\.perspective\.yfov: 3\.12 rad: .* is outside \[1, 170\] degrees" -- "$BUBBLE" render --size 16x16 "$SCRATCH/camera_fov.gltf"
 scene sun.gltf 'd["extensionsUsed"] = ["KHR_lights_punctual"]; d["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional", "intensity": -3}]}}; d["nodes"].append({"extensions": {"KHR_lights_punctual": {"light": 0}}}); d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)'
 expect 2 "lights\[0\]: intensity -3.* is outside \[0, 1e6\]" -- "$BUBBLE" render --size 16x16 "$SCRATCH/sun.gltf"
 scene swapped.gltf 'd["scenes"][0]["extras"] = {"bubble": {"thickness_min_nm": 500, "thickness_max_nm": 100}}'
@@ -138,7 +138,7 @@ check "no OBJ from a refused run" test ! -e "$SCRATCH/grid.obj"
 
 # 10. Paths: a folder as the scene, URIs that leave the scene's folder.
 expect 2 "bubble: error: $SCENES: is a directory, not a glTF file" -- "$BUBBLE" simulate --steps 1 "$SCENES"
-expect 2 "uri_dot.gltf: not a readable glTF file: .* is not a regular file" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/broken/uri_dot.gltf"
+expect 2 "uri_dot.gltf: not a readable glTF file: .* is a directory, not a file a glTF scene names" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/broken/uri_dot.gltf"
 expect 2 "lies outside the scene's folder" -- "$BUBBLE" render --size 16x16 "$SCRATCH/broken/uri_parent.gltf"
 mkdir -p "$SCRATCH/inner/scene"
 scene inner/scene/outside.gltf 'import base64; d["buffers"][0]["uri"] = "../cube.bin"; open(sys.argv[2].rsplit("/", 2)[0] + "/cube.bin", "wb").write(base64.b64decode(json.load(open(sys.argv[1]))["buffers"][0]["uri"].split(",", 1)[1]))'
