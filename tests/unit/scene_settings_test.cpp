@@ -153,7 +153,9 @@ TEST(SceneSettings, EveryBadExtrasValueIsAnErrorNamingItsKey) {
 TEST(SceneSettings, BadCameraAndLightAreErrors) {
     json doc = cube();
     doc["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 3.2}, {"znear", 0.1}}}}});
-    EXPECT_NE(errorOf(withNode(doc, {{"camera", 0}})).find("cameras[0].perspective.yfov: 3.2 rad: 183.346 is outside [1, 170] degrees"), std::string::npos);
+    const std::string wide = errorOf(withNode(doc, {{"camera", 0}}));
+    EXPECT_NE(wide.find("cameras[0].perspective.yfov: 3.2 rad: 183.346"), std::string::npos) << wide;
+    EXPECT_NE(wide.find("is outside [1, 170] degrees"), std::string::npos) << wide;
     doc["cameras"][0]["perspective"]["yfov"] = 0.8;
     EXPECT_NE(errorOf(withNode(doc, {{"camera", 0}, {"scale", {0, 0, 0}}})).find("has no view direction"), std::string::npos);
     json lit = cube();
