@@ -33,6 +33,7 @@ add_library(bubble_core STATIC
   fluid/fluid_grid.cpp
   fluid/device_limits.cpp
   fluid/fluid_state.cpp
+  fluid/flow_bounds.cpp
   fluid/step_plan.cpp
   fluid/state_fields.cpp
   fluid/cpu_solver.cpp

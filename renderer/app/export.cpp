@@ -7,6 +7,7 @@
 #include "export/film_gltf.h"
 #include "export/film_mesh.h"
 #include "export/thickness_atlas.h"
+#include "fluid/flow_bounds.h"
 #include "fluid/gpu_solver.h"
 #include "render/image_output.h"
 
@@ -130,11 +131,15 @@ int runExport(const Arguments& arguments) {
         else writeFileAtomically(*mesh_out, filmGlb(mesh, scene_settings.film_ior, nullptr, view));
     }
 
-    for (long s = 0; s < sequence.prewarm; ++s) solver.step({});
+    FlowGuard guard(grid, params, filmFigures(grid, params, solver.state().cells));
+    uint64_t flow_steps = 0;
+    auto flowStep = [&] { guard.afterStep(solver, solver.step({}), ++flow_steps); };
+    for (long s = 0; s < sequence.prewarm; ++s) flowStep();
     nlohmann::json last;
     for (int frame = 0; frame < frames; ++frame) {
-        for (long s = 0; s < (frame == 0 ? 0 : sequence.steps_per_frame); ++s) solver.step({});
+        for (long s = 0; s < (frame == 0 ? 0 : sequence.steps_per_frame); ++s) flowStep();
         const FluidState state = solver.state();
+        guard.check(filmFigures(grid, params, state.cells), flow_steps);
         ThicknessAtlas atlas;
         FilmTexture texture;
         writeFileAtomically(framePath(pattern, sequence.first_number + frame),

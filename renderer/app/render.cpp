@@ -5,6 +5,7 @@
 #include "burst/gpu_burst.h"
 #include "fluid/gpu_solver.h"
 #include "fluid/fluid_state.h"
+#include "fluid/flow_bounds.h"
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
 #include "render/legend.h"
@@ -178,11 +179,13 @@ int runRender(const Arguments& arguments) {
     const vk::Buffer burst_drawn(context, GpuBurstEngine::drawBytes(grid), GpuBurstEngine::kDrawUsage, vk::MemoryUse::GpuOnly);
     long flow_steps = 0;
     int burst_frame = -1;
+    FlowGuard guard(grid, params, filmFigures(grid, params, solver.state().cells));
     auto flowStep = [&] {
-        solver.step({}); // it submits the pressure solve's V-cycles one at a time while they are needed
+        const StepReport report = solver.step({}); // it submits the pressure solve's V-cycles one at a time while they are needed
         ++flow_steps;
         burst_engine.setFilm(solver.currentState());
         burst.afterFlowStep(double(flow_steps) * params.dt, [&] { return solver.state().cells; });
+        guard.afterStep(solver, report, uint64_t(flow_steps), burst.started()); // a diverged film "ruptures"
     };
     // Where the run starts: the latest checkpoint at or before the range's first frame (it holds
     // the flow after that frame's steps), else the shot's start and its prewarm.
@@ -228,6 +231,8 @@ int runRender(const Arguments& arguments) {
             flowStep();
         }
         if (burst.started() && burst_frame < 0) burst_frame = frame;
+        if (!burst.started()) // no frame of a diverged flow (nor of a resumed one)
+            guard.check(filmFigures(grid, params, solver.state().cells), uint64_t(flow_steps));
         // (not while the film bursts: checkpoints hold no burst, so a resume re-runs it)
         if (save_every > 0 && frame % save_every == 0 && !(resumed && frame == start_frame) && !burst.started())
             saveFluidState(framePath(*state_pattern, sequence.first_number + frame), solver.state(), info);

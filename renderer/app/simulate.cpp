@@ -2,6 +2,7 @@
 #include "app/commands.h"
 #include "film/film_lut.h"
 #include "fluid/cpu_solver.h"
+#include "fluid/flow_bounds.h"
 #include "fluid/gpu_solver.h"
 #include "base/atomic_file.h"
 #include "scene/input_error.h"
@@ -161,6 +162,7 @@ int runSimulate(const Arguments& arguments) {
     const FilmBurst::FilmCells film_cells = [&] { return solver->state().cells; };
     const double table_max_nm = FilmLutParams{}.max_thickness_nm;
     const FilmFigures first = filmFigures(grid, params, start.cells);
+    FlowGuard guard(grid, params, first);
 
     // The trace: a row before the first step and every trace_every steps after it.
     const bool tracing = args.has("--trace") || args.has("--trace-plot");
@@ -170,6 +172,7 @@ int runSimulate(const Arguments& arguments) {
     std::vector<std::vector<double>> trace_columns(8); // the row's figures after the time
     auto traceRow = [&](long step, const FluidState& state, int cycles) {
         const FilmFigures f = filmFigures(grid, params, state.cells);
+        guard.check(f, state.steps);
         const BurstFigures b = burstFigures(grid, params, burst.clock(), burst_engine->record(), state.cells);
         const double row[] = {burst.time(state.time), f.volume_m3, f.surfactant_mol, f.kinetic_energy_j, f.thickness_min_nm,
                               f.thickness_mean_nm, f.thickness_max_nm, double(cycles), b.area_fraction};
@@ -219,6 +222,7 @@ int runSimulate(const Arguments& arguments) {
             if (gpu_burst) gpu_burst->setFilm(gpu->currentState());
             else host_film = solver->state().cells;
             burst.afterFlowStep(start.time + double(flow_steps) * params.dt, film_cells);
+            guard.afterStep(*solver, report, start.steps + uint64_t(flow_steps), burst.started()); // a diverged film "ruptures"
             saveFrameState(start.steps + uint64_t(flow_steps));
         }
         if (tracing && ((s + 1) % trace_every == 0 || s + 1 == steps)) traceRow(s + 1, solver->state(), report.pressure_cycles);
@@ -229,6 +233,7 @@ int runSimulate(const Arguments& arguments) {
 
     const FluidState end = solver->state();
     const FilmFigures last = filmFigures(grid, params, end.cells, table_max_nm);
+    guard.check(last, end.steps); // before any figure is reported or written
     const auto [div_before, div_after] = flow_steps > 0 ? solver->divergenceBeforeAfter() : std::pair{0.0, 0.0};
     const std::vector<glm::vec4> burst_record = burst_engine->record();
     const BurstFigures burst_end = burstFigures(grid, params, burst.clock(), burst_record, end.cells);
@@ -308,11 +313,9 @@ int runSimulate(const Arguments& arguments) {
         if (burst.started())
             std::fprintf(stderr, "bubble: warning: --save-state: the checkpoint holds the film as it was when it burst (at %.6g s); "
                                  "the burst itself is not saved\n", burst.clock().startTime());
-        if (last.nonfinite == 0) saveFluidState(*path, end, info);
+        saveFluidState(*path, end, info);
     }
     std::printf("%s\n", stats.dump(2).c_str());
-    if (last.nonfinite)
-        throw std::runtime_error(std::to_string(last.nonfinite) + " non-finite values in the flow (no checkpoint written)");
     return kExitOk;
 }
 

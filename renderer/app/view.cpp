@@ -4,6 +4,7 @@
 #include "burst/film_burst.h"
 #include "burst/gpu_burst.h"
 #include "film/film_lut.h"
+#include "fluid/flow_bounds.h"
 #include "fluid/gpu_solver.h"
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
@@ -158,6 +159,8 @@ int runView(const Arguments& arguments) {
     GpuBurstEngine burst_engine(context, grid);
     auto burst = std::make_unique<FilmBurst>(grid, params, burst_params, burst_engine);
     const FilmBurst::FilmCells film_cells = [&] { return solver.state().cells; };
+    auto startBounds = [&] { return flowBounds(filmFigures(grid, params, initialFluidState(grid, params).cells)); };
+    FlowBounds flow_bounds = startBounds();
     const FilmLuts luts = sceneFilmLuts(scene_settings);
 
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
@@ -323,11 +326,24 @@ int runView(const Arguments& arguments) {
         if (fresh) {
             frames.waitAll();
             solver.setState(initialFluidState(grid, params));
+            flow_bounds = startBounds();
             burst->reset(); // a fresh bubble
             input.reset = false;
         }
         if ((fresh || requests.flow_changed) && !burst->started())
             burst = std::make_unique<FilmBurst>(grid, params, burst_params, burst_engine); // the new rupture thickness
+        // Every 30 frames the flow's figures against its bounds (flow_bounds.h): a diverged flow
+        // is stopped, reset to its start and paused with a message, not drawn.
+        if (!input.paused && !burst->started() && presented % 30 == 29) {
+            frames.waitAll();
+            if (const std::string problem = flowBoundsProblem(filmFigures(grid, params, solver.state().cells), flow_bounds);
+                !problem.empty()) {
+                std::fprintf(stderr, "bubble: error: the flow diverged by %.2f s: %s; it is reset to its start and paused\n",
+                             solver.time(), problem.c_str());
+                solver.setState(initialFluidState(grid, params));
+                input.paused = true;
+            }
+        }
         if (const auto due = burst->duePoke(solver.time()); due && !poke) poke = glm::vec3(*due);
         if (poke) {
             frames.waitAll(); // the seed pass reads the film the frames in flight are done with

@@ -14,7 +14,11 @@ struct SubdivisionSurface {
     MeshTopology topology;    // of the cage
 };
 
-// Throws InputError naming the file on bad input or non-manifold topology.
+// The most patches around one vertex (an n-gon's face point included) the flow solves.
+inline constexpr int kMaxValence = 32;
+
+// Throws InputError naming the file on bad input, non-manifold topology, a vertex of more than
+// kMaxValence faces, or a limit surface that folds over at its boundary.
 SubdivisionSurface loadSubdivisionSurface(const std::string& path, const SurfaceOptions& options = {});
 SubdivisionSurface buildSubdivisionSurface(const PolygonSoup& soup, const std::string& name,
                                            const SurfaceOptions& options = {});
