@@ -105,9 +105,9 @@ expect 0 '"model": "chemomechanical"' -- "$BUBBLE" simulate --steps 20 --resolut
 for key in time_s surfactant_start surfactant_end kinetic_energy thickness_below_rupture_fraction; do
     check "stats has $key" grep -q "\"$key\"" "$SCRATCH/film.json"
 done
-check "trace header" grep -qx 'step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,pressure_cycles,burst_area_fraction,burst_time_s' "$SCRATCH/trace.csv"
+check "trace header" grep -qx 'step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,pressure_cycles,burst_area_fraction,burst_time_s,thickness_gradient_nm_per_mm,enstrophy' "$SCRATCH/trace.csv"
 check "trace has a row before the first step and every 5 steps" test "$(wc -l <"$SCRATCH/trace.csv")" -eq 6
-check "trace rows: 10 numbers, no burst time (the film is whole)" awk -F, 'NR > 1 && (NF != 11 || $10 != 0 || $11 != "") { exit 1 }' "$SCRATCH/trace.csv"
+check "trace rows: 12 numbers, no burst time (the film is whole)" awk -F, 'NR > 1 && (NF != 13 || $10 != 0 || $11 != "" || $12 <= 0 || $13 < 0) { exit 1 }' "$SCRATCH/trace.csv"
 check "trace plot is a PNG" python3 -c "import sys; sys.exit(open('$SCRATCH/trace.png', 'rb').read(8) != b'\x89PNG\r\n\x1a\n')"
 check "cells header" grep -qx 'patch,i,j,x,y,z,area_m2,thickness_nm,surfactant,ux,uy,uz,arrival_time_s' "$SCRATCH/cells.csv"
 check "a row per interior cell" test "$(wc -l <"$SCRATCH/cells.csv")" -eq $((6 * 16 * 16 + 1))
@@ -158,8 +158,9 @@ json.dump(d, open(sys.argv[2], "w"))
 PY
 expect 0 "wrote 2 frame.*a_1001.png to .*a_1002.png" -- "$BUBBLE" render "$SCRATCH/animated.gltf" --size 80x60 --frames 2 --fps 1 --dt 0.1 \
     --prewarm 2 --first-number 1001 --out "$SCRATCH/a_%04d.png"
+# (the film uniform and the air still, so that only the camera could change the picture)
 expect 0 "wrote 2 frame" -- "$BUBBLE" render "$SCRATCH/animated.gltf" --size 80x60 --frames 2 --fps 1 --dt 0.1 --prewarm 2 \
-    --camera-position 0,0,6 --camera-target 0,0,0 --fov 35 --out "$SCRATCH/still_%d.png"
+    --camera-position 0,0,6 --camera-target 0,0,0 --fov 35 --thickness-nm 400 --air-flow 0 --out "$SCRATCH/still_%d.png"
 rmse() { compare -metric RMSE "$1" "$2" null: 2>&1 | sed 's/.*(\(.*\))/\1/'; }
 check "the animated camera moves between frames" awk -v e="$(rmse "$SCRATCH/a_1001.png" "$SCRATCH/a_1002.png")" 'BEGIN { exit !(e > 0.02) }'
 check "a camera given by flags stays put" awk -v e="$(rmse "$SCRATCH/still_0.png" "$SCRATCH/still_1.png")" 'BEGIN { exit !(e < 0.005) }'

@@ -114,7 +114,7 @@ for key in resolution viscosity burst_at seed droplets; do
         "$BUBBLE" simulate --steps 1 "$SCRATCH/empty_$key.gltf"
 done
 scene big_seed.gltf "d['scenes'][0]['extras'] = {'bubble': {'seed': 2**63}}"
-expect 2 "big_seed.gltf: scene.extras.bubble.seed: 9.22337e\+18 is outside \[0, 9e\+15\]" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/big_seed.gltf"
+expect 2 "big_seed.gltf: scene.extras.bubble.seed: 9.223372036854776e\+18 is outside \[0, 9e\+15\]" -- "$BUBBLE" simulate --steps 1 "$SCRATCH/big_seed.gltf"
 scene good_seed.gltf "d['scenes'][0]['extras'] = {'bubble': {'seed': 9 * 10**15}}"
 expect 0 '"seed": 9000000000000000' -- "$BUBBLE" simulate --steps 1 --resolution 16 "$SCRATCH/good_seed.gltf"
 
