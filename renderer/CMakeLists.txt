@@ -64,8 +64,7 @@ add_library(bubble_core STATIC
 # The table bake's inner loops are written to vectorise.
 set_source_files_properties(film/film_lut.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")
 # The CPU reference runs the shared kernels cell by cell: at -O2 GCC stops inlining the
-# diffusion's vec4 kernels into the loop once they grow, which cost the reference a fifth of
-# its speed.
+# diffusion's vec4 kernels into the loop once they grow (docs/performance.md: what that cost).
 set_source_files_properties(fluid/cpu_solver.cpp burst/cpu_burst.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 target_include_directories(bubble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/shaders ${BUBBLE_GENERATED_DIR})
 target_compile_definitions(bubble_core

@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
 #if defined(__GLIBC__)
     // Frames are large buffers allocated and freed every frame (readback, conversion, encoding).
     // Kept in the heap once freed, the next frame reuses their pages instead of mapping fresh
-    // ones: touching a new page costs about 10 us in a virtual machine, 75 ms a 1280x720 frame.
+    // ones, whose first touch costs a page fault each (docs/performance.md has the figures).
     mallopt(M_MMAP_THRESHOLD, 256 << 20);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif

@@ -20,9 +20,9 @@ namespace {
 // cycle's one workgroup: on CPU drivers a dispatch's fixed cost outweighs so little work.
 constexpr uint32_t kCoarseCycleItems = 1024;
 // So does one of up to twice as many whose ghost entries outnumber its cells (4 cells a patch
-// side or fewer), which a whole-level dispatch computes the pass again for at each source: the
-// bubble's 4-cell level (1,944 items) in the coarse cycle takes 0.4 ms off a V-cycle at
-// `bubble.32`, where the cube's 16-cell level (1,728) would add 0.1 ms to a step at 64.
+// side or fewer), which a whole-level dispatch computes the pass again for at each source; a
+// level of more cells than ghosts that size (the cube's 16-cell level at 64) gains less from
+// that than it loses to one workgroup's single core.
 constexpr uint32_t kCoarseCycleGhostlyItems = 2048;
 // A coarsest level of more items than this (thousands of patches) is swept by dispatches over
 // the whole device instead: one workgroup would take its tens of sweeps alone.
@@ -31,9 +31,7 @@ constexpr uint32_t kCoarseCycleMaxItems = 8192;
 // and ghost entries: CPU drivers run a kernel that mixes them (a branch) on both paths for every
 // cell, and a ghost entry of a whole-level pass computes the pass again at each of its sources
 // (a restriction: the residual of every fine cell a source holds) where the ghost dispatch
-// takes their mean. Below it the second dispatch's fixed cost outweighs the saving. (4,096
-// before the interior passes took columns: since, the bubble's third level, 3,456 cells at 8 a
-// side, gains from the split too, 2% of a step.)
+// takes their mean. Below it the second dispatch's fixed cost outweighs the saving.
 constexpr uint32_t kSplitLevelCells = 2048;
 
 
@@ -529,9 +527,8 @@ StepReport GpuFluidSolver::step(const StepInput& input) {
     // each gated by the GPU's convergence check, then the projection's end, gated to run once
     // they have stopped. Where they have not (the solve needs more cycles than that), the end
     // did nothing: the cycles go on one a submission while the GPU says the solve goes on (the
-    // control buffer is host-visible), and the end follows. On lavapipe a submission's round
-    // trip costs about 0.9 ms of a 16 ms step at `bubble.32`, a gated cycle's empty dispatches
-    // under 0.1.
+    // control buffer is host-visible), and the end follows. A submission's round trip leaves
+    // the device idle; a recorded cycle the GPU skips costs only its empty dispatches.
     const PassCoefficients c = coefficientsFor(input);
     const auto* control = static_cast<const gpu::SolverControl*>(resources_.control.mapped());
     const int first_batch = std::clamp(last_cycles_ + 1, 2, kMaxCyclesPerSubmission);

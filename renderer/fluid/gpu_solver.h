@@ -50,8 +50,8 @@ public:
     static constexpr int kMaxCyclesPerSubmission = 8;
 
     // GPU time per pass of step(), for finding where a step's time goes: with profiling on,
-    // every dispatch is followed by a timestamp, which costs time of its own (on lavapipe about
-    // 80 us each, a third more per step), so the step's own figure is for runs without it.
+    // every dispatch is followed by a timestamp, which costs time of its own, so the step's own
+    // figure is for runs without it.
     struct PassTime {
         std::string pass; // the kernel's name (fluidKernelName)
         int level;        // the multigrid level of a level or film operator pass, else -1

@@ -33,8 +33,8 @@ MultigridSchedule buildMultigridSchedule(const FluidGrid& grid, int coarse_level
     }
     // After the correction the two finest levels smooth three times, the others once: on the
     // 54-patch bubble a V-cycle then leaves a ninth of the residual instead of a fifth, and a
-    // step needs 2.1 cycles instead of 2.9 (the cube at 64: 1.3 instead of 1.6), for a few
-    // percent less time a step.
+    // step needs 2.1 cycles instead of 2.9 (the cube at 64: 1.3 instead of 1.6): fewer cycles for
+    // a few more sweeps.
     for (int level = levels - 2; level >= 0; --level) {
         add(kMultigridProlong, level, false);
         add(kMultigridSmooth, level, true);

@@ -56,8 +56,8 @@ double diffusionRadius(const FluidGrid& grid, const FluidParams& params);
 // operators built) every kFilmCoarseInterval steps of the run's step count, and kept in
 // between; a solve that finds them stale (the film changed fast) or goes on past two cycles
 // (fluid.h's rebuildsCoarseFilmLevels) has them restricted from the step's own before its next cycle,
-// once. At `bubble.32` that takes
-// 8 dispatches, 1.7 ms, off three steps in four. The coefficients belong to the state
+// once. That takes the restriction's and the coarser operators' dispatches off three steps in
+// four. The coefficients belong to the state
 // (FluidState::coarse_film_coefficients), so a run resumed from a checkpoint builds the same.
 inline constexpr uint64_t kFilmCoarseInterval = 4;
 

@@ -414,9 +414,9 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
                                                        : FacingRanges{{{level.first_index, level.index_count}},
                                                                       {{level.first_index, level.index_count}}};
     // The lit triangles are found and uploaded again only when the eye, the sun or the level
-    // moved: a still view (a render's sequence, the viewer at rest) skips 0.3-1.2 ms of host
-    // work a frame. Where the highlight reaches much of the film (coarse triangles, a sun wide
-    // enough), the film's passes draw it: passes of its own would draw those triangles twice.
+    // moved: a still view (a render's sequence, the viewer at rest) skips that host work. Where
+    // the highlight reaches much of the film (coarse triangles, a sun wide enough), the film's
+    // passes draw it: passes of its own would draw those triangles twice.
     const bool may_split = settings_.highlight_apart && settings_.debug_view == 0 && !settings_.burst;
     const LitKey lit_key{eye, settings_.sun_direction, settings_.sun_radiance, drawn_level};
     if (may_split && lit_key_ != lit_key) {

@@ -42,7 +42,7 @@ struct RenderSettings {
     bool sun_from_environment = false; // direction and colour from the environment image's brightest region
     uint32_t debug_view = 0;    // render.h's view number (kFilmView)
     // The sun's highlight drawn by passes of its own over the triangles it can reach (the same
-    // picture, up to rounding: on lavapipe about 2 ms off a 30 ms frame).
+    // picture, up to rounding), so the film's passes skip its table where it cannot show.
     bool highlight_apart = true;
     // The fluid state given to record() is a burst's drawn state (burst/gpu_burst.h): the film
     // is gone where its front has passed; `droplets` cells of droplets follow it (0: none).

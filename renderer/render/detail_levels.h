@@ -2,9 +2,9 @@
 // Levels of detail of the tessellated film: each level draws some of the grid lines of each
 // patch's (t + 1) x (t + 1) grid (about a fifth fewer a side than the level before, placed the
 // same from either end), so all levels share the vertices and one index buffer, and a frame
-// draws every patch at one level (no cracks between patches). lavapipe is bound by triangles:
-// the default bubble's 54 patches at 16 x 16 quads, both sides, are 55,000 triangles a frame,
-// and small triangles shade many pixels they do not cover.
+// draws every patch at one level (no cracks between patches). Fewer triangles matter where the
+// rasteriser is the cost (CPU drivers): the default bubble's 54 patches at 16 x 16 quads, both
+// sides, are 55,000 triangles a frame, and small triangles shade many pixels they do not cover.
 #include <glm/glm.hpp>
 
 #include <cstdint>

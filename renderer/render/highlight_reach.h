@@ -1,8 +1,8 @@
 #pragma once
 // Where the sun's highlight can show on the film: the triangles whose mirror directions come
 // within the lobe's reach of the sun, seen from the eye. The film's passes then leave the
-// highlight out and a pass of its own per side adds it over those triangles alone: on CPU
-// drivers its table look-up costs a tenth of a frame wherever the film is drawn, while the lobe
+// highlight out and a pass of its own per side adds it over those triangles alone: in the
+// film's passes its table look-up would run wherever the film is drawn, while the lobe
 // (render.h: 400 dot(r, sun)^400 times the sun's radiance, cut below kHighlightCut) covers a
 // few dozen triangles.
 #include "render/detail_levels.h"

@@ -121,7 +121,7 @@ void writeImage(const std::string& path, int width, int height, const std::vecto
         spec.attribute("oiio:UnassociatedAlpha", 1); // straight alpha, as PNG stores it
         // For speed (a frame is written while the next is drawn): the fastest compression level,
         // and every row filtered by its left neighbour instead of libpng trying all five filters
-        // on each: a 1280x720 frame costs 25 ms less CPU for 4% more bytes.
+        // on each: much less CPU a frame for a few percent more bytes.
         spec.attribute("png:compressionLevel", 1);
         spec.attribute("png:filter", kPngFilterSub);
         for (const auto& [key, value] : options.metadata) spec.attribute(key, value);

@@ -67,8 +67,8 @@
 #define BUBBLE_BINDING_T_GHOSTS 26
 #define BUBBLE_BINDING_T_SOURCES 27
 // Last, the step's constants (SolverControl's planes, film and air waves) as a uniform buffer
-// over the control buffer's start: lavapipe loads a storage buffer lane by lane even where every
-// lane reads the same address, which cost the air flow's eight waves 1.1 ms a step.
+// over the control buffer's start: CPU drivers such as lavapipe load a storage buffer lane by
+// lane even where every lane reads the same address.
 #define BUBBLE_BINDING_CONSTANTS 28
 #define BUBBLE_BINDINGS 29
 

@@ -22,10 +22,10 @@ layout(set = 0, binding = BUBBLE_BINDING_CONTROL) buffer Control { SolverControl
 layout(set = 0, binding = BUBBLE_BINDING_SCHEDULE) readonly buffer Schedule { MultigridStage schedule[]; };
 layout(set = 0, binding = BUBBLE_BINDING_OPERATOR) writeonly buffer Operator { vec4 operator_out[]; };
 layout(set = 0, binding = BUBBLE_BINDING_CELL_COEFFICIENTS) writeonly buffer CellCoefficients { vec4 cell_coefficients_out[]; };
-// What stencils read: uniform texel buffers. lavapipe fetches a texel for all lanes of an
-// invocation group at once, where a storage-buffer load runs lane by lane: about 2-3x less
-// time per stencil pass. A pass may read cells through these and write others through the
-// storage bindings, never the same cells.
+// What stencils read: uniform texel buffers. CPU drivers such as lavapipe fetch a texel for all
+// lanes of an invocation group at once, where a storage-buffer load runs lane by lane. A pass
+// may read cells through these and write others through the storage bindings, never the same
+// cells.
 layout(set = 0, binding = BUBBLE_BINDING_T_STATE_IN) uniform samplerBuffer t_state_in;
 layout(set = 0, binding = BUBBLE_BINDING_T_STATE_B) uniform samplerBuffer t_state_b;
 layout(set = 0, binding = BUBBLE_BINDING_T_STATE_C) uniform samplerBuffer t_state_c;
@@ -61,8 +61,8 @@ layout(constant_id = 0) const uint kPassMode = kAnyPassMode;
 uint passMode(FluidPush p) { return kPassMode != kAnyPassMode ? kPassMode : p.mode; }
 #endif
 // Whether the pass's pipeline is made for a step that stirs (constant 3): without, the splats'
-// loop is compiled out. lavapipe runs a loop's body once under a lane mask even where no lane
-// takes it: the splats' loop with none to add cost 0.45 ms of the advection at `bubble.32`.
+// loop is compiled out. CPU drivers such as lavapipe run a loop's body once under a lane mask
+// even where no lane takes it.
 layout(constant_id = 3) const bool kStirred = true;
 uint splatCount(FluidPush p) { return kStirred ? p.splat_count : 0u; }
 

@@ -5,7 +5,7 @@
 // times, a column loads the 3 x (R + 2) values and 2 x (R + 1) stencils around it once, and
 // then computes each cell with the shared kernels (laplacianOf, the *Of forms), which the CPU
 // reference calls with what it loads per cell. The diffusion's sweeps, the multigrid's interior
-// passes, the film's operator and the projection's two passes take 30-45% less time so.
+// passes, the film's operator and the projection's two passes take columns.
 #ifndef BUBBLE_FLUID_COLUMNS_H
 #define BUBBLE_FLUID_COLUMNS_H
 // [[unroll]]: lavapipe's compiler leaves some loops of constant trip count (even of one

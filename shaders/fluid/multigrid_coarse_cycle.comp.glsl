@@ -60,8 +60,8 @@ void runStage(uint kind, MultigridStage stage, bool flip) {
 void main() {
     for (uint s = mg.stage_first; s < mg.stage_first + mg.stage_count; ++s) {
         MultigridStage stage = schedule[s];
-        // The flip as a constant too: loadIterate then loads from one buffer, not both (lavapipe
-        // loads storage buffers lane by lane): 10% off the cycle.
+        // The flip as a constant too: loadIterate then loads from one buffer, not both (CPU
+        // drivers load storage buffers lane by lane).
         bool flip = (stage.flags & kStageFlipped) != 0u;
         if (stage.kind == kMultigridSmooth) {
             if (flip) runStage(kMultigridSmooth, stage, true);

@@ -70,7 +70,7 @@ void main() {
     vec3 reflected = reflect(-view, n);
     vec3 surroundings = sceneEnvironment(reflected, pc.sun.xyz, 0.0);
     // The lobe's tail below a radiance of 1e-4 is cut; there the table is read at its finest
-    // level (and multiplied by zero), which lavapipe samples faster than between two levels.
+    // level (and multiplied by zero): one level's texels instead of a blend of two.
     float lobe = power400(max(dot(reflected, pc.sun.xyz), 0.0)) * kHighlightExponent * pc.sun.w;
     if (!(lobe > kHighlightCut)) lobe = 0.0;
     vec3 highlight = vec3(0.0);

@@ -5,8 +5,8 @@
 
 // The tone map straight from the multisampled target, over the film's bounds of a display
 // frame: the mean of a pixel's samples, rounded to the target's half floats as the resolve into
-// the HDR target would leave it, then tonemap.frag's curve. On lavapipe that resolve took 3 ms
-// of a 1280 x 720 frame of the viewer's first view.
+// the HDR target would leave it, then tonemap.frag's curve: no resolve pass, and no write of
+// the resolved target, for a display frame.
 layout(constant_id = 0) const int kSamples = 4;
 layout(set = 0, binding = 0) uniform sampler2DMS hdr_samples;
 layout(push_constant) uniform Push { TonemapPush pc; };
