@@ -10,6 +10,8 @@ import struct
 import sys
 from pathlib import Path
 
+from gltf_mesh import mesh_doc
+
 scenes = Path(sys.argv[1])
 out = Path(sys.argv[2])
 out.mkdir(parents=True, exist_ok=True)
@@ -115,24 +117,6 @@ def book(d):
 
 
 emit("non_manifold.gltf", r"the surface is not a manifold", variant(book))
-
-
-def mesh_doc(positions, indices):
-    """A one-primitive glTF of float positions and 32-bit triangle indices."""
-    pos = b"".join(struct.pack("<3f", *p) for p in positions)
-    idx = b"".join(struct.pack("<I", i) for i in indices)
-    data = pos + idx
-    return {"asset": {"version": "2.0"},
-            "buffers": [{"byteLength": len(data),
-                         "uri": "data:application/octet-stream;base64," + base64.b64encode(data).decode()}],
-            "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": len(pos)},
-                            {"buffer": 0, "byteOffset": len(pos), "byteLength": len(idx)}],
-            "accessors": [{"bufferView": 0, "componentType": 5126, "count": len(positions), "type": "VEC3",
-                           "min": [min(p[k] for p in positions) for k in range(3)],
-                           "max": [max(p[k] for p in positions) for k in range(3)]},
-                          {"bufferView": 1, "componentType": 5125, "count": len(indices), "type": "SCALAR"}],
-            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
-            "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0}
 
 
 def disc(valence):

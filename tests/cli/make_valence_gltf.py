@@ -3,11 +3,11 @@
 triangle pairs), `fan N OUT` (N triangles around one vertex), `star N OUT [INNER]` (an
 N-pointed star polygon, inner corners at INNER of the outer radius, default 0.4, as one
 FB_ngon_encoding n-gon: 2N quads around its face point once refined)."""
-import base64
 import json
 import math
-import struct
 import sys
+
+from gltf_mesh import mesh_doc
 
 kind, count, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 inner = float(sys.argv[4]) if len(sys.argv) > 4 else 0.4
@@ -36,21 +36,8 @@ elif kind == "star":
 else:
     sys.exit(f"unknown kind {kind}: disc, fan or star")
 
-pos = b"".join(struct.pack("<3f", *p) for p in positions)
-idx = b"".join(struct.pack("<I", i) for i in indices)
-data = pos + idx
-primitive = {"attributes": {"POSITION": 0}, "indices": 1}
+doc = mesh_doc(positions, indices)
 if ngon:
-    primitive["extensions"] = {"FB_ngon_encoding": {}}
-doc = {"asset": {"version": "2.0"},
-       "buffers": [{"byteLength": len(data), "uri": "data:application/octet-stream;base64," + base64.b64encode(data).decode()}],
-       "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": len(pos)},
-                       {"buffer": 0, "byteOffset": len(pos), "byteLength": len(idx)}],
-       "accessors": [{"bufferView": 0, "componentType": 5126, "count": len(positions), "type": "VEC3",
-                      "min": [min(p[k] for p in positions) for k in range(3)],
-                      "max": [max(p[k] for p in positions) for k in range(3)]},
-                     {"bufferView": 1, "componentType": 5125, "count": len(indices), "type": "SCALAR"}],
-       "meshes": [{"primitives": [primitive]}], "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0}
-if ngon:
+    doc["meshes"][0]["primitives"][0]["extensions"] = {"FB_ngon_encoding": {}}
     doc["extensionsUsed"] = ["FB_ngon_encoding"]
 json.dump(doc, open(out, "w"))
