@@ -31,7 +31,7 @@
 #define BUBBLE_FLUID_MAX_LEVELS 12
 #define BUBBLE_END_DISPATCHES 4 // the shapes of the projection's end's dispatches (kEnd*)
 #define BUBBLE_STATE_PLANES 1
-#define BUBBLE_AIR_WAVES 16 // plane waves of the ambient air flow's stream function: 4 octaves of 4
+#define BUBBLE_AIR_WAVES 8 // plane waves of the ambient air flow's stream function: 4 octaves of 2
 
 // Descriptor bindings of every fluid pass (one set layout for all). Storage buffers first:
 // what passes write, or update in place.
