@@ -58,6 +58,7 @@ add_library(bubble_core STATIC
   render/highlight_reach.cpp
   render/environment_map.cpp
   render/bubble_renderer.cpp
+  render/bubble_pipelines.cpp
   export/thickness_atlas.cpp
   export/film_mesh.cpp
   export/film_gltf.cpp

@@ -66,7 +66,7 @@ std::vector<BenchFigure> deviceCosts(vk::Context& context) {
     // One empty dispatch between two timestamps: the GPU-side cost of a dispatch.
     const auto shader = vk::loadShader(device, "vk/empty.comp");
     const auto layout = vk::makePipelineLayout(context, {}, 0, 0);
-    const auto pipeline = vk::makeComputePipeline(device, layout, shader);
+    const auto pipeline = vk::makeComputePipeline(context, layout, shader);
     vk::GpuTimer timer(context, 2);
     vk::FrameRing ring(context, 1);
     const double dispatch_us = medianOf(kWarmup, kRuns, [&] {

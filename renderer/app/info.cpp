@@ -1,6 +1,16 @@
 // `bubble info`: what Vulkan device runs bubble, and the versions of what it links.
 #include "app/commands.h"
 
+#include "burst/gpu_burst.h"
+#include "fluid/fluid_pipelines.h"
+#include "fluid/gpu_fluid_resources.h"
+#include "render/bubble_pipelines.h"
+#include "render/bubble_renderer.h"
+#include "subdiv/limit_surface_gpu.h"
+#include "vk/check.h"
+
+#include "common/render.h"
+
 #include <GLFW/glfw3.h>
 #include <OpenImageIO/oiioversion.h>
 #include <glm/detail/setup.hpp>
@@ -9,12 +19,106 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 namespace bubble {
 
 namespace {
-const CommandSpec kInfoSpec{"info", "", "Print the Vulkan device, driver, API version, the limits bubble relies on, and library versions.", {}, 0};
+const CommandSpec kInfoSpec{"info", "", "Print the Vulkan device, driver, API version, the limits bubble relies on, and library versions.",
+                            {{"--pipelines", "", "build every pipeline and print the driver's statistics of each (registers, spills, ...)"},
+                             {"--json", "", "with --pipelines: a JSON array of {pipeline, stage, statistics}"}},
+                            0};
+
+std::string stageNames(VkShaderStageFlags stages) {
+    const std::pair<VkShaderStageFlagBits, const char*> names[] = {
+        {VK_SHADER_STAGE_VERTEX_BIT, "vertex"}, {VK_SHADER_STAGE_FRAGMENT_BIT, "fragment"}, {VK_SHADER_STAGE_COMPUTE_BIT, "compute"},
+        {VK_SHADER_STAGE_GEOMETRY_BIT, "geometry"}, {VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, "tessellation control"},
+        {VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, "tessellation evaluation"}};
+    std::string s;
+    for (const auto& [bit, name] : names)
+        if (stages & bit) s += (s.empty() ? "" : "+") + std::string(name);
+    return s.empty() ? "other" : s;
 }
+
+nlohmann::json statisticValue(const VkPipelineExecutableStatisticKHR& statistic) {
+    switch (statistic.format) {
+    case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_BOOL32_KHR: return bool(statistic.value.b32);
+    case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_INT64_KHR: return statistic.value.i64;
+    case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_UINT64_KHR: return statistic.value.u64;
+    default: return statistic.value.f64;
+    }
+}
+
+// One entry per executable (a stage's compiled code) of each pipeline: {pipeline, stage, statistics}.
+nlohmann::json executableStatistics(const vk::Context& context, const std::vector<vk::NamedPipeline>& pipelines) {
+    const VkDevice device = context.device();
+    const auto properties = reinterpret_cast<PFN_vkGetPipelineExecutablePropertiesKHR>(
+        vkGetDeviceProcAddr(device, "vkGetPipelineExecutablePropertiesKHR"));
+    const auto statistics = reinterpret_cast<PFN_vkGetPipelineExecutableStatisticsKHR>(
+        vkGetDeviceProcAddr(device, "vkGetPipelineExecutableStatisticsKHR"));
+    nlohmann::json entries = nlohmann::json::array();
+    for (const auto& [name, pipeline] : pipelines) {
+        VkPipelineInfoKHR info{VK_STRUCTURE_TYPE_PIPELINE_INFO_KHR};
+        info.pipeline = pipeline;
+        uint32_t count = 0;
+        VK_CHECK(properties(device, &info, &count, nullptr));
+        std::vector<VkPipelineExecutablePropertiesKHR> executables(count, {VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_PROPERTIES_KHR});
+        VK_CHECK(properties(device, &info, &count, executables.data()));
+        for (uint32_t e = 0; e < count; ++e) {
+            VkPipelineExecutableInfoKHR executable{VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_INFO_KHR};
+            executable.pipeline = pipeline;
+            executable.executableIndex = e;
+            uint32_t stat_count = 0;
+            VK_CHECK(statistics(device, &executable, &stat_count, nullptr));
+            std::vector<VkPipelineExecutableStatisticKHR> stats(stat_count, {VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_STATISTIC_KHR});
+            VK_CHECK(statistics(device, &executable, &stat_count, stats.data()));
+            nlohmann::json values = nlohmann::json::object();
+            values["Subgroup size"] = executables[e].subgroupSize; // a property, not a statistic: the driver may not repeat it
+            for (const auto& stat : stats) values[stat.name] = statisticValue(stat);
+            entries.push_back({{"pipeline", name}, {"stage", stageNames(executables[e].stages)}, {"statistics", values}});
+        }
+    }
+    return entries;
+}
+
+// `bubble info --pipelines`: every pipeline the program makes, built as it builds them (the
+// renderer's with its default samples, the procedural sky and every film view), and nothing
+// run: on RADV's null hardware only compiling works.
+int printPipelineStatistics(const ParsedArgs& args) {
+    vk::ContextOptions options = contextOptions(args);
+    options.pipeline_statistics = true;
+    vk::Context context(options);
+    const vk::DescriptorSetLayout fluid_set = makeFluidSetLayout(context.device());
+    const FluidPipelines flow(context, fluid_set);
+    const BurstPipelines burst(context);
+    const LimitSurfacePipeline limit(context);
+    BubblePipelines render(context, supportedSamples(context, RenderSettings{}.samples), VK_FORMAT_R16G16B16A16_SFLOAT, false);
+    for (uint32_t view : {0u, 1u, 2u, 3u, 4u, gpu::kHighlightApart, gpu::kHighlightOnly, gpu::kBurstDrawn}) render.film(view);
+    std::vector<vk::NamedPipeline> pipelines;
+    for (auto named : {flow.named(), burst.named(), limit.named(), render.named()}) pipelines.insert(pipelines.end(), named.begin(), named.end());
+
+    if (!context.capturesStatistics())
+        std::fprintf(stderr, "bubble: warning: %s has no VK_KHR_pipeline_executable_properties: %zu pipelines built, no statistics\n",
+                     context.properties().deviceName, pipelines.size());
+    const nlohmann::json entries = context.capturesStatistics() ? executableStatistics(context, pipelines) : nlohmann::json::array();
+    if (args.has("--json")) {
+        std::printf("%s\n", entries.dump(2).c_str());
+        return kExitOk;
+    }
+    std::printf("device: %s (%s %s)\n", context.properties().deviceName, context.driverProperties().driverName,
+                context.driverProperties().driverInfo);
+    if (!context.capturesStatistics())
+        for (const auto& [name, pipeline] : pipelines) std::printf("%s\n", name.c_str());
+    for (const auto& entry : entries) {
+        std::string line;
+        for (const auto& [statistic, value] : entry["statistics"].items()) line += (line.empty() ? "" : ", ") + statistic + " " + value.dump();
+        std::printf("%-44s %-9s %s\n", entry["pipeline"].get<std::string>().c_str(), entry["stage"].get<std::string>().c_str(), line.c_str());
+    }
+    return kExitOk;
+}
+
+} // namespace
 
 vk::ContextOptions contextOptions(const ParsedArgs& args) {
     vk::ContextOptions options;
@@ -37,6 +141,8 @@ int runInfo(const Arguments& arguments) {
         std::fputs(helpText(kInfoSpec).c_str(), stdout);
         return kExitOk;
     }
+    if (args.has("--json") && !args.has("--pipelines")) throw UsageError("info: --json needs --pipelines");
+    if (args.has("--pipelines")) return printPipelineStatistics(args);
     vk::Context context(contextOptions(args));
     const auto& p = context.properties();
     const auto& d = context.driverProperties();

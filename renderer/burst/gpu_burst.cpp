@@ -18,16 +18,12 @@ void computeBarrier(VkCommandBuffer cmd) { vk::memoryBarrier(cmd, kCompute, kCom
 
 } // namespace
 
-GpuBurstEngine::GpuBurstEngine(vk::Context& context, const FluidGrid& grid) : context_(context), grid_(grid) {
+constexpr const char* kBurstShaders[BurstPipelines::kKernels] = {"burst/burst_seed.comp", "burst/burst_relax.comp",
+                                                                  "burst/burst_ghosts.comp", "burst/burst_give.comp",
+                                                                  "burst/burst_take.comp", "burst/burst_draw.comp"};
+
+BurstPipelines::BurstPipelines(vk::Context& context) {
     const VkDevice device = context.device();
-    for (auto& r : records_) r = vk::Buffer(context, grid.cellCount() * sizeof(glm::vec4), kUsage, vk::MemoryUse::GpuOnly);
-    counts_ = vk::Buffer(context, sizeof(gpu::BurstCounts), kUsage, vk::MemoryUse::Readback);
-    cell_pos_ = vk::makeBuffer(context, burstCellPositions(grid), kUsage);
-    cell_normal_ = vk::makeBuffer(context, burstCellNormals(grid), kUsage);
-    edges_ = vk::makeBuffer(context, grid.edges, kUsage);
-    const std::vector<gpu::GhostEntry> ghosts(grid.ghosts.begin(), grid.ghosts.begin() + long(grid.ghostCount()));
-    ghosts_ = vk::makeBuffer(context, ghosts, kUsage);
-    sources_ = vk::makeBuffer(context, grid.sources, kUsage);
     const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (uint32_t b = 0; b < BUBBLE_BURST_BINDINGS; ++b) bindings.push_back(vk::binding(b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs));
@@ -36,11 +32,29 @@ GpuBurstEngine::GpuBurstEngine(vk::Context& context, const FluidGrid& grid) : co
     info.pBindings = bindings.data();
     VkDescriptorSetLayout raw;
     if (vkCreateDescriptorSetLayout(device, &info, nullptr, &raw) != VK_SUCCESS) throw std::runtime_error("burst: descriptor set layout");
-    set_layout_ = vk::DescriptorSetLayout(device, raw);
-    layout_ = vk::makePipelineLayout(context, {set_layout_}, sizeof(gpu::BurstPush), cs);
-    const char* shaders[KernelCount] = {"burst/burst_seed.comp", "burst/burst_relax.comp", "burst/burst_ghosts.comp",
-                                        "burst/burst_give.comp", "burst/burst_take.comp",  "burst/burst_draw.comp"};
-    for (int k = 0; k < KernelCount; ++k) pipelines_[k] = vk::makeComputePipeline(device, layout_, vk::loadShader(device, shaders[k]));
+    set_layout = vk::DescriptorSetLayout(device, raw);
+    layout = vk::makePipelineLayout(context, {set_layout}, sizeof(gpu::BurstPush), cs);
+    for (int k = 0; k < kKernels; ++k) kernels[k] = vk::makeComputePipeline(context, layout, vk::loadShader(device, kBurstShaders[k]));
+}
+
+std::vector<vk::NamedPipeline> BurstPipelines::named() const {
+    std::vector<vk::NamedPipeline> named;
+    for (int k = 0; k < kKernels; ++k) {
+        const std::string shader = kBurstShaders[k];
+        named.push_back({"burst." + shader.substr(shader.find("/burst_") + 7, shader.rfind(".comp") - shader.find("/burst_") - 7), kernels[k]});
+    }
+    return named;
+}
+
+GpuBurstEngine::GpuBurstEngine(vk::Context& context, const FluidGrid& grid) : context_(context), grid_(grid), pipelines_(context) {
+    for (auto& r : records_) r = vk::Buffer(context, grid.cellCount() * sizeof(glm::vec4), kUsage, vk::MemoryUse::GpuOnly);
+    counts_ = vk::Buffer(context, sizeof(gpu::BurstCounts), kUsage, vk::MemoryUse::Readback);
+    cell_pos_ = vk::makeBuffer(context, burstCellPositions(grid), kUsage);
+    cell_normal_ = vk::makeBuffer(context, burstCellNormals(grid), kUsage);
+    edges_ = vk::makeBuffer(context, grid.edges, kUsage);
+    const std::vector<gpu::GhostEntry> ghosts(grid.ghosts.begin(), grid.ghosts.begin() + long(grid.ghostCount()));
+    ghosts_ = vk::makeBuffer(context, ghosts, kUsage);
+    sources_ = vk::makeBuffer(context, grid.sources, kUsage);
     reset();
 }
 
@@ -64,7 +78,7 @@ VkDescriptorSet GpuBurstEngine::set(int in, int out, const vk::Buffer* draw) {
             device, kSetsPerPool, std::initializer_list<VkDescriptorPoolSize>{{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, BUBBLE_BURST_BINDINGS * kSetsPerPool}}));
         sets_in_last_pool_ = 0;
     }
-    const VkDescriptorSet s = pools_.back()->allocate(set_layout_);
+    const VkDescriptorSet s = pools_.back()->allocate(pipelines_.set_layout);
     ++sets_in_last_pool_;
     const vk::Buffer* buffers[BUBBLE_BURST_BINDINGS] = {&records_[in], &records_[out], film_, &counts_, &cell_pos_,
                                                         &edges_, &ghosts_, &sources_, &drawn, &cell_normal_};
@@ -86,9 +100,9 @@ void GpuBurstEngine::dispatch(VkCommandBuffer cmd, Kernel kernel, const gpu::Bur
     if (kernel == Ghosts) push.mode = uint32_t(grid_.ghostCount()), groups = {groupsFor(grid_.ghostCount()), 1, 1};
     if (kernel == Draw) push.mode = uint32_t(grid_.cellCount()), groups = {groupsFor(grid_.cellCount()), 1, 1};
     const VkDescriptorSet s = set(in, out, draw);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[kernel]);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &s, 0, nullptr);
-    vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_.kernels[kernel]);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_.layout, 0, 1, &s, 0, nullptr);
+    vkCmdPushConstants(cmd, pipelines_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatch(cmd, groups.x, groups.y, groups.z);
     computeBarrier(cmd);
     current_ = out;

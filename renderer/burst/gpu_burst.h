@@ -17,6 +17,18 @@ namespace vk {
 class Context;
 }
 
+// The burst's layouts and pipelines, apart from its buffers (`bubble info --pipelines` builds
+// them alone), in GpuBurstEngine::Kernel's order.
+struct BurstPipelines {
+    static constexpr int kKernels = 6;
+    explicit BurstPipelines(vk::Context& context);
+    std::vector<vk::NamedPipeline> named() const; // "burst.<shader>"
+
+    vk::DescriptorSetLayout set_layout;
+    vk::PipelineLayout layout;
+    vk::Pipeline kernels[kKernels];
+};
+
 class GpuBurstEngine : public BurstEngine {
 public:
     GpuBurstEngine(vk::Context& context, const FluidGrid& grid);
@@ -44,6 +56,7 @@ public:
 
 private:
     enum Kernel { Seed, Relax, Ghosts, Give, Take, Draw, KernelCount };
+    static_assert(KernelCount == BurstPipelines::kKernels);
     void dispatch(VkCommandBuffer cmd, Kernel kernel, const gpu::BurstPush& push, const vk::Buffer* draw = nullptr);
     VkDescriptorSet set(int in, int out, const vk::Buffer* draw);
 
@@ -52,9 +65,7 @@ private:
     const vk::Buffer* film_ = nullptr;
     vk::Buffer records_[2], counts_, cell_pos_, cell_normal_, edges_, ghosts_, sources_;
     int current_ = 0; // the record that holds the burst
-    vk::DescriptorSetLayout set_layout_;
-    vk::PipelineLayout layout_;
-    vk::Pipeline pipelines_[KernelCount];
+    BurstPipelines pipelines_;
     std::vector<std::unique_ptr<vk::DescriptorAllocator>> pools_;
     uint32_t sets_in_last_pool_ = 0;
     std::map<std::tuple<VkBuffer, VkBuffer, int, int>, VkDescriptorSet> sets_;

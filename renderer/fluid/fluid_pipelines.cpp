@@ -73,6 +73,20 @@ std::string fluidKernelName(FluidKernel kernel) {
     throw std::logic_error("fluidKernelName: no such kernel");
 }
 
+std::vector<vk::NamedPipeline> FluidPipelines::named() const {
+    std::vector<vk::NamedPipeline> named;
+    for (const auto& [key, pipeline] : pipelines_by_mode_) {
+        const auto& [kernel, mode, stirred] = key;
+        std::string name = "flow." + fluidKernelName(kernel);
+        if (kKernels[uint32_t(kernel)].modes > 0) name += ".mode" + std::to_string(mode);
+        if (!stirred) name += ".unstirred";
+        named.push_back({name, pipeline});
+    }
+    for (uint32_t k = uint32_t(FluidKernel::Level); k < uint32_t(FluidKernel::Count); ++k)
+        named.push_back({"flow." + fluidKernelName(FluidKernel(k)), pipelines_[k]});
+    return named;
+}
+
 FluidKernel measuredSmoothKernel(uint32_t part) {
     if (part == gpu::kLevelGhosts) throw std::logic_error("a level's ghost entries have no residual to measure");
     return FluidKernel(uint32_t(FluidKernel::MeasuredSmooth) + (part == gpu::kLevelInterior ? 1 : 0));
@@ -108,7 +122,7 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
                 if (!stirred) constants.add(3, 0u);
                 if (entry.columns) columnTile(constants);
                 pipelines_by_mode_[{FluidKernel(k), entry.modes > 0 ? mode : gpu::kAnyPassMode, stirred}] =
-                    vk::makeComputePipeline(device, layout_, shader, constants.entries.empty() ? nullptr : &constants);
+                    vk::makeComputePipeline(context, layout_, shader, constants.entries.empty() ? nullptr : &constants);
             }
     }
     const auto level_shader = vk::loadShader(device, "fluid/multigrid_level.comp");
@@ -117,14 +131,14 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
             vk::SpecializationConstants constants;
             constants.add(0, kind).add(1, part);
             if (part == gpu::kLevelInterior) columnTile(constants);
-            pipelines_[uint32_t(levelKernel(kind, part))] = vk::makeComputePipeline(device, layout_, level_shader, &constants);
+            pipelines_[uint32_t(levelKernel(kind, part))] = vk::makeComputePipeline(context, layout_, level_shader, &constants);
         }
     const auto measured_shader = vk::loadShader(device, "fluid/multigrid_smooth_measured.comp");
     for (uint32_t part : {gpu::kLevelWhole, gpu::kLevelInterior}) {
         vk::SpecializationConstants constants;
         constants.add(1, part);
         if (part == gpu::kLevelInterior) columnTile(constants);
-        pipelines_[uint32_t(measuredSmoothKernel(part))] = vk::makeComputePipeline(device, layout_, measured_shader, &constants);
+        pipelines_[uint32_t(measuredSmoothKernel(part))] = vk::makeComputePipeline(context, layout_, measured_shader, &constants);
     }
 }
 

@@ -2,11 +2,13 @@
 // The flow's compute kernels: one table names each one's shader and the storage bindings it
 // writes (fluid.h), from which follow its pipeline and the barriers after its dispatches.
 #include "vk/handle.h"
+#include "vk/pipeline.h"
 
 #include <cstdint>
 #include <map>
 #include <string>
 #include <tuple>
+#include <vector>
 
 namespace bubble {
 
@@ -44,6 +46,9 @@ public:
     // them. A multigrid level pass (from FluidKernel::Level on) has one pipeline.
     VkPipeline get(FluidKernel kernel, uint32_t mode, bool stirred = true) const;
     VkPipelineLayout layout() const { return layout_; }
+    // Every pipeline, named "flow.<kernel>", with ".mode<m>" where the kernel has one per mode
+    // and ".unstirred" for the one without the splats' loop.
+    std::vector<vk::NamedPipeline> named() const;
 
 private:
     vk::PipelineLayout layout_;

@@ -77,6 +77,10 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     static_assert(BUBBLE_BINDING_T_SOURCES - BUBBLE_BINDING_T_CELL_POS + 1 == kGridViews && BUBBLE_BINDING_T_SOURCES + 1 == BUBBLE_BINDING_CONSTANTS);
     for (size_t k = 0; k < kGridViews; ++k) grid_views_[k] = vk::makeBufferView(device, *grid_arrays[k].first, grid_arrays[k].second);
 
+    set_layout_ = makeFluidSetLayout(device);
+}
+
+vk::DescriptorSetLayout makeFluidSetLayout(VkDevice device) {
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (uint32_t b = 0; b < BUBBLE_BINDINGS; ++b)
         bindings.push_back(vk::binding(b, b < BUBBLE_STORAGE_BINDINGS      ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
@@ -88,7 +92,7 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     info.pBindings = bindings.data();
     VkDescriptorSetLayout raw_layout;
     VK_CHECK(vkCreateDescriptorSetLayout(device, &info, nullptr, &raw_layout));
-    set_layout_ = vk::DescriptorSetLayout(device, raw_layout);
+    return vk::DescriptorSetLayout(device, raw_layout);
 }
 
 const vk::Buffer& GpuFluidResources::storageBuffer(const Binding& b, uint32_t index) const {

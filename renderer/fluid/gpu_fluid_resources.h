@@ -34,6 +34,9 @@ inline uint32_t wholeFinestLevelGroups(const FluidGrid& grid) {
     return tilesFor(grid.n) * tilesFor(gpu::multigridRows(grid.n)) * grid.patches;
 }
 
+// The flow's descriptor set layout (fluid.h's bindings), which every flow kernel's pipeline uses.
+vk::DescriptorSetLayout makeFluidSetLayout(VkDevice device);
+
 class GpuFluidResources {
 public:
     static constexpr int kStateBuffers = 5;

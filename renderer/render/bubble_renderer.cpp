@@ -14,8 +14,6 @@
 namespace bubble {
 
 namespace {
-constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
-constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
 VkRect2D wholeFrame(VkExtent2D extent) { return {{0, 0}, extent}; }
 
@@ -49,15 +47,6 @@ void beginRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, V
     VkViewport viewport{0, 0, float(extent.width), float(extent.height), 0, 1};
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &area);
-}
-
-// The passes into the HDR target: its formats and samples.
-vk::GraphicsPipelineDesc hdrPass(VkSampleCountFlagBits samples) {
-    vk::GraphicsPipelineDesc pass;
-    pass.color_format = kHdrFormat;
-    pass.depth_format = kDepthFormat;
-    pass.samples = samples;
-    return pass;
 }
 
 // The pixels the film's tessellation can touch in a frame of size `extent`: its vertices'
@@ -94,16 +83,6 @@ std::vector<VkRect2D> outside(VkRect2D area, VkExtent2D extent) {
     return parts;
 }
 
-// The most samples up to `wanted` that the device renders colour and depth with.
-VkSampleCountFlagBits supportedSamples(const vk::Context& context, uint32_t wanted) {
-    const VkPhysicalDeviceLimits& limits = context.properties().limits;
-    const VkSampleCountFlags both = limits.framebufferColorSampleCounts & limits.framebufferDepthSampleCounts;
-    uint32_t count = 1;
-    for (uint32_t c = 2; c <= std::min(wanted, 64u); c *= 2)
-        if (both & c) count = c;
-    return VkSampleCountFlagBits(count);
-}
-
 } // namespace
 
 BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface, const FilmLuts& luts,
@@ -138,106 +117,12 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
     index_buffer_ = vk::makeBuffer(context, detail_.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
     hdr_sampler_ = vk::makeSampler(device, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, 0.0f);
 
-    const auto fs = VK_SHADER_STAGE_FRAGMENT_BIT, vs = VK_SHADER_STAGE_VERTEX_BIT;
-    // What the film reads per vertex or pixel, it reads as texels: lavapipe fetches those for all
-    // lanes at once, where it loads from a storage buffer lane by lane.
-    bubble_layout_ = vk::makeDescriptorSetLayout(
-        device, {vk::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fs | vs), // the droplets' state
-                 vk::binding(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
-                 vk::binding(2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
-                 vk::binding(3, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, vs),
-                 vk::binding(4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs),
-                 vk::binding(5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, fs),
-                 vk::binding(6, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, vs),
-                 vk::binding(7, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, fs)});
     environment_uniform_ = vk::Buffer(context, sizeof(gpu::EnvironmentUniform),
                                       VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::GpuOnly);
-    tonemap_layout_ = vk::makeDescriptorSetLayout(device, {vk::binding(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fs)});
-    bubble_pipeline_layout_ = vk::makePipelineLayout(context, {bubble_layout_}, sizeof(gpu::BubblePush), vs | fs);
-    sky_layout_ = vk::makePipelineLayout(context, {bubble_layout_}, sizeof(gpu::SkyPush), fs);
-    droplet_layout_ = vk::makePipelineLayout(context, {bubble_layout_}, sizeof(gpu::DropletPush), vs | fs);
-    tonemap_pipeline_layout_ = vk::makePipelineLayout(context, {tonemap_layout_}, sizeof(gpu::TonemapPush), fs);
-
-    const auto fullscreen = vk::loadShader(device, "render/fullscreen.vert");
-    const auto sky_frag = vk::loadShader(device, "render/sky.frag");
-    film_vertex_ = vk::loadShader(device, "render/bubble.vert");
-    film_fragment_ = vk::loadShader(device, "render/bubble.frag");
-    const auto tonemap_frag = vk::loadShader(device, "render/tonemap.frag");
-    const auto tonemap_samples_frag = vk::loadShader(device, "render/tonemap_samples.frag");
-    const auto droplet_vert = vk::loadShader(device, "render/droplet.vert");
-    const auto droplet_frag = vk::loadShader(device, "render/droplet.frag");
-
-    // The sky into the HDR pass, or into the kept background image (no depth).
-    vk::SpecializationConstants environment_source;
-    environment_source.add(0, uint32_t(environment_->loaded())); // environment.h
-    vk::GraphicsPipelineDesc sky = hdrPass(msaa_samples_);
-    sky.layout = sky_layout_;
-    sky.vertex = fullscreen;
-    sky.fragment = sky_frag;
-    sky.fragment_spec = &environment_source;
-    sky_ = vk::makeGraphicsPipeline(device, sky);
-    sky.depth_format = VK_FORMAT_UNDEFINED;
-    sky_kept_ = vk::makeGraphicsPipeline(device, sky);
-    sky.samples = VK_SAMPLE_COUNT_1_BIT; // outside the film's bounds, multisampled
-    if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT) sky_single_ = vk::makeGraphicsPipeline(device, sky);
-
-    // Droplets are opaque: drawn before the film, which blends over those behind it.
-    vk::GraphicsPipelineDesc droplets = hdrPass(msaa_samples_);
-    droplets.layout = droplet_layout_;
-    droplets.vertex = droplet_vert;
-    droplets.fragment = droplet_frag;
-    droplets.fragment_spec = &environment_source;
-    droplets.depth_test = true;
-    droplets.depth_write = true;
-    droplets_ = vk::makeGraphicsPipeline(device, droplets);
-
-    vk::GraphicsPipelineDesc tonemap;
-    tonemap.layout = tonemap_pipeline_layout_;
-    tonemap.vertex = fullscreen;
-    tonemap.fragment = tonemap_frag;
-    tonemap.color_format = output_format;
-    tonemap_ = vk::makeGraphicsPipeline(device, tonemap);
-    if (msaa_samples_ != VK_SAMPLE_COUNT_1_BIT && (context.properties().limits.sampledImageColorSampleCounts & msaa_samples_)) {
-        vk::SpecializationConstants samples;
-        samples.add(0, uint32_t(msaa_samples_)); // tonemap_samples.frag's kSamples
-        tonemap.fragment = tonemap_samples_frag;
-        tonemap.fragment_spec = &samples;
-        tonemap_samples_ = vk::makeGraphicsPipeline(device, tonemap);
-    }
+    pipelines_ = std::make_unique<BubblePipelines>(context, msaa_samples_, output_format, environment_->loaded());
 }
 
 BubbleRenderer::~BubbleRenderer() = default;
-
-// The film's pipelines for a view (render.h's kFilmView), made when it is first drawn: each
-// view's code compiled alone.
-const BubbleRenderer::FilmPipelines& BubbleRenderer::filmPipelines(uint32_t view) {
-    if (auto it = film_pipelines_.find(view); it != film_pipelines_.end()) return it->second;
-    vk::GraphicsPipelineDesc film = hdrPass(msaa_samples_);
-    film.layout = bubble_pipeline_layout_;
-    film.vertex = film_vertex_;
-    film.fragment = film_fragment_;
-    vk::SpecializationConstants constants;
-    constants.add(0, uint32_t(environment_->loaded())).add(1, view); // environment.h, bubble.frag
-    film.fragment_spec = &constants;
-    film.depth_test = true;
-    film.dynamic_depth_test = true; // only droplets write depth: without them the test is skipped
-    film.depth_write = false; // a transparent film: each side blends over what is behind it
-    film.blend = {};
-    film.blend.blendEnable = VK_TRUE;
-    film.blend.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
-    film.blend.dstColorBlendFactor = VK_BLEND_FACTOR_SRC1_COLOR; // per-channel transmittance
-    film.blend.colorBlendOp = VK_BLEND_OP_ADD;
-    film.blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE; // alpha: coverage over what is behind
-    film.blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_SRC1_ALPHA;
-    film.blend.alphaBlendOp = VK_BLEND_OP_ADD;
-    film.blend.colorWriteMask = 0xf;
-    FilmPipelines made;
-    film.cull = VK_CULL_MODE_FRONT_BIT; // far side first
-    made.far_side = vk::makeGraphicsPipeline(context_.device(), film);
-    film.cull = VK_CULL_MODE_BACK_BIT;
-    made.near_side = vk::makeGraphicsPipeline(context_.device(), film);
-    return film_pipelines_.emplace(view, std::move(made)).first->second;
-}
 
 void BubbleRenderer::updateSurface(const LimitSurface& surface) {
     const uint32_t t = settings_.tessellation;
@@ -297,7 +182,7 @@ void BubbleRenderer::updateSurface(const LimitSurface& surface) {
 VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state, uint32_t fluid_n) {
     if (auto it = bubble_sets_.find({fluid_state.get(), fluid_n}); it != bubble_sets_.end()) return it->second.set;
     const VkDevice device = context_.device();
-    const VkDescriptorSet set = vk::allocateDescriptorSet(device, pool_, bubble_layout_);
+    const VkDescriptorSet set = vk::allocateDescriptorSet(device, pool_, pipelines_->bubble_set);
     // The film reads the cells (the first plane) as texels.
     const VkDeviceSize cells = std::min<VkDeviceSize>(VkDeviceSize(patches_) * (fluid_n + 2) * (fluid_n + 2),
                                                       fluid_state.size() / sizeof(glm::vec4));
@@ -344,7 +229,7 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
         vk::ImageDesc color{extent.width, extent.height};
         color.format = kHdrFormat;
         color.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT; // the kept background's copy
-        if (tonemap_samples_) color.usage |= VK_IMAGE_USAGE_SAMPLED_BIT;
+        if (pipelines_->tonemap_samples) color.usage |= VK_IMAGE_USAGE_SAMPLED_BIT;
         color.samples = msaa_samples_;
         msaa_color_ = vk::Image(context_, color);
         vk::ImageDesc depth = color;
@@ -360,7 +245,7 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
     // The tone map reads the HDR target, and the single-sample background for the kept display.
     auto toneMapSet = [&](VkDescriptorSet& set, const vk::Image& image) {
         if (set) vkFreeDescriptorSets(context_.device(), pool_, 1, &set);
-        set = vk::allocateDescriptorSet(context_.device(), pool_, tonemap_layout_);
+        set = vk::allocateDescriptorSet(context_.device(), pool_, pipelines_->tonemap_set);
         vk::writeImageDescriptor(context_.device(), set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, image.view(), hdr_sampler_,
                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     };
@@ -373,7 +258,7 @@ void BubbleRenderer::ensureTarget(VkExtent2D extent) {
         display.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
         kept_display_ = vk::Image(context_, display);
         toneMapSet(kept_display_set_, single_background_);
-        if (tonemap_samples_) toneMapSet(samples_set_, msaa_color_);
+        if (pipelines_->tonemap_samples) toneMapSet(samples_set_, msaa_color_);
     }
     kept_background_key_.clear(); // drawn before its first use
     kept_display_key_.clear();
@@ -451,8 +336,8 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     std::memcpy(key.data() + sizeof sky + sizeof environment, &extent, sizeof extent);
     auto drawSky = [&](VkPipeline pipeline) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_layout_, 0, 1, &set, 0, nullptr);
-        vkCmdPushConstants(cmd, sky_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof sky, &sky);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_->sky_layout, 0, 1, &set, 0, nullptr);
+        vkCmdPushConstants(cmd, pipelines_->sky_layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof sky, &sky);
         vkCmdDraw(cmd, 3, 1, 0, 0);
     };
     const bool multisampled = msaa_samples_ != VK_SAMPLE_COUNT_1_BIT; // drawn multisampled, averaged into the target
@@ -465,8 +350,8 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     };
     if (key != kept_background_key_ && key == last_background_key_) {
         kept_background_key_ = key;
-        drawKept(background_, sky_kept_);
-        if (multisampled) drawKept(single_background_, sky_single_);
+        drawKept(background_, pipelines_->sky_kept);
+        if (multisampled) drawKept(single_background_, pipelines_->sky_single);
     }
     last_background_key_ = key;
     const bool kept = key == kept_background_key_;
@@ -495,7 +380,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     const bool display_kept = multisampled && !whole && kept && !settings_.whole_hdr;
     // A display frame takes the film's part straight from the samples, with no resolve into the
     // HDR target (every display frame, so that its pixels do not depend on what was kept).
-    const bool tone_map_samples = multisampled && !settings_.whole_hdr && tonemap_samples_;
+    const bool tone_map_samples = multisampled && !settings_.whole_hdr && pipelines_->tonemap_samples;
     if (multisampled && !whole) {
         if (display_kept) {
             vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
@@ -504,7 +389,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         } else {
             vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
             beginRendering(cmd, target_->color().view(), VK_NULL_HANDLE, extent, wholeFrame(extent), VK_ATTACHMENT_LOAD_OP_DONT_CARE);
-            drawSky(sky_single_);
+            drawSky(pipelines_->sky_single);
             vkCmdEndRendering(cmd);
             // The resolve, where there is one, writes over it.
             const VkPipelineStageFlags2 output = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
@@ -528,7 +413,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         vk::transition(cmd, target_->depth(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
         beginRendering(cmd, target_->color().view(), target_->depth().view(), extent, area, load, VK_NULL_HANDLE, droplets);
     }
-    if (!kept) drawSky(sky_);
+    if (!kept) drawSky(pipelines_->sky);
 
     if (droplets) {
         gpu::DropletPush droplet{};
@@ -537,9 +422,9 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         droplet.camera = glm::vec4(eye, 0.75f * 2.0f * std::tan(0.5f * camera.fov_y) / float(extent.height));
         droplet.sun = glm::vec4(settings_.sun_direction, settings_.sun_radiance);
         droplet.first = settings_.droplets; // they follow the state, one per cell
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, droplets_);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, droplet_layout_, 0, 1, &set, 0, nullptr);
-        vkCmdPushConstants(cmd, droplet_layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof droplet, &droplet);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_->droplets);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_->droplet_layout, 0, 1, &set, 0, nullptr);
+        vkCmdPushConstants(cmd, pipelines_->droplet_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof droplet, &droplet);
         vkCmdDraw(cmd, 6, settings_.droplets, 0, 0);
     }
 
@@ -554,12 +439,12 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
     vkCmdSetDepthTestEnable(cmd, droplets ? VK_TRUE : VK_FALSE);
     const uint32_t view = settings_.debug_view | (settings_.burst ? gpu::kBurstDrawn : 0u);
-    const FilmPipelines& film = filmPipelines(view | (highlight_apart ? gpu::kHighlightApart : 0u));
+    const BubblePipelines::Film& film = pipelines_->film(view | (highlight_apart ? gpu::kHighlightApart : 0u));
     auto drawSide = [&](VkPipeline pipeline, const std::vector<IndexRange>& ranges) {
         if (ranges.empty()) return;
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bubble_pipeline_layout_, 0, 1, &set, 0, nullptr);
-        vkCmdPushConstants(cmd, bubble_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_->film_layout, 0, 1, &set, 0, nullptr);
+        vkCmdPushConstants(cmd, pipelines_->film_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                            sizeof push, &push);
         for (const IndexRange& r : ranges) vkCmdDrawIndexed(cmd, r.count, 1, r.first, 0, 0);
     };
@@ -570,7 +455,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         drawSide(pipeline, {{first, uint32_t(count)}});
         vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
     };
-    const FilmPipelines* highlight = highlight_apart ? &filmPipelines(view | gpu::kHighlightOnly) : nullptr;
+    const BubblePipelines::Film* highlight = highlight_apart ? &pipelines_->film(view | gpu::kHighlightOnly) : nullptr;
     drawSide(film.far_side, facing.away);
     if (highlight) drawHighlight(highlight->far_side, 0, lit.far.size());
     drawSide(film.near_side, facing.towards);
@@ -585,8 +470,8 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     const gpu::TonemapPush tonemap{debug_colours ? 1.0f : settings_.exposure, debug_colours ? 1u : 0u};
     auto drawToneMap = [&](VkDescriptorSet from, VkPipeline pipeline) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap_pipeline_layout_, 0, 1, &from, 0, nullptr);
-        vkCmdPushConstants(cmd, tonemap_pipeline_layout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof tonemap, &tonemap);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_->tonemap_layout, 0, 1, &from, 0, nullptr);
+        vkCmdPushConstants(cmd, pipelines_->tonemap_layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof tonemap, &tonemap);
         vkCmdDraw(cmd, 3, 1, 0, 0);
     };
     if (display_kept) {
@@ -600,7 +485,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
             vk::transition(cmd, single_background_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
             vk::transition(cmd, kept_display_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
             beginRendering(cmd, kept_display_.view(), VK_NULL_HANDLE, extent, wholeFrame(extent), VK_ATTACHMENT_LOAD_OP_DONT_CARE);
-            drawToneMap(kept_display_set_, tonemap_);
+            drawToneMap(kept_display_set_, pipelines_->tonemap);
             vkCmdEndRendering(cmd);
             vk::transition(cmd, kept_display_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
             vk::transition(cmd, single_background_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
@@ -626,10 +511,10 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     }
     // The HDR target's tone-mapped over the pass's area, but where the samples give all of it;
     // then theirs over the film's bounds.
-    if (!(tone_map_samples && (display_kept || whole))) drawToneMap(tonemap_set_, tonemap_);
+    if (!(tone_map_samples && (display_kept || whole))) drawToneMap(tonemap_set_, pipelines_->tonemap);
     if (tone_map_samples) {
         vkCmdSetScissor(cmd, 0, 1, &area);
-        drawToneMap(samples_set_, tonemap_samples_);
+        drawToneMap(samples_set_, pipelines_->tonemap_samples);
     }
     vkCmdEndRendering(cmd);
 }

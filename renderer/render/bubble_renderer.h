@@ -3,6 +3,7 @@
 // near side, into an HDR target with dual-source blending (L = L_t (1 - k_r) + L_r k_r per
 // channel), then exposure and a filmic tone map into the output. The film is the limit surface
 // tessellated on the GPU, its thickness read from the fluid grids.
+#include "render/bubble_pipelines.h"
 #include "render/camera.h"
 #include "render/detail_levels.h"
 #include "render/environment_map.h"
@@ -124,17 +125,7 @@ private:
     vk::Image msaa_color_, msaa_depth_;                     // with msaa_samples_ > 1: resolved into target_
     vk::Swapchain::Retire retire_;
     vk::Sampler hdr_sampler_;
-    vk::DescriptorSetLayout bubble_layout_, tonemap_layout_;
-    vk::PipelineLayout bubble_pipeline_layout_, sky_layout_, droplet_layout_, tonemap_pipeline_layout_;
-    // tonemap_samples_: the tone map from the multisampled target itself (tonemap_samples.frag),
-    // where the output needs no resolved HDR image; null where the device cannot sample it.
-    vk::Pipeline sky_, sky_kept_, sky_single_, droplets_, tonemap_, tonemap_samples_;
-    struct FilmPipelines {
-        vk::Pipeline far_side, near_side;
-    };
-    const FilmPipelines& filmPipelines(uint32_t view);
-    vk::ShaderModule film_vertex_, film_fragment_;
-    std::map<uint32_t, FilmPipelines> film_pipelines_; // by view
+    std::unique_ptr<BubblePipelines> pipelines_;
     // The background (sky.frag) kept with the frame's samples (and, multisampled, with one, for
     // outside the film's bounds), and what it was drawn with (camera, sun, environment, size): a
     // frame with the same copies it instead of drawing it again.

@@ -55,18 +55,21 @@ LimitSampleSet::LimitSampleSet(vk::Context& context, const LimitSurface& surface
                           vk::MemoryUse::GpuOnly);
 }
 
-GpuLimitEvaluator::GpuLimitEvaluator(vk::Context& context, const LimitSurface& surface) : context_(context) {
+LimitSurfacePipeline::LimitSurfacePipeline(vk::Context& context) {
+    const VkDevice device = context.device();
+    const auto stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    set_layout = vk::makeDescriptorSetLayout(device, {vk::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage),
+                                                      vk::binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage),
+                                                      vk::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage),
+                                                      vk::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage)});
+    layout = vk::makePipelineLayout(context, {set_layout}, sizeof(gpu::LimitSurfacePush), stage);
+    pipeline = vk::makeComputePipeline(context, layout, vk::loadShader(device, "subdiv/limit_surface.comp"));
+}
+
+GpuLimitEvaluator::GpuLimitEvaluator(vk::Context& context, const LimitSurface& surface) : context_(context), pipeline_(context) {
     const VkDevice device = context.device();
     updatePoints(surface);
     cv_indices_ = vk::makeBuffer(context, surface.patchControlVertexIndices(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    const auto stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    set_layout_ = vk::makeDescriptorSetLayout(device, {vk::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage),
-                                                       vk::binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage),
-                                                       vk::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage),
-                                                       vk::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage)});
-    layout_ = vk::makePipelineLayout(context, {set_layout_}, sizeof(gpu::LimitSurfacePush), stage);
-    const auto shader = vk::loadShader(device, "subdiv/limit_surface.comp");
-    pipeline_ = vk::makeComputePipeline(device, layout_, shader);
     // Sets are written per record() from a pool reset each time: evaluation is not per frame.
     pool_ = vk::makeDescriptorPool(device, 16, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * 16}},
                                    VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT);
@@ -82,15 +85,15 @@ void GpuLimitEvaluator::record(VkCommandBuffer cmd, const LimitSampleSet& sample
     if (samples.size() == 0) return;
     const VkDevice device = context_.device();
     VK_CHECK(vkResetDescriptorPool(device, pool_, 0));
-    const VkDescriptorSet set = vk::allocateDescriptorSet(device, pool_, set_layout_);
+    const VkDescriptorSet set = vk::allocateDescriptorSet(device, pool_, pipeline_.set_layout);
     vk::writeBufferDescriptor(device, set, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, points_.descriptor());
     vk::writeBufferDescriptor(device, set, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cv_indices_.descriptor());
     vk::writeBufferDescriptor(device, set, 2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, samples.records().descriptor());
     vk::writeBufferDescriptor(device, set, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, samples.results().descriptor());
     const gpu::LimitSurfacePush push{samples.size()};
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 0, nullptr);
-    vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.layout, 0, 1, &set, 0, nullptr);
+    vkCmdPushConstants(cmd, pipeline_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
     vkCmdDispatch(cmd, (samples.size() + BUBBLE_LIMIT_WORKGROUP - 1) / BUBBLE_LIMIT_WORKGROUP, 1, 1);
     vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);

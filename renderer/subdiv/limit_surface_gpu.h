@@ -4,6 +4,7 @@
 // as LimitSurface::evaluate, over a whole set of samples at once.
 #include "subdiv/limit_surface.h"
 #include "vk/buffer.h"
+#include "vk/pipeline.h"
 
 #include "common/subdiv.h"
 
@@ -39,6 +40,17 @@ private:
 // (exit 2) naming the limit and the largest tessellation that fits.
 void requireTessellationLimits(const vk::Context& context, uint64_t patches, uint32_t tessellation);
 
+// The evaluation's layouts and pipeline, apart from its buffers (`bubble info --pipelines`
+// builds them alone).
+struct LimitSurfacePipeline {
+    explicit LimitSurfacePipeline(vk::Context& context);
+    std::vector<vk::NamedPipeline> named() const { return {{"subdiv.limit_surface", pipeline}}; }
+
+    vk::DescriptorSetLayout set_layout;
+    vk::PipelineLayout layout;
+    vk::Pipeline pipeline;
+};
+
 class GpuLimitEvaluator {
 public:
     GpuLimitEvaluator(vk::Context& context, const LimitSurface& surface);
@@ -54,9 +66,7 @@ private:
     vk::Context& context_;
     vk::Buffer points_;
     vk::Buffer cv_indices_;
-    vk::DescriptorSetLayout set_layout_;
-    vk::PipelineLayout layout_;
-    vk::Pipeline pipeline_;
+    LimitSurfacePipeline pipeline_;
     vk::DescriptorPool pool_;
 };
 

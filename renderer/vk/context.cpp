@@ -3,6 +3,7 @@
 #include "vk/check.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -86,6 +87,14 @@ int findUniversalQueue(VkPhysicalDevice device) {
     return -1;
 }
 
+bool containsIgnoringCase(const std::string& text, const std::string& part) {
+    auto lower = [](std::string s) {
+        for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+        return s;
+    };
+    return lower(text).find(lower(part)) != std::string::npos;
+}
+
 } // namespace
 
 const char* deviceTypeName(VkPhysicalDeviceType type) {
@@ -129,7 +138,7 @@ Context::~Context() { destroy(); }
 
 void Context::destroy() {
     if (device_) {
-        vkDeviceWaitIdle(device_);
+        if (canRun()) vkDeviceWaitIdle(device_); // on a compile-only device nothing ran (and the wait crashes)
         one_shot_pool_.reset();
         vkDestroyDevice(device_, nullptr);
         device_ = VK_NULL_HANDLE;
@@ -215,8 +224,12 @@ void Context::pickPhysicalDevice(const ContextOptions& options) {
         VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f13};
         vkGetPhysicalDeviceFeatures2(devices[i], &features);
 
-        PhysicalDeviceSummary summary{i, props.deviceName, props.deviceType, props.apiVersion, true, {}};
-        if (props.apiVersion < VK_API_VERSION_1_3)
+        VkPhysicalDeviceMemoryProperties memory;
+        vkGetPhysicalDeviceMemoryProperties(devices[i], &memory);
+        PhysicalDeviceSummary summary{i, props.deviceName, props.deviceType, props.apiVersion, true, {}, memory.memoryHeapCount == 0};
+        if (summary.compiles_only && !options.pipeline_statistics)
+            summary.why_not = "no memory heaps: it compiles pipelines but cannot run them (bubble info --pipelines only)";
+        else if (props.apiVersion < VK_API_VERSION_1_3)
             summary.why_not = "Vulkan " + versionString(props.apiVersion) + " < 1.3";
         else if (!f13.dynamicRendering || !f13.synchronization2 || !f13.maintenance4)
             summary.why_not = "no dynamicRendering/synchronization2/maintenance4";
@@ -242,8 +255,7 @@ void Context::pickPhysicalDevice(const ContextOptions& options) {
         const bool is_index = std::all_of(options.device.begin(), options.device.end(),
                                           [](char c) { return c >= '0' && c <= '9'; });
         for (const auto& d : devices_found_) {
-            const bool match = is_index ? d.index == uint32_t(std::stoul(options.device))
-                                        : d.name.find(options.device) != std::string::npos;
+            const bool match = is_index ? d.index == uint32_t(std::stoul(options.device)) : containsIgnoringCase(d.name, options.device);
             if (match) {
                 chosen = &d;
                 break;
@@ -297,6 +309,18 @@ void Context::createDevice(const ContextOptions& options) {
 
     std::vector<const char*> extensions;
     if (options.present) extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    VkPhysicalDevicePipelineExecutablePropertiesFeaturesKHR executables{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR};
+    if (options.pipeline_statistics && hasDeviceExtension(physical_device_, VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME)) {
+        VkPhysicalDeviceFeatures2 query{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &executables};
+        vkGetPhysicalDeviceFeatures2(physical_device_, &query);
+        if (executables.pipelineExecutableInfo) {
+            extensions.push_back(VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME);
+            executables.pNext = features.pNext;
+            features.pNext = &executables;
+            pipeline_create_flags_ = VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR;
+        }
+    }
 
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features};
     info.queueCreateInfoCount = 1;

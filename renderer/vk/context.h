@@ -18,6 +18,10 @@ struct ContextOptions {
     std::vector<std::string> instance_extensions; // e.g. what GLFW needs for a surface
     bool present = false;               // enable VK_KHR_swapchain on the device
     bool quiet_validation = false;      // count validation errors without printing them
+    // Build pipelines only, capturing the driver's statistics where it has
+    // VK_KHR_pipeline_executable_properties (`bubble info --pipelines`): a device that compiles
+    // but cannot run (RADV's null hardware) is accepted, and nothing is waited on there.
+    bool pipeline_statistics = false;
 };
 
 // No Vulkan device fits: the message says what was found and how to get lavapipe.
@@ -33,6 +37,7 @@ struct PhysicalDeviceSummary {
     uint32_t api_version;
     bool usable;
     std::string why_not; // when !usable
+    bool compiles_only;  // no memory to run work in (RADV's null hardware): usable for statistics alone
 };
 
 const char* deviceTypeName(VkPhysicalDeviceType type);
@@ -56,6 +61,12 @@ public:
     const VkPhysicalDeviceDriverProperties& driverProperties() const { return driver_; }
     const std::vector<PhysicalDeviceSummary>& devicesFound() const { return devices_found_; }
     bool validationEnabled() const { return validation_enabled_; }
+    // False on a device that compiles but cannot run work (ContextOptions::pipeline_statistics).
+    bool canRun() const { return memory_.memoryHeapCount > 0; }
+    // What every pipeline is made with: the cache, and the statistics flags where captured.
+    VkPipelineCache pipelineCache() const { return pipeline_cache_; }
+    VkPipelineCreateFlags pipelineCreateFlags() const { return pipeline_create_flags_; }
+    bool capturesStatistics() const { return pipeline_create_flags_ != 0; }
 
     // Number of validation-layer errors reported so far, and the last message.
     uint32_t validationErrorCount() const;
@@ -91,6 +102,8 @@ private:
     VkPhysicalDeviceMemoryProperties memory_{};
     std::vector<PhysicalDeviceSummary> devices_found_;
     bool validation_enabled_ = false;
+    VkPipelineCache pipeline_cache_ = VK_NULL_HANDLE;
+    VkPipelineCreateFlags pipeline_create_flags_ = 0;
     CommandPool one_shot_pool_;
 };
 

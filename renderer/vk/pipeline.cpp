@@ -100,8 +100,9 @@ VkSpecializationInfo specializationInfo(const SpecializationConstants* spec) {
 }
 } // namespace
 
-Pipeline makeComputePipeline(VkDevice device, VkPipelineLayout layout, const ShaderModule& shader,
+Pipeline makeComputePipeline(const Context& context, VkPipelineLayout layout, const ShaderModule& shader,
                              const SpecializationConstants* spec) {
+    const VkDevice device = context.device();
     const VkSpecializationInfo spec_info = specializationInfo(spec);
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
@@ -110,8 +111,9 @@ Pipeline makeComputePipeline(VkDevice device, VkPipelineLayout layout, const Sha
     info.stage.pName = "main";
     info.stage.pSpecializationInfo = spec ? &spec_info : nullptr;
     info.layout = layout;
+    info.flags = context.pipelineCreateFlags();
     VkPipeline pipeline;
-    VK_CHECK(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));
+    VK_CHECK(vkCreateComputePipelines(device, context.pipelineCache(), 1, &info, nullptr, &pipeline));
     return Pipeline(device, pipeline);
 }
 
@@ -122,7 +124,8 @@ VkPipelineColorBlendAttachmentState GraphicsPipelineDesc::opaque() {
     return state;
 }
 
-Pipeline makeGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& desc) {
+Pipeline makeGraphicsPipeline(const Context& context, const GraphicsPipelineDesc& desc) {
+    const VkDevice device = context.device();
     const VkSpecializationInfo frag_spec = specializationInfo(desc.fragment_spec);
     VkPipelineShaderStageCreateInfo stages[2]{};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
@@ -182,8 +185,9 @@ Pipeline makeGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& desc)
     info.pColorBlendState = &blend;
     info.pDynamicState = &dynamic;
     info.layout = desc.layout;
+    info.flags = context.pipelineCreateFlags();
     VkPipeline pipeline;
-    VK_CHECK(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));
+    VK_CHECK(vkCreateGraphicsPipelines(device, context.pipelineCache(), 1, &info, nullptr, &pipeline));
     return Pipeline(device, pipeline);
 }
 

@@ -33,7 +33,8 @@ struct SpecializationConstants {
     SpecializationConstants& add(uint32_t id, float value);
 };
 
-Pipeline makeComputePipeline(VkDevice device, VkPipelineLayout layout, const ShaderModule& shader,
+// Both make their pipeline through the context's pipeline cache, with its statistics flags.
+Pipeline makeComputePipeline(const Context& context, VkPipelineLayout layout, const ShaderModule& shader,
                              const SpecializationConstants* spec = nullptr);
 
 struct GraphicsPipelineDesc {
@@ -57,7 +58,13 @@ struct GraphicsPipelineDesc {
     static VkPipelineColorBlendAttachmentState opaque();
 };
 
-Pipeline makeGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& desc);
+Pipeline makeGraphicsPipeline(const Context& context, const GraphicsPipelineDesc& desc);
+
+// A pipeline by the name `bubble info --pipelines` gives it ("flow.advect", "render.sky").
+struct NamedPipeline {
+    std::string name;
+    VkPipeline pipeline;
+};
 
 DescriptorPool makeDescriptorPool(VkDevice device, uint32_t max_sets, std::initializer_list<VkDescriptorPoolSize> sizes,
                                   VkDescriptorPoolCreateFlags flags = 0);

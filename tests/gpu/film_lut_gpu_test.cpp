@@ -43,7 +43,7 @@ TEST_F(GpuTest, FilmTablesSampledOnTheGpuMatchTheCpuLookup) {
     const auto layout = vk::makePipelineLayout(context(), {set_layout}, sizeof(gpu::SampleFilmLutPush),
                                                VK_SHADER_STAGE_COMPUTE_BIT);
     const auto shader = vk::loadShader(device, "test/sample_film_lut.comp");
-    const auto pipeline = vk::makeComputePipeline(device, layout, shader);
+    const auto pipeline = vk::makeComputePipeline(context(), layout, shader);
     vk::DescriptorAllocator descriptors(device, 1, {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2},
                                                     {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2}});
     VkDescriptorSet set = descriptors.allocate(set_layout);

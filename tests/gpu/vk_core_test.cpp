@@ -42,7 +42,7 @@ TEST_F(GpuTest, SaxpyKernelMatchesCpu) {
     const auto layout = vk::makePipelineLayout(context(), {set_layout}, sizeof(gpu::SaxpyPush),
                                                VK_SHADER_STAGE_COMPUTE_BIT);
     const auto shader = vk::loadShader(device, "test/saxpy.comp");
-    const auto pipeline = vk::makeComputePipeline(device, layout, shader);
+    const auto pipeline = vk::makeComputePipeline(context(), layout, shader);
     vk::DescriptorAllocator descriptors(device, 1, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3}});
     VkDescriptorSet set = descriptors.allocate(set_layout);
     vk::writeBufferDescriptor(device, set, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, bx.descriptor());
@@ -91,7 +91,7 @@ TEST_F(GpuTest, OffscreenDrawPutsKnownPixelsInKnownPlaces) {
     desc.color_format = target.color().desc().format;
     desc.depth_format = target.depth().desc().format;
     desc.depth_test = true;
-    const auto pipeline = vk::makeGraphicsPipeline(device, desc);
+    const auto pipeline = vk::makeGraphicsPipeline(context(), desc);
 
     gpu::SolidPush push{{0.25f, 0.5f, 1.0f, 1.0f}};
     context().submitOnce([&](VkCommandBuffer cmd) {
