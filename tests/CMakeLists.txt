@@ -56,6 +56,9 @@ foreach(area reads writes flow)
         set_tests_properties(cli.faults.${area} PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
     endif()
 endforeach()
+# Every pipeline's shader statistics on RADV's null hardware (skipped without RADV).
+add_test(NAME cli.pipelines COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipelines_test.sh $<TARGET_FILE:bubble>)
+set_tests_properties(cli.pipelines PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
 # The loader tests under ASan+UBSan, and the loader fuzzed for a while, in a build of their own.
 add_test(NAME loader.sanitized_and_fuzzed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitized_loader_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitized)

@@ -101,19 +101,22 @@ int printPipelineStatistics(const ParsedArgs& args) {
     if (!context.capturesStatistics())
         std::fprintf(stderr, "bubble: warning: %s has no VK_KHR_pipeline_executable_properties: %zu pipelines built, no statistics\n",
                      context.properties().deviceName, pipelines.size());
-    const nlohmann::json entries = context.capturesStatistics() ? executableStatistics(context, pipelines) : nlohmann::json::array();
+    nlohmann::json entries = nlohmann::json::array();
+    if (context.capturesStatistics()) entries = executableStatistics(context, pipelines);
+    else // the pipelines still, with no stage and no statistics
+        for (const auto& [name, pipeline] : pipelines)
+            entries.push_back({{"pipeline", name}, {"stage", nullptr}, {"statistics", nlohmann::json::object()}});
     if (args.has("--json")) {
         std::printf("%s\n", entries.dump(2).c_str());
         return kExitOk;
     }
     std::printf("device: %s (%s %s)\n", context.properties().deviceName, context.driverProperties().driverName,
                 context.driverProperties().driverInfo);
-    if (!context.capturesStatistics())
-        for (const auto& [name, pipeline] : pipelines) std::printf("%s\n", name.c_str());
     for (const auto& entry : entries) {
         std::string line;
         for (const auto& [statistic, value] : entry["statistics"].items()) line += (line.empty() ? "" : ", ") + statistic + " " + value.dump();
-        std::printf("%-44s %-9s %s\n", entry["pipeline"].get<std::string>().c_str(), entry["stage"].get<std::string>().c_str(), line.c_str());
+        const std::string stage = entry["stage"].is_null() ? "" : entry["stage"].get<std::string>();
+        std::printf("%-44s %-9s %s\n", entry["pipeline"].get<std::string>().c_str(), stage.c_str(), line.c_str());
     }
     return kExitOk;
 }
