@@ -101,7 +101,7 @@ struct BilinearCells {
 
 BilinearCells bilinearCells(uint n, int pid, vec2 p) {
     float fn = float(n);
-    if (!(p.x == p.x) || !(p.y == p.y)) p = vec2(0.5f); // a NaN trace must not index memory
+    if (isNan(p.x) || isNan(p.y)) p = vec2(0.5f); // a NaN trace must not index memory
     vec2 g = clamp(p * fn - vec2(0.5f), vec2(-1.0f), vec2(fn));
     vec2 g0 = min(floor(g), vec2(fn - 1.0f));
     BilinearCells c;

@@ -13,9 +13,18 @@ layout(local_size_x = BUBBLE_FLUID_TILE, local_size_y = BUBBLE_FLUID_TILE, local
 // What passes write, or update in place: storage buffers.
 layout(set = 0, binding = BUBBLE_BINDING_STATE_IN) buffer StateIn { vec4 state_in[]; };
 layout(set = 0, binding = BUBBLE_BINDING_STATE_OUT) writeonly buffer StateOut { vec4 state_out[]; };
-layout(set = 0, binding = BUBBLE_BINDING_PRESSURE) buffer Pressure { float pressure[]; };
-layout(set = 0, binding = BUBBLE_BINDING_RHS) buffer Rhs { float rhs[]; };
-layout(set = 0, binding = BUBBLE_BINDING_PRESSURE_OUT) buffer PressureOut { float pressure_out[]; };
+// The coarse cycle in one workgroup (multigrid_coarse_cycle.comp) hands the iterates and the
+// right-hand sides from invocation to invocation through these: coherent, so that its
+// memoryBarrierBuffer() and barrier() make each stage's stores visible to the next stage's loads
+// (without it a GPU may keep them in a non-coherent per-CU cache).
+#ifdef BUBBLE_MULTIGRID_IN_ONE_WORKGROUP
+#define BUBBLE_HANDED_ON coherent
+#else
+#define BUBBLE_HANDED_ON
+#endif
+layout(set = 0, binding = BUBBLE_BINDING_PRESSURE) BUBBLE_HANDED_ON buffer Pressure { float pressure[]; };
+layout(set = 0, binding = BUBBLE_BINDING_RHS) BUBBLE_HANDED_ON buffer Rhs { float rhs[]; };
+layout(set = 0, binding = BUBBLE_BINDING_PRESSURE_OUT) BUBBLE_HANDED_ON buffer PressureOut { float pressure_out[]; };
 layout(set = 0, binding = BUBBLE_BINDING_PRESSURE_PREVIOUS) buffer PressurePrevious { float pressure_previous[]; };
 layout(set = 0, binding = BUBBLE_BINDING_PARTIALS) buffer Partials { float partials[]; };
 layout(set = 0, binding = BUBBLE_BINDING_CONTROL) buffer Control { SolverControl control; };
