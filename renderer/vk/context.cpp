@@ -2,6 +2,9 @@
 
 #include "vk/check.h"
 
+#include "common/burst.h"
+#include "common/fluid.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -96,6 +99,31 @@ bool containsIgnoringCase(const std::string& text, const std::string& part) {
 }
 
 } // namespace
+
+std::string descriptorShortfall(const VkPhysicalDeviceLimits& limits, const VkPhysicalDeviceFeatures& features) {
+    struct Need {
+        const char* limit;
+        uint32_t have;
+        uint32_t need;
+        const char* what;
+    };
+    const Need needs[] = {
+        {"maxPerStageDescriptorStorageBuffers", limits.maxPerStageDescriptorStorageBuffers,
+         std::max<uint32_t>(BUBBLE_STORAGE_BINDINGS, BUBBLE_BURST_BINDINGS), "storage buffers"},
+        {"maxPerStageDescriptorSampledImages", limits.maxPerStageDescriptorSampledImages,
+         BUBBLE_BINDING_CONSTANTS - BUBBLE_STORAGE_BINDINGS, "uniform texel buffers"},
+        {"maxPerStageDescriptorUniformBuffers", limits.maxPerStageDescriptorUniformBuffers, BUBBLE_BINDINGS - BUBBLE_BINDING_CONSTANTS,
+         "uniform buffers"},
+        {"maxPerStageResources", limits.maxPerStageResources, BUBBLE_BINDINGS, "descriptors"},
+    };
+    for (const Need& n : needs)
+        if (n.have < n.need)
+            return std::string(n.limit) + " is " + std::to_string(n.have) + " where the flow binds " + std::to_string(n.need) + " " +
+                   n.what + " a stage";
+    if (!features.dualSrcBlend || limits.maxFragmentDualSrcAttachments < 1)
+        return "no dualSrcBlend (the film blends its transmittance as a second fragment output)";
+    return {};
+}
 
 const char* deviceTypeName(VkPhysicalDeviceType type) {
     switch (type) {
@@ -233,6 +261,8 @@ void Context::pickPhysicalDevice(const ContextOptions& options) {
             summary.why_not = "Vulkan " + versionString(props.apiVersion) + " < 1.3";
         else if (!f13.dynamicRendering || !f13.synchronization2 || !f13.maintenance4)
             summary.why_not = "no dynamicRendering/synchronization2/maintenance4";
+        else if (std::string shortfall = descriptorShortfall(props.limits, features.features); !shortfall.empty())
+            summary.why_not = shortfall;
         else if (findUniversalQueue(devices[i]) < 0)
             summary.why_not = "no graphics+compute queue with timestamps";
         else if (options.present && !hasDeviceExtension(devices[i], VK_KHR_SWAPCHAIN_EXTENSION_NAME))
@@ -304,7 +334,7 @@ void Context::createDevice(const ContextOptions& options) {
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
     features.features.samplerAnisotropy = supported.samplerAnisotropy;
     features.features.shaderFloat64 = supported.shaderFloat64;
-    features.features.dualSrcBlend = supported.dualSrcBlend;
+    features.features.dualSrcBlend = VK_TRUE; // descriptorShortfall checked it
     features.features.fillModeNonSolid = supported.fillModeNonSolid;
 
     std::vector<const char*> extensions;

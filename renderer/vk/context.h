@@ -40,6 +40,11 @@ struct PhysicalDeviceSummary {
     bool compiles_only;  // no memory to run work in (RADV's null hardware): usable for statistics alone
 };
 
+// Why a device cannot hold bubble's pipelines, empty when it can: the most descriptors of each
+// kind one stage binds (the flow's set, common/fluid.h; uniform texel buffers count as sampled
+// images) against the device's per-stage limits, and the film's dual-source blend.
+std::string descriptorShortfall(const VkPhysicalDeviceLimits& limits, const VkPhysicalDeviceFeatures& features);
+
 const char* deviceTypeName(VkPhysicalDeviceType type);
 std::string versionString(uint32_t api_version);
 // True when validation is requested by environment (BUBBLE_VALIDATE=1).
