@@ -2,7 +2,11 @@
 
 #include "vk/check.h"
 
+#include "common/burst.h"
+#include "common/fluid.h"
+
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -86,7 +90,40 @@ int findUniversalQueue(VkPhysicalDevice device) {
     return -1;
 }
 
+bool containsIgnoringCase(const std::string& text, const std::string& part) {
+    auto lower = [](std::string s) {
+        for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+        return s;
+    };
+    return lower(text).find(lower(part)) != std::string::npos;
+}
+
 } // namespace
+
+std::string descriptorShortfall(const VkPhysicalDeviceLimits& limits, const VkPhysicalDeviceFeatures& features) {
+    struct Need {
+        const char* limit;
+        uint32_t have;
+        uint32_t need;
+        const char* what;
+    };
+    const Need needs[] = {
+        {"maxPerStageDescriptorStorageBuffers", limits.maxPerStageDescriptorStorageBuffers,
+         std::max<uint32_t>(BUBBLE_STORAGE_BINDINGS, BUBBLE_BURST_BINDINGS), "storage buffers"},
+        {"maxPerStageDescriptorSampledImages", limits.maxPerStageDescriptorSampledImages,
+         BUBBLE_BINDING_CONSTANTS - BUBBLE_STORAGE_BINDINGS, "uniform texel buffers"},
+        {"maxPerStageDescriptorUniformBuffers", limits.maxPerStageDescriptorUniformBuffers, BUBBLE_BINDINGS - BUBBLE_BINDING_CONSTANTS,
+         "uniform buffers"},
+        {"maxPerStageResources", limits.maxPerStageResources, BUBBLE_BINDINGS, "descriptors"},
+    };
+    for (const Need& n : needs)
+        if (n.have < n.need)
+            return std::string(n.limit) + " is " + std::to_string(n.have) + " where the flow binds " + std::to_string(n.need) + " " +
+                   n.what + " a stage";
+    if (!features.dualSrcBlend || limits.maxFragmentDualSrcAttachments < 1)
+        return "no dualSrcBlend (the film blends its transmittance as a second fragment output)";
+    return {};
+}
 
 const char* deviceTypeName(VkPhysicalDeviceType type) {
     switch (type) {
@@ -129,7 +166,7 @@ Context::~Context() { destroy(); }
 
 void Context::destroy() {
     if (device_) {
-        vkDeviceWaitIdle(device_);
+        if (canRun()) vkDeviceWaitIdle(device_); // on a compile-only device nothing ran (and the wait crashes)
         one_shot_pool_.reset();
         vkDestroyDevice(device_, nullptr);
         device_ = VK_NULL_HANDLE;
@@ -215,11 +252,17 @@ void Context::pickPhysicalDevice(const ContextOptions& options) {
         VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f13};
         vkGetPhysicalDeviceFeatures2(devices[i], &features);
 
-        PhysicalDeviceSummary summary{i, props.deviceName, props.deviceType, props.apiVersion, true, {}};
-        if (props.apiVersion < VK_API_VERSION_1_3)
+        VkPhysicalDeviceMemoryProperties memory;
+        vkGetPhysicalDeviceMemoryProperties(devices[i], &memory);
+        PhysicalDeviceSummary summary{i, props.deviceName, props.deviceType, props.apiVersion, true, {}, memory.memoryHeapCount == 0};
+        if (summary.compiles_only && !options.pipeline_statistics)
+            summary.why_not = "no memory heaps: it compiles pipelines but cannot run them (bubble info --pipelines only)";
+        else if (props.apiVersion < VK_API_VERSION_1_3)
             summary.why_not = "Vulkan " + versionString(props.apiVersion) + " < 1.3";
         else if (!f13.dynamicRendering || !f13.synchronization2 || !f13.maintenance4)
             summary.why_not = "no dynamicRendering/synchronization2/maintenance4";
+        else if (std::string shortfall = descriptorShortfall(props.limits, features.features); !shortfall.empty())
+            summary.why_not = shortfall;
         else if (findUniversalQueue(devices[i]) < 0)
             summary.why_not = "no graphics+compute queue with timestamps";
         else if (options.present && !hasDeviceExtension(devices[i], VK_KHR_SWAPCHAIN_EXTENSION_NAME))
@@ -242,8 +285,7 @@ void Context::pickPhysicalDevice(const ContextOptions& options) {
         const bool is_index = std::all_of(options.device.begin(), options.device.end(),
                                           [](char c) { return c >= '0' && c <= '9'; });
         for (const auto& d : devices_found_) {
-            const bool match = is_index ? d.index == uint32_t(std::stoul(options.device))
-                                        : d.name.find(options.device) != std::string::npos;
+            const bool match = is_index ? d.index == uint32_t(std::stoul(options.device)) : containsIgnoringCase(d.name, options.device);
             if (match) {
                 chosen = &d;
                 break;
@@ -292,11 +334,23 @@ void Context::createDevice(const ContextOptions& options) {
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
     features.features.samplerAnisotropy = supported.samplerAnisotropy;
     features.features.shaderFloat64 = supported.shaderFloat64;
-    features.features.dualSrcBlend = supported.dualSrcBlend;
+    features.features.dualSrcBlend = VK_TRUE; // descriptorShortfall checked it
     features.features.fillModeNonSolid = supported.fillModeNonSolid;
 
     std::vector<const char*> extensions;
     if (options.present) extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    VkPhysicalDevicePipelineExecutablePropertiesFeaturesKHR executables{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR};
+    if (options.pipeline_statistics && hasDeviceExtension(physical_device_, VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME)) {
+        VkPhysicalDeviceFeatures2 query{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &executables};
+        vkGetPhysicalDeviceFeatures2(physical_device_, &query);
+        if (executables.pipelineExecutableInfo) {
+            extensions.push_back(VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME);
+            executables.pNext = features.pNext;
+            features.pNext = &executables;
+            pipeline_create_flags_ = VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR;
+        }
+    }
 
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features};
     info.queueCreateInfoCount = 1;
