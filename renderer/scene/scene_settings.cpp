@@ -167,7 +167,9 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
                 if (!v.is_boolean()) check.fail(where, "must be true or false, not " + v.dump());
                 return v.get<bool>();
             };
-            for (const auto& [key, v] : b.items()) {
+            for (const auto& item : b.items()) {
+                const std::string& key = item.key(); // a name, not a structured binding: lambdas below capture it
+                const nlohmann::json& v = item.value();
                 const std::string where = "scene.extras.bubble." + key;
                 if (v.is_null()) check.fail(where, "is null; give a value or leave the key out");
                 FluidParams& f = s.fluid;
