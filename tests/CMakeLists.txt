@@ -3,7 +3,8 @@ add_compile_definitions(BUBBLE_SCENES_DIR="${CMAKE_SOURCE_DIR}/scenes" BUBBLE_GO
                         BUBBLE_ARTIFACT_DIR="${CMAKE_BINARY_DIR}/test-artifacts")
 
 # Every test runs with the validation layer on; a GPU test fails on any validation error.
-set(BUBBLE_TEST_ENV "BUBBLE_VALIDATE=1" "BUBBLE_SHADER_DIR=${BUBBLE_SHADER_OUTPUT_DIR}")
+# Tests keep their pipeline cache in the build folder, not the user's.
+set(BUBBLE_TEST_ENV "BUBBLE_VALIDATE=1" "BUBBLE_SHADER_DIR=${BUBBLE_SHADER_OUTPUT_DIR}" "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
 
 add_executable(bubble_unit_tests
   unit/cli_test.cpp
@@ -60,6 +61,8 @@ endforeach()
 # Every pipeline's shader statistics on RADV's null hardware (skipped without RADV).
 add_test(NAME cli.pipelines COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipelines_test.sh $<TARGET_FILE:bubble>)
 set_tests_properties(cli.pipelines PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
+add_test(NAME cli.pipeline_cache COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_cache_test.sh $<TARGET_FILE:bubble>)
+set_tests_properties(cli.pipeline_cache PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
 # The loader tests under ASan+UBSan, and the loader fuzzed for a while, in a build of their own.
 add_test(NAME loader.sanitized_and_fuzzed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitized_loader_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitized)

@@ -1,6 +1,7 @@
 #include "vk/context.h"
 
 #include "vk/check.h"
+#include "vk/pipeline_cache.h"
 
 #include "common/burst.h"
 #include "common/fluid.h"
@@ -168,6 +169,11 @@ void Context::destroy() {
     if (device_) {
         if (canRun()) vkDeviceWaitIdle(device_); // on a compile-only device nothing ran (and the wait crashes)
         one_shot_pool_.reset();
+        if (pipeline_cache_) {
+            writePipelineCache(device_, pipeline_cache_, pipeline_cache_path_);
+            vkDestroyPipelineCache(device_, pipeline_cache_, nullptr);
+            pipeline_cache_ = VK_NULL_HANDLE;
+        }
         vkDestroyDevice(device_, nullptr);
         device_ = VK_NULL_HANDLE;
     }
@@ -359,6 +365,18 @@ void Context::createDevice(const ContextOptions& options) {
     info.ppEnabledExtensionNames = extensions.data();
     VK_CHECK(vkCreateDevice(physical_device_, &info, nullptr, &device_));
     vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
+
+    if (!options.pipeline_statistics) {
+        pipeline_cache_path_ = pipelineCachePath(properties_);
+        const std::vector<unsigned char> saved = readPipelineCache(pipeline_cache_path_, properties_);
+        VkPipelineCacheCreateInfo cache_info{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
+        cache_info.initialDataSize = saved.size();
+        cache_info.pInitialData = saved.data();
+        if (vkCreatePipelineCache(device_, &cache_info, nullptr, &pipeline_cache_) != VK_SUCCESS) {
+            cache_info.initialDataSize = 0; // a driver may still refuse what it wrote: start afresh
+            VK_CHECK(vkCreatePipelineCache(device_, &cache_info, nullptr, &pipeline_cache_));
+        }
+    }
 
     VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pool_info.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;

@@ -68,7 +68,8 @@ public:
     bool validationEnabled() const { return validation_enabled_; }
     // False on a device that compiles but cannot run work (ContextOptions::pipeline_statistics).
     bool canRun() const { return memory_.memoryHeapCount > 0; }
-    // What every pipeline is made with: the cache, and the statistics flags where captured.
+    // What every pipeline is made with: the cache (kept on disk between runs, except where
+    // statistics are captured, which a cached pipeline may not carry), and the statistics flags.
     VkPipelineCache pipelineCache() const { return pipeline_cache_; }
     VkPipelineCreateFlags pipelineCreateFlags() const { return pipeline_create_flags_; }
     bool capturesStatistics() const { return pipeline_create_flags_ != 0; }
@@ -108,6 +109,7 @@ private:
     std::vector<PhysicalDeviceSummary> devices_found_;
     bool validation_enabled_ = false;
     VkPipelineCache pipeline_cache_ = VK_NULL_HANDLE;
+    std::string pipeline_cache_path_; // where the cache is kept between runs (vk/pipeline_cache.h)
     VkPipelineCreateFlags pipeline_create_flags_ = 0;
     CommandPool one_shot_pool_;
 };
