@@ -23,7 +23,7 @@ struct FluidParams {
     double viscosity = -1;      // kinematic, m^2/s (implicit)
     double gravity = -1;        // m/s^2, along the scene's -y
     double temperature = 298.15;  // K
-    double surfactant = 1e-6;   // mean surface concentration G0, mol/m^2 (initially G0 h / h_mean)
+    double surfactant = 1e-6;   // mean surface concentration G0, mol/m^2
     // Initially G0 everywhere (a surface saturated from a solution above the CMC: thickness
     // differences carry no Marangoni force at the start), else G0 h / h_mean (G / h uniform).
     bool uniform_surfactant = true;

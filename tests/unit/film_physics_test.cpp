@@ -3,6 +3,7 @@
 // of film volume and surfactant, the incompressible limit, a film the air keeps alive, thin film
 // rising, and evaporation to black film with nothing negative or NaN at the ranges' extremes.
 #include "fluid/cpu_solver.h"
+#include "fluid/step_plan.h"
 #include "fluid/state_fields.h"
 #include "scene/scene_settings.h"
 #include "scene/setting_ranges.h"
@@ -264,6 +265,65 @@ TEST(FilmPhysics, ExtremeSettingsStayFiniteAndNonNegative) {
         ++runs;
     }
     EXPECT_EQ(runs, 26);
+}
+
+
+// The default film's start (docs/physics.md): its thickness fills the scene's range, thicker at
+// the bottom, with variation the eye can read (tens of nm per mm, resolved by the grid: over two
+// cells about twice the change over one); and its surfactant is uniform.
+TEST(FilmPhysics, DefaultFilmStartsVariedOnEveryScaleThickerAtTheBottom) {
+    for (const uint32_t n : {32u, 64u}) {
+        const auto s = load("cube.gltf", n);
+        FluidParams p;
+        p.resolution = n;
+        const FluidState start = initialFluidState(s->grid, p);
+        double low = INFINITY, high = -INFINITY, sum_hz = 0, sum_h = 0, sum_z = 0, cells = 0;
+        double one = 0, two = 0;
+        const StateSlot g = stateSlot(stateField("surfactant"));
+        forEachInterior(s->grid, [&](int patch, int x, int y, int i) {
+            const double h = start.cells[size_t(i)].z, z = s->grid.cell_pos[size_t(i)].y;
+            low = std::min(low, h);
+            high = std::max(high, h);
+            sum_h += h, sum_z += z, sum_hz += h * z, cells += 1;
+            EXPECT_EQ(start.cells[g.plane * s->grid.cellCount() + size_t(i)][int(g.lane)], float(p.surfactant));
+            if (x + 2 < int(n)) {
+                one += std::abs(start.cells[s->grid.index(patch, x + 1, y)].z - h);
+                two += std::abs(start.cells[s->grid.index(patch, x + 2, y)].z - h);
+            }
+        });
+        EXPECT_NEAR(low, p.thickness_min_nm, 1e-3);
+        EXPECT_NEAR(high, p.thickness_max_nm, 1e-3);
+        EXPECT_LT(sum_hz / cells - sum_h / cells * sum_z / cells, 0.0) << "thicker at the bottom: h and the height covary negatively";
+        const FilmFigures f = filmFigures(s->grid, p, start.cells);
+        std::printf("cube at %u: %.1f nm/mm, over two cells %.2f times the change over one\n", n, f.thickness_gradient_nm_per_mm,
+                    two / one);
+        EXPECT_GT(f.thickness_gradient_nm_per_mm, 10.0);
+        EXPECT_GT(two / one, 1.5);
+    }
+}
+
+// The air's eddies (step_plan.cpp airWaves): four octaves a factor of two apart from air_scale
+// down, Kolmogorov's speeds (each octave 2^(-1/3) of the one above), an RMS of air_flow in all.
+TEST(FilmPhysics, AirFlowHasAKolmogorovSpectrumOfEddies) {
+    FluidParams p;
+    const auto waves = airWaves(p);
+    constexpr int kOctaves = 4, per_octave = BUBBLE_AIR_WAVES / kOctaves;
+    double total = 0, octave_speed2[kOctaves] = {}, octave_k[kOctaves] = {};
+    for (int k = 0; k < BUBBLE_AIR_WAVES; ++k) {
+        const glm::vec4 w = waves[size_t(k)].wave, rate = waves[size_t(k)].rate;
+        const double wavenumber = glm::length(glm::vec3(w)) / p.metres_per_unit; // 1/m
+        const double speed2 = std::pow(rate.y * glm::length(glm::vec3(w)) * p.metres_per_unit, 2) / 3.0; // m^2/s^2 along the surface
+        total += speed2;
+        octave_speed2[k / per_octave] += speed2;
+        octave_k[k / per_octave] += wavenumber / per_octave;
+    }
+    EXPECT_NEAR(std::sqrt(total), p.air_flow, 1e-6 * p.air_flow);
+    EXPECT_NEAR(octave_k[0], 2 * M_PI / p.air_scale, 0.25 * 2 * M_PI / p.air_scale);
+    for (int o = 1; o < kOctaves; ++o) {
+        EXPECT_NEAR(std::sqrt(octave_speed2[o] / octave_speed2[o - 1]), std::pow(2.0, -1.0 / 3.0), 1e-6);
+        EXPECT_GT(octave_k[o] / octave_k[o - 1], 1.4);
+        EXPECT_LT(octave_k[o] / octave_k[o - 1], 2.8);
+    }
 }
 
 } // namespace
