@@ -363,10 +363,14 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
                 fail(std::string("checkpoint is a frame of a shot with ") + written[k].first + " " + std::to_string(written[k].second) +
                      ", this run's shot has " + std::to_string(wanted[k]) + " (its frames would come at other times)");
     }
-    if (h.flags != physicsFlags(expected.physics))
-        fail(std::string("checkpoint was written with --model ") + modelName(h.flags) + ", " +
-             (h.flags & 1 ? "with" : "without") + " --seed-faithful and " + (h.flags & 2 ? "with" : "without") +
-             " --maccormack; this run differs");
+    // The model was compared above: what is left is the seed-faithful film or the advection.
+    if (const uint32_t run = physicsFlags(expected.physics); h.flags != run) {
+        if ((h.flags ^ run) & 1u)
+            fail(std::string("checkpoint was written ") + (h.flags & 1u ? "with" : "without") + " --seed-faithful, this run is " +
+                 (run & 1u ? "with" : "without") + " it");
+        fail(std::string("checkpoint was written with ") + (h.flags & 2u ? "--maccormack" : "--semi-lagrangian") +
+             " advection, this run has " + (run & 2u ? "--maccormack" : "--semi-lagrangian"));
+    }
     if (!(std::isfinite(h.time) && h.time >= 0 && h.time < 1e12)) fail("checkpoint time " + number(h.time) + " s is not a valid time");
     if (h.steps > (uint64_t(1) << 40)) fail("checkpoint step count " + std::to_string(h.steps) + " is out of range");
     if (!(std::isfinite(h.volume_target) && h.volume_target > 0 && h.volume_target < 1e30))

@@ -25,8 +25,8 @@ struct PhysicsSetting {
     const char* help;
 };
 inline constexpr PhysicsSetting kPhysicsSettings[] = {
-    {"metres_per_unit", &FluidParams::metres_per_unit, "M", "metres per scene unit (default 0.05: the default bubble is 5 cm across its radius)"},
-    {"surfactant", &FluidParams::surfactant, "MOL_PER_M2", "mean surfactant concentration G0, mol/m^2 (default 1e-6; initially G0 h / h_mean)"},
+    {"metres_per_unit", &FluidParams::metres_per_unit, "M", "metres per scene unit (default 0.05: a scene unit of 5 cm, the cube's bubble 10 cm across)"},
+    {"surfactant", &FluidParams::surfactant, "MOL_PER_M2", "mean surfactant concentration G0, mol/m^2 (default 1e-6; initially G0 everywhere, or G0 h / h_mean with --proportional-surfactant)"},
     {"temperature", &FluidParams::temperature, "K", "temperature, K (default 298.15)"},
     {"viscosity", &FluidParams::viscosity, "M2_PER_S", "kinematic viscosity of the film, m^2/s (default 1e-4; stam: 5e-7)"},
     {"gravity", &FluidParams::gravity, "M_PER_S2", "gravity along the scene's -y, m/s^2 (default 9.81; stam: 0.05)"},

@@ -103,4 +103,9 @@ check "no table written before the plot was refused" test ! -e "$S/l.exr"
 expect 0 "--max-thickness-nm NM +thickness range of the table \(default 3000\)" -- "$BUBBLE" film lut --help
 expect 0 "--thickness-samples N +columns \(default 2048\)" -- "$BUBBLE" film lut --help
 
+# A checkpoint of one advection resumed with the other names both.
+"$BUBBLE" simulate --steps 2 --resolution 16 --save-state "$SCRATCH/maccormack.bin" >/dev/null 2>&1
+expect 2 "maccormack.bin: checkpoint was written with --maccormack advection, this run has --semi-lagrangian" -- \
+    "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/maccormack.bin" --semi-lagrangian
+
 finish
