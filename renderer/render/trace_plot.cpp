@@ -54,8 +54,15 @@ void writeTracePlot(const std::string& path, const std::vector<double>& time_s, 
         for (const auto& curve : panel.values)
             for (double v : curve)
                 if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-        if (!(lo <= hi)) lo = 0, hi = 1;
-        if (hi - lo < 1e-12 * std::max(1.0, std::abs(hi))) lo -= 0.5 * std::max(std::abs(lo), 1e-12), hi += 0.5 * std::max(std::abs(hi), 1e-12);
+        if (!(lo <= hi) || (lo == 0 && hi == 0)) lo = 0, hi = 1; // nothing, or a figure that stayed 0 (no burst)
+        // A figure kept to a millionth (the volume, the surfactant) is drawn as the constant it is,
+        // mid-panel, not as its rounding magnified.
+        else if (hi - lo <= 1e-6 * std::max(std::abs(lo), std::abs(hi))) lo -= 0.5 * std::abs(lo), hi += 0.5 * std::abs(hi);
+        else { // a margin, so that no curve lies on the panel's border, and none below 0 for a figure that is not
+            const double margin = 0.05 * (hi - lo);
+            lo = lo >= 0 ? std::max(0.0, lo - margin) : lo - margin;
+            hi += margin;
+        }
         auto px = [&](double t) { return kLeft + (t - t0) / (t1 - t0) * plot_w; };
         auto py = [&](double v) { return y0 + kPanelHeight - (v - lo) / (hi - lo) * kPanelHeight; };
         for (int k = 0; k <= 4; ++k) { // value grid and labels
