@@ -179,9 +179,10 @@ int runSimulate(const Arguments& arguments) {
     std::vector<double> trace_time;
     std::vector<std::vector<double>> trace_columns(10); // the row's figures after the time
     auto traceRow = [&](long step, const FluidState& state, int cycles) {
-        const FilmFigures f = filmFigures(grid, params, state.cells);
+        const std::vector<glm::vec4> record = burst_engine->record();
+        const FilmFigures f = filmFigures(grid, params, state.cells, INFINITY, &record);
         guard.check(f, state.steps);
-        const BurstFigures b = burstFigures(grid, params, burst.clock(), burst_engine->record(), state.cells);
+        const BurstFigures b = burstFigures(grid, params, burst.clock(), record, state.cells);
         const double row[] = {burst.time(state.time), f.volume_m3, f.surfactant_mol, f.kinetic_energy_j, f.thickness_min_nm,
                               f.thickness_mean_nm, f.thickness_max_nm, double(cycles), b.area_fraction,
                               f.thickness_gradient_nm_per_mm, f.enstrophy_m2_per_s2};
@@ -243,10 +244,10 @@ int runSimulate(const Arguments& arguments) {
     if (context) requireNoValidationErrors(*context);
 
     const FluidState end = solver->state();
-    const FilmFigures last = filmFigures(grid, params, end.cells, table_max_nm);
+    const std::vector<glm::vec4> burst_record = burst_engine->record();
+    const FilmFigures last = filmFigures(grid, params, end.cells, table_max_nm, &burst_record);
     guard.check(last, end.steps); // before any figure is reported or written
     const auto [div_before, div_after] = flow_steps > 0 ? solver->divergenceBeforeAfter() : std::pair{0.0, 0.0};
-    const std::vector<glm::vec4> burst_record = burst_engine->record();
     const BurstFigures burst_end = burstFigures(grid, params, burst.clock(), burst_record, end.cells);
     nlohmann::json stats = runRecord(scene, params, grid.extent * params.metres_per_unit);
     stats.update({

@@ -188,11 +188,13 @@ glm::dvec3 worldVelocity(const FluidGrid& grid, const FluidParams& params, uint3
            (double(state.x) * glm::dvec3(glm::vec3(grid.cell_pu[cell])) + double(state.y) * glm::dvec3(glm::vec3(grid.cell_pv[cell])));
 }
 
-FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells, double above_nm) {
+FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells, double above_nm,
+                        const std::vector<glm::vec4>* burst_record) {
+    auto gone = [&](uint32_t i) { return burst_record && (*burst_record)[i].w != 0.0f; };
     FilmFigures f;
     const double s2 = params.metres_per_unit * params.metres_per_unit, inv_cells = 1.0 / (double(grid.n) * grid.n);
     const StateSlot g = stateSlot(stateField("surfactant"));
-    double area = 0, below = 0, above = 0;
+    double area = 0, below = 0, above = 0, film_volume_m3 = 0;
     f.thickness_min_nm = INFINITY;
     f.thickness_max_nm = -INFINITY;
     for (size_t k = 0; k < cells.size(); ++k)
@@ -202,9 +204,11 @@ FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const 
         const glm::vec4 c = cells[i];
         const double a = grid.cell_pos[i].w * inv_cells * s2, h = c.z;
         const glm::dvec3 u = worldVelocity(grid, params, i, c);
-        area += a;
         f.volume_m3 += h * 1e-9 * a;
         f.surfactant_mol += double(cells[g.plane * grid.cellCount() + i][int(g.lane)]) * a;
+        if (gone(i)) return; // the burst's front has passed: the state keeps the liquid, the film is not there
+        area += a;
+        film_volume_m3 += h * 1e-9 * a;
         f.kinetic_energy_j += 0.5 * kLiquidDensity * h * 1e-9 * a * glm::dot(u, u);
         f.thickness_min_nm = std::min(f.thickness_min_nm, h);
         f.thickness_max_nm = std::max(f.thickness_max_nm, h);
@@ -220,6 +224,7 @@ FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const 
             for (int x = 0; x + 1 < int(grid.n); ++x) {
                 const uint32_t corner[4] = {grid.index(int(p), x, y), grid.index(int(p), x + 1, y), grid.index(int(p), x + 1, y + 1),
                                             grid.index(int(p), x, y + 1)};
+                if (gone(corner[0]) || gone(corner[1]) || gone(corner[2]) || gone(corner[3])) continue;
                 glm::dvec3 position[4], velocity[4];
                 for (int k = 0; k < 4; ++k) {
                     position[k] = params.metres_per_unit * glm::dvec3(glm::vec3(grid.cell_pos[corner[k]]));
@@ -240,8 +245,9 @@ FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const 
                 f.enstrophy_m2_per_s2 += vorticity * vorticity * quad_area;
             }
     if (gradient_area > 0) f.thickness_gradient_nm_per_mm = gradient_sum / gradient_area;
+    if (!(area > 0)) f.thickness_min_nm = f.thickness_max_nm = 0; // no film left
     if (area > 0) {
-        f.thickness_mean_nm = f.volume_m3 * 1e9 / area;
+        f.thickness_mean_nm = film_volume_m3 * 1e9 / area;
         f.below_rupture_fraction = below / area;
         f.above_nm_fraction = above / area;
     }

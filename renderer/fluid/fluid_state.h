@@ -56,8 +56,10 @@ struct FilmFigures {
     double enstrophy_m2_per_s2 = 0;
     long nonfinite = 0;                // values in the state
 };
+// With a burst's record (burst/, a cell's w non-zero once the front has passed it), the film's
+// figures but the volume and the surfactant cover the film still there: 0 once it is gone.
 FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells,
-                        double above_nm = INFINITY);
+                        double above_nm = INFINITY, const std::vector<glm::vec4>* burst_record = nullptr);
 
 // A cell's world velocity in m/s from its contravariant components.
 glm::dvec3 worldVelocity(const FluidGrid& grid, const FluidParams& params, uint32_t cell, glm::vec4 state);

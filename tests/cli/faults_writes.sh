@@ -79,6 +79,15 @@ expect 0 '"thickness_map_clipped_fraction": 0\.0' -- "$BUBBLE" export --prewarm 
 expect 0 "warning: .*r.exr: the thickness pass holds at most 65504 nm" -- "$BUBBLE" render --size 16x16 --resolution 16 --prewarm 0 \
     --thickness-nm 88000:90000 --passes thickness --out "$S/r.exr"
 expect 0 '"burst_area_fraction": 1\.0,' -- "$BUBBLE" simulate --steps 4 --resolution 16 --burst-at 1,1,1 --cpu
+# Once the film is gone its figures are those of no film, not the last ones it had.
+for solver in "" --cpu; do
+    "$BUBBLE" simulate --steps 12 --resolution 16 --burst-at 1,1,1 --burst-time 0.1 $solver --stats "$S/gone.json" \
+        --trace "$S/gone.csv" --trace-every 3 >/dev/null 2>&1
+    check "a burst film's kinetic energy and thickness are 0 ($solver)" grep -q '"kinetic_energy": 0.0,' "$S/gone.json"
+    check "and its thickness ($solver)" grep -q '"thickness_max_nm": 0.0,' "$S/gone.json"
+    check "the trace before the burst has a film, after it none ($solver)" \
+        awk -F, 'NR == 3 && !($5 > 0 && $8 > 0) { exit 1 } END { if (!($5 == 0 && $8 == 0 && $10 == 1)) exit 1 }' "$S/gone.csv"
+done
 
 # 8. Flags for the other model, contradictions, a cap never met, what a resume overrides.
 expect 0 "warning: --buoyancy is a setting of Stam's model: the chemomechanical model ignores it" -- "${SIM[@]}" --buoyancy 1
