@@ -182,10 +182,11 @@ int runSimulate(const Arguments& arguments) {
         const std::vector<glm::vec4> record = burst_engine->record();
         const FilmFigures f = filmFigures(grid, params, state.cells, INFINITY, &record);
         guard.check(f, state.steps);
+        const FilmPattern pattern = filmPattern(grid, params, state.cells, &record);
         const BurstFigures b = burstFigures(grid, params, burst.clock(), record, state.cells);
         const double row[] = {burst.time(state.time), f.volume_m3, f.surfactant_mol, f.kinetic_energy_j, f.thickness_min_nm,
                               f.thickness_mean_nm, f.thickness_max_nm, double(cycles), b.area_fraction,
-                              f.thickness_gradient_nm_per_mm, f.enstrophy_m2_per_s2};
+                              pattern.thickness_gradient_nm_per_mm, pattern.enstrophy_m2_per_s2};
         char text[512];
         std::snprintf(text, sizeof text, "%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,", step, row[0], row[1], row[2], row[3],
                       row[4], row[5], row[6], cycles, row[8]);
@@ -246,6 +247,7 @@ int runSimulate(const Arguments& arguments) {
     const FluidState end = solver->state();
     const std::vector<glm::vec4> burst_record = burst_engine->record();
     const FilmFigures last = filmFigures(grid, params, end.cells, table_max_nm, &burst_record);
+    const FilmPattern last_pattern = filmPattern(grid, params, end.cells, &burst_record);
     guard.check(last, end.steps); // before any figure is reported or written
     const auto [div_before, div_after] = flow_steps > 0 ? solver->divergenceBeforeAfter() : std::pair{0.0, 0.0};
     const BurstFigures burst_end = burstFigures(grid, params, burst.clock(), burst_record, end.cells);
@@ -273,8 +275,8 @@ int runSimulate(const Arguments& arguments) {
         {"thickness_max_nm", last.thickness_max_nm},
         {"thickness_below_rupture_fraction", last.below_rupture_fraction},
         {"thickness_above_table_fraction", last.above_nm_fraction},
-        {"thickness_gradient_nm_per_mm", last.thickness_gradient_nm_per_mm},
-        {"enstrophy", last.enstrophy_m2_per_s2}, // m^2/s^2: the vorticity squared over the film's area
+        {"thickness_gradient_nm_per_mm", last_pattern.thickness_gradient_nm_per_mm},
+        {"enstrophy", last_pattern.enstrophy_m2_per_s2}, // m^2/s^2: the vorticity squared over the film's area
         {"rupture_nm", params.rupture_nm},
         // The burst: when it began (null: it did not), the surface its front has swept, when
         // the film was gone (null: not yet), and the liquid its rim holds.

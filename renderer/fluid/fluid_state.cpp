@@ -188,9 +188,15 @@ glm::dvec3 worldVelocity(const FluidGrid& grid, const FluidParams& params, uint3
            (double(state.x) * glm::dvec3(glm::vec3(grid.cell_pu[cell])) + double(state.y) * glm::dvec3(glm::vec3(grid.cell_pv[cell])));
 }
 
+namespace {
+
+// Whether the burst's front has passed cell i (its record's w is set then): no film is there.
+bool sweptByBurst(const std::vector<glm::vec4>* burst_record, uint32_t i) { return burst_record && (*burst_record)[i].w != 0.0f; }
+
+} // namespace
+
 FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells, double above_nm,
                         const std::vector<glm::vec4>* burst_record) {
-    auto gone = [&](uint32_t i) { return burst_record && (*burst_record)[i].w != 0.0f; };
     FilmFigures f;
     const double s2 = params.metres_per_unit * params.metres_per_unit, inv_cells = 1.0 / (double(grid.n) * grid.n);
     const StateSlot g = stateSlot(stateField("surfactant"));
@@ -206,7 +212,7 @@ FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const 
         const glm::dvec3 u = worldVelocity(grid, params, i, c);
         f.volume_m3 += h * 1e-9 * a;
         f.surfactant_mol += double(cells[g.plane * grid.cellCount() + i][int(g.lane)]) * a;
-        if (gone(i)) return; // the burst's front has passed: the state keeps the liquid, the film is not there
+        if (sweptByBurst(burst_record, i)) return; // the burst's front has passed: the state keeps the liquid, the film is not there
         area += a;
         film_volume_m3 += h * 1e-9 * a;
         f.kinetic_energy_j += 0.5 * kLiquidDensity * h * 1e-9 * a * glm::dot(u, u);
@@ -215,6 +221,18 @@ FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const 
         if (h < params.rupture_nm) below += a;
         if (h > above_nm) above += a;
     });
+    if (!(area > 0)) f.thickness_min_nm = f.thickness_max_nm = 0; // no film left
+    if (area > 0) {
+        f.thickness_mean_nm = film_volume_m3 * 1e9 / area;
+        f.below_rupture_fraction = below / area;
+        f.above_nm_fraction = above / area;
+    }
+    return f;
+}
+
+FilmPattern filmPattern(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells,
+                        const std::vector<glm::vec4>* burst_record) {
+    FilmPattern f;
     // Over each quad of neighbouring cell centres (x, y) to (x + 1, y + 1) of a patch: the
     // thickness's gradient from its two edge differences, and the vorticity from the velocity's
     // circulation around the quad (Stokes), both in world units.
@@ -224,7 +242,7 @@ FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const 
             for (int x = 0; x + 1 < int(grid.n); ++x) {
                 const uint32_t corner[4] = {grid.index(int(p), x, y), grid.index(int(p), x + 1, y), grid.index(int(p), x + 1, y + 1),
                                             grid.index(int(p), x, y + 1)};
-                if (gone(corner[0]) || gone(corner[1]) || gone(corner[2]) || gone(corner[3])) continue;
+                if (std::any_of(std::begin(corner), std::end(corner), [&](uint32_t i) { return sweptByBurst(burst_record, i); })) continue;
                 glm::dvec3 position[4], velocity[4];
                 for (int k = 0; k < 4; ++k) {
                     position[k] = params.metres_per_unit * glm::dvec3(glm::vec3(grid.cell_pos[corner[k]]));
@@ -245,12 +263,6 @@ FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const 
                 f.enstrophy_m2_per_s2 += vorticity * vorticity * quad_area;
             }
     if (gradient_area > 0) f.thickness_gradient_nm_per_mm = gradient_sum / gradient_area;
-    if (!(area > 0)) f.thickness_min_nm = f.thickness_max_nm = 0; // no film left
-    if (area > 0) {
-        f.thickness_mean_nm = film_volume_m3 * 1e9 / area;
-        f.below_rupture_fraction = below / area;
-        f.above_nm_fraction = above / area;
-    }
     return f;
 }
 

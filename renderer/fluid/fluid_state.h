@@ -50,16 +50,23 @@ struct FilmFigures {
     double thickness_min_nm = 0, thickness_mean_nm = 0, thickness_max_nm = 0;
     double below_rupture_fraction = 0; // of the area thinner than the rupture thickness (0 where it is off)
     double above_nm_fraction = 0;      // of the area thicker than `above_nm`
-    // What the eye reads: the thickness's change between neighbouring cells of a patch per mm,
-    // area-weighted; and the enstrophy, the integral of the vorticity squared over the film.
-    double thickness_gradient_nm_per_mm = 0;
-    double enstrophy_m2_per_s2 = 0;
     long nonfinite = 0;                // values in the state
 };
 // With a burst's record (burst/, a cell's w non-zero once the front has passed it), the film's
 // figures but the volume and the surfactant cover the film still there: 0 once it is gone.
 FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells,
                         double above_nm = INFINITY, const std::vector<glm::vec4>* burst_record = nullptr);
+
+// What the eye reads of the film (simulate's stats and trace): the thickness's change between
+// neighbouring cells of a patch per mm, area-weighted, and the enstrophy, the integral of the
+// vorticity squared over the film; with a burst's record, over the film still there. Apart from
+// filmFigures, which the flow's guard takes every few steps and needs none of this.
+struct FilmPattern {
+    double thickness_gradient_nm_per_mm = 0;
+    double enstrophy_m2_per_s2 = 0;
+};
+FilmPattern filmPattern(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells,
+                        const std::vector<glm::vec4>* burst_record = nullptr);
 
 // A cell's world velocity in m/s from its contravariant components.
 glm::dvec3 worldVelocity(const FluidGrid& grid, const FluidParams& params, uint32_t cell, glm::vec4 state);

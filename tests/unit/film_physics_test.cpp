@@ -294,7 +294,7 @@ TEST(FilmPhysics, DefaultFilmStartsVariedOnEveryScaleThickerAtTheBottom) {
         EXPECT_NEAR(low, p.thickness_min_nm, 1e-3);
         EXPECT_NEAR(high, p.thickness_max_nm, 1e-3);
         EXPECT_LT(sum_hz / cells - sum_h / cells * sum_z / cells, 0.0) << "thicker at the bottom: h and the height covary negatively";
-        const FilmFigures f = filmFigures(s->grid, p, start.cells);
+        const FilmPattern f = filmPattern(s->grid, p, start.cells);
         std::printf("cube at %u: %.1f nm/mm, over two cells %.2f times the change over one\n", n, f.thickness_gradient_nm_per_mm,
                     two / one);
         EXPECT_GT(f.thickness_gradient_nm_per_mm, 10.0);

@@ -269,13 +269,13 @@ TEST(Fluid, MacCormackCarriesThicknessOnceAroundKeepingItsGradient) {
             if (i + 1 == int(std::lround(5.0 / p.dt))) energy_5s = filmFigures(s->grid, p, solver.state().cells).kinetic_energy_j;
         }
         const FluidState end = solver.state();
-        const FilmFigures after = filmFigures(s->grid, p, end.cells);
         double l1 = 0, norm = 0;
         forInterior(s->grid, [&](uint32_t i) {
             l1 += std::abs(double(end.cells[i].z) - start.cells[i].z) * s->grid.cell_pos[i].w;
             norm += std::abs(double(start.cells[i].z)) * s->grid.cell_pos[i].w;
         });
-        kept[maccormack] = after.thickness_gradient_nm_per_mm / before.thickness_gradient_nm_per_mm;
+        kept[maccormack] = filmPattern(s->grid, p, end.cells).thickness_gradient_nm_per_mm /
+                           filmPattern(s->grid, p, start.cells).thickness_gradient_nm_per_mm;
         std::printf("%s: %.1f%% of the mean thickness gradient kept after one turn, L1 error %.2e, kinetic energy after 5 s "
                     "%.4f of the start\n",
                     maccormack ? "MacCormack" : "semi-Lagrangian", 100 * kept[maccormack], l1 / norm,
