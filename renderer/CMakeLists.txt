@@ -63,16 +63,18 @@ add_library(bubble_core STATIC
   export/thickness_atlas.cpp
   export/film_mesh.cpp
   export/film_gltf.cpp
+  simulation/simulation_settings.cpp
+  simulation/simulation.cpp
+  ${BUBBLE_EMBEDDED_SHADERS_SOURCE}
 )
+set_source_files_properties(${BUBBLE_EMBEDDED_SHADERS_SOURCE} PROPERTIES OBJECT_DEPENDS "${BUBBLE_EMBEDDED_SHADER_FILES}")
 # The table bake's inner loops are written to vectorise.
 set_source_files_properties(film/film_lut.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")
 # The CPU reference runs the shared kernels cell by cell: at -O2 GCC stops inlining the
 # diffusion's vec4 kernels into the loop once they grow (docs/performance.md: what that cost).
 set_source_files_properties(fluid/cpu_solver.cpp burst/cpu_burst.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 target_include_directories(bubble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/shaders ${BUBBLE_GENERATED_DIR})
-target_compile_definitions(bubble_core
-  PUBLIC BUBBLE_COLORD_DIR="${BUBBLE_COLORD_DIR}"
-  PRIVATE BUBBLE_BUILD_SHADER_DIR="${BUBBLE_SHADER_OUTPUT_DIR}")
+target_compile_definitions(bubble_core PUBLIC BUBBLE_COLORD_DIR="${BUBBLE_COLORD_DIR}" PRIVATE BUBBLE_VERSION="${PROJECT_VERSION}")
 target_compile_options(bubble_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 target_link_libraries(bubble_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
                                          OpenImageIO::OpenImageIO Threads::Threads

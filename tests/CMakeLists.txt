@@ -4,7 +4,7 @@ add_compile_definitions(BUBBLE_SCENES_DIR="${CMAKE_SOURCE_DIR}/scenes" BUBBLE_GO
 
 # Every test runs with the validation layer on; a GPU test fails on any validation error.
 # Tests keep their pipeline cache in the build folder, not the user's.
-set(BUBBLE_TEST_ENV "BUBBLE_VALIDATE=1" "BUBBLE_SHADER_DIR=${BUBBLE_SHADER_OUTPUT_DIR}" "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
+set(BUBBLE_TEST_ENV "BUBBLE_VALIDATE=1" "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
 
 add_executable(bubble_unit_tests
   unit/cli_test.cpp

@@ -8,9 +8,8 @@
 #include "export/film_gltf.h"
 #include "export/film_mesh.h"
 #include "export/thickness_atlas.h"
-#include "fluid/flow_bounds.h"
-#include "fluid/gpu_solver.h"
 #include "render/image_output.h"
+#include "simulation/simulation.h"
 
 #include <nlohmann/json.hpp>
 
@@ -107,20 +106,19 @@ int runExport(const Arguments& arguments) {
     const int texture_bits = int(args.integer("--texture-bits", 16, 8, 16));
     if (texture_bits != 8 && texture_bits != 16) throw UsageError("--texture-bits: must be 8 or 16");
 
-    const SceneFile scene_file = loadSceneWithWarnings(scene, args);
-    const SceneSettings& scene_settings = scene_file.settings;
-    const FluidParams params = sequenceFluidParams(scene_settings, args);
-    sequence.followFps(params.dt);
-    const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
-    const uint64_t patches = uint64_t(surface.limit.patchCount());
-    const AtlasLayout atlas_layout = atlasLayout(uint32_t(patches), params.resolution);
-    MemoryEstimate{uint64_t(atlas_layout.width) * atlas_layout.height, patches * (params.resolution + 2) * (params.resolution + 2),
-                   patches * (tessellation + 1) * (tessellation + 1)}
-        .check(args);
-    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
-    vk::Context context(contextOptions(args));
-    GpuFluidSolver solver(context, grid, params);
-    const FilmMesh mesh = tessellateFilm(context, surface.limit, tessellation, atlas_layout);
+    SimulationSettings simulation = simulationSettings(args, scene);
+    simulation.default_resolution = kSequenceResolution;
+    simulation.burst = false; // the flow alone: a film that thins is exported as it is
+    simulation.image_pixels = [](uint32_t patches, uint32_t resolution) {
+        const AtlasLayout layout = atlasLayout(patches, resolution);
+        return uint64_t(layout.width) * layout.height;
+    };
+    simulation.tessellation = tessellation;
+    Simulation sim(std::move(simulation));
+    const SceneSettings& scene_settings = sim.scene();
+    sequence.followFps(sim.params().dt);
+    const AtlasLayout atlas_layout = atlasLayout(sim.grid().patches, sim.params().resolution);
+    const FilmMesh mesh = tessellateFilm(*sim.context(), sim.surface().limit, tessellation, atlas_layout);
 
     FilmExportView view;
     const OrbitCamera camera = sceneCamera(scene_settings, mesh.positions);
@@ -136,20 +134,17 @@ int runExport(const Arguments& arguments) {
         else writeFileAtomically(*mesh_out, filmGlb(mesh, scene_settings.film_ior, nullptr, view));
     }
 
-    FlowGuard guard(grid, params, filmFigures(grid, params, solver.state().cells));
-    uint64_t flow_steps = 0;
-    auto flowStep = [&] { guard.afterStep(solver, solver.step({}), ++flow_steps); };
-    for (long s = 0; s < sequence.prewarm; ++s) flowStep();
+    sim.step(sequence.prewarm);
     nlohmann::json last;
     double maps_clipped = 0; // the largest fraction of a PNG map's texels past its range
     for (int frame = 0; frame < frames; ++frame) {
-        for (long s = 0; s < (frame == 0 ? 0 : sequence.steps_per_frame); ++s) flowStep();
-        const FluidState state = solver.state();
-        guard.check(filmFigures(grid, params, state.cells), flow_steps);
+        if (frame > 0) sim.step(sequence.steps_per_frame);
+        sim.checkFlow();
+        const FluidState state = sim.state();
         ThicknessAtlas atlas;
         FilmTexture texture;
         writeFileAtomically(framePath(pattern, sequence.first_number + frame),
-                            filmFrameGlb(mesh, grid, state, scene_settings.film_ior, view, texture_bits, atlas, texture));
+                            filmFrameGlb(mesh, sim.grid(), state, scene_settings.film_ior, view, texture_bits, atlas, texture));
         if (maps) maps_clipped = std::max(maps_clipped, writeThicknessMap(framePath(*maps, sequence.first_number + frame), atlas, scene, state.time));
         last = {{"file", framePath(pattern, sequence.first_number + frame)},
                 {"time_s", state.time},
@@ -157,7 +152,7 @@ int runExport(const Arguments& arguments) {
                 {"thickness_max_nm", atlas.max_nm},
                 {"thickness_mean_nm", atlas.mean_nm},
                 {"texture_range_nm", {texture.thickness_min_nm, texture.thickness_max_nm}}};
-        requireNoValidationErrors(context);
+        requireNoValidationErrors(*sim.context());
     }
     const nlohmann::json summary = {{"frames", frames},
                                     {"pattern", pattern},

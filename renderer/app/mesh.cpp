@@ -108,7 +108,7 @@ int runMesh(const Arguments& arguments) {
     }
     if (auto obj = args.get("--obj")) {
         // Each OBJ vertex is also about 80 bytes of text.
-        MemoryEstimate{0, 0, uint64_t(cage.quads.size()) * (tessellation + 1) * (tessellation + 1) * 2}.check(args);
+        MemoryEstimate{0, 0, uint64_t(cage.quads.size()) * (tessellation + 1) * (tessellation + 1) * 2}.check(maxMemoryBytes(args), flagName);
         LimitSurface surface(cage.positions, cage.quads, path, options);
         vk::Context context(contextOptions(args));
         const auto points = tessellatedLimitPoints(context, surface, tessellation);

@@ -1,21 +1,14 @@
 // `bubble render`: frames of the bubble drawn offscreen, read back and written as PNG or EXR.
 #include "app/commands.h"
 #include "app/output_files.h"
-#include "film/film_lut.h"
-#include "burst/film_burst.h"
-#include "burst/gpu_burst.h"
-#include "fluid/gpu_solver.h"
-#include "fluid/fluid_state.h"
-#include "fluid/flow_bounds.h"
-#include "render/bubble_renderer.h"
-#include "render/image_output.h"
-#include "render/legend.h"
-#include "common/colormap.h"
 #include "app/scene_setup.h"
 #include "base/file_names.h"
 #include "base/work_queue.h"
+#include "common/colormap.h"
+#include "render/image_output.h"
+#include "render/legend.h"
 #include "scene/setting_ranges.h"
-
+#include "simulation/simulation.h"
 
 #include <chrono>
 #include <filesystem>
@@ -154,70 +147,54 @@ int runRender(const Arguments& arguments) {
     if (!passes.empty() && !exr) throw UsageError("--passes: needs EXR frames (--out PATTERN.exr)");
     if (video) files.output("--video", *video, {".mp4", ".mov", ".mkv", ".webm"});
     if (video && !haveFfmpeg()) throw std::runtime_error("--video: ffmpeg is not installed (Debian package ffmpeg)");
-    const SceneFile scene_file = loadSceneWithWarnings(scene, args);
-    const SceneSettings& scene_settings = scene_file.settings;
+    SimulationSettings simulation = simulationSettings(args, scene);
+    simulation.default_resolution = kSequenceResolution;
+    simulation.image_pixels = [&](uint32_t, uint32_t) { return uint64_t(width) * uint64_t(height); };
+    simulation.tessellation = uint32_t(args.integer("--tessellation", 16, 1, 128));
+    // Checked before the scene is read, as every flag is.
+    const std::string debug_view_name = args.getOr("--debug-view", "shaded");
+    const uint32_t debug_view_number = debugView(debug_view_name);
+    Simulation sim(std::move(simulation));
+    const SceneSettings& scene_settings = sim.scene();
     if (!args.has("--environment")) files.input("the scene's environment", scene_settings.environment);
-    const FluidParams params = sequenceFluidParams(scene_settings, args);
-    const BurstParams burst_params = burstFromArgs(args, scene_settings.burst);
+    const FluidParams& params = sim.params();
+    const BurstParams& burst_params = sim.burstParams();
     sequence.followFps(params.dt);
     RenderSettings settings;
     applySceneLighting(scene_settings, settings);
     settings.exposure = float(args.setting("exposure", scene_settings.exposure));
-    settings.tessellation = uint32_t(args.integer("--tessellation", 16, 1, 128));
-    settings.debug_view = debugView(args.getOr("--debug-view", "shaded"));
+    settings.tessellation = sim.settings().tessellation;
+    settings.debug_view = debug_view_number;
     settings.whole_hdr = exr; // EXR frames are the HDR image; PNG frames the display one
     const std::string environment = applyEnvironment(args, scene_settings, settings);
 
-    const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
-    const uint64_t patches = uint64_t(surface.limit.patchCount());
-    MemoryEstimate{uint64_t(width) * uint64_t(height), patches * (params.resolution + 2) * (params.resolution + 2),
-                   patches * (settings.tessellation + 1) * (settings.tessellation + 1)}
-        .check(args);
-    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
-    const nlohmann::json run = runRecord(scene, params, grid.extent * params.metres_per_unit);
+    const FluidGrid& grid = sim.grid();
+    const nlohmann::json run = sim.runRecord();
     std::printf("bubble: %s model, %u x %u^2 cells, %dx%d\n", filmModelName(params.model), grid.patches, grid.n, width, height);
-    vk::Context context(contextOptions(args));
-    GpuFluidSolver solver(context, grid, params);
-    const FilmLuts luts = sceneFilmLuts(scene_settings);
-    const VkFormat display_format = VK_FORMAT_R16G16B16A16_SFLOAT; // display-referred, sRGB-encoded on write
-    BubbleRenderer renderer(context, surface.limit, luts, display_format, settings,
-                            environment);
-    vk::OffscreenTarget output(context, uint32_t(width), uint32_t(height), display_format);
+    vk::Context& context = *sim.context();
+    BubbleRenderer& renderer = sim.renderer(settings, environment);
+    const vk::OffscreenTarget output(context, uint32_t(width), uint32_t(height), VK_FORMAT_R16G16B16A16_SFLOAT);
     const ShotCamera shot(scene_settings, args, renderer.vertices(), float(width) / float(height));
 
     // The burst: checked after every flow step; once it runs, the flow stands still and each
     // frame moves its clock on by the frame's time over the slowdown.
-    GpuBurstEngine burst_engine(context, grid);
-    FilmBurst burst(grid, params, burst_params, burst_engine);
-    const vk::Buffer burst_drawn(context, GpuBurstEngine::drawBytes(grid), GpuBurstEngine::kDrawUsage, vk::MemoryUse::GpuOnly);
-    long flow_steps = 0;
     int burst_frame = -1;
-    FlowGuard guard(grid, params, filmFigures(grid, params, solver.state().cells));
-    auto flowStep = [&] {
-        const StepReport report = solver.step({}); // it submits the pressure solve's V-cycles one at a time while they are needed
-        ++flow_steps;
-        burst_engine.setFilm(solver.currentState());
-        burst.afterFlowStep(double(flow_steps) * params.dt, [&] { return solver.state().cells; });
-        guard.afterStep(solver, report, uint64_t(flow_steps), burst.started()); // a diverged film "ruptures"
-    };
     // Where the run starts: the latest checkpoint at or before the range's first frame (it holds
     // the flow after that frame's steps), else the shot's start and its prewarm.
-    CheckpointInfo info = checkpointInfo(grid, params);
+    CheckpointInfo info = sim.checkpointInfo();
     info.shot = sequence.timing();
     int start_frame = 0;
     bool resumed = false;
     if (state_pattern && args.has("--frame-range"))
         for (int c = range_first; c >= 0 && !resumed; --c)
             if (const std::string path = framePath(*state_pattern, sequence.first_number + c); std::filesystem::exists(path)) {
-                const FluidState state = loadFluidState(path, info);
-                solver.setState(state);
-                flow_steps = long(state.steps);
+                sim.loadState(path, info);
                 start_frame = c;
                 resumed = true;
                 std::printf("bubble: resuming at frame %d from %s\n", sequence.first_number + c, path.c_str());
             }
     if (!resumed)
-        for (long s = 0; s < sequence.prewarm && !burst.started(); ++s) flowStep();
+        for (long s = 0; s < sequence.prewarm && !sim.bursting(); ++s) sim.flowStep();
     const bool progress = isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
     const double frame_seconds = double(sequence.steps_per_frame) * params.dt; // the shot's clock
@@ -239,27 +216,19 @@ int runRender(const Arguments& arguments) {
         camera.yaw += float(orbit * M_PI / 180.0 * (frames > 1 ? double(frame) / frames : 0.0));
         const long frame_steps = frame == start_frame ? 0 : sequence.steps_per_frame;
         for (long s = 0; s < frame_steps; ++s) {
-            if (burst.started()) { // the rest of the frame's time, slowed down
-                burst.advance(double(frame_steps - s) * params.dt / burst_params.slowdown);
+            if (sim.bursting()) { // the rest of the frame's time, slowed down
+                sim.advanceBurst(double(frame_steps - s) * params.dt / burst_params.slowdown);
                 break;
             }
-            flowStep();
+            sim.flowStep();
         }
-        if (burst.started() && burst_frame < 0) burst_frame = frame;
-        if (!burst.started()) // no frame of a diverged flow (nor of a resumed one)
-            guard.check(filmFigures(grid, params, solver.state().cells), uint64_t(flow_steps));
+        if (sim.bursting() && burst_frame < 0) burst_frame = frame;
+        if (!sim.bursting()) sim.checkFlow(); // no frame of a diverged flow (nor of a resumed one)
         // (not while the film bursts: checkpoints hold no burst, so a resume re-runs it)
-        if (save_every > 0 && frame % save_every == 0 && !(resumed && frame == start_frame) && !burst.started())
-            saveFluidState(framePath(*state_pattern, sequence.first_number + frame), solver.state(), info);
+        if (save_every > 0 && frame % save_every == 0 && !(resumed && frame == start_frame) && !sim.bursting())
+            sim.saveState(framePath(*state_pattern, sequence.first_number + frame), info);
         if (frame < range_first || frame > range_last) continue; // the flow outside the range: no frame
-        renderer.settings().burst = burst.started();
-        renderer.settings().droplets = burst.started() && burst_params.droplets ? uint32_t(grid.cellCount()) : 0u;
-        const vk::Buffer& drawn = burst.started() ? burst_drawn : solver.currentState();
-        context.submitOnce([&](VkCommandBuffer cmd) {
-            if (burst.started()) burst_engine.recordDraw(cmd, burst.clock().push(burst.clock().clock()), burst_drawn);
-            renderer.record(cmd, drawn, grid.n, camera, output.color().get(), output.color().view(), {uint32_t(width), uint32_t(height)});
-            vk::transition(cmd, output.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-        });
+        sim.draw(camera, output);
         const std::string path = framePath(pattern, sequence.first_number + frame);
         auto readHdr = [&] {
             return vk::linearRgba(vk::readbackImage(context, renderer.hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
@@ -268,7 +237,7 @@ int runRender(const Arguments& arguments) {
         std::vector<float> rgba = exr ? readHdr() : output.readbackRgba(context);
         if (legend) burnLegend(rgba, width, height, *legend);
         ImageWriteOptions frame_options = write_options;
-        frame_options.metadata = frameMetadata(run, sequence.first_number + frame, burst.time(double(flow_steps) * params.dt));
+        frame_options.metadata = frameMetadata(run, sequence.first_number + frame, sim.time());
         auto repair = [](const std::string& file, std::vector<float>& pixels) {
             if (const size_t bad = replaceNonFinite(pixels))
                 std::fprintf(stderr, "bubble: warning: %s: %zu non-finite pixel values set to 0\n", file.c_str(), bad);
@@ -289,11 +258,7 @@ int runRender(const Arguments& arguments) {
                 s.debug_view = pass->view;
                 s.transparent_background = pass->transparent;
                 s.unit_background = pass->unit_background;
-                if (!pass->droplets) s.droplets = 0;
-                context.submitOnce([&](VkCommandBuffer cmd) {
-                    renderer.record(cmd, drawn, grid.n, camera, output.color().get(), output.color().view(),
-                                    {uint32_t(width), uint32_t(height)});
-                });
+                sim.draw(camera, output, pass->droplets, false);
                 renderer.settings() = beauty;
                 layers.push_back(readHdr());
                 replaceNonFinite(layers.back());
@@ -331,8 +296,8 @@ int runRender(const Arguments& arguments) {
         if (std::system(command.c_str()) != 0) throw std::runtime_error("--video: ffmpeg failed to encode " + *video);
     }
     if (burst_frame >= 0)
-        std::printf("bubble: the film burst at %.4f s (frame %d)%s\n", burst.clock().startTime(), burst_frame,
-                    burst.gone() ? "; it was gone by the last frame" : "");
+        std::printf("bubble: the film burst at %.4f s (frame %d)%s\n", *sim.burstStart(), burst_frame,
+                    sim.gone() ? "; it was gone by the last frame" : "");
     const std::string first_file = framePath(pattern, sequence.first_number + range_first);
     if (to_render == 1) std::printf("wrote 1 frame to %s\n", first_file.c_str());
     else std::printf("wrote %d frames to %s: %s to %s\n", to_render, pattern.c_str(), first_file.c_str(),

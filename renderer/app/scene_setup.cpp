@@ -1,5 +1,7 @@
 #include "app/scene_setup.h"
 
+#include "app/commands.h"
+
 #include "scene/setting_ranges.h"
 
 #include <algorithm>
@@ -48,13 +50,29 @@ std::vector<OptionSpec> physicsOptions() {
     return options;
 }
 
-FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams p) {
+std::string flagName(std::string_view key) {
+    if (key == "thickness_min_nm" || key == "thickness_max_nm") return "--thickness-nm";
+    return settingFlag(key);
+}
+
+SimulationSettings simulationSettings(const ParsedArgs& args, const std::string& scene) {
+    SimulationSettings s;
+    s.scene = scene;
+    s.name = flagName;
+    s.allow_outside_uris = args.has("--allow-outside-uris");
+    s.max_memory_bytes = maxMemoryBytes(args);
+    s.cpu = args.has("--cpu");
+    s.device = contextOptions(args);
     if (auto model = args.get("--model")) {
         const auto named = filmModelNamed(*model);
         if (!named) throw UsageError("--model: '" + *model + "' is not chemomechanical or stam");
-        p.model = *named;
+        s.model = *named;
     }
-    for (const PhysicsSetting& s : kPhysicsSettings) p.*(s.member) = args.setting(s.key, p.*(s.member));
+    // Each flag is checked against its range as it is read (ParsedArgs::setting).
+    for (const PhysicsSetting& p : kPhysicsSettings)
+        if (args.has(settingFlag(p.key))) s.values[p.key] = args.setting(p.key, 0.0);
+    for (const char* key : {"resolution", "seed", "residual", "burst_time", "burst_slowdown"})
+        if (args.has(settingFlag(key))) s.values[key] = args.setting(key, 0.0);
     if (auto range = args.get("--thickness-nm")) {
         const size_t colon = range->find(':');
         char* end = nullptr;
@@ -72,43 +90,21 @@ FluidParams physicsFromArgs(const ParsedArgs& args, FluidParams p) {
             if (const std::string problem = settingProblem(settingRange("thickness_min_nm"), v); !problem.empty())
                 throw UsageError("--thickness-nm: " + problem);
         if (high < low) throw UsageError("--thickness-nm: the maximum " + settingNumber(high) + " is below the minimum " + settingNumber(low));
-        p.thickness_min_nm = low;
-        p.thickness_max_nm = high;
+        s.values["thickness_min_nm"] = low;
+        s.values["thickness_max_nm"] = high;
     }
-    p.seed = uint64_t(args.setting("seed", double(p.seed)));
-    p.residual = args.setting("residual", p.residual);
-    if (args.has("--seed-faithful")) {
-        if (args.getOr("--model", "stam") != "stam")
-            throw UsageError("--seed-faithful: the seed paper's film is Stam's model, not --model " + *args.get("--model"));
-        p.seed_faithful = true;
-        p.model = FilmModel::Stam;
-    }
+    s.seed_faithful = args.has("--seed-faithful");
     if (args.has("--maccormack") && args.has("--semi-lagrangian"))
         throw UsageError("--maccormack and --semi-lagrangian: give one advection");
     if (args.has("--uniform-surfactant") && args.has("--proportional-surfactant"))
         throw UsageError("--uniform-surfactant and --proportional-surfactant: give one initial surfactant");
-    if (args.has("--maccormack")) p.maccormack = true;
-    if (args.has("--semi-lagrangian")) p.maccormack = false;
-    if (args.has("--uniform-surfactant")) p.uniform_surfactant = true;
-    if (args.has("--proportional-surfactant")) p.uniform_surfactant = false;
-    // A film with no liquid has nothing to flow, and no checkpoint of it could be read back.
-    if (!(p.thickness_max_nm > 0))
-        throw UsageError(std::string(args.has("--thickness-nm") ? "--thickness-nm" : "the scene's thickness_max_nm") + ": " +
-                         settingNumber(p.thickness_max_nm) + " nm everywhere is a film of no volume (give it a thickness above 0)");
-    // A flag the run's model does not read is a mistake worth a word, not an error: scripts
-    // switch --model and keep the rest.
-    const bool stam = p.model == FilmModel::Stam;
-    const char* only_chemomechanical[] = {"temperature", "air_friction", "air_flow", "air_scale"};
-    const char* only_stam[] = {"drainage", "buoyancy"};
-    for (const char* key : only_chemomechanical)
-        if (stam && args.has(settingFlag(key)))
-            std::fprintf(stderr, "bubble: warning: %s is a setting of the chemomechanical model: Stam's model ignores it\n",
-                         settingFlag(key).c_str());
-    for (const char* key : only_stam)
-        if (args.has(settingFlag(key)) && (!stam || p.seed_faithful))
-            std::fprintf(stderr, "bubble: warning: %s is a setting of Stam's model: %s ignores it\n", settingFlag(key).c_str(),
-                         p.seed_faithful ? "--seed-faithful (no drainage, no buoyancy)" : "the chemomechanical model");
-    return p;
+    if (args.has("--maccormack")) s.maccormack = true;
+    if (args.has("--semi-lagrangian")) s.maccormack = false;
+    if (args.has("--uniform-surfactant")) s.uniform_surfactant = true;
+    if (args.has("--proportional-surfactant")) s.uniform_surfactant = false;
+    s.burst_at = pointOption(args, "--burst-at", "burst_at");
+    s.droplets = !args.has("--no-droplets");
+    return s;
 }
 
 std::vector<OptionSpec> burstOptions() {
@@ -118,32 +114,6 @@ std::vector<OptionSpec> burstOptions() {
         {"--burst-slowdown", "F", "frames show a burst this many times slower than it happens (default 250: a bubble of 5 cm radius in about 2 s)"},
         {"--no-droplets", "", "the rim sheds no droplets"},
     };
-}
-
-nlohmann::json runRecord(const std::string& scene, const FluidParams& params, double bubble_size_m) {
-    nlohmann::json physics = nlohmann::json::object();
-    for (const PhysicsSetting& s : kPhysicsSettings) physics[s.key] = params.*(s.member);
-    physics["viscosity"] = modelViscosity(params);
-    physics["gravity"] = modelGravity(params);
-    physics["air_friction"] = airFriction(params, bubble_size_m);
-    physics["thickness_min_nm"] = params.thickness_min_nm;
-    physics["thickness_max_nm"] = params.thickness_max_nm;
-    physics["resolution"] = params.resolution;
-    physics["uniform_surfactant"] = params.uniform_surfactant;
-    physics["maccormack"] = params.maccormack;
-    return {{"version", BUBBLE_VERSION}, {"scene", scene}, {"model", filmModelName(params.model)}, {"seed", params.seed},
-            {"physics", physics}};
-}
-
-std::vector<std::pair<std::string, std::string>> frameMetadata(const nlohmann::json& run, int frame, double time_s) {
-    std::vector<std::pair<std::string, std::string>> out;
-    for (const auto& [key, value] : run.items()) out.push_back({"bubble:" + key, value.is_string() ? value.get<std::string>() : value.dump()});
-    out.push_back({"bubble:frame", std::to_string(frame)});
-    char time[32];
-    std::snprintf(time, sizeof time, "%.9g", time_s);
-    out.push_back({"bubble:time_s", time});
-    out.push_back({"Software", std::string("bubble ") + BUBBLE_VERSION});
-    return out;
 }
 
 std::vector<OptionSpec> environmentOptions() {
@@ -201,16 +171,6 @@ std::optional<glm::dvec3> pointOption(const ParsedArgs& args, const std::string&
     return point;
 }
 
-BurstParams burstFromArgs(const ParsedArgs& args, BurstParams burst) {
-    if (auto at = pointOption(args, "--burst-at", "burst_at")) burst.at = *at;
-    burst.time = args.setting("burst_time", burst.time);
-    burst.slowdown = args.setting("burst_slowdown", burst.slowdown);
-    if (args.has("--no-droplets")) burst.droplets = false;
-    if (args.has("--burst-time") && !burst.at)
-        throw UsageError("--burst-time: needs --burst-at X,Y,Z (or the scene's burst_at): where the film ruptures");
-    return burst;
-}
-
 FrameSequence frameSequence(const ParsedArgs& args) {
     FrameSequence sequence;
     sequence.frames = int(args.integer("--frames", 1, 1, 1000000));
@@ -237,52 +197,10 @@ void FrameSequence::followFps(double dt) {
                      steps_per_frame, 1.0 / (double(steps_per_frame) * dt));
 }
 
-FluidParams sequenceFluidParams(const SceneSettings& scene, const ParsedArgs& args) {
-    FluidParams params = physicsFromArgs(args, scene.fluid);
-    params.resolution = uint32_t(args.setting("resolution", scene.has_resolution ? params.resolution : 32));
-    return params;
-}
-
 double maxMemoryBytes(const ParsedArgs& args) {
     const double limit_gb = args.number("--max-memory-gb", 8.0);
     if (!(limit_gb > 0 && limit_gb < 1e6)) throw UsageError("--max-memory-gb: must be in (0, 1e6)");
     return limit_gb * 1e9;
-}
-
-void MemoryEstimate::check(const ParsedArgs& args) const {
-    // Bytes per item, measured on the cube (gpu_memory_bytes) with CPU copies and headroom.
-    constexpr double kBytesPerPixel = 48, kBytesPerCell = 512, kBytesPerVertex = 96;
-    const double image = double(image_pixels) * kBytesPerPixel, fluid = double(fluid_cells) * kBytesPerCell,
-                 surface = double(surface_vertices) * kBytesPerVertex;
-    const double total = image + fluid + surface;
-    const double limit_gb = maxMemoryBytes(args) / 1e9;
-    if (total <= limit_gb * 1e9) return;
-    char text[320];
-    std::snprintf(text, sizeof text,
-                  "this run would need about %.1f GB (images %.1f GB, flow %.1f GB, tessellated surface %.1f GB), "
-                  "over the limit of %g GB: lower --size, --resolution or --tessellation, or raise --max-memory-gb",
-                  total / 1e9, image / 1e9, fluid / 1e9, surface / 1e9, limit_gb);
-    throw UsageError(text);
-}
-
-SceneFile loadSceneWithWarnings(const std::string& scene, const ParsedArgs& args) {
-    GltfReadOptions options;
-    options.allow_outside_uris = args.has("--allow-outside-uris");
-    SceneFile file = loadSceneFile(scene, options);
-    for (const auto& w : file.settings.warnings) std::fprintf(stderr, "bubble: warning: %s\n", w.c_str());
-    return file;
-}
-
-FilmLuts sceneFilmLuts(const SceneSettings& scene) {
-    FilmLutParams params;
-    params.ior = scene.film_ior;
-    return bakeFilmLuts(Colorimetry("D65"), params);
-}
-
-void applySceneLighting(const SceneSettings& scene, RenderSettings& settings) {
-    settings.exposure = scene.exposure;
-    if (scene.sun_direction) settings.sun_direction = *scene.sun_direction;
-    settings.sun_radiance = scene.sun_intensity;
 }
 
 std::vector<OptionSpec> cameraOptions() {
@@ -318,14 +236,6 @@ OrbitCamera ShotCamera::at(double seconds) const {
     const SceneCamera c = animation_->at(seconds);
     OrbitCamera camera = cameraLookingFrom(c.position, c.forward, fov_ ? *fov_ : c.yfov, centre_);
     return camera;
-}
-
-OrbitCamera sceneCamera(const SceneSettings& scene, const std::vector<glm::vec3>& surface_vertices) {
-    glm::vec3 centre;
-    float radius;
-    boundingSphere(surface_vertices, centre, radius);
-    if (scene.camera) return cameraLookingFrom(scene.camera->position, scene.camera->forward, scene.camera->yfov, centre);
-    return frameSphere(centre, radius);
 }
 
 } // namespace bubble

@@ -129,7 +129,8 @@ int runView(const Arguments& arguments) {
     files.input("the scene", scene);
     files.input("--environment", args.getOr("--environment", ""));
     if (screenshot_path) files.output("--screenshot", *screenshot_path, {".png", ".exr"});
-    const SceneFile scene_file = loadSceneWithWarnings(scene, args);
+    const SimulationSettings simulation = simulationSettings(args, scene);
+    const SceneFile scene_file = loadScene(simulation);
     const SceneSettings& scene_settings = scene_file.settings;
     if (!args.has("--environment")) files.input("the scene's environment", scene_settings.environment);
     const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
@@ -143,14 +144,13 @@ int runView(const Arguments& arguments) {
     for (uint32_t i = 0; i < extension_count; ++i) options.instance_extensions.emplace_back(extensions[i]);
     vk::Context context(options);
 
-    FluidParams params = physicsFromArgs(args, scene_settings.fluid);
+    FluidParams params = resolveFluidParams(simulation, scene_settings);
     const bool cpu_device = context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
-    const long default_resolution = scene_settings.has_resolution ? long(params.resolution) : (cpu_device ? 32 : 64);
-    params.resolution = uint32_t(args.setting("resolution", double(default_resolution)));
+    if (!simulation.values.count("resolution") && !scene_settings.has_resolution) params.resolution = cpu_device ? 32 : 64;
     const uint64_t patches = uint64_t(surface.limit.patchCount());
     MemoryEstimate{uint64_t(width) * uint64_t(height), patches * (params.resolution + 2) * (params.resolution + 2),
                    patches * (RenderSettings{}.tessellation + 1) * (RenderSettings{}.tessellation + 1)}
-        .check(args);
+        .check(simulation.max_memory_bytes, flagName);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     // The panel's sliders show what the model makes of the defaults.
     params.viscosity = modelViscosity(params);
@@ -160,7 +160,7 @@ int runView(const Arguments& arguments) {
     std::printf("bubble: %s model, %u x %u^2 cells\n", filmModelName(params.model), grid.patches, grid.n);
     // The burst: its seed pass after each step (the host sees what it found a frame or two
     // later), its sub-steps recorded into the frames, each frame dt / slowdown of its time.
-    BurstParams burst_params = burstFromArgs(args, scene_settings.burst);
+    BurstParams burst_params = resolveBurstParams(simulation, scene_settings);
     GpuBurstEngine burst_engine(context, grid);
     auto burst = std::make_unique<FilmBurst>(grid, params, burst_params, burst_engine);
     const FilmBurst::FilmCells film_cells = [&] { return solver.state().cells; };

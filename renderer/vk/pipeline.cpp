@@ -2,42 +2,23 @@
 
 #include "vk/check.h"
 #include "vk/context.h"
+#include "vk/embedded_shaders.h"
 
-#include <cstdlib>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <stdexcept>
-
-#ifndef BUBBLE_BUILD_SHADER_DIR
-#define BUBBLE_BUILD_SHADER_DIR "shaders"
-#endif
 
 namespace bubble::vk {
 
-std::string shaderDirectory() {
-    if (const char* env = std::getenv("BUBBLE_SHADER_DIR"); env && *env) return env;
-    std::error_code ec;
-    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (!ec) {
-        const auto beside = exe.parent_path() / "shaders";
-        if (std::filesystem::is_directory(beside)) return beside.string();
-    }
-    return BUBBLE_BUILD_SHADER_DIR;
-}
-
 ShaderModule loadShader(VkDevice device, const std::string& name) {
-    const std::string path = shaderDirectory() + "/" + name + ".spv";
-    std::ifstream file(path, std::ios::binary | std::ios::ate);
-    if (!file) throw std::runtime_error("cannot open compiled shader " + path);
-    const auto size = size_t(file.tellg());
-    if (size == 0 || size % 4 != 0) throw std::runtime_error("corrupt SPIR-V file " + path);
-    std::vector<uint32_t> code(size / 4);
-    file.seekg(0);
-    file.read(reinterpret_cast<char*>(code.data()), std::streamsize(size));
+    const EmbeddedShader* shader = nullptr;
+    for (size_t k = 0; k < kEmbeddedShaderCount && !shader; ++k)
+        if (name == kEmbeddedShaders[k].name) shader = &kEmbeddedShaders[k];
+    if (!shader) throw std::runtime_error("no compiled shader " + name + " in this build");
+    const size_t size = size_t(shader->end - shader->begin);
+    if (size == 0 || size % 4 != 0) throw std::runtime_error("corrupt SPIR-V of shader " + name);
     VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     info.codeSize = size;
-    info.pCode = code.data();
+    info.pCode = reinterpret_cast<const uint32_t*>(shader->begin); // aligned to 4 by the assembler
     VkShaderModule module;
     VK_CHECK(vkCreateShaderModule(device, &info, nullptr, &module));
     return ShaderModule(device, module);

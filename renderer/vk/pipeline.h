@@ -1,5 +1,5 @@
 #pragma once
-// Shader modules from the SPIR-V compiled at build time, descriptor set layouts and sets,
+// Shader modules from the SPIR-V compiled at build time (built into the library), descriptor set layouts and sets,
 // pipeline layouts (push constants within the device limit), compute and graphics pipelines.
 #include "vk/handle.h"
 
@@ -11,9 +11,6 @@ namespace bubble::vk {
 
 class Context;
 
-// Where the compiled shaders are: $BUBBLE_SHADER_DIR, else `shaders/` beside the executable,
-// else the build tree this binary came from.
-std::string shaderDirectory();
 // `name` is the source path under shaders/ without ".glsl", e.g. "test/fill.comp".
 ShaderModule loadShader(VkDevice device, const std::string& name);
 

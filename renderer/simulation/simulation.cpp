@@ -1,0 +1,329 @@
+#include "simulation/simulation.h"
+
+#include "burst/cpu_burst.h"
+#include "burst/gpu_burst.h"
+#include "film/film_lut.h"
+#include "fluid/cpu_solver.h"
+#include "fluid/gpu_solver.h"
+#include "fluid/state_fields.h"
+#include "fluid/step_plan.h"
+#include "render/camera.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+namespace bubble {
+
+namespace {
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+constexpr VkFormat kDisplayFormat = VK_FORMAT_R16G16B16A16_SFLOAT; // display-referred, sRGB-encoded on write
+
+} // namespace
+
+Simulation::Simulation(SimulationSettings settings)
+    : settings_(std::move(settings)), scene_file_(loadScene(settings_)), params_(resolveFluidParams(settings_, scene_file_.settings)),
+      burst_params_(settings_.burst ? resolveBurstParams(settings_, scene_file_.settings) : BurstParams{}),
+      surface_(buildSubdivisionSurface(scene_file_.soup, settings_.scene)), grid_(checkedGrid()) {
+    start_ = initialFluidState(grid_, params_);
+    if (settings_.cpu) {
+        solver_ = std::make_unique<CpuFluidSolver>(grid_, params_);
+    } else {
+        context_ = std::make_unique<vk::Context>(settings_.device);
+        auto gpu = std::make_unique<GpuFluidSolver>(*context_, grid_, params_);
+        gpu_ = gpu.get();
+        solver_ = std::move(gpu);
+    }
+    host_film_ = start_.cells;
+    if (settings_.burst) {
+        if (gpu_) {
+            auto engine = std::make_unique<GpuBurstEngine>(*context_, grid_);
+            gpu_burst_ = engine.get();
+            burst_engine_ = std::move(engine);
+        } else {
+            burst_engine_ = std::make_unique<CpuBurstEngine>(grid_, host_film_);
+        }
+        burst_ = std::make_unique<FilmBurst>(grid_, params_, burst_params_, *burst_engine_);
+    }
+    restart(start_);
+}
+
+Simulation::~Simulation() = default;
+
+FluidGrid Simulation::checkedGrid() const {
+    const uint64_t patches = uint64_t(surface_.limit.patchCount());
+    const uint64_t tessellated = settings_.tessellation ? patches * (settings_.tessellation + 1) * (settings_.tessellation + 1) : 0;
+    MemoryEstimate{settings_.image_pixels ? settings_.image_pixels(uint32_t(patches), params_.resolution) : 0,
+                   patches * (params_.resolution + 2) * (params_.resolution + 2), tessellated}
+        .check(settings_.max_memory_bytes, settings_.name);
+    return buildFluidGrid(surface_, params_.resolution);
+}
+
+void Simulation::restart(const FluidState& state) {
+    start_ = state;
+    solver_->setState(state);
+    host_film_ = state.cells;
+    first_ = filmFigures(grid_, params_, state.cells);
+    guard_ = std::make_unique<FlowGuard>(grid_, params_, first_);
+    steps_ = 0;
+    flow_steps_ = 0;
+    iterations_ = 0;
+    capped_steps_ = 0;
+    step_ms_.clear();
+}
+
+StepReport Simulation::flowStep() {
+    const auto t0 = std::chrono::steady_clock::now();
+    const StepReport report = solver_->step({}); // the GPU's submits the pressure solve's V-cycles while they are needed
+    const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    step_ms_.push_back(gpu_ ? gpu_->lastStepMilliseconds() : wall_ms);
+    iterations_ += report.pressure_cycles;
+    if (report.pressure_cycles >= params_.max_pressure_cycles && report.residual > params_.residual) ++capped_steps_;
+    ++flow_steps_;
+    if (burst_) {
+        if (gpu_burst_) gpu_burst_->setFilm(gpu_->currentState());
+        else host_film_ = solver_->state().cells;
+        burst_->afterFlowStep(start_.time + double(flow_steps_) * params_.dt, [this] { return solver_->state().cells; });
+    }
+    guard_->afterStep(*solver_, report, totalSteps(), bursting()); // a diverged film "ruptures"
+    return report;
+}
+
+void Simulation::advanceBurst(double seconds) {
+    if (burst_) burst_->advance(seconds);
+}
+
+StepReport Simulation::step(long n) {
+    StepReport report;
+    for (long s = 0; s < n; ++s, ++steps_) {
+        if (bursting()) {
+            report = {};
+            advanceBurst(params_.dt); // the flow stands still while the film bursts
+        } else {
+            report = flowStep();
+        }
+    }
+    return report;
+}
+
+bool Simulation::bursting() const { return burst_ && burst_->started(); }
+std::optional<double> Simulation::burstStart() const {
+    return bursting() ? std::optional<double>(burst_->clock().startTime()) : std::nullopt;
+}
+
+bool Simulation::gone() const { return burst_ && burst_->gone(); }
+
+double Simulation::time() const {
+    const double flow_time = start_.time + double(flow_steps_) * params_.dt; // the solver's clock, without reading its state back
+    return burst_ ? burst_->time(flow_time) : flow_time;
+}
+
+nlohmann::json Simulation::runRecord() const {
+    return bubble::runRecord(settings_.scene, params_, grid_.extent * params_.metres_per_unit);
+}
+
+FluidState Simulation::state() const { return solver_->state(); }
+
+std::vector<glm::vec4> Simulation::burstRecord() const {
+    return burst_engine_ ? burst_engine_->record() : std::vector<glm::vec4>(grid_.cellCount(), glm::vec4(0.0f));
+}
+
+std::vector<float> Simulation::thicknessNm() const {
+    const FluidState s = state();
+    std::vector<float> out;
+    out.reserve(grid_.interiorCount());
+    forEachInterior(grid_, [&](int, int, int, int index) { out.push_back(s.cells[size_t(index)].z); });
+    return out;
+}
+
+std::vector<float> Simulation::surfactant() const {
+    const FluidState s = state();
+    const StateSlot g = stateSlot(stateField("surfactant"));
+    std::vector<float> out;
+    out.reserve(grid_.interiorCount());
+    forEachInterior(grid_, [&](int, int, int, int index) { out.push_back(s.cells[g.plane * grid_.cellCount() + size_t(index)][int(g.lane)]); });
+    return out;
+}
+
+std::vector<glm::dvec3> Simulation::velocityWorld() const {
+    const FluidState s = state();
+    std::vector<glm::dvec3> out;
+    out.reserve(grid_.interiorCount());
+    forEachInterior(grid_, [&](int, int, int, int index) { out.push_back(worldVelocity(grid_, params_, uint32_t(index), s.cells[size_t(index)])); });
+    return out;
+}
+
+std::vector<glm::dvec3> Simulation::cellPositions() const {
+    std::vector<glm::dvec3> out;
+    out.reserve(grid_.interiorCount());
+    const double m = params_.metres_per_unit;
+    forEachInterior(grid_, [&](int, int, int, int index) { out.push_back(glm::dvec3(glm::vec3(grid_.cell_pos[size_t(index)])) * m); });
+    return out;
+}
+
+std::string Simulation::cellTable() const {
+    const FluidState s = state();
+    const std::vector<glm::vec4> record = burstRecord();
+    const double burst_start = burst_ ? burst_->clock().startTime() : 0.0;
+    std::string csv = "patch,i,j,x,y,z,area_m2,thickness_nm,surfactant,ux,uy,uz,arrival_time_s\n";
+    const double m = params_.metres_per_unit, inv_cells = 1.0 / (double(grid_.n) * grid_.n);
+    const StateSlot g = stateSlot(stateField("surfactant"));
+    char row[384];
+    forEachInterior(grid_, [&](int p, int x, int y, int index) {
+        const size_t i = size_t(index);
+        const glm::vec4 c = s.cells[i], at = grid_.cell_pos[i];
+        const glm::dvec3 u = worldVelocity(grid_, params_, uint32_t(i), c);
+        std::snprintf(row, sizeof row, "%d,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,", p, x, y, at.x * m, at.y * m, at.z * m,
+                      at.w * inv_cells * m * m, c.z, s.cells[g.plane * grid_.cellCount() + i][int(g.lane)], u.x, u.y, u.z);
+        csv += row;
+        if (record[i].w != 0.0f) {
+            std::snprintf(row, sizeof row, "%.9g", burst_start + record[i].x);
+            csv += row;
+        }
+        csv += "\n";
+    });
+    return csv;
+}
+
+Simulation::Figures Simulation::figures(double above_nm) const {
+    const FluidState s = state();
+    const std::vector<glm::vec4> record = burstRecord();
+    Figures f;
+    f.film = filmFigures(grid_, params_, s.cells, above_nm, &record);
+    guard_->check(f.film, s.steps); // before any figure is reported or written
+    f.pattern = filmPattern(grid_, params_, s.cells, &record);
+    if (burst_) f.burst = burstFigures(grid_, params_, burst_->clock(), record, s.cells);
+    f.time_s = burst_ ? burst_->time(s.time) : s.time;
+    return f;
+}
+
+void Simulation::checkFlow() const {
+    const FluidState s = state();
+    guard_->check(filmFigures(grid_, params_, s.cells), totalSteps());
+}
+
+nlohmann::json Simulation::stats() const {
+    const double table_max_nm = FilmLutParams{}.max_thickness_nm;
+    const Figures last = figures(table_max_nm);
+    const FluidState end = state();
+    const auto [div_before, div_after] = flow_steps_ > 0 ? solver_->divergenceBeforeAfter() : std::pair{0.0, 0.0};
+    nlohmann::json stats = runRecord();
+    const bool burst_started = bursting();
+    stats.update({
+        {"solver", gpu_ ? "gpu" : "cpu"},
+        {"device", context_ ? std::string(context_->properties().deviceName) : std::string("cpu reference")},
+        {"steps", steps_},
+        {"steps_total", end.steps},
+        {"time_s", last.time_s},
+        {"dt_s", params_.dt},
+        {"resolution", grid_.n},
+        {"patches", grid_.patches},
+        {"metres_per_unit", params_.metres_per_unit},
+        // SI: m^3 of liquid, mol of surfactant on one face.
+        {"volume_start", first_.volume_m3},
+        {"volume_end", last.film.volume_m3},
+        {"surfactant_start", first_.surfactant_mol},
+        {"surfactant_end", last.film.surfactant_mol},
+        {"kinetic_energy", last.film.kinetic_energy_j},
+        {"thickness_min_nm", last.film.thickness_min_nm},
+        {"thickness_mean_nm", last.film.thickness_mean_nm},
+        {"thickness_max_nm", last.film.thickness_max_nm},
+        {"thickness_below_rupture_fraction", last.film.below_rupture_fraction},
+        {"thickness_above_table_fraction", last.film.above_nm_fraction},
+        {"thickness_gradient_nm_per_mm", last.pattern.thickness_gradient_nm_per_mm},
+        {"enstrophy", last.pattern.enstrophy_m2_per_s2}, // m^2/s^2: the vorticity squared over the film's area
+        {"rupture_nm", params_.rupture_nm},
+        // The burst: when it began (null: it did not), the surface its front has swept, when
+        // the film was gone (null: not yet), and the liquid its rim holds.
+        {"burst_start_s", burst_started ? nlohmann::json(*burstStart()) : nlohmann::json()},
+        {"burst_area_fraction", last.burst.area_fraction},
+        {"burst_time_s", last.burst.gone_time_s ? nlohmann::json(*last.burst.gone_time_s) : nlohmann::json()},
+        {"burst_film_volume", last.burst.film_volume_m3},
+        {"burst_rim_volume", last.burst.rim_volume_m3},
+        {"burst_sub_step_s", burst_ ? burst_->clock().subStep() : 0.0},
+        {"divergence_max", div_before > 0 ? div_after / div_before : 0.0},
+        {"divergence_before_projection", div_before},
+        {"divergence_after_projection", div_after},
+        {"pressure_cycles_mean", flow_steps_ > 0 ? iterations_ / double(flow_steps_) : 0.0},
+        {"pressure_cap_steps", capped_steps_},
+        {"multigrid_levels", grid_.levels.size()},
+        {"coarse_sweeps", grid_.coarse_sweeps},
+        {"diffusion_sweeps", diffusionWeights(grid_, params_).size()},
+        {"diffusion_radius", diffusionRadius(grid_, params_)},
+        {"nonfinite", last.film.nonfinite},
+        {"ms_per_step_median", median(step_ms_)},
+        {"gpu_memory_bytes", gpu_ ? gpu_->gpuBytes() : size_t(0)},
+    });
+    return stats;
+}
+
+CheckpointInfo Simulation::checkpointInfo() const { return bubble::checkpointInfo(grid_, params_); }
+
+void Simulation::saveState(const std::string& path, const CheckpointInfo& info) const { saveFluidState(path, state(), info); }
+
+void Simulation::loadState(const std::string& path, const CheckpointInfo& info) {
+    const FluidState loaded = loadFluidState(path, info);
+    if (burst_) burst_->reset();
+    restart(loaded);
+}
+
+BubbleRenderer& Simulation::renderer(const RenderSettings& settings, const std::string& environment) {
+    if (!context_) throw std::runtime_error("rendering needs the GPU: this simulation runs the CPU reference");
+    if (!renderer_) {
+        renderer_ = std::make_unique<BubbleRenderer>(*context_, surface_.limit, sceneFilmLuts(scene_file_.settings), kDisplayFormat,
+                                                     settings, environment);
+        if (gpu_burst_)
+            burst_drawn_ = std::make_unique<vk::Buffer>(*context_, GpuBurstEngine::drawBytes(grid_), GpuBurstEngine::kDrawUsage,
+                                                        vk::MemoryUse::GpuOnly);
+    }
+    return *renderer_;
+}
+
+void Simulation::draw(const OrbitCamera& camera, const vk::OffscreenTarget& target, bool droplets, bool for_readback) {
+    BubbleRenderer& r = renderer();
+    const bool burst = bursting();
+    r.settings().burst = burst;
+    r.settings().droplets = burst && droplets && burst_params_.droplets ? uint32_t(grid_.cellCount()) : 0u;
+    const vk::Buffer& drawn = burst ? *burst_drawn_ : gpu_->currentState();
+    const VkExtent2D extent{target.width(), target.height()};
+    context_->submitOnce([&](VkCommandBuffer cmd) {
+        if (burst) gpu_burst_->recordDraw(cmd, burst_->clock().push(burst_->clock().clock()), *burst_drawn_);
+        r.record(cmd, drawn, grid_.n, camera, target.color().get(), target.color().view(), extent);
+        if (for_readback)
+            vk::transition(cmd, target.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    });
+}
+
+OrbitCamera Simulation::camera(float aspect) {
+    OrbitCamera camera = sceneCamera(scene_file_.settings, renderer().vertices());
+    if (!scene_file_.settings.camera && aspect < 1.0f) camera.fov_y /= aspect; // portrait: keep the bubble in frame
+    return camera;
+}
+
+std::vector<float> Simulation::render(int width, int height) {
+    if (!(width > 0 && height > 0 && width <= 16384 && height <= 16384))
+        throw InputError("render: " + std::to_string(width) + "x" + std::to_string(height) + " is not an image size from 1x1 to 16384x16384");
+    RenderSettings defaults;
+    applySceneLighting(scene_file_.settings, defaults);
+    renderer(defaults);
+    if (!target_ || target_->width() != uint32_t(width) || target_->height() != uint32_t(height))
+        target_ = std::make_unique<vk::OffscreenTarget>(*context_, uint32_t(width), uint32_t(height), kDisplayFormat);
+    draw(camera(float(width) / float(height)), *target_);
+    std::vector<float> rgba = target_->readbackRgba(*context_);
+    replaceNonFinite(rgba);
+    return rgba;
+}
+
+void Simulation::render(const std::string& path, int width, int height) {
+    ImageWriteOptions options;
+    options.metadata = frameMetadata(runRecord(), int(totalSteps()), time());
+    writeImage(path, width, height, render(width, height), options);
+}
+
+} // namespace bubble

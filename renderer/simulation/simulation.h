@@ -1,0 +1,146 @@
+#pragma once
+// One soap film simulated and drawn: the scene, its limit surface and fluid grid, the solver (the
+// GPU's, or the CPU reference), the burst and, made on first use, the renderer. Every command and
+// the Python module drive the flow through it.
+#include "burst/burst_clock.h"
+#include "burst/burst_engine.h"
+#include "burst/film_burst.h"
+#include "fluid/flow_bounds.h"
+#include "fluid/fluid_solver.h"
+#include "fluid/fluid_state.h"
+#include "render/bubble_renderer.h"
+#include "render/image_output.h"
+#include "simulation/simulation_settings.h"
+#include "subdiv/subdivision_surface.h"
+#include "vk/context.h"
+#include "vk/image.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace bubble {
+
+class GpuFluidSolver;
+class GpuBurstEngine;
+
+class Simulation {
+public:
+    // Reads the scene, resolves the settings over it (InputError, SettingError), builds the grid
+    // and the solver from the scene's initial film. Warnings go to settings.warn.
+    explicit Simulation(SimulationSettings settings);
+    ~Simulation();
+    Simulation(const Simulation&) = delete;
+    Simulation& operator=(const Simulation&) = delete;
+
+    // `n` steps: flow steps, or while the film bursts (the flow stands still) the burst's clock a
+    // time step on. Returns the last flow step's report (empty when none was a flow step).
+    StepReport step(long n = 1);
+    // One flow step, or the burst's clock `seconds` on (what `render`'s frames do with its slowdown).
+    StepReport flowStep();
+    void advanceBurst(double seconds);
+    bool bursting() const;
+    bool gone() const;
+
+    const SimulationSettings& settings() const { return settings_; }
+    const SceneSettings& scene() const { return scene_file_.settings; }
+    const FluidParams& params() const { return params_; }
+    const BurstParams& burstParams() const { return burst_params_; }
+    const SubdivisionSurface& surface() const { return surface_; }
+    const FluidGrid& grid() const { return grid_; }
+    vk::Context* context() { return context_.get(); } // null with the CPU reference
+    GpuFluidSolver* gpuSolver() { return gpu_; }       // null with the CPU reference
+    // The run's record (version, scene, model, seed, physics), as outputs keep it.
+    nlohmann::json runRecord() const;
+
+    // The flow's state now.
+    FluidState state() const;
+    // Simulated time: the flow's, or the burst's start and its clock since.
+    double time() const;
+    // Steps of the flow since the state's start (a checkpoint's steps included).
+    uint64_t totalSteps() const { return start_.steps + flow_steps_; }
+    uint64_t flowSteps() const { return flow_steps_; } // since the state's start
+    // When the film began to burst (simulated s); nullopt while it has not.
+    std::optional<double> burstStart() const;
+    // Per interior cell, patch by patch, row by row (patch, j, i): thickness (nm), surfactant
+    // (mol/m^2), world velocity (m/s) and world position (m).
+    std::vector<float> thicknessNm() const;
+    std::vector<float> surfactant() const;
+    std::vector<glm::dvec3> velocityWorld() const;
+    std::vector<glm::dvec3> cellPositions() const;
+    // `simulate --dump-cells`: one CSV row per interior cell, SI units, world coordinates; the
+    // burst's arrival time (simulated s) where its front has passed, else empty.
+    std::string cellTable() const;
+
+    // The film's figures now (the flow's guard checks them first: a diverged flow throws); with
+    // `above_nm`, the fraction thicker than it.
+    struct Figures {
+        FilmFigures film;
+        FilmPattern pattern;
+        BurstFigures burst;
+        double time_s = 0;
+    };
+    Figures figures(double above_nm = INFINITY) const;
+    // The flow's guard on the film now: throws when the flow has diverged.
+    void checkFlow() const;
+    // `simulate`'s statistics: the run's record, the film's figures, the burst's and the solver's.
+    nlohmann::json stats() const;
+
+    // Checkpoints (fluid_state.h): what this run's must match, and the state written or resumed.
+    CheckpointInfo checkpointInfo() const;
+    void saveState(const std::string& path, const CheckpointInfo& info) const;
+    void saveState(const std::string& path) const { saveState(path, checkpointInfo()); }
+    void loadState(const std::string& path, const CheckpointInfo& info);
+    void loadState(const std::string& path) { loadState(path, checkpointInfo()); }
+
+    // The renderer, made on first call with these settings and environment image (later calls
+    // return it as it is). GPU only.
+    BubbleRenderer& renderer(const RenderSettings& settings = {}, const std::string& environment = {});
+    // The film as it is now (or bursting) drawn with `camera` into `target`; with `droplets`, the
+    // burst's droplets too; `for_readback` leaves the colour image ready to be read back.
+    void draw(const OrbitCamera& camera, const vk::OffscreenTarget& target, bool droplets = true, bool for_readback = true);
+    // The scene's camera for an image of `aspect` (width / height): the file's, or one framing the bubble.
+    OrbitCamera camera(float aspect);
+    // An image of the film with the scene's camera: display-referred RGBA (sRGB-encoded, alpha
+    // the coverage), row-major from the top-left; written to `path` (PNG or EXR: the HDR one).
+    std::vector<float> render(int width, int height);
+    void render(const std::string& path, int width, int height);
+
+private:
+    FluidGrid checkedGrid() const; // within the memory limit (InputError)
+    void restart(const FluidState& state);
+    std::vector<glm::vec4> burstRecord() const;
+
+    SimulationSettings settings_;
+    SceneFile scene_file_;
+    FluidParams params_;
+    BurstParams burst_params_;
+    SubdivisionSurface surface_;
+    FluidGrid grid_;
+    std::unique_ptr<vk::Context> context_;
+    std::unique_ptr<FluidSolver> solver_;
+    GpuFluidSolver* gpu_ = nullptr;
+    // The burst reads the film where the solver keeps it: the GPU's current state buffer, or a
+    // host copy of the reference's state.
+    std::vector<glm::vec4> host_film_;
+    std::unique_ptr<BurstEngine> burst_engine_;
+    GpuBurstEngine* gpu_burst_ = nullptr;
+    std::unique_ptr<FilmBurst> burst_;
+    FluidState start_;
+    FilmFigures first_;
+    std::unique_ptr<FlowGuard> guard_;
+    long steps_ = 0;          // step()'s steps since the start
+    uint64_t flow_steps_ = 0; // of them, flow steps
+    double iterations_ = 0;   // pressure V-cycles
+    long capped_steps_ = 0;   // the solve stopped at its V-cycle cap short of the residual
+    std::vector<double> step_ms_;
+    std::unique_ptr<BubbleRenderer> renderer_;
+    std::unique_ptr<vk::Buffer> burst_drawn_;
+    std::unique_ptr<vk::OffscreenTarget> target_; // render()'s
+};
+
+} // namespace bubble
