@@ -43,3 +43,14 @@ set_target_properties(OpenSubdiv::osdGPU PROPERTIES IMPORTED_LOCATION ${OPENSUBD
 
 # Spectral data (CIE colour matching functions, illuminants) from Debian's colord-data.
 set(BUBBLE_COLORD_DIR "/usr/share/colord" CACHE PATH "Where colord-data keeps its CGATS files")
+
+# The Python module (pybind11-dev) against Debian's Python, whose numpy (python3-numpy) and pytest
+# (python3-pytest) the module and its tests use; a Python of one's own can be named with
+# -DPython3_EXECUTABLE=...
+if(BUBBLE_BUILD_PYTHON)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()

@@ -14,6 +14,10 @@ add_library(bubble_geometry STATIC
   subdiv/subdivision_surface.cpp
 )
 target_include_directories(bubble_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Both libraries link into the Python module too, a shared object: position-independent code,
+# with calls inside them bound and inlined as in an executable.
+set_target_properties(bubble_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(bubble_geometry PRIVATE -fno-semantic-interposition)
 target_compile_options(bubble_geometry PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 target_include_directories(bubble_geometry PUBLIC ${CMAKE_SOURCE_DIR}/shaders)
 target_link_libraries(bubble_geometry PUBLIC glm::glm TinyGLTF::TinyGLTF OpenSubdiv::osdCPU nlohmann_json::nlohmann_json)
@@ -75,7 +79,8 @@ set_source_files_properties(film/film_lut.cpp PROPERTIES COMPILE_OPTIONS "-O3;-f
 set_source_files_properties(fluid/cpu_solver.cpp burst/cpu_burst.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 target_include_directories(bubble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/shaders ${BUBBLE_GENERATED_DIR})
 target_compile_definitions(bubble_core PUBLIC BUBBLE_COLORD_DIR="${BUBBLE_COLORD_DIR}" PRIVATE BUBBLE_VERSION="${PROJECT_VERSION}")
-target_compile_options(bubble_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+target_compile_options(bubble_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers -fno-semantic-interposition)
+set_target_properties(bubble_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(bubble_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
                                          OpenImageIO::OpenImageIO Threads::Threads
                                          bubble_geometry)

@@ -72,3 +72,10 @@ add_test(NAME cli.export COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_tes
          ${CMAKE_SOURCE_DIR}/tools/web)
 add_test(NAME window.xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh $<TARGET_FILE:bubble>)
 set_tests_properties(cli.end_to_end cli.broken_gltf cli.faults cli.export window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
+# The Python module through pytest, run from a folder of its own (it carries its shaders).
+if(BUBBLE_BUILD_PYTHON)
+  add_test(NAME python.module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python.module PROPERTIES TIMEOUT 300 ENVIRONMENT
+                       "${BUBBLE_TEST_ENV};PYTHONPATH=${CMAKE_BINARY_DIR}/python;BUBBLE_EXECUTABLE=$<TARGET_FILE:bubble>;BUBBLE_SCENES_DIR=${CMAKE_SOURCE_DIR}/scenes")
+endif()

@@ -1,5 +1,6 @@
 #include "simulation/simulation.h"
 
+#include "base/file_names.h"
 #include "burst/cpu_burst.h"
 #include "burst/gpu_burst.h"
 #include "film/film_lut.h"
@@ -321,6 +322,7 @@ std::vector<float> Simulation::render(int width, int height) {
 }
 
 void Simulation::render(const std::string& path, int width, int height) {
+    if (lowerExtension(path) != ".png") throw InputError(path + ": render writes PNG images (.png); HDR frames are `bubble render`'s");
     ImageWriteOptions options;
     options.metadata = frameMetadata(runRecord(), int(totalSteps()), time());
     writeImage(path, width, height, render(width, height), options);

@@ -105,8 +105,9 @@ public:
     void draw(const OrbitCamera& camera, const vk::OffscreenTarget& target, bool droplets = true, bool for_readback = true);
     // The scene's camera for an image of `aspect` (width / height): the file's, or one framing the bubble.
     OrbitCamera camera(float aspect);
-    // An image of the film with the scene's camera: display-referred RGBA (sRGB-encoded, alpha
-    // the coverage), row-major from the top-left; written to `path` (PNG or EXR: the HDR one).
+    // An image of the film with the scene's camera: the tone-mapped display RGBA, linear (a PNG
+    // applies the sRGB curve; alpha the coverage), row-major from the top-left; or written to a
+    // PNG at `path`, the run's settings in its metadata.
     std::vector<float> render(int width, int height);
     void render(const std::string& path, int width, int height);
 

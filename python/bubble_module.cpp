@@ -1,0 +1,188 @@
+// `import bubble`: the Simulation of bubble_core from Python, its state as numpy arrays.
+// Keyword arguments are the settings table's keys (scene/scene_settings.h, setting_ranges.h),
+// checked against the same ranges as the command line's flags.
+#include "scene/setting_ranges.h"
+#include "simulation/simulation.h"
+#include "vk/context.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+namespace py = pybind11;
+
+namespace bubble {
+namespace {
+
+// The keywords that are not numbers of the table: switches, the model, the device.
+const char* const kSwitches[] = {"seed_faithful", "maccormack", "uniform_surfactant", "droplets", "cpu", "allow_outside_uris", "validate"};
+
+bool isSwitch(const std::string& key) {
+    for (const char* s : kSwitches)
+        if (key == s) return true;
+    return false;
+}
+
+double numberArgument(const std::string& key, const py::handle& value) {
+    if (py::isinstance<py::bool_>(value) || !(py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value)))
+        throw py::type_error(key + " must be a number, not " + std::string(py::str(py::type::of(value).attr("__name__"))));
+    return value.cast<double>();
+}
+
+SimulationSettings settingsFromKeywords(const std::string& scene, const py::kwargs& kwargs) {
+    SimulationSettings s;
+    s.scene = scene;
+    if (const char* device = std::getenv("BUBBLE_DEVICE")) { // what the test suite pins, as for the command line
+        s.device.device = device;
+        s.device.device_source = "BUBBLE_DEVICE";
+    }
+    s.warn = [](const std::string& text) {
+        py::gil_scoped_acquire gil;
+        PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1);
+    };
+    for (const auto& [name, value] : kwargs) {
+        const std::string key = py::str(name);
+        if (isSimulationKey(key)) {
+            s.set(key, numberArgument(key, value));
+        } else if (isSwitch(key)) {
+            if (!py::isinstance<py::bool_>(value)) throw py::type_error(key + " must be True or False");
+            const bool on = value.cast<bool>();
+            if (key == "seed_faithful") s.seed_faithful = on;
+            else if (key == "maccormack") s.maccormack = on;
+            else if (key == "uniform_surfactant") s.uniform_surfactant = on;
+            else if (key == "droplets") s.droplets = on;
+            else if (key == "cpu") s.cpu = on;
+            else if (key == "allow_outside_uris") s.allow_outside_uris = on;
+            else s.device.validate = on;
+        } else if (key == "model") {
+            const std::string model = py::str(value);
+            const auto named = filmModelNamed(model);
+            if (!py::isinstance<py::str>(value) || !named) throw py::value_error("model: '" + model + "' is not chemomechanical or stam");
+            s.model = *named;
+        } else if (key == "device") {
+            if (!py::isinstance<py::str>(value)) throw py::type_error("device must be a string (a name's part or an index)");
+            s.device.device = value.cast<std::string>();
+            s.device.device_source = "device";
+        } else if (key == "burst_at") {
+            const auto point = value.cast<std::vector<py::object>>();
+            if (point.size() != 3) throw py::value_error("burst_at: needs three coordinates (x, y, z), world coordinates");
+            glm::dvec3 at;
+            for (int k = 0; k < 3; ++k) {
+                at[k] = numberArgument("burst_at", point[size_t(k)]);
+                if (const std::string problem = settingProblem(settingRange("burst_at"), at[k]); !problem.empty())
+                    throw SettingError("burst_at", at[k], problem);
+            }
+            s.burst_at = at;
+        } else {
+            throw py::type_error("Simulation() got an unexpected keyword argument '" + key + "'");
+        }
+    }
+    return s;
+}
+
+// A copy of `values` as an array of `shape` (C order).
+template <typename T> py::array_t<T> array(const std::vector<T>& values, std::vector<py::ssize_t> shape) {
+    py::array_t<T> out(shape);
+    std::copy(values.begin(), values.end(), out.mutable_data());
+    return out;
+}
+
+py::array_t<double> vectors(const std::vector<glm::dvec3>& values, std::vector<py::ssize_t> shape) {
+    py::array_t<double> out(shape);
+    double* data = out.mutable_data();
+    for (size_t i = 0; i < values.size(); ++i)
+        for (int k = 0; k < 3; ++k) data[3 * i + size_t(k)] = values[i][k];
+    return out;
+}
+
+class PySimulation {
+public:
+    PySimulation(const std::string& scene, const py::kwargs& kwargs) : sim_(std::make_unique<Simulation>(settingsFromKeywords(scene, kwargs))) {}
+
+    void step(long n) {
+        if (n < 0) throw py::value_error("step: " + std::to_string(n) + " steps (give 0 or more)");
+        {
+            py::gil_scoped_release release;
+            sim_->step(n);
+        }
+        requireNoValidationErrors();
+    }
+    py::array_t<float> thicknessNm() const { return array(sim_->thicknessNm(), cells()); }
+    py::array_t<float> surfactant() const { return array(sim_->surfactant(), cells()); }
+    py::array_t<double> velocityWorld() const { return vectors(sim_->velocityWorld(), cells(3)); }
+    py::array_t<double> cellPositions() const { return vectors(sim_->cellPositions(), cells(3)); }
+    py::dict stats() const { return py::module_::import("json").attr("loads")(sim_->stats().dump()); }
+    py::object render(const std::optional<std::string>& path, int width, int height) {
+        std::vector<float> rgba;
+        {
+            py::gil_scoped_release release;
+            if (path) sim_->render(*path, width, height);
+            else rgba = sim_->render(width, height);
+        }
+        requireNoValidationErrors();
+        if (path) return py::none();
+        return array(rgba, {height, width, 4});
+    }
+    void saveState(const std::string& path) const {
+        py::gil_scoped_release release;
+        sim_->saveState(path);
+    }
+    void loadState(const std::string& path) {
+        py::gil_scoped_release release;
+        sim_->loadState(path);
+    }
+    const Simulation& simulation() const { return *sim_; }
+
+private:
+    // As the command line fails a run with them (the validation layer: BUBBLE_VALIDATE=1 or validate=True).
+    void requireNoValidationErrors() {
+        if (const vk::Context* context = sim_->context(); context && context->validationErrorCount())
+            throw std::runtime_error(std::to_string(context->validationErrorCount()) + " Vulkan validation error(s); last: " +
+                                     context->lastValidationMessage());
+    }
+    std::vector<py::ssize_t> cells(py::ssize_t components = 0) const {
+        const auto n = py::ssize_t(sim_->grid().n);
+        std::vector<py::ssize_t> shape = {py::ssize_t(sim_->grid().patches), n, n};
+        if (components) shape.push_back(components);
+        return shape;
+    }
+    std::unique_ptr<Simulation> sim_;
+};
+
+} // namespace
+} // namespace bubble
+
+PYBIND11_MODULE(bubble, m) {
+    using namespace bubble;
+    m.doc() = "Soap-bubble films simulated on Vulkan: the film's thickness, surfactant and flow as numpy arrays.";
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const InputError& e) { // bad settings or files, SettingError among them
+            PyErr_SetString(PyExc_ValueError, e.what());
+        }
+    });
+    py::dict ranges;
+    for (const SettingRange& r : kSettingRanges)
+        if (isSimulationKey(r.key)) ranges[r.key] = py::make_tuple(r.min, r.max, r.unit);
+    m.attr("SETTINGS") = ranges;
+    py::class_<PySimulation>(m, "Simulation")
+        .def(py::init<const std::string&, const py::kwargs&>(), py::arg("scene"))
+        .def("step", &PySimulation::step, py::arg("n") = 1)
+        .def("thickness_nm", &PySimulation::thicknessNm)
+        .def("surfactant", &PySimulation::surfactant)
+        .def("velocity_world", &PySimulation::velocityWorld)
+        .def("cell_positions", &PySimulation::cellPositions)
+        .def("stats", &PySimulation::stats)
+        .def("render", &PySimulation::render, py::arg("path") = py::none(), py::arg("width") = 1280, py::arg("height") = 720)
+        .def("save_state", &PySimulation::saveState, py::arg("path"))
+        .def("load_state", &PySimulation::loadState, py::arg("path"))
+        .def_property_readonly("patches", [](const PySimulation& s) { return s.simulation().grid().patches; })
+        .def_property_readonly("resolution", [](const PySimulation& s) { return s.simulation().grid().n; })
+        .def_property_readonly("steps", [](const PySimulation& s) { return s.simulation().totalSteps(); })
+        .def_property_readonly("time_s", [](const PySimulation& s) { return s.simulation().time(); });
+}

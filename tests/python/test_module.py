@@ -1,0 +1,120 @@
+"""The Python module against the command line: the same film for the same scene, settings and
+steps; settings refused as the flags are; checkpoints; images with the film in them."""
+import csv
+import json
+import os
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import bubble
+
+SCENES = os.environ["BUBBLE_SCENES_DIR"]
+EXECUTABLE = os.environ["BUBBLE_EXECUTABLE"]
+BUBBLE = os.path.join(SCENES, "bubble.gltf")
+SETTINGS = {"resolution": 16, "air_flow": 0.05, "seed": 3}
+
+
+def simulated(tmp_path, steps, *flags):
+    """`bubble simulate`'s cells (--dump-cells) and stats."""
+    cells, stats = tmp_path / "cells.csv", tmp_path / "stats.json"
+    subprocess.run([EXECUTABLE, "simulate", BUBBLE, "--steps", str(steps), "--dump-cells", str(cells), "--stats", str(stats), *flags],
+                   check=True, stdout=subprocess.DEVNULL)
+    with open(cells, newline="") as f:
+        return list(csv.DictReader(f)), json.loads(stats.read_text())
+
+
+def test_state_equals_simulate_dump_cells(tmp_path):
+    s = bubble.Simulation(BUBBLE, **SETTINGS)
+    s.step(12)
+    thickness = s.thickness_nm()
+    n = s.resolution
+    assert thickness.shape == (s.patches, n, n) and thickness.dtype == np.float32
+    rows, cli_stats = simulated(tmp_path, 12, "--resolution", "16", "--air-flow", "0.05", "--seed", "3")
+    assert len(rows) == thickness.size
+    patch, i, j = (np.array([int(r[k]) for r in rows]) for k in ("patch", "i", "j"))
+    # %.9g keeps every bit of a float
+    np.testing.assert_array_equal(thickness[patch, j, i], np.array([float(r["thickness_nm"]) for r in rows], dtype=np.float32))
+    np.testing.assert_array_equal(s.surfactant()[patch, j, i], np.array([float(r["surfactant"]) for r in rows], dtype=np.float32))
+    velocity = s.velocity_world()
+    assert velocity.shape == (s.patches, n, n, 3)
+    np.testing.assert_allclose(velocity[patch, j, i], np.array([[float(r[k]) for k in ("ux", "uy", "uz")] for r in rows]),
+                               rtol=1e-8, atol=1e-15)
+    np.testing.assert_allclose(s.cell_positions()[patch, j, i], np.array([[float(r[k]) for k in "xyz"] for r in rows]), rtol=1e-8)
+    stats = s.stats()
+    assert stats["steps"] == 12 and stats["resolution"] == 16 and stats["physics"]["air_flow"] == 0.05
+    for key in ("volume_start", "volume_end", "surfactant_end", "kinetic_energy", "thickness_mean_nm", "enstrophy", "physics"):
+        assert stats[key] == cli_stats[key], key
+
+
+def test_bad_keywords():
+    with pytest.raises(ValueError, match=r"air_flow: 5 is outside \[0, 2\] m/s"):
+        bubble.Simulation(BUBBLE, air_flow=5)
+    with pytest.raises(ValueError, match="resolution: 17 is not even"):
+        bubble.Simulation(BUBBLE, resolution=17)
+    with pytest.raises(ValueError, match="model: 'wet' is not chemomechanical or stam"):
+        bubble.Simulation(BUBBLE, model="wet")
+    with pytest.raises(TypeError, match="unexpected keyword argument 'air_flowz'"):
+        bubble.Simulation(BUBBLE, air_flowz=0.1)
+    with pytest.raises(TypeError, match="air_flow must be a number"):
+        bubble.Simulation(BUBBLE, air_flow="fast")
+    with pytest.raises(ValueError, match="burst_time: needs burst_at"):
+        bubble.Simulation(BUBBLE, resolution=16, burst_time=1.0)
+    with pytest.raises(ValueError, match="missing.gltf"):
+        bubble.Simulation(os.path.join(SCENES, "missing.gltf"))
+    assert bubble.SETTINGS["air_flow"] == (0.0, 2.0, "m/s")
+
+
+def test_state_round_trip(tmp_path):
+    path = str(tmp_path / "film.bubblestate")
+    a = bubble.Simulation(BUBBLE, **SETTINGS)
+    a.step(5)
+    a.save_state(path)
+    a.step(5)
+    b = bubble.Simulation(BUBBLE, **SETTINGS)
+    b.load_state(path)
+    assert b.steps == 5
+    b.step(5)
+    np.testing.assert_array_equal(a.thickness_nm(), b.thickness_nm())
+    other = bubble.Simulation(BUBBLE, resolution=16, air_flow=0.05, seed=4)
+    with pytest.raises(ValueError):
+        other.load_state(path)
+
+
+def test_render_to_array_and_file(tmp_path):
+    s = bubble.Simulation(BUBBLE, resolution=16)
+    s.step(2)
+    image = s.render(width=64, height=48)
+    assert image.shape == (48, 64, 4) and image.dtype == np.float32
+    assert np.isfinite(image).all()
+    # the film covers the middle and is coloured, the sky shows at the corners
+    assert image[24, 32, 3] > 0.0 and image[24, 32, :3].max() > 0.0
+    assert not np.array_equal(image[24, 32], image[0, 0])
+    path = tmp_path / "frame.png"
+    s.render(str(path), width=64, height=48)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_step_releases_the_gil():
+    s = bubble.Simulation(BUBBLE, resolution=16)
+    s.step(1)  # pipelines built
+    done = threading.Event()
+    took = []
+
+    def run():
+        start = time.perf_counter()
+        s.step(20)
+        took.append(time.perf_counter() - start)
+        done.set()
+
+    worker = threading.Thread(target=run)
+    last, longest = time.perf_counter(), 0.0
+    worker.start()
+    while not done.is_set():  # this thread keeps running while the other steps
+        now = time.perf_counter()
+        longest, last = max(longest, now - last), now
+    worker.join()
+    assert longest < 0.5 * took[0], (longest, took[0])
