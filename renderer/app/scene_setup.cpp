@@ -89,7 +89,6 @@ SimulationSettings simulationSettings(const ParsedArgs& args, const std::string&
         for (double v : {low, high})
             if (const std::string problem = settingProblem(settingRange("thickness_min_nm"), v); !problem.empty())
                 throw UsageError("--thickness-nm: " + problem);
-        if (high < low) throw UsageError("--thickness-nm: the maximum " + settingNumber(high) + " is below the minimum " + settingNumber(low));
         s.values["thickness_min_nm"] = low;
         s.values["thickness_max_nm"] = high;
     }
