@@ -67,8 +67,15 @@ set_tests_properties(cli.pipeline_cache PROPERTIES ENVIRONMENT "${BUBBLE_TEST_EN
 add_test(NAME loader.sanitized_and_fuzzed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitized_loader_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitized)
 set_tests_properties(loader.sanitized_and_fuzzed PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
-# The viewer in a real X window (Xvfb), its presented frames checked in a screenshot.
 add_test(NAME cli.export COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_test.sh $<TARGET_FILE:bubble> ${CMAKE_SOURCE_DIR}/scenes
          ${CMAKE_SOURCE_DIR}/tools/web)
+# The viewer in a real X window (Xvfb), its presented frames checked in a screenshot.
 add_test(NAME window.xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh $<TARGET_FILE:bubble>)
 set_tests_properties(cli.end_to_end cli.broken_gltf cli.faults cli.export window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# docs/cli.md is what the program's help says.
+add_test(NAME docs.cli_reference COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/cli_reference.py $<TARGET_FILE:bubble>
+         --check ${CMAKE_SOURCE_DIR}/docs/cli.md)
+# docs/scene-format.md's keys are the ones the loader reads.
+add_test(NAME docs.scene_keys COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/scene_keys_test.py $<TARGET_FILE:bubble> ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs.cli_reference docs.scene_keys PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}")

@@ -102,6 +102,16 @@ ParsedArgs parseArgs(const CommandSpec& spec, const std::vector<std::string>& ar
     return parsed;
 }
 
+namespace {
+// A setting's accepted range, from the table a scene's key shares (" [0 to 0.01]"); empty for
+// flags that are not one setting.
+std::string rangeNote(const std::string& flag) {
+    for (const SettingRange& r : kSettingRanges)
+        if (settingFlag(r.key) == flag) return " [" + settingNumber(r.min) + " to " + settingNumber(r.max) + "]";
+    return "";
+}
+} // namespace
+
 std::string helpText(const CommandSpec& spec) {
     std::ostringstream out;
     out << "usage: bubble " << spec.name << (spec.usage.empty() ? "" : " " + spec.usage) << "\n\n"
@@ -111,7 +121,7 @@ std::string helpText(const CommandSpec& spec) {
         out << "\n" << title << ":\n";
         for (const auto& o : options) {
             std::string left = "  " + o.name + (o.value.empty() ? "" : " " + o.value);
-            out << left << std::string(left.size() < 30 ? 30 - left.size() : 1, ' ') << o.help << "\n";
+            out << left << std::string(left.size() < 30 ? 30 - left.size() : 1, ' ') << o.help << rangeNote(o.name) << "\n";
         }
     };
     list("options", spec.options);

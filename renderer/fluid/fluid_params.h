@@ -43,7 +43,7 @@ struct FluidParams {
     // m^2/s, of thickness and surfactant alike: a surfactant's molecular surface diffusivity.
     double thickness_diffusion = 1e-9;
     int max_diffusion_sweeps = 12;     // sweeps of the implicit diffusion, at most
-    // Their error bound on the slowest mode, relative to the diffusion's change (docs/design.md: why 0.35).
+    // Their error bound on the slowest mode, relative to the diffusion's change (docs/architecture.md: why 0.35).
     double diffusion_tolerance = 0.35;
     double residual = 1e-3;     // relative residual of the pressure (or surfactant) solve
     int max_pressure_cycles = 20;       // multigrid V-cycles per step, at most
