@@ -3,7 +3,9 @@
 add_library(bubble_geometry STATIC
   base/atomic_file.cpp
   base/input_file.cpp
+  scene/gltf_animation.cpp
   scene/gltf_loader.cpp
+  scene/mesh_rig.cpp
   scene/gltf_model.cpp
   scene/gltf_json.cpp
   scene/scene_settings.cpp

@@ -21,7 +21,8 @@ target_link_libraries(bubble_unit_tests PRIVATE bubble_core bubble_cli GTest::gt
 gtest_discover_tests(bubble_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" LABELS cpu)
 
 # The loader and surface tests on their own: the sanitizer build compiles only these.
-add_executable(bubble_loader_tests unit/mesh_test.cpp unit/scene_settings_test.cpp)
+add_executable(bubble_loader_tests unit/mesh_test.cpp unit/mesh_rig_test.cpp unit/scene_settings_test.cpp)
+target_include_directories(bubble_loader_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_loader_tests PRIVATE bubble_geometry GTest::gtest_main)
 gtest_discover_tests(bubble_loader_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
 
@@ -69,6 +70,9 @@ add_test(NAME loader.sanitized_and_fuzzed
 set_tests_properties(loader.sanitized_and_fuzzed PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 add_test(NAME cli.export COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_test.sh $<TARGET_FILE:bubble> ${CMAKE_SOURCE_DIR}/scenes
          ${CMAKE_SOURCE_DIR}/tools/web)
+add_test(NAME cli.animated_mesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/animated_mesh_test.sh $<TARGET_FILE:bubble>
+         ${CMAKE_SOURCE_DIR}/scenes)
+set_tests_properties(cli.animated_mesh PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" TIMEOUT 300)
 # The viewer in a real X window (Xvfb), its presented frames checked in a screenshot.
 add_test(NAME window.xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh $<TARGET_FILE:bubble>)
 set_tests_properties(cli.end_to_end cli.broken_gltf cli.faults cli.export window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)

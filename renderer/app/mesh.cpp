@@ -5,6 +5,9 @@
 #include "base/atomic_file.h"
 #include "export/film_gltf.h"
 #include "export/film_mesh.h"
+#include "scene/input_error.h"
+#include "scene/mesh_rig.h"
+#include "scene/setting_ranges.h"
 #include "subdiv/subdivision_surface.h"
 
 #include <nlohmann/json.hpp>
@@ -28,6 +31,8 @@ const CommandSpec kMeshSpec{
         {"--obj", "OUT.obj", "also write the limit surface, tessellated on the GPU, as Wavefront OBJ"},
         {"--tessellation", "N", "quads per patch side in the OBJ (default 8)"},
         {"--isolation", "N", "adaptive refinement depth (default 3)"},
+        {"--animation", "NAME|INDEX|none", "the OBJ's pose: the mesh as this animation moves it (default the file's first that moves it)"},
+        {"--time", "S", "...this many seconds into it, played in a loop (default 0)"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
     },
@@ -72,6 +77,12 @@ int runMesh(const Arguments& arguments) {
     const PolygonSoup soup = loadGltf(path, read_options);
     const BaseMesh base = buildBaseMesh(soup, path);
     const QuadCage cage = makeQuadCage(base, path); // rejects non-manifold meshes with their first bad edge
+    std::optional<size_t> animation;
+    if (soup.rig) animation = args.has("--animation") ? soup.rig->find(*args.get("--animation"), path) : soup.rig->firstMoving();
+    else if (args.has("--animation") && *args.get("--animation") != "none")
+        throw InputError(path + ": no animation '" + *args.get("--animation") + "' (nothing in it moves the mesh)");
+    const double seconds = args.number("--time", 0.0);
+    if (!(seconds >= 0 && seconds <= 1e6)) throw UsageError("--time: " + settingNumber(seconds) + " is outside [0, 1e6] s");
     std::vector<std::vector<uint32_t>> faces;
     for (const auto& q : cage.quads) faces.push_back({q[0], q[1], q[2], q[3]});
     const MeshTopology topology = analyseTopology(cage.positions.size(), faces);
@@ -92,7 +103,11 @@ int runMesh(const Arguments& arguments) {
         {"euler_characteristic", topology.euler_characteristic},
         {"gltf_meshes", soup.meshes},
         {"gltf_primitives", soup.primitives},
+        {"animations", nlohmann::json::array()},
     };
+    if (soup.rig)
+        for (const MeshAnimation& a : soup.rig->animations())
+            summary["animations"].push_back({{"name", a.name}, {"duration_s", a.duration}, {"mesh_channels", a.channels}});
     if (const auto film = readIridescenceThickness(path, read_options.allow_outside_uris)) {
         // A film exported by `bubble export`, read back.
         double sum = 0, lo = film->thickness_nm.empty() ? 0 : 1e300, hi = film->thickness_nm.empty() ? 0 : -1e300;
@@ -110,6 +125,11 @@ int runMesh(const Arguments& arguments) {
         // Each OBJ vertex is also about 80 bytes of text.
         MemoryEstimate{0, 0, uint64_t(cage.quads.size()) * (tessellation + 1) * (tessellation + 1) * 2}.check(args);
         LimitSurface surface(cage.positions, cage.quads, path, options);
+        if (soup.rig) {
+            surface.setCagePositions(cage.positionsFrom(base.positionsFrom(soup.rig->positionsAt(animation, seconds))));
+            summary["obj_pose"] = {{"animation", animation ? nlohmann::json(soup.rig->animations()[*animation].name) : nullptr},
+                                   {"time_s", seconds}};
+        }
         vk::Context context(contextOptions(args));
         const auto points = tessellatedLimitPoints(context, surface, tessellation);
         requireNoValidationErrors(context);

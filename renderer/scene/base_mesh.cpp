@@ -96,6 +96,12 @@ bool makeCandidate(const std::vector<glm::dvec3>& p, const std::vector<uint32_t>
 
 } // namespace
 
+std::vector<glm::dvec3> BaseMesh::positionsFrom(const std::vector<glm::dvec3>& soup_positions) const {
+    std::vector<glm::dvec3> out(soup_vertex.size());
+    for (size_t i = 0; i < out.size(); ++i) out[i] = soup_positions[soup_vertex[i]];
+    return out;
+}
+
 BaseMesh buildBaseMesh(const PolygonSoup& soup, const std::string& name, const WeldOptions& options) {
     glm::dvec3 lo(INFINITY), hi(-INFINITY);
     for (const auto& p : soup.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
@@ -113,6 +119,9 @@ BaseMesh buildBaseMesh(const PolygonSoup& soup, const std::string& name, const W
 
     BaseMesh mesh;
     const std::vector<uint32_t> remap = weldVertices(soup.positions, options.relative_tolerance * diagonal, mesh.positions);
+    mesh.soup_vertex.assign(mesh.positions.size(), UINT32_MAX);
+    for (size_t i = 0; i < remap.size(); ++i)
+        if (mesh.soup_vertex[remap[i]] == UINT32_MAX) mesh.soup_vertex[remap[i]] = uint32_t(i);
 
     std::vector<std::vector<uint32_t>> triangles; // pairable
     std::vector<std::vector<uint32_t>> kept;      // n-gons (and triangles) given whole

@@ -11,6 +11,10 @@ namespace bubble {
 struct BaseMesh {
     std::vector<glm::dvec3> positions;
     std::vector<std::vector<uint32_t>> faces; // counter-clockwise
+    // Base vertex i is soup vertex soup_vertex[i], the first of those welded into it: an
+    // animated soup's positions give the base mesh's.
+    std::vector<uint32_t> soup_vertex;
+    std::vector<glm::dvec3> positionsFrom(const std::vector<glm::dvec3>& soup_positions) const;
 
     int quads = 0, triangles = 0, ngons = 0;
     bool allQuads() const { return triangles == 0 && ngons == 0; }

@@ -2,6 +2,7 @@
 
 #include "scene/gltf_model.h"
 #include "scene/input_error.h"
+#include "scene/mesh_rig.h"
 
 #include <algorithm>
 #include <cmath>
@@ -30,17 +31,20 @@ public:
     SoupBuilder(const Validator& check, const tinygltf::Model& model, PolygonSoup& soup)
         : check_(check), model_(model), soup_(soup) {}
 
-    void addMesh(int mesh_index, const glm::dmat4& transform, const std::string& node_where) {
+    void addMesh(int node, int mesh_index, const glm::dmat4& transform, const std::string& node_where) {
         if (mesh_index < 0 || size_t(mesh_index) >= model_.meshes.size())
             check_.fail(node_where, "mesh " + std::to_string(mesh_index) + " does not exist (" +
                                         std::to_string(model_.meshes.size()) + " meshes)");
         ++soup_.meshes;
         const tinygltf::Mesh& mesh = model_.meshes[size_t(mesh_index)];
         if (mesh.primitives.empty()) check_.fail("meshes[" + std::to_string(mesh_index) + "]", "has no primitives");
-        for (size_t p = 0; p < mesh.primitives.size(); ++p)
+        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+            placed_.push_back({node, mesh_index, p, uint32_t(soup_.positions.size())});
             addPrimitive(mesh.primitives[p], transform,
                          "meshes[" + std::to_string(mesh_index) + "].primitives[" + std::to_string(p) + "]");
+        }
     }
+    const std::vector<gltf::PlacedPrimitive>& placed() const { return placed_; }
 
 private:
     void addPrimitive(const tinygltf::Primitive& prim, const glm::dmat4& transform, const std::string& where) {
@@ -131,6 +135,7 @@ private:
     const Validator& check_;
     const tinygltf::Model& model_;
     PolygonSoup& soup_;
+    std::vector<gltf::PlacedPrimitive> placed_;
 };
 
 } // namespace
@@ -161,13 +166,15 @@ PolygonSoup gltf::buildSoup(const std::string& file, const tinygltf::Model& mode
             check.fail(where, "is reached twice in the node hierarchy (a cycle or a shared child)");
         const tinygltf::Node& node = model.nodes[size_t(item.node)];
         const glm::dmat4 world = item.parent * localTransform(check, node, where);
-        if (node.mesh >= 0) builder.addMesh(node.mesh, world, where);
+        if (node.mesh >= 0) builder.addMesh(item.node, node.mesh, world, where);
         for (int c : node.children) stack.push_back({c, world});
     }
     // A file with meshes but no nodes: place each mesh once, untransformed.
     if (model.nodes.empty())
-        for (size_t m = 0; m < model.meshes.size(); ++m) builder.addMesh(int(m), glm::dmat4(1.0), "meshes");
+        for (size_t m = 0; m < model.meshes.size(); ++m) builder.addMesh(-1, int(m), glm::dmat4(1.0), "meshes");
     if (soup.faces.empty()) check.fail("scene", "contains no triangles");
+    soup.rig = buildMeshRig(check, model, builder.placed(), soup.positions.size());
+    if (soup.rig) soup.positions = soup.rig->positionsAt(std::nullopt, 0.0); // morph weights and skins at rest
     return soup;
 }
 

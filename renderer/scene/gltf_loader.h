@@ -4,10 +4,13 @@
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace bubble {
+
+class MeshRig;
 
 struct SoupFace {
     std::vector<uint32_t> corners; // indices into positions, counter-clockwise
@@ -19,6 +22,9 @@ struct PolygonSoup {
     std::vector<SoupFace> faces;
     int meshes = 0;     // mesh instances placed by nodes
     int primitives = 0;
+    // What moves the positions over time (animated nodes, morph targets, skins); null for a
+    // still mesh. `positions` are its rest pose.
+    std::shared_ptr<const MeshRig> rig;
 };
 
 // What a glTF file may make bubble read. A scene is often someone else's file: its buffer

@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include <algorithm>
+#include <memory>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -119,6 +120,18 @@ std::string sceneFolder(const std::string& path);
 
 // The geometry of a model already read: every index and byte range checked.
 PolygonSoup buildSoup(const std::string& file, const tinygltf::Model& model);
+
+// A mesh primitive as buildSoup placed it: its node (-1: a file without nodes), mesh, primitive
+// and where its vertices start in the soup.
+struct PlacedPrimitive {
+    int node;
+    int mesh;
+    size_t primitive;
+    uint32_t first_vertex;
+};
+// What moves the placed primitives (morph targets, skins, animations); null when nothing does.
+std::shared_ptr<const MeshRig> buildMeshRig(const Validator& check, const tinygltf::Model& model,
+                                            const std::vector<PlacedPrimitive>& placed, size_t vertex_count);
 
 // The scene's root nodes (the default scene's, else every node that is no one's child).
 std::vector<int> rootNodes(const Validator& check, const tinygltf::Model& model);

@@ -19,21 +19,6 @@ namespace bubble {
 
 namespace {
 
-// The floats of accessor `index` (float components only), checked.
-std::vector<double> accessorFloats(const gltf::Validator& check, int index, const std::string& where, int type) {
-    const gltf::Validator::View v = check.accessor(index, where, {type}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
-    std::vector<double> out;
-    out.reserve(v.count * size_t(v.components));
-    for (size_t e = 0; e < v.count; ++e)
-        for (int c = 0; c < v.components; ++c) {
-            float x;
-            std::memcpy(&x, v.base + e * v.stride + size_t(c) * sizeof(float), sizeof x);
-            if (!std::isfinite(x)) check.fail(where, "accessor " + std::to_string(index) + " holds a non-finite number");
-            out.push_back(x);
-        }
-    return out;
-}
-
 // The translation and rotation channels of every animation that targets node `node`.
 void readCameraAnimation(const gltf::Validator& check, const tinygltf::Model& model, int node, SceneCamera& camera) {
     for (size_t a = 0; a < model.animations.size(); ++a) {
@@ -44,29 +29,11 @@ void readCameraAnimation(const gltf::Validator& check, const tinygltf::Model& mo
             const std::string where = "animations[" + std::to_string(a) + "].channels[" + std::to_string(c) + "]";
             if (!model.nodes[size_t(node)].matrix.empty())
                 check.fail(where, "animates a camera node given by a matrix (glTF: animated nodes use translation, rotation, scale)");
-            if (ch.sampler < 0 || size_t(ch.sampler) >= animation.samplers.size())
-                check.fail(where, "sampler " + std::to_string(ch.sampler) + " does not exist");
-            const tinygltf::AnimationSampler& sampler = animation.samplers[size_t(ch.sampler)];
-            const std::string sampler_where = "animations[" + std::to_string(a) + "].samplers[" + std::to_string(ch.sampler) + "]";
             CameraChannel out;
             out.path = ch.target_path == "rotation" ? CameraChannel::Path::Rotation : CameraChannel::Path::Translation;
-            if (sampler.interpolation == "STEP") out.interpolation = CameraChannel::Interpolation::Step;
-            else if (sampler.interpolation == "CUBICSPLINE") out.interpolation = CameraChannel::Interpolation::CubicSpline;
-            else if (sampler.interpolation.empty() || sampler.interpolation == "LINEAR") out.interpolation = CameraChannel::Interpolation::Linear;
-            else check.fail(sampler_where, "interpolation '" + sampler.interpolation + "' is not LINEAR, STEP or CUBICSPLINE");
-            out.times = accessorFloats(check, sampler.input, sampler_where + ".input", TINYGLTF_TYPE_SCALAR);
-            for (size_t k = 1; k < out.times.size(); ++k)
-                if (!(out.times[k] > out.times[k - 1])) check.fail(sampler_where + ".input", "keyframe times must increase");
             const bool rotation = out.path == CameraChannel::Path::Rotation;
-            const std::vector<double> values =
-                accessorFloats(check, sampler.output, sampler_where + ".output", rotation ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3);
-            const size_t width = rotation ? 4 : 3, per_key = out.interpolation == CameraChannel::Interpolation::CubicSpline ? 3 : 1;
-            if (values.size() != out.times.size() * per_key * width)
-                check.fail(sampler_where + ".output", std::to_string(values.size() / width) + " values for " +
-                                                          std::to_string(out.times.size()) + " keyframes (" +
-                                                          std::to_string(per_key) + " each)");
-            for (size_t k = 0; k < values.size(); k += width)
-                out.values.push_back(glm::dvec4(values[k], values[k + 1], values[k + 2], rotation ? values[k + 3] : 0.0));
+            out.curve = readAnimationCurve(check, model, a, ch.sampler, rotation ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3,
+                                           rotation ? 4 : 3, rotation, where);
             camera.channels.push_back(std::move(out));
         }
     }
@@ -268,51 +235,18 @@ void saveSceneWithSettings(const std::string& path, const std::string& out, cons
 
 double SceneCamera::duration() const {
     double end = 0;
-    for (const CameraChannel& c : channels) end = std::max(end, c.times.back());
+    for (const CameraChannel& c : channels) end = std::max(end, c.curve.end());
     return end;
 }
-
-namespace {
-
-// A channel's value at time t: held outside its keys; LINEAR mixes (quaternions by slerp),
-// STEP holds, CUBICSPLINE is glTF's Hermite spline with the keys' tangents.
-glm::dvec4 sampleChannel(const CameraChannel& c, double t) {
-    const bool cubic = c.interpolation == CameraChannel::Interpolation::CubicSpline;
-    auto value = [&](size_t k) { return c.values[cubic ? 3 * k + 1 : k]; };
-    if (t <= c.times.front()) return value(0);
-    if (t >= c.times.back()) return value(c.times.size() - 1);
-    const size_t k = size_t(std::upper_bound(c.times.begin(), c.times.end(), t) - c.times.begin()) - 1;
-    const double span = c.times[k + 1] - c.times[k], s = (t - c.times[k]) / span;
-    const bool rotation = c.path == CameraChannel::Path::Rotation;
-    switch (c.interpolation) {
-    case CameraChannel::Interpolation::Step: return value(k);
-    case CameraChannel::Interpolation::Linear:
-        if (rotation) {
-            const glm::dvec4 a = value(k), b = value(k + 1);
-            const glm::dquat q = glm::slerp(glm::dquat(a.w, a.x, a.y, a.z), glm::dquat(b.w, b.x, b.y, b.z), s);
-            return glm::dvec4(q.x, q.y, q.z, q.w);
-        }
-        return glm::mix(value(k), value(k + 1), s);
-    case CameraChannel::Interpolation::CubicSpline: {
-        const double s2 = s * s, s3 = s2 * s;
-        const glm::dvec4 out_tangent = c.values[3 * k + 2], in_tangent = c.values[3 * (k + 1)];
-        return (2 * s3 - 3 * s2 + 1) * value(k) + (s3 - 2 * s2 + s) * span * out_tangent + (-2 * s3 + 3 * s2) * value(k + 1) +
-               (s3 - s2) * span * in_tangent;
-    }
-    }
-    return value(k);
-}
-
-} // namespace
 
 SceneCamera SceneCamera::at(double seconds) const {
     if (!animated()) return *this;
     glm::dvec3 t = translation;
     glm::dquat r = rotation;
     for (const CameraChannel& c : channels) {
-        const glm::dvec4 v = sampleChannel(c, seconds);
-        if (c.path == CameraChannel::Path::Translation) t = glm::dvec3(v);
-        else r = glm::dquat(v.w, v.x, v.y, v.z);
+        const std::vector<double> v = c.curve.at(seconds);
+        if (c.path == CameraChannel::Path::Translation) t = glm::dvec3(v[0], v[1], v[2]);
+        else r = glm::dquat(v[3], v[0], v[1], v[2]);
     }
     if (!(glm::length(r) > 1e-12)) r = rotation;
     const glm::dmat4 world = parent * glm::translate(glm::dmat4(1.0), t) * glm::mat4_cast(glm::normalize(r)) * glm::scale(glm::dmat4(1.0), scale);

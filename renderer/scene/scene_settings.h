@@ -5,6 +5,7 @@
 // extras under the key "bubble". Everything is optional with defaults.
 #include "burst/burst_params.h"
 #include "fluid/fluid_params.h"
+#include "scene/gltf_animation.h"
 #include "scene/gltf_loader.h"
 
 #include <glm/glm.hpp>
@@ -43,14 +44,10 @@ inline constexpr PhysicsSetting kPhysicsSettings[] = {
 // "chemomechanical" or "stam"; nullopt for anything else.
 std::optional<FilmModel> filmModelNamed(const std::string& name);
 
-// One animated property of the camera's node (a glTF animation channel): keyframe times (s)
-// and values (xyz, or a quaternion's xyzw); CUBICSPLINE keeps in-tangent, value, out-tangent
-// per key.
+// One animated property of the camera's node (a glTF animation channel).
 struct CameraChannel {
     enum class Path { Translation, Rotation } path = Path::Translation;
-    enum class Interpolation { Linear, Step, CubicSpline } interpolation = Interpolation::Linear;
-    std::vector<double> times;
-    std::vector<glm::dvec4> values;
+    AnimationCurve curve;
 };
 
 struct SceneCamera {

@@ -5,6 +5,7 @@
 #include <opensubdiv/far/patchMap.h>
 #include <opensubdiv/far/patchTableFactory.h>
 #include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/stencilTableFactory.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 
 #include <cmath>
@@ -165,12 +166,32 @@ QuadCage makeQuadCage(const BaseMesh& mesh, const std::string& name) {
     Point* out = dst.data();
     Far::PrimvarRefinerReal<double>(*refiner).Interpolate(1, src.data(), out);
     for (const auto& p : dst) cage.positions.push_back(p.p);
+    Far::StencilTableFactoryReal<double>::Options stencil_options;
+    stencil_options.generateIntermediateLevels = false;
+    stencil_options.generateControlVerts = false;
+    stencil_options.maxLevel = 1;
+    const std::unique_ptr<const Far::StencilTableReal<double>> stencils(
+        Far::StencilTableFactoryReal<double>::Create(*refiner, stencil_options));
+    const std::vector<int>& sizes_of = stencils->GetSizes();
+    const std::vector<Far::Index>& sources = stencils->GetControlIndices();
+    cage.offsets.push_back(0);
+    for (size_t c = 0; c < sizes_of.size(); ++c) cage.offsets.push_back(cage.offsets.back() + uint32_t(sizes_of[c]));
+    cage.sources.assign(sources.begin(), sources.end());
+    cage.weights = stencils->GetWeights();
     for (int f = 0; f < level.GetNumFaces(); ++f) {
         const auto v = level.GetFaceVertices(f);
         cage.quads.push_back({uint32_t(v[0]), uint32_t(v[1]), uint32_t(v[2]), uint32_t(v[3])});
     }
     cage.refined = true;
     return cage;
+}
+
+std::vector<glm::dvec3> QuadCage::positionsFrom(const std::vector<glm::dvec3>& base_positions) const {
+    if (!refined) return base_positions;
+    std::vector<glm::dvec3> out(offsets.size() - 1, glm::dvec3(0.0));
+    for (size_t c = 0; c + 1 < offsets.size(); ++c)
+        for (uint32_t k = offsets[c]; k < offsets[c + 1]; ++k) out[c] += weights[k] * base_positions[sources[k]];
+    return out;
 }
 
 } // namespace bubble

@@ -73,6 +73,12 @@ struct QuadCage {
     std::vector<glm::dvec3> positions;
     std::vector<std::array<uint32_t, 4>> quads;
     bool refined = false;
+    // The uniform step as weights of base vertices (refined only): cage vertex c is the sum over
+    // k in [offsets[c], offsets[c + 1]) of weights[k] x base vertex sources[k].
+    std::vector<uint32_t> offsets, sources;
+    std::vector<double> weights;
+    // The cage of the same topology over moved base-mesh vertices.
+    std::vector<glm::dvec3> positionsFrom(const std::vector<glm::dvec3>& base_positions) const;
 };
 QuadCage makeQuadCage(const BaseMesh& mesh, const std::string& name);
 

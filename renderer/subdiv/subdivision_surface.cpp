@@ -99,7 +99,11 @@ SubdivisionSurface buildSubdivisionSurface(const PolygonSoup& soup, const std::s
     std::vector<std::vector<uint32_t>> faces;
     for (const auto& q : cage.quads) faces.push_back({q[0], q[1], q[2], q[3]});
     MeshTopology topology = analyseTopology(cage.positions.size(), faces);
-    return {std::move(base), std::move(cage), std::move(limit), std::move(atlas), topology};
+    return {std::move(base), std::move(cage), std::move(limit), std::move(atlas), topology, soup.rig};
+}
+
+std::vector<glm::dvec3> SubdivisionSurface::cageFromSoup(const std::vector<glm::dvec3>& soup_positions) const {
+    return cage.positionsFrom(base.positionsFrom(soup_positions));
 }
 
 SubdivisionSurface loadSubdivisionSurface(const std::string& path, const SurfaceOptions& options) {

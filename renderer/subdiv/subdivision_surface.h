@@ -12,6 +12,11 @@ struct SubdivisionSurface {
     LimitSurface limit;
     PatchAtlas atlas;
     MeshTopology topology;    // of the cage
+    std::shared_ptr<const MeshRig> rig; // what moves it (null: a still mesh)
+
+    // The cage (same topology) over the soup's vertices moved to `soup_positions` (a
+    // MeshRig's positionsAt), for LimitSurface::setCagePositions.
+    std::vector<glm::dvec3> cageFromSoup(const std::vector<glm::dvec3>& soup_positions) const;
 };
 
 // The most patches around one vertex (an n-gon's face point included) the flow solves.

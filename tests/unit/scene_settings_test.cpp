@@ -2,6 +2,7 @@
 // error for every bad value. Each case edits scenes/cube.gltf's JSON and reads it from memory.
 #include "scene/input_error.h"
 #include "scene/scene_settings.h"
+#include "support/gltf_edit.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -16,10 +17,9 @@ namespace {
 
 using nlohmann::json;
 
-json cube() {
-    std::ifstream in(std::string(BUBBLE_SCENES_DIR) + "/cube.gltf");
-    return json::parse(in);
-}
+using test::addFloats;
+
+json cube() { return test::sceneJson("cube.gltf"); }
 
 SceneSettings read(const json& doc) {
     const std::string text = doc.dump();
@@ -173,27 +173,6 @@ TEST(SceneSettings, BadCameraAndLightAreErrors) {
 namespace bubble {
 namespace {
 
-// Floats as a new buffer (a data URI), buffer view and accessor of `type`; its index.
-int addFloats(json& doc, const std::vector<float>& values, const char* type) {
-    const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
-    const size_t size = values.size() * sizeof(float);
-    static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string base64;
-    for (size_t i = 0; i < size; i += 3) {
-        const uint32_t n = uint32_t(bytes[i]) << 16 | (i + 1 < size ? uint32_t(bytes[i + 1]) << 8 : 0) | (i + 2 < size ? bytes[i + 2] : 0);
-        base64 += digits[n >> 18 & 63];
-        base64 += digits[n >> 12 & 63];
-        base64 += i + 1 < size ? digits[n >> 6 & 63] : '=';
-        base64 += i + 2 < size ? digits[n & 63] : '=';
-    }
-    doc["buffers"].push_back({{"byteLength", size}, {"uri", "data:application/octet-stream;base64," + base64}});
-    doc["bufferViews"].push_back({{"buffer", doc["buffers"].size() - 1}, {"byteLength", size}});
-    const size_t components = std::string(type) == "SCALAR" ? 1 : std::string(type) == "VEC3" ? 3 : 4;
-    doc["accessors"].push_back({{"bufferView", doc["bufferViews"].size() - 1}, {"componentType", 5126},
-                                {"count", values.size() / components}, {"type", type}});
-    return int(doc["accessors"].size() - 1);
-}
-
 // The cube with a camera node (cameraNode()) at (0, 0, 5) looking along -z.
 json withCamera() {
     json doc = cube();
@@ -245,7 +224,7 @@ TEST(SceneSettings, CameraAnimationStepAndCubicSpline) {
 TEST(SceneSettings, BadCameraAnimationsAreErrorsNamingThem) {
     const int node = cameraNode();
     json doc = animate(withCamera(), cameraNode(), "translation", "LINEAR", {0, 1}, {0, 0, 5});
-    EXPECT_NE(errorOf(doc).find("animations[0].samplers[0].output: 1 values for 2 keyframes"), std::string::npos) << errorOf(doc);
+    EXPECT_NE(errorOf(doc).find("animations[0].samplers[0].output: 3 numbers for 2 keyframes (6: 1 value of 3 a keyframe)"), std::string::npos) << errorOf(doc);
     doc = animate(withCamera(), cameraNode(), "translation", "BOUNCY", {0, 1}, {0, 0, 5, 1, 0, 5});
     EXPECT_NE(errorOf(doc).find("interpolation 'BOUNCY'"), std::string::npos) << errorOf(doc);
     doc = animate(withCamera(), cameraNode(), "translation", "LINEAR", {1, 0}, {0, 0, 5, 1, 0, 5});
