@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <map>
 #include <memory>
 
@@ -101,10 +100,19 @@ private:
             if (n.rotation.size() == 4) out.rotation = glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
             if (n.scale.size() == 3) out.scale = {n.scale[0], n.scale[1], n.scale[2]};
         }
-        for (size_t i = 0; i < rig_.nodes_.size(); ++i) { // joints may lie outside the scene's tree
-            size_t steps = 0;
-            for (int n = rig_.nodes_[i].parent; n >= 0; n = rig_.nodes_[size_t(n)].parent)
-                if (++steps > rig_.nodes_.size()) check_.fail(indexed("nodes", i), "is its own ancestor (a cycle of children)");
+        // Joints may lie outside the scene's tree, where nothing has checked for cycles: each node's
+        // way up is walked once (0 unvisited, 1 on the walk, 2 known to reach a root).
+        std::vector<uint8_t> state(rig_.nodes_.size(), 0);
+        std::vector<int> walk;
+        for (size_t i = 0; i < rig_.nodes_.size(); ++i) {
+            walk.clear();
+            int n = int(i);
+            for (; n >= 0 && state[size_t(n)] == 0; n = rig_.nodes_[size_t(n)].parent) {
+                state[size_t(n)] = 1;
+                walk.push_back(n);
+            }
+            if (n >= 0 && state[size_t(n)] == 1) check_.fail(indexed("nodes", size_t(n)), "is its own ancestor (a cycle of children)");
+            for (int w : walk) state[size_t(w)] = 2;
         }
     }
 
@@ -270,14 +278,19 @@ std::vector<glm::dvec3> MeshRig::positionsAt(std::optional<size_t> animation, do
         }
     std::vector<glm::dmat4> world(posed.size());
     std::vector<bool> known(posed.size(), false);
-    std::function<const glm::dmat4&(int)> worldOf = [&](int node) -> const glm::dmat4& {
-        if (!known[size_t(node)]) {
-            const Node& n = posed[size_t(node)];
+    // A node's world transform, its unknown ancestors' found first (no recursion: a file's chain
+    // of nodes may be deep).
+    std::vector<int> chain;
+    auto worldOf = [&](int node) -> const glm::dmat4& {
+        chain.clear();
+        for (int n = node; n >= 0 && !known[size_t(n)]; n = posed[size_t(n)].parent) chain.push_back(n);
+        for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+            const Node& n = posed[size_t(*it)];
             const glm::dmat4 local = n.matrix_given ? n.matrix
                                                     : glm::translate(glm::dmat4(1.0), n.translation) * glm::mat4_cast(n.rotation) *
                                                           glm::scale(glm::dmat4(1.0), n.scale);
-            world[size_t(node)] = n.parent >= 0 ? worldOf(n.parent) * local : local;
-            known[size_t(node)] = true;
+            world[size_t(*it)] = n.parent >= 0 ? world[size_t(n.parent)] * local : local;
+            known[size_t(*it)] = true;
         }
         return world[size_t(node)];
     };
