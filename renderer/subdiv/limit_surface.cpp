@@ -92,7 +92,33 @@ LimitSurface::LimitSurface(const std::vector<glm::dvec3>& cage_positions,
 
     const auto cvs = osd_->patches->GetPatchControlVerticesTable();
     cv_indices_.assign(cvs.begin(), cvs.end());
+    buildPointStencils();
     setCagePositions(cage_positions);
+}
+
+void LimitSurface::buildPointStencils() {
+    using Factory = Far::StencilTableFactoryReal<double>;
+    Factory::Options options;
+    options.generateControlVerts = true;       // the points start with the cage's own
+    options.generateIntermediateLevels = true; // every refined level, in the points' order
+    options.factorizeIntermediateLevels = true; // each in terms of the cage alone
+    options.maxLevel = osd_->refiner->GetMaxLevel();
+    std::unique_ptr<const Far::StencilTableReal<double>> vertices(Factory::Create(*osd_->refiner, options));
+    std::unique_ptr<const Far::StencilTableReal<double>> all;
+    if (const auto* local = osd_->patches->GetLocalPointStencilTable<double>(); local && local->GetNumStencils() > 0)
+        all.reset(Factory::AppendLocalPointStencilTable(*osd_->refiner, vertices.get(), local, true));
+    const Far::StencilTableReal<double>& table = all ? *all : *vertices;
+    stencils_.offsets.assign(1, 0);
+    for (int size : table.GetSizes()) stencils_.offsets.push_back(stencils_.offsets.back() + uint32_t(size));
+    stencils_.sources.assign(table.GetControlIndices().begin(), table.GetControlIndices().end());
+    stencils_.weights = table.GetWeights();
+}
+
+std::vector<glm::dvec3> LimitSurface::PointStencils::apply(const std::vector<glm::dvec3>& cage) const {
+    std::vector<glm::dvec3> out(offsets.size() - 1, glm::dvec3(0.0));
+    for (size_t i = 0; i + 1 < offsets.size(); ++i)
+        for (uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) out[i] += weights[k] * cage[sources[k]];
+    return out;
 }
 
 LimitSurface::~LimitSurface() = default;

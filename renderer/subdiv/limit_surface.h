@@ -58,13 +58,26 @@ public:
     const std::vector<glm::dvec3>& patchPoints() const { return points_; }
     const std::vector<int>& patchControlVertexIndices() const { return cv_indices_; }
 
+    // The patch points as weights of the cage's control points, one stencil per point: point i
+    // is the sum over k in [offsets[i], offsets[i + 1]) of weights[k] x cage point sources[k].
+    // The same patch table serves any cage of this topology, whose patch points these give
+    // (the GPU evaluator moves a surface with them).
+    struct PointStencils {
+        std::vector<uint32_t> offsets, sources;
+        std::vector<double> weights;
+        std::vector<glm::dvec3> apply(const std::vector<glm::dvec3>& cage) const;
+    };
+    const PointStencils& patchPointStencils() const { return stencils_; }
+
 private:
+    void buildPointStencils();
     struct Osd;
     std::unique_ptr<Osd> osd_;
     std::vector<glm::dvec3> cage_;
     std::vector<std::array<uint32_t, 4>> quads_;
     std::vector<glm::dvec3> points_;
     std::vector<int> cv_indices_;
+    PointStencils stencils_;
 };
 
 // The all-quad cage of a base mesh: itself if it is all quads, else one uniform Catmull-Clark

@@ -64,21 +64,60 @@ LimitSurfacePipeline::LimitSurfacePipeline(vk::Context& context) {
                                                       vk::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage)});
     layout = vk::makePipelineLayout(context, {set_layout}, sizeof(gpu::LimitSurfacePush), stage);
     pipeline = vk::makeComputePipeline(context, layout, vk::loadShader(device, "subdiv/limit_surface.comp"));
+    const auto storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    points_set_layout = vk::makeDescriptorSetLayout(device, {vk::binding(0, storage, stage), vk::binding(1, storage, stage),
+                                                             vk::binding(2, storage, stage), vk::binding(3, storage, stage),
+                                                             vk::binding(4, storage, stage)});
+    points_layout = vk::makePipelineLayout(context, {points_set_layout}, sizeof(gpu::PatchPointsPush), stage);
+    points_pipeline = vk::makeComputePipeline(context, points_layout, vk::loadShader(device, "subdiv/patch_points.comp"));
 }
 
 GpuLimitEvaluator::GpuLimitEvaluator(vk::Context& context, const LimitSurface& surface) : context_(context), pipeline_(context) {
     const VkDevice device = context.device();
     updatePoints(surface);
     cv_indices_ = vk::makeBuffer(context, surface.patchControlVertexIndices(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    const LimitSurface::PointStencils& stencils = surface.patchPointStencils();
+    point_count_ = uint32_t(stencils.offsets.size() - 1);
+    stencil_offsets_ = vk::makeBuffer(context, stencils.offsets, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    stencil_sources_ = vk::makeBuffer(context, stencils.sources, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    stencil_weights_ = vk::makeBuffer(context, std::vector<float>(stencils.weights.begin(), stencils.weights.end()),
+                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    cage_ = vk::makeBuffer(context, toFloat4(surface.cagePositions()), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     // Sets are written per record() from a pool reset each time: evaluation is not per frame.
     pool_ = vk::makeDescriptorPool(device, 16, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * 16}},
                                    VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT);
+    // The patch points' set never changes (the same buffers for every cage): written once.
+    points_pool_ = vk::makeDescriptorPool(device, 1, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 5}}, 0);
+    points_set_ = vk::allocateDescriptorSet(device, points_pool_, pipeline_.points_set_layout);
+    const vk::Buffer* buffers[] = {&stencil_offsets_, &stencil_sources_, &stencil_weights_, &cage_, &points_};
+    for (uint32_t b = 0; b < 5; ++b)
+        vk::writeBufferDescriptor(device, points_set_, b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers[b]->descriptor());
+}
+
+void GpuLimitEvaluator::moveCage(const std::vector<glm::dvec3>& cage_positions) {
+    const auto cage = toFloat4(cage_positions);
+    if (cage.size() * sizeof(glm::vec4) != cage_.size()) throw std::invalid_argument("moveCage: wrong number of control points");
+    vk::upload(context_, cage_, cage.data(), cage_.size());
+    context_.submitOnce([&](VkCommandBuffer cmd) { recordPatchPoints(cmd); });
+}
+
+void GpuLimitEvaluator::recordPatchPoints(VkCommandBuffer cmd) {
+    const gpu::PatchPointsPush push{point_count_};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.points_pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.points_layout, 0, 1, &points_set_, 0, nullptr);
+    vkCmdPushConstants(cmd, pipeline_.points_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+    vkCmdDispatch(cmd, (point_count_ + BUBBLE_LIMIT_WORKGROUP - 1) / BUBBLE_LIMIT_WORKGROUP, 1, 1);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
 }
 
 void GpuLimitEvaluator::updatePoints(const LimitSurface& surface) {
     const auto points = toFloat4(surface.patchPoints());
     if (points_.size() == points.size() * sizeof(glm::vec4)) vk::upload(context_, points_, points.data(), points_.size());
-    else points_ = vk::makeBuffer(context_, points, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    else {
+        points_ = vk::makeBuffer(context_, points, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        if (points_set_) vk::writeBufferDescriptor(context_.device(), points_set_, 4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, points_.descriptor());
+    }
 }
 
 void GpuLimitEvaluator::record(VkCommandBuffer cmd, const LimitSampleSet& samples) {

@@ -44,11 +44,17 @@ void requireTessellationLimits(const vk::Context& context, uint64_t patches, uin
 // builds them alone).
 struct LimitSurfacePipeline {
     explicit LimitSurfacePipeline(vk::Context& context);
-    std::vector<vk::NamedPipeline> named() const { return {{"subdiv.limit_surface", pipeline}}; }
+    std::vector<vk::NamedPipeline> named() const {
+        return {{"subdiv.limit_surface", pipeline}, {"subdiv.patch_points", points_pipeline}};
+    }
 
     vk::DescriptorSetLayout set_layout;
     vk::PipelineLayout layout;
     vk::Pipeline pipeline;
+    // The patch points from a moved cage (patch_points.comp).
+    vk::DescriptorSetLayout points_set_layout;
+    vk::PipelineLayout points_layout;
+    vk::Pipeline points_pipeline;
 };
 
 class GpuLimitEvaluator {
@@ -56,6 +62,13 @@ public:
     GpuLimitEvaluator(vk::Context& context, const LimitSurface& surface);
     // Uploads the patch points again after the cage moved (LimitSurface::setCagePositions).
     void updatePoints(const LimitSurface& surface);
+    // The cage moved (same topology): uploads its control points and makes the patch points
+    // from them on the GPU (LimitSurface::patchPointStencils), in place of updatePoints.
+    void moveCage(const std::vector<glm::dvec3>& cage_positions);
+    // Records the patch points' making from the cage buffer's current contents (cageBuffer()),
+    // and a barrier making them visible to the evaluation.
+    void recordPatchPoints(VkCommandBuffer cmd);
+    vk::Buffer& cageBuffer() { return cage_; }
     // Records the evaluation of `samples` (and a barrier making the results visible to later
     // shader reads and transfers).
     void record(VkCommandBuffer cmd, const LimitSampleSet& samples);
@@ -66,8 +79,12 @@ private:
     vk::Context& context_;
     vk::Buffer points_;
     vk::Buffer cv_indices_;
+    uint32_t point_count_ = 0;
+    vk::Buffer stencil_offsets_, stencil_sources_, stencil_weights_, cage_;
     LimitSurfacePipeline pipeline_;
     vk::DescriptorPool pool_;
+    vk::DescriptorPool points_pool_;
+    VkDescriptorSet points_set_ = VK_NULL_HANDLE;
 };
 
 } // namespace bubble

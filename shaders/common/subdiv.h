@@ -23,5 +23,9 @@ struct LimitSurfacePush {
     uint sample_count;
 };
 
+struct PatchPointsPush {
+    uint point_count;
+};
+
 BUBBLE_GPU_END
 #endif

@@ -82,5 +82,32 @@ TEST_F(GpuTest, LimitSurfaceFollowsAMovingCage) {
     }
 }
 
+// The patch points made on the GPU from a moved cage (stencils, no host refinement) give the
+// CPU reference's surface over that cage, on every scene: regular patches, Gregory end caps,
+// uniformly refined cages and open boundaries.
+TEST_P(LimitSurfaceGpu, PatchPointsFromAMovedCageOnTheGpu) {
+    auto surface = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/" + GetParam());
+    const auto samples = randomSamples(surface.limit.patchCount(), 20, 11);
+    GpuLimitEvaluator evaluator(context(), surface.limit);
+    const LimitSampleSet set(context(), surface.limit, samples);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> wobble(-0.05, 0.05);
+    auto moved = surface.limit.cagePositions();
+    for (auto& p : moved) p = glm::dvec3(1.5 * p.x, p.y, 0.8 * p.z) + glm::dvec3(wobble(rng), wobble(rng), wobble(rng));
+    evaluator.moveCage(moved);
+    const auto gpu = evaluator.evaluate(set);
+    surface.limit.setCagePositions(moved);
+    double worst = 0, worst_du = 0, scale = 0;
+    for (size_t i = 0; i < samples.size(); ++i) {
+        const LimitPoint cpu = surface.limit.evaluate(samples[i].patch, samples[i].u, samples[i].v);
+        worst = std::max(worst, glm::length(gpu[i].position - cpu.position));
+        worst_du = std::max({worst_du, glm::length(gpu[i].du - cpu.du), glm::length(gpu[i].dv - cpu.dv)});
+        scale = std::max({scale, glm::length(cpu.position), glm::length(cpu.du)});
+    }
+    std::printf("%s: moved cage, max position error %.2g, derivatives %.2g (scale %.3g)\n", GetParam(), worst, worst_du, scale);
+    EXPECT_LT(worst, 1e-5 * scale);
+    EXPECT_LT(worst_du, 1e-4 * scale);
+}
+
 } // namespace
 } // namespace bubble

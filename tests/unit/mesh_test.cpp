@@ -187,6 +187,28 @@ std::set<std::vector<uint32_t>> canonical(const std::vector<std::vector<uint32_t
     return out;
 }
 
+// The patch points as stencils of the cage are the patch points OpenSubdiv refines, for the
+// rest cage and for a moved one (regular, Gregory end-cap and uniformly refined cages alike).
+TEST(LimitSurface, PatchPointStencilsGiveThePatchPointsOfAnyCage) {
+    for (const char* name : {"cube.gltf", "icosahedron.gltf", "torus.gltf", "ring_film.gltf"}) {
+        SubdivisionSurface s = loadSubdivisionSurface(scene(name));
+        const LimitSurface::PointStencils& stencils = s.limit.patchPointStencils();
+        ASSERT_EQ(stencils.offsets.size(), s.limit.patchPoints().size() + 1) << name;
+        auto near = [&](const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b) {
+            double worst = 0;
+            for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, glm::distance(a[i], b[i]));
+            return worst;
+        };
+        EXPECT_LT(near(stencils.apply(s.limit.cagePositions()), s.limit.patchPoints()), 1e-12) << name;
+        std::vector<glm::dvec3> moved = s.limit.cagePositions();
+        std::mt19937 random(7);
+        std::uniform_real_distribution<double> jitter(-0.1, 0.1);
+        for (glm::dvec3& p : moved) p += glm::dvec3(jitter(random), jitter(random), jitter(random));
+        s.limit.setCagePositions(moved);
+        EXPECT_LT(near(stencils.apply(moved), s.limit.patchPoints()), 1e-12) << name;
+    }
+}
+
 TEST(QuadRecovery, RecoversQuadsWhateverTheExporterDid) {
     std::vector<glm::dvec3> points;
     const auto quads = sphereQuads(6, points);
