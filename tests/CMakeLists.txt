@@ -21,7 +21,8 @@ target_link_libraries(bubble_unit_tests PRIVATE bubble_core bubble_cli GTest::gt
 gtest_discover_tests(bubble_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" LABELS cpu)
 
 # The loader and surface tests on their own: the sanitizer build compiles only these.
-add_executable(bubble_loader_tests unit/mesh_test.cpp unit/scene_settings_test.cpp)
+add_executable(bubble_loader_tests unit/mesh_test.cpp unit/mesh_rig_test.cpp unit/scene_settings_test.cpp)
+target_include_directories(bubble_loader_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_loader_tests PRIVATE bubble_geometry GTest::gtest_main)
 gtest_discover_tests(bubble_loader_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
 
@@ -67,11 +68,21 @@ set_tests_properties(cli.pipeline_cache PROPERTIES ENVIRONMENT "${BUBBLE_TEST_EN
 add_test(NAME loader.sanitized_and_fuzzed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitized_loader_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitized)
 set_tests_properties(loader.sanitized_and_fuzzed PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
-# The viewer in a real X window (Xvfb), its presented frames checked in a screenshot.
 add_test(NAME cli.export COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_test.sh $<TARGET_FILE:bubble> ${CMAKE_SOURCE_DIR}/scenes
          ${CMAKE_SOURCE_DIR}/tools/web)
+add_test(NAME cli.animated_mesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/animated_mesh_test.sh $<TARGET_FILE:bubble>
+         ${CMAKE_SOURCE_DIR}/scenes)
+set_tests_properties(cli.animated_mesh PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" TIMEOUT 300)
+# The viewer in a real X window (Xvfb), its presented frames checked in a screenshot.
 add_test(NAME window.xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh $<TARGET_FILE:bubble>)
 set_tests_properties(cli.end_to_end cli.broken_gltf cli.faults cli.export window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# docs/cli.md is what the program's help says.
+add_test(NAME docs.cli_reference COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/cli_reference.py $<TARGET_FILE:bubble>
+         --check ${CMAKE_SOURCE_DIR}/docs/cli.md)
+# docs/scene-format.md's keys are the ones the loader reads.
+add_test(NAME docs.scene_keys COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/scene_keys_test.py $<TARGET_FILE:bubble> ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs.cli_reference docs.scene_keys PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}")
 # The Python module through pytest, run from a folder of its own (it carries its shaders).
 if(BUBBLE_BUILD_PYTHON)
   add_test(NAME python.module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
