@@ -151,9 +151,7 @@ int runRender(const Arguments& arguments) {
     simulation.default_resolution = kSequenceResolution;
     simulation.image_pixels = [&](uint32_t, uint32_t) { return uint64_t(width) * uint64_t(height); };
     simulation.tessellation = uint32_t(args.integer("--tessellation", 16, 1, 128));
-    // Checked before the scene is read, as every flag is.
-    const std::string debug_view_name = args.getOr("--debug-view", "shaded");
-    const uint32_t debug_view_number = debugView(debug_view_name);
+    const uint32_t debug_view = debugView(args.getOr("--debug-view", "shaded")); // checked before the scene is read
     Simulation sim(std::move(simulation));
     const SceneSettings& scene_settings = sim.scene();
     if (!args.has("--environment")) files.input("the scene's environment", scene_settings.environment);
@@ -164,7 +162,7 @@ int runRender(const Arguments& arguments) {
     applySceneLighting(scene_settings, settings);
     settings.exposure = float(args.setting("exposure", scene_settings.exposure));
     settings.tessellation = sim.settings().tessellation;
-    settings.debug_view = debug_view_number;
+    settings.debug_view = debug_view;
     settings.whole_hdr = exr; // EXR frames are the HDR image; PNG frames the display one
     const std::string environment = applyEnvironment(args, scene_settings, settings);
 

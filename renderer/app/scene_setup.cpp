@@ -71,7 +71,7 @@ SimulationSettings simulationSettings(const ParsedArgs& args, const std::string&
     // Each flag is checked against its range as it is read (ParsedArgs::setting).
     for (const PhysicsSetting& p : kPhysicsSettings)
         if (args.has(settingFlag(p.key))) s.values[p.key] = args.setting(p.key, 0.0);
-    for (const char* key : {"resolution", "seed", "residual", "burst_time", "burst_slowdown"})
+    for (const char* key : kSimulationKeys) // the thickness range is --thickness-nm's, below
         if (args.has(settingFlag(key))) s.values[key] = args.setting(key, 0.0);
     if (auto range = args.get("--thickness-nm")) {
         const size_t colon = range->find(':');

@@ -1,0 +1,89 @@
+// The library's Simulation on the CPU reference: settings by the table's keys, the state out,
+// checkpoints in, and what its stats say.
+#include "simulation/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace bubble {
+namespace {
+
+SimulationSettings cubeOnTheCpu() {
+    SimulationSettings s;
+    s.scene = std::string(BUBBLE_SCENES_DIR) + "/cube.gltf";
+    s.cpu = true;
+    s.set("resolution", 16);
+    s.warn = [](const std::string& text) { ADD_FAILURE() << "unexpected warning: " << text; };
+    return s;
+}
+
+TEST(Simulation, SettingsAreCheckedAgainstTheTableByKey) {
+    SimulationSettings s;
+    try {
+        s.set("air_flow", 5);
+        FAIL() << "air_flow 5 was taken";
+    } catch (const SettingError& e) {
+        EXPECT_EQ(e.name(), "air_flow");
+        EXPECT_EQ(e.value(), 5);
+        EXPECT_STREQ(e.what(), "air_flow: 5 is outside [0, 2] m/s");
+    }
+    EXPECT_THROW(s.set("resolution", 17), SettingError);
+    EXPECT_THROW(s.set("no_such_key", 1), std::out_of_range);
+    s.name = [](std::string_view key) { return "--" + std::string(key); }; // messages name it as the client does
+    try {
+        s.set("dt", 1);
+        FAIL() << "dt 1 was taken";
+    } catch (const SettingError& e) {
+        EXPECT_EQ(e.name(), "--dt");
+    }
+    EXPECT_TRUE(s.values.empty());
+}
+
+TEST(Simulation, ResolvesTheSceneWithItsSettingsOver) {
+    SimulationSettings s = cubeOnTheCpu();
+    s.set("thickness_min_nm", 300);
+    s.set("thickness_max_nm", 300);
+    s.set("seed", 7);
+    const Simulation sim(s);
+    EXPECT_EQ(sim.params().resolution, 16u);
+    EXPECT_EQ(sim.params().seed, 7u);
+    EXPECT_EQ(sim.params().thickness_max_nm, 300);
+    for (float h : sim.thicknessNm()) EXPECT_EQ(h, 300.0f);
+    s.set("thickness_max_nm", 0);
+    s.set("thickness_min_nm", 0);
+    EXPECT_THROW(Simulation{s}, InputError); // a film of no volume
+    SimulationSettings late = cubeOnTheCpu();
+    late.set("burst_time", 1);
+    EXPECT_THROW(Simulation{late}, InputError); // a burst time with no place
+}
+
+TEST(Simulation, StepsReportAndResumeAsStraightThrough) {
+    Simulation a(cubeOnTheCpu());
+    const size_t cells = size_t(a.grid().patches) * a.grid().n * a.grid().n;
+    a.step(3);
+    EXPECT_EQ(a.totalSteps(), 3u);
+    EXPECT_EQ(a.thicknessNm().size(), cells);
+    EXPECT_EQ(a.velocityWorld().size(), cells);
+    EXPECT_EQ(a.cellPositions().size(), cells);
+    const nlohmann::json stats = a.stats();
+    EXPECT_EQ(stats["steps"], 3);
+    EXPECT_EQ(stats["solver"], "cpu");
+    EXPECT_NEAR(stats["volume_end"].get<double>(), stats["volume_start"].get<double>(), 1e-6 * stats["volume_start"].get<double>());
+
+    const std::string path = (std::filesystem::temp_directory_path() / "bubble_simulation_test.bubblestate").string();
+    a.saveState(path);
+    a.step(2);
+    Simulation b(cubeOnTheCpu());
+    b.loadState(path);
+    EXPECT_EQ(b.totalSteps(), 3u);
+    b.step(2);
+    EXPECT_EQ(a.thicknessNm(), b.thicknessNm());
+    EXPECT_EQ(a.cellTable(), b.cellTable());
+    std::filesystem::remove(path);
+    EXPECT_THROW(b.renderer(), std::runtime_error); // no GPU, no images
+}
+
+} // namespace
+} // namespace bubble
