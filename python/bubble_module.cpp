@@ -1,6 +1,8 @@
 // `import bubble`: the Simulation of bubble_core from Python, its state as numpy arrays.
 // Keyword arguments are the settings table's keys (scene/scene_settings.h, setting_ranges.h),
 // checked against the same ranges as the command line's flags.
+#include "base/atomic_file.h"
+#include "base/file_names.h"
 #include "scene/setting_ranges.h"
 #include "simulation/simulation.h"
 #include "vk/context.h"
@@ -127,6 +129,15 @@ public:
         if (path) return py::none();
         return array(rgba, {height, width, 4});
     }
+    void exportGltf(const std::string& path, uint32_t tessellation, int texture_bits) {
+        if (lowerExtension(path) != ".glb") throw py::value_error(path + ": export_gltf writes a glTF binary (.glb)");
+        if (tessellation < 1 || tessellation > 128) throw py::value_error("tessellation: " + std::to_string(tessellation) + " is outside [1, 128]");
+        {
+            py::gil_scoped_release release;
+            writeFileAtomically(path, sim_->exportGlb(sim_->state(), tessellation, texture_bits));
+        }
+        requireNoValidationErrors();
+    }
     void saveState(const std::string& path) const {
         py::gil_scoped_release release;
         sim_->saveState(path);
@@ -179,6 +190,7 @@ PYBIND11_MODULE(bubble, m) {
         .def("cell_positions", &PySimulation::cellPositions)
         .def("stats", &PySimulation::stats)
         .def("render", &PySimulation::render, py::arg("path") = py::none(), py::arg("width") = 1280, py::arg("height") = 720)
+        .def("export_gltf", &PySimulation::exportGltf, py::arg("path"), py::arg("tessellation") = 16, py::arg("texture_bits") = 16)
         .def("save_state", &PySimulation::saveState, py::arg("path"))
         .def("load_state", &PySimulation::loadState, py::arg("path"))
         .def_property_readonly("patches", [](const PySimulation& s) { return s.simulation().grid().patches; })

@@ -118,17 +118,8 @@ int runExport(const Arguments& arguments) {
     const SceneSettings& scene_settings = sim.scene();
     sequence.followFps(sim.params().dt);
     const AtlasLayout atlas_layout = atlasLayout(sim.grid().patches, sim.params().resolution);
-    const FilmMesh mesh = tessellateFilm(*sim.context(), sim.surface().limit, tessellation, atlas_layout);
-
-    FilmExportView view;
-    const OrbitCamera camera = sceneCamera(scene_settings, mesh.positions);
-    view.camera_position = camera.position();
-    view.camera_forward = glm::normalize(camera.target - camera.position());
-    view.yfov = camera.fov_y;
-    RenderSettings lighting;
-    applySceneLighting(scene_settings, lighting);
-    view.sun_direction = lighting.sun_direction; // the scene's sun, or the renderer's default one
-    view.sun_intensity = 3.0f * lighting.sun_radiance; // lux, as viewers expose a directional light
+    const FilmMesh& mesh = sim.exportMesh(tessellation);
+    const FilmExportView view = sim.exportView();
     if (mesh_out) {
         if (lowerExtension(*mesh_out) == ".obj") writeObjWithUvs(*mesh_out, mesh);
         else writeFileAtomically(*mesh_out, filmGlb(mesh, scene_settings.film_ior, nullptr, view));
@@ -141,13 +132,13 @@ int runExport(const Arguments& arguments) {
         if (frame > 0) sim.step(sequence.steps_per_frame);
         sim.checkFlow();
         const FluidState state = sim.state();
+        const double time_s = state.time;
         ThicknessAtlas atlas;
         FilmTexture texture;
-        writeFileAtomically(framePath(pattern, sequence.first_number + frame),
-                            filmFrameGlb(mesh, sim.grid(), state, scene_settings.film_ior, view, texture_bits, atlas, texture));
-        if (maps) maps_clipped = std::max(maps_clipped, writeThicknessMap(framePath(*maps, sequence.first_number + frame), atlas, scene, state.time));
+        writeFileAtomically(framePath(pattern, sequence.first_number + frame), sim.exportGlb(state, tessellation, texture_bits, &atlas, &texture));
+        if (maps) maps_clipped = std::max(maps_clipped, writeThicknessMap(framePath(*maps, sequence.first_number + frame), atlas, scene, time_s));
         last = {{"file", framePath(pattern, sequence.first_number + frame)},
-                {"time_s", state.time},
+                {"time_s", time_s},
                 {"thickness_min_nm", atlas.min_nm},
                 {"thickness_max_nm", atlas.max_nm},
                 {"thickness_mean_nm", atlas.mean_nm},

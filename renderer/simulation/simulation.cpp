@@ -328,4 +328,34 @@ void Simulation::render(const std::string& path, int width, int height) {
     writeImage(path, width, height, render(width, height), options);
 }
 
+const FilmMesh& Simulation::exportMesh(uint32_t tessellation) {
+    if (!context_) throw std::runtime_error("exporting needs the GPU: this simulation runs the CPU reference");
+    if (!export_mesh_)
+        export_mesh_ = std::make_unique<FilmMesh>(
+            tessellateFilm(*context_, surface_.limit, tessellation, atlasLayout(grid_.patches, params_.resolution)));
+    return *export_mesh_;
+}
+
+FilmExportView Simulation::exportView() {
+    FilmExportView view;
+    const OrbitCamera camera = sceneCamera(scene_file_.settings, exportMesh().positions);
+    view.camera_position = camera.position();
+    view.camera_forward = glm::normalize(camera.target - camera.position());
+    view.yfov = camera.fov_y;
+    RenderSettings lighting;
+    applySceneLighting(scene_file_.settings, lighting);
+    view.sun_direction = lighting.sun_direction; // the scene's sun, or the renderer's default one
+    view.sun_intensity = 3.0f * lighting.sun_radiance; // lux, as viewers expose a directional light
+    return view;
+}
+
+std::string Simulation::exportGlb(const FluidState& state, uint32_t tessellation, int texture_bits, ThicknessAtlas* atlas, FilmTexture* texture) {
+    if (texture_bits != 8 && texture_bits != 16) throw InputError("texture_bits: " + std::to_string(texture_bits) + " is not 8 or 16");
+    ThicknessAtlas own_atlas;
+    FilmTexture own_texture;
+    const FilmMesh& mesh = exportMesh(tessellation);
+    return filmFrameGlb(mesh, grid_, state, scene_file_.settings.film_ior, exportView(), texture_bits, atlas ? *atlas : own_atlas,
+                        texture ? *texture : own_texture);
+}
+
 } // namespace bubble

@@ -5,6 +5,9 @@
 #include "burst/burst_clock.h"
 #include "burst/burst_engine.h"
 #include "burst/film_burst.h"
+#include "export/film_gltf.h"
+#include "export/film_mesh.h"
+#include "export/thickness_atlas.h"
 #include "fluid/flow_bounds.h"
 #include "fluid/fluid_solver.h"
 #include "fluid/fluid_state.h"
@@ -111,6 +114,15 @@ public:
     std::vector<float> render(int width, int height);
     void render(const std::string& path, int width, int height);
 
+    // `bubble export`: the limit surface tessellated once (`tessellation` quads a patch side,
+    // welded, UVs into the thickness atlas; later calls return it as it is), the scene's camera
+    // and sun as the file's, and `state` (the film now: state()) as a glTF binary with its
+    // thickness texture (`texture_bits` 8 or 16), the atlas and texture it made. GPU only.
+    const FilmMesh& exportMesh(uint32_t tessellation = 16);
+    FilmExportView exportView();
+    std::string exportGlb(const FluidState& state, uint32_t tessellation = 16, int texture_bits = 16, ThicknessAtlas* atlas = nullptr,
+                          FilmTexture* texture = nullptr);
+
 private:
     FluidGrid checkedGrid() const; // within the memory limit (InputError)
     void restart(const FluidState& state);
@@ -142,6 +154,7 @@ private:
     std::unique_ptr<BubbleRenderer> renderer_;
     std::unique_ptr<vk::Buffer> burst_drawn_;
     std::unique_ptr<vk::OffscreenTarget> target_; // render()'s
+    std::unique_ptr<FilmMesh> export_mesh_;
 };
 
 } // namespace bubble

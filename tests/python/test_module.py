@@ -96,6 +96,9 @@ def test_render_to_array_and_file(tmp_path):
     path = tmp_path / "frame.png"
     s.render(str(path), width=64, height=48)
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    glb = tmp_path / "film.glb"
+    s.export_gltf(str(glb), tessellation=4)
+    assert glb.read_bytes()[:4] == b"glTF"
 
 
 def test_step_releases_the_gil():
