@@ -171,7 +171,7 @@ int runRender(const Arguments& arguments) {
     std::printf("bubble: %s model, %u x %u^2 cells, %dx%d\n", filmModelName(params.model), grid.patches, grid.n, width, height);
     vk::Context& context = *sim.context();
     BubbleRenderer& renderer = sim.renderer(settings, environment);
-    const vk::OffscreenTarget output(context, uint32_t(width), uint32_t(height), VK_FORMAT_R16G16B16A16_SFLOAT);
+    const vk::OffscreenTarget output(context, uint32_t(width), uint32_t(height), Simulation::kDisplayFormat);
     const ShotCamera shot(scene_settings, args, renderer.vertices(), float(width) / float(height));
 
     // The burst: checked after every flow step; once it runs, the flow stands still and each

@@ -24,8 +24,6 @@ double median(std::vector<double> v) {
     return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-constexpr VkFormat kDisplayFormat = VK_FORMAT_R16G16B16A16_SFLOAT; // display-referred, sRGB-encoded on write
-
 } // namespace
 
 Simulation::Simulation(SimulationSettings settings)

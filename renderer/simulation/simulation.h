@@ -100,6 +100,8 @@ public:
     void loadState(const std::string& path, const CheckpointInfo& info);
     void loadState(const std::string& path) { loadState(path, checkpointInfo()); }
 
+    // What the renderer draws into: the display-referred image, sRGB-encoded as it is written.
+    static constexpr VkFormat kDisplayFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
     // The renderer, made on first call with these settings and environment image (later calls
     // return it as it is). GPU only.
     BubbleRenderer& renderer(const RenderSettings& settings = {}, const std::string& environment = {});
