@@ -24,6 +24,7 @@ target_link_libraries(bubble_geometry PUBLIC glm::glm TinyGLTF::TinyGLTF OpenSub
 add_library(bubble_core STATIC
   vk/check.cpp
   vk/context.cpp
+  vk/device_profile.cpp
   vk/pipeline_cache.cpp
   vk/buffer.cpp
   vk/image.cpp

@@ -13,6 +13,7 @@ namespace bubble {
 const std::vector<OptionSpec>& globalOptions() {
     static const std::vector<OptionSpec> options = {
         {"--device", "NAME|INDEX", "Vulkan device to use (see `bubble info`)"},
+        {"--profile", "NAME", "device-tuned choices: cpu, discrete or integrated (default: the device's type's)"},
         {"--validate", "", "enable the Vulkan validation layer (also BUBBLE_VALIDATE=1)"},
         {"--help", "", "show this help"},
     };

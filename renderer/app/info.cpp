@@ -27,8 +27,18 @@ namespace bubble {
 namespace {
 const CommandSpec kInfoSpec{"info", "", "Print the Vulkan device, driver, API version, the limits bubble relies on, and library versions.",
                             {{"--pipelines", "", "build every pipeline and print the driver's statistics of each (registers, spills, ...)"},
-                             {"--json", "", "with --pipelines: a JSON array of {pipeline, stage, statistics}"}},
+                             {"--json", "", "the device and its profile as a JSON object; with --pipelines: an array of {pipeline, stage, statistics}"}},
                             0};
+
+// The device profile's choices (vk/device_profile.h), by their names there.
+nlohmann::json profileJson(const vk::DeviceProfile& p) {
+    return {{"name", p.name}, {"description", p.description}, {"column_rows", p.column_rows}, {"column_tile", p.column_tile},
+            {"texel_reads", p.texel_reads}, {"coarse_cycle_items", p.coarse_cycle_items},
+            {"coarse_cycle_ghostly_items", p.coarse_cycle_ghostly_items}, {"coarse_cycle_max_items", p.coarse_cycle_max_items},
+            {"split_level_cells", p.split_level_cells}, {"keep_background", p.keep_background},
+            {"samples_in_film_bounds", p.samples_in_film_bounds}, {"highlight_apart", p.highlight_apart},
+            {"viewer_resolution", p.viewer_resolution}};
+}
 
 std::string stageNames(VkShaderStageFlags stages) {
     const std::pair<VkShaderStageFlagBits, const char*> names[] = {
@@ -110,8 +120,8 @@ int printPipelineStatistics(const ParsedArgs& args) {
         std::printf("%s\n", entries.dump(2).c_str());
         return kExitOk;
     }
-    std::printf("device: %s (%s %s)\n", context.properties().deviceName, context.driverProperties().driverName,
-                context.driverProperties().driverInfo);
+    std::printf("device: %s (%s %s), profile %s\n", context.properties().deviceName, context.driverProperties().driverName,
+                context.driverProperties().driverInfo, context.profile().name);
     for (const auto& entry : entries) {
         std::string line;
         for (const auto& [statistic, value] : entry["statistics"].items()) line += (line.empty() ? "" : ", ") + statistic + " " + value.dump();
@@ -129,6 +139,9 @@ vk::ContextOptions contextOptions(const ParsedArgs& args) {
     const char* from_environment = std::getenv("BUBBLE_DEVICE"); // what the test suite pins
     options.device = args.getOr("--device", from_environment ? from_environment : "");
     if (!args.has("--device") && from_environment) options.device_source = "BUBBLE_DEVICE";
+    options.profile = args.getOr("--profile", "");
+    if (args.has("--profile") && !vk::findDeviceProfile(options.profile))
+        throw UsageError("--profile: no profile '" + options.profile + "'; the profiles: " + vk::deviceProfileNames());
     return options;
 }
 
@@ -144,16 +157,26 @@ int runInfo(const Arguments& arguments) {
         std::fputs(helpText(kInfoSpec).c_str(), stdout);
         return kExitOk;
     }
-    if (args.has("--json") && !args.has("--pipelines")) throw UsageError("info: --json needs --pipelines");
     if (args.has("--pipelines")) return printPipelineStatistics(args);
     vk::Context context(contextOptions(args));
     const auto& p = context.properties();
     const auto& d = context.driverProperties();
     const auto& l = p.limits;
+    const nlohmann::json profile = profileJson(context.profile());
+    if (args.has("--json")) {
+        const nlohmann::json info = {{"device", p.deviceName}, {"type", vk::deviceTypeName(p.deviceType)},
+                                     {"driver", std::string(d.driverName) + " " + d.driverInfo},
+                                     {"api_version", vk::versionString(p.apiVersion)}, {"profile", profile}};
+        std::printf("%s\n", info.dump(2).c_str());
+        return kExitOk;
+    }
     std::printf("device:      %s (%s)\n", p.deviceName, vk::deviceTypeName(p.deviceType));
     std::printf("driver:      %s %s\n", d.driverName, d.driverInfo);
     std::printf("api version: %s\n", vk::versionString(p.apiVersion).c_str());
     std::printf("validation:  %s\n", context.validationEnabled() ? "on" : "off");
+    std::printf("profile:     %s (%s; --profile chooses another)\n", context.profile().name, context.profile().description);
+    for (const auto& [field, value] : profile.items())
+        if (field != "name" && field != "description") std::printf("  %-30s %s\n", field.c_str(), value.dump().c_str());
     std::printf("devices found:\n");
     for (const auto& dev : context.devicesFound())
         std::printf("  [%u] %s (%s)%s%s\n", dev.index, dev.name.c_str(), vk::deviceTypeName(dev.type),

@@ -52,7 +52,7 @@ const CommandSpec kSimulateSpec{
         {"--prewarm", "K", "the shot's flow steps before its first frame (default 30)"},
         {"--first-number", "N", "the shot's first frame number (default 0)"},
         {"--cpu", "", "run the CPU reference instead of the GPU"},
-        {"--profile", "", "GPU time per pass, in the stats (`gpu_passes`) and on stderr; its timestamps make the steps slower"},
+        {"--pass-timings", "", "GPU time per pass, in the stats (`gpu_passes`) and on stderr; its timestamps make the steps slower"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
     }),
@@ -104,7 +104,7 @@ int runSimulate(const Arguments& arguments) {
     }
     if (!args.has("--steps")) throw UsageError("--steps N is required");
     const long steps = args.integer("--steps", 0, 0, 100000000);
-    if (args.has("--profile") && args.has("--cpu")) throw UsageError("--profile times the GPU's passes: not with --cpu");
+    if (args.has("--pass-timings") && args.has("--cpu")) throw UsageError("--pass-timings times the GPU's passes: not with --cpu");
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     OutputFiles files;
     files.input("the scene", scene);
@@ -150,7 +150,7 @@ int runSimulate(const Arguments& arguments) {
         context = std::make_unique<vk::Context>(contextOptions(args));
         auto g = std::make_unique<GpuFluidSolver>(*context, grid, params);
         gpu = g.get();
-        gpu->setProfiling(args.has("--profile"));
+        gpu->setProfiling(args.has("--pass-timings"));
         solver = std::move(g);
     }
     solver->setState(start);
@@ -300,7 +300,7 @@ int runSimulate(const Arguments& arguments) {
         {"gpu_memory_bytes", gpu ? gpu->gpuBytes() : size_t(0)},
         {"checkpoints_written", checkpoints}, // --save-state-every
     });
-    if (gpu && args.has("--profile")) {
+    if (gpu && args.has("--pass-timings")) {
         const double steps_profiled = double(std::max<uint64_t>(gpu->profiledSteps(), 1));
         nlohmann::json passes = nlohmann::json::array();
         std::fprintf(stderr, "%-40s %5s %10s %11s\n", "pass", "level", "ms/step", "dispatches");

@@ -41,7 +41,7 @@ const CommandSpec kViewSpec{
         {"--frames", "N", "quit after N frames (scripted runs)"},
         {"--screenshot", "FILE.png", "with --frames: save the last frame there before quitting"},
         {"--screenshot-ui", "", "screenshots show the window as it is, the panel included"},
-        {"--resolution", "N", "fluid cells per patch side (default 64 on a GPU, 32 on a CPU device)"},
+        {"--resolution", "N", "fluid cells per patch side (default the device profile's: 64 on a GPU, 32 on a CPU device)"},
         {"--exposure", "E", "exposure (default 1)"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
@@ -144,8 +144,7 @@ int runView(const Arguments& arguments) {
     vk::Context context(options);
 
     FluidParams params = physicsFromArgs(args, scene_settings.fluid);
-    const bool cpu_device = context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
-    const long default_resolution = scene_settings.has_resolution ? long(params.resolution) : (cpu_device ? 32 : 64);
+    const long default_resolution = scene_settings.has_resolution ? long(params.resolution) : long(context.profile().viewer_resolution);
     params.resolution = uint32_t(args.setting("resolution", double(default_resolution)));
     const uint64_t patches = uint64_t(surface.limit.patchCount());
     MemoryEstimate{uint64_t(width) * uint64_t(height), patches * (params.resolution + 2) * (params.resolution + 2),

@@ -19,7 +19,7 @@ struct KernelEntry {
     const char* shader;
     uint32_t writes;
     uint32_t modes = 0;   // FluidPush::mode 0 .. modes - 1 each get a pipeline of their own (and no other)
-    bool columns = false; // a column pass (fluid/columns.h): workgroups of BUBBLE_FLUID_COLUMN_TILE rows
+    bool columns = false; // a column pass (fluid/columns.h): the profile's columns and workgroups
     bool stirs = false;   // it adds the splats' forces: a pipeline of its own for steps without any
 };
 
@@ -106,9 +106,12 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
     // Every pass's push constants fit the larger of the two structs.
     static_assert(sizeof(gpu::FluidPush) >= sizeof(gpu::MultigridPush));
     layout_ = vk::makePipelineLayout(context, {set_layout}, sizeof(gpu::FluidPush), VK_SHADER_STAGE_COMPUTE_BIT);
-    // Column passes (fluid/columns.h) take workgroups of BUBBLE_FLUID_COLUMN_TILE rows
-    // (bindings.h's constant 2).
-    auto columnTile = [](vk::SpecializationConstants& constants) { constants.add(2, uint32_t(BUBBLE_FLUID_COLUMN_TILE)); };
+    // Column passes (fluid/columns.h) take the device profile's cells a column (columns.h's
+    // constant 4) and workgroups of its rows of columns (bindings.h's constant 2).
+    const vk::DeviceProfile& profile = context.profile();
+    if (profile.column_rows < 1 || profile.column_rows > BUBBLE_FLUID_ROWS || BUBBLE_FLUID_TILE * profile.column_tile > 1024)
+        throw std::logic_error(std::string("device profile ") + profile.name + ": columns out of range");
+    auto columnTile = [&](vk::SpecializationConstants& constants) { constants.add(2, profile.column_tile).add(4, profile.column_rows); };
     for (uint32_t k = 0; k < uint32_t(FluidKernel::Level); ++k) {
         const KernelEntry& entry = kKernels[k];
         const auto shader = vk::loadShader(device, entry.shader);

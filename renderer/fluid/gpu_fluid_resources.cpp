@@ -55,9 +55,11 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     context.submitOnce([&](VkCommandBuffer cmd) {
         for (const vk::Buffer* b : {&pressure, &pressure_b, &rhs, &cell_coefficients}) vkCmdFillBuffer(cmd, *b, 0, VK_WHOLE_SIZE, 0);
     });
-    // Two sums per workgroup of a pass over the interior cells, or the whole finest level.
-    const glm::uvec3 groups = interiorGroups(grid);
-    const size_t partial_groups = std::max(size_t(groups.x) * groups.y * groups.z, size_t(wholeFinestLevelGroups(grid)));
+    // Two sums per workgroup of a pass over the interior cells (in tiles or in columns), or the
+    // whole finest level.
+    auto count = [](glm::uvec3 g) { return size_t(g.x) * g.y * g.z; };
+    const size_t partial_groups = std::max({count(interiorGroups(grid)), count(columnGroups(grid.n, grid.patches, context.profile())),
+                                            size_t(wholeFinestLevelGroups(grid))});
     partials = vk::Buffer(context, 2 * partial_groups * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     // Host-visible: the host reads whether the pressure solve goes on.
     control = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,

@@ -5,6 +5,7 @@
 #include "fluid/fluid_grid.h"
 #include "fluid/multigrid_schedule.h"
 #include "vk/buffer.h"
+#include "vk/device_profile.h"
 #include "vk/handle.h"
 
 #include <compare>
@@ -22,11 +23,11 @@ constexpr uint32_t groupsFor(size_t items) { return uint32_t((items + BUBBLE_FLU
 constexpr uint32_t tilesFor(uint32_t cells) { return (cells + BUBBLE_FLUID_TILE - 1) / BUBBLE_FLUID_TILE; }
 // A pass over the grid's interior cells: 8 x 8 tiles per patch, a workgroup each.
 inline glm::uvec3 interiorGroups(const FluidGrid& grid) { return {tilesFor(grid.n), tilesFor(grid.n), grid.patches}; }
-// A pass over the interior cells of a level of n cells a side in columns of BUBBLE_FLUID_ROWS
-// cells (fluid/columns.h): tiles of 8 x BUBBLE_FLUID_COLUMN_TILE columns per patch.
-inline glm::uvec3 columnGroups(uint32_t n, uint32_t patches) {
-    const uint32_t column_rows = (n + BUBBLE_FLUID_ROWS - 1) / BUBBLE_FLUID_ROWS;
-    return {tilesFor(n), (column_rows + BUBBLE_FLUID_COLUMN_TILE - 1) / BUBBLE_FLUID_COLUMN_TILE, patches};
+// A pass over the interior cells of a level of n cells a side in columns of the profile's
+// column_rows cells (fluid/columns.h): tiles of 8 x column_tile columns per patch.
+inline glm::uvec3 columnGroups(uint32_t n, uint32_t patches, const vk::DeviceProfile& profile) {
+    const uint32_t column_rows = (n + profile.column_rows - 1) / profile.column_rows;
+    return {tilesFor(n), (column_rows + profile.column_tile - 1) / profile.column_tile, patches};
 }
 // The workgroups of a pass over the whole finest level, its ghost entries too (fluid.h's
 // multigridRows): where the V-cycle's last smoothing covers it in one dispatch.

@@ -16,23 +16,20 @@ namespace bubble {
 
 namespace {
 
-// A level whose passes have at most this many items (cells and ghosts) runs within the coarse
-// cycle's one workgroup: on CPU drivers a dispatch's fixed cost outweighs so little work.
-constexpr uint32_t kCoarseCycleItems = 1024;
-// So does one of up to twice as many whose ghost entries outnumber its cells (4 cells a patch
-// side or fewer), which a whole-level dispatch computes the pass again for at each source; a
-// level of more cells than ghosts that size (the cube's 16-cell level at 64) gains less from
-// that than it loses to one workgroup's single core.
-constexpr uint32_t kCoarseCycleGhostlyItems = 2048;
-// A coarsest level of more items than this (thousands of patches) is swept by dispatches over
-// the whole device instead: one workgroup would take its tens of sweeps alone.
-constexpr uint32_t kCoarseCycleMaxItems = 8192;
-// A level of this many interior cells or more is covered in two dispatches, interior cells
-// and ghost entries: CPU drivers run a kernel that mixes them (a branch) on both paths for every
-// cell, and a ghost entry of a whole-level pass computes the pass again at each of its sources
-// (a restriction: the residual of every fine cell a source holds) where the ghost dispatch
-// takes their mean. Below it the second dispatch's fixed cost outweighs the saving.
-constexpr uint32_t kSplitLevelCells = 2048;
+// The device profile's thresholds (vk/device_profile.h), the CPU driver's values measured there:
+// a level whose passes have at most coarse_cycle_items items (cells and ghosts) runs within the
+// coarse cycle's one workgroup: on CPU drivers a dispatch's fixed cost outweighs so little work.
+// So does one of up to coarse_cycle_ghostly_items whose ghost entries outnumber its cells (4
+// cells a patch side or fewer), which a whole-level dispatch computes the pass again for at each
+// source; a level of more cells than ghosts that size (the cube's 16-cell level at 64) gains
+// less from that than it loses to one workgroup's single core. A coarsest level of more than
+// coarse_cycle_max_items (thousands of patches) is swept by dispatches over the whole device
+// instead: one workgroup would take its tens of sweeps alone. A level of split_level_cells
+// interior cells or more is covered in two dispatches, interior cells and ghost entries: CPU
+// drivers run a kernel that mixes them (a branch) on both paths for every cell, and a ghost
+// entry of a whole-level pass computes the pass again at each of its sources (a restriction:
+// the residual of every fine cell a source holds) where the ghost dispatch takes their mean.
+// Below it the second dispatch's fixed cost outweighs the saving.
 
 
 // The multigrid level a pass works on, where its push constants are a level's (-1: none).
@@ -41,9 +38,9 @@ int multigridLevelOf(const void* push, uint32_t push_size) {
 }
 
 // Whether a level's passes are two dispatches, interior cells and ghost entries.
-bool splitLevel(const FluidGrid& grid, uint32_t level) {
+bool splitLevel(const FluidGrid& grid, uint32_t level, const vk::DeviceProfile& profile) {
     const uint32_t n = grid.levels.at(level).n;
-    return grid.patches * n * n >= kSplitLevelCells;
+    return grid.patches * n * n >= profile.split_level_cells;
 }
 
 // Where a pass reads what an earlier one wrote: compute shaders, through storage, texel or
@@ -65,14 +62,14 @@ void requireSubgroupArithmetic(const vk::Context& context) {
 
 // The finest level whose passes (and those of every coarser level) run in the coarse cycle's
 // one workgroup, at least level 1; the level count where even the coarsest is too large.
-int coarseCycleLevel(const FluidGrid& grid) {
+int coarseCycleLevel(const FluidGrid& grid, const vk::DeviceProfile& profile) {
     auto items = [&](size_t level) { return size_t(grid.levels[level].n) * gpu::multigridRows(grid.levels[level].n) * grid.patches; };
     auto inCoarseCycle = [&](size_t level) {
         const uint32_t n = grid.levels[level].n;
-        return items(level) <= (4 * n + 4 > n * n ? kCoarseCycleGhostlyItems : kCoarseCycleItems);
+        return items(level) <= (4 * n + 4 > n * n ? profile.coarse_cycle_ghostly_items : profile.coarse_cycle_items);
     };
     int level = int(grid.levels.size()) - 1;
-    if (items(size_t(level)) > kCoarseCycleMaxItems) return level + 1;
+    if (items(size_t(level)) > profile.coarse_cycle_max_items) return level + 1;
     while (level > 1 && inCoarseCycle(size_t(level - 1))) level -= 1;
     return level;
 }
@@ -88,7 +85,7 @@ vk::Context& checkedDevice(vk::Context& context, const FluidGrid& grid) {
 
 GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, const FluidParams& params)
     : context_(checkedDevice(context, grid)), grid_(grid), params_(params),
-      schedule_(buildMultigridSchedule(grid, coarseCycleLevel(grid))), resources_(context, grid, schedule_),
+      schedule_(buildMultigridSchedule(grid, coarseCycleLevel(grid, context.profile()))), resources_(context, grid, schedule_),
       pipelines_(context, resources_.setLayout()), timer_(context, 3) {
     if (grid.levels.size() > BUBBLE_FLUID_MAX_LEVELS) throw std::logic_error("GpuFluidSolver: too many grid levels");
     const gpu::MultigridStage& last = schedule_.stages.back();
@@ -107,12 +104,12 @@ uint32_t GpuFluidSolver::partialCount() const {
 }
 
 uint32_t GpuFluidSolver::columnPartialCount() const {
-    const glm::uvec3 g = columnGroups(grid_.n, grid_.patches);
+    const glm::uvec3 g = columnGroups(grid_.n, grid_.patches, context_.profile());
     return g.x * g.y * g.z;
 }
 
 uint32_t GpuFluidSolver::measuredPartialCount() const {
-    return splitLevel(grid_, 0) ? columnPartialCount() : wholeFinestLevelGroups(grid_);
+    return splitLevel(grid_, 0, context_.profile()) ? columnPartialCount() : wholeFinestLevelGroups(grid_);
 }
 
 int GpuFluidSolver::spare(std::initializer_list<int> used) const {
@@ -179,7 +176,7 @@ void GpuFluidSolver::dispatchIndirect(VkCommandBuffer cmd, FluidKernel kernel, c
 
 glm::uvec3 GpuFluidSolver::endGroups(uint32_t shape) const {
     switch (shape) {
-    case gpu::kEndColumns: return columnGroups(grid_.n, grid_.patches);
+    case gpu::kEndColumns: return columnGroups(grid_.n, grid_.patches, context_.profile());
     case gpu::kEndInterior: return interiorGroups();
     case gpu::kEndGhosts: return {groupsFor(grid_.ghostCount()), 1, 1};
     default: return {1, 1, 1};
@@ -343,7 +340,7 @@ void GpuFluidSolver::recordDiffuse(VkCommandBuffer cmd, const PassCoefficients& 
         if (sweep > 0) recordGhosts(cmd, x, base);
         gpu::FluidPush push = base;
         push.coefficient = weights[sweep];
-        dispatch(cmd, FluidKernel::Diffuse, passBinding(x, next, b, older), push, columnGroups(grid_.n, grid_.patches));
+        dispatch(cmd, FluidKernel::Diffuse, passBinding(x, next, b, older), push, columnGroups(grid_.n, grid_.patches, context_.profile()));
         older = x;
         x = next;
         next = spare({b, older, x});
@@ -366,7 +363,7 @@ void GpuFluidSolver::recordProjectStart(VkCommandBuffer cmd, const gpu::FluidPus
     const bool own_coarse_levels = film && recordFilmOperator(cmd) == FilmCoarseLevels::Restrict;
     gpu::FluidPush rhs = base;
     rhs.mode = film ? 1 : 0;
-    dispatch(cmd, FluidKernel::Divergence, onCurrent(), rhs, columnGroups(grid_.n, grid_.patches));
+    dispatch(cmd, FluidKernel::Divergence, onCurrent(), rhs, columnGroups(grid_.n, grid_.patches, context_.profile()));
     gpu::FluidPush finish = base;
     finish.patches = columnPartialCount(); // the finishing pass counts partials
     finish.mode = 0;
@@ -388,7 +385,7 @@ FilmCoarseLevels::Work GpuFluidSolver::recordFilmOperator(VkCommandBuffer cmd) {
 glm::uvec3 GpuFluidSolver::filmGroups(uint32_t pass, uint32_t level) const {
     const uint32_t n = grid_.levels.at(level).n;
     return pass == 0 ? glm::uvec3(tilesFor(n), tilesFor(gpu::multigridRows(n)), grid_.patches)
-                     : columnGroups(n + 1, grid_.patches); // the operator's cells: x, y in [0, n]
+                     : columnGroups(n + 1, grid_.patches, context_.profile()); // the operator's cells: x, y in [0, n]
 }
 
 void GpuFluidSolver::recordFilmLevel(VkCommandBuffer cmd, uint32_t level, bool restricted, bool gated) {
@@ -419,7 +416,7 @@ void GpuFluidSolver::recordStage(VkCommandBuffer cmd, const gpu::MultigridStage&
         dispatchIndirect(cmd, kernel, binding, &m, sizeof m,
                          offsetof(gpu::SolverControl, level_args) + sizeof(uint32_t) * gpu::levelArgsIndex(part, stage.level));
     };
-    if (splitLevel(grid_, stage.level)) {
+    if (splitLevel(grid_, stage.level, context_.profile())) {
         gated(gpu::kLevelInterior);
         gated(gpu::kLevelGhosts);
     } else {

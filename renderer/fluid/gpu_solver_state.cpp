@@ -3,6 +3,7 @@
 #include "fluid/gpu_solver.h"
 
 #include "fluid/cpu_solver.h"
+#include "vk/context.h"
 
 #include <stdexcept>
 
@@ -46,7 +47,7 @@ void GpuFluidSolver::setState(const FluidState& state) {
     for (uint32_t l = 0; l < control.levels; ++l) {
         const GridLevel& level = grid_.levels[l];
         const glm::uvec3 parts[3] = {{tilesFor(level.n), tilesFor(gpu::multigridRows(level.n)), grid_.patches}, // kLevelWhole
-                                     columnGroups(level.n, grid_.patches),                                      // kLevelInterior
+                                     columnGroups(level.n, grid_.patches, context_.profile()),                  // kLevelInterior
                                      {groupsFor(size_t(grid_.patches) * (4 * level.n + 4)), 1, 1}};             // kLevelGhosts
         for (uint32_t part = 0; part < 3; ++part)
             gatedArgs(control.level_args, control.level_groups, gpu::levelArgsIndex(part, l), parts[part]);

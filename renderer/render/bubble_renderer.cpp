@@ -302,7 +302,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     // moved: a still view (a render's sequence, the viewer at rest) skips that host work. Where
     // the highlight reaches much of the film (coarse triangles, a sun wide enough), the film's
     // passes draw it: passes of its own would draw those triangles twice.
-    const bool may_split = settings_.highlight_apart && settings_.debug_view == 0 && !settings_.burst;
+    const bool may_split = settings_.highlight_apart && context_.profile().highlight_apart && settings_.debug_view == 0 && !settings_.burst;
     const LitKey lit_key{eye, settings_.sun_direction, settings_.sun_radiance, drawn_level};
     if (may_split && lit_key_ != lit_key) {
         lit_ = litTriangles(detail_, drawn_level, vertices_, normals_, eye, settings_.sun_direction, settings_.sun_radiance);
@@ -348,7 +348,10 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         vkCmdEndRendering(cmd);
         vk::transition(cmd, image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     };
-    if (key != kept_background_key_ && key == last_background_key_) {
+    // Where the device profile keeps no background (a GPU draws the sky faster than it copies
+    // it), every frame draws it.
+    const vk::DeviceProfile& profile = context_.profile();
+    if (profile.keep_background && key != kept_background_key_ && key == last_background_key_) {
         kept_background_key_ = key;
         drawKept(background_, pipelines_->sky_kept);
         if (multisampled) drawKept(single_background_, pipelines_->sky_single);
@@ -371,7 +374,7 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     // itself, and its samples in a pixel are equal): the rest of the target is the single-sample
     // background, and the samples are drawn and resolved in the film's bounds. Droplets fly off
     // anywhere.
-    const VkRect2D area = multisampled && settings_.samples_in_film_bounds && !droplets
+    const VkRect2D area = multisampled && settings_.samples_in_film_bounds && profile.samples_in_film_bounds && !droplets
                               ? screenBounds(vertices_, view_proj, extent)
                               : wholeFrame(extent);
     const bool whole = area.extent.width == extent.width && area.extent.height == extent.height;

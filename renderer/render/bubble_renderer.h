@@ -28,7 +28,9 @@ struct RenderSettings {
     float detail_error_px = 1.5f;
     bool cull_patches = true; // each side of the film drawn from the patches that have triangles on it
     uint32_t samples = 4;       // anti-aliasing: MSAA samples of the film and droplets (1: none; the sky filters itself)
-    bool samples_in_film_bounds = true; // the samples only where the film can be on screen (the same picture)
+    // The samples only where the film can be on screen (the same picture), where the device
+    // profile confines them (vk/device_profile.h).
+    bool samples_in_film_bounds = true;
     // hdr() holds the whole frame. Off (for callers that use only the output image: the viewer,
     // PNG frames), a multisampled frame over a kept background leaves it as it is outside the
     // film's bounds, and the output takes its pixels there from the background tone-mapped once:
@@ -43,7 +45,8 @@ struct RenderSettings {
     bool sun_from_environment = false; // direction and colour from the environment image's brightest region
     uint32_t debug_view = 0;    // render.h's view number (kFilmView)
     // The sun's highlight drawn by passes of its own over the triangles it can reach (the same
-    // picture, up to rounding), so the film's passes skip its table where it cannot show.
+    // picture, up to rounding), so the film's passes skip its table where it cannot show; where
+    // the device profile does so.
     bool highlight_apart = true;
     // The fluid state given to record() is a burst's drawn state (burst/gpu_burst.h): the film
     // is gone where its front has passed; `droplets` cells of droplets follow it (0: none).

@@ -321,6 +321,8 @@ void Context::createDevice(const ContextOptions& options) {
     vkGetPhysicalDeviceProperties2(physical_device_, &props2);
     properties_ = props2.properties;
     vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_);
+    profile_ = options.profile.empty() ? &defaultDeviceProfile(properties_.deviceType) : findDeviceProfile(options.profile);
+    if (!profile_) throw std::invalid_argument("no device profile '" + options.profile + "'; the profiles: " + deviceProfileNames());
 
     VkPhysicalDeviceFeatures supported{};
     vkGetPhysicalDeviceFeatures(physical_device_, &supported);

@@ -1,5 +1,6 @@
 #pragma once
 // The Vulkan instance, the chosen device and its queue, and one-shot submission.
+#include "vk/device_profile.h"
 #include "vk/handle.h"
 
 #include <atomic>
@@ -22,6 +23,8 @@ struct ContextOptions {
     // VK_KHR_pipeline_executable_properties (`bubble info --pipelines`): a device that compiles
     // but cannot run (RADV's null hardware) is accepted, and nothing is waited on there.
     bool pipeline_statistics = false;
+    // The device profile's name (vk/device_profile.h); empty: the one for the device's type.
+    std::string profile;
 };
 
 // No Vulkan device fits: the message says what was found and how to get lavapipe.
@@ -65,6 +68,8 @@ public:
     const VkPhysicalDeviceProperties& properties() const { return properties_; }
     const VkPhysicalDeviceDriverProperties& driverProperties() const { return driver_; }
     const std::vector<PhysicalDeviceSummary>& devicesFound() const { return devices_found_; }
+    // The device-tuned choices in use: ContextOptions::profile's, else the device type's.
+    const DeviceProfile& profile() const { return *profile_; }
     bool validationEnabled() const { return validation_enabled_; }
     // False on a device that compiles but cannot run work (ContextOptions::pipeline_statistics).
     bool canRun() const { return memory_.memoryHeapCount > 0; }
@@ -106,6 +111,7 @@ private:
     VkPhysicalDeviceProperties properties_{};
     VkPhysicalDeviceDriverProperties driver_{};
     VkPhysicalDeviceMemoryProperties memory_{};
+    const DeviceProfile* profile_ = nullptr;
     std::vector<PhysicalDeviceSummary> devices_found_;
     bool validation_enabled_ = false;
     VkPipelineCache pipeline_cache_ = VK_NULL_HANDLE;

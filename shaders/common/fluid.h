@@ -22,11 +22,12 @@
 // drivers such as lavapipe run lane by lane); 1-D passes number their 64 invocations.
 #define BUBBLE_FLUID_TILE 8
 #define BUBBLE_FLUID_WORKGROUP 64
-// Stencil passes over interior cells take a column of BUBBLE_FLUID_ROWS cells an invocation
-// (fluid/columns.h), in workgroups of 8 x BUBBLE_FLUID_COLUMN_TILE columns: 8 x 16 cells, which
-// a level of 16 cells a side fills (8 x 8 columns would leave half of their lanes idle there).
+// Stencil passes over interior cells take a column of cells an invocation (fluid/columns.h), in
+// workgroups of 8 x (rows of columns): how many of each is the device profile's
+// (vk/device_profile.h), at most BUBBLE_FLUID_ROWS cells a column. The CPU driver's 4 x 4: 8 x 16
+// cells, which a level of 16 cells a side fills (8 x 8 columns would leave half of their lanes
+// idle there).
 #define BUBBLE_FLUID_ROWS 4
-#define BUBBLE_FLUID_COLUMN_TILE 4
 #define BUBBLE_FLUID_MAX_SPLATS 2
 #define BUBBLE_FLUID_MAX_LEVELS 12
 #define BUBBLE_END_DISPATCHES 4 // the shapes of the projection's end's dispatches (kEnd*)

@@ -7,7 +7,7 @@
 #include "common/fluid.h"
 #include "common/fluid_access.h"
 
-// Rows of a workgroup: specialization constant 2, BUBBLE_FLUID_COLUMN_TILE in column passes.
+// Rows of a workgroup: specialization constant 2, the device profile's column_tile in column passes.
 layout(local_size_x = BUBBLE_FLUID_TILE, local_size_y = BUBBLE_FLUID_TILE, local_size_y_id = 2) in;
 
 // What passes write, or update in place: storage buffers.

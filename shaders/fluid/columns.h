@@ -1,5 +1,5 @@
 // Stencil passes over a level's interior cells a column at a time: invocation (x, y, patch)
-// covers the BUBBLE_FLUID_ROWS cells (x, R y + r), r < R, of the patch that lie below its top
+// covers the kColumnRows cells (x, R y + r), r < R, of the patch that lie below its top
 // edge. Lavapipe fetches texels for a row of invocations at once but cannot share them between
 // neighbours: a pass of one cell an invocation loads each value of the 9-point stencil nine
 // times, a column loads the 3 x (R + 2) values and 2 x (R + 1) stencils around it once, and
@@ -12,6 +12,12 @@
 // iteration) rolled, and the arrays they index in memory.
 #extension GL_EXT_control_flow_attributes : require
 
+// Cells a column: the device profile's (vk/device_profile.h; fluid_pipelines.cpp sets it), 1 to
+// BUBBLE_FLUID_ROWS. A GPU keeps the column's windows in registers: one cell an invocation keeps
+// them few. The arrays are sized for BUBBLE_FLUID_ROWS (glslang copies no struct of arrays sized
+// by a specialization constant) and the loops run to kColumnRows: the compiler drops the rest.
+layout(constant_id = 4) const int kColumnRows = BUBBLE_FLUID_ROWS;
+
 struct Column {
     int first; // the index of its lowest cell
     int rows;  // how many cells it has (0: the invocation is past the patch's edge)
@@ -20,8 +26,8 @@ struct Column {
 // The invocation's column; one past the patch's edge has no rows and starts at a cell of the
 // patch, so that what it loads (and does not use) lies within the level.
 Column interiorColumn(uint n, uint base) {
-    uint x = gl_GlobalInvocationID.x, y = uint(BUBBLE_FLUID_ROWS) * gl_GlobalInvocationID.y;
-    int rows = x < n && y < n ? min(BUBBLE_FLUID_ROWS, int(n - y)) : 0;
+    uint x = gl_GlobalInvocationID.x, y = uint(kColumnRows) * gl_GlobalInvocationID.y;
+    int rows = x < n && y < n ? min(kColumnRows, int(n - y)) : 0;
     return Column(int(base) + fluidIndex(n, int(gl_GlobalInvocationID.z), int(min(x, n - 1u)), int(min(y, n - 1u))), rows);
 }
 
@@ -44,7 +50,7 @@ BUBBLE_COLUMN_WINDOW(vec4, VectorWindow)
 #undef BUBBLE_COLUMN_WINDOW
 
 #define BUBBLE_LOAD_VALUES(WINDOW, c, stride, offset, LOAD)                                                 \
-    [[unroll]] for (int w = 0; w < BUBBLE_FLUID_ROWS + 2; ++w) {                                             \
+    [[unroll]] for (int w = 0; w < kColumnRows + 2; ++w) {                                             \
         int j = c.first + (min(w, c.rows + 1) - 1) * stride + offset;                                        \
         WINDOW.left[w] = LOAD(j - 1);                                                                        \
         WINDOW.middle[w] = LOAD(j);                                                                          \
@@ -52,7 +58,7 @@ BUBBLE_COLUMN_WINDOW(vec4, VectorWindow)
     }
 #define BUBBLE_LOAD_WINDOW(WINDOW, c, stride, offset, LOAD, STENCIL)                                        \
     BUBBLE_LOAD_VALUES(WINDOW, c, stride, offset, LOAD)                                                      \
-    [[unroll]] for (int w = 0; w < BUBBLE_FLUID_ROWS + 1; ++w) {                                             \
+    [[unroll]] for (int w = 0; w < kColumnRows + 1; ++w) {                                             \
         int j = c.first + min(w, c.rows) * stride;                                                           \
         WINDOW.stencil[w] = STENCIL(j);                                                                      \
         WINDOW.stencil_right[w] = STENCIL(j + 1);                                                            \
@@ -88,12 +94,12 @@ ProjectionWindows projectionWindows(Column c, int stride) {
     windows.state = stateWindow(c, stride, 0);
     windows.pressure = iterateWindow(c, stride);
     BUBBLE_LOAD_VALUES(windows.height, c, stride, 0, loadCellHeight)
-    [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) {
+    [[unroll]] for (int r = 0; r < kColumnRows; ++r) {
         int i = columnCell(c, r, stride);
         windows.face_left[r] = loadFaceU(i).y;
         windows.face_right[r] = loadFaceU(i + 1).y;
     }
-    [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS + 1; ++r) windows.face_bottom[r] = loadFaceV(c.first + min(r, c.rows) * stride).y;
+    [[unroll]] for (int r = 0; r < kColumnRows + 1; ++r) windows.face_bottom[r] = loadFaceV(c.first + min(r, c.rows) * stride).y;
     return windows;
 }
 
@@ -151,18 +157,18 @@ float windowSmooth(ScalarWindow v, int r, int i, float omega, out float residual
 // (multigrid_kernels.h's ownedFineRange), so the column's fine cells are two columns of 2R,
 // each loaded as two windows (restrictedResidual computes the same sums cell by cell).
 void halvedResiduals(MultigridPush m, Column coarse, out float sums[BUBBLE_FLUID_ROWS]) {
-    int x = int(gl_GlobalInvocationID.x), y = BUBBLE_FLUID_ROWS * int(gl_GlobalInvocationID.y), p = int(gl_GlobalInvocationID.z);
+    int x = int(gl_GlobalInvocationID.x), y = kColumnRows * int(gl_GlobalInvocationID.y), p = int(gl_GlobalInvocationID.z);
     int fine_stride = fluidStride(m.other_n);
-    [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) sums[r] = 0.0;
+    [[unroll]] for (int r = 0; r < kColumnRows; ++r) sums[r] = 0.0;
     [[unroll]] for (int half_ = 0; half_ < 2; ++half_) {
-        int fine_y = min(2 * y + BUBBLE_FLUID_ROWS * half_, int(m.other_n) - 1);
-        int rows = clamp(2 * coarse.rows - BUBBLE_FLUID_ROWS * half_, 0, BUBBLE_FLUID_ROWS);
+        int fine_y = min(2 * y + kColumnRows * half_, int(m.other_n) - 1);
+        int rows = clamp(2 * coarse.rows - kColumnRows * half_, 0, kColumnRows);
         Column left = Column(int(m.other_base) + fluidIndex(m.other_n, p, 2 * x, fine_y), rows);
         Column right = Column(left.first + 1, rows);
         ScalarWindow left_window = iterateWindow(left, fine_stride), right_window = iterateWindow(right, fine_stride);
         // Summed in restrictedResidual's order: along x, then y.
-        [[unroll]] for (int q = 0; q < BUBBLE_FLUID_ROWS; ++q) {
-            int r = (BUBBLE_FLUID_ROWS * half_ + q) / 2;
+        [[unroll]] for (int q = 0; q < kColumnRows; ++q) {
+            int r = (kColumnRows * half_ + q) / 2;
             sums[r] += windowResidual(left_window, q, columnCell(left, q, fine_stride));
             sums[r] += windowResidual(right_window, q, columnCell(right, q, fine_stride));
         }

@@ -15,10 +15,10 @@ void main() {
         vec4 kappa_dt = constants.planes[k].kappa_dt;
         VectorWindow window = stateWindow(column, stride, offset);
         vec4 swept[BUBBLE_FLUID_ROWS];
-        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+        [[unroll]] for (int r = 0; r < kColumnRows; ++r)
             swept[r] = diffuseChebyshevFrom(pc.n, kappa_dt, pc.coefficient, columnCell(column, r, stride), offset,
                                             window.middle[r + 1], windowForm(window, r), window.stencil[r]);
-        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+        [[unroll]] for (int r = 0; r < kColumnRows; ++r)
             if (r < column.rows) state_out[columnCell(column, r, stride) + offset] = swept[r];
     }
 }

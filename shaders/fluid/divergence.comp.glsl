@@ -12,7 +12,7 @@ void main() {
     ProjectionWindows windows = projectionWindows(column, stride);
     float sides[BUBBLE_FLUID_ROWS];
     vec2 squares[BUBBLE_FLUID_ROWS];
-    [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) {
+    [[unroll]] for (int r = 0; r < kColumnRows; ++r) {
         ProjectionAround a = aroundInWindows(windows, r);
         vec2 b = passMode(pc) == 1u ? filmRhsOf(pc.n, constants.film, a) : vec2(-aroundNetFlux(a) / float(pc.n));
         float residual = multigridResidualOf(b.x, windowForm(windows.pressure, r), a.op[0], a.pressure[4]);
@@ -20,7 +20,7 @@ void main() {
         squares[r] = vec2(b.y * b.y, residual * residual);
     }
     vec2 sum = vec2(0.0);
-    [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+    [[unroll]] for (int r = 0; r < kColumnRows; ++r)
         if (r < column.rows) {
             rhs[columnCell(column, r, stride)] = sides[r];
             sum += squares[r];

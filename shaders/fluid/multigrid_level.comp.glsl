@@ -29,25 +29,25 @@ void main() {
         float values[BUBBLE_FLUID_ROWS];
         if (kPassKind == kMultigridSmooth) {
             ScalarWindow window = iterateWindow(column, stride);
-            [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) {
+            [[unroll]] for (int r = 0; r < kColumnRows; ++r) {
                 float residual;
                 values[r] = windowSmooth(window, r, columnCell(column, r, stride), mg.omega, residual);
             }
         } else if (kPassKind == kMultigridRestrict && mg.other_n == 2u * mg.n) {
             float sums[BUBBLE_FLUID_ROWS];
             halvedResiduals(mg, column, sums);
-            [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) {
+            [[unroll]] for (int r = 0; r < kColumnRows; ++r) {
                 int i = columnCell(column, r, stride);
                 if (r < column.rows) storeRhs(i, sums[r]);
                 values[r] = mg.omega * sums[r] * multigridInverseDiagonal(mg.n, mg.omega, i); // multigridSourceValue's
             }
         } else {
-            [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) {
+            [[unroll]] for (int r = 0; r < kColumnRows; ++r) {
                 int i = columnCell(column, r, stride);
                 values[r] = multigridSourceValue(kPassKind, mg, MultigridItem(i, kMultigridSelf, 1u), i);
             }
         }
-        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+        [[unroll]] for (int r = 0; r < kColumnRows; ++r)
             if (r < column.rows) writeItem(columnCell(column, r, stride), values[r]);
     } else if (kPassPart == kLevelGhosts) {
         // After the interior pass: each ghost from what its sources got there (blend included).

@@ -17,9 +17,9 @@ void main() {
         int stride = fluidStride(mg.n);
         ScalarWindow window = iterateWindow(column, stride);
         float values[BUBBLE_FLUID_ROWS], residuals[BUBBLE_FLUID_ROWS];
-        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+        [[unroll]] for (int r = 0; r < kColumnRows; ++r)
             values[r] = windowSmooth(window, r, columnCell(column, r, stride), mg.omega, residuals[r]);
-        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+        [[unroll]] for (int r = 0; r < kColumnRows; ++r)
             if (r < column.rows) {
                 pressure_out[columnCell(column, r, stride)] = values[r];
                 squares += residuals[r] * residuals[r];

@@ -13,17 +13,17 @@ void main() {
     vec4 updated[BUBBLE_FLUID_ROWS];
     if (passMode(pc) == 1u) {
         ProjectionWindows windows = projectionWindows(column, stride);
-        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r) updated[r] = filmUpdateOf(pc.n, constants.film, aroundInWindows(windows, r));
+        [[unroll]] for (int r = 0; r < kColumnRows; ++r) updated[r] = filmUpdateOf(pc.n, constants.film, aroundInWindows(windows, r));
     } else {
         // kappa goes as 1 / h_mean^2 (passCoefficients): from the push's mean to the current one.
         float h_ratio = pc.h_reference > 0.0 ? pc.h_reference / currentMeanThickness() : 1.0;
-        int x = int(min(gl_GlobalInvocationID.x, pc.n - 1u)), y = BUBBLE_FLUID_ROWS * int(gl_GlobalInvocationID.y);
-        [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+        int x = int(min(gl_GlobalInvocationID.x, pc.n - 1u)), y = kColumnRows * int(gl_GlobalInvocationID.y);
+        [[unroll]] for (int r = 0; r < kColumnRows; ++r)
             updated[r] = projectAndDrain(pc.n, pc.dt, pc.coefficient * h_ratio * h_ratio, int(gl_GlobalInvocationID.z), x,
                                          min(y + r, int(pc.n) - 1));
     }
     vec2 totals = vec2(0.0);
-    [[unroll]] for (int r = 0; r < BUBBLE_FLUID_ROWS; ++r)
+    [[unroll]] for (int r = 0; r < kColumnRows; ++r)
         if (r < column.rows) {
             int i = columnCell(column, r, stride);
             state_out[i] = updated[r];

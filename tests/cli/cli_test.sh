@@ -94,9 +94,9 @@ check "no non-finite values" grep -q '"nonfinite": 0' "$SCRATCH/stats.json"
 check "resumed run equals the straight one" cmp -s "$SCRATCH/straight.bin" "$SCRATCH/resumed.bin"
 expect 0 '"solver": "cpu"' -- "$BUBBLE" simulate --steps 2 --resolution 16 --cpu
 expect 2 "--steps N is required" -- "$BUBBLE" simulate
-# --profile: GPU time per pass in the stats (and a table on stderr); not for the CPU reference.
-expect 0 '"pass": "multigrid_smooth_measured_whole"' -- "$BUBBLE" simulate --steps 2 --resolution 16 --profile
-expect 2 "--profile times the GPU's passes: not with --cpu" -- "$BUBBLE" simulate --steps 1 --resolution 16 --cpu --profile
+# --pass-timings: GPU time per pass in the stats (and a table on stderr); not for the CPU reference.
+expect 0 '"pass": "multigrid_smooth_measured_whole"' -- "$BUBBLE" simulate --steps 2 --resolution 16 --pass-timings
+expect 2 "--pass-timings times the GPU's passes: not with --cpu" -- "$BUBBLE" simulate --steps 1 --resolution 16 --cpu --pass-timings
 expect 2 "--resolution: 17 is not even" -- "$BUBBLE" simulate --steps 1 --resolution 17
 expect 2 "--drainage: -1 is outside \[0, 10\]" -- "$BUBBLE" simulate --steps 1 --drainage -1
 # The film's physics in SI units, the same flags for simulate, render and view; trace, plot, cells.

@@ -520,5 +520,50 @@ TEST_F(GpuTest, OneVCycleMatchesCpuWithTheCoarsestLevelSweptByDispatches) {
     EXPECT_LT(reportedResidualDifferenceAfterOneCycle(context(), s.grid), 1e-3);
 }
 
+// Every device profile (vk/device_profile.h) computes the same flow: its columns, workgroups,
+// reads and coarse-cycle levels change how the passes run, not what they compute. On lavapipe,
+// for each profile: the short columns' passes of both models, a chain of steps, and one V-cycle
+// through the coarse cycle and through the split level passes, within the tolerances of the
+// tests above.
+class FlowUnderProfile : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(FlowUnderProfile, MatchesCpu) {
+    useProfile(GetParam());
+    ASSERT_STREQ(context().profile().name, GetParam().c_str());
+    const Scene ico = load("icosahedron.gltf", 18);
+    for (FilmModel model : {FilmModel::Chemomechanical, FilmModel::Stam}) {
+        FluidParams params;
+        params.model = model;
+        params.resolution = 18;
+        CpuFluidSolver cpu(ico.grid, params);
+        for (int i = 0; i < 3; ++i) cpu.step(stir());
+        const FluidState start = cpu.state();
+        for (FluidPass pass : {FluidPass::Diffuse, FluidPass::Project}) {
+            CpuFluidSolver reference(ico.grid, params);
+            reference.setState(start);
+            GpuFluidSolver gpu(context(), ico.grid, params);
+            gpu.setState(start);
+            reference.runPass(pass, stir());
+            gpu.runPass(pass, stir());
+            const std::string what = std::string(model == FilmModel::Stam ? "Stam" : "film") + ", pass " + std::to_string(int(pass));
+            EXPECT_GT(compare(ico.grid, start, gpu.state()).velocity, 1e-4) << what;
+            expectWithin(compare(ico.grid, reference.state(), gpu.state()), 1e-5, what);
+        }
+    }
+    const Scene cube = load("cube.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    CpuFluidSolver cpu(cube.grid, params);
+    GpuFluidSolver gpu(context(), cube.grid, params);
+    stepBoth(cpu, gpu, 6, "cube at 16");
+    expectWithin(compare(cube.grid, cpu.state(), gpu.state()), 5e-5, "cube at 16");
+    EXPECT_LT(ghostDifference(cube.grid, cpu.state(), gpu.state()), 5e-5);
+    EXPECT_LT(pressureDifferenceAfterOneCycle(context(), cube.grid), 1e-5);
+    EXPECT_LT(pressureDifferenceAfterOneCycle(context(), load("cube.gltf", 64).grid), 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Profiles, FlowUnderProfile, ::testing::Values("cpu", "discrete", "integrated"),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
 } // namespace
 } // namespace bubble
