@@ -112,6 +112,8 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
     if (profile.column_rows < 1 || profile.column_rows > BUBBLE_FLUID_ROWS || BUBBLE_FLUID_TILE * profile.column_tile > 1024)
         throw std::logic_error(std::string("device profile ") + profile.name + ": columns out of range");
     auto columnTile = [&](vk::SpecializationConstants& constants) { constants.add(2, profile.column_tile).add(4, profile.column_rows); };
+    // Every pass reads the profile's way: texels or storage loads (bindings.h's constant 5).
+    auto readsOf = [&](vk::SpecializationConstants& constants) { constants.add(5, uint32_t(profile.texel_reads)); };
     for (uint32_t k = 0; k < uint32_t(FluidKernel::Level); ++k) {
         const KernelEntry& entry = kKernels[k];
         const auto shader = vk::loadShader(device, entry.shader);
@@ -121,17 +123,19 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
             for (bool stirred : {true, false}) {
                 if (!stirred && !entry.stirs) continue;
                 vk::SpecializationConstants constants;
+                readsOf(constants);
                 if (entry.modes > 0) constants.add(0, mode);
                 if (!stirred) constants.add(3, 0u);
                 if (entry.columns) columnTile(constants);
                 pipelines_by_mode_[{FluidKernel(k), entry.modes > 0 ? mode : gpu::kAnyPassMode, stirred}] =
-                    vk::makeComputePipeline(context, layout_, shader, constants.entries.empty() ? nullptr : &constants);
+                    vk::makeComputePipeline(context, layout_, shader, &constants);
             }
     }
     const auto level_shader = vk::loadShader(device, "fluid/multigrid_level.comp");
     for (uint32_t part : kParts)
         for (uint32_t kind : kKinds) {
             vk::SpecializationConstants constants;
+            readsOf(constants);
             constants.add(0, kind).add(1, part);
             if (part == gpu::kLevelInterior) columnTile(constants);
             pipelines_[uint32_t(levelKernel(kind, part))] = vk::makeComputePipeline(context, layout_, level_shader, &constants);
@@ -139,6 +143,7 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
     const auto measured_shader = vk::loadShader(device, "fluid/multigrid_smooth_measured.comp");
     for (uint32_t part : {gpu::kLevelWhole, gpu::kLevelInterior}) {
         vk::SpecializationConstants constants;
+        readsOf(constants);
         constants.add(1, part);
         if (part == gpu::kLevelInterior) columnTile(constants);
         pipelines_[uint32_t(measuredSmoothKernel(part))] = vk::makeComputePipeline(context, layout_, measured_shader, &constants);

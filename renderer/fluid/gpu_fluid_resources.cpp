@@ -77,7 +77,10 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
         {&face_v_, kVector}, {&coef_, kVector}, {&edges_, VK_FORMAT_R32G32B32A32_UINT},
         {&ghosts_, VK_FORMAT_R32G32B32A32_UINT}, {&sources_, VK_FORMAT_R32G32_UINT}};
     static_assert(BUBBLE_BINDING_T_SOURCES - BUBBLE_BINDING_T_CELL_POS + 1 == kGridViews && BUBBLE_BINDING_T_SOURCES + 1 == BUBBLE_BINDING_CONSTANTS);
-    for (size_t k = 0; k < kGridViews; ++k) grid_views_[k] = vk::makeBufferView(device, *grid_arrays[k].first, grid_arrays[k].second);
+    for (size_t k = 0; k < kGridViews; ++k) {
+        grid_buffers_[k] = grid_arrays[k].first;
+        grid_views_[k] = vk::makeBufferView(device, *grid_arrays[k].first, grid_arrays[k].second);
+    }
 
     set_layout_ = makeFluidSetLayout(device);
 }
@@ -85,9 +88,9 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
 vk::DescriptorSetLayout makeFluidSetLayout(VkDevice device) {
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (uint32_t b = 0; b < BUBBLE_BINDINGS; ++b)
-        bindings.push_back(vk::binding(b, b < BUBBLE_STORAGE_BINDINGS      ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
-                                          : b < BUBBLE_BINDING_CONSTANTS ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
-                                                                         : VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+        bindings.push_back(vk::binding(b, b < BUBBLE_STORAGE_BINDINGS || b >= BUBBLE_BINDING_READS ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
+                                          : b < BUBBLE_BINDING_CONSTANTS                    ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
+                                                                                            : VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                                        VK_SHADER_STAGE_COMPUTE_BIT));
     VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     info.bindingCount = uint32_t(bindings.size());
@@ -119,7 +122,7 @@ VkDescriptorSet GpuFluidResources::set(const Binding& b) {
     const VkDevice device = context_.device();
     if (pools_.empty() || sets_in_last_pool_ == kSetsPerPool) {
         pools_.push_back(vk::makeDescriptorPool(device, kSetsPerPool,
-                                                {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, BUBBLE_STORAGE_BINDINGS * kSetsPerPool},
+                                                {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (BUBBLE_STORAGE_BINDINGS + kTexelBindings) * kSetsPerPool},
                                                  {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kTexelBindings * kSetsPerPool},
                                                  {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kSetsPerPool}}));
         sets_in_last_pool_ = 0;
@@ -128,16 +131,19 @@ VkDescriptorSet GpuFluidResources::set(const Binding& b) {
     ++sets_in_last_pool_;
     for (uint32_t k = 0; k < BUBBLE_STORAGE_BINDINGS; ++k)
         vk::writeBufferDescriptor(device, s, k, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storageBuffer(b, k).descriptor());
-    const VkBufferView pass_views[] = {state_views_[b.in], state_views_[b.b], state_views_[b.c],
-                                       b.flip_pressure ? pressure_b_view_ : pressure_view_, rhs_view_, operator_view_,
-                                       cell_coefficients_view_};
+    // Each texel view, and its buffer as the read-only storage binding of the same array.
+    const std::pair<VkBufferView, const vk::Buffer*> pass_views[] = {
+        {state_views_[b.in], &state[b.in]}, {state_views_[b.b], &state[b.b]}, {state_views_[b.c], &state[b.c]},
+        b.flip_pressure ? std::pair{VkBufferView(pressure_b_view_), &pressure_b} : std::pair{VkBufferView(pressure_view_), &pressure},
+        {rhs_view_, &rhs}, {operator_view_, &operator_stencils}, {cell_coefficients_view_, &cell_coefficients}};
     static_assert(std::size(pass_views) + kGridViews == kTexelBindings);
     uint32_t binding = BUBBLE_BINDING_T_STATE_IN;
-    auto writeView = [&](VkBufferView view) {
+    auto writeView = [&](VkBufferView view, const vk::Buffer& buffer) {
+        vk::writeBufferDescriptor(device, s, binding + BUBBLE_READS_FROM_TEXELS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffer.descriptor());
         vk::writeTexelBufferDescriptor(device, s, binding++, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, view);
     };
-    for (VkBufferView view : pass_views) writeView(view);
-    for (const vk::BufferView& view : grid_views_) writeView(view);
+    for (const auto& [view, buffer] : pass_views) writeView(view, *buffer);
+    for (size_t k = 0; k < kGridViews; ++k) writeView(grid_views_[k], *grid_buffers_[k]);
     vk::writeBufferDescriptor(device, s, BUBBLE_BINDING_CONSTANTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                               {control, 0, offsetof(gpu::SolverControl, level_args)});
     sets_[b] = s;

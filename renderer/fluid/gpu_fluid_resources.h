@@ -72,6 +72,7 @@ private:
         cell_coefficients_view_;
     static constexpr size_t kGridViews = 10; // cell_pos_ .. sources_, in binding order
     vk::BufferView grid_views_[kGridViews];
+    const vk::Buffer* grid_buffers_[kGridViews] = {}; // what they view
     vk::DescriptorSetLayout set_layout_;
     std::vector<vk::DescriptorPool> pools_; // a new one when the last is full
     uint32_t sets_in_last_pool_ = 0;

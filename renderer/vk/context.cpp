@@ -109,11 +109,13 @@ std::string descriptorShortfall(const VkPhysicalDeviceLimits& limits, const VkPh
         const char* what;
     };
     const Need needs[] = {
+        // The flow's storage bindings, and its texel bindings' arrays again as storage (one set
+        // layout for every device profile: which of the two a pass reads is a constant).
         {"maxPerStageDescriptorStorageBuffers", limits.maxPerStageDescriptorStorageBuffers,
-         std::max<uint32_t>(BUBBLE_STORAGE_BINDINGS, BUBBLE_BURST_BINDINGS), "storage buffers"},
+         std::max<uint32_t>(BUBBLE_STORAGE_BINDINGS + BUBBLE_BINDINGS - BUBBLE_BINDING_READS, BUBBLE_BURST_BINDINGS), "storage buffers"},
         {"maxPerStageDescriptorSampledImages", limits.maxPerStageDescriptorSampledImages,
          BUBBLE_BINDING_CONSTANTS - BUBBLE_STORAGE_BINDINGS, "uniform texel buffers"},
-        {"maxPerStageDescriptorUniformBuffers", limits.maxPerStageDescriptorUniformBuffers, BUBBLE_BINDINGS - BUBBLE_BINDING_CONSTANTS,
+        {"maxPerStageDescriptorUniformBuffers", limits.maxPerStageDescriptorUniformBuffers, BUBBLE_BINDING_READS - BUBBLE_BINDING_CONSTANTS,
          "uniform buffers"},
         {"maxPerStageResources", limits.maxPerStageResources, BUBBLE_BINDINGS, "descriptors"},
     };

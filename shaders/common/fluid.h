@@ -71,7 +71,12 @@
 // over the control buffer's start: CPU drivers such as lavapipe load a storage buffer lane by
 // lane even where every lane reads the same address.
 #define BUBBLE_BINDING_CONSTANTS 28
-#define BUBBLE_BINDINGS 29
+// Then the texel bindings' buffers again as read-only storage buffers, in the same order
+// (BUBBLE_BINDING_T_x + BUBBLE_READS_FROM_TEXELS): what stencils read where the device profile
+// reads through plain storage loads (texel_reads off), which a GPU serves from the same caches.
+#define BUBBLE_BINDING_READS 29
+#define BUBBLE_READS_FROM_TEXELS (BUBBLE_BINDING_READS - BUBBLE_BINDING_T_STATE_IN)
+#define BUBBLE_BINDINGS (BUBBLE_BINDING_READS + BUBBLE_BINDING_CONSTANTS - BUBBLE_BINDING_T_STATE_IN)
 
 BUBBLE_GPU_BEGIN
 

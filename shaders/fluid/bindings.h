@@ -52,6 +52,36 @@ layout(set = 0, binding = BUBBLE_BINDING_T_COEF) uniform samplerBuffer t_coef;
 layout(set = 0, binding = BUBBLE_BINDING_T_EDGES) uniform usamplerBuffer t_edges;
 layout(set = 0, binding = BUBBLE_BINDING_T_GHOSTS) uniform usamplerBuffer t_ghosts;
 layout(set = 0, binding = BUBBLE_BINDING_T_SOURCES) uniform usamplerBuffer t_sources;
+// The same buffers as read-only storage (fluid.h's BUBBLE_BINDING_READS), read where
+// kTexelReads is off (the device profile's texel_reads, constant 5): a GPU loads storage as
+// fast, and bounds-checks nothing it need not.
+layout(constant_id = 5) const bool kTexelReads = true;
+#define BUBBLE_READS(T, NAME, TEXEL) \
+    layout(set = 0, binding = TEXEL + BUBBLE_READS_FROM_TEXELS) readonly buffer NAME##Reads { T NAME[]; };
+BUBBLE_READS(vec4, s_state_in, BUBBLE_BINDING_T_STATE_IN)
+BUBBLE_READS(vec4, s_state_b, BUBBLE_BINDING_T_STATE_B)
+BUBBLE_READS(vec4, s_state_c, BUBBLE_BINDING_T_STATE_C)
+BUBBLE_READS(float, s_pressure, BUBBLE_BINDING_T_PRESSURE)
+BUBBLE_READS(float, s_rhs, BUBBLE_BINDING_T_RHS)
+BUBBLE_READS(vec4, s_operator, BUBBLE_BINDING_T_OPERATOR)
+BUBBLE_READS(vec4, s_cell_coefficients, BUBBLE_BINDING_T_CELL_COEFFICIENTS)
+BUBBLE_READS(vec4, s_cell_pos, BUBBLE_BINDING_T_CELL_POS)
+BUBBLE_READS(vec4, s_cell_inv, BUBBLE_BINDING_T_CELL_INV)
+BUBBLE_READS(vec4, s_cell_pu, BUBBLE_BINDING_T_CELL_PU)
+BUBBLE_READS(vec4, s_cell_pv, BUBBLE_BINDING_T_CELL_PV)
+BUBBLE_READS(vec4, s_face_u, BUBBLE_BINDING_T_FACE_U)
+BUBBLE_READS(vec4, s_face_v, BUBBLE_BINDING_T_FACE_V)
+BUBBLE_READS(vec4, s_coef, BUBBLE_BINDING_T_COEF)
+BUBBLE_READS(uvec4, s_edges, BUBBLE_BINDING_T_EDGES)
+BUBBLE_READS(uvec4, s_ghosts, BUBBLE_BINDING_T_GHOSTS)
+BUBBLE_READS(uvec2, s_sources, BUBBLE_BINDING_T_SOURCES)
+#undef BUBBLE_READS
+// A texel of the view, or the storage buffer's element (an if, not ?:, so that only one side
+// is compiled once the constant is known).
+#define BUBBLE_READ(TEXELS, STORAGE, i) \
+    if (kTexelReads) return texelFetch(TEXELS, i); \
+    return STORAGE[i];
+
 // SolverControl's first members, which passes only read (written in the command stream).
 layout(set = 0, binding = BUBBLE_BINDING_CONSTANTS, std140) uniform Constants {
     StatePlaneCoefficients planes[BUBBLE_STATE_PLANES];
@@ -76,10 +106,13 @@ layout(constant_id = 3) const bool kStirred = true;
 uint splatCount(FluidPush p) { return kStirred ? p.splat_count : 0u; }
 
 // The accessors of fluid_access.h over these bindings.
-vec4 loadState(int i) { return texelFetch(t_state_in, i); }
-vec4 loadStateB(int i) { return texelFetch(t_state_b, i); }
-vec4 loadStateC(int i) { return texelFetch(t_state_c, i); }
-float loadPressure(int i) { return texelFetch(t_pressure, i).x; }
+vec4 loadState(int i) { BUBBLE_READ(t_state_in, s_state_in, i) }
+vec4 loadStateB(int i) { BUBBLE_READ(t_state_b, s_state_b, i) }
+vec4 loadStateC(int i) { BUBBLE_READ(t_state_c, s_state_c, i) }
+float loadPressure(int i) {
+    if (kTexelReads) return texelFetch(t_pressure, i).x;
+    return s_pressure[i];
+}
 #ifdef BUBBLE_MULTIGRID_IN_ONE_WORKGROUP
 // Passes follow each other within the dispatch, alternating between the two pressure buffers
 // and writing right-hand sides, so they read what they wrote through the storage bindings.
@@ -88,26 +121,35 @@ float loadIterate(int i) { return mg_flip ? pressure_out[i] : pressure[i]; }
 float loadRhs(int i) { return rhs[i]; }
 #else
 float loadIterate(int i) { return loadPressure(i); }
-float loadRhs(int i) { return texelFetch(t_rhs, i).x; }
+float loadRhs(int i) {
+    if (kTexelReads) return texelFetch(t_rhs, i).x;
+    return s_rhs[i];
+}
 #endif
 void storeRhs(int i, float value) { rhs[i] = value; }
-vec4 loadCellPosition(int i) { return texelFetch(t_cell_pos, i); }
-vec4 loadCellInverseMetric(int i) { return texelFetch(t_cell_inv, i); }
-vec4 loadCellTangentU(int i) { return texelFetch(t_cell_pu, i); }
-vec4 loadCellTangentV(int i) { return texelFetch(t_cell_pv, i); }
-vec4 loadFaceU(int i) { return texelFetch(t_face_u, i); }
-vec4 loadFaceV(int i) { return texelFetch(t_face_v, i); }
-vec4 loadStencil(int i) { return texelFetch(t_coef, i); }
-vec4 loadOperator(int i) { return texelFetch(t_operator, i); }
-vec4 loadCellCoefficients(int i) { return texelFetch(t_cell_coefficients, i); }
-uvec4 loadPatchEdges(int patch_id) { return texelFetch(t_edges, patch_id); }
+vec4 loadCellPosition(int i) { BUBBLE_READ(t_cell_pos, s_cell_pos, i) }
+vec4 loadCellInverseMetric(int i) { BUBBLE_READ(t_cell_inv, s_cell_inv, i) }
+vec4 loadCellTangentU(int i) { BUBBLE_READ(t_cell_pu, s_cell_pu, i) }
+vec4 loadCellTangentV(int i) { BUBBLE_READ(t_cell_pv, s_cell_pv, i) }
+vec4 loadFaceU(int i) { BUBBLE_READ(t_face_u, s_face_u, i) }
+vec4 loadFaceV(int i) { BUBBLE_READ(t_face_v, s_face_v, i) }
+vec4 loadStencil(int i) { BUBBLE_READ(t_coef, s_coef, i) }
+vec4 loadOperator(int i) { BUBBLE_READ(t_operator, s_operator, i) }
+vec4 loadCellCoefficients(int i) { BUBBLE_READ(t_cell_coefficients, s_cell_coefficients, i) }
+uvec4 loadPatchEdges(int patch_id) { BUBBLE_READ(t_edges, s_edges, patch_id) }
 AirWave loadAirWave(uint k) { return constants.air_waves[k]; }
+uvec4 loadGhostTexel(int k) { BUBBLE_READ(t_ghosts, s_ghosts, k) }
+uvec2 loadSourceTexel(int k) {
+    if (kTexelReads) return texelFetch(t_sources, k).xy;
+    return s_sources[k];
+}
+#undef BUBBLE_READ
 GhostEntry loadGhostEntry(uint k) {
-    uvec4 e = texelFetch(t_ghosts, int(k));
+    uvec4 e = loadGhostTexel(int(k));
     return GhostEntry(e.x, e.y, e.z, e.w);
 }
 GhostSource loadGhostSource(uint k) {
-    uvec2 s = texelFetch(t_sources, int(k)).xy;
+    uvec2 s = loadSourceTexel(int(k));
     return GhostSource(s.x, s.y);
 }
 
