@@ -362,6 +362,24 @@ TEST_F(GpuTest, HighlightInPassesOfItsOwnGivesTheSamePicture) {
     EXPECT_LT(worst, 2e-3);
 }
 
+// The GPU profile's renderer (vk/device_profile.h: the samples over the whole frame, the
+// highlight in the film's passes) and its flow give the CPU driver's picture, within the
+// half-float rounding of the highlight's own passes.
+TEST_F(GpuTest, EveryDeviceProfileGivesTheSamePicture) {
+    RenderSettings settings;
+    settings.sun_direction = glm::normalize(glm::vec3(0.3f, 0.5f, 0.8f));
+    settings.detail_error_px = 0.0f;
+    useProfile("cpu");
+    const Frame a = renderScene(context(), "bubble.gltf", settings, nullptr, nullptr, true);
+    useProfile("discrete");
+    const Frame b = renderScene(context(), "bubble.gltf", settings, nullptr, nullptr, true);
+    double worst = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i)
+        worst = std::max(worst, std::abs(double(a.rgba[i]) - b.rgba[i]) / std::max(1.0, std::abs(double(a.rgba[i]))));
+    std::printf("cpu and discrete profiles: worst relative difference %.2g\n", worst);
+    EXPECT_LT(worst, 2e-3);
+}
+
 // The renderer keeps the lit triangles while the eye, the sun and the level hold still: after
 // the camera turns, or the sun moves, its frame is a fresh renderer's to the bit.
 TEST_F(GpuTest, HighlightFollowsTheCameraAndTheSun) {
