@@ -23,9 +23,10 @@ TEST(DeviceRequirements, NamesTheLimitThatFallsShort) {
     VkPhysicalDeviceFeatures features{};
     features.dualSrcBlend = VK_TRUE;
     VkPhysicalDeviceLimits limits = guaranteedLimits();
-    // The flow binds 11 storage buffers and 17 uniform texel buffers (fluid.h) a stage.
-    EXPECT_EQ(vk::descriptorShortfall(limits, features), "maxPerStageDescriptorStorageBuffers is 4 where the flow binds 11 storage buffers a stage");
-    limits.maxPerStageDescriptorStorageBuffers = 11;
+    // The flow binds 11 storage buffers, 17 uniform texel buffers and their arrays again as 17
+    // read-only storage buffers (fluid.h) a stage.
+    EXPECT_EQ(vk::descriptorShortfall(limits, features), "maxPerStageDescriptorStorageBuffers is 4 where the flow binds 28 storage buffers a stage");
+    limits.maxPerStageDescriptorStorageBuffers = 28;
     EXPECT_EQ(vk::descriptorShortfall(limits, features),
               "maxPerStageDescriptorSampledImages is 16 where the flow binds 17 uniform texel buffers a stage");
     limits.maxPerStageDescriptorSampledImages = 17;
