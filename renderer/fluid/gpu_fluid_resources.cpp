@@ -61,9 +61,12 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     const size_t partial_groups = std::max({count(interiorGroups(grid)), count(columnGroups(grid.n, grid.patches, context.profile())),
                                             size_t(wholeFinestLevelGroups(grid))});
     partials = vk::Buffer(context, 2 * partial_groups * sizeof(float), usage, vk::MemoryUse::GpuOnly);
-    // Host-visible: the host reads whether the pressure solve goes on.
+    // The host reads whether the pressure solve goes on, and the solve's figures: from the
+    // buffer itself, or from a copy where the device profile keeps it in device-local memory.
+    const bool control_on_device = context.profile().control_on_device;
     control = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                         vk::MemoryUse::Readback);
+                         control_on_device ? vk::MemoryUse::GpuOnly : vk::MemoryUse::Readback);
+    if (control_on_device) control_host_ = vk::Buffer(context, sizeof(gpu::SolverControl), 0, vk::MemoryUse::Readback);
 
     constexpr VkFormat kVector = VK_FORMAT_R32G32B32A32_SFLOAT, kScalar = VK_FORMAT_R32_SFLOAT;
     for (int b = 0; b < kStateBuffers; ++b) state_views_[b] = vk::makeBufferView(device, state[b], kVector);
@@ -98,6 +101,23 @@ vk::DescriptorSetLayout makeFluidSetLayout(VkDevice device) {
     VkDescriptorSetLayout raw_layout;
     VK_CHECK(vkCreateDescriptorSetLayout(device, &info, nullptr, &raw_layout));
     return vk::DescriptorSetLayout(device, raw_layout);
+}
+
+const gpu::SolverControl& GpuFluidResources::hostControl() const {
+    return *static_cast<const gpu::SolverControl*>(control_host_.mapped() ? control_host_.mapped() : control.mapped());
+}
+
+void GpuFluidResources::copyControlForHost(VkCommandBuffer cmd) const {
+    if (!control_host_.mapped()) return;
+    // What the host reads: whether the solve goes on (single_args), and its figures from
+    // `levels` on; at the same offsets, so hostControl() reads either buffer as the one struct.
+    constexpr VkDeviceSize figures = offsetof(gpu::SolverControl, levels);
+    const VkBufferCopy regions[] = {{offsetof(gpu::SolverControl, single_args), offsetof(gpu::SolverControl, single_args),
+                                     sizeof(gpu::SolverControl::single_args)},
+                                    {figures, figures, sizeof(gpu::SolverControl) - figures}};
+    vkCmdCopyBuffer(cmd, control, control_host_, uint32_t(std::size(regions)), regions);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                      VK_ACCESS_2_HOST_READ_BIT);
 }
 
 const vk::Buffer& GpuFluidResources::storageBuffer(const Binding& b, uint32_t index) const {
@@ -153,7 +173,7 @@ VkDescriptorSet GpuFluidResources::set(const Binding& b) {
 size_t GpuFluidResources::bytes() const {
     size_t total = 0;
     for (const auto& b : state) total += b.size();
-    for (const vk::Buffer* b : {&pressure, &pressure_b, &pressure_previous, &rhs, &partials, &control, &schedule,
+    for (const vk::Buffer* b : {&pressure, &pressure_b, &pressure_previous, &rhs, &partials, &control, &control_host_, &schedule,
                                 &operator_stencils, &cell_coefficients, &cell_pos_,
                                 &cell_inv_, &cell_pu_, &cell_pv_, &face_u_, &face_v_, &coef_, &edges_, &ghosts_, &sources_})
         total += b->size();

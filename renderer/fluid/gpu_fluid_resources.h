@@ -61,12 +61,18 @@ public:
     vk::Buffer state[kStateBuffers];
     // pressure, pressure_b and rhs hold every multigrid level.
     vk::Buffer pressure, pressure_b, pressure_previous, rhs, partials, control, schedule;
+    // What the host reads of the control buffer (the solve's figures, single_args): the buffer
+    // itself where it is host-visible, else its copy (the device profile's control_on_device),
+    // which copyControlForHost records.
+    const gpu::SolverControl& hostControl() const;
+    void copyControlForHost(VkCommandBuffer cmd) const;
     // The multigrid's operator (the grid's Laplace-Beltrami until the film's solve builds its
     // own) and the film's cell coefficients, every level.
     vk::Buffer operator_stencils, cell_coefficients;
 
 private:
     vk::Context& context_;
+    vk::Buffer control_host_; // where the control buffer is device-local
     vk::Buffer cell_pos_, cell_inv_, cell_pu_, cell_pv_, face_u_, face_v_, coef_, edges_, ghosts_, sources_;
     vk::BufferView state_views_[kStateBuffers], pressure_view_, pressure_b_view_, rhs_view_, operator_view_,
         cell_coefficients_view_;

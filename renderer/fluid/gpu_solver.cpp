@@ -219,7 +219,7 @@ void GpuFluidSolver::collectProfile(bool end_ran) {
     profiling_submission_ = false;
     if (profile_marks_.empty()) return;
     const std::vector<uint64_t> t = profile_timer_->read(uint32_t(profile_marks_.size() + 1));
-    const auto* control = static_cast<const gpu::SolverControl*>(resources_.control.mapped());
+    const gpu::SolverControl* control = &resources_.hostControl();
     const int cycles_ran = int(control->iterations);
     for (size_t k = 0; k < profile_marks_.size(); ++k) {
         const ProfileMark& mark = profile_marks_[k];
@@ -244,6 +244,7 @@ void GpuFluidSolver::recordHandOff(VkCommandBuffer cmd) {
                       VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
                           VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
                       VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_HOST_READ_BIT);
+    resources_.copyControlForHost(cmd);
 }
 
 void GpuFluidSolver::recordCopyForDrawing(VkCommandBuffer cmd, const vk::Buffer& dst) {
@@ -527,7 +528,7 @@ StepReport GpuFluidSolver::step(const StepInput& input) {
     // control buffer is host-visible), and the end follows. A submission's round trip leaves
     // the device idle; a recorded cycle the GPU skips costs only its empty dispatches.
     const PassCoefficients c = coefficientsFor(input);
-    const auto* control = static_cast<const gpu::SolverControl*>(resources_.control.mapped());
+    const gpu::SolverControl* control = &resources_.hostControl();
     const int first_batch = std::clamp(last_cycles_ + 1, 2, kMaxCyclesPerSubmission);
     RecordingCursor before_end{};
     context_.submitOnce([&](VkCommandBuffer cmd) {

@@ -83,7 +83,7 @@ FluidState GpuFluidSolver::state() {
         for (const glm::vec4& c : coefficients) s.coarse_film_coefficients.emplace_back(c.x, c.y);
     }
     // Steps recorded by recordStep (all done now) leave the host's copy of the target behind.
-    if (params_.evaporation > 0) volume_target_ = static_cast<const gpu::SolverControl*>(resources_.control.mapped())->volume_target;
+    if (params_.evaporation > 0) volume_target_ = resources_.hostControl().volume_target;
     s.volume_target = volume_target_;
     s.surfactant_target = surfactant_target_;
     s.steps = steps_;

@@ -38,6 +38,12 @@ struct DeviceProfile {
     uint32_t coarse_cycle_max_items;
     uint32_t split_level_cells;
 
+    // The flow's control buffer (fluid.h's SolverControl: the step's constants, the solve's
+    // figures, a hundred dispatches' arguments) in device-local memory, the host reading its
+    // figures from a small host-visible copy made at the end of each submission; else
+    // host-visible itself (a CPU driver's memory is the host's: the copy would cost a pass).
+    bool control_on_device;
+
     // The renderer: the background kept between frames while the view holds still (a copy
     // instead of drawing the sky), the samples only within the film's bounds on screen, and the
     // sun's highlight in passes of its own over the triangles the host finds it can reach

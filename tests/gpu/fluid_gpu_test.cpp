@@ -560,6 +560,26 @@ TEST_P(FlowUnderProfile, MatchesCpu) {
     EXPECT_LT(ghostDifference(cube.grid, cpu.state(), gpu.state()), 5e-5);
     EXPECT_LT(pressureDifferenceAfterOneCycle(context(), cube.grid), 1e-5);
     EXPECT_LT(pressureDifferenceAfterOneCycle(context(), load("cube.gltf", 64).grid), 1e-5);
+    // What the host reads of the control buffer (or of its copy, where the profile keeps it on
+    // the device): whether a solve that outruns its first submission goes on, and the volume
+    // target that evaporation lowers in steps recorded ahead of their results.
+    FluidParams tight = params;
+    tight.residual = 1e-5;
+    tight.evaporation = 300.0;
+    CpuFluidSolver cpu_tight(cube.grid, tight);
+    GpuFluidSolver gpu_tight(context(), cube.grid, tight);
+    const double volume_start = cpu_tight.state().volume_target;
+    const StepReport first = gpu_tight.step(stir());
+    EXPECT_GT(first.pressure_cycles, 2);
+    EXPECT_NEAR(cpu_tight.step(stir()).pressure_cycles, first.pressure_cycles, 1);
+    stepBoth(cpu_tight, gpu_tight, 2, "a tight solve");
+    for (int step = 0; step < 5; ++step) {
+        cpu_tight.step(stir());
+        context().submitOnce([&](VkCommandBuffer cmd) { gpu_tight.recordStep(cmd, stir()); });
+    }
+    EXPECT_LT(cpu_tight.state().volume_target, 0.99 * volume_start);
+    EXPECT_NEAR(gpu_tight.state().volume_target, cpu_tight.state().volume_target, 1e-5 * volume_start);
+    expectWithin(compare(cube.grid, cpu_tight.state(), gpu_tight.state()), 1e-4, "a tight solve");
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, FlowUnderProfile, ::testing::Values("cpu", "discrete", "integrated"),
