@@ -35,7 +35,8 @@ nlohmann::json profileJson(const vk::DeviceProfile& p) {
     return {{"name", p.name}, {"description", p.description}, {"column_rows", p.column_rows}, {"column_tile", p.column_tile},
             {"texel_reads", p.texel_reads}, {"coarse_cycle_items", p.coarse_cycle_items},
             {"coarse_cycle_ghostly_items", p.coarse_cycle_ghostly_items}, {"coarse_cycle_max_items", p.coarse_cycle_max_items},
-            {"split_level_cells", p.split_level_cells}, {"keep_background", p.keep_background},
+            {"split_level_cells", p.split_level_cells}, {"control_on_device", p.control_on_device},
+            {"keep_background", p.keep_background},
             {"samples_in_film_bounds", p.samples_in_film_bounds}, {"highlight_apart", p.highlight_apart},
             {"viewer_resolution", p.viewer_resolution}};
 }

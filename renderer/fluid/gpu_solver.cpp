@@ -525,8 +525,9 @@ StepReport GpuFluidSolver::step(const StepInput& input) {
     // each gated by the GPU's convergence check, then the projection's end, gated to run once
     // they have stopped. Where they have not (the solve needs more cycles than that), the end
     // did nothing: the cycles go on one a submission while the GPU says the solve goes on (the
-    // control buffer is host-visible), and the end follows. A submission's round trip leaves
-    // the device idle; a recorded cycle the GPU skips costs only its empty dispatches.
+    // host reads that in GpuFluidResources::hostControl), and the end follows. A submission's
+    // round trip leaves the device idle; a recorded cycle the GPU skips costs only its empty
+    // dispatches.
     const PassCoefficients c = coefficientsFor(input);
     const gpu::SolverControl* control = &resources_.hostControl();
     const int first_batch = std::clamp(last_cycles_ + 1, 2, kMaxCyclesPerSubmission);
