@@ -12,6 +12,7 @@
 #include <map>
 #include <tuple>
 #include <string>
+#include <vector>
 
 namespace bubble {
 namespace {
@@ -582,7 +583,13 @@ TEST_P(FlowUnderProfile, MatchesCpu) {
     expectWithin(compare(cube.grid, cpu_tight.state(), gpu_tight.state()), 1e-4, "a tight solve");
 }
 
-INSTANTIATE_TEST_SUITE_P(Profiles, FlowUnderProfile, ::testing::Values("cpu", "discrete", "integrated"),
+std::vector<std::string> profileNames() {
+    std::vector<std::string> names;
+    for (const vk::DeviceProfile& profile : vk::deviceProfiles()) names.push_back(profile.name);
+    return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Profiles, FlowUnderProfile, ::testing::ValuesIn(profileNames()),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 } // namespace
