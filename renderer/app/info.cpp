@@ -33,7 +33,8 @@ const CommandSpec kInfoSpec{"info", "", "Print the Vulkan device, driver, API ve
 // The device profile's choices (vk/device_profile.h), by their names there.
 nlohmann::json profileJson(const vk::DeviceProfile& p) {
     return {{"name", p.name}, {"description", p.description}, {"column_rows", p.column_rows}, {"column_tile", p.column_tile},
-            {"texel_reads", p.texel_reads}, {"coarse_cycle_items", p.coarse_cycle_items},
+            {"texel_reads", p.texel_reads}, {"coarse_cycle_invocations", p.coarse_cycle_invocations},
+            {"coarse_cycle_items", p.coarse_cycle_items},
             {"coarse_cycle_ghostly_items", p.coarse_cycle_ghostly_items}, {"coarse_cycle_max_items", p.coarse_cycle_max_items},
             {"split_level_cells", p.split_level_cells}, {"control_on_device", p.control_on_device},
             {"keep_background", p.keep_background},

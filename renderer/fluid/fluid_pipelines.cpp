@@ -112,6 +112,11 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
     if (profile.column_rows < 1 || profile.column_rows > BUBBLE_FLUID_ROWS || BUBBLE_FLUID_TILE * profile.column_tile > 1024)
         throw std::logic_error(std::string("device profile ") + profile.name + ": columns out of range");
     auto columnTile = [&](vk::SpecializationConstants& constants) { constants.add(2, profile.column_tile).add(4, profile.column_rows); };
+    // The coarse cycle's one workgroup: 8 x this many rows (bindings.h's constant 2).
+    const uint32_t coarse_cycle_rows =
+        std::min(profile.coarse_cycle_invocations, context.properties().limits.maxComputeWorkGroupInvocations) / BUBBLE_FLUID_TILE;
+    if (profile.coarse_cycle_invocations % BUBBLE_FLUID_TILE != 0 || coarse_cycle_rows == 0)
+        throw std::logic_error(std::string("device profile ") + profile.name + ": the coarse cycle's workgroup is not rows of 8");
     // Every pass reads the profile's way: texels or storage loads (bindings.h's constant 5).
     auto readsOf = [&](vk::SpecializationConstants& constants) { constants.add(5, uint32_t(profile.texel_reads)); };
     for (uint32_t k = 0; k < uint32_t(FluidKernel::Level); ++k) {
@@ -127,6 +132,7 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
                 if (entry.modes > 0) constants.add(0, mode);
                 if (!stirred) constants.add(3, 0u);
                 if (entry.columns) columnTile(constants);
+                if (FluidKernel(k) == FluidKernel::CoarseCycle) constants.add(2, coarse_cycle_rows);
                 pipelines_by_mode_[{FluidKernel(k), entry.modes > 0 ? mode : gpu::kAnyPassMode, stirred}] =
                     vk::makeComputePipeline(context, layout_, shader, &constants);
             }

@@ -33,6 +33,9 @@ struct DeviceProfile {
     // coarse_cycle_ghostly_items where its ghosts outnumber its cells; a coarsest level of more
     // than coarse_cycle_max_items is swept by dispatches over the whole device instead. A level
     // of split_level_cells interior cells or more takes two dispatches (interior, ghosts).
+    // The coarse cycle's one workgroup: this many invocations (a multiple of 8; at most the
+    // device's maxComputeWorkGroupInvocations, which caps it).
+    uint32_t coarse_cycle_invocations;
     uint32_t coarse_cycle_items;
     uint32_t coarse_cycle_ghostly_items;
     uint32_t coarse_cycle_max_items;

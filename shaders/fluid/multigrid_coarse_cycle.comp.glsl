@@ -9,6 +9,9 @@
 #define BUBBLE_MULTIGRID_IN_ONE_WORKGROUP
 #include "bindings.h"
 
+// Its workgroup: 8 x the device profile's rows (bindings.h's constant 2, fluid_pipelines.cpp).
+const uint kCoarseCycleInvocations = gl_WorkGroupSize.x * gl_WorkGroupSize.y;
+
 MultigridPush stagePush(MultigridStage stage) {
     MultigridPush m = mg;
     LevelLayout l = control.level_layout[stage.level];
@@ -33,7 +36,7 @@ void runStage(uint kind, MultigridStage stage, bool flip) {
     // The interior cells first; then each ghost entry from what its sources got (blend
     // included, bindings.h): on these small levels ghost entries outnumber the cells.
     uint per_patch = m.n * m.n;
-    for (uint k = gl_LocalInvocationIndex; k < per_patch * m.patches; k += BUBBLE_FLUID_WORKGROUP) {
+    for (uint k = gl_LocalInvocationIndex; k < per_patch * m.patches; k += kCoarseCycleInvocations) {
         ivec2 patch_item = quotientRemainder(int(k), int(per_patch));
         ivec2 row_column = quotientRemainder(patch_item.y, int(m.n));
         MultigridItem item = multigridItem(m, uint(row_column.y), uint(row_column.x), uint(patch_item.x));
@@ -47,7 +50,7 @@ void runStage(uint kind, MultigridStage stage, bool flip) {
     }
     memoryBarrierBuffer();
     barrier();
-    for (uint k = gl_LocalInvocationIndex; k < m.patches * (4u * m.n + 4u); k += BUBBLE_FLUID_WORKGROUP) {
+    for (uint k = gl_LocalInvocationIndex; k < m.patches * (4u * m.n + 4u); k += kCoarseCycleInvocations) {
         GhostEntry e = loadGhostEntry(m.ghost_first + k);
         float value = ghostMeanOfWritten(e, flip);
         if (flip) pressure[e.ghost] = value;
