@@ -53,8 +53,8 @@ layout(set = 0, binding = BUBBLE_BINDING_T_EDGES) uniform usamplerBuffer t_edges
 layout(set = 0, binding = BUBBLE_BINDING_T_GHOSTS) uniform usamplerBuffer t_ghosts;
 layout(set = 0, binding = BUBBLE_BINDING_T_SOURCES) uniform usamplerBuffer t_sources;
 // The same buffers as read-only storage (fluid.h's BUBBLE_BINDING_READS), read where
-// kTexelReads is off (the device profile's texel_reads, constant 5): a GPU loads storage as
-// fast, and bounds-checks nothing it need not.
+// kTexelReads is off (the device profile's texel_reads, constant 5): a GPU's plain loads go
+// through the same caches without the texel path's format conversion and bounds check.
 layout(constant_id = 5) const bool kTexelReads = true;
 #define BUBBLE_READS(T, NAME, TEXEL) \
     layout(set = 0, binding = TEXEL + BUBBLE_READS_FROM_TEXELS) readonly buffer NAME##Reads { T NAME[]; };
