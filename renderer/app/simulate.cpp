@@ -42,7 +42,7 @@ const CommandSpec kSimulateSpec{
         {"--prewarm", "K", "the shot's flow steps before its first frame (default 30)"},
         {"--first-number", "N", "the shot's first frame number (default 0)"},
         {"--cpu", "", "run the CPU reference instead of the GPU"},
-        {"--profile", "", "GPU time per pass, in the stats (`gpu_passes`) and on stderr; its timestamps make the steps slower"},
+        {"--pass-timings", "", "GPU time per pass, in the stats (`gpu_passes`) and on stderr; its timestamps make the steps slower"},
         allowOutsideUrisOption(),
         maxMemoryOption(),
     }),
@@ -58,7 +58,7 @@ int runSimulate(const Arguments& arguments) {
     }
     if (!args.has("--steps")) throw UsageError("--steps N is required");
     const long steps = args.integer("--steps", 0, 0, 100000000);
-    if (args.has("--profile") && args.has("--cpu")) throw UsageError("--profile times the GPU's passes: not with --cpu");
+    if (args.has("--pass-timings") && args.has("--cpu")) throw UsageError("--pass-timings times the GPU's passes: not with --cpu");
     const std::string scene = args.positionals().empty() ? std::string(BUBBLE_DEFAULT_SCENE) : args.positionals()[0];
     OutputFiles files;
     files.input("the scene", scene);
@@ -89,7 +89,7 @@ int runSimulate(const Arguments& arguments) {
     for (const char* initial : {"--thickness-nm", "--uniform-surfactant"}) // what the initial film is, which a resume does not make
         if (args.has("--load-state") && args.has(initial))
             std::fprintf(stderr, "bubble: warning: %s sets the initial film: the checkpoint's film wins (--load-state)\n", initial);
-    if (GpuFluidSolver* gpu = sim.gpuSolver()) gpu->setProfiling(args.has("--profile"));
+    if (GpuFluidSolver* gpu = sim.gpuSolver()) gpu->setProfiling(args.has("--pass-timings"));
 
     // The trace: a row before the first step and every trace_every steps after it.
     const bool tracing = args.has("--trace") || args.has("--trace-plot");
@@ -146,7 +146,7 @@ int runSimulate(const Arguments& arguments) {
     nlohmann::json stats = sim.stats();
     stats["checkpoints_written"] = checkpoints; // --save-state-every
     GpuFluidSolver* gpu = sim.gpuSolver();
-    if (gpu && args.has("--profile")) {
+    if (gpu && args.has("--pass-timings")) {
         const double steps_profiled = double(std::max<uint64_t>(gpu->profiledSteps(), 1));
         nlohmann::json passes = nlohmann::json::array();
         std::fprintf(stderr, "%-40s %5s %10s %11s\n", "pass", "level", "ms/step", "dispatches");

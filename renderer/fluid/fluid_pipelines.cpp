@@ -19,7 +19,7 @@ struct KernelEntry {
     const char* shader;
     uint32_t writes;
     uint32_t modes = 0;   // FluidPush::mode 0 .. modes - 1 each get a pipeline of their own (and no other)
-    bool columns = false; // a column pass (fluid/columns.h): workgroups of BUBBLE_FLUID_COLUMN_TILE rows
+    bool columns = false; // a column pass (fluid/columns.h): the profile's columns and workgroups
     bool stirs = false;   // it adds the splats' forces: a pipeline of its own for steps without any
 };
 
@@ -106,9 +106,19 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
     // Every pass's push constants fit the larger of the two structs.
     static_assert(sizeof(gpu::FluidPush) >= sizeof(gpu::MultigridPush));
     layout_ = vk::makePipelineLayout(context, {set_layout}, sizeof(gpu::FluidPush), VK_SHADER_STAGE_COMPUTE_BIT);
-    // Column passes (fluid/columns.h) take workgroups of BUBBLE_FLUID_COLUMN_TILE rows
-    // (bindings.h's constant 2).
-    auto columnTile = [](vk::SpecializationConstants& constants) { constants.add(2, uint32_t(BUBBLE_FLUID_COLUMN_TILE)); };
+    // Column passes (fluid/columns.h) take the device profile's cells a column (columns.h's
+    // constant 4) and workgroups of its rows of columns (bindings.h's constant 2).
+    const vk::DeviceProfile& profile = context.profile();
+    if (profile.column_rows < 1 || profile.column_rows > BUBBLE_FLUID_ROWS || BUBBLE_FLUID_TILE * profile.column_tile > 1024)
+        throw std::logic_error(std::string("device profile ") + profile.name + ": columns out of range");
+    auto columnTile = [&](vk::SpecializationConstants& constants) { constants.add(2, profile.column_tile).add(4, profile.column_rows); };
+    // The coarse cycle's one workgroup: 8 x this many rows (bindings.h's constant 2).
+    const uint32_t coarse_cycle_rows =
+        std::min(profile.coarse_cycle_invocations, context.properties().limits.maxComputeWorkGroupInvocations) / BUBBLE_FLUID_TILE;
+    if (profile.coarse_cycle_invocations % BUBBLE_FLUID_TILE != 0 || coarse_cycle_rows == 0)
+        throw std::logic_error(std::string("device profile ") + profile.name + ": the coarse cycle's workgroup is not rows of 8");
+    // Every pass reads the profile's way: texels or storage loads (bindings.h's constant 5).
+    auto readsOf = [&](vk::SpecializationConstants& constants) { constants.add(5, uint32_t(profile.texel_reads)); };
     for (uint32_t k = 0; k < uint32_t(FluidKernel::Level); ++k) {
         const KernelEntry& entry = kKernels[k];
         const auto shader = vk::loadShader(device, entry.shader);
@@ -118,17 +128,20 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
             for (bool stirred : {true, false}) {
                 if (!stirred && !entry.stirs) continue;
                 vk::SpecializationConstants constants;
+                readsOf(constants);
                 if (entry.modes > 0) constants.add(0, mode);
                 if (!stirred) constants.add(3, 0u);
                 if (entry.columns) columnTile(constants);
+                if (FluidKernel(k) == FluidKernel::CoarseCycle) constants.add(2, coarse_cycle_rows);
                 pipelines_by_mode_[{FluidKernel(k), entry.modes > 0 ? mode : gpu::kAnyPassMode, stirred}] =
-                    vk::makeComputePipeline(context, layout_, shader, constants.entries.empty() ? nullptr : &constants);
+                    vk::makeComputePipeline(context, layout_, shader, &constants);
             }
     }
     const auto level_shader = vk::loadShader(device, "fluid/multigrid_level.comp");
     for (uint32_t part : kParts)
         for (uint32_t kind : kKinds) {
             vk::SpecializationConstants constants;
+            readsOf(constants);
             constants.add(0, kind).add(1, part);
             if (part == gpu::kLevelInterior) columnTile(constants);
             pipelines_[uint32_t(levelKernel(kind, part))] = vk::makeComputePipeline(context, layout_, level_shader, &constants);
@@ -136,6 +149,7 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
     const auto measured_shader = vk::loadShader(device, "fluid/multigrid_smooth_measured.comp");
     for (uint32_t part : {gpu::kLevelWhole, gpu::kLevelInterior}) {
         vk::SpecializationConstants constants;
+        readsOf(constants);
         constants.add(1, part);
         if (part == gpu::kLevelInterior) columnTile(constants);
         pipelines_[uint32_t(measuredSmoothKernel(part))] = vk::makeComputePipeline(context, layout_, measured_shader, &constants);

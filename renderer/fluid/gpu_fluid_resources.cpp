@@ -55,13 +55,18 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     context.submitOnce([&](VkCommandBuffer cmd) {
         for (const vk::Buffer* b : {&pressure, &pressure_b, &rhs, &cell_coefficients}) vkCmdFillBuffer(cmd, *b, 0, VK_WHOLE_SIZE, 0);
     });
-    // Two sums per workgroup of a pass over the interior cells, or the whole finest level.
-    const glm::uvec3 groups = interiorGroups(grid);
-    const size_t partial_groups = std::max(size_t(groups.x) * groups.y * groups.z, size_t(wholeFinestLevelGroups(grid)));
+    // Two sums per workgroup of a pass over the interior cells (in tiles or in columns), or the
+    // whole finest level.
+    auto count = [](glm::uvec3 g) { return size_t(g.x) * g.y * g.z; };
+    const size_t partial_groups = std::max({count(interiorGroups(grid)), count(columnGroups(grid.n, grid.patches, context.profile())),
+                                            size_t(wholeFinestLevelGroups(grid))});
     partials = vk::Buffer(context, 2 * partial_groups * sizeof(float), usage, vk::MemoryUse::GpuOnly);
-    // Host-visible: the host reads whether the pressure solve goes on.
+    // The host reads whether the pressure solve goes on, and the solve's figures: from the
+    // buffer itself, or from a copy where the device profile keeps it in device-local memory.
+    const bool control_on_device = context.profile().control_on_device;
     control = vk::Buffer(context, sizeof(gpu::SolverControl), usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                         vk::MemoryUse::Readback);
+                         control_on_device ? vk::MemoryUse::GpuOnly : vk::MemoryUse::Readback);
+    if (control_on_device) control_host_ = vk::Buffer(context, sizeof(gpu::SolverControl), 0, vk::MemoryUse::Readback);
 
     constexpr VkFormat kVector = VK_FORMAT_R32G32B32A32_SFLOAT, kScalar = VK_FORMAT_R32_SFLOAT;
     for (int b = 0; b < kStateBuffers; ++b) state_views_[b] = vk::makeBufferView(device, state[b], kVector);
@@ -75,7 +80,10 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
         {&face_v_, kVector}, {&coef_, kVector}, {&edges_, VK_FORMAT_R32G32B32A32_UINT},
         {&ghosts_, VK_FORMAT_R32G32B32A32_UINT}, {&sources_, VK_FORMAT_R32G32_UINT}};
     static_assert(BUBBLE_BINDING_T_SOURCES - BUBBLE_BINDING_T_CELL_POS + 1 == kGridViews && BUBBLE_BINDING_T_SOURCES + 1 == BUBBLE_BINDING_CONSTANTS);
-    for (size_t k = 0; k < kGridViews; ++k) grid_views_[k] = vk::makeBufferView(device, *grid_arrays[k].first, grid_arrays[k].second);
+    for (size_t k = 0; k < kGridViews; ++k) {
+        grid_buffers_[k] = grid_arrays[k].first;
+        grid_views_[k] = vk::makeBufferView(device, *grid_arrays[k].first, grid_arrays[k].second);
+    }
 
     set_layout_ = makeFluidSetLayout(device);
 }
@@ -83,9 +91,9 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
 vk::DescriptorSetLayout makeFluidSetLayout(VkDevice device) {
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (uint32_t b = 0; b < BUBBLE_BINDINGS; ++b)
-        bindings.push_back(vk::binding(b, b < BUBBLE_STORAGE_BINDINGS      ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
-                                          : b < BUBBLE_BINDING_CONSTANTS ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
-                                                                         : VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+        bindings.push_back(vk::binding(b, b < BUBBLE_STORAGE_BINDINGS || b >= BUBBLE_BINDING_READS ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
+                                          : b < BUBBLE_BINDING_CONSTANTS                    ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
+                                                                                            : VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                                        VK_SHADER_STAGE_COMPUTE_BIT));
     VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     info.bindingCount = uint32_t(bindings.size());
@@ -93,6 +101,23 @@ vk::DescriptorSetLayout makeFluidSetLayout(VkDevice device) {
     VkDescriptorSetLayout raw_layout;
     VK_CHECK(vkCreateDescriptorSetLayout(device, &info, nullptr, &raw_layout));
     return vk::DescriptorSetLayout(device, raw_layout);
+}
+
+const gpu::SolverControl& GpuFluidResources::hostControl() const {
+    return *static_cast<const gpu::SolverControl*>(control_host_.mapped() ? control_host_.mapped() : control.mapped());
+}
+
+void GpuFluidResources::copyControlForHost(VkCommandBuffer cmd) const {
+    if (!control_host_.mapped()) return;
+    // What the host reads: whether the solve goes on (single_args), and its figures from
+    // `levels` on; at the same offsets, so hostControl() reads either buffer as the one struct.
+    constexpr VkDeviceSize figures = offsetof(gpu::SolverControl, levels);
+    const VkBufferCopy regions[] = {{offsetof(gpu::SolverControl, single_args), offsetof(gpu::SolverControl, single_args),
+                                     sizeof(gpu::SolverControl::single_args)},
+                                    {figures, figures, sizeof(gpu::SolverControl) - figures}};
+    vkCmdCopyBuffer(cmd, control, control_host_, uint32_t(std::size(regions)), regions);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                      VK_ACCESS_2_HOST_READ_BIT);
 }
 
 const vk::Buffer& GpuFluidResources::storageBuffer(const Binding& b, uint32_t index) const {
@@ -117,7 +142,7 @@ VkDescriptorSet GpuFluidResources::set(const Binding& b) {
     const VkDevice device = context_.device();
     if (pools_.empty() || sets_in_last_pool_ == kSetsPerPool) {
         pools_.push_back(vk::makeDescriptorPool(device, kSetsPerPool,
-                                                {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, BUBBLE_STORAGE_BINDINGS * kSetsPerPool},
+                                                {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (BUBBLE_STORAGE_BINDINGS + kTexelBindings) * kSetsPerPool},
                                                  {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kTexelBindings * kSetsPerPool},
                                                  {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kSetsPerPool}}));
         sets_in_last_pool_ = 0;
@@ -126,16 +151,19 @@ VkDescriptorSet GpuFluidResources::set(const Binding& b) {
     ++sets_in_last_pool_;
     for (uint32_t k = 0; k < BUBBLE_STORAGE_BINDINGS; ++k)
         vk::writeBufferDescriptor(device, s, k, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storageBuffer(b, k).descriptor());
-    const VkBufferView pass_views[] = {state_views_[b.in], state_views_[b.b], state_views_[b.c],
-                                       b.flip_pressure ? pressure_b_view_ : pressure_view_, rhs_view_, operator_view_,
-                                       cell_coefficients_view_};
+    // Each texel view, and its buffer as the read-only storage binding of the same array.
+    const std::pair<VkBufferView, const vk::Buffer*> pass_views[] = {
+        {state_views_[b.in], &state[b.in]}, {state_views_[b.b], &state[b.b]}, {state_views_[b.c], &state[b.c]},
+        b.flip_pressure ? std::pair{VkBufferView(pressure_b_view_), &pressure_b} : std::pair{VkBufferView(pressure_view_), &pressure},
+        {rhs_view_, &rhs}, {operator_view_, &operator_stencils}, {cell_coefficients_view_, &cell_coefficients}};
     static_assert(std::size(pass_views) + kGridViews == kTexelBindings);
     uint32_t binding = BUBBLE_BINDING_T_STATE_IN;
-    auto writeView = [&](VkBufferView view) {
+    auto writeView = [&](VkBufferView view, const vk::Buffer& buffer) {
+        vk::writeBufferDescriptor(device, s, binding + BUBBLE_READS_FROM_TEXELS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffer.descriptor());
         vk::writeTexelBufferDescriptor(device, s, binding++, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, view);
     };
-    for (VkBufferView view : pass_views) writeView(view);
-    for (const vk::BufferView& view : grid_views_) writeView(view);
+    for (const auto& [view, buffer] : pass_views) writeView(view, *buffer);
+    for (size_t k = 0; k < kGridViews; ++k) writeView(grid_views_[k], *grid_buffers_[k]);
     vk::writeBufferDescriptor(device, s, BUBBLE_BINDING_CONSTANTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                               {control, 0, offsetof(gpu::SolverControl, level_args)});
     sets_[b] = s;
@@ -145,7 +173,7 @@ VkDescriptorSet GpuFluidResources::set(const Binding& b) {
 size_t GpuFluidResources::bytes() const {
     size_t total = 0;
     for (const auto& b : state) total += b.size();
-    for (const vk::Buffer* b : {&pressure, &pressure_b, &pressure_previous, &rhs, &partials, &control, &schedule,
+    for (const vk::Buffer* b : {&pressure, &pressure_b, &pressure_previous, &rhs, &partials, &control, &control_host_, &schedule,
                                 &operator_stencils, &cell_coefficients, &cell_pos_,
                                 &cell_inv_, &cell_pu_, &cell_pv_, &face_u_, &face_v_, &coef_, &edges_, &ghosts_, &sources_})
         total += b->size();

@@ -22,11 +22,12 @@
 // drivers such as lavapipe run lane by lane); 1-D passes number their 64 invocations.
 #define BUBBLE_FLUID_TILE 8
 #define BUBBLE_FLUID_WORKGROUP 64
-// Stencil passes over interior cells take a column of BUBBLE_FLUID_ROWS cells an invocation
-// (fluid/columns.h), in workgroups of 8 x BUBBLE_FLUID_COLUMN_TILE columns: 8 x 16 cells, which
-// a level of 16 cells a side fills (8 x 8 columns would leave half of their lanes idle there).
+// Stencil passes over interior cells take a column of cells an invocation (fluid/columns.h), in
+// workgroups of 8 x (rows of columns): how many of each is the device profile's
+// (vk/device_profile.h), at most BUBBLE_FLUID_ROWS cells a column. The CPU driver's 4 x 4: 8 x 16
+// cells, which a level of 16 cells a side fills (8 x 8 columns would leave half of their lanes
+// idle there).
 #define BUBBLE_FLUID_ROWS 4
-#define BUBBLE_FLUID_COLUMN_TILE 4
 #define BUBBLE_FLUID_MAX_SPLATS 2
 #define BUBBLE_FLUID_MAX_LEVELS 12
 #define BUBBLE_END_DISPATCHES 4 // the shapes of the projection's end's dispatches (kEnd*)
@@ -70,7 +71,12 @@
 // over the control buffer's start: CPU drivers such as lavapipe load a storage buffer lane by
 // lane even where every lane reads the same address.
 #define BUBBLE_BINDING_CONSTANTS 28
-#define BUBBLE_BINDINGS 29
+// Then the texel bindings' buffers again as read-only storage buffers, in the same order
+// (BUBBLE_BINDING_T_x + BUBBLE_READS_FROM_TEXELS): what stencils read where the device profile
+// reads through plain storage loads (texel_reads off), which a GPU serves from the same caches.
+#define BUBBLE_BINDING_READS 29
+#define BUBBLE_READS_FROM_TEXELS (BUBBLE_BINDING_READS - BUBBLE_BINDING_T_STATE_IN)
+#define BUBBLE_BINDINGS (BUBBLE_BINDING_READS + BUBBLE_BINDING_CONSTANTS - BUBBLE_BINDING_T_STATE_IN)
 
 BUBBLE_GPU_BEGIN
 

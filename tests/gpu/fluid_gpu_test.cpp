@@ -12,6 +12,7 @@
 #include <map>
 #include <tuple>
 #include <string>
+#include <vector>
 
 namespace bubble {
 namespace {
@@ -519,6 +520,77 @@ TEST_F(GpuTest, OneVCycleMatchesCpuWithTheCoarsestLevelSweptByDispatches) {
     EXPECT_LT(pressureDifferenceAfterOneCycle(context(), s.grid), 1e-5);
     EXPECT_LT(reportedResidualDifferenceAfterOneCycle(context(), s.grid), 1e-3);
 }
+
+// Every device profile (vk/device_profile.h) computes the same flow: its columns, workgroups,
+// reads and coarse-cycle levels change how the passes run, not what they compute. On lavapipe,
+// for each profile: the short columns' passes of both models, a chain of steps, and one V-cycle
+// through the coarse cycle and through the split level passes, within the tolerances of the
+// tests above.
+class FlowUnderProfile : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(FlowUnderProfile, MatchesCpu) {
+    useProfile(GetParam());
+    ASSERT_STREQ(context().profile().name, GetParam().c_str());
+    const Scene ico = load("icosahedron.gltf", 18);
+    for (FilmModel model : {FilmModel::Chemomechanical, FilmModel::Stam}) {
+        FluidParams params;
+        params.model = model;
+        params.resolution = 18;
+        CpuFluidSolver cpu(ico.grid, params);
+        for (int i = 0; i < 3; ++i) cpu.step(stir());
+        const FluidState start = cpu.state();
+        for (FluidPass pass : {FluidPass::Diffuse, FluidPass::Project}) {
+            CpuFluidSolver reference(ico.grid, params);
+            reference.setState(start);
+            GpuFluidSolver gpu(context(), ico.grid, params);
+            gpu.setState(start);
+            reference.runPass(pass, stir());
+            gpu.runPass(pass, stir());
+            const std::string what = std::string(model == FilmModel::Stam ? "Stam" : "film") + ", pass " + std::to_string(int(pass));
+            EXPECT_GT(compare(ico.grid, start, gpu.state()).velocity, 1e-4) << what;
+            expectWithin(compare(ico.grid, reference.state(), gpu.state()), 1e-5, what);
+        }
+    }
+    const Scene cube = load("cube.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    CpuFluidSolver cpu(cube.grid, params);
+    GpuFluidSolver gpu(context(), cube.grid, params);
+    stepBoth(cpu, gpu, 6, "cube at 16");
+    expectWithin(compare(cube.grid, cpu.state(), gpu.state()), 5e-5, "cube at 16");
+    EXPECT_LT(ghostDifference(cube.grid, cpu.state(), gpu.state()), 5e-5);
+    EXPECT_LT(pressureDifferenceAfterOneCycle(context(), cube.grid), 1e-5);
+    EXPECT_LT(pressureDifferenceAfterOneCycle(context(), load("cube.gltf", 64).grid), 1e-5);
+    // What the host reads of the control buffer (or of its copy, where the profile keeps it on
+    // the device): whether a solve that outruns its first submission goes on, and the volume
+    // target that evaporation lowers in steps recorded ahead of their results.
+    FluidParams tight = params;
+    tight.residual = 1e-5;
+    tight.evaporation = 300.0;
+    CpuFluidSolver cpu_tight(cube.grid, tight);
+    GpuFluidSolver gpu_tight(context(), cube.grid, tight);
+    const double volume_start = cpu_tight.state().volume_target;
+    const StepReport first = gpu_tight.step(stir());
+    EXPECT_GT(first.pressure_cycles, 2);
+    EXPECT_NEAR(cpu_tight.step(stir()).pressure_cycles, first.pressure_cycles, 1);
+    stepBoth(cpu_tight, gpu_tight, 2, "a tight solve");
+    for (int step = 0; step < 5; ++step) {
+        cpu_tight.step(stir());
+        context().submitOnce([&](VkCommandBuffer cmd) { gpu_tight.recordStep(cmd, stir()); });
+    }
+    EXPECT_LT(cpu_tight.state().volume_target, 0.99 * volume_start);
+    EXPECT_NEAR(gpu_tight.state().volume_target, cpu_tight.state().volume_target, 1e-5 * volume_start);
+    expectWithin(compare(cube.grid, cpu_tight.state(), gpu_tight.state()), 1e-4, "a tight solve");
+}
+
+std::vector<std::string> profileNames() {
+    std::vector<std::string> names;
+    for (const vk::DeviceProfile& profile : vk::deviceProfiles()) names.push_back(profile.name);
+    return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Profiles, FlowUnderProfile, ::testing::ValuesIn(profileNames()),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 } // namespace
 } // namespace bubble
