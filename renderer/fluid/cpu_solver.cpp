@@ -33,6 +33,7 @@ struct KernelArrays {
     const vec4* op = nullptr;        // the multigrid's operator, every level
     const vec4* cell_coefficients = nullptr; // the film's, every level
     const AirWave* air = nullptr;            // the air flow's waves
+    uint32_t* aggregates = nullptr;          // the aggregate levels' tables and operator entries
 };
 
 struct CpuFluidSolver::Kernels {
@@ -77,12 +78,15 @@ uint Kernels::splatCount(FluidPush pc) { return pc.splat_count; }
 uvec4 Kernels::loadPatchEdges(int patch_id) { return a.grid->edges[size_t(patch_id)]; }
 GhostEntry Kernels::loadGhostEntry(uint k) { return a.grid->ghosts[k]; }
 GhostSource Kernels::loadGhostSource(uint k) { return a.grid->sources[k]; }
+uint Kernels::loadAggregateWord(uint k) { return a.aggregates[k]; }
+void Kernels::storeAggregateWord(uint k, uint value) { a.aggregates[k] = value; }
 
 CpuFluidSolver::CpuFluidSolver(const FluidGrid& grid, const FluidParams& params)
-    : grid_(grid), params_(params), schedule_(buildMultigridSchedule(grid, int(grid.levels.size()) - 1)),
+    : grid_(grid), params_(params), schedule_(buildMultigridSchedule(grid, grid.multigridLevelCount() - 1)),
       operator_(grid.laplacian_operator), cell_coefficients_(grid.allLevelsCellCount(), vec4(0)),
-      k_(std::make_unique<Kernels>()) {
+      aggregates_(grid.aggregates), k_(std::make_unique<Kernels>()) {
     k_->a.op = operator_.data();
+    k_->a.aggregates = aggregates_.data();
     k_->a.cell_coefficients = cell_coefficients_.data();
     setState(initialFluidState(grid, params));
 }
@@ -101,8 +105,8 @@ void CpuFluidSolver::setState(const FluidState& state) {
     film_coarse_ = {!state.coarse_film_coefficients.empty(), false};
     scratch_a_.assign(state.cells.size(), vec4(0));
     scratch_b_ = scratch_c_ = before_projection_ = scratch_a_;
-    rhs_.assign(grid_.allLevelsCellCount(), 0.0f);
-    pressure_a_.assign(grid_.allLevelsCellCount(), 0.0f);
+    rhs_.assign(grid_.multigridUnknownCount(), 0.0f);
+    pressure_a_.assign(grid_.multigridUnknownCount(), 0.0f);
     pressure_b_ = pressure_a_;
     fillGhosts(state_.cells); // what is drawn before the first step has no seams
 }
@@ -144,6 +148,14 @@ void CpuFluidSolver::fillGhosts(std::vector<vec4>& cells) { fillStateGhosts(*k_,
 // weight > 0: a Chebyshev sweep of the coarsest level, as the coarse-cycle kernel runs it.
 void levelPass(Kernels& k, uint32_t kind, const MultigridPush& m, float* out, float weight = 0.0f,
                bool older_is_zero = false) {
+    if (m.n == 0) { // an aggregate level: a row at a time
+        for (uint r = 0; r < m.patches; ++r) {
+            float value = k.aggregateRowValue(kind, m, m.ghost_first, r);
+            if (weight > 0.0f) value = k.chebyshevStep(weight, value, older_is_zero ? 0.0f : out[m.base + r]);
+            out[m.base + r] = value;
+        }
+        return;
+    }
     const uint rows = multigridRows(m.n);
     for (uint p = 0; p < m.patches; ++p)
         for (uint y = 0; y < rows; ++y)
@@ -279,20 +291,24 @@ void bindFilm(Kernels& k, const FluidGrid& grid, const vec4* state, std::vector<
 
 // The film's coarser levels' operators, their cell coefficients first restricted from the
 // grid's where `restricted` (as the GPU's gated rebuild within the solve does).
+// The aggregate levels' operators follow the patches' coarsest level's (where `aggregates`).
 void buildCoarseFilmLevels(Kernels& k, const FluidGrid& grid, const FilmConstants& film, const vec4* state,
-                           std::vector<vec4>& op, std::vector<vec4>& cell_coefficients, bool restricted) {
+                           std::vector<vec4>& op, std::vector<vec4>& cell_coefficients, bool restricted,
+                           std::vector<uint32_t>* aggregates) {
     bindFilm(k, grid, state, cell_coefficients);
     for (size_t l = 1; l < grid.levels.size(); ++l) buildFilmLevel(k, grid, film, l, restricted, op, cell_coefficients);
+    if (aggregates) buildAggregateOperators(grid, op, *aggregates);
 }
 
 // The film's operator on the grid (and its cell coefficients), then on the coarser levels what
 // `work` says.
 void buildFilmOperator(Kernels& k, const FluidGrid& grid, const FilmConstants& film, const vec4* state,
-                       std::vector<vec4>& op, std::vector<vec4>& cell_coefficients, FilmCoarseLevels::Work work) {
+                       std::vector<vec4>& op, std::vector<vec4>& cell_coefficients, FilmCoarseLevels::Work work,
+                       std::vector<uint32_t>* aggregates) {
     bindFilm(k, grid, state, cell_coefficients);
     buildFilmLevel(k, grid, film, 0, false, op, cell_coefficients);
     if (work != FilmCoarseLevels::Keep)
-        buildCoarseFilmLevels(k, grid, film, state, op, cell_coefficients, work == FilmCoarseLevels::Restrict);
+        buildCoarseFilmLevels(k, grid, film, state, op, cell_coefficients, work == FilmCoarseLevels::Restrict, aggregates);
 }
 
 void CpuFluidSolver::project(const PassCoefficients& c) {
@@ -301,7 +317,7 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
     fillGhosts(state_.cells);
     before_projection_ = state_.cells;
     const FilmCoarseLevels::Work coarse_work = film ? film_coarse_.next(state_.steps) : FilmCoarseLevels::Keep;
-    if (film) buildFilmOperator(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_, coarse_work);
+    if (film) buildFilmOperator(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_, coarse_work, &aggregates_);
     // The pressure is read with the rest of projectionAround (the last step's), and not used.
     k_->bind(grid_, state_.cells.data(), nullptr, state_.pressure.data(), nullptr);
     double b2 = 0;
@@ -332,7 +348,7 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
             ++report_.pressure_cycles;
             if (film && !rebuilt && report_.residual > params_.residual && report_.pressure_cycles < params_.max_pressure_cycles &&
                 rebuildsCoarseFilmLevels(float(before), float(report_.residual), uint32_t(report_.pressure_cycles))) {
-                buildCoarseFilmLevels(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_, true);
+                buildCoarseFilmLevels(*k_, grid_, c.film, state_.cells.data(), operator_, cell_coefficients_, true, &aggregates_);
                 rebuilt = true;
             }
         }
@@ -394,7 +410,7 @@ std::pair<double, double> measureDivergence(const FluidGrid& grid, const FluidPa
     std::vector<vec4> op = grid.laplacian_operator, cell_coefficients(grid.allLevelsCellCount(), vec4(0));
     const bool film = params.model == FilmModel::Chemomechanical;
     const FilmConstants constants = passCoefficients(grid, params, FluidState{}, {}).film;
-    if (film) buildFilmOperator(k, grid, constants, before_projection.data(), op, cell_coefficients, FilmCoarseLevels::Restrict);
+    if (film) buildFilmOperator(k, grid, constants, before_projection.data(), op, cell_coefficients, FilmCoarseLevels::Restrict, nullptr);
     k.a = {&grid, before_projection.data(), nullptr, nullptr, pressure.data(), nullptr, op.data(), cell_coefficients.data()};
     double before = 0, after = 0;
     forEachInterior(grid, [&](int, int, int, int i) {
@@ -404,24 +420,44 @@ std::pair<double, double> measureDivergence(const FluidGrid& grid, const FluidPa
     return {before, after};
 }
 
+void buildAggregateOperators(const FluidGrid& grid, const std::vector<vec4>& op, std::vector<uint32_t>& words) {
+    Kernels k;
+    k.a.grid = &grid;
+    k.a.op = op.data();
+    k.a.aggregates = words.data();
+    for (uint a = 0; a < grid.aggregate_levels.size(); ++a)
+        for (uint kind : {kMultigridGalerkinProduct, kMultigridGalerkin})
+            for (uint e = 0; e < k.aggregateGalerkinEntries(kind, a); ++e) k.storeAggregateGalerkinEntry(kind, a, e);
+}
+
 void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance) {
     // Power iteration of the coarsest level's damped Jacobi sweep on the homogeneous problem,
     // the constant (its null mode) taken out each time: the norm ratio rises towards the
     // spectral radius from below, and any value below 1 keeps the Chebyshev sweeps damping.
-    const GridLevel& level = grid.levels.back();
-    const size_t first = level.base, count = size_t(grid.patches) * (level.n + 2) * (level.n + 2);
-    std::vector<float> x(grid.allLevelsCellCount(), 0.0f), y = x, zero = x;
-    uint64_t seed = 0x9E3779B97F4A7C15ull;
-    for (size_t i = first; i < first + count; ++i) x[i] = centredNoise(seed);
     FluidParams params;
     params.smoother_weight = smoother_weight;
-    const MultigridPush m = multigridPush(grid, params, int(grid.levels.size()) - 1, kMultigridSmooth);
+    const MultigridPush m = multigridPush(grid, params, grid.multigridLevelCount() - 1, kMultigridSmooth);
     Kernels k;
     k.a.op = grid.laplacian_operator.data();
+    std::vector<uint32_t> words = grid.aggregates;
+    k.a.aggregates = words.data();
+    // The level's unknowns (a patch level's ghosts too) and each one's diagonal (0: none).
+    const size_t first = m.base, count = m.n == 0 ? m.patches : size_t(grid.patches) * (m.n + 2) * (m.n + 2);
+    std::vector<double> diagonal(count, 0.0);
+    for (size_t i = 0; i < count; ++i) {
+        if (m.n > 0) {
+            if (grid.coef[first + i].w > 0) diagonal[i] = 1.0 / grid.coef[first + i].w;
+        } else {
+            const uint a = m.ghost_first;
+            diagonal[i] = k.aggregateValue(a, k.loadAggregateWord(k.aggregateField(a, kAggregateDiagonal) + uint(i)));
+        }
+    }
+    std::vector<float> x(grid.multigridUnknownCount(), 0.0f), y = x, zero = x;
+    uint64_t seed = 0x9E3779B97F4A7C15ull;
+    for (size_t i = first; i < first + count; ++i) x[i] = centredNoise(seed);
     auto deflate = [&](std::vector<float>& v) {
         double sum = 0, weight = 0;
-        for (size_t i = first; i < first + count; ++i)
-            if (grid.coef[i].w > 0) sum += double(v[i]) / grid.coef[i].w, weight += 1.0 / grid.coef[i].w;
+        for (size_t i = 0; i < count; ++i) sum += double(v[first + i]) * diagonal[i], weight += diagonal[i];
         const float mean = weight > 0 ? float(sum / weight) : 0.0f;
         double norm = 0;
         for (size_t i = first; i < first + count; ++i) v[i] -= mean, norm += double(v[i]) * v[i];

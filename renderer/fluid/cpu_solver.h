@@ -16,6 +16,10 @@ std::pair<double, double> measureDivergence(const FluidGrid& grid, const FluidPa
 // The coarsest multigrid level's solve: the spectral radius of its damped Jacobi sweep (for
 // the Chebyshev weights) and the sweeps that leave `tolerance` of the error; sets
 // grid.coarse_rho and grid.coarse_sweeps. buildFluidGrid calls it.
+// The aggregate levels' operator entries (FluidGrid::aggregates' values, in `words`) from the
+// patches' levels' operator `op`, level by level, as the GPU's Galerkin passes build them.
+void buildAggregateOperators(const FluidGrid& grid, const std::vector<glm::vec4>& op, std::vector<uint32_t>& words);
+
 void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance);
 
 // The spectral radius of the implicit diffusion's Jacobi sweep with every component diffusing
@@ -45,6 +49,7 @@ private:
     std::vector<glm::vec4> scratch_a_, scratch_b_, scratch_c_, before_projection_;
     std::vector<float> rhs_, pressure_a_, pressure_b_; // every multigrid level
     std::vector<glm::vec4> operator_, cell_coefficients_; // the multigrid's operator and the film's coefficients, every level
+    std::vector<uint32_t> aggregates_; // the aggregate levels' tables, with the operator's entries
     FilmCoarseLevels film_coarse_;
     std::unique_ptr<Kernels> k_;
     StepReport report_;

@@ -260,6 +260,184 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
     return g;
 }
 
+// An aggregate level below a patches' coarsest level of more cells than this, one unknown a
+// patch: the Chebyshev solve of that level (2 x 2 cells a patch) needed sweeps that grow with the
+// patch count (the 7942-patch sphere took the V-cycle to its cap), where the cube's 6 and the
+// bubble's 54 patches need none. A further level of blocks of patches, constant over each
+// block, took the 1056-patch sphere from 8 V-cycles to 20: the one a patch is the coarsest.
+constexpr size_t kAggregateAboveCells = 1024;
+
+// One aggregate level's tables, before they are laid out as words (fluid.h's kAggregate*).
+struct AggregateTables {
+    uint32_t rows = 0, fine_n = 0;
+    std::vector<uint32_t> row_start{0}, columns, diagonal, child_start{0}, children, term_start{0}, terms;
+    std::vector<uint32_t> product_term_start, product_terms, prolong_start, prolong; // level 0's
+};
+
+using Terms = std::map<uint32_t, std::vector<uint32_t>>; // per column (or patch): the terms of its entry
+
+// Rows coupled by their terms as CSR tables (sorted columns, the diagonal always present).
+void fillEntries(AggregateTables& t, uint32_t base, const std::vector<Terms>& rows) {
+    for (uint32_t r = 0; r < t.rows; ++r) {
+        Terms row = rows[r];
+        row[base + r]; // the diagonal, terms or not
+        for (const auto& [column, terms] : row) {
+            if (column == base + r) t.diagonal.push_back(uint32_t(t.columns.size()));
+            t.columns.push_back(column);
+            t.terms.insert(t.terms.end(), terms.begin(), terms.end());
+            t.term_start.push_back(uint32_t(t.terms.size()));
+        }
+        t.row_start.push_back(uint32_t(t.columns.size()));
+    }
+}
+
+uint32_t floatWord(float x) { return gpu::floatBitsToUint(x); }
+void addTerm(std::vector<uint32_t>& terms, uint32_t where, uint32_t position, float fraction) {
+    terms.insert(terms.end(), {where, position, floatWord(fraction)});
+}
+
+// Where aggregate level 0's A P values lie: its first table, after the headers.
+constexpr uint32_t kProductValuesAt = gpu::kAggregateHeader * BUBBLE_FLUID_MAX_LEVELS;
+
+// Aggregate level 0: one unknown a patch, P as prolongedCorrection from `single` (the surface's
+// level of one cell a patch side, for its ghosts) to the patches' coarsest level, whose stencils
+// reach their ghosts (the means of their sources). A P first (per cell and patch), then P^T (A P).
+AggregateTables patchAggregates(const FluidGrid& g, const FluidGrid& single, uint32_t base) {
+    const GridLevel& level = g.levels.back();
+    const int n = int(level.n), s = n + 2;
+    const uint32_t cells_per_patch = uint32_t(gpu::fluidCellsPerPatch(level.n)), slots = g.patches * cells_per_patch;
+    AggregateTables t;
+    t.rows = g.patches;
+    t.fine_n = level.n;
+    auto ghostEntries = [](const FluidGrid& grid, size_t first, size_t count, uint32_t cell_base) {
+        std::map<uint32_t, gpu::GhostEntry> entries; // by ghost cell, from cell_base
+        for (size_t k = first; k < first + count; ++k) entries[grid.ghosts[k].ghost - cell_base] = grid.ghosts[k];
+        return entries;
+    };
+    const auto fine_ghosts = ghostEntries(g, level.ghost_first, size_t(g.patches) * (4 * n + 4), level.base);
+    const auto single_ghosts = ghostEntries(single, 0, single.ghostCount(), 0);
+    // P's rows at the interior cells (from level.base), as prolongedCorrection weighs the single
+    // level's cells around each one, its ghosts the means of their sources.
+    std::vector<std::map<uint32_t, float>> p_rows(slots);
+    for (uint32_t p = 0; p < g.patches; ++p)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                auto& row = p_rows[uint32_t(gpu::fluidIndex(level.n, int(p), x, y))];
+                const glm::dvec2 at = (glm::dvec2(x, y) + 0.5) / double(n) - 0.5, corner = glm::floor(at), frac = at - corner;
+                for (int dy = 0; dy < 2; ++dy)
+                    for (int dx = 0; dx < 2; ++dx) {
+                        const float w = float((dx ? frac.x : 1 - frac.x) * (dy ? frac.y : 1 - frac.y));
+                        const uint32_t c = uint32_t(gpu::fluidIndex(1, int(p), int(corner.x) + dx, int(corner.y) + dy));
+                        const auto ghost = single_ghosts.find(c);
+                        if (ghost == single_ghosts.end()) {
+                            row[base + p] += w;
+                            continue;
+                        }
+                        const gpu::GhostEntry& e = ghost->second;
+                        for (uint32_t k = 0; k < e.count; ++k)
+                            row[base + single.sources[e.first + k].cell / uint32_t(gpu::fluidCellsPerPatch(1))] += w / float(e.count);
+                    }
+            }
+    // A cell's P row, or a ghost's: the mean of its sources'.
+    auto pRow = [&](uint32_t slot) {
+        const auto ghost = fine_ghosts.find(slot);
+        if (ghost == fine_ghosts.end()) return p_rows[slot];
+        std::map<uint32_t, float> row;
+        const gpu::GhostEntry& e = ghost->second;
+        for (uint32_t k = 0; k < e.count; ++k)
+            for (const auto& [unknown, w] : p_rows[g.sources[e.first + k].cell - level.base]) row[unknown] += w / float(e.count);
+        return row;
+    };
+    const int offsets[9] = {0, -1, 1, -s, s, -s - 1, -s + 1, s - 1, s + 1}; // laplacianOf's order
+    // A P, entry by entry: per interior cell, its patches.
+    std::vector<std::map<uint32_t, uint32_t>> product_entry(slots); // per cell: patch unknown -> entry
+    t.product_term_start.push_back(0);
+    for (uint32_t p = 0; p < g.patches; ++p)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                const uint32_t slot = uint32_t(gpu::fluidIndex(level.n, int(p), x, y));
+                Terms row;
+                for (uint32_t position = 0; position < 9; ++position)
+                    for (const auto& [unknown, w] : pRow(uint32_t(int(slot) + offsets[position])))
+                        addTerm(row[unknown], level.base + slot, position, w);
+                for (const auto& [unknown, terms] : row) {
+                    product_entry[slot][unknown] = uint32_t(t.product_term_start.size() - 1);
+                    t.product_terms.insert(t.product_terms.end(), terms.begin(), terms.end());
+                    t.product_term_start.push_back(uint32_t(t.product_terms.size()));
+                }
+            }
+    // P^T (A P) and P^T's rows (the children), and P's rows for the prolongation.
+    std::vector<Terms> rows(g.patches);
+    std::vector<std::vector<uint32_t>> children(g.patches);
+    t.prolong_start.push_back(0);
+    for (uint32_t slot = 0; slot < slots; ++slot) {
+        for (const auto& [unknown, w] : p_rows[slot]) {
+            t.prolong.insert(t.prolong.end(), {unknown, floatWord(w)});
+            children[unknown - base].insert(children[unknown - base].end(), {level.base + slot, floatWord(w)});
+            for (const auto& [column, entry] : product_entry[slot])
+                addTerm(rows[unknown - base][column], kProductValuesAt + entry, gpu::kAggregateEntryTerm, w);
+        }
+        t.prolong_start.push_back(uint32_t(t.prolong.size()));
+    }
+    for (const auto& c : children) {
+        t.children.insert(t.children.end(), c.begin(), c.end());
+        t.child_start.push_back(uint32_t(t.children.size()));
+    }
+    fillEntries(t, base, rows);
+    return t;
+}
+
+// The aggregate levels' tables as words (fluid.h), their values zero. The headers have room
+// for every level, so a level's tables stay where they are as more follow.
+void layOutAggregates(FluidGrid& g, std::vector<AggregateTables>& levels) {
+    std::vector<uint32_t>& w = g.aggregates;
+    w.assign(kProductValuesAt, 0u);
+    auto table = [&](size_t a, uint32_t field, const std::vector<uint32_t>& words) {
+        w[gpu::kAggregateHeader * a + field] = uint32_t(w.size());
+        w.insert(w.end(), words.begin(), words.end());
+    };
+    // A table of offsets into the words that follow it (children, terms, P's rows).
+    auto indexed = [&](size_t a, uint32_t field, const std::vector<uint32_t>& starts, const std::vector<uint32_t>& words) {
+        if (starts.empty()) return;
+        const uint32_t at = uint32_t(w.size());
+        table(a, field, std::vector<uint32_t>(starts.size()));
+        for (size_t k = 0; k < starts.size(); ++k) w[at + k] = uint32_t(w.size()) + starts[k];
+        w.insert(w.end(), words.begin(), words.end());
+    };
+    for (size_t a = 0; a < levels.size(); ++a) {
+        const AggregateTables& t = levels[a];
+        const FluidGrid::AggregateLevel& level = g.aggregate_levels[a];
+        if (a == 0) table(a, gpu::kAggregateProductValues, std::vector<uint32_t>(t.product_term_start.size() - 1, 0u));
+        table(a, gpu::kAggregateRowStart, t.row_start);
+        table(a, gpu::kAggregateColumns, t.columns);
+        table(a, gpu::kAggregateValues, std::vector<uint32_t>(t.columns.size(), 0u));
+        table(a, gpu::kAggregateDiagonal, t.diagonal);
+        indexed(a, gpu::kAggregateChildStart, t.child_start, t.children);
+        indexed(a, gpu::kAggregateTermStart, t.term_start, t.terms);
+        indexed(a, gpu::kAggregateProductTermStart, t.product_term_start, t.product_terms);
+        indexed(a, gpu::kAggregateProlongStart, t.prolong_start, t.prolong);
+        uint32_t* header = &w[gpu::kAggregateHeader * a];
+        header[gpu::kAggregateRows] = level.rows;
+        header[gpu::kAggregateBase] = level.base;
+        header[gpu::kAggregateFineN] = t.fine_n;
+        header[gpu::kAggregateEntries] = level.entries;
+        header[gpu::kAggregateProductEntries] = t.product_term_start.empty() ? 0u : uint32_t(t.product_term_start.size() - 1);
+    }
+}
+
+// The aggregate level, where the patches' coarsest level is large (kAggregateAboveCells), with
+// Stam's operator's entries.
+void buildAggregateLevels(FluidGrid& g, const SubdivisionSurface& surface) {
+    const GridLevel& coarsest = g.levels.back();
+    if (size_t(g.patches) * coarsest.n * coarsest.n <= kAggregateAboveCells) return;
+    const FluidGrid single = buildLevel(surface, 1, g.gravity_direction);
+    std::vector<AggregateTables> levels{patchAggregates(g, single, uint32_t(g.coef.size()))};
+    g.aggregate_levels.push_back({levels[0].rows, uint32_t(g.coef.size()), uint32_t(levels[0].columns.size())});
+    layOutAggregates(g, levels);
+    if (g.aggregates[gpu::kAggregateProductValues] != kProductValuesAt) throw std::logic_error("aggregate tables: A P misplaced");
+    buildAggregateOperators(g, g.laplacian_operator, g.aggregates);
+}
+
 } // namespace
 
 std::vector<uint32_t> multigridLevelSides(uint32_t n) {
@@ -329,6 +507,7 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
     // rediscretised), and a tenth already takes 2048 patches from the cycle cap to 2.4 cycles.
     g.laplacian_operator = g.coef;
     for (glm::vec4& c : g.laplacian_operator) c.w = 0.0f;
+    buildAggregateLevels(g, surface);
     planCoarseSolve(g, FluidParams{}.smoother_weight, 0.1);
     return g;
 }

@@ -50,6 +50,15 @@ struct FluidGrid {
     // Ghost gather table of every level (level 0's entries first), indices into all levels.
     std::vector<gpu::GhostEntry> ghosts;
     std::vector<gpu::GhostSource> sources;
+    // Below the patches' coarsest level, where it has many cells, aggregate levels (fluid.h's
+    // kAggregate*): their unknowns follow every level's cells in the pressure and right-hand
+    // side arrays; `aggregates` holds their tables and Stam's operator's entries (the film's
+    // solve builds its own).
+    struct AggregateLevel {
+        uint32_t rows = 0, base = 0, entries = 0;
+    };
+    std::vector<AggregateLevel> aggregate_levels;
+    std::vector<uint32_t> aggregates;
     uint32_t coarse_sweeps = 0; // Chebyshev-accelerated Jacobi sweeps that solve the coarsest level
     double coarse_rho = 0;      // the spectral radius of its damped Jacobi sweep (planCoarseSolve)
     // The implicit diffusion's sweep radius per rung of kappa dt (diffusionWeights): measured
@@ -66,6 +75,12 @@ struct FluidGrid {
     size_t interiorCount() const { return size_t(patches) * n * n; }
     size_t ghostCount() const { return size_t(patches) * (4 * n + 4); } // level 0 entries, first in `ghosts`
     size_t allLevelsCellCount() const { return coef.size(); }
+    // The patches' levels and the aggregate levels: what the V-cycle's stages number.
+    int multigridLevelCount() const { return int(levels.size() + aggregate_levels.size()); }
+    // The multigrid's unknowns: every level's cells, then the aggregate levels'.
+    size_t multigridUnknownCount() const {
+        return aggregate_levels.empty() ? coef.size() : aggregate_levels.back().base + aggregate_levels.back().rows;
+    }
     size_t coarseLevelsCellCount() const { return allLevelsCellCount() - cellCount(); } // they follow the grid's cells
     uint32_t index(int patch, int x, int y) const { return uint32_t(gpu::fluidIndex(n, patch, x, y)); } // fluid.h's index
     // Bytes of all the grid's arrays (what the GPU holds for geometry).

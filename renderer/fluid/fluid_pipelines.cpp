@@ -43,7 +43,8 @@ constexpr KernelEntry kKernels[] = {
 };
 static_assert(std::size(kKernels) == uint32_t(FluidKernel::Level));
 
-constexpr uint32_t kKinds[] = {gpu::kMultigridSmooth, gpu::kMultigridRestrict, gpu::kMultigridProlong};
+constexpr uint32_t kKinds[] = {gpu::kMultigridSmooth, gpu::kMultigridRestrict, gpu::kMultigridProlong, gpu::kMultigridProlongAggregate};
+constexpr uint32_t kAggregateKinds[] = {gpu::kMultigridSmooth, gpu::kMultigridRestrict, gpu::kMultigridGalerkin, gpu::kMultigridGalerkinProduct};
 constexpr uint32_t kParts[] = {gpu::kLevelWhole, gpu::kLevelInterior, gpu::kLevelGhosts};
 
 } // namespace
@@ -57,19 +58,27 @@ VkPipeline FluidPipelines::get(FluidKernel kernel, uint32_t mode, bool stirred) 
     return pipelines_by_mode_.at({kernel, entry.modes > 0 ? mode : gpu::kAnyPassMode, stirred || !entry.stirs});
 }
 
-FluidKernel levelKernel(uint32_t kind, uint32_t part) { return FluidKernel(uint32_t(FluidKernel::Level) + 3 * part + kind); }
+FluidKernel levelKernel(uint32_t kind, uint32_t part) { return FluidKernel(uint32_t(FluidKernel::Level) + 4 * part + kind); }
+
+FluidKernel aggregateKernel(uint32_t kind) {
+    const auto* k = std::find(std::begin(kAggregateKinds), std::end(kAggregateKinds), kind);
+    if (k == std::end(kAggregateKinds)) throw std::logic_error("no aggregate pass of kind " + std::to_string(kind));
+    return FluidKernel(uint32_t(FluidKernel::Aggregate) + uint32_t(k - std::begin(kAggregateKinds)));
+}
 
 std::string fluidKernelName(FluidKernel kernel) {
     const uint32_t k = uint32_t(kernel);
     auto shaderName = [](std::string path) { return path.substr(path.find('/') + 1, path.rfind(".comp") - path.find('/') - 1); };
     if (k < uint32_t(FluidKernel::Level)) return shaderName(kKernels[k].shader);
-    static const char* const kinds[] = {"smooth", "restrict", "prolong"};
+    static const char* const kinds[] = {"smooth", "restrict", "prolong", "prolong_aggregate"};
     static const char* const parts[] = {"whole", "interior", "ghosts"};
+    static const char* const aggregate_kinds[] = {"smooth", "restrict", "galerkin", "galerkin_product"};
     if (k < uint32_t(FluidKernel::MeasuredSmooth)) {
-        const uint32_t index = k - uint32_t(FluidKernel::Level); // 3 part + kind (levelKernel)
-        return std::string("multigrid_") + kinds[index % 3] + "_" + parts[index / 3];
+        const uint32_t index = k - uint32_t(FluidKernel::Level); // 4 part + kind (levelKernel)
+        return std::string("multigrid_") + kinds[index % 4] + "_" + parts[index / 4];
     }
-    if (k < uint32_t(FluidKernel::Count)) return std::string("multigrid_smooth_measured_") + parts[k - uint32_t(FluidKernel::MeasuredSmooth)];
+    if (k < uint32_t(FluidKernel::Aggregate)) return std::string("multigrid_smooth_measured_") + parts[k - uint32_t(FluidKernel::MeasuredSmooth)];
+    if (k < uint32_t(FluidKernel::Count)) return std::string("multigrid_aggregate_") + aggregate_kinds[k - uint32_t(FluidKernel::Aggregate)];
     throw std::logic_error("fluidKernelName: no such kernel");
 }
 
@@ -98,6 +107,7 @@ uint32_t writtenBindings(FluidKernel kernel) {
     // Only restrictions store right-hand sides, but every level pipeline holds the store (its
     // kind is a specialization constant), and what a shader may write is what it writes.
     const uint32_t writes = bit(BUBBLE_BINDING_PRESSURE_OUT) | bit(BUBBLE_BINDING_RHS);
+    if (k >= uint32_t(FluidKernel::Aggregate)) return writes | bit(BUBBLE_BINDING_AGGREGATES); // the Galerkin pass its entries
     return k >= uint32_t(FluidKernel::MeasuredSmooth) ? writes | bit(BUBBLE_BINDING_PARTIALS) : writes;
 }
 
@@ -139,6 +149,12 @@ FluidPipelines::FluidPipelines(vk::Context& context, VkDescriptorSetLayout set_l
         constants.add(1, part);
         if (part == gpu::kLevelInterior) columnTile(constants);
         pipelines_[uint32_t(measuredSmoothKernel(part))] = vk::makeComputePipeline(context, layout_, measured_shader, &constants);
+    }
+    const auto aggregate_shader = vk::loadShader(device, "fluid/multigrid_aggregate.comp");
+    for (uint32_t kind : kAggregateKinds) {
+        vk::SpecializationConstants constants;
+        constants.add(0, kind);
+        pipelines_[uint32_t(aggregateKernel(kind))] = vk::makeComputePipeline(context, layout_, aggregate_shader, &constants);
     }
 }
 

@@ -19,13 +19,17 @@ class Context;
 enum class FluidKernel : uint32_t {
     Ghosts, GhostsScalar, Advect, Diffuse, Divergence, Volume, Finish, Subtract, ApplyVolume,
     MacCormack, CoarseCycle, Extrapolate, FilmOperator, FilmRestrict,
-    Level, // multigrid_level.comp: 3 kinds x 3 parts of a level (levelKernel)
-    MeasuredSmooth = Level + 9, // multigrid_smooth_measured.comp: 2 parts (measuredSmoothKernel)
-    Count = MeasuredSmooth + 2
+    Level, // multigrid_level.comp: 4 kinds x 3 parts of a level (levelKernel)
+    MeasuredSmooth = Level + 12, // multigrid_smooth_measured.comp: 2 parts (measuredSmoothKernel)
+    Aggregate = MeasuredSmooth + 2, // multigrid_aggregate.comp: 4 kinds (aggregateKernel)
+    Count = Aggregate + 4
 };
 
 // The level pass of `kind` (kMultigridSmooth, ...) over `part` (kLevelWhole, ...) of a level.
 FluidKernel levelKernel(uint32_t kind, uint32_t part);
+// The aggregate level pass of `kind` (kMultigridSmooth, kMultigridRestrict, kMultigridGalerkin
+// or kMultigridGalerkinProduct).
+FluidKernel aggregateKernel(uint32_t kind);
 // The smoothing over `part` (kLevelWhole or kLevelInterior) that also sums its squared residual
 // into the partials, per workgroup.
 FluidKernel measuredSmoothKernel(uint32_t part);

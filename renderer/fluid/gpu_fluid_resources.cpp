@@ -31,12 +31,12 @@ static_assert(sizeof(gpu::GhostEntry) == 4 * sizeof(uint32_t) && sizeof(gpu::Gho
 GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid, const MultigridSchedule& multigrid)
     : context_(context) {
     const VkDevice device = context.device();
-    const VkDeviceSize cells = grid.cellCount(), level_cells = grid.allLevelsCellCount();
+    const VkDeviceSize cells = grid.cellCount(), level_cells = grid.allLevelsCellCount(), unknowns = grid.multigridUnknownCount();
     const auto usage = kFluidBufferUsage;
     for (auto& b : state) b = vk::Buffer(context, cells * BUBBLE_STATE_PLANES * sizeof(glm::vec4), usage, vk::MemoryUse::GpuOnly);
-    pressure = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
-    pressure_b = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
-    rhs = vk::Buffer(context, level_cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    pressure = vk::Buffer(context, unknowns * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    pressure_b = vk::Buffer(context, unknowns * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    rhs = vk::Buffer(context, unknowns * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     pressure_previous = vk::Buffer(context, cells * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     cell_pos_ = storage(context, grid.cell_pos);
     cell_inv_ = storage(context, grid.cell_inv);
@@ -50,6 +50,7 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     sources_ = storage(context, grid.sources);
     schedule = storage(context, multigrid.stages);
     operator_stencils = storage(context, grid.laplacian_operator);
+    aggregates = storage(context, grid.aggregates);
     cell_coefficients = vk::Buffer(context, level_cells * sizeof(glm::vec4), usage, vk::MemoryUse::GpuOnly);
     // Coarse levels' right-hand sides come from restriction; their ghosts stay zero.
     context.submitOnce([&](VkCommandBuffer cmd) {
@@ -108,6 +109,7 @@ const vk::Buffer& GpuFluidResources::storageBuffer(const Binding& b, uint32_t in
     case BUBBLE_BINDING_SCHEDULE: return schedule;
     case BUBBLE_BINDING_OPERATOR: return operator_stencils;
     case BUBBLE_BINDING_CELL_COEFFICIENTS: return cell_coefficients;
+    case BUBBLE_BINDING_AGGREGATES: return aggregates;
     default: throw std::logic_error("GpuFluidResources: no storage binding " + std::to_string(index));
     }
 }
@@ -146,7 +148,7 @@ size_t GpuFluidResources::bytes() const {
     size_t total = 0;
     for (const auto& b : state) total += b.size();
     for (const vk::Buffer* b : {&pressure, &pressure_b, &pressure_previous, &rhs, &partials, &control, &schedule,
-                                &operator_stencils, &cell_coefficients, &cell_pos_,
+                                &operator_stencils, &cell_coefficients, &aggregates, &cell_pos_,
                                 &cell_inv_, &cell_pu_, &cell_pv_, &face_u_, &face_v_, &coef_, &edges_, &ghosts_, &sources_})
         total += b->size();
     return total;

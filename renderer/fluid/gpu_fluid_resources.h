@@ -63,6 +63,7 @@ public:
     // The multigrid's operator (the grid's Laplace-Beltrami until the film's solve builds its
     // own) and the film's cell coefficients, every level.
     vk::Buffer operator_stencils, cell_coefficients;
+    vk::Buffer aggregates; // the aggregate levels' tables and operator entries (FluidGrid::aggregates)
 
 private:
     vk::Context& context_;

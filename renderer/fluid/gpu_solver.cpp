@@ -40,8 +40,10 @@ int multigridLevelOf(const void* push, uint32_t push_size) {
     return push_size == sizeof(gpu::MultigridPush) ? int(static_cast<const gpu::MultigridPush*>(push)->level) : -1;
 }
 
-// Whether a level's passes are two dispatches, interior cells and ghost entries.
+// Whether a level's passes are two dispatches, interior cells and ghost entries (never an
+// aggregate level's).
 bool splitLevel(const FluidGrid& grid, uint32_t level) {
+    if (level >= grid.levels.size()) return false;
     const uint32_t n = grid.levels.at(level).n;
     return grid.patches * n * n >= kSplitLevelCells;
 }
@@ -64,8 +66,10 @@ void requireSubgroupArithmetic(const vk::Context& context) {
 }
 
 // The finest level whose passes (and those of every coarser level) run in the coarse cycle's
-// one workgroup, at least level 1; the level count where even the coarsest is too large.
+// one workgroup, at least level 1; the level count where even the coarsest is too large, or
+// where aggregate levels follow (their passes are dispatches over their rows).
 int coarseCycleLevel(const FluidGrid& grid) {
+    if (!grid.aggregate_levels.empty()) return grid.multigridLevelCount();
     auto items = [&](size_t level) { return size_t(grid.levels[level].n) * gpu::multigridRows(grid.levels[level].n) * grid.patches; };
     auto inCoarseCycle = [&](size_t level) {
         const uint32_t n = grid.levels[level].n;
@@ -90,7 +94,7 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
     : context_(checkedDevice(context, grid)), grid_(grid), params_(params),
       schedule_(buildMultigridSchedule(grid, coarseCycleLevel(grid))), resources_(context, grid, schedule_),
       pipelines_(context, resources_.setLayout()), timer_(context, 3) {
-    if (grid.levels.size() > BUBBLE_FLUID_MAX_LEVELS) throw std::logic_error("GpuFluidSolver: too many grid levels");
+    if (size_t(grid.multigridLevelCount()) > BUBBLE_FLUID_MAX_LEVELS) throw std::logic_error("GpuFluidSolver: too many grid levels");
     const gpu::MultigridStage& last = schedule_.stages.back();
     if (last.kind != gpu::kMultigridSmooth || last.level != 0)
         throw std::logic_error("the V-cycle must end in a smoothing of the finest level: it measures the residual");
@@ -381,18 +385,37 @@ FilmCoarseLevels::Work GpuFluidSolver::recordFilmOperator(VkCommandBuffer cmd) {
     const FilmCoarseLevels::Work work = film_coarse_.next(steps_);
     recordFilmLevel(cmd, 0, false, false);
     if (work != FilmCoarseLevels::Keep)
-        for (uint32_t l = 1; l < grid_.levels.size(); ++l) recordFilmLevel(cmd, l, work == FilmCoarseLevels::Restrict, false);
+        for (uint32_t l = 1; l < uint32_t(grid_.multigridLevelCount()); ++l) recordFilmLevel(cmd, l, work == FilmCoarseLevels::Restrict, false);
     return work;
 }
 
 glm::uvec3 GpuFluidSolver::filmGroups(uint32_t pass, uint32_t level) const {
+    if (level >= grid_.levels.size()) { // an aggregate level: level 0's A P, then its Galerkin entries
+        const uint32_t a = level - uint32_t(grid_.levels.size());
+        const uint32_t entries = pass == 0 ? grid_.aggregates.at(gpu::kAggregateHeader * a + gpu::kAggregateProductEntries)
+                                           : grid_.aggregate_levels.at(a).entries;
+        return glm::uvec3(groupsFor(entries), 1, 1);
+    }
     const uint32_t n = grid_.levels.at(level).n;
     return pass == 0 ? glm::uvec3(tilesFor(n), tilesFor(gpu::multigridRows(n)), grid_.patches)
                      : columnGroups(n + 1, grid_.patches); // the operator's cells: x, y in [0, n]
 }
 
+// An aggregate level's operator is its Galerkin pass, from the finer level's.
 void GpuFluidSolver::recordFilmLevel(VkCommandBuffer cmd, uint32_t level, bool restricted, bool gated) {
     const gpu::MultigridPush m = multigridPush(grid_, params_, int(level), level == 0 ? gpu::kMultigridSmooth : gpu::kMultigridRestrict);
+    if (level >= grid_.levels.size()) {
+        for (uint32_t index : {0u, 1u}) {
+            if (filmGroups(index, level).x == 0) continue; // no A P below level 0
+            const FluidKernel galerkin = aggregateKernel(index == 0 ? gpu::kMultigridGalerkinProduct : gpu::kMultigridGalerkin);
+            if (gated)
+                dispatchIndirect(cmd, galerkin, onCurrent(), &m, sizeof m,
+                                 offsetof(gpu::SolverControl, film_args) + sizeof(uint32_t) * gpu::filmArgsIndex(index, level));
+            else
+                dispatch(cmd, galerkin, onCurrent(), &m, sizeof m, filmGroups(index, level));
+        }
+        return;
+    }
     auto pass = [&](FluidKernel kernel, uint32_t index) {
         if (gated)
             dispatchIndirect(cmd, kernel, onCurrent(), &m, sizeof m,
@@ -415,7 +438,9 @@ void GpuFluidSolver::recordStage(VkCommandBuffer cmd, const gpu::MultigridStage&
     m.weight = stage.weight;
     m.stage_flags = stage.flags;
     auto gated = [&](uint32_t part) {
-        const FluidKernel kernel = measured && part != gpu::kLevelGhosts ? measuredSmoothKernel(part) : levelKernel(stage.kind, part);
+        const FluidKernel kernel = stage.level >= grid_.levels.size() ? aggregateKernel(stage.kind)
+                                   : measured && part != gpu::kLevelGhosts ? measuredSmoothKernel(part)
+                                                                           : levelKernel(stage.kind, part);
         dispatchIndirect(cmd, kernel, binding, &m, sizeof m,
                          offsetof(gpu::SolverControl, level_args) + sizeof(uint32_t) * gpu::levelArgsIndex(part, stage.level));
     };
@@ -444,7 +469,7 @@ void GpuFluidSolver::recordCycles(VkCommandBuffer cmd, const gpu::FluidPush& bas
         recording_gate_ = cycles_recorded_;
         if (film && cycles_recorded_ > 0) { // where the last cycle found the film's coarser levels stale
             rebuilding_stale_levels_ = true;
-            for (uint32_t l = 1; l < grid_.levels.size(); ++l) recordFilmLevel(cmd, l, true, true);
+            for (uint32_t l = 1; l < uint32_t(grid_.multigridLevelCount()); ++l) recordFilmLevel(cmd, l, true, true);
             rebuilding_stale_levels_ = false;
         }
         ++cycles_recorded_;

@@ -42,8 +42,13 @@ void GpuFluidSolver::setState(const FluidState& state) {
         args[k + 1] = counts.y;
         args[k + 2] = counts.z;
     };
-    control.levels = uint32_t(grid_.levels.size());
-    for (uint32_t l = 0; l < control.levels; ++l) {
+    control.levels = uint32_t(grid_.multigridLevelCount());
+    for (uint32_t l = uint32_t(grid_.levels.size()); l < control.levels; ++l) { // an aggregate level: a dispatch over its rows
+        const FluidGrid::AggregateLevel& level = grid_.aggregate_levels[l - grid_.levels.size()];
+        gatedArgs(control.level_args, control.level_groups, gpu::levelArgsIndex(gpu::kLevelWhole, l), {groupsFor(level.rows), 1, 1});
+        control.level_layout[l] = {0, level.base, l - uint32_t(grid_.levels.size()), level.rows};
+    }
+    for (uint32_t l = 0; l < grid_.levels.size(); ++l) {
         const GridLevel& level = grid_.levels[l];
         const glm::uvec3 parts[3] = {{tilesFor(level.n), tilesFor(gpu::multigridRows(level.n)), grid_.patches}, // kLevelWhole
                                      columnGroups(level.n, grid_.patches),                                      // kLevelInterior
@@ -96,6 +101,8 @@ void GpuFluidSolver::setParams(const FluidParams& params) {
     if (back_to_stam) {
         vk::upload(context_, resources_.operator_stencils, grid_.laplacian_operator.data(),
                    grid_.laplacian_operator.size() * sizeof(glm::vec4));
+        if (!grid_.aggregates.empty())
+            vk::upload(context_, resources_.aggregates, grid_.aggregates.data(), grid_.aggregates.size() * sizeof(uint32_t));
         film_coarse_.built = false; // the film's coefficients stay, for its coarser levels once it is back
     }
 }

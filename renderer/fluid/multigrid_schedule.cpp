@@ -7,7 +7,7 @@ namespace bubble {
 using namespace bubble::gpu;
 
 MultigridSchedule buildMultigridSchedule(const FluidGrid& grid, int coarse_level) {
-    const int levels = int(grid.levels.size());
+    const int levels = grid.multigridLevelCount(), patch_levels = int(grid.levels.size());
     if (levels < 2) throw std::logic_error("the pressure's multigrid needs two grid levels at least");
     if (coarse_level < 1 || coarse_level > levels) throw std::logic_error("multigrid schedule: bad coarse level");
     if (grid.coarse_sweeps % 2 == 0) throw std::logic_error("multigrid schedule: the coarsest solve needs an odd sweep count");
@@ -36,7 +36,7 @@ MultigridSchedule buildMultigridSchedule(const FluidGrid& grid, int coarse_level
     // step needs 2.1 cycles instead of 2.9 (the cube at 64: 1.3 instead of 1.6): fewer cycles for
     // a few more sweeps.
     for (int level = levels - 2; level >= 0; --level) {
-        add(kMultigridProlong, level, false);
+        add(level == patch_levels - 1 && levels > patch_levels ? kMultigridProlongAggregate : kMultigridProlong, level, false);
         add(kMultigridSmooth, level, true);
         if (level <= 1) {
             add(kMultigridSmooth, level, false);

@@ -156,15 +156,29 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
 }
 
 gpu::MultigridPush multigridPush(const FluidGrid& grid, const FluidParams& params, int level, uint32_t kind) {
-    const GridLevel& l = grid.levels.at(size_t(level));
+    // A level of the patches (n, base, ghost entries), or an aggregate level (n 0, its rows as
+    // `patches`, its number among the aggregates as `ghost_first`).
+    auto layout = [&](int l, gpu::MultigridPush& m) {
+        if (size_t(l) < grid.levels.size()) {
+            const GridLevel& g = grid.levels.at(size_t(l));
+            m.n = g.n;
+            m.patches = grid.patches;
+            m.base = g.base;
+            m.ghost_first = g.ghost_first;
+        } else {
+            const FluidGrid::AggregateLevel& a = grid.aggregate_levels.at(size_t(l) - grid.levels.size());
+            m.n = 0;
+            m.patches = a.rows;
+            m.base = a.base;
+            m.ghost_first = uint32_t(size_t(l) - grid.levels.size());
+        }
+    };
     gpu::MultigridPush m{};
-    m.n = l.n;
-    m.patches = grid.patches;
-    m.base = l.base;
-    m.ghost_first = l.ghost_first;
+    layout(level, m);
     m.level = uint32_t(level);
     if (kind != kMultigridSmooth) { // the finer level restricts, the coarser prolongs
-        const GridLevel& other = grid.levels.at(size_t(kind == kMultigridRestrict ? level - 1 : level + 1));
+        gpu::MultigridPush other{};
+        layout(kind == kMultigridRestrict ? level - 1 : level + 1, other);
         m.other_n = other.n;
         m.other_base = other.base;
     }

@@ -28,7 +28,7 @@
 #define BUBBLE_FLUID_ROWS 4
 #define BUBBLE_FLUID_COLUMN_TILE 4
 #define BUBBLE_FLUID_MAX_SPLATS 2
-#define BUBBLE_FLUID_MAX_LEVELS 12
+#define BUBBLE_FLUID_MAX_LEVELS 16 // the patches' levels and the aggregates' below them
 #define BUBBLE_END_DISPATCHES 4 // the shapes of the projection's end's dispatches (kEnd*)
 #define BUBBLE_STATE_PLANES 1
 #define BUBBLE_AIR_WAVES 8 // plane waves of the ambient air flow's stream function: 4 octaves of 2
@@ -46,31 +46,32 @@
 #define BUBBLE_BINDING_SCHEDULE 8
 #define BUBBLE_BINDING_OPERATOR 9          // the multigrid's operator on every level (see SolverControl)
 #define BUBBLE_BINDING_CELL_COEFFICIENTS 10 // the film's per-cell coefficients it is built from, every level
-#define BUBBLE_STORAGE_BINDINGS 11
+#define BUBBLE_BINDING_AGGREGATES 11 // the aggregate levels' tables and their operators' entries (kAggregate*)
+#define BUBBLE_STORAGE_BINDINGS 12
 // Then what stencils read, as uniform texel buffers (the state and pressure ones view the
 // storage buffers above), in this order: the pass's state buffers, then the grid's arrays.
-#define BUBBLE_BINDING_T_STATE_IN 11
-#define BUBBLE_BINDING_T_STATE_B 12
-#define BUBBLE_BINDING_T_STATE_C 13
-#define BUBBLE_BINDING_T_PRESSURE 14
-#define BUBBLE_BINDING_T_RHS 15
-#define BUBBLE_BINDING_T_OPERATOR 16
-#define BUBBLE_BINDING_T_CELL_COEFFICIENTS 17
-#define BUBBLE_BINDING_T_CELL_POS 18
-#define BUBBLE_BINDING_T_CELL_INV 19
-#define BUBBLE_BINDING_T_CELL_PU 20
-#define BUBBLE_BINDING_T_CELL_PV 21
-#define BUBBLE_BINDING_T_FACE_U 22
-#define BUBBLE_BINDING_T_FACE_V 23
-#define BUBBLE_BINDING_T_COEF 24
-#define BUBBLE_BINDING_T_EDGES 25
-#define BUBBLE_BINDING_T_GHOSTS 26
-#define BUBBLE_BINDING_T_SOURCES 27
+#define BUBBLE_BINDING_T_STATE_IN 12
+#define BUBBLE_BINDING_T_STATE_B 13
+#define BUBBLE_BINDING_T_STATE_C 14
+#define BUBBLE_BINDING_T_PRESSURE 15
+#define BUBBLE_BINDING_T_RHS 16
+#define BUBBLE_BINDING_T_OPERATOR 17
+#define BUBBLE_BINDING_T_CELL_COEFFICIENTS 18
+#define BUBBLE_BINDING_T_CELL_POS 19
+#define BUBBLE_BINDING_T_CELL_INV 20
+#define BUBBLE_BINDING_T_CELL_PU 21
+#define BUBBLE_BINDING_T_CELL_PV 22
+#define BUBBLE_BINDING_T_FACE_U 23
+#define BUBBLE_BINDING_T_FACE_V 24
+#define BUBBLE_BINDING_T_COEF 25
+#define BUBBLE_BINDING_T_EDGES 26
+#define BUBBLE_BINDING_T_GHOSTS 27
+#define BUBBLE_BINDING_T_SOURCES 28
 // Last, the step's constants (SolverControl's planes, film and air waves) as a uniform buffer
 // over the control buffer's start: CPU drivers such as lavapipe load a storage buffer lane by
 // lane even where every lane reads the same address.
-#define BUBBLE_BINDING_CONSTANTS 28
-#define BUBBLE_BINDINGS 29
+#define BUBBLE_BINDING_CONSTANTS 29
+#define BUBBLE_BINDINGS 30
 
 BUBBLE_GPU_BEGIN
 
@@ -147,12 +148,12 @@ struct MultigridStage {
 };
 
 // Where a level lies in the concatenated arrays (the coarse cycle builds its passes' pushes
-// from these).
+// from these); an aggregate level has n 0, its number among them as ghost_first, its rows.
 struct LevelLayout {
     uint n;
     uint base;
     uint ghost_first;
-    uint pad;
+    uint rows;
 };
 
 // A ghost cell and where its value comes from: `count` sources starting at `first`.
@@ -273,6 +274,9 @@ BUBBLE_CONST uint kAnyPassMode = 0xffffffffu;   // a pass's pipeline that reads 
 BUBBLE_CONST uint kMultigridSmooth = 0u;   // one damped Jacobi sweep
 BUBBLE_CONST uint kMultigridRestrict = 1u; // the finer level's residual as right-hand side, and the first sweep from zero
 BUBBLE_CONST uint kMultigridProlong = 2u;  // the iterate plus the coarser level's correction
+BUBBLE_CONST uint kMultigridProlongAggregate = 3u; // the same from the first aggregate level (one unknown a patch)
+BUBBLE_CONST uint kMultigridGalerkin = 4u; // an aggregate level's operator from the finer level's (aggregate passes only)
+BUBBLE_CONST uint kMultigridGalerkinProduct = 5u; // aggregate level 0's A P, which its operator P^T (A P) sums
 // What part of a level a multigrid pass covers.
 BUBBLE_CONST uint kLevelWhole = 0u;    // interior cells and ghost entries
 BUBBLE_CONST uint kLevelInterior = 1u; // interior cells, in columns (fluid/columns.h)
@@ -324,6 +328,35 @@ BUBBLE_INLINE vec2 applyTransformInverse(uint code, vec2 v) {
     ivec2 c1 = transformColumn(code, 1u);
     return vec2(float(c0.x) * v.x + float(c0.y) * v.y, float(c1.x) * v.x + float(c1.y) * v.y);
 }
+
+// Below the patches' coarsest level, where it has many patches, an aggregate level (level 0 of
+// the aggregates; the tables have room for more): one unknown a patch, interpolated to the
+// patches' coarsest level bilinearly as a level of one cell a patch side would be
+// (prolongedCorrection, across edges and around vertices) by P, with the Galerkin operator
+// P^T A P, a sparse matrix, and the restriction P^T. Its tables are words of the aggregates
+// buffer (FluidGrid::aggregates): kAggregateHeader words a level at kAggregateHeader * level,
+// each naming where a table starts (absolute word offsets):
+BUBBLE_CONST uint kAggregateHeader = 16u;
+BUBBLE_CONST uint kAggregateRows = 0u;      // its unknowns
+BUBBLE_CONST uint kAggregateBase = 1u;      // the first of them in the pressure and right-hand side arrays
+BUBBLE_CONST uint kAggregateRowStart = 2u;  // rows + 1: each row's first entry (entries numbered within the level)
+BUBBLE_CONST uint kAggregateColumns = 3u;   // per entry: the unknown it couples to (absolute)
+BUBBLE_CONST uint kAggregateValues = 4u;    // per entry: its value (float bits), built by kMultigridGalerkin
+BUBBLE_CONST uint kAggregateDiagonal = 5u;  // per row: its diagonal entry
+BUBBLE_CONST uint kAggregateChildStart = 6u; // rows + 1: each row's first child (word offsets; a child is 2 words)
+BUBBLE_CONST uint kAggregateTermStart = 8u; // entries + 1: each entry's first term (word offsets)
+BUBBLE_CONST uint kAggregateFineN = 9u;     // level 0: cells a side of the patches' coarsest level
+BUBBLE_CONST uint kAggregateEntries = 10u;
+BUBBLE_CONST uint kAggregateProductValues = 11u;    // level 0: the entries of A P (per cell and patch)
+BUBBLE_CONST uint kAggregateProductTermStart = 12u; // level 0: their terms
+BUBBLE_CONST uint kAggregateProductEntries = 13u;
+BUBBLE_CONST uint kAggregateProlongStart = 14u; // level 0: per cell of the patches' coarsest level (from its base), its row of P (word offsets)
+// A child is a cell of the patches' coarsest level and its weight in P (float bits); a row of P
+// is pairs of an unknown and its weight. A term is 3 words: a cell of the patches' coarsest
+// level, the position of the stencil's weight it takes (0 the cell itself, 1 .. 8 laplacianOf's
+// neighbours in order) and its fraction (float bits); or, position kAggregateEntryTerm, a value
+// word (of A P) and its fraction.
+BUBBLE_CONST uint kAggregateEntryTerm = 9u;
 
 // Rows per patch of a multigrid level pass: n of interior cells, then the patch's 4n + 4
 // ghost entries (the table keeps them in patch order), n to a row.

@@ -27,6 +27,8 @@ AirWave loadAirWave(uint k); // the ambient air flow's waves (SolverControl)
 uint passMode(FluidPush pc); // pc.mode, or the pipeline's own constant for it (fluid/bindings.h)
 uint splatCount(FluidPush pc); // pc.splat_count, or 0 in a pipeline made for steps without stirring (fluid/bindings.h)
 GhostEntry loadGhostEntry(uint k);
+uint loadAggregateWord(uint k);              // the aggregate levels' tables (fluid.h's kAggregate*)
+void storeAggregateWord(uint k, uint value); // their operators' entries
 GhostSource loadGhostSource(uint k);
 
 #endif // BUBBLE_COMMON_FLUID_ACCESS_H

@@ -23,6 +23,7 @@
 #ifdef __cplusplus
 namespace bubble::gpu {
 inline uint32_t floatBitsToUint(float x) { return std::bit_cast<uint32_t>(x); } // GLSL's, for the shared kernels
+inline float uintBitsToFloat(uint32_t x) { return std::bit_cast<float>(x); }
 }
 #endif
 BUBBLE_GPU_BEGIN

@@ -141,6 +141,92 @@ float prolongedCorrection(MultigridPush m, int j) {
     return mix(mix(loadIterate(c), loadIterate(c + 1), t.x), mix(loadIterate(c + s), loadIterate(c + s + 1), t.x), t.y);
 }
 
+// The aggregate levels (fluid.h's kAggregate*): a field of aggregate level a's header.
+uint aggregateField(uint a, uint field) { return loadAggregateWord(kAggregateHeader * a + field); }
+float aggregateValue(uint a, uint entry) { return uintBitsToFloat(loadAggregateWord(aggregateField(a, kAggregateValues) + entry)); }
+
+// The first aggregate level's correction at cell c of the patches' coarsest level (m that
+// level's push): P's row there.
+float aggregateCorrection(MultigridPush m, int c) {
+    uint start = aggregateField(0u, kAggregateProlongStart) + uint(c) - m.base;
+    float sum = 0.0f;
+    for (uint k = loadAggregateWord(start); k < loadAggregateWord(start + 1u); k += 2u)
+        sum += uintBitsToFloat(loadAggregateWord(k + 1u)) * loadIterate(int(loadAggregateWord(k)));
+    return sum;
+}
+
+// d (A x)_i / d x_j of the operator at cell i of a level of n cells a side, j its neighbour at
+// `position` (0 the cell itself, then laplacianOf's order), the diagonal term included.
+float stencilWeight(uint n, int i, uint position) {
+    int s = fluidStride(n);
+    float f[9];
+    for (uint k = 0u; k < 9u; ++k) f[k] = k == position ? 1.0f : 0.0f;
+    vec4 c = loadOperator(i);
+    float weight = laplacianOf(f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], c, loadOperator(i + 1),
+                               loadOperator(i + s), loadOperator(i + s + 1));
+    return position == 0u ? weight + c.w : weight;
+}
+
+// Entry e of a table of aggregate level a from its terms (the table's terms from `start`): the
+// level's P^T A P, or level 0's A P.
+float aggregateGalerkinEntry(uint a, uint start, uint e) {
+    uint fine_n = aggregateField(a, kAggregateFineN);
+    uint first = loadAggregateWord(start + e), last = loadAggregateWord(start + e + 1u);
+    float sum = 0.0f;
+    for (uint t = first; t < last; t += 3u) {
+        uint where = loadAggregateWord(t), position = loadAggregateWord(t + 1u);
+        float weight = position == kAggregateEntryTerm ? uintBitsToFloat(loadAggregateWord(where))
+                                                       : stencilWeight(fine_n, int(where), position);
+        sum += uintBitsToFloat(loadAggregateWord(t + 2u)) * weight;
+    }
+    return sum;
+}
+// Entry e of the table a Galerkin pass of `kind` builds (kMultigridGalerkin or
+// kMultigridGalerkinProduct), and how many it has.
+uint aggregateGalerkinEntries(uint kind, uint a) {
+    return aggregateField(a, kind == kMultigridGalerkin ? kAggregateEntries : kAggregateProductEntries);
+}
+void storeAggregateGalerkinEntry(uint kind, uint a, uint e) {
+    bool product = kind == kMultigridGalerkinProduct;
+    float value = aggregateGalerkinEntry(a, aggregateField(a, product ? kAggregateProductTermStart : kAggregateTermStart), e);
+    storeAggregateWord(aggregateField(a, product ? kAggregateProductValues : kAggregateValues) + e, floatBitsToUint(value));
+}
+
+// b - A x at row r of aggregate level a.
+float aggregateResidual(uint a, uint r) {
+    uint base = aggregateField(a, kAggregateBase), row_start = aggregateField(a, kAggregateRowStart);
+    uint columns = aggregateField(a, kAggregateColumns);
+    float sum = 0.0f;
+    for (uint e = loadAggregateWord(row_start + r); e < loadAggregateWord(row_start + r + 1u); ++e)
+        sum += aggregateValue(a, e) * loadIterate(int(loadAggregateWord(columns + e)));
+    return loadRhs(int(base + r)) - sum;
+}
+// The Jacobi diagonal of row r for weight omega, raised by the same Gershgorin rule as a patch
+// level's (multigridInverseDiagonalOf); 0 for a row with no diagonal.
+float aggregateInverseDiagonal(uint a, uint r, float omega) {
+    uint row_start = aggregateField(a, kAggregateRowStart);
+    float diagonal = aggregateValue(a, loadAggregateWord(aggregateField(a, kAggregateDiagonal) + r));
+    if (!(diagonal > 0.0f)) return 0.0f;
+    float off = 0.0f;
+    for (uint e = loadAggregateWord(row_start + r); e < loadAggregateWord(row_start + r + 1u); ++e) off += abs(aggregateValue(a, e));
+    off -= diagonal;
+    return 1.0f / max(diagonal, (diagonal + off) * (omega / 1.9f));
+}
+
+// What a pass of `kind` writes to row r of aggregate level a: a damped Jacobi sweep, or the
+// restriction of the patches' coarsest level's residual (other_n cells a side) by P^T, stored
+// as right-hand side, and the first sweep from zero.
+float aggregateRowValue(uint kind, MultigridPush m, uint a, uint r) {
+    int unknown = int(aggregateField(a, kAggregateBase) + r);
+    if (kind == kMultigridSmooth) return loadIterate(unknown) + m.omega * aggregateResidual(a, r) * aggregateInverseDiagonal(a, r, m.omega);
+    uint child_start = aggregateField(a, kAggregateChildStart);
+    float sum = 0.0f;
+    for (uint k = loadAggregateWord(child_start + r); k < loadAggregateWord(child_start + r + 1u); k += 2u)
+        sum += uintBitsToFloat(loadAggregateWord(k + 1u)) * multigridResidual(m.other_n, int(loadAggregateWord(k)));
+    storeRhs(unknown, sum);
+    return m.omega * sum * aggregateInverseDiagonal(a, r, m.omega);
+}
+
 // What a level pass of `kind` computes at source cell c of an item (a restriction also
 // stores the residual there as the level's right-hand side). The GLSL passes give `kind` as a
 // constant, so only its branch is compiled: CPU drivers run both sides of a branch they cannot
@@ -152,6 +238,7 @@ float multigridSourceValue(uint kind, MultigridPush m, MultigridItem item, int c
         if (item.first == kMultigridSelf) storeRhs(c, r);
         return m.omega * r * multigridInverseDiagonal(m.n, m.omega, c);
     }
+    if (kind == kMultigridProlongAggregate) return loadIterate(c) + aggregateCorrection(m, c);
     return loadIterate(c) + prolongedCorrection(m, c);
 }
 

@@ -31,6 +31,7 @@ layout(set = 0, binding = BUBBLE_BINDING_CONTROL) buffer Control { SolverControl
 layout(set = 0, binding = BUBBLE_BINDING_SCHEDULE) readonly buffer Schedule { MultigridStage schedule[]; };
 layout(set = 0, binding = BUBBLE_BINDING_OPERATOR) writeonly buffer Operator { vec4 operator_out[]; };
 layout(set = 0, binding = BUBBLE_BINDING_CELL_COEFFICIENTS) writeonly buffer CellCoefficients { vec4 cell_coefficients_out[]; };
+layout(set = 0, binding = BUBBLE_BINDING_AGGREGATES) buffer Aggregates { uint aggregates[]; };
 // What stencils read: uniform texel buffers. CPU drivers such as lavapipe fetch a texel for all
 // lanes of an invocation group at once, where a storage-buffer load runs lane by lane. A pass
 // may read cells through these and write others through the storage bindings, never the same
@@ -106,6 +107,8 @@ GhostEntry loadGhostEntry(uint k) {
     uvec4 e = texelFetch(t_ghosts, int(k));
     return GhostEntry(e.x, e.y, e.z, e.w);
 }
+uint loadAggregateWord(uint k) { return aggregates[k]; }
+void storeAggregateWord(uint k, uint value) { aggregates[k] = value; }
 GhostSource loadGhostSource(uint k) {
     uvec2 s = texelFetch(t_sources, int(k)).xy;
     return GhostSource(s.x, s.y);
