@@ -192,25 +192,22 @@ void storeAggregateGalerkinEntry(uint kind, uint a, uint e) {
     storeAggregateWord(aggregateField(a, product ? kAggregateProductValues : kAggregateValues) + e, floatBitsToUint(value));
 }
 
-// b - A x at row r of aggregate level a.
-float aggregateResidual(uint a, uint r) {
-    uint base = aggregateField(a, kAggregateBase), row_start = aggregateField(a, kAggregateRowStart);
-    uint columns = aggregateField(a, kAggregateColumns);
-    float sum = 0.0f;
-    for (uint e = loadAggregateWord(row_start + r); e < loadAggregateWord(row_start + r + 1u); ++e)
-        sum += aggregateValue(a, e) * loadIterate(int(loadAggregateWord(columns + e)));
-    return loadRhs(int(base + r)) - sum;
-}
-// The Jacobi diagonal of row r for weight omega, raised by the same Gershgorin rule as a patch
-// level's (multigridInverseDiagonalOf); 0 for a row with no diagonal.
-float aggregateInverseDiagonal(uint a, uint r, float omega) {
-    uint row_start = aggregateField(a, kAggregateRowStart);
-    float diagonal = aggregateValue(a, loadAggregateWord(aggregateField(a, kAggregateDiagonal) + r));
-    if (!(diagonal > 0.0f)) return 0.0f;
-    float off = 0.0f;
-    for (uint e = loadAggregateWord(row_start + r); e < loadAggregateWord(row_start + r + 1u); ++e) off += abs(aggregateValue(a, e));
-    off -= diagonal;
-    return 1.0f / max(diagonal, (diagonal + off) * (omega / 1.9f));
+// Row r of aggregate level a against the iterate: b - A x (x), and its Jacobi diagonal for
+// weight omega (y), raised by the same Gershgorin rule as a patch level's
+// (multigridInverseDiagonalOf): 1 / d, 0 for a row with no diagonal. One pass over the row.
+vec2 aggregateResidualAndInverseDiagonal(uint a, uint r, float omega) {
+    uint row_start = aggregateField(a, kAggregateRowStart), columns = aggregateField(a, kAggregateColumns);
+    uint diagonal_entry = loadAggregateWord(aggregateField(a, kAggregateDiagonal) + r);
+    float sum = 0.0f, absolute = 0.0f, diagonal = 0.0f;
+    for (uint e = loadAggregateWord(row_start + r); e < loadAggregateWord(row_start + r + 1u); ++e) {
+        float value = aggregateValue(a, e);
+        sum += value * loadIterate(int(loadAggregateWord(columns + e)));
+        absolute += abs(value);
+        if (e == diagonal_entry) diagonal = value;
+    }
+    float residual = loadRhs(int(aggregateField(a, kAggregateBase) + r)) - sum;
+    if (!(diagonal > 0.0f)) return vec2(residual, 0.0f);
+    return vec2(residual, 1.0f / max(diagonal, absolute * (omega / 1.9f)));
 }
 
 // What a pass of `kind` writes to row r of aggregate level a: a damped Jacobi sweep, or the
@@ -218,13 +215,17 @@ float aggregateInverseDiagonal(uint a, uint r, float omega) {
 // as right-hand side, and the first sweep from zero.
 float aggregateRowValue(uint kind, MultigridPush m, uint a, uint r) {
     int unknown = int(aggregateField(a, kAggregateBase) + r);
-    if (kind == kMultigridSmooth) return loadIterate(unknown) + m.omega * aggregateResidual(a, r) * aggregateInverseDiagonal(a, r, m.omega);
+    if (kind == kMultigridSmooth) {
+        vec2 residual = aggregateResidualAndInverseDiagonal(a, r, m.omega);
+        return loadIterate(unknown) + m.omega * residual.x * residual.y;
+    }
     uint child_start = aggregateField(a, kAggregateChildStart);
     float sum = 0.0f;
     for (uint k = loadAggregateWord(child_start + r); k < loadAggregateWord(child_start + r + 1u); k += 2u)
         sum += uintBitsToFloat(loadAggregateWord(k + 1u)) * multigridResidual(m.other_n, int(loadAggregateWord(k)));
+    float inverse_diagonal = aggregateResidualAndInverseDiagonal(a, r, m.omega).y; // before the store: it reads the right-hand side
     storeRhs(unknown, sum);
-    return m.omega * sum * aggregateInverseDiagonal(a, r, m.omega);
+    return m.omega * sum * inverse_diagonal;
 }
 
 // What a level pass of `kind` computes at source cell c of an item (a restriction also

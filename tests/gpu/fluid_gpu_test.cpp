@@ -512,12 +512,41 @@ TEST_F(GpuTest, OneVCycleMatchesCpuThroughTheSplitLevelPasses) {
 }
 
 TEST_F(GpuTest, OneVCycleMatchesCpuWithTheCoarsestLevelSweptByDispatches) {
-    // 768 patches: the coarsest level is too large for one workgroup.
+    // 768 patches: the coarsest level is the aggregate level below the patches' levels, one
+    // unknown a patch, swept by dispatches over its rows.
     const PolygonSoup soup = makeTorusSoup(32, 24);
     Scene s{buildSubdivisionSurface(soup, "torus 32 x 24"), {}};
     s.grid = buildFluidGrid(s.surface, 16);
     EXPECT_LT(pressureDifferenceAfterOneCycle(context(), s.grid), 1e-5);
     EXPECT_LT(reportedResidualDifferenceAfterOneCycle(context(), s.grid), 1e-3);
+}
+
+// The film's surfactant solve on a mesh of many patches: its aggregate level's Galerkin operator
+// (A P, then P^T A P) built by the GPU from the film's own coarsest level at every step that
+// restricts the coarser levels, and within the solve where it finds them stale, as the CPU
+// reference builds it; the steps match and converge.
+TEST_F(GpuTest, FilmOnManyPatchesThroughTheAggregateLevelMatchesCpu) {
+    const PolygonSoup soup = makeTorusSoup(32, 24);
+    Scene s{buildSubdivisionSurface(soup, "torus 32 x 24"), {}};
+    s.grid = buildFluidGrid(s.surface, 16);
+    ASSERT_EQ(s.grid.aggregate_levels.size(), 1u);
+    EXPECT_EQ(s.grid.aggregate_levels[0].rows, 768u);
+    FluidParams params;
+    params.resolution = 16;
+    CpuFluidSolver cpu(s.grid, params);
+    GpuFluidSolver gpu(context(), s.grid, params);
+    gpu.setProfiling(true);
+    for (int step = 0; step < 2; ++step) {
+        const StepReport rc = cpu.step(stir()), rg = gpu.step(stir());
+        EXPECT_EQ(rc.pressure_cycles, rg.pressure_cycles) << "step " << step;
+        EXPECT_LE(rg.pressure_cycles, 5) << "step " << step;
+        EXPECT_LT(rg.residual, params.residual) << "step " << step;
+        expectWithin(compare(s.grid, cpu.state(), gpu.state()), 5e-5, "step " + std::to_string(step));
+    }
+    uint64_t built = 0;
+    for (const GpuFluidSolver::PassTime& t : gpu.passTimes())
+        if (t.pass == "multigrid_aggregate_galerkin") built += t.dispatches;
+    EXPECT_GE(built, 1u); // the first step restricts the coarser levels, and builds the aggregate level's operator
 }
 
 } // namespace

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <cstdio>
 #include <filesystem>
@@ -541,7 +542,9 @@ TEST(DeviceLimits, NamesTheLimitAndWhatFits) {
 TEST(Fluid, PressureSolveScalesToThousandsOfPatches) {
     // A torus of 64 x 32 = 2048 patches: with plain Jacobi sweeps on the coarsest level (at most
     // 511 of them, one cell at a time across the surface) the solve ran into the cycle cap of 20
-    // and took 4 s a step on lavapipe; Chebyshev-accelerated sweeps converge in 2-3 cycles.
+    // and took 4 s a step on lavapipe; Chebyshev-accelerated sweeps converged in 2-3 cycles, and
+    // with the aggregate level below the patches' levels (one unknown a patch, whose sweeps do
+    // not grow as fast with the patch count) the solve takes 3-4.
     const PolygonSoup soup = makeTorusSoup(64, 32);
     const SubdivisionSurface surface = buildSubdivisionSurface(soup, "torus 64 x 32");
     ASSERT_EQ(surface.limit.patchCount(), 2048);
@@ -557,7 +560,45 @@ TEST(Fluid, PressureSolveScalesToThousandsOfPatches) {
         cycles += r.pressure_cycles;
     }
     std::printf("2048 patches: %.2f cycles a step, %u coarse sweeps (rho %.4f)\n", cycles / 4.0, grid.coarse_sweeps, grid.coarse_rho);
-    EXPECT_LE(cycles, 4 * 5);
+    EXPECT_LE(cycles, 4 * 4);
+}
+
+// Below a patches' coarsest level of many cells, one unknown a patch with the Galerkin operator
+// P^T A P of Stam's Laplacian: symmetric, each row summing to zero on a closed surface (the
+// constant is its null mode, as the finer levels'), positive on the diagonal; the small meshes
+// keep their levels as they were.
+TEST(Fluid, ManyPatchesGetAnAggregateLevelWithTheGalerkinOperator) {
+    EXPECT_TRUE(load("cube.gltf", 16)->grid.aggregate_levels.empty());
+    EXPECT_TRUE(load("bubble.gltf", 16)->grid.aggregate_levels.empty());
+    const PolygonSoup soup = makeTorusSoup(32, 24);
+    const FluidGrid grid = buildFluidGrid(buildSubdivisionSurface(soup, "torus 32 x 24"), 16);
+    ASSERT_EQ(grid.aggregate_levels.size(), 1u);
+    const FluidGrid::AggregateLevel& level = grid.aggregate_levels[0];
+    EXPECT_EQ(level.rows, 768u);
+    EXPECT_EQ(level.base, grid.allLevelsCellCount()); // its unknowns follow every level's cells
+    EXPECT_EQ(grid.multigridLevelCount(), int(grid.levels.size()) + 1);
+    const uint32_t* w = grid.aggregates.data();
+    auto field = [&](uint32_t f) { return w[f]; }; // level 0's header
+    auto value = [&](uint32_t e) { return gpu::uintBitsToFloat(w[field(gpu::kAggregateValues) + e]); };
+    std::map<std::pair<uint32_t, uint32_t>, float> entries;
+    double largest = 0;
+    for (uint32_t r = 0; r < level.rows; ++r) {
+        double sum = 0;
+        for (uint32_t e = w[field(gpu::kAggregateRowStart) + r]; e < w[field(gpu::kAggregateRowStart) + r + 1]; ++e) {
+            const uint32_t column = w[field(gpu::kAggregateColumns) + e];
+            entries[{level.base + r, column}] = value(e);
+            sum += value(e);
+        }
+        const float diagonal = value(w[field(gpu::kAggregateDiagonal) + r]);
+        EXPECT_GT(diagonal, 0.0f) << r;
+        largest = std::max(largest, double(diagonal));
+        EXPECT_NEAR(sum, 0.0, 1e-5 * diagonal) << r;
+    }
+    for (const auto& [at, v] : entries) {
+        const auto mirror = entries.find({at.second, at.first});
+        ASSERT_NE(mirror, entries.end());
+        EXPECT_NEAR(v, mirror->second, 1e-5 * largest);
+    }
 }
 
 TEST(Fluid, VCycleScheduleIsOneTableWithAContiguousCoarsePart) {
