@@ -25,9 +25,10 @@ void requireFluidDeviceLimits(const VkPhysicalDeviceLimits& limits, const std::s
         uint64_t (*need)(uint64_t patches, uint32_t n);
     };
     const Need needs[] = {
-        // The texel views: every multigrid level's pressure, every plane of the state.
+        // The texel views: every multigrid level's pressure (and the aggregate level's, one a
+        // patch), every plane of the state.
         {"maxTexelBufferElements", limits.maxTexelBufferElements,
-         [](uint64_t p, uint32_t n) { return std::max(fluidCellsAllLevels(p, n), p * (n + 2) * (n + 2) * BUBBLE_STATE_PLANES); }},
+         [](uint64_t p, uint32_t n) { return std::max(fluidCellsAllLevels(p, n) + p, p * (n + 2) * (n + 2) * BUBBLE_STATE_PLANES); }},
         {"maxStorageBufferRange", limits.maxStorageBufferRange,
          [](uint64_t p, uint32_t n) { return p * (n + 2) * (n + 2) * BUBBLE_STATE_PLANES * sizeof(glm::vec4); }},
         {"maxComputeWorkGroupCount[0]", limits.maxComputeWorkGroupCount[0],

@@ -502,9 +502,11 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
             g.sources.push_back(src);
         }
     }
-    // The coarsest level's Chebyshev sweeps: as many as leave a tenth of its error. More would
-    // not help: at high valence an exact coarse solve overshoots (the coarse operator is only
-    // rediscretised), and a tenth already takes 2048 patches from the cycle cap to 2.4 cycles.
+    // The coarsest level's Chebyshev sweeps: as many as leave a tenth of its error. On a
+    // patches' level more would not help: at high valence an exact coarse solve overshoots (the
+    // coarse operator is only rediscretised), and a tenth already takes 2048 patches from the
+    // cycle cap to 2.4 cycles. The aggregate level's Galerkin operator solved to a thousandth
+    // took the 1056-patch sphere no fewer cycles either (6.7 a step).
     g.laplacian_operator = g.coef;
     for (glm::vec4& c : g.laplacian_operator) c.w = 0.0f;
     buildAggregateLevels(g, surface);

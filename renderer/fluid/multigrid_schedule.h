@@ -20,10 +20,12 @@ struct MultigridSchedule {
     uint32_t coarse_count = 0;
 };
 
-// Level 0: two damped Jacobi sweeps; each coarser level: the restriction (its first sweep from
-// zero) and one sweep, the coarsest grid.coarse_sweeps Chebyshev-accelerated sweeps (odd:
+// Level 0: two damped Jacobi sweeps; each coarser level (the patches' levels, then the aggregate
+// level where the grid has one, FluidGrid::aggregate_levels): the restriction (its first sweep
+// from zero) and one sweep, the coarsest grid.coarse_sweeps Chebyshev-accelerated sweeps (odd:
 // the result lands in the buffer the cycle reads on the way up); on the way up each level
-// takes the coarser one's correction and one sweep. `coarse_level` (1 to the level count)
+// takes the coarser one's correction and one sweep (kMultigridProlongAggregate from the aggregate
+// level). `coarse_level` (1 to the level count, FluidGrid::multigridLevelCount)
 // marks where the coarse part starts.
 MultigridSchedule buildMultigridSchedule(const FluidGrid& grid, int coarse_level);
 

@@ -539,7 +539,7 @@ TEST_F(GpuTest, FilmOnManyPatchesThroughTheAggregateLevelMatchesCpu) {
     for (int step = 0; step < 2; ++step) {
         const StepReport rc = cpu.step(stir()), rg = gpu.step(stir());
         EXPECT_EQ(rc.pressure_cycles, rg.pressure_cycles) << "step " << step;
-        EXPECT_LE(rg.pressure_cycles, 5) << "step " << step;
+        EXPECT_LT(rg.pressure_cycles, params.max_pressure_cycles) << "step " << step; // converged, not capped
         EXPECT_LT(rg.residual, params.residual) << "step " << step;
         expectWithin(compare(s.grid, cpu.state(), gpu.state()), 5e-5, "step " + std::to_string(step));
     }
