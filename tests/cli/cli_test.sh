@@ -246,13 +246,12 @@ expect 2 "checkpoint is for 6 patches at 16 cells, the scene has 6 patches at 32
     "$BUBBLE" simulate --steps 1 --resolution 32 --load-state "$SCRATCH/half.bin"
 expect 2 "half.bin: checkpoint is for 6 patches at 16 cells, the scene has 96 patches" -- "$BUBBLE" simulate --steps 1 --resolution 16 --load-state "$SCRATCH/half.bin" "$(dirname "$0")/../../scenes/torus.gltf"
 # Thousands of patches: a UV sphere of 1056 (the multigrid's aggregate level below the patches'
-# levels) converges within the cycle cap on either solver, the film and Stam's flow alike.
+# levels) converges within the cycle cap, the film and Stam's flow alike (the CPU reference's
+# passes against the GPU's: tests/gpu).
 python3 "$(dirname "$0")/make_sphere_gltf.py" 32 34 "$SCRATCH/sphere.gltf"
-for solver in "" --cpu; do
-    for model in stam chemomechanical; do
-        expect 0 '"patches": 1056,' -- "$BUBBLE" simulate --steps 2 --resolution 16 --model $model $solver --stats "$SCRATCH/sphere.json" "$SCRATCH/sphere.gltf"
-        check "the sphere's solve stops short of the cap ($model $solver)" grep -q '"pressure_cap_steps": 0,' "$SCRATCH/sphere.json"
-    done
+for model in stam chemomechanical; do
+    expect 0 '"patches": 1056,' -- "$BUBBLE" simulate --steps 2 --resolution 16 --model $model --stats "$SCRATCH/sphere.json" "$SCRATCH/sphere.gltf"
+    check "the sphere's solve stops short of the cap ($model)" grep -q '"pressure_cap_steps": 0,' "$SCRATCH/sphere.json"
 done
 # bubble render: the bubble, headless, with debug views and an orbit.
 expect 0 "wrote 2 frame" -- "$BUBBLE" render --frames 2 --size 64x48 --prewarm 2 --orbit 30 --debug-view patches --out "$SCRATCH/d_%d.png"
