@@ -47,13 +47,12 @@ double drainComponent(const LimitPoint& p, const Metric& m, glm::dvec3 gravity, 
 const glm::imat2x2 kMirrorU(glm::ivec2(-1, 0), glm::ivec2(0, 1)); // negates u^1
 const glm::imat2x2 kMirrorV(glm::ivec2(1, 0), glm::ivec2(0, -1));
 
-// One level: metric, stencil coefficients and ghost table of an n x n grid per patch.
-// face_samples: points along each face whose flux coefficients are averaged (a coarse level
-// takes as many as the finest level has faces there, so its fluxes stand for the fine ones).
-FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction, int face_samples = 1) {
-    FluidGrid g;
-    g.n = n;
-    g.patches = uint32_t(surface.limit.patchCount());
+// One level's geometry: metric and stencil coefficients of an n x n grid per patch (g.n and
+// g.patches set). face_samples: points along each face whose flux coefficients are averaged (a
+// coarse level takes as many as the finest level has faces there, so its fluxes stand for the
+// fine ones).
+void buildLevelGeometry(FluidGrid& g, const SubdivisionSurface& surface, glm::dvec3 gravity_direction, int face_samples = 1) {
+    const uint32_t n = g.n;
     g.gravity_direction = glm::normalize(gravity_direction);
     const size_t cells = g.cellCount();
     g.cell_pos.assign(cells, glm::vec4(0));
@@ -171,7 +170,14 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
                                        0.5f * (corner[i] - corner[i + 1] - corner[i + s] + corner[i + s + 1]);
                 g.coef[i].w = diagonal > 0.0f ? 1.0f / diagonal : 0.0f; // 0: a cell with no neighbours
             }
+}
 
+// One level's topology: the patches' edges and the ghost gather table of an n x n grid per
+// patch, from the atlas alone.
+void buildLevelTopology(FluidGrid& g, const PatchAtlas& atlas, uint32_t n) {
+    g.n = n;
+    g.patches = uint32_t(atlas.edges.size());
+    const double h = 1.0 / n;
     // Edges for the advection's traces.
     g.edges.resize(g.patches);
     for (uint32_t p = 0; p < g.patches; ++p)
@@ -257,6 +263,13 @@ FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 g
     }
     // The multigrid passes find a patch's ghosts by position: 4n + 4 per patch, in patch order.
     if (g.ghosts.size() != g.ghostCount()) throw std::logic_error("fluid grid: incomplete ghost ring");
+}
+
+// One level, both parts (the aggregate level's interpolation reads one of a cell a patch).
+FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction, int face_samples = 1) {
+    FluidGrid g;
+    buildLevelTopology(g, surface.atlas, n);
+    buildLevelGeometry(g, surface, gravity_direction, face_samples);
     return g;
 }
 
@@ -450,12 +463,41 @@ std::vector<uint32_t> multigridLevelSides(uint32_t n) {
     return sides;
 }
 
-FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction) {
-    // One rule for the resolution everywhere: the flags', the scene key's and this one.
-    if (const std::string problem = settingProblem(settingRange("resolution"), n); !problem.empty())
-        throw std::invalid_argument("fluid resolution " + problem);
-    FluidGrid g = buildLevel(surface, n, gravity_direction);
-    g.levels.push_back({n, 0, 0});
+namespace {
+
+// Every level's topology: level 0, then the coarser levels' (multigridLevelSides), each level's
+// ghost entries offset to its cells in the concatenated arrays.
+void buildTopology(FluidGrid& g, const SubdivisionSurface& surface, uint32_t n) {
+    buildLevelTopology(g, surface.atlas, n);
+    g.levels = {{n, 0, 0}};
+    const std::vector<uint32_t> sides = multigridLevelSides(n);
+    uint32_t next_base = uint32_t(g.cellCount());
+    for (size_t l = 1; l < sides.size(); ++l) {
+        FluidGrid coarse;
+        buildLevelTopology(coarse, surface.atlas, sides[l]);
+        const GridLevel level{sides[l], next_base, uint32_t(g.ghosts.size())};
+        g.levels.push_back(level);
+        next_base += uint32_t(coarse.cellCount());
+        const uint32_t first_source = uint32_t(g.sources.size());
+        for (gpu::GhostEntry e : coarse.ghosts) {
+            e.ghost += level.base;
+            e.first += first_source;
+            g.ghosts.push_back(e);
+        }
+        for (gpu::GhostSource src : coarse.sources) {
+            src.cell += level.base;
+            g.sources.push_back(src);
+        }
+    }
+}
+
+// Every level's geometry over the grid's topology, and what follows from it: heights, the
+// drainage's scale, the operators, the coarsest solve's plan. The aggregate levels' tables are
+// made the first time (from the topology); their operator entries each time.
+void buildGeometry(FluidGrid& g, const SubdivisionSurface& surface, glm::dvec3 gravity_direction) {
+    const uint32_t n = g.n;
+    static_cast<FluidGeometry&>(g) = FluidGeometry{};
+    buildLevelGeometry(g, surface, gravity_direction);
     // The drainage's stratification (fluid_kernels.h): scale height a fraction of the film's
     // extent along gravity, so a drained film thins towards the top by e^(1/fraction) at rest.
     double low = INFINITY, high = -INFINITY;
@@ -482,25 +524,14 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
     g.stratification_length = kStratificationFraction * std::max(high - low, 1e-6);
     for (auto* faces : {&g.face_u, &g.face_v})
         for (glm::vec4& f : *faces) f.w = float(f.x * n * g.stratification_length);
-    // The pressure's multigrid: coarser levels (multigridLevelSides), their operators built
-    // afresh from the metric at their own cells and faces.
-    const std::vector<uint32_t> sides = multigridLevelSides(n);
-    for (size_t l = 1; l < sides.size(); ++l) {
-        const uint32_t m = sides[l];
-        const FluidGrid coarse = buildLevel(surface, m, gravity_direction, int((n + m - 1) / m));
-        const GridLevel level{m, uint32_t(g.coef.size()), uint32_t(g.ghosts.size())};
-        g.levels.push_back(level);
+    // The pressure's multigrid: the coarser levels' operators built afresh from the metric at
+    // their own cells and faces.
+    for (size_t l = 1; l < g.levels.size(); ++l) {
+        FluidGrid coarse;
+        coarse.n = g.levels[l].n;
+        coarse.patches = g.patches;
+        buildLevelGeometry(coarse, surface, gravity_direction, int((n + coarse.n - 1) / coarse.n));
         g.coef.insert(g.coef.end(), coarse.coef.begin(), coarse.coef.end());
-        const uint32_t first_source = uint32_t(g.sources.size());
-        for (gpu::GhostEntry e : coarse.ghosts) {
-            e.ghost += level.base;
-            e.first += first_source;
-            g.ghosts.push_back(e);
-        }
-        for (gpu::GhostSource src : coarse.sources) {
-            src.cell += level.base;
-            g.sources.push_back(src);
-        }
     }
     // The coarsest level's Chebyshev sweeps: as many as leave a tenth of its error. On a
     // patches' level more would not help: at high valence an exact coarse solve overshoots (the
@@ -509,9 +540,27 @@ FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dve
     // took the 1056-patch sphere no fewer cycles either (6.7 a step).
     g.laplacian_operator = g.coef;
     for (glm::vec4& c : g.laplacian_operator) c.w = 0.0f;
-    buildAggregateLevels(g, surface);
+    if (g.aggregate_levels.empty()) buildAggregateLevels(g, surface);
+    else buildAggregateOperators(g, g.laplacian_operator, g.aggregates);
     planCoarseSolve(g, FluidParams{}.smoother_weight, 0.1);
+}
+
+} // namespace
+
+FluidGrid buildFluidGrid(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction) {
+    // One rule for the resolution everywhere: the flags', the scene key's and this one.
+    if (const std::string problem = settingProblem(settingRange("resolution"), n); !problem.empty())
+        throw std::invalid_argument("fluid resolution " + problem);
+    FluidGrid g;
+    buildTopology(g, surface, n);
+    buildGeometry(g, surface, gravity_direction);
     return g;
+}
+
+void rebuildFluidGeometry(FluidGrid& grid, const SubdivisionSurface& surface) {
+    if (uint32_t(surface.limit.patchCount()) != grid.patches)
+        throw std::invalid_argument("rebuildFluidGeometry: the surface has another topology");
+    buildGeometry(grid, surface, grid.gravity_direction);
 }
 
 } // namespace bubble
