@@ -11,7 +11,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -65,6 +67,10 @@ SimulationSettings settingsFromKeywords(const std::string& scene, const py::kwar
             const auto named = filmModelNamed(model);
             if (!py::isinstance<py::str>(value) || !named) throw py::value_error("model: '" + model + "' is not chemomechanical or stam");
             s.model = *named;
+        } else if (key == "max_memory_gb") { // refused runs estimated over it, as --max-memory-gb
+            const double gb = numberArgument(key, value);
+            if (!(gb > 0 && gb <= 1e6)) throw py::value_error("max_memory_gb: " + settingNumber(gb) + " is outside (0, 1e6] GB");
+            s.max_memory_bytes = gb * 1e9;
         } else if (key == "device") {
             if (!py::isinstance<py::str>(value)) throw py::type_error("device must be a string (a name's part or an index)");
             s.device.device = value.cast<std::string>();
@@ -101,15 +107,32 @@ py::array_t<double> vectors(const std::vector<glm::dvec3>& values, std::vector<p
     return out;
 }
 
+// A path for a file: no NUL (the C++ side would stop reading there).
+std::string checkedPath(const std::string& path, const char* what) {
+    if (path.find('\0') != std::string::npos) throw py::value_error(std::string(what) + ": the path holds a NUL character");
+    return path;
+}
+
+// Steps between checks for Ctrl-C: each check takes the GIL back.
+constexpr long kStepsBetweenSignalChecks = 10;
+
 class PySimulation {
 public:
-    PySimulation(const std::string& scene, const py::kwargs& kwargs) : sim_(std::make_unique<Simulation>(settingsFromKeywords(scene, kwargs))) {}
+    PySimulation(const std::string& scene, const py::kwargs& kwargs)
+        : sim_(std::make_unique<Simulation>(settingsFromKeywords(checkedPath(scene, "scene"), kwargs))), scene_(scene) {}
 
-    void step(long n) {
-        if (n < 0) throw py::value_error("step: " + std::to_string(n) + " steps (give 0 or more)");
-        {
-            py::gil_scoped_release release;
-            sim_->step(n);
+    // As `simulate --steps`: at most 1e8 at once, interrupted between steps by Ctrl-C (the
+    // state stays the one after the last whole step).
+    void step(long long n) {
+        if (n < 0 || n > 100000000) throw py::value_error("step: " + std::to_string(n) + " steps is outside [0, 1e8]");
+        for (long long done = 0; done < n;) {
+            const long chunk = long(std::min<long long>(n - done, kStepsBetweenSignalChecks));
+            {
+                py::gil_scoped_release release;
+                sim_->step(chunk);
+            }
+            done += chunk;
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
         }
         requireNoValidationErrors();
     }
@@ -119,6 +142,7 @@ public:
     py::array_t<double> cellPositions() const { return vectors(sim_->cellPositions(), cells(3)); }
     py::dict stats() const { return py::module_::import("json").attr("loads")(sim_->stats().dump()); }
     py::object render(const std::optional<std::string>& path, int width, int height) {
+        if (path) outputPath(*path, "render");
         std::vector<float> rgba;
         {
             py::gil_scoped_release release;
@@ -130,6 +154,7 @@ public:
         return array(rgba, {height, width, 4});
     }
     void exportGltf(const std::string& path, uint32_t tessellation, int texture_bits) {
+        outputPath(path, "export_gltf");
         if (lowerExtension(path) != ".glb") throw py::value_error(path + ": export_gltf writes a glTF binary (.glb)");
         if (tessellation < 1 || tessellation > 128) throw py::value_error("tessellation: " + std::to_string(tessellation) + " is outside [1, 128]");
         {
@@ -139,16 +164,26 @@ public:
         requireNoValidationErrors();
     }
     void saveState(const std::string& path) const {
+        outputPath(path, "save_state");
         py::gil_scoped_release release;
         sim_->saveState(path);
     }
     void loadState(const std::string& path) {
+        checkedPath(path, "load_state");
         py::gil_scoped_release release;
         sim_->loadState(path);
     }
     const Simulation& simulation() const { return *sim_; }
 
 private:
+    // An output's path: no NUL, not the scene the simulation read (the command line's rule:
+    // an output is never one of the inputs).
+    void outputPath(const std::string& path, const char* what) const {
+        checkedPath(path, what);
+        std::error_code ec;
+        if (std::filesystem::equivalent(path, scene_, ec))
+            throw py::value_error(std::string(what) + ": '" + path + "' is the simulation's scene; an output cannot be one of its inputs");
+    }
     // As the command line fails a run with them (the validation layer: BUBBLE_VALIDATE=1 or validate=True).
     void requireNoValidationErrors() {
         if (const vk::Context* context = sim_->context(); context && context->validationErrorCount())
@@ -162,6 +197,7 @@ private:
         return shape;
     }
     std::unique_ptr<Simulation> sim_;
+    std::string scene_;
 };
 
 } // namespace

@@ -3,6 +3,7 @@
 #include "app/cli.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -54,7 +55,7 @@ void OutputFiles::output(const std::string& option, const std::string& path, std
 
 void OutputFiles::pattern(const std::string& option, const std::string& pattern, long first, long count,
                           std::initializer_list<const char*> extensions) {
-    checkFramePattern(option, pattern, int(std::min(count, 2L)));
+    checkFramePattern(option, pattern, int(std::min<long>(count, INT32_MAX)));
     checkOutputPath(option, framePath(pattern, int(first)), extensions);
     const size_t percent = pattern.find('%');
     if (percent == std::string::npos) return output(option, pattern, {});

@@ -61,6 +61,7 @@ check "OBJ has texture coordinates" grep -q '^vt ' "$SCRATCH/cube.obj"
 expect 2 "--out: .*\.png.*\.glb|--out.*glb" -- $BUBBLE export "$SCENES/cube.gltf" --out "$SCRATCH/bad.png"
 expect 2 "--texture-bits" -- $BUBBLE export "$SCENES/cube.gltf" --out "$SCRATCH/bad.glb" --texture-bits 12
 expect 2 "has no %d for 2 frames" -- $BUBBLE export "$SCENES/cube.gltf" --out "$SCRATCH/bad.glb" --frames 2
+expect 2 "has no %d for 5 frames" -- $BUBBLE export "$SCENES/cube.gltf" --out "$SCRATCH/bad.glb" --frames 5
 expect 2 "--thickness-maps" -- $BUBBLE export "$SCENES/cube.gltf" --out "$SCRATCH/bad.glb" --thickness-maps "$SCRATCH/bad.tif"
 expect 2 "--mesh-out" -- $BUBBLE export "$SCENES/cube.gltf" --out "$SCRATCH/bad.glb" --mesh-out "$SCRATCH/bad.ply"
 expect 2 "no such file" -- $BUBBLE export "$SCRATCH/missing.gltf" --out "$SCRATCH/bad.glb"

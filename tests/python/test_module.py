@@ -3,7 +3,9 @@ steps; settings refused as the flags are; checkpoints; images with the film in t
 import csv
 import json
 import os
+import signal
 import subprocess
+import sys
 import threading
 import time
 
@@ -121,3 +123,37 @@ def test_step_releases_the_gil():
         longest, last = max(longest, now - last), now
     worker.join()
     assert longest < 0.5 * took[0], (longest, took[0])
+
+
+def test_outputs_never_overwrite_the_scene_and_paths_hold_no_nul(tmp_path):
+    scene = tmp_path / "scene.gltf"
+    scene.write_bytes(open(BUBBLE, "rb").read())
+    s = bubble.Simulation(str(scene), resolution=16)
+    for write in (s.save_state, s.render, s.export_gltf):
+        with pytest.raises(ValueError, match="is the simulation's scene"):
+            write(str(scene))
+    assert scene.read_bytes() == open(BUBBLE, "rb").read()
+    with pytest.raises(ValueError, match="NUL"):
+        s.render(str(tmp_path / "a.txt") + "\0.png")
+    with pytest.raises(ValueError, match="NUL"):
+        bubble.Simulation(BUBBLE + "\0junk", resolution=16)
+    with pytest.raises(ValueError, match=r"step: 1000000000 steps is outside \[0, 1e8\]"):
+        s.step(10**9)
+    with pytest.raises(ValueError, match="max_memory_gb"):
+        bubble.Simulation(BUBBLE, resolution=16, max_memory_gb=0)
+    with pytest.raises(ValueError, match="max_memory_gb"):
+        bubble.Simulation(BUBBLE, resolution=512, max_memory_gb=0.5)
+
+
+def test_ctrl_c_interrupts_a_long_step():
+    script = ("import bubble, sys\n"
+              f"s = bubble.Simulation({BUBBLE!r}, resolution=16)\n"
+              "print('ready', flush=True)\n"
+              "try:\n    s.step(10**8)\nexcept KeyboardInterrupt:\n    print('interrupted', s.steps, flush=True)\n")
+    run = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=os.environ)
+    assert run.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    run.send_signal(signal.SIGINT)
+    out, _ = run.communicate(timeout=30)
+    assert out.startswith("interrupted"), out
+    assert int(out.split()[1]) > 0
