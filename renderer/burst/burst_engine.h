@@ -23,6 +23,8 @@ public:
     virtual uint32_t swept() = 0;
     // The record of every cell (ghosts included).
     virtual std::vector<glm::vec4> record() = 0;
+    // The grid has a new geometry (rebuildFluidGeometry): the front measures on the new shape.
+    virtual void geometryChanged() = 0;
 };
 
 // The grid's cell positions with the ghost cells' filled from their sources (the flow's grid

@@ -137,4 +137,11 @@ std::vector<glm::vec4> CpuBurstEngine::drawn(const BurstPush& push) {
     return out;
 }
 
+void CpuBurstEngine::geometryChanged() {
+    positions_ = burstCellPositions(grid_);
+    normals_ = burstCellNormals(grid_);
+    k_->positions = positions_.data();
+    k_->normals = normals_.data();
+}
+
 } // namespace bubble

@@ -16,6 +16,7 @@ public:
     void subStep(const gpu::BurstPush& push) override;
     uint32_t swept() override { return swept_; }
     std::vector<glm::vec4> record() override { return record_; }
+    void geometryChanged() override;
     // What burst_draw.comp writes: the drawn state of every cell, then every cell's droplet.
     std::vector<glm::vec4> drawn(const gpu::BurstPush& push);
 

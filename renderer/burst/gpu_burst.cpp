@@ -150,4 +150,10 @@ uint32_t GpuBurstEngine::swept() { return static_cast<const volatile gpu::BurstC
 
 std::vector<glm::vec4> GpuBurstEngine::record() { return vk::downloadVector<glm::vec4>(context_, records_[current_]); }
 
+void GpuBurstEngine::geometryChanged() {
+    const std::vector<glm::vec4> positions = burstCellPositions(grid_), normals = burstCellNormals(grid_);
+    vk::upload(context_, cell_pos_, positions.data(), positions.size() * sizeof(glm::vec4));
+    vk::upload(context_, cell_normal_, normals.data(), normals.size() * sizeof(glm::vec4));
+}
+
 } // namespace bubble

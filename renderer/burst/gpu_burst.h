@@ -41,6 +41,7 @@ public:
     void subStep(const gpu::BurstPush& push) override;
     uint32_t swept() override;
     std::vector<glm::vec4> record() override;
+    void geometryChanged() override;
 
     void recordSeed(VkCommandBuffer cmd, const gpu::BurstPush& push);
     void recordSubStep(VkCommandBuffer cmd, const gpu::BurstPush& push);

@@ -93,6 +93,15 @@ CpuFluidSolver::CpuFluidSolver(const FluidGrid& grid, const FluidParams& params)
 
 CpuFluidSolver::~CpuFluidSolver() = default;
 
+void CpuFluidSolver::geometryChanged() {
+    schedule_ = buildMultigridSchedule(grid_, grid_.multigridLevelCount() - 1); // the coarsest solve's sweeps are the geometry's
+    operator_ = grid_.laplacian_operator;
+    aggregates_ = grid_.aggregates;
+    k_->a.op = operator_.data();
+    k_->a.aggregates = aggregates_.data();
+    film_coarse_ = {};
+}
+
 void CpuFluidSolver::setState(const FluidState& state) {
     if (state.cells.size() != stateSize(grid_)) throw std::invalid_argument("CpuFluidSolver::setState: wrong size");
     const size_t coarse_first = grid_.cellCount();
@@ -473,7 +482,7 @@ void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance) 
         norm = next > 0 ? 1.0 : 0.0;
     }
     grid.coarse_rho = std::clamp(rho, 0.05, 0.9999);
-    const int sweeps = chebyshevSweeps(grid.coarse_rho, tolerance, 511);
+    const int sweeps = chebyshevSweeps(grid.coarse_rho, tolerance, kMostCoarseSweeps);
     grid.coarse_sweeps = uint32_t(std::max(sweeps, 3)) | 1u; // odd: the result lands where the V-cycle reads it
 }
 

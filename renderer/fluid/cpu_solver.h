@@ -34,6 +34,7 @@ public:
     CpuFluidSolver(const FluidGrid& grid, const FluidParams& params);
     ~CpuFluidSolver() override;
     void setState(const FluidState& state) override;
+    void geometryChanged() override;
     FluidState state() override;
     StepReport step(const StepInput& input) override;
     void runPass(FluidPass pass, const StepInput& input) override;

@@ -31,6 +31,10 @@ public:
     // After a step: max |div| of the velocity before the projection, and of the projected face
     // fluxes after it, over the interior cells.
     virtual std::pair<double, double> divergenceBeforeAfter() = 0;
+    // The grid the solver was made on has a new geometry (rebuildFluidGeometry: the surface
+    // moved, the topology stayed): what the solver holds of it is taken again, and the film
+    // operator's coarser levels are rebuilt at the next step.
+    virtual void geometryChanged() = 0;
 };
 
 } // namespace bubble

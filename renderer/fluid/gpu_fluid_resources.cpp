@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <stdexcept>
 
 namespace bubble {
 
@@ -48,7 +49,11 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     edges_ = storage(context, grid.edges);
     ghosts_ = storage(context, grid.ghosts);
     sources_ = storage(context, grid.sources);
-    schedule = storage(context, multigrid.stages);
+    // Room for the most Chebyshev sweeps a coarsest solve takes (planCoarseSolve): a new
+    // geometry's schedule goes to the same buffer.
+    std::vector<gpu::MultigridStage> stages = multigrid.stages;
+    stages.resize(multigrid.stages.size() + kMostCoarseSweeps);
+    schedule = storage(context, stages);
     operator_stencils = storage(context, grid.laplacian_operator);
     aggregates = storage(context, grid.aggregates);
     cell_coefficients = vk::Buffer(context, level_cells * sizeof(glm::vec4), usage, vk::MemoryUse::GpuOnly);
@@ -170,6 +175,29 @@ VkDescriptorSet GpuFluidResources::set(const Binding& b) {
                               {control, 0, offsetof(gpu::SolverControl, level_args)});
     sets_[b] = s;
     return s;
+}
+
+void GpuFluidResources::uploadSchedule(const MultigridSchedule& multigrid) {
+    const VkDeviceSize size = multigrid.stages.size() * sizeof(gpu::MultigridStage);
+    if (size > schedule.size()) throw std::invalid_argument("uploadSchedule: more stages than the buffer holds");
+    vk::upload(context_, schedule, multigrid.stages.data(), size);
+}
+
+void GpuFluidResources::uploadGeometry(const FluidGrid& grid) {
+    auto put = [&](const vk::Buffer& buffer, const auto& data) {
+        const VkDeviceSize size = data.size() * sizeof(data[0]);
+        if (size != buffer.size()) throw std::invalid_argument("uploadGeometry: the grid's arrays changed size (another topology)");
+        vk::upload(context_, buffer, data.data(), size);
+    };
+    put(cell_pos_, grid.cell_pos);
+    put(cell_inv_, grid.cell_inv);
+    put(cell_pu_, grid.cell_pu);
+    put(cell_pv_, grid.cell_pv);
+    put(face_u_, grid.face_u);
+    put(face_v_, grid.face_v);
+    put(coef_, grid.coef);
+    put(operator_stencils, grid.laplacian_operator);
+    if (!grid.aggregates.empty()) put(aggregates, grid.aggregates);
 }
 
 size_t GpuFluidResources::bytes() const {

@@ -66,6 +66,11 @@ public:
     // which copyControlForHost records.
     const gpu::SolverControl& hostControl() const;
     void copyControlForHost(VkCommandBuffer cmd) const;
+    // The grid's geometry again (rebuildFluidGeometry), into the same buffers: every set and
+    // view stays valid.
+    void uploadGeometry(const FluidGrid& grid);
+    // A new geometry's V-cycle (its coarsest solve may take another number of sweeps).
+    void uploadSchedule(const MultigridSchedule& multigrid);
     // The multigrid's operator (the grid's Laplace-Beltrami until the film's solve builds its
     // own) and the film's cell coefficients, every level.
     vk::Buffer operator_stencils, cell_coefficients;

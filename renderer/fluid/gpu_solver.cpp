@@ -100,6 +100,14 @@ GpuFluidSolver::GpuFluidSolver(vk::Context& context, const FluidGrid& grid, cons
 
 GpuFluidSolver::~GpuFluidSolver() = default;
 
+void GpuFluidSolver::geometryChanged() {
+    schedule_ = buildMultigridSchedule(grid_, coarseCycleLevel(grid_, context_.profile()));
+    resources_.uploadSchedule(schedule_);
+    resources_.uploadGeometry(grid_);
+    film_coarse_ = {};
+    planes_recorded_ = false;
+}
+
 glm::uvec3 GpuFluidSolver::interiorGroups() const { return bubble::interiorGroups(grid_); }
 
 uint32_t GpuFluidSolver::partialCount() const {

@@ -31,6 +31,8 @@ public:
     // grid's resolution stays.
     // Back to Stam's model: the grid's own operator is uploaded again (no step may be in flight).
     void setParams(const FluidParams& params);
+    // The grid's arrays go to the same buffers (every set stays valid).
+    void geometryChanged() override;
     // Records one step into `cmd` (a frame's); the result is in currentState(). The pressure
     // solve records max_cycles V-cycles (-1: the parameters' cap); the GPU skips those it does
     // not need, but each skipped one still costs its dispatches' overhead, so the viewer asks

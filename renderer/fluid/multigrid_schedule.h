@@ -29,4 +29,7 @@ struct MultigridSchedule {
 // marks where the coarse part starts.
 MultigridSchedule buildMultigridSchedule(const FluidGrid& grid, int coarse_level);
 
+// The most Chebyshev sweeps the coarsest level's solve takes (planCoarseSolve).
+inline constexpr int kMostCoarseSweeps = 511;
+
 } // namespace bubble

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace bubble {
 namespace {
@@ -93,6 +94,47 @@ TEST_F(GpuTest, BurstPassesMatchCpu) {
     EXPECT_GT(open, 0);
     EXPECT_GT(gone, 0);
     EXPECT_GT(droplets, 0) << "the rim sheds droplets";
+}
+
+// After the surface moved (rebuildFluidGeometry, then geometryChanged) the front runs on the
+// new shape: as an engine made on that geometry runs it, to the bit, on the GPU and the CPU.
+TEST_F(GpuTest, BurstFollowsItsGridsNewGeometry) {
+    auto scene = testing::loadFluidScene("cube.gltf", 16);
+    FluidGrid& grid = scene->grid;
+    const FluidParams fluid;
+    const FluidState state = initialFluidState(grid, fluid);
+    const std::vector<glm::vec4> film(state.cells.begin(), state.cells.begin() + long(grid.cellCount()));
+    const vk::Buffer film_buffer = vk::makeBuffer(context(), film, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    GpuBurstEngine moving(context(), grid);
+    CpuBurstEngine moving_cpu(grid, film);
+    std::vector<glm::dvec3> cage = scene->surface.limit.cagePositions();
+    for (glm::dvec3& p : cage) p = glm::dvec3(1.6 * p.x, p.y, 0.8 * p.z + 0.1 * p.y);
+    scene->surface.limit.setCagePositions(cage);
+    rebuildFluidGeometry(grid, scene->surface);
+    moving.geometryChanged();
+    moving_cpu.geometryChanged();
+    const FluidGrid fresh_grid = buildFluidGrid(scene->surface, 16);
+    GpuBurstEngine fresh(context(), fresh_grid);
+    CpuBurstEngine fresh_cpu(fresh_grid, film);
+    for (GpuBurstEngine* e : {&moving, &fresh}) e->setFilm(film_buffer);
+    BurstClock clock(grid, fluid, BurstParams{});
+    clock.start(film, 0.0);
+    const double scale = clock.subStep();
+    const gpu::BurstPush poke = clock.pokePush(glm::dvec3(1.5, 0.2, 0.3));
+    ASSERT_GT(moving.seed(poke), 0u);
+    ASSERT_EQ(fresh.seed(poke), moving.seeded());
+    moving_cpu.seed(poke);
+    fresh_cpu.seed(poke);
+    for (int k = 0; k < 20; ++k)
+        for (const gpu::BurstPush& p : clock.advance(scale)) {
+            moving.subStep(p), fresh.subStep(p);
+            moving_cpu.subStep(p), fresh_cpu.subStep(p);
+        }
+    const auto a = moving.record(), b = fresh.record();
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(glm::vec4)), 0);
+    const auto c = moving_cpu.record(), d = fresh_cpu.record();
+    EXPECT_EQ(std::memcmp(c.data(), d.data(), c.size() * sizeof(glm::vec4)), 0);
+    EXPECT_GT(moving.swept(), 10u) << "the hole has opened";
 }
 
 } // namespace

@@ -8,6 +8,7 @@
 #include "scene/gltf_writer.h"
 
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <map>
 #include <tuple>
@@ -619,6 +620,40 @@ TEST_F(GpuTest, FilmOnManyPatchesThroughTheAggregateLevelMatchesCpu) {
     for (const GpuFluidSolver::PassTime& t : gpu.passTimes())
         if (t.pass == "multigrid_aggregate_galerkin") built += t.dispatches;
     EXPECT_GE(built, 1u); // the first step restricts the coarser levels, and builds the aggregate level's operator
+}
+
+// A GPU solver whose grid's geometry changed (the surface moved: rebuildFluidGeometry, then
+// geometryChanged) steps as one made on the new geometry does, to the bit, and as the CPU
+// reference on it does; the same buffers and sets serve, a new coarsest solve's sweeps too.
+TEST_F(GpuTest, FlowFollowsItsGridsNewGeometry) {
+    Scene s = load("bubble.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    GpuFluidSolver moving(context(), s.grid, params);
+    for (int i = 0; i < 3; ++i) moving.step(stir());
+    FluidState state = moving.state();
+    state.coarse_film_coefficients.clear(); // the coarser levels' film coefficients belong to the old shape
+    std::vector<glm::dvec3> cage = s.surface.limit.cagePositions();
+    for (glm::dvec3& p : cage) p = glm::dvec3(1.3 * p.x + 0.2 * p.y, p.y + 0.1 * std::sin(3.0 * p.x), 0.9 * p.z);
+    s.surface.limit.setCagePositions(cage);
+    const uint32_t sweeps_before = s.grid.coarse_sweeps;
+    rebuildFluidGeometry(s.grid, s.surface);
+    std::printf("coarsest solve: %u sweeps before, %u after\n", sweeps_before, s.grid.coarse_sweeps);
+    moving.geometryChanged();
+    moving.setState(state);
+    const FluidGrid fresh_grid = buildFluidGrid(s.surface, 16);
+    GpuFluidSolver fresh(context(), fresh_grid, params);
+    fresh.setState(state);
+    CpuFluidSolver cpu(fresh_grid, params);
+    cpu.setState(state);
+    for (int i = 0; i < 3; ++i) {
+        const StepReport a = moving.step(stir()), b = fresh.step(stir());
+        EXPECT_EQ(a.pressure_cycles, b.pressure_cycles) << "step " << i;
+        cpu.step(stir());
+    }
+    const FluidState a = moving.state(), b = fresh.state();
+    EXPECT_EQ(std::memcmp(a.cells.data(), b.cells.data(), a.cells.size() * sizeof(glm::vec4)), 0);
+    expectWithin(compare(fresh_grid, cpu.state(), a), 5e-5, "the moved geometry against the CPU reference");
 }
 
 } // namespace

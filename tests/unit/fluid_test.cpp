@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -710,6 +711,99 @@ TEST_F(Checkpoints, BrokenFilesAreClearErrors) {
     std::string version = bytes;
     version[8] = 9;
     expectError(variant("version.bin", version), "version 9", info);
+}
+
+} // namespace
+} // namespace bubble
+
+namespace bubble {
+namespace {
+
+// The cage moved to another shape (stretched, sheared, rippled), same topology.
+std::vector<glm::dvec3> reshaped(const std::vector<glm::dvec3>& cage) {
+    std::vector<glm::dvec3> out = cage;
+    for (glm::dvec3& p : out) p = glm::dvec3(1.3 * p.x + 0.2 * p.y, p.y + 0.1 * std::sin(3.0 * p.x), 0.9 * p.z);
+    return out;
+}
+
+template <typename T> bool same(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+bool sameTopology(const FluidTopology& a, const FluidTopology& b) {
+    bool levels = a.levels.size() == b.levels.size();
+    for (size_t l = 0; levels && l < a.levels.size(); ++l)
+        levels = a.levels[l].n == b.levels[l].n && a.levels[l].base == b.levels[l].base && a.levels[l].ghost_first == b.levels[l].ghost_first;
+    return a.n == b.n && a.patches == b.patches && levels && same(a.edges, b.edges) && same(a.ghosts, b.ghosts) &&
+           same(a.sources, b.sources) && a.aggregate_levels.size() == b.aggregate_levels.size();
+}
+
+// A grid's geometry made again from its moved surface is the geometry a grid built on that
+// surface has, to the bit, over the topology it keeps; on a mesh with an aggregate level too.
+TEST(FluidGrid, GeometryRebuiltFromAMovedSurfaceOverTheSameTopology) {
+    struct Case {
+        std::string name;
+        SubdivisionSurface surface;
+    };
+    std::vector<Case> cases;
+    cases.push_back({"cube", loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/cube.gltf")});
+    cases.push_back({"bubble", loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/bubble.gltf")});
+    cases.push_back({"torus 32 x 24", buildSubdivisionSurface(makeTorusSoup(32, 24), "torus 32 x 24")});
+    for (Case& c : cases) {
+        FluidGrid grid = buildFluidGrid(c.surface, 16);
+        const FluidTopology before = grid;
+        const std::vector<glm::vec4> before_pos = grid.cell_pos;
+        c.surface.limit.setCagePositions(reshaped(c.surface.limit.cagePositions()));
+        const auto start = std::chrono::steady_clock::now();
+        rebuildFluidGeometry(grid, c.surface);
+        const double rebuild_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        const auto fresh_start = std::chrono::steady_clock::now();
+        const FluidGrid fresh = buildFluidGrid(c.surface, 16);
+        const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fresh_start).count();
+        std::printf("%s at 16: geometry rebuilt in %.1f ms, the whole grid built in %.1f ms\n", c.name.c_str(), rebuild_ms, build_ms);
+        EXPECT_TRUE(sameTopology(grid, before)) << c.name;
+        EXPECT_TRUE(sameTopology(grid, fresh)) << c.name;
+        EXPECT_FALSE(same(grid.cell_pos, before_pos)) << c.name << ": the shape changed";
+        for (const auto& [what, mine, theirs] : {std::tuple{"cell_pos", &grid.cell_pos, &fresh.cell_pos},
+                                                 std::tuple{"cell_inv", &grid.cell_inv, &fresh.cell_inv},
+                                                 std::tuple{"cell_pu", &grid.cell_pu, &fresh.cell_pu},
+                                                 std::tuple{"face_u", &grid.face_u, &fresh.face_u},
+                                                 std::tuple{"face_v", &grid.face_v, &fresh.face_v},
+                                                 std::tuple{"coef", &grid.coef, &fresh.coef},
+                                                 std::tuple{"laplacian_operator", &grid.laplacian_operator, &fresh.laplacian_operator}})
+            EXPECT_TRUE(same(*mine, *theirs)) << c.name << ": " << what;
+        EXPECT_TRUE(same(grid.aggregates, fresh.aggregates)) << c.name << ": the aggregate operator's entries";
+        EXPECT_EQ(grid.area, fresh.area) << c.name;
+        EXPECT_EQ(grid.coarse_sweeps, fresh.coarse_sweeps) << c.name;
+        EXPECT_EQ(grid.coarse_rho, fresh.coarse_rho) << c.name;
+    }
+}
+
+// A solver whose grid's geometry changed steps as one made on the new geometry does, from the
+// same state (the CPU reference; the GPU's is in fluid_gpu_test.cpp).
+TEST(FluidGrid, ASolverFollowsItsGridsNewGeometry) {
+    auto scene = testing::loadFluidScene("bubble.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    CpuFluidSolver moving(scene->grid, params);
+    for (int i = 0; i < 3; ++i) moving.step({});
+    FluidState state = moving.state();
+    state.coarse_film_coefficients.clear(); // the coarser levels' film coefficients belong to the old shape
+    scene->surface.limit.setCagePositions(reshaped(scene->surface.limit.cagePositions()));
+    rebuildFluidGeometry(scene->grid, scene->surface);
+    moving.geometryChanged();
+    moving.setState(state);
+    const FluidGrid fresh_grid = buildFluidGrid(scene->surface, 16);
+    CpuFluidSolver fresh(fresh_grid, params);
+    fresh.setState(state);
+    for (int i = 0; i < 3; ++i) {
+        const StepReport a = moving.step({}), b = fresh.step({});
+        EXPECT_EQ(a.pressure_cycles, b.pressure_cycles) << "step " << i;
+    }
+    const std::vector<glm::vec4> a = moving.state().cells, b = fresh.state().cells;
+    float worst = 0;
+    for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, glm::length(a[i] - b[i]));
+    EXPECT_TRUE(same(a, b)) << "largest difference " << worst;
 }
 
 } // namespace
