@@ -22,8 +22,12 @@ int runSimulate(const Arguments& args);
 // True when a window system is reachable (DISPLAY or WAYLAND_DISPLAY set).
 bool displayAvailable();
 
-// The Vulkan options every subcommand shares (--device, --validate).
+// The Vulkan options every subcommand shares (--device, --profile, --validate); a --profile
+// that names no profile is a UsageError.
 vk::ContextOptions contextOptions(const ParsedArgs& args);
+// The same checks for a command that may make no device (film, mesh without --obj), before any
+// work: a bad --profile is refused there as everywhere.
+inline void checkDeviceOptions(const ParsedArgs& args) { (void)contextOptions(args); }
 
 // Fails a headless run or benchmark that produced validation errors.
 void requireNoValidationErrors(const vk::Context& context);

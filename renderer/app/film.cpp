@@ -150,6 +150,7 @@ bool wantsHelp(const ParsedArgs& args, const CommandSpec& spec) {
 
 int runReflectance(const Arguments& arguments) {
     const ParsedArgs args = parseArgs(kReflectanceSpec, arguments);
+    checkDeviceOptions(args);
     if (wantsHelp(args, kReflectanceSpec)) return kExitOk;
     const auto thickness = requiredList(args, "--thickness-nm", false, 0.0, 1e6, "[0, 1e6] nm");
     const auto cosines = requiredList(args, "--cos-theta", false, 0.0, 1.0, "[0, 1]");
@@ -169,6 +170,7 @@ int runReflectance(const Arguments& arguments) {
 
 int runRgb(const Arguments& arguments) {
     const ParsedArgs args = parseArgs(kRgbSpec, arguments);
+    checkDeviceOptions(args);
     if (wantsHelp(args, kRgbSpec)) return kExitOk;
     const auto thickness = requiredList(args, "--thickness-nm", true, 0.0, 1e6, "[0, 1e6] nm");
     const auto cosines = requiredList(args, "--cos-theta", false, 0.0, 1.0, "[0, 1]");
@@ -188,6 +190,7 @@ int runRgb(const Arguments& arguments) {
 
 int runLut(const Arguments& arguments) {
     const ParsedArgs args = parseArgs(kLutSpec, arguments);
+    checkDeviceOptions(args);
     if (wantsHelp(args, kLutSpec)) return kExitOk;
     const auto out = args.get("--out");
     if (!out) throw UsageError("--out FILE.exr is required");

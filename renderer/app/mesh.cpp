@@ -59,6 +59,7 @@ void writeObj(const std::string& path, const std::vector<LimitPoint>& points, in
 
 int runMesh(const Arguments& arguments) {
     const ParsedArgs args = parseArgs(kMeshSpec, arguments);
+    checkDeviceOptions(args);
     if (args.has("--help")) {
         std::fputs(helpText(kMeshSpec).c_str(), stdout);
         return kExitOk;
@@ -82,6 +83,11 @@ int runMesh(const Arguments& arguments) {
     else if (args.has("--animation") && *args.get("--animation") != "none")
         throw InputError(path + ": no animation '" + *args.get("--animation") + "' (nothing in it moves the mesh)");
     const double seconds = args.number("--time", 0.0);
+    if (!args.has("--obj"))
+        for (const char* flag : {"--animation", "--time"})
+            if (args.has(flag)) std::fprintf(stderr, "bubble: warning: %s poses the OBJ: without --obj it does nothing\n", flag);
+    if (args.has("--time") && args.has("--obj") && !animation)
+        std::fprintf(stderr, "bubble: warning: --time: %s\n", soup.rig ? "--animation none is the rest pose" : "nothing in the mesh moves");
     if (!(seconds >= 0 && seconds <= 1e6)) throw UsageError("--time: " + settingNumber(seconds) + " is outside [0, 1e6] s");
     std::vector<std::vector<uint32_t>> faces;
     for (const auto& q : cage.quads) faces.push_back({q[0], q[1], q[2], q[3]});

@@ -329,10 +329,10 @@ std::optional<size_t> MeshRig::find(const std::string& name_or_index, const std:
     std::string names;
     for (size_t a = 0; a < animations_.size(); ++a) {
         if (animations_[a].name == name_or_index || std::to_string(a) == name_or_index) return a;
-        names += (names.empty() ? "" : ", ") + std::to_string(a) + " '" + animations_[a].name + "'";
+        names += (names.empty() ? "" : ", ") + std::string("'") + animations_[a].name + "' (" + std::to_string(a) + ")";
     }
-    throw InputError(file + ": no animation '" + name_or_index + "' (" + (names.empty() ? "it has none" : "it has " + names) +
-                     "; or none)");
+    throw InputError(file + ": no animation '" + name_or_index + "'; its animations by name (or index): " +
+                     (names.empty() ? "none" : names) + ", or none");
 }
 
 namespace gltf {

@@ -21,7 +21,11 @@ expect 0 '"animation": null' -- "$BUBBLE" mesh "$SCRATCH/stretch.gltf" --obj "$S
 check "at the peak the surface is twice as tall" python3 -c "import sys; r, p = map(float, sys.argv[1:]); sys.exit(0 if abs(p / r - 2) < 1e-3 else 1)" "$(height "$SCRATCH/rest.obj")" "$(height "$SCRATCH/peak.obj")"
 check "the animation loops: 3 s is 1 s" cmp -s "$SCRATCH/peak.obj" "$SCRATCH/looped.obj"
 check "--animation none is the rest pose" cmp -s "$SCRATCH/rest.obj" "$SCRATCH/none.obj"
-expect 2 "stretch.gltf: no animation 'wobble' \(it has 0 'stretch'; or none\)" -- "$BUBBLE" mesh "$SCRATCH/stretch.gltf" --animation wobble
+expect 2 "stretch.gltf: no animation 'wobble'; its animations by name \(or index\): 'stretch' \(0\), or none" -- "$BUBBLE" mesh "$SCRATCH/stretch.gltf" --animation wobble
 expect 2 "cube.gltf: no animation 'stretch' \(nothing in it moves the mesh\)" -- "$BUBBLE" mesh "$SCENES/cube.gltf" --animation stretch
 expect 2 "time: -1 is outside \[0, 1e6\] s" -- "$BUBBLE" mesh "$SCRATCH/stretch.gltf" --time -1
+expect 0 "warning: --time poses the OBJ: without --obj it does nothing" -- "$BUBBLE" mesh "$SCRATCH/stretch.gltf" --time 1
+expect 0 "warning: --time: nothing in the mesh moves" -- "$BUBBLE" mesh "$SCENES/cube.gltf" --obj "$SCRATCH/cube.obj" --time 1
+expect 2 "no profile 'bogus'" -- "$BUBBLE" mesh "$SCENES/cube.gltf" --profile bogus
+expect 2 "no profile 'bogus'" -- "$BUBBLE" film rgb --thickness-nm 100 --cos-theta 1 --profile bogus
 finish

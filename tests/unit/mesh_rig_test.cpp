@@ -188,7 +188,7 @@ TEST(MeshRig, BadAnimationsAreClearErrors) {
         soup.rig->find("wobble", "rig.gltf");
         ADD_FAILURE() << "an unknown animation was found";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("no animation 'wobble' (it has 0 'translation LINEAR'; or none)"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("no animation 'wobble'; its animations by name (or index): 'translation LINEAR' (0), or none"), std::string::npos)
             << e.what();
     }
 }
