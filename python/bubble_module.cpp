@@ -63,19 +63,24 @@ SimulationSettings settingsFromKeywords(const std::string& scene, const py::kwar
             else if (key == "allow_outside_uris") s.allow_outside_uris = on;
             else s.device.validate = on;
         } else if (key == "model") {
+            if (!py::isinstance<py::str>(value)) throw py::type_error("model must be a string: \"chemomechanical\" or \"stam\"");
             const std::string model = py::str(value);
             const auto named = filmModelNamed(model);
-            if (!py::isinstance<py::str>(value) || !named) throw py::value_error("model: '" + model + "' is not chemomechanical or stam");
+            if (!named) throw py::value_error("model: '" + model + "' is not chemomechanical or stam");
             s.model = *named;
         } else if (key == "max_memory_gb") { // refused runs estimated over it, as --max-memory-gb
             const double gb = numberArgument(key, value);
             if (!(gb > 0 && gb <= 1e6)) throw py::value_error("max_memory_gb: " + settingNumber(gb) + " is outside (0, 1e6] GB");
             s.max_memory_bytes = gb * 1e9;
         } else if (key == "device") {
-            if (!py::isinstance<py::str>(value)) throw py::type_error("device must be a string (a name's part or an index)");
-            s.device.device = value.cast<std::string>();
+            if (value.is_none()) continue; // the default choice
+            if (py::isinstance<py::bool_>(value) || !(py::isinstance<py::str>(value) || py::isinstance<py::int_>(value)))
+                throw py::type_error("device must be a part of the device's name (str) or its index (int)");
+            s.device.device = py::str(value);
             s.device.device_source = "device";
         } else if (key == "burst_at") {
+            if (py::isinstance<py::str>(value) || !py::isinstance<py::sequence>(value))
+                throw py::type_error("burst_at must be a sequence of three numbers (x, y, z)");
             const auto point = value.cast<std::vector<py::object>>();
             if (point.size() != 3) throw py::value_error("burst_at: needs three coordinates (x, y, z), world coordinates");
             glm::dvec3 at;

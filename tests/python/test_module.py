@@ -67,6 +67,10 @@ def test_bad_keywords():
         bubble.Simulation(BUBBLE, resolution=16, burst_time=1.0)
     with pytest.raises(ValueError, match="missing.gltf"):
         bubble.Simulation(os.path.join(SCENES, "missing.gltf"))
+    for wrong, message in ((dict(model=1), "model must be a string"), (dict(burst_at="0,0,0"), "burst_at must be a sequence"),
+                           (dict(device=1.5), "device must be")):
+        with pytest.raises(TypeError, match=message):
+            bubble.Simulation(BUBBLE, resolution=16, **wrong)
     assert bubble.SETTINGS["air_flow"] == (0.0, 2.0, "m/s")
 
 
