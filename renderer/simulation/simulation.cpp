@@ -98,6 +98,15 @@ void Simulation::advanceBurst(double seconds) {
     if (burst_) burst_->advance(seconds);
 }
 
+void Simulation::reshape(const std::vector<glm::dvec3>& cage) {
+    surface_.limit.setCagePositions(cage);
+    rebuildFluidGeometry(grid_, surface_);
+    solver_->geometryChanged();
+    burst_engine_->geometryChanged();
+    if (renderer_) renderer_->updateSurface(surface_.limit);
+    export_mesh_.reset(); // tessellated from the old shape
+}
+
 StepReport Simulation::step(long n) {
     StepReport report;
     for (long s = 0; s < n; ++s, ++steps_) {

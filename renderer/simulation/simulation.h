@@ -40,6 +40,11 @@ public:
     Simulation(const Simulation&) = delete;
     Simulation& operator=(const Simulation&) = delete;
 
+    // The surface moved over the same cage (`cage` in LimitSurface::cagePositions' order, as
+    // SubdivisionSurface::cageFromSoup gives it from a MeshRig's pose): the grid's geometry is
+    // made again over its topology, and the solver, the burst and the renderer follow it. Each
+    // cell keeps what it holds; how a film thins as its surface stretches is not modelled yet.
+    void reshape(const std::vector<glm::dvec3>& cage);
     // `n` steps: flow steps, or while the film bursts (the flow stands still) the burst's clock a
     // time step on. Returns the last flow step's report (empty when none was a flow step).
     StepReport step(long n = 1);

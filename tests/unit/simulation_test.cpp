@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <filesystem>
 #include <stdexcept>
 
@@ -83,6 +85,27 @@ TEST(Simulation, StepsReportAndResumeAsStraightThrough) {
     EXPECT_EQ(a.cellTable(), b.cellTable());
     std::filesystem::remove(path);
     EXPECT_THROW(b.renderer(), std::runtime_error); // no GPU, no images
+}
+
+// The library's simulation follows a moved surface: its grid's geometry is the moved surface's,
+// over the same topology, and the flow goes on from the film it held.
+TEST(Simulation, ReshapedSurfaceCarriesTheFlowOn) {
+    Simulation sim(cubeOnTheCpu());
+    sim.step(2);
+    std::vector<glm::dvec3> cage = sim.surface().limit.cagePositions();
+    for (glm::dvec3& p : cage) p.y *= 1.5;
+    const std::vector<gpu::GhostEntry> ghosts = sim.grid().ghosts;
+    sim.reshape(cage);
+    SubdivisionSurface moved = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/cube.gltf");
+    moved.limit.setCagePositions(cage);
+    const FluidGrid fresh = buildFluidGrid(moved, sim.grid().n);
+    EXPECT_EQ(sim.grid().cell_pos.size(), fresh.cell_pos.size());
+    EXPECT_EQ(std::memcmp(sim.grid().cell_pos.data(), fresh.cell_pos.data(), fresh.cell_pos.size() * sizeof(glm::vec4)), 0);
+    EXPECT_EQ(sim.grid().ghosts.size(), ghosts.size());
+    EXPECT_NEAR(sim.grid().area, fresh.area, 1e-12 * fresh.area);
+    sim.step(3);
+    EXPECT_EQ(sim.totalSteps(), 5u);
+    EXPECT_EQ(sim.figures().film.nonfinite, 0u);
 }
 
 } // namespace
