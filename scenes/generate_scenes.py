@@ -112,9 +112,8 @@ def cube(path_gltf, path_glb):
     b.write_glb(path_glb)
 
 
-def grid_sphere(path, n=3, seed=1):
-    """A rounder bubble: every cube face split into n x n quads, projected onto the unit
-    sphere; triangles with mixed diagonals, in shuffled order."""
+def sphere_quads(n):
+    """Every cube face split into n x n quads, projected onto the unit sphere: points, quads."""
     index = {}
     points, quads = [], []
 
@@ -138,6 +137,13 @@ def grid_sphere(path, n=3, seed=1):
                         return vertex(p)
                     q = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1))
                     quads.append(q if sign > 0 else q[::-1])
+    return points, quads
+
+
+def grid_sphere(path, n=3, seed=1):
+    """A rounder bubble: every cube face split into n x n quads, projected onto the unit
+    sphere; triangles with mixed diagonals, in shuffled order."""
+    points, quads = sphere_quads(n)
     b = Builder()
     # The scene format: a film material (KHR_materials_iridescence), a camera, a sun
     # (KHR_lights_punctual) and bubble's settings in the scene's extras.
@@ -168,6 +174,42 @@ def grid_sphere(path, n=3, seed=1):
     b.gltf["scenes"][0]["extras"] = {"bubble": {"resolution": 32, "model": "chemomechanical", "metres_per_unit": 0.042,
                                                 "surfactant": 2e-7, "uniform_surfactant": True,
                                                 "evaporation": 6.0, "air_flow": 0.03,
+                                                "dt": 0.0166667, "seed": 5, "exposure": 1.1}}
+    b.write_gltf(path)
+
+
+def bubbles(path, n=3):
+    """Three round bubbles of different sizes side by side, each a node of its own (a film with
+    its own volume, surfactant and burst); the small one thinner and with less surfactant."""
+    points, quads = sphere_quads(n)
+    b = Builder()
+    b.gltf["materials"] = [{"name": "soap film", "extensions": {"KHR_materials_iridescence": {
+        "iridescenceFactor": 1.0, "iridescenceIor": 1.34,
+        "iridescenceThicknessMinimum": 250.0, "iridescenceThicknessMaximum": 1100.0}}}]
+    b.gltf["extensionsUsed"] = ["KHR_materials_iridescence", "KHR_lights_punctual"]
+    b.gltf["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional", "intensity": 1.5}]}}
+    b.gltf["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.7, "znear": 0.05}}]
+    prim = {"attributes": {"POSITION": b.positions(points)},
+            "indices": b.indices(quads_to_triangles(quads, "alternate")), "mode": 4, "material": 0}
+    mesh = b.mesh("bubble", [prim])
+    for name, radius, x, extras in (("large", 1.0, -1.3, None),
+                                    ("medium", 0.7, 0.85, {"thickness_min_nm": 300.0, "thickness_max_nm": 800.0}),
+                                    ("small", 0.45, 2.25, {"thickness_min_nm": 150.0, "thickness_max_nm": 600.0,
+                                                           "surfactant": 1e-7})):
+        b.node(mesh, name=name, translation=[x, 0.0, 0.0], scale=[radius] * 3)
+        if extras:
+            b.gltf["nodes"][-1]["extras"] = {"bubble": extras}
+    # Camera 6 units out along +z from the middle of the three, a little above, looking at them.
+    tilt = math.radians(-5)
+    b.gltf["nodes"].append({"camera": 0, "translation": [0.45, 0.5, 6.0],
+                            "rotation": [math.sin(tilt / 2), 0.0, 0.0, math.cos(tilt / 2)]})
+    b.gltf["scenes"][0]["nodes"].append(len(b.gltf["nodes"]) - 1)
+    q = (-0.3, 0.3, 0.0, 0.905)
+    norm = math.sqrt(sum(c * c for c in q))
+    b.gltf["nodes"].append({"rotation": [c / norm for c in q], "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    b.gltf["scenes"][0]["nodes"].append(len(b.gltf["nodes"]) - 1)
+    b.gltf["scenes"][0]["extras"] = {"bubble": {"resolution": 32, "model": "chemomechanical", "metres_per_unit": 0.042,
+                                                "surfactant": 2e-7, "uniform_surfactant": True, "air_flow": 0.03,
                                                 "dt": 0.0166667, "seed": 5, "exposure": 1.1}}
     b.write_gltf(path)
 
@@ -245,6 +287,7 @@ def ring_film(path, segments=8):
 if __name__ == "__main__":
     cube("cube.gltf", "cube.glb")
     grid_sphere("bubble.gltf")
+    bubbles("bubbles.gltf")
     torus("torus.gltf")
     icosahedron("icosahedron.gltf")
     ring_film("ring_film.gltf")

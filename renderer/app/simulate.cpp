@@ -94,7 +94,13 @@ int runSimulate(const Arguments& arguments) {
     // The trace: a row before the first step and every trace_every steps after it.
     const bool tracing = args.has("--trace") || args.has("--trace-plot");
     std::string trace_csv = "step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,"
-                            "pressure_cycles,burst_area_fraction,burst_time_s,thickness_gradient_nm_per_mm,enstrophy\n";
+                            "pressure_cycles,burst_area_fraction,burst_time_s,thickness_gradient_nm_per_mm,enstrophy";
+    // A scene of several films: each film's own figures after the totals.
+    const size_t trace_films = sim.films().size() > 1 ? sim.films().size() : 0;
+    for (size_t k = 0; k < trace_films; ++k)
+        for (const char* column : {"volume", "surfactant", "thickness_mean_nm", "burst_area_fraction"})
+            trace_csv += ",film" + std::to_string(k) + "_" + column;
+    trace_csv += "\n";
     std::vector<double> trace_time;
     std::vector<std::vector<double>> trace_columns(10); // the row's figures after the time
     auto traceRow = [&](long step, int cycles) {
@@ -111,8 +117,14 @@ int runSimulate(const Arguments& arguments) {
             std::snprintf(text, sizeof text, "%.9g", *figures.burst.gone_time_s);
             trace_csv += text;
         }
-        std::snprintf(text, sizeof text, ",%.9g,%.9g\n", row[9], row[10]);
+        std::snprintf(text, sizeof text, ",%.9g,%.9g", row[9], row[10]);
         trace_csv += text;
+        for (size_t k = 0; k < trace_films; ++k) {
+            std::snprintf(text, sizeof text, ",%.9g,%.9g,%.9g,%.9g", figures.films[k].volume_m3, figures.films[k].surfactant_mol,
+                          figures.films[k].thickness_mean_nm, figures.film_bursts[k].area_fraction);
+            trace_csv += text;
+        }
+        trace_csv += "\n";
         trace_time.push_back(row[0]);
         for (size_t c = 0; c < trace_columns.size(); ++c) trace_columns[c].push_back(row[c + 1]);
     };

@@ -100,12 +100,16 @@ std::vector<gpu::BurstPush> BurstClock::advance(double seconds) {
 }
 
 BurstFigures burstFigures(const FluidGrid& grid, const FluidParams& fluid, const BurstClock& clock,
-                          const std::vector<glm::vec4>& record, const std::vector<glm::vec4>& film) {
+                          const std::vector<glm::vec4>& record, const std::vector<glm::vec4>& film, PatchRange patches) {
     BurstFigures f;
     const double s = fluid.metres_per_unit, to_m3 = 1e-9 * s * s / (double(grid.n) * grid.n);
-    double swept_area = 0, latest = 0;
-    forEachInterior(grid, [&](int, int, int, int i) {
+    double swept_area = 0, latest = 0, film_area = 0;
+    uint32_t cells = 0;
+    forEachInterior(grid, [&](int p, int, int, int i) {
+        if (!patches.has(p)) return;
         const double area = grid.cell_pos[size_t(i)].w; // x N^2, units^2
+        film_area += area;
+        ++cells;
         const glm::vec4 b = record[size_t(i)];
         f.rim_volume_m3 += b.y * area * to_m3;
         if (b.w != 0.0f) {
@@ -117,8 +121,9 @@ BurstFigures burstFigures(const FluidGrid& grid, const FluidParams& fluid, const
         }
     });
     // The cells' areas sum to the film's only to rounding: a fraction, so at most 1.
-    f.area_fraction = std::clamp(swept_area / (grid.area * double(grid.n) * grid.n), 0.0, 1.0);
-    if (clock.started() && f.swept_cells == grid.interiorCount()) f.gone_time_s = clock.startTime() + latest;
+    const double whole = patches.whole() ? grid.area * double(grid.n) * grid.n : film_area;
+    f.area_fraction = whole > 0 ? std::clamp(swept_area / whole, 0.0, 1.0) : 0.0;
+    if (clock.started() && f.swept_cells == cells) f.gone_time_s = clock.startTime() + latest;
     return f;
 }
 

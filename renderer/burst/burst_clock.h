@@ -5,6 +5,7 @@
 #include "burst/burst_params.h"
 #include "fluid/fluid_grid.h"
 #include "fluid/fluid_params.h"
+#include "fluid/fluid_state.h"
 
 #include "common/burst.h"
 
@@ -66,7 +67,8 @@ struct BurstFigures {
     uint32_t swept_cells = 0;
     std::optional<double> gone_time_s; // simulated time the last film went, once it has
 };
+// Of the film on `patches` (one film of the scene's, fluid_state.h), or the whole grid.
 BurstFigures burstFigures(const FluidGrid& grid, const FluidParams& fluid, const BurstClock& clock,
-                          const std::vector<glm::vec4>& record, const std::vector<glm::vec4>& film);
+                          const std::vector<glm::vec4>& record, const std::vector<glm::vec4>& film, PatchRange patches = {});
 
 } // namespace bubble

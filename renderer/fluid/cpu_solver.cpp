@@ -99,6 +99,7 @@ void CpuFluidSolver::setState(const FluidState& state) {
     if (!state.coarse_film_coefficients.empty() && state.coarse_film_coefficients.size() != grid_.coarseLevelsCellCount())
         throw std::invalid_argument("CpuFluidSolver::setState: wrong film coefficient size");
     state_ = state;
+    resumeFilmTargets(state_, grid_, params_);
     state_.coarse_film_coefficients.clear(); // held in cell_coefficients_
     for (size_t i = 0; i < state.coarse_film_coefficients.size(); ++i)
         cell_coefficients_[coarse_first + i] = vec4(state.coarse_film_coefficients[i], 0.0f, 0.0f);
@@ -365,19 +366,28 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
 }
 
 void CpuFluidSolver::correctVolume(const PassCoefficients& c) {
-    const double volume = filmVolume(grid_, state_.cells), surfactant = fieldIntegral(grid_, state_.cells, "surfactant");
-    report_.volume_before_correction = volume;
-    const float scale = volume > 0 ? float(state_.volume_target / volume) : 1.0f;
-    const float surfactant_scale = surfactant > 0 ? float(state_.surfactant_target / surfactant) : 1.0f;
-    const float evaporation = float(params_.evaporation);
-    forEachInterior(grid_, [&](int, int, int, int i) {
+    // Each film keeps its own volume and surfactant, and evaporates at its own rate.
+    const std::vector<FilmPhysics> films = filmPhysics(params_, grid_.patches);
+    const std::vector<uint32_t> film_of = filmOfPatch(params_, grid_.patches);
+    const std::vector<double> volumes = filmVolumes(grid_, params_, state_.cells);
+    const std::vector<double> surfactants = fieldIntegrals(grid_, params_, state_.cells, "surfactant");
+    std::vector<float> scale(films.size()), surfactant_scale(films.size()), evaporation(films.size());
+    report_.volume_before_correction = 0;
+    for (size_t f = 0; f < films.size(); ++f) {
+        report_.volume_before_correction += volumes[f];
+        scale[f] = volumes[f] > 0 ? float(state_.volume_targets[f] / volumes[f]) : 1.0f;
+        surfactant_scale[f] = surfactants[f] > 0 ? float(state_.surfactant_targets[f] / surfactants[f]) : 1.0f;
+        evaporation[f] = float(films[f].evaporation);
+    }
+    forEachInterior(grid_, [&](int p, int, int, int i) {
+        const uint32_t f = film_of[size_t(p)];
         for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
             vec4& s = state_.cells[size_t(i + planeOffset(plane))];
-            s = s * correctionFactor(c.planes[plane].correction, scale, surfactant_scale);
-            if (plane == 0) s.z = std::max(s.z - evaporation * c.push.dt, 0.0f);
+            s = s * correctionFactor(c.planes[plane].correction, scale[f], surfactant_scale[f]);
+            if (plane == 0) s.z = std::max(s.z - evaporation[f] * c.push.dt, 0.0f);
         }
     });
-    if (evaporation > 0) state_.volume_target = filmVolume(grid_, state_.cells);
+    if (anyEvaporation(params_)) state_.volume_targets = filmVolumes(grid_, params_, state_.cells);
 }
 
 void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {

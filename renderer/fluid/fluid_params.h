@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
+#include <vector>
 
 namespace bubble {
 
@@ -13,6 +15,18 @@ enum class FilmModel {
     Stam,            // incompressible flow with ad hoc drainage and buoyancy (the seed's, extended)
 };
 inline const char* filmModelName(FilmModel model) { return model == FilmModel::Stam ? "stam" : "chemomechanical"; }
+
+// What one film of a scene (a mesh node, docs/scene-format.md) sets apart from the scene's
+// settings: it covers the grid's patches from first_patch to the next film's first.
+struct FilmOverrides {
+    uint32_t first_patch = 0;
+    std::optional<double> thickness_min_nm, thickness_max_nm, surfactant, evaporation;
+};
+// A film's physics resolved over the scene's.
+struct FilmPhysics {
+    uint32_t first_patch = 0, patch_end = 0;
+    double thickness_min_nm = 0, thickness_max_nm = 0, surfactant = 0, evaporation = 0;
+};
 
 struct FluidParams {
     FilmModel model = FilmModel::Chemomechanical;
@@ -49,7 +63,37 @@ struct FluidParams {
     int max_pressure_cycles = 20;       // multigrid V-cycles per step, at most
     double smoother_weight = 0.8;       // damped Jacobi in the V-cycle
     bool maccormack = true;     // MacCormack advection with a limiter (else semi-Lagrangian): sharper bands
+    // The scene's films in patch order, each with its own volume and surfactant kept; empty: one
+    // film over every patch.
+    std::vector<FilmOverrides> films;
 };
+
+// The films of a grid of `patches` patches, at least one.
+inline std::vector<FilmPhysics> filmPhysics(const FluidParams& params, uint32_t patches) {
+    const std::vector<FilmOverrides> films = params.films.empty() ? std::vector<FilmOverrides>(1) : params.films;
+    std::vector<FilmPhysics> out;
+    for (size_t f = 0; f < films.size(); ++f) {
+        const FilmOverrides& o = films[f];
+        out.push_back({o.first_patch, f + 1 < films.size() ? films[f + 1].first_patch : patches,
+                       o.thickness_min_nm.value_or(params.thickness_min_nm), o.thickness_max_nm.value_or(params.thickness_max_nm),
+                       o.surfactant.value_or(params.surfactant), o.evaporation.value_or(params.evaporation)});
+    }
+    return out;
+}
+// Film index of every patch.
+inline std::vector<uint32_t> filmOfPatch(const FluidParams& params, uint32_t patches) {
+    std::vector<uint32_t> film(patches, 0);
+    const std::vector<FilmPhysics> films = filmPhysics(params, patches);
+    for (uint32_t f = 0; f < films.size(); ++f)
+        for (uint32_t p = films[f].first_patch; p < films[f].patch_end && p < patches; ++p) film[p] = f;
+    return film;
+}
+inline bool anyEvaporation(const FluidParams& params) {
+    if (params.evaporation > 0) return true;
+    for (const FilmOverrides& f : params.films)
+        if (f.evaporation.value_or(0.0) > 0) return true;
+    return false;
+}
 
 // Physical constants of the film (film-physics.md section 1).
 inline constexpr double kLiquidDensity = 1000.0;     // kg/m^3

@@ -131,9 +131,12 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params) {
     const double largest = std::max(grid.extent * s_m / 2.0, 1e-6);
     const double cell = grid.interiorCount() ? std::sqrt(grid.area / double(grid.interiorCount())) * s_m : largest;
     const double finest = std::min(largest, std::max(kFinestInitialThicknessM, 3.0 * cell));
+    // Each film is stretched onto its own range, its surfactant from its own mean thickness.
+    const std::vector<FilmPhysics> films = filmPhysics(params, grid.patches);
+    const std::vector<uint32_t> film_of = filmOfPatch(params, grid.patches);
     std::vector<double> raw(s.cells.size(), 0.0);
-    double low = INFINITY, high = -INFINITY;
-    forEachInterior(grid, [&](int, int, int, int i) {
+    std::vector<double> low(films.size(), INFINITY), high(films.size(), -INFINITY);
+    forEachInterior(grid, [&](int p, int, int, int i) {
         const glm::dvec3 w = glm::dvec3(glm::vec3(grid.cell_pos[size_t(i)])) * s_m;
         const double height = glm::dot(w, -grid.gravity_direction) / largest;
         double v = -0.5 * height;
@@ -141,22 +144,32 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params) {
         for (double wavelength = largest; wavelength >= finest * 0.999; wavelength /= 2.0, ++octave)
             v += std::cbrt(wavelength / largest) * (valueNoise(w / wavelength, params.seed + octave) - 0.5);
         raw[size_t(i)] = v;
-        low = std::min(low, v);
-        high = std::max(high, v);
+        const uint32_t f = film_of[size_t(p)];
+        low[f] = std::min(low[f], v);
+        high[f] = std::max(high[f], v);
     });
-    forEachInterior(grid, [&](int, int, int, int i) {
-        const double t = high > low ? (raw[size_t(i)] - low) / (high - low) : 0.5;
-        const double h = params.thickness_min_nm + (params.thickness_max_nm - params.thickness_min_nm) * t;
+    forEachInterior(grid, [&](int p, int, int, int i) {
+        const uint32_t f = film_of[size_t(p)];
+        const double t = high[f] > low[f] ? (raw[size_t(i)] - low[f]) / (high[f] - low[f]) : 0.5;
+        const double h = films[f].thickness_min_nm + (films[f].thickness_max_nm - films[f].thickness_min_nm) * t;
         s.cells[size_t(i)] = glm::vec4(0.0f, 0.0f, float(h), 0.0f);
     });
-    s.volume_target = filmVolume(grid, s.cells);
-    const double h_mean = grid.area > 0 ? s.volume_target / grid.area : 0.0;
+    s.volume_targets = filmVolumes(grid, params, s.cells);
+    std::vector<double> area(films.size(), 0.0);
+    forEachInterior(grid, [&](int p, int, int, int i) { area[film_of[size_t(p)]] += grid.cell_pos[size_t(i)].w; });
     const StateSlot g = stateSlot(stateField("surfactant"));
-    if (h_mean > 0)
-        for (size_t i = 0; i < grid.cellCount(); ++i)
+    const double cells_per_patch = double(grid.n) * grid.n;
+    const size_t per_patch = grid.cellCount() / std::max<size_t>(grid.patches, 1);
+    for (size_t i = 0; i < grid.cellCount(); ++i) {
+        const uint32_t f = film_of[std::min<size_t>(i / per_patch, grid.patches - 1)];
+        // One film: the whole surface's area (grid.area), as the mean has always been taken.
+        const double film_area = films.size() == 1 ? grid.area : area[f] / cells_per_patch;
+        const double h_mean = film_area > 0 ? s.volume_targets[f] / film_area : 0.0;
+        if (h_mean > 0)
             s.cells[g.plane * grid.cellCount() + i][int(g.lane)] =
-                float(params.uniform_surfactant ? params.surfactant : params.surfactant * s.cells[i].z / h_mean);
-    s.surfactant_target = fieldIntegral(grid, s.cells, "surfactant");
+                float(params.uniform_surfactant ? films[f].surfactant : films[f].surfactant * s.cells[i].z / h_mean);
+    }
+    s.surfactant_targets = fieldIntegrals(grid, params, s.cells, "surfactant");
     return s;
 }
 
@@ -183,6 +196,32 @@ double fieldIntegral(const FluidGrid& grid, const std::vector<glm::vec4>& cells,
     return integral(grid, cells, stateSlot(f));
 }
 
+namespace {
+
+std::vector<double> filmIntegrals(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells, StateSlot slot) {
+    const std::vector<uint32_t> film_of = filmOfPatch(params, grid.patches);
+    std::vector<double> v(filmPhysics(params, grid.patches).size(), 0.0);
+    const double inv_cells = 1.0 / (double(grid.n) * grid.n);
+    forEachInterior(grid, [&](int p, int, int, int i) {
+        v[film_of[size_t(p)]] +=
+            double(cells[slot.plane * grid.cellCount() + size_t(i)][int(slot.lane)]) * grid.cell_pos[size_t(i)].w * inv_cells;
+    });
+    return v;
+}
+
+} // namespace
+
+std::vector<double> filmVolumes(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells) {
+    return filmIntegrals(grid, params, cells, stateSlot(stateField("thickness")));
+}
+
+std::vector<double> fieldIntegrals(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells,
+                                   const char* field) {
+    const StateField& f = stateField(field);
+    if (f.count != 1) throw std::logic_error(std::string("fieldIntegrals: ") + field + " has more than one component");
+    return filmIntegrals(grid, params, cells, stateSlot(f));
+}
+
 glm::dvec3 worldVelocity(const FluidGrid& grid, const FluidParams& params, uint32_t cell, glm::vec4 state) {
     return params.metres_per_unit *
            (double(state.x) * glm::dvec3(glm::vec3(grid.cell_pu[cell])) + double(state.y) * glm::dvec3(glm::vec3(grid.cell_pv[cell])));
@@ -196,7 +235,7 @@ bool sweptByBurst(const std::vector<glm::vec4>* burst_record, uint32_t i) { retu
 } // namespace
 
 FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells, double above_nm,
-                        const std::vector<glm::vec4>* burst_record) {
+                        const std::vector<glm::vec4>* burst_record, PatchRange patches) {
     FilmFigures f;
     const double s2 = params.metres_per_unit * params.metres_per_unit, inv_cells = 1.0 / (double(grid.n) * grid.n);
     const StateSlot g = stateSlot(stateField("surfactant"));
@@ -205,7 +244,8 @@ FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const 
     f.thickness_max_nm = -INFINITY;
     for (size_t k = 0; k < cells.size(); ++k)
         for (int c = 0; c < 4; ++c) f.nonfinite += !std::isfinite(cells[k][c]);
-    forEachInterior(grid, [&](int, int, int, int index) {
+    forEachInterior(grid, [&](int p, int, int, int index) {
+        if (!patches.has(p)) return;
         const uint32_t i = uint32_t(index);
         const glm::vec4 c = cells[i];
         const double a = grid.cell_pos[i].w * inv_cells * s2, h = c.z;
@@ -293,8 +333,8 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     h.seed = info.seed;
     h.steps = state.steps;
     h.time = state.time;
-    h.volume_target = state.volume_target;
-    h.surfactant_target = state.surfactant_target;
+    h.volume_target = state.volumeTarget();
+    h.surfactant_target = state.surfactantTarget();
     h.film_area = info.film_area;
     h.geometry_fingerprint = info.geometry_fingerprint;
     h.field_table = fieldTableFingerprint();
@@ -401,8 +441,12 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     s.pressure_previous.resize(cells);
     s.steps = h.steps;
     s.time = h.time;
-    s.volume_target = h.volume_target;
-    s.surfactant_target = h.surfactant_target;
+    // The file keeps the films' totals; a scene of several films takes each film's from its
+    // cells (resumeFilmTargets).
+    if (filmPhysics(expected.physics, h.patches).size() == 1) {
+        s.volume_targets = {h.volume_target};
+        s.surfactant_targets = {h.surfactant_target};
+    }
     const char* p = payload.data();
     const size_t state_bytes = state_size * sizeof(glm::vec4);
     std::memcpy(s.cells.data(), p, state_bytes);
@@ -418,6 +462,13 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     for (const glm::vec2& c : s.coarse_film_coefficients)
         if (!std::isfinite(c.x) || !std::isfinite(c.y)) fail("checkpoint holds non-finite values");
     return s;
+}
+
+void resumeFilmTargets(FluidState& state, const FluidGrid& grid, const FluidParams& params) {
+    const size_t films = filmPhysics(params, grid.patches).size();
+    if (state.volume_targets.size() == films && state.surfactant_targets.size() == films) return;
+    state.volume_targets = filmVolumes(grid, params, state.cells);
+    state.surfactant_targets = fieldIntegrals(grid, params, state.cells, "surfactant");
 }
 
 FluidState loadFluidState(const std::string& path, const CheckpointInfo& expected) {

@@ -22,10 +22,20 @@ struct FluidState {
     // (FilmCoarseLevels); empty where there are none (a fresh film, Stam's model): the next
     // step restricts them.
     std::vector<glm::vec2> coarse_film_coefficients;
-    double volume_target = 0;      // what the volume correction keeps
-    double surfactant_target = 0;  // what the surfactant's correction keeps (mol/m^2 x scene units^2)
+    // Per film (FluidParams::films): what the volume correction keeps, and what the surfactant's
+    // keeps (mol/m^2 x scene units^2).
+    std::vector<double> volume_targets, surfactant_targets;
+    double volumeTarget() const { return sum(volume_targets); } // over the films
+    double surfactantTarget() const { return sum(surfactant_targets); }
     uint64_t steps = 0;
     double time = 0;
+
+private:
+    static double sum(const std::vector<double>& v) {
+        double s = 0;
+        for (double x : v) s += x;
+        return s;
+    }
 };
 
 // vec4s of the state on this grid: every plane of every cell.
@@ -40,6 +50,10 @@ FluidState initialFluidState(const FluidGrid& grid, const FluidParams& params);
 double filmVolume(const FluidGrid& grid, const std::vector<glm::vec4>& cells);
 // The same integral of any one-component field of the table ("surfactant": mol/m^2 x scene area).
 double fieldIntegral(const FluidGrid& grid, const std::vector<glm::vec4>& cells, const char* field);
+// The same per film (FluidParams::films), in film order.
+std::vector<double> filmVolumes(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells);
+std::vector<double> fieldIntegrals(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells,
+                                   const char* field);
 
 // What `simulate` reports of a state, in SI units (the film's two faces counted once for the
 // surfactant, as G is per face).
@@ -54,8 +68,14 @@ struct FilmFigures {
 };
 // With a burst's record (burst/, a cell's w non-zero once the front has passed it), the film's
 // figures but the volume and the surfactant cover the film still there: 0 once it is gone.
+// Patches first to end: one film's (FilmPhysics); the default covers the whole grid.
+struct PatchRange {
+    uint32_t first = 0, end = UINT32_MAX;
+    bool has(int patch) const { return uint32_t(patch) >= first && uint32_t(patch) < end; }
+    bool whole() const { return first == 0 && end == UINT32_MAX; }
+};
 FilmFigures filmFigures(const FluidGrid& grid, const FluidParams& params, const std::vector<glm::vec4>& cells,
-                        double above_nm = INFINITY, const std::vector<glm::vec4>* burst_record = nullptr);
+                        double above_nm = INFINITY, const std::vector<glm::vec4>* burst_record = nullptr, PatchRange patches = {});
 
 // What the eye reads of the film (simulate's stats and trace): the thickness's change between
 // neighbouring cells of a patch per mm, area-weighted, and the enstrophy, the integral of the
@@ -96,6 +116,9 @@ CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params);
 // InputError naming the file and what differs (grid, geometry, a physics setting) or is wrong.
 void saveFluidState(const std::string& path, const FluidState& state, const CheckpointInfo& info);
 FluidState loadFluidState(const std::string& path, const CheckpointInfo& expected);
+// A checkpoint keeps the films' totals together: with several films, each film's targets are
+// its amounts in the loaded cells (which the corrections kept to float rounding).
+void resumeFilmTargets(FluidState& state, const FluidGrid& grid, const FluidParams& params);
 // The same from bytes in memory (the fuzz target's entry).
 FluidState parseFluidState(const std::string& name, const std::string& bytes, const CheckpointInfo& expected);
 

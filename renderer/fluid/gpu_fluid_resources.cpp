@@ -61,7 +61,8 @@ GpuFluidResources::GpuFluidResources(vk::Context& context, const FluidGrid& grid
     auto count = [](glm::uvec3 g) { return size_t(g.x) * g.y * g.z; };
     const size_t partial_groups = std::max({count(interiorGroups(grid)), count(columnGroups(grid.n, grid.patches, context.profile())),
                                             size_t(wholeFinestLevelGroups(grid))});
-    partials = vk::Buffer(context, 2 * partial_groups * sizeof(float), usage, vk::MemoryUse::GpuOnly);
+    // Two sums a group, for each film where the corrections' sums write (reduceFilmTotals).
+    partials = vk::Buffer(context, 2 * BUBBLE_MAX_FILMS * partial_groups * sizeof(float), usage, vk::MemoryUse::GpuOnly);
     // The host reads whether the pressure solve goes on, and the solve's figures: from the
     // buffer itself, or from a copy where the device profile keeps it in device-local memory.
     const bool control_on_device = context.profile().control_on_device;

@@ -503,8 +503,7 @@ void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& bas
     finish.mode = 2;
     dispatchEnd(cmd, FluidKernel::Finish, onCurrent(), finish, gpu::kEndSingle, gated);
     gpu::FluidPush apply = base;
-    apply.coefficient = float(params_.evaporation);
-    const bool evaporating = params_.evaporation > 0;
+    const bool evaporating = anyEvaporation(params_); // each film's rate is in the control buffer
     apply.mode = evaporating ? 1 : 0; // then it sums the new volume, the next step's target
     dispatchEnd(cmd, FluidKernel::ApplyVolume, onCurrent(), apply, gpu::kEndInterior, gated);
     current_ghosts_filled_ = false;
@@ -517,7 +516,7 @@ void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& bas
 
 PassCoefficients GpuFluidSolver::coefficientsFor(const StepInput& input) const {
     FluidState host;
-    host.volume_target = volume_target_;
+    host.volume_targets = volume_targets_;
     host.time = time_;
     return passCoefficients(grid_, params_, host, input);
 }
@@ -595,8 +594,10 @@ StepReport GpuFluidSolver::step(const StepInput& input) {
     const auto t = timer_.read(last_query + 1);
     last_ms_ = timer_.milliseconds(t[0], t[last_query]);
     last_cycles_ = int(control->iterations);
-    if (params_.evaporation > 0) volume_target_ = control->volume_target;
-    return {int(control->iterations), double(control->residual), double(control->volume)};
+    if (anyEvaporation(params_)) readFilmTargets(*control);
+    double volume = 0;
+    for (uint32_t f = 0; f < control->film_count; ++f) volume += double(control->films[f].volume);
+    return {int(control->iterations), double(control->residual), volume};
 }
 
 void GpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {

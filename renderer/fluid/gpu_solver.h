@@ -124,8 +124,10 @@ private:
     MultigridSchedule schedule_;
     GpuFluidResources resources_;
     FluidPipelines pipelines_;
-    double volume_target_ = 0; // host copy, for the buoyancy reference
-    double surfactant_target_ = 0;
+    // Host copies of the films' targets (for the buoyancy reference and state()).
+    std::vector<double> volume_targets_, surfactant_targets_;
+    void setFilmControl(gpu::SolverControl& control) const; // the films' part of the control buffer
+    void readFilmTargets(const gpu::SolverControl& control);
     uint64_t steps_ = 0;
     double time_ = 0;
     int last_cycles_ = 1;

@@ -29,8 +29,10 @@ void GpuFluidSolver::setState(const FluidState& state) {
                    coarse_first * sizeof(glm::vec4));
     }
     film_coarse_ = {!state.coarse_film_coefficients.empty(), false};
-    volume_target_ = state.volume_target;
-    surfactant_target_ = state.surfactant_target;
+    FluidState resumed = state;
+    resumeFilmTargets(resumed, grid_, params_);
+    volume_targets_ = resumed.volume_targets;
+    surfactant_targets_ = resumed.surfactant_targets;
     steps_ = state.steps;
     time_ = state.time;
     last_cycles_ = 1;
@@ -66,13 +68,30 @@ void GpuFluidSolver::setState(const FluidState& state) {
         gatedArgs(control.end_args, control.end_groups, 3 * shape, endGroups(shape));
     control.max_iterations = uint32_t(params_.max_pressure_cycles);
     control.tolerance = float(params_.residual);
-    control.volume_target = float(state.volume_target);
-    control.surfactant_target = float(state.surfactant_target);
-    control.surfactant_scale = 1.0f;
     control.film_area = float(grid_.area);
-    control.scale = 1.0f;
+    setFilmControl(control);
     vk::upload(context_, resources_.control, &control, sizeof control);
     runPass(FluidPass::Ghosts, {}); // what is drawn before the first step has no seams
+}
+
+void GpuFluidSolver::setFilmControl(gpu::SolverControl& control) const {
+    const std::vector<FilmPhysics> films = filmPhysics(params_, grid_.patches);
+    if (films.size() > BUBBLE_MAX_FILMS)
+        throw std::invalid_argument("GpuFluidSolver: " + std::to_string(films.size()) + " films, at most " +
+                                    std::to_string(BUBBLE_MAX_FILMS));
+    control.film_count = uint32_t(films.size());
+    for (size_t f = 0; f < films.size(); ++f) {
+        gpu::FilmTotals& t = control.films[f];
+        t.first_patch = films[f].first_patch;
+        t.volume_target = float(volume_targets_[f]);
+        t.surfactant_target = float(surfactant_targets_[f]);
+        t.evaporation = float(films[f].evaporation);
+        t.scale = t.surfactant_scale = 1.0f;
+    }
+}
+
+void GpuFluidSolver::readFilmTargets(const gpu::SolverControl& control) {
+    for (size_t f = 0; f < volume_targets_.size(); ++f) volume_targets_[f] = control.films[f].volume_target;
 }
 
 FluidState GpuFluidSolver::state() {
@@ -88,9 +107,9 @@ FluidState GpuFluidSolver::state() {
         for (const glm::vec4& c : coefficients) s.coarse_film_coefficients.emplace_back(c.x, c.y);
     }
     // Steps recorded by recordStep (all done now) leave the host's copy of the target behind.
-    if (params_.evaporation > 0) volume_target_ = resources_.hostControl().volume_target;
-    s.volume_target = volume_target_;
-    s.surfactant_target = surfactant_target_;
+    if (anyEvaporation(params_)) readFilmTargets(resources_.hostControl());
+    s.volume_targets = volume_targets_;
+    s.surfactant_targets = surfactant_targets_;
     s.steps = steps_;
     s.time = time_;
     return s;
@@ -99,6 +118,13 @@ FluidState GpuFluidSolver::state() {
 void GpuFluidSolver::setParams(const FluidParams& params) {
     const bool back_to_stam = params.model == FilmModel::Stam && params_.model != FilmModel::Stam;
     params_ = params;
+    // The films' evaporation rates are the control buffer's (the viewer's slider changes them).
+    const std::vector<FilmPhysics> films = filmPhysics(params_, grid_.patches);
+    for (size_t f = 0; f < films.size() && f < BUBBLE_MAX_FILMS; ++f) {
+        const float rate = float(films[f].evaporation);
+        vk::upload(context_, resources_.control, &rate, sizeof rate,
+                   offsetof(gpu::SolverControl, films) + f * sizeof(gpu::FilmTotals) + offsetof(gpu::FilmTotals, evaporation));
+    }
     if (back_to_stam) {
         vk::upload(context_, resources_.operator_stencils, grid_.laplacian_operator.data(),
                    grid_.laplacian_operator.size() * sizeof(glm::vec4));

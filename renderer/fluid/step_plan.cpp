@@ -126,7 +126,7 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
     p.dt = float(params.dt);
     p.time = float(state.time);
     p.mode = forcesMode(params); // the advection's, which the CPU reference reads
-    const double h_mean = grid.area > 0 ? state.volume_target / grid.area : 0.0;
+    const double h_mean = grid.area > 0 ? state.volumeTarget() / grid.area : 0.0;
     p.h_reference = (params.seed_faithful || !stam) ? 0.0f : float(h_mean);
     p.buoyancy = (params.seed_faithful || !stam) ? 0.0f : float(params.buoyancy);
     FilmConstants& f = c.film;

@@ -125,6 +125,9 @@ BaseMesh buildBaseMesh(const PolygonSoup& soup, const std::string& name, const W
 
     std::vector<std::vector<uint32_t>> triangles; // pairable
     std::vector<std::vector<uint32_t>> kept;      // n-gons (and triangles) given whole
+    std::vector<uint32_t> triangle_film, kept_film;
+    auto filmOf = [&](size_t f) { return f < soup.face_film.size() ? soup.face_film[f] : 0u; };
+    mesh.films = std::max<uint32_t>(1, uint32_t(soup.films.size()));
     for (size_t f = 0; f < soup.faces.size(); ++f) {
         std::vector<uint32_t> corners;
         for (uint32_t c : soup.faces[f].corners) corners.push_back(remap[c]);
@@ -141,8 +144,13 @@ BaseMesh buildBaseMesh(const PolygonSoup& soup, const std::string& name, const W
             throw InputError(name + ": face " + std::to_string(f) + " (vertices " + std::to_string(soup.faces[f].corners[0]) +
                              ", " + std::to_string(soup.faces[f].corners[1]) + ", " + std::to_string(soup.faces[f].corners[2]) +
                              (corners.size() > 3 ? ", ..." : "") + ") has no area: its corners are collinear");
-        if (soup.faces[f].from_triangulation) triangles.push_back(std::move(corners));
-        else kept.push_back(std::move(corners));
+        if (soup.faces[f].from_triangulation) {
+            triangles.push_back(std::move(corners));
+            triangle_film.push_back(filmOf(f));
+        } else {
+            kept.push_back(std::move(corners));
+            kept_film.push_back(filmOf(f));
+        }
     }
 
     // Candidate pairs: triangles sharing an edge, running opposite ways, making a good quad.
@@ -152,7 +160,7 @@ BaseMesh buildBaseMesh(const PolygonSoup& soup, const std::string& name, const W
     std::vector<Candidate> candidates;
     std::vector<std::vector<uint32_t>> options_of(triangles.size()); // candidate indices per triangle
     for (const auto& [edge, tris] : edge_triangles) {
-        if (tris.size() != 2) continue;
+        if (tris.size() != 2 || triangle_film[tris[0]] != triangle_film[tris[1]]) continue;
         Candidate c;
         if (makeCandidate(mesh.positions, triangles[tris[0]], triangles[tris[1]], tris[0], tris[1], c)) {
             options_of[c.t1].push_back(uint32_t(candidates.size()));
@@ -234,19 +242,36 @@ BaseMesh buildBaseMesh(const PolygonSoup& soup, const std::string& name, const W
     for (uint32_t t = 0; t < triangles.size(); ++t) {
         if (match[t] == kFree) {
             mesh.faces.push_back(triangles[t]);
+            mesh.face_film.push_back(triangle_film[t]);
             ++mesh.triangles;
         } else if (!emitted[size_t(match[t])]) {
             emitted[size_t(match[t])] = true;
             mesh.faces.push_back(candidates[size_t(match[t])].quad);
+            mesh.face_film.push_back(triangle_film[t]);
             ++mesh.quads;
         }
     }
-    for (auto& f : kept) {
+    for (size_t k = 0; k < kept.size(); ++k) {
+        auto& f = kept[k];
         if (f.size() == 3) ++mesh.triangles;
         else if (f.size() == 4) ++mesh.quads;
         else ++mesh.ngons;
         mesh.faces.push_back(std::move(f));
+        mesh.face_film.push_back(kept_film[k]);
     }
+    // Film by film (a stable order: one film's faces stay as they were), so that each film's
+    // patches are one range of the grid.
+    std::vector<size_t> by_film(mesh.faces.size());
+    std::iota(by_film.begin(), by_film.end(), size_t(0));
+    std::stable_sort(by_film.begin(), by_film.end(), [&](size_t a, size_t b) { return mesh.face_film[a] < mesh.face_film[b]; });
+    std::vector<std::vector<uint32_t>> faces;
+    std::vector<uint32_t> face_film;
+    for (size_t k : by_film) {
+        faces.push_back(std::move(mesh.faces[k]));
+        face_film.push_back(mesh.face_film[k]);
+    }
+    mesh.faces = std::move(faces);
+    mesh.face_film = std::move(face_film);
     return mesh;
 }
 

@@ -14,6 +14,10 @@ struct BaseMesh {
     // Base vertex i is soup vertex soup_vertex[i], the first of those welded into it: an
     // animated soup's positions give the base mesh's.
     std::vector<uint32_t> soup_vertex;
+    // The soup's film of each face (PolygonSoup::films): faces come film by film, and a quad
+    // pairs triangles of one film only.
+    std::vector<uint32_t> face_film;
+    uint32_t films = 1;
     std::vector<glm::dvec3> positionsFrom(const std::vector<glm::dvec3>& soup_positions) const;
 
     int quads = 0, triangles = 0, ngons = 0;

@@ -43,7 +43,9 @@ public:
             addPrimitive(mesh.primitives[p], transform,
                          "meshes[" + std::to_string(mesh_index) + "].primitives[" + std::to_string(p) + "]");
         }
+        face_node_.resize(soup_.faces.size(), node);
     }
+    const std::vector<int>& faceNode() const { return face_node_; }
     const std::vector<gltf::PlacedPrimitive>& placed() const { return placed_; }
 
 private:
@@ -136,9 +138,20 @@ private:
     const tinygltf::Model& model_;
     PolygonSoup& soup_;
     std::vector<gltf::PlacedPrimitive> placed_;
+    std::vector<int> face_node_;
 };
 
 } // namespace
+
+bool gltf::isProp(const Validator& check, const tinygltf::Node& node, const std::string& where) {
+    if (!node.extras.IsObject() || !node.extras.Has("bubble")) return false;
+    const tinygltf::Value& b = node.extras.Get("bubble");
+    if (!b.IsObject()) check.fail(where + ".extras.bubble", "must be an object");
+    if (!b.Has("prop")) return false;
+    if (!b.Get("prop").IsBool()) check.fail(where + ".extras.bubble.prop", "must be true or false, not a " +
+                                                       std::string(b.Get("prop").IsNumber() ? "number" : "string or object"));
+    return b.Get("prop").Get<bool>();
+}
 
 PolygonSoup gltf::buildSoup(const std::string& file, const tinygltf::Model& model) {
     Validator check(file, model);
@@ -166,13 +179,20 @@ PolygonSoup gltf::buildSoup(const std::string& file, const tinygltf::Model& mode
             check.fail(where, "is reached twice in the node hierarchy (a cycle or a shared child)");
         const tinygltf::Node& node = model.nodes[size_t(item.node)];
         const glm::dmat4 world = item.parent * localTransform(check, node, where);
-        if (node.mesh >= 0) builder.addMesh(item.node, node.mesh, world, where);
+        if (node.mesh >= 0 && !gltf::isProp(check, node, where)) builder.addMesh(item.node, node.mesh, world, where);
         for (int c : node.children) stack.push_back({c, world});
     }
     // A file with meshes but no nodes: place each mesh once, untransformed.
     if (model.nodes.empty())
         for (size_t m = 0; m < model.meshes.size(); ++m) builder.addMesh(-1, int(m), glm::dmat4(1.0), "meshes");
-    if (soup.faces.empty()) check.fail("scene", "contains no triangles");
+    if (soup.faces.empty()) check.fail("scene", "contains no triangles (or only props)");
+    // The films in node order, each face's film.
+    std::vector<int> nodes(builder.faceNode().begin(), builder.faceNode().end());
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    for (int n : nodes) soup.films.push_back({n, n >= 0 ? model.nodes[size_t(n)].name : std::string()});
+    for (int n : builder.faceNode())
+        soup.face_film.push_back(uint32_t(std::lower_bound(nodes.begin(), nodes.end(), n) - nodes.begin()));
     soup.rig = buildMeshRig(check, model, builder.placed(), soup.positions.size());
     if (soup.rig) soup.positions = soup.rig->positionsAt(std::nullopt, 0.0); // morph weights and skins at rest
     return soup;

@@ -17,9 +17,19 @@ struct SoupFace {
     bool from_triangulation;       // a triangle an exporter made: may pair up into a quad
 };
 
+// A film of the scene: one mesh node (all of a file's meshes where it has no nodes).
+struct SoupFilm {
+    int node = -1; // glTF node index; -1 for a file without nodes
+    std::string name;
+};
+
 struct PolygonSoup {
     std::vector<glm::dvec3> positions; // world space (node transforms applied)
     std::vector<SoupFace> faces;
+    // The films in node order (nodes whose extras.bubble says "prop": true are left out, and
+    // so are their faces), and the film each face belongs to.
+    std::vector<SoupFilm> films;
+    std::vector<uint32_t> face_film;
     int meshes = 0;     // mesh instances placed by nodes
     int primitives = 0;
     // What moves the positions over time (animated nodes, morph targets, skins); null for a

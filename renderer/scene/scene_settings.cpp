@@ -44,6 +44,48 @@ void readCameraAnimation(const gltf::Validator& check, const tinygltf::Model& mo
     if (n.scale.size() == 3) camera.scale = glm::dvec3(n.scale[0], n.scale[1], n.scale[2]);
 }
 
+// Each mesh node that is not a prop is a film (in node order, as the loader's PolygonSoup::films);
+// its extras.bubble may set the keys of kFilmSettingKeys for it.
+void readFilms(const gltf::Validator& check, const tinygltf::Model& model, SceneSettings& s) {
+    std::vector<int> nodes;
+    for (const auto& [node, world] : gltf::worldTransforms(check, model)) {
+        const std::string where = "nodes[" + std::to_string(node) + "]";
+        if (model.nodes[size_t(node)].mesh >= 0 && !gltf::isProp(check, model.nodes[size_t(node)], where)) nodes.push_back(node);
+    }
+    std::sort(nodes.begin(), nodes.end());
+    for (int node : nodes) {
+        const tinygltf::Node& n = model.nodes[size_t(node)];
+        SceneFilm film{node, n.name, {}};
+        const auto original = nlohmann::json::parse(n.extras_json_string, nullptr, false);
+        if (original.is_object() && original.contains("bubble") && original["bubble"].is_object()) {
+            for (const auto& item : original["bubble"].items()) {
+                const std::string& key = item.key();
+                const nlohmann::json& v = item.value();
+                const std::string where = "nodes[" + std::to_string(node) + "].extras.bubble." + key;
+                if (key == kPropKey) continue; // gltf::isProp's
+                const auto row = std::find_if(std::begin(kFilmSettings), std::end(kFilmSettings),
+                                              [&](const FilmSetting& r) { return key == r.key; });
+                if (row == std::end(kFilmSettings)) {
+                    std::string keys;
+                    for (const FilmSetting& r : kFilmSettings) keys += std::string(keys.empty() ? "" : ", ") + r.key;
+                    check.fail(where, "is not a setting a film may have of its own (a film sets " + keys + " and " + kPropKey +
+                                          "; the others are the scene's, in scene.extras.bubble)");
+                }
+                if (!v.is_number()) check.fail(where, "must be a number, not " + v.dump());
+                if (const std::string problem = settingProblem(settingRange(key), v.get<double>()); !problem.empty())
+                    check.fail(where, problem);
+                film.overrides.*(row->member) = v.get<double>();
+            }
+        }
+        const double low = film.overrides.thickness_min_nm.value_or(s.fluid.thickness_min_nm);
+        const double high = film.overrides.thickness_max_nm.value_or(s.fluid.thickness_max_nm);
+        if (low > high)
+            check.fail("nodes[" + std::to_string(node) + "].extras.bubble", "the film's thickness_min_nm " + std::to_string(low) +
+                                                                              " is above its thickness_max_nm " + std::to_string(high));
+        s.films.push_back(std::move(film));
+    }
+}
+
 // `path` names the file in messages; the environment image resolves against `base_dir`.
 SceneSettings readSettings(const std::string& path, const tinygltf::Model& model, const std::string& base_dir,
                            const GltfReadOptions& options) {
@@ -181,6 +223,7 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
                                                       " is above thickness_max_nm " + std::to_string(s.fluid.thickness_max_nm));
         }
     }
+    readFilms(check, model, s);
     return s;
 }
 

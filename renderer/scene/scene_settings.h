@@ -67,6 +67,27 @@ struct SceneCamera {
     SceneCamera at(double seconds) const;
 };
 
+// The settings a film (a mesh node's extras.bubble) may have apart from the scene's; every
+// other key is the scene's alone (the flow's step, grid and model are one for all films).
+struct FilmSetting {
+    const char* key; // as the scene's extras.bubble key of the same name, with its range
+    std::optional<double> FilmOverrides::*member;
+};
+inline constexpr FilmSetting kFilmSettings[] = {
+    {"thickness_min_nm", &FilmOverrides::thickness_min_nm},
+    {"thickness_max_nm", &FilmOverrides::thickness_max_nm},
+    {"surfactant", &FilmOverrides::surfactant},
+    {"evaporation", &FilmOverrides::evaporation},
+};
+inline constexpr const char* kPropKey = "prop"; // a node's extras.bubble.prop: true makes it no film
+
+// A film of the scene: one mesh node that is not a prop, in node order.
+struct SceneFilm {
+    int node = -1;
+    std::string name;
+    FilmOverrides overrides; // first_patch is the grid's, set where the grid is built
+};
+
 struct SceneSettings {
     std::optional<SceneCamera> camera;
     std::optional<glm::vec3> sun_direction; // towards the light
@@ -77,6 +98,7 @@ struct SceneSettings {
     float exposure = 1.0f;
     std::string environment;     // equirectangular image, resolved against the scene's folder
     bool has_resolution = false; // the file chose the fluid resolution
+    std::vector<SceneFilm> films;      // empty for a file without nodes (one film)
     std::vector<std::string> warnings; // unknown keys
 };
 

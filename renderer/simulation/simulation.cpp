@@ -30,6 +30,7 @@ Simulation::Simulation(SimulationSettings settings)
     : settings_(std::move(settings)), scene_file_(loadScene(settings_)), params_(resolveFluidParams(settings_, scene_file_.settings)),
       burst_params_(settings_.burst ? resolveBurstParams(settings_, scene_file_.settings) : BurstParams{}),
       surface_(buildSubdivisionSurface(scene_file_.soup, settings_.scene)), grid_(checkedGrid()) {
+    params_.films = filmOverrides();
     start_ = initialFluidState(grid_, params_);
     if (settings_.cpu) {
         solver_ = std::make_unique<CpuFluidSolver>(grid_, params_);
@@ -55,6 +56,23 @@ Simulation::Simulation(SimulationSettings settings)
 
 Simulation::~Simulation() = default;
 
+std::vector<FilmOverrides> Simulation::filmOverrides() const {
+    const std::vector<SoupFilm>& films = surface_.films;
+    if (films.size() > BUBBLE_MAX_FILMS)
+        throw InputError(settings_.scene + ": " + std::to_string(films.size()) + " films (mesh nodes), at most " +
+                         std::to_string(BUBBLE_MAX_FILMS) + " in one scene: mark the others' extras.bubble \"prop\": true");
+    const std::vector<uint32_t> first = surface_.filmFirstPatches();
+    std::vector<FilmOverrides> out;
+    for (size_t f = 0; f < films.size(); ++f) {
+        FilmOverrides o;
+        for (const SceneFilm& scene : scene_file_.settings.films)
+            if (scene.node == films[f].node) o = scene.overrides;
+        o.first_patch = first[f];
+        out.push_back(o);
+    }
+    return out;
+}
+
 FluidGrid Simulation::checkedGrid() const {
     const uint64_t patches = uint64_t(surface_.limit.patchCount());
     const uint64_t tessellated = settings_.tessellation ? patches * (settings_.tessellation + 1) * (settings_.tessellation + 1) : 0;
@@ -69,6 +87,9 @@ void Simulation::restart(const FluidState& state) {
     solver_->setState(state);
     host_film_ = state.cells;
     first_ = filmFigures(grid_, params_, state.cells);
+    first_films_.clear();
+    for (const FilmPhysics& film : filmRanges())
+        first_films_.push_back(filmFigures(grid_, params_, state.cells, INFINITY, nullptr, {film.first_patch, film.patch_end}));
     guard_ = std::make_unique<FlowGuard>(grid_, params_, first_);
     steps_ = 0;
     flow_steps_ = 0;
@@ -198,6 +219,11 @@ Simulation::Figures Simulation::figures(double above_nm) const {
     guard_->check(f.film, s.steps); // before any figure is reported or written
     f.pattern = filmPattern(grid_, params_, s.cells, &record);
     if (burst_) f.burst = burstFigures(grid_, params_, burst_->clock(), record, s.cells);
+    for (const FilmPhysics& film : filmRanges()) {
+        const PatchRange range{film.first_patch, film.patch_end};
+        f.films.push_back(filmFigures(grid_, params_, s.cells, above_nm, &record, range));
+        f.film_bursts.push_back(burst_ ? burstFigures(grid_, params_, burst_->clock(), record, s.cells, range) : BurstFigures{});
+    }
     f.time_s = burst_ ? burst_->time(s.time) : s.time;
     return f;
 }
@@ -259,6 +285,26 @@ nlohmann::json Simulation::stats() const {
         {"ms_per_step_median", median(step_ms_)},
         {"gpu_memory_bytes", gpu_ ? gpu_->gpuBytes() : size_t(0)},
     });
+    // Each film (mesh node) apart, in node order.
+    nlohmann::json films = nlohmann::json::array();
+    for (size_t k = 0; k < last.films.size(); ++k) {
+        const FilmFigures& film = last.films[k];
+        const BurstFigures& burst = last.film_bursts[k];
+        films.push_back({
+            {"node", surface_.films[k].node},
+            {"name", surface_.films[k].name},
+            {"volume_start", first_films_[k].volume_m3},
+            {"volume_end", film.volume_m3},
+            {"surfactant_start", first_films_[k].surfactant_mol},
+            {"surfactant_end", film.surfactant_mol},
+            {"burst_area_fraction", burst.area_fraction},
+            {"burst_time_s", burst.gone_time_s ? nlohmann::json(*burst.gone_time_s) : nlohmann::json()},
+            {"thickness_min_nm", film.thickness_min_nm},
+            {"thickness_mean_nm", film.thickness_mean_nm},
+            {"thickness_max_nm", film.thickness_max_nm},
+        });
+    }
+    stats["films"] = films;
     return stats;
 }
 
@@ -267,7 +313,8 @@ CheckpointInfo Simulation::checkpointInfo() const { return bubble::checkpointInf
 void Simulation::saveState(const std::string& path, const CheckpointInfo& info) const { saveFluidState(path, state(), info); }
 
 void Simulation::loadState(const std::string& path, const CheckpointInfo& info) {
-    const FluidState loaded = loadFluidState(path, info);
+    FluidState loaded = loadFluidState(path, info);
+    resumeFilmTargets(loaded, grid_, params_);
     if (burst_) burst_->reset();
     restart(loaded);
 }

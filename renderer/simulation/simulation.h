@@ -86,7 +86,13 @@ public:
         FilmPattern pattern;
         BurstFigures burst;
         double time_s = 0;
+        // The same of each film (filmPhysics's order, the scene's node order).
+        std::vector<FilmFigures> films;
+        std::vector<BurstFigures> film_bursts;
     };
+    // The scene's films: nodes, names, and their patch ranges in the grid.
+    const std::vector<SoupFilm>& films() const { return surface_.films; }
+    std::vector<FilmPhysics> filmRanges() const { return filmPhysics(params_, grid_.patches); }
     Figures figures(double above_nm = INFINITY) const;
     // The flow's guard on the film now: throws when the flow has diverged.
     void checkFlow() const;
@@ -127,6 +133,7 @@ public:
 
 private:
     FluidGrid checkedGrid() const; // within the memory limit (InputError)
+    std::vector<FilmOverrides> filmOverrides() const; // the scene's films over the grid's patches
     void restart(const FluidState& state);
     std::vector<glm::vec4> burstRecord() const;
 
@@ -147,6 +154,7 @@ private:
     std::unique_ptr<FilmBurst> burst_;
     FluidState start_;
     FilmFigures first_;
+    std::vector<FilmFigures> first_films_;
     std::unique_ptr<FlowGuard> guard_;
     long steps_ = 0;          // step()'s steps since the start
     uint64_t flow_steps_ = 0; // of them, flow steps

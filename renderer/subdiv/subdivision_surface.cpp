@@ -99,7 +99,19 @@ SubdivisionSurface buildSubdivisionSurface(const PolygonSoup& soup, const std::s
     std::vector<std::vector<uint32_t>> faces;
     for (const auto& q : cage.quads) faces.push_back({q[0], q[1], q[2], q[3]});
     MeshTopology topology = analyseTopology(cage.positions.size(), faces);
-    return {std::move(base), std::move(cage), std::move(limit), std::move(atlas), topology, soup.rig};
+    std::vector<SoupFilm> films = soup.films.empty() ? std::vector<SoupFilm>(1) : soup.films;
+    return {std::move(base), std::move(cage), std::move(limit), std::move(atlas), topology, soup.rig, std::move(films)};
+}
+
+std::vector<uint32_t> SubdivisionSurface::filmFirstPatches() const {
+    std::vector<uint32_t> first(films.size(), 0);
+    const std::vector<int> base_face_of_patch = baseFaceOfPatch(base, cage.refined);
+    for (size_t p = base_face_of_patch.size(); p-- > 0;) {
+        const size_t face = size_t(base_face_of_patch[p]);
+        const uint32_t film = face < base.face_film.size() ? base.face_film[face] : 0u;
+        if (film < first.size()) first[film] = uint32_t(p);
+    }
+    return first;
 }
 
 std::vector<glm::dvec3> SubdivisionSurface::cageFromSoup(const std::vector<glm::dvec3>& soup_positions) const {

@@ -13,6 +13,10 @@ struct SubdivisionSurface {
     PatchAtlas atlas;
     MeshTopology topology;    // of the cage
     std::shared_ptr<const MeshRig> rig; // what moves it (null: a still mesh)
+    std::vector<SoupFilm> films;        // the scene's films (PolygonSoup::films; one unnamed where the soup names none)
+
+    // Each film's first patch: a film's patches run from it to the next film's first.
+    std::vector<uint32_t> filmFirstPatches() const;
 
     // The cage (same topology) over the soup's vertices moved to `soup_positions` (a
     // MeshRig's positionsAt), for LimitSurface::setCagePositions.

@@ -30,6 +30,7 @@
 #define BUBBLE_FLUID_ROWS 4
 #define BUBBLE_FLUID_MAX_SPLATS 2
 #define BUBBLE_FLUID_MAX_LEVELS 16 // the patches' levels and the aggregates' below them
+#define BUBBLE_MAX_FILMS 16 // films in one scene (mesh nodes that are not props)
 #define BUBBLE_END_DISPATCHES 4 // the shapes of the projection's end's dispatches (kEnd*)
 #define BUBBLE_STATE_PLANES 1
 #define BUBBLE_AIR_WAVES 8 // plane waves of the ambient air flow's stream function: 4 octaves of 2
@@ -188,6 +189,19 @@ struct GhostSource {
 // Stam's model solves for the pressure with the grid's own stencil and d = 0; the
 // chemomechanical film for the change of surfactant, with the stencil weighted by the film's
 // Marangoni coefficient and d its compressibility (film_kernels.h).
+// What the corrections keep of one film, and its partials' place (the sums' passes write each
+// film's partials after the one before's: 2 x groups floats a film).
+struct FilmTotals {
+    float volume;            // film volume before the correction
+    float scale;             // volume correction factor
+    float volume_target;     // what the volume must be
+    float surfactant;        // the surfactant's total before its correction
+    float surfactant_scale;  // its correction factor
+    float surfactant_target; // what its total must be
+    float evaporation;       // nm/s
+    uint first_patch;
+};
+
 struct SolverControl {
     StatePlaneCoefficients planes[BUBBLE_STATE_PLANES];
     FilmConstants film;
@@ -200,15 +214,9 @@ struct SolverControl {
     uint iterations;     // V-cycles done this step
     float residual;      // relative residual at the last check
     float rhs_norm2;     // |b|^2
-    float volume;        // film volume before the correction
-    float scale;         // volume correction factor
-    float volume_target; // what the volume must be
-    float film_area;     // the surface's area (volume_target / film_area: the mean thickness)
+    float film_area;     // the surface's area (the films' volume targets / film_area: the mean thickness)
     uint max_iterations;
     float tolerance;
-    float surfactant;        // the surfactant's total before its correction
-    float surfactant_scale;  // its correction factor
-    float surfactant_target; // what its total must be
     // The projection's end (the gradient's subtraction and the passes after it, kEnd*) where a
     // submission records it behind V-cycles that may not suffice: its dispatches' arguments,
     // zero groups while the solve goes on, and the x counts they take once it has stopped.
@@ -220,6 +228,9 @@ struct SolverControl {
     uint film_args[3 * 2 * BUBBLE_FLUID_MAX_LEVELS];
     uint film_groups[2 * BUBBLE_FLUID_MAX_LEVELS];
     uint film_rebuilt; // the V-cycles done when this step's solve found them stale (0: it has not; kFilmLevelsCurrent)
+    // The scene's films (patch ranges, FluidParams::films), each keeping its own totals.
+    uint film_count;
+    FilmTotals films[BUBBLE_MAX_FILMS];
 };
 
 BUBBLE_GPU_END
@@ -246,7 +257,8 @@ static_assert(offsetof(bubble::gpu::SolverControl, level_args) == BUBBLE_PLANE_B
               offsetof(bubble::gpu::SolverControl, level_layout) == BUBBLE_PLANE_BYTES + 4 * (12 * BUBBLE_FLUID_MAX_LEVELS + 3) &&
               offsetof(bubble::gpu::SolverControl, levels) == BUBBLE_PLANE_BYTES + 4 * (16 * BUBBLE_FLUID_MAX_LEVELS + 3) &&
               sizeof(bubble::gpu::SolverControl) ==
-                  BUBBLE_PLANE_BYTES + 4 * (24 * BUBBLE_FLUID_MAX_LEVELS + 17 + 4 * BUBBLE_END_DISPATCHES));
+                  BUBBLE_PLANE_BYTES + 4 * (24 * BUBBLE_FLUID_MAX_LEVELS + 12 + 4 * BUBBLE_END_DISPATCHES) + 32 * BUBBLE_MAX_FILMS);
+static_assert(sizeof(bubble::gpu::FilmTotals) == 32);
 #undef BUBBLE_PLANE_BYTES
 #endif
 

@@ -212,7 +212,38 @@ void reduceToPartials(vec2 value) {
 // evaporation when steps are recorded ahead of their results (the viewer); the GPU's own
 // target does not.
 float currentMeanThickness() {
-    return pc.h_reference > 0.0 ? control.volume_target / control.film_area : 0.0;
+    if (!(pc.h_reference > 0.0)) return 0.0;
+    float volume = 0.0;
+    for (uint f = 0u; f < control.film_count; ++f) volume += control.films[f].volume_target;
+    return volume / control.film_area;
+}
+
+// The film that patch `patch_id` belongs to (films are patch ranges in order).
+uint filmOfPatch(uint patch_id) {
+    uint film = 0u;
+    for (uint f = 1u; f < control.film_count; ++f)
+        if (patch_id >= control.films[f].first_patch) film = f;
+    return film;
+}
+
+// reduceToPartials per film: the workgroup's sums of `value` over the invocations of each film
+// (an invocation's cells lie in patch gl_GlobalInvocationID.z), film f's at 2 f groups on.
+void reduceFilmTotals(vec2 value) {
+    uint film = filmOfPatch(gl_GlobalInvocationID.z);
+    uint groups = gl_NumWorkGroups.x * gl_NumWorkGroups.y * gl_NumWorkGroups.z;
+    uint group = gl_WorkGroupID.x + gl_NumWorkGroups.x * (gl_WorkGroupID.y + gl_NumWorkGroups.y * gl_WorkGroupID.z);
+    for (uint f = 0u; f < control.film_count; ++f) {
+        vec2 sum = subgroupAdd(film == f ? value : vec2(0.0));
+        if (f > 0u) barrier(); // the film before's sums are read
+        if (subgroupElect()) bubble_reduce[gl_SubgroupID] = sum;
+        barrier();
+        if (gl_LocalInvocationIndex == 0u) {
+            sum = vec2(0.0);
+            for (uint k = 0u; k < gl_NumSubgroups; ++k) sum += bubble_reduce[k];
+            partials[2u * f * groups + group] = sum.x;
+            partials[(2u * f + 1u) * groups + group] = sum.y;
+        }
+    }
 }
 
 // The push as addForces wants it: with the current mean thickness as buoyancy reference.

@@ -5,8 +5,8 @@
 // the residual and stops the cycles once it is below tolerance or at the cap (both open the
 // projection's end's gated dispatches once the cycles stop, and close them while they go on;
 // a cycle that finds the film operator's coarser levels stale opens their rebuilding, once);
-// 2 sets the volume's and the surfactant's correction factors; 3 sets the volume target (after
-// evaporation).
+// 2 sets each film's volume and surfactant correction factors; 3 sets each film's volume target
+// (after evaporation).
 #include "bindings.h"
 
 void armPressureCycles(bool done) {
@@ -19,44 +19,57 @@ void armPressureCycles(bool done) {
     for (uint k = 0u; k < uint(BUBBLE_END_DISPATCHES); ++k) control.end_args[3u * k] = done ? control.end_groups[k] : 0u;
 }
 
-void main() {
+// The sums of partials[first, first + count) and partials[first + count, first + 2 count).
+vec2 sumPartials(uint first, uint count) {
     uint t = gl_LocalInvocationIndex;
     vec2 sum = vec2(0.0);
-    uint count = pc.patches; // here: how many partials
-    for (uint k = t; k < count; k += BUBBLE_FLUID_WORKGROUP) sum += vec2(partials[k], partials[count + k]);
+    for (uint k = t; k < count; k += BUBBLE_FLUID_WORKGROUP) sum += vec2(partials[first + k], partials[first + count + k]);
+    barrier(); // an earlier call's total is read
     bubble_reduce[t] = sum;
     barrier();
     for (uint stride = BUBBLE_FLUID_WORKGROUP / 2u; stride > 0u; stride >>= 1u) {
         if (t < stride) bubble_reduce[t] += bubble_reduce[t + stride];
         barrier();
     }
-    if (t != 0u) return;
-    float total = bubble_reduce[0].x;
-    if (pc.mode == 0u || pc.mode == 1u) {
-        if (pc.mode == 0u) {
-            control.rhs_norm2 = total;
-            control.iterations = 0u;
-            total = bubble_reduce[0].y; // the first guess's residual
-            // coefficient 1: the film's coarser levels are this step's own, nothing to rebuild
-            control.film_rebuilt = pc.coefficient > 0.0 ? kFilmLevelsCurrent : 0u;
-        } else {
-            control.iterations += 1u;
+    return bubble_reduce[0];
+}
+
+void main() {
+    uint t = gl_LocalInvocationIndex;
+    uint count = pc.patches; // here: how many partials (a film's, in modes 2 and 3)
+    if (pc.mode >= 2u) {
+        // Each film's totals (reduceFilmTotals): its own corrections, its own target.
+        for (uint f = 0u; f < control.film_count; ++f) {
+            vec2 totals = sumPartials(2u * f * count, count);
+            if (t == 0u && pc.mode == 2u) {
+                control.films[f].volume = totals.x;
+                control.films[f].scale = totals.x > 0.0 ? control.films[f].volume_target / totals.x : 1.0;
+                control.films[f].surfactant = totals.y;
+                control.films[f].surfactant_scale = totals.y > 0.0 ? control.films[f].surfactant_target / totals.y : 1.0;
+            } else if (t == 0u) {
+                control.films[f].volume_target = totals.x;
+            }
         }
-        float before = control.residual;
-        control.residual = control.rhs_norm2 > 0.0 ? sqrt(total / control.rhs_norm2) : 0.0;
-        bool done = !(control.rhs_norm2 > 0.0) || control.residual <= control.tolerance ||
-                    control.iterations >= control.max_iterations;
-        armPressureCycles(done);
-        bool stale = pc.mode == 1u && !done && control.film_rebuilt == 0u && rebuildsCoarseFilmLevels(before, control.residual, control.iterations);
-        if (stale) control.film_rebuilt = control.iterations;
-        for (uint k = 0u; k < 2u * control.levels; ++k) control.film_args[3u * k] = stale ? control.film_groups[k] : 0u;
-    } else if (pc.mode == 2u) {
-        control.volume = total;
-        control.scale = total > 0.0 ? control.volume_target / total : 1.0;
-        float surfactant = bubble_reduce[0].y;
-        control.surfactant = surfactant;
-        control.surfactant_scale = surfactant > 0.0 ? control.surfactant_target / surfactant : 1.0;
-    } else {
-        control.volume_target = total;
+        return;
     }
+    vec2 sums = sumPartials(0u, count);
+    if (t != 0u) return;
+    float total = sums.x;
+    if (pc.mode == 0u) {
+        control.rhs_norm2 = total;
+        control.iterations = 0u;
+        total = sums.y; // the first guess's residual
+        // coefficient 1: the film's coarser levels are this step's own, nothing to rebuild
+        control.film_rebuilt = pc.coefficient > 0.0 ? kFilmLevelsCurrent : 0u;
+    } else {
+        control.iterations += 1u;
+    }
+    float before = control.residual;
+    control.residual = control.rhs_norm2 > 0.0 ? sqrt(total / control.rhs_norm2) : 0.0;
+    bool done = !(control.rhs_norm2 > 0.0) || control.residual <= control.tolerance ||
+                control.iterations >= control.max_iterations;
+    armPressureCycles(done);
+    bool stale = pc.mode == 1u && !done && control.film_rebuilt == 0u && rebuildsCoarseFilmLevels(before, control.residual, control.iterations);
+    if (stale) control.film_rebuilt = control.iterations;
+    for (uint k = 0u; k < 2u * control.levels; ++k) control.film_args[3u * k] = stale ? control.film_groups[k] : 0u;
 }

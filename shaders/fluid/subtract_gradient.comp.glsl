@@ -33,5 +33,5 @@ void main() {
                 state_out[i + offset] = loadState(i + offset);
             }
         }
-    reduceToPartials(totals);
+    reduceFilmTotals(totals);
 }

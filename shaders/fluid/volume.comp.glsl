@@ -4,5 +4,5 @@
 #include "bindings.h"
 void main() {
     int i = interiorIndex();
-    reduceToPartials(i >= 0 ? cellTotals(loadState(i), i) : vec2(0.0));
+    reduceFilmTotals(i >= 0 ? cellTotals(loadState(i), i) : vec2(0.0));
 }

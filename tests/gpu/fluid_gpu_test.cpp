@@ -122,6 +122,48 @@ TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
     }
 }
 
+// Two films on one grid (the cube's first three patches and its last three), each with its own
+// thickness range, surfactant and evaporation: the GPU's per-film sums and corrections match the
+// CPU's, the film that does not evaporate keeps its volume, the other loses its own.
+TEST_F(GpuTest, FilmsKeepTheirOwnTotalsAsCpuDoes) {
+    const Scene s = load("cube.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    FilmOverrides second;
+    second.first_patch = s.grid.patches / 2;
+    second.thickness_min_nm = 100.0;
+    second.thickness_max_nm = 300.0;
+    second.surfactant = 3e-7;
+    second.evaporation = 100.0;
+    params.films = {FilmOverrides{}, second};
+    CpuFluidSolver cpu(s.grid, params);
+    GpuFluidSolver gpu(context(), s.grid, params);
+    const FluidState initial = cpu.state();
+    const std::vector<double> start = filmVolumes(s.grid, params, initial.cells);
+    ASSERT_EQ(start.size(), 2u);
+    float thickest[2] = {0, 0}; // each film stretched onto its own range
+    forEachInterior(s.grid, [&](int p, int, int, int i) {
+        float& t = thickest[uint32_t(p) >= second.first_patch];
+        t = std::max(t, initial.cells[size_t(i)].z);
+    });
+    EXPECT_NEAR(thickest[0], params.thickness_max_nm, 1e-3);
+    EXPECT_NEAR(thickest[1], 300.0, 1e-3);
+    stepBoth(cpu, gpu, 10, "two films");
+    const FluidState c = cpu.state(), g = gpu.state();
+    expectWithin(compare(s.grid, c, g), 5e-5, "two films");
+    const std::vector<double> cpu_volumes = filmVolumes(s.grid, params, c.cells), gpu_volumes = filmVolumes(s.grid, params, g.cells);
+    EXPECT_NEAR(cpu_volumes[0] / start[0], 1.0, 1e-6);
+    EXPECT_NEAR(gpu_volumes[0] / start[0], 1.0, 1e-6);
+    EXPECT_LT(cpu_volumes[1], 0.95 * start[1]); // 10 steps of 100 nm/s on a 100-300 nm film
+    for (size_t f = 0; f < 2; ++f) {
+        EXPECT_NEAR(gpu_volumes[f], cpu_volumes[f], 1e-5 * start[f]) << "film " << f;
+        EXPECT_NEAR(g.volume_targets[f], c.volume_targets[f], 1e-5 * start[f]) << "film " << f;
+        EXPECT_NEAR(g.surfactant_targets[f], c.surfactant_targets[f], 1e-6 * c.surfactant_targets[f]) << "film " << f;
+    }
+    const std::vector<double> surfactant = fieldIntegrals(s.grid, params, g.cells, "surfactant");
+    for (size_t f = 0; f < 2; ++f) EXPECT_NEAR(surfactant[f] / g.surfactant_targets[f], 1.0, 1e-5) << "film " << f;
+}
+
 // Profiling times every dispatch of a step, by pass and level, and leaves the flow as it is.
 TEST_F(GpuTest, ProfiledStepsTimeEveryPassAndGiveTheSameFlow) {
     const Scene s = load("cube.gltf", 16);
@@ -380,13 +422,13 @@ TEST_F(GpuTest, RecordedStepsFollowEvaporationAsCpuDoes) {
     params.evaporation = 300.0; // nm/s: the mean thickness drops by a tenth within 20 steps
     CpuFluidSolver cpu(s.grid, params);
     GpuFluidSolver gpu(context(), s.grid, params);
-    const double volume_start = cpu.state().volume_target;
+    const double volume_start = cpu.state().volumeTarget();
     for (int step = 0; step < 20; ++step) {
         cpu.step(stir());
         context().submitOnce([&](VkCommandBuffer cmd) { gpu.recordStep(cmd, stir()); });
     }
-    EXPECT_LT(cpu.state().volume_target, 0.9 * volume_start);
-    EXPECT_NEAR(gpu.state().volume_target, cpu.state().volume_target, 1e-5 * volume_start);
+    EXPECT_LT(cpu.state().volumeTarget(), 0.9 * volume_start);
+    EXPECT_NEAR(gpu.state().volumeTarget(), cpu.state().volumeTarget(), 1e-5 * volume_start);
     const Difference d = compare(s.grid, cpu.state(), gpu.state());
     std::printf("recorded steps: velocity %.2g thickness %.2g\n", d.velocity, d.thickness);
     EXPECT_LT(d.velocity, 1e-4);
@@ -570,7 +612,7 @@ TEST_P(FlowUnderProfile, MatchesCpu) {
     tight.evaporation = 300.0;
     CpuFluidSolver cpu_tight(cube.grid, tight);
     GpuFluidSolver gpu_tight(context(), cube.grid, tight);
-    const double volume_start = cpu_tight.state().volume_target;
+    const double volume_start = cpu_tight.state().volumeTarget();
     const StepReport first = gpu_tight.step(stir());
     EXPECT_GT(first.pressure_cycles, 2);
     EXPECT_NEAR(cpu_tight.step(stir()).pressure_cycles, first.pressure_cycles, 1);
@@ -579,8 +621,8 @@ TEST_P(FlowUnderProfile, MatchesCpu) {
         cpu_tight.step(stir());
         context().submitOnce([&](VkCommandBuffer cmd) { gpu_tight.recordStep(cmd, stir()); });
     }
-    EXPECT_LT(cpu_tight.state().volume_target, 0.99 * volume_start);
-    EXPECT_NEAR(gpu_tight.state().volume_target, cpu_tight.state().volume_target, 1e-5 * volume_start);
+    EXPECT_LT(cpu_tight.state().volumeTarget(), 0.99 * volume_start);
+    EXPECT_NEAR(gpu_tight.state().volumeTarget(), cpu_tight.state().volumeTarget(), 1e-5 * volume_start);
     expectWithin(compare(cube.grid, cpu_tight.state(), gpu_tight.state()), 1e-4, "a tight solve");
 }
 

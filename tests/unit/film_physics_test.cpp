@@ -179,7 +179,7 @@ TEST(FilmPhysics, ThinDiscPlacedLowRises) {
         const float d = glm::length(glm::vec3(g.cell_pos[i]) - centre);
         if (d < radius) start.cells[i].z *= 0.5f; // thinner, its surfactant left as it is
     });
-    start.volume_target = filmVolume(g, start.cells);
+    start.volume_targets = {filmVolume(g, start.cells)};
     solver.setState(start);
     // The disc's height: the mean height of the film's missing thickness.
     auto discHeight = [&](const FluidState& state) {
