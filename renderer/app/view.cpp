@@ -8,6 +8,7 @@
 #include "fluid/flow_bounds.h"
 #include "fluid/gpu_solver.h"
 #include "render/bubble_renderer.h"
+#include "simulation/simulation.h"
 #include "render/image_output.h"
 #include "app/scene_setup.h"
 #include "vk/check.h"
@@ -151,6 +152,7 @@ int runView(const Arguments& arguments) {
                    patches * (RenderSettings{}.tessellation + 1) * (RenderSettings{}.tessellation + 1)}
         .check(simulation.max_memory_bytes, flagName);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
+    params.films = sceneFilmOverrides(scene_settings, surface, scene);
     // The panel's sliders show what the model makes of the defaults.
     params.viscosity = modelViscosity(params);
     params.gravity = modelGravity(params);
@@ -216,6 +218,7 @@ int runView(const Arguments& arguments) {
     settings.whole_hdr = false; // only the display image is shown
     const std::string environment = applyEnvironment(args, scene_settings, settings);
     BubbleRenderer renderer(context, surface.limit, luts, swapchain.format(), settings, environment);
+    renderer.setFilms(surface.filmFirstPatches());
     OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
     glm::vec3 centre;
     float radius; // sizes the stirring splat

@@ -6,6 +6,7 @@
 #include "vk/pipeline.h"
 
 #include <array>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -302,7 +303,11 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
     // moved: a still view (a render's sequence, the viewer at rest) skips that host work. Where
     // the highlight reaches much of the film (coarse triangles, a sun wide enough), the film's
     // passes draw it: passes of its own would draw those triangles twice.
-    const bool may_split = settings_.highlight_apart && context_.profile().highlight_apart && settings_.debug_view == 0 && !settings_.burst;
+    // Several films are drawn film by film: the highlight's passes of their own (over all films'
+    // lit triangles) would not keep that order.
+    const bool several_films = film_first_patches_.size() > 1;
+    const bool may_split = settings_.highlight_apart && context_.profile().highlight_apart && settings_.debug_view == 0 &&
+                           !settings_.burst && !several_films;
     const LitKey lit_key{eye, settings_.sun_direction, settings_.sun_radiance, drawn_level};
     if (may_split && lit_key_ != lit_key) {
         lit_ = litTriangles(detail_, drawn_level, vertices_, normals_, eye, settings_.sun_direction, settings_.sun_radiance);
@@ -459,10 +464,35 @@ void BubbleRenderer::record(VkCommandBuffer cmd, const vk::Buffer& fluid_state, 
         vkCmdBindIndexBuffer(cmd, index_buffer_, 0, VK_INDEX_TYPE_UINT32);
     };
     const BubblePipelines::Film* highlight = highlight_apart ? &pipelines_->film(view | gpu::kHighlightOnly) : nullptr;
-    drawSide(film.far_side, facing.away);
-    if (highlight) drawHighlight(highlight->far_side, 0, lit.far.size());
-    drawSide(film.near_side, facing.towards);
-    if (highlight) drawHighlight(highlight->near_side, uint32_t(lit.far.size()), lit.near.size());
+    if (several_films) {
+        // Back to front: the films ordered by their bounding boxes' centres' distance from the eye.
+        struct Drawn {
+            uint32_t first, end;
+            float distance;
+        };
+        std::vector<Drawn> films;
+        for (size_t f = 0; f < film_first_patches_.size(); ++f) {
+            const uint32_t first = film_first_patches_[f];
+            const uint32_t end = f + 1 < film_first_patches_.size() ? film_first_patches_[f + 1] : patches_;
+            glm::vec3 low(INFINITY), high(-INFINITY);
+            for (uint32_t p = first; p < end && p < detail_.patch_bounds.size(); ++p) {
+                const glm::vec4 b = detail_.patch_bounds[p];
+                low = glm::min(low, glm::vec3(b) - b.w);
+                high = glm::max(high, glm::vec3(b) + b.w);
+            }
+            films.push_back({first, end, glm::length(0.5f * (low + high) - eye)});
+        }
+        std::stable_sort(films.begin(), films.end(), [](const Drawn& a, const Drawn& b) { return a.distance > b.distance; });
+        for (const Drawn& f : films) {
+            drawSide(film.far_side, patchRanges(detail_, drawn_level, facing.away, f.first, f.end));
+            drawSide(film.near_side, patchRanges(detail_, drawn_level, facing.towards, f.first, f.end));
+        }
+    } else {
+        drawSide(film.far_side, facing.away);
+        if (highlight) drawHighlight(highlight->far_side, 0, lit.far.size());
+        drawSide(film.near_side, facing.towards);
+        if (highlight) drawHighlight(highlight->near_side, uint32_t(lit.far.size()), lit.near.size());
+    }
     vkCmdEndRendering(cmd);
 
     vk::transition(cmd, target_->color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);

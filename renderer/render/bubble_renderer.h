@@ -82,6 +82,9 @@ public:
     const vk::Image& hdr() const { return target_->color(); }
 
     RenderSettings& settings() { return settings_; }
+    // A scene of several films (each film's first patch, in order; one film: {0}): each is drawn
+    // whole, far side then near side, the farthest film (by its bounding box's centre) first.
+    void setFilms(std::vector<uint32_t> first_patches) { film_first_patches_ = std::move(first_patches); }
     // Re-evaluates the tessellation after the cage moved.
     void updateSurface(const LimitSurface& surface);
     // The tessellated surface (for picking): positions per vertex, and triangles.
@@ -107,6 +110,7 @@ private:
     vk::Buffer index_buffer_, environment_uniform_, patch_colours_;
     vk::BufferView limit_view_, patch_colour_view_; // the tessellation's limit points and the patches' colours, as texels
     uint32_t patches_ = 0;
+    std::vector<uint32_t> film_first_patches_{0};
     std::vector<glm::vec3> vertices_;
     std::vector<uint32_t> indices_; // the finest level's
     DetailLevels detail_;           // every level's triangles in index_buffer_

@@ -111,4 +111,18 @@ FacingRanges facingRanges(const DetailLevels& d, uint32_t level, const std::vect
     return ranges;
 }
 
+std::vector<IndexRange> patchRanges(const DetailLevels& d, uint32_t level, const std::vector<IndexRange>& ranges,
+                                    uint32_t first_patch, uint32_t patch_end) {
+    const DetailLevels::Level& l = d.levels[level];
+    const uint32_t patches = uint32_t(d.patch_bounds.size());
+    const uint32_t per_patch = patches > 0 ? l.index_count / patches : 0;
+    const uint32_t low = l.first_index + first_patch * per_patch, high = l.first_index + std::min(patch_end, patches) * per_patch;
+    std::vector<IndexRange> out;
+    for (const IndexRange& r : ranges) {
+        const uint32_t first = std::max(r.first, low), end = std::min(r.first + r.count, high);
+        if (first < end) out.push_back({first, end - first});
+    }
+    return out;
+}
+
 } // namespace bubble

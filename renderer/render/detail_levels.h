@@ -48,4 +48,8 @@ struct FacingRanges {
 };
 FacingRanges facingRanges(const DetailLevels& levels, uint32_t level, const std::vector<glm::vec3>& vertices, glm::vec3 eye);
 
+// The parts of `ranges` (of `level`) on patches first to end: one film's, of a scene of several.
+std::vector<IndexRange> patchRanges(const DetailLevels& levels, uint32_t level, const std::vector<IndexRange>& ranges,
+                                    uint32_t first_patch, uint32_t patch_end);
+
 } // namespace bubble

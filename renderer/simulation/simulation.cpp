@@ -30,7 +30,7 @@ Simulation::Simulation(SimulationSettings settings)
     : settings_(std::move(settings)), scene_file_(loadScene(settings_)), params_(resolveFluidParams(settings_, scene_file_.settings)),
       burst_params_(settings_.burst ? resolveBurstParams(settings_, scene_file_.settings) : BurstParams{}),
       surface_(buildSubdivisionSurface(scene_file_.soup, settings_.scene)), grid_(checkedGrid()) {
-    params_.films = filmOverrides();
+    params_.films = sceneFilmOverrides(scene_file_.settings, surface_, settings_.scene);
     start_ = initialFluidState(grid_, params_);
     if (settings_.cpu) {
         solver_ = std::make_unique<CpuFluidSolver>(grid_, params_);
@@ -56,17 +56,17 @@ Simulation::Simulation(SimulationSettings settings)
 
 Simulation::~Simulation() = default;
 
-std::vector<FilmOverrides> Simulation::filmOverrides() const {
-    const std::vector<SoupFilm>& films = surface_.films;
+std::vector<FilmOverrides> sceneFilmOverrides(const SceneSettings& scene, const SubdivisionSurface& surface, const std::string& name) {
+    const std::vector<SoupFilm>& films = surface.films;
     if (films.size() > BUBBLE_MAX_FILMS)
-        throw InputError(settings_.scene + ": " + std::to_string(films.size()) + " films (mesh nodes), at most " +
-                         std::to_string(BUBBLE_MAX_FILMS) + " in one scene: mark the others' extras.bubble \"prop\": true");
-    const std::vector<uint32_t> first = surface_.filmFirstPatches();
+        throw InputError(name + ": " + std::to_string(films.size()) + " films (mesh nodes), at most " + std::to_string(BUBBLE_MAX_FILMS) +
+                         " in one scene: mark the others' extras.bubble \"prop\": true");
+    const std::vector<uint32_t> first = surface.filmFirstPatches();
     std::vector<FilmOverrides> out;
     for (size_t f = 0; f < films.size(); ++f) {
         FilmOverrides o;
-        for (const SceneFilm& scene : scene_file_.settings.films)
-            if (scene.node == films[f].node) o = scene.overrides;
+        for (const SceneFilm& film : scene.films)
+            if (film.node == films[f].node) o = film.overrides;
         o.first_patch = first[f];
         out.push_back(o);
     }
@@ -324,6 +324,7 @@ BubbleRenderer& Simulation::renderer(const RenderSettings& settings, const std::
     if (!renderer_) {
         renderer_ = std::make_unique<BubbleRenderer>(*context_, surface_.limit, sceneFilmLuts(scene_file_.settings), kDisplayFormat,
                                                      settings, environment);
+        renderer_->setFilms(surface_.filmFirstPatches());
         if (gpu_burst_)
             burst_drawn_ = std::make_unique<vk::Buffer>(*context_, GpuBurstEngine::drawBytes(grid_), GpuBurstEngine::kDrawUsage,
                                                         vk::MemoryUse::GpuOnly);

@@ -31,6 +31,10 @@ namespace bubble {
 class GpuFluidSolver;
 class GpuBurstEngine;
 
+// The scene's films (its mesh nodes' settings) over the surface's patches, for
+// FluidParams::films; InputError naming the scene `name` beyond BUBBLE_MAX_FILMS.
+std::vector<FilmOverrides> sceneFilmOverrides(const SceneSettings& scene, const SubdivisionSurface& surface, const std::string& name);
+
 class Simulation {
 public:
     // Reads the scene, resolves the settings over it (InputError, SettingError), builds the grid
@@ -133,7 +137,6 @@ public:
 
 private:
     FluidGrid checkedGrid() const; // within the memory limit (InputError)
-    std::vector<FilmOverrides> filmOverrides() const; // the scene's films over the grid's patches
     void restart(const FluidState& state);
     std::vector<glm::vec4> burstRecord() const;
 
