@@ -189,5 +189,26 @@ TEST(HighlightReach, ListsEveryTriangleWhereTheLobeShows) {
     EXPECT_TRUE(litTriangles(d, 0, vertices, normals, eye, sun, 0.0f).near.empty()); // no sun, no highlight
 }
 
+TEST(DetailLevels, PatchRangesCutFacingRangesToOneFilm) {
+    const DetailLevels d = buildDetailLevels(spherePatches(), kPatches, kQuads);
+    const uint32_t level = 1;
+    const DetailLevels::Level& l = d.levels[level];
+    const uint32_t per_patch = l.index_count / kPatches;
+    const std::vector<IndexRange> all = {{l.first_index, l.index_count}};
+    // Patches 2 to 4 of one run of all six; a run of patches 0-1 and 3-5 cut to 1-3: 1 and 3.
+    const std::vector<IndexRange> middle = patchRanges(d, level, all, 2, 5);
+    ASSERT_EQ(middle.size(), 1u);
+    EXPECT_EQ(middle[0].first, l.first_index + 2 * per_patch);
+    EXPECT_EQ(middle[0].count, 3 * per_patch);
+    const std::vector<IndexRange> split = {{l.first_index, 2 * per_patch}, {l.first_index + 3 * per_patch, 3 * per_patch}};
+    const std::vector<IndexRange> cut = patchRanges(d, level, split, 1, 4);
+    ASSERT_EQ(cut.size(), 2u);
+    EXPECT_EQ(cut[0].first, l.first_index + per_patch);
+    EXPECT_EQ(cut[0].count, per_patch);
+    EXPECT_EQ(cut[1].first, l.first_index + 3 * per_patch);
+    EXPECT_EQ(cut[1].count, per_patch);
+    EXPECT_TRUE(patchRanges(d, level, split, 2, 3).empty());
+}
+
 } // namespace
 } // namespace bubble

@@ -283,6 +283,30 @@ TEST(QuadRecovery, LeavesTrianglesThatMakeNoGoodQuad) {
     EXPECT_EQ(mesh.quads, 0);
 }
 
+TEST(QuadRecovery, KeepsEachFilmsFacesTogetherAndPairsNoTwoFilms) {
+    // A strip of two unit squares, each written as two triangles; each square's first triangle
+    // belongs to film 1, its second to film 0 (interleaved, as a scene's nodes never are): no
+    // quad mixes films, and the faces come film by film.
+    PolygonSoup soup;
+    soup.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}};
+    soup.faces = {{{0, 1, 4}, true}, {{0, 4, 3}, true}, {{1, 2, 5}, true}, {{1, 5, 4}, true}};
+    soup.films = {{0, "a"}, {1, "b"}};
+    soup.face_film = {1, 0, 1, 0};
+    const BaseMesh mesh = buildBaseMesh(soup, "two films");
+    EXPECT_EQ(mesh.films, 2u);
+    ASSERT_EQ(mesh.face_film.size(), mesh.faces.size());
+    EXPECT_TRUE(std::is_sorted(mesh.face_film.begin(), mesh.face_film.end()));
+    // One film's two triangles share a vertex, no edge: nothing pairs, every face stays a triangle.
+    EXPECT_EQ(mesh.quads, 0);
+    EXPECT_EQ(mesh.triangles, 4);
+    // One film: the faces as before, in their order.
+    soup.films.clear();
+    soup.face_film.clear();
+    const BaseMesh one = buildBaseMesh(soup, "one film");
+    EXPECT_EQ(one.quads, 2);
+    EXPECT_EQ(one.face_film, std::vector<uint32_t>(one.faces.size(), 0u));
+}
+
 TEST(Welding, JoinsSeamCopiesWithinARelativeTolerance) {
     PolygonSoup soup;
     // Two triangles of a unit square, with the diagonal's vertices duplicated (a UV seam) and
