@@ -38,7 +38,7 @@ void FilmBurst::advance(double seconds) {
     // small fraction of a step: stop when the front does.
     uint32_t swept = engine_.swept();
     clock_.advance(seconds, [&](const gpu::BurstPush& p) {
-        if (swept == grid_.interiorCount() || idle_sub_steps_ > 2 * clock_.crossingSubSteps() + BUBBLE_BURST_RELAX_PASSES) return false;
+        if (swept == grid_.interiorCount() || idle_sub_steps_ > idleLimit()) return false;
         engine_.subStep(p);
         const uint32_t now = engine_.swept();
         idle_sub_steps_ = now == swept ? idle_sub_steps_ + 1 : 0;

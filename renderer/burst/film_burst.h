@@ -1,7 +1,8 @@
 #pragma once
 // A run's burst, for simulate, render and the viewer: what starts it (the film thinning below
 // the rupture thickness, the scheduled poke, the user's pokes), its clock and its passes on an
-// engine. While it runs the flow stands still: the burst takes milliseconds.
+// engine. While it runs the flow stands still: the burst takes milliseconds (in a scene of
+// several films the others flow on once its front has stopped: Simulation::flowResumed).
 #include "burst/burst_clock.h"
 #include "burst/burst_engine.h"
 
@@ -36,12 +37,16 @@ public:
     std::vector<gpu::BurstPush> plan(double seconds);
     bool started() const { return clock_.started(); }
     bool gone() { return clock_.started() && engine_.swept() == grid_.interiorCount(); }
+    // The front has swept no cell for longer than the slowest cell takes: what it has not
+    // reached (another film of the scene) it never will.
+    bool frontStopped() const { return clock_.started() && idle_sub_steps_ > idleLimit(); }
     // Simulated time: the burst's start plus its clock, or `flow_time` before it starts.
     double time(double flow_time) const { return started() ? clock_.startTime() + clock_.clock() : flow_time; }
     const BurstClock& clock() const { return clock_; }
     void reset();
 
 private:
+    long idleLimit() const { return 2 * clock_.crossingSubSteps() + BUBBLE_BURST_RELAX_PASSES; }
     const FluidGrid& grid_;
     BurstClock clock_;
     BurstEngine& engine_;

@@ -132,16 +132,24 @@ StepReport Simulation::step(long n) {
     return report;
 }
 
-bool Simulation::bursting() const { return burst_ && burst_->started(); }
+bool Simulation::bursting() const { return burst_ && burst_->started() && !flowResumed(); }
+bool Simulation::flowResumed() const {
+    return burst_ && surface_.films.size() > 1 && burst_->frontStopped() && !burst_->gone();
+}
 std::optional<double> Simulation::burstStart() const {
-    return bursting() ? std::optional<double>(burst_->clock().startTime()) : std::nullopt;
+    return burst_ && burst_->started() ? std::optional<double>(burst_->clock().startTime()) : std::nullopt;
 }
 
 bool Simulation::gone() const { return burst_ && burst_->gone(); }
 
 double Simulation::time() const {
-    const double flow_time = start_.time + double(flow_steps_) * params_.dt; // the solver's clock, without reading its state back
-    return burst_ ? burst_->time(flow_time) : flow_time;
+    return timeAfterFlow(start_.time + double(flow_steps_) * params_.dt); // the solver's clock, without reading its state back
+}
+
+double Simulation::timeAfterFlow(double flow_time) const {
+    if (!burst_ || !burst_->started()) return flow_time;
+    // Flowing on after the burst: the flow's time since, after the burst's milliseconds.
+    return flowResumed() ? flow_time + burst_->clock().clock() : burst_->time(flow_time);
 }
 
 nlohmann::json Simulation::runRecord() const {
@@ -224,7 +232,7 @@ Simulation::Figures Simulation::figures(double above_nm) const {
         f.films.push_back(filmFigures(grid_, params_, s.cells, above_nm, &record, range));
         f.film_bursts.push_back(burst_ ? burstFigures(grid_, params_, burst_->clock(), record, s.cells, range) : BurstFigures{});
     }
-    f.time_s = burst_ ? burst_->time(s.time) : s.time;
+    f.time_s = timeAfterFlow(s.time);
     return f;
 }
 
@@ -239,7 +247,7 @@ nlohmann::json Simulation::stats() const {
     const FluidState end = state();
     const auto [div_before, div_after] = flow_steps_ > 0 ? solver_->divergenceBeforeAfter() : std::pair{0.0, 0.0};
     nlohmann::json stats = runRecord();
-    const bool burst_started = bursting();
+    const bool burst_started = burstStart().has_value();
     stats.update({
         {"solver", gpu_ ? "gpu" : "cpu"},
         {"device", context_ ? std::string(context_->properties().deviceName) : std::string("cpu reference")},
@@ -334,9 +342,9 @@ BubbleRenderer& Simulation::renderer(const RenderSettings& settings, const std::
 
 void Simulation::draw(const OrbitCamera& camera, const vk::OffscreenTarget& target, bool droplets, bool for_readback) {
     BubbleRenderer& r = renderer();
-    const bool burst = bursting();
+    const bool burst = burstStart().has_value(); // its record keeps what it swept gone, after it too
     r.settings().burst = burst;
-    r.settings().droplets = burst && droplets && burst_params_.droplets ? uint32_t(grid_.cellCount()) : 0u;
+    r.settings().droplets = bursting() && droplets && burst_params_.droplets ? uint32_t(grid_.cellCount()) : 0u;
     const vk::Buffer& drawn = burst ? *burst_drawn_ : gpu_->currentState();
     const VkExtent2D extent{target.width(), target.height()};
     context_->submitOnce([&](VkCommandBuffer cmd) {

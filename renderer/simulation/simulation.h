@@ -50,7 +50,11 @@ public:
     // One flow step, or the burst's clock `seconds` on (what `render`'s frames do with its slowdown).
     StepReport flowStep();
     void advanceBurst(double seconds);
+    // While the film bursts the flow stands still; in a scene of several films the others flow
+    // on once the burst's front has stopped (its own film swept, the others out of its reach),
+    // and the burst's record keeps what it swept gone. One burst a run.
     bool bursting() const;
+    bool flowResumed() const;
     bool gone() const;
 
     const SimulationSettings& settings() const { return settings_; }
@@ -139,6 +143,7 @@ private:
     FluidGrid checkedGrid() const; // within the memory limit (InputError)
     void restart(const FluidState& state);
     std::vector<glm::vec4> burstRecord() const;
+    double timeAfterFlow(double flow_time) const; // the simulated time, after the flow's time `flow_time`
 
     SimulationSettings settings_;
     SceneFile scene_file_;

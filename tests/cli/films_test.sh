@@ -39,6 +39,19 @@ for f in (large, medium):
     assert abs(f["volume_end"] / f["volume_start"] - 1) < 1e-6, f
 PY
 
+# The others flow on once the burst's front has stopped: after as many flow steps, the large and
+# the medium bubble are as they are without any burst.
+steps=$(python3 -c "import json, sys; print(json.load(open(sys.argv[1]))['steps_total'])" "$SCRATCH/burst.json")
+expect 0 '"films"' -- "$BUBBLE" simulate "$SCENES/bubbles.gltf" --resolution 16 --steps "$steps" --stats "$SCRATCH/unburst.json"
+check "the unburst films flowed on as without the burst ($steps flow steps of 20)" python3 - "$SCRATCH/burst.json" "$SCRATCH/unburst.json" "$steps" <<'PY'
+import json, sys
+burst, unburst = (json.load(open(p))["films"] for p in sys.argv[1:3])
+assert 10 < int(sys.argv[3]) < 20
+for a, b in zip(burst[:2], unburst[:2]):
+    for key in ("thickness_min_nm", "thickness_max_nm", "volume_end", "surfactant_end"):
+        assert abs(a[key] / b[key] - 1) < 1e-6, (a["name"], key, a[key], b[key])
+PY
+
 # Node keys: a film's own ones, the scene's refused on a node, props left out.
 python3 - "$SCENES/bubbles.gltf" "$SCRATCH" <<'PY'
 import json, sys
