@@ -70,8 +70,9 @@ struct ViewerInput {
     ViewerPanel* panel = nullptr;
 };
 
-// Ray against the tessellated surface (Moller-Trumbore); the nearest hit's distance, or < 0.
-float pick(const std::vector<glm::vec3>& v, const std::vector<uint32_t>& idx, glm::vec3 o, glm::vec3 d) {
+// Ray against the tessellated surface (Moller-Trumbore); the nearest hit's distance, or < 0,
+// and a vertex of the triangle it hit (`vertex`).
+float pick(const std::vector<glm::vec3>& v, const std::vector<uint32_t>& idx, glm::vec3 o, glm::vec3 d, uint32_t* vertex = nullptr) {
     float best = -1;
     for (size_t t = 0; t + 2 < idx.size(); t += 3) {
         const glm::vec3 a = v[idx[t]], e1 = v[idx[t + 1]] - a, e2 = v[idx[t + 2]] - a;
@@ -85,7 +86,10 @@ float pick(const std::vector<glm::vec3>& v, const std::vector<uint32_t>& idx, gl
         const float w = glm::dot(d, q) / det;
         if (w < 0 || u + w > 1) continue;
         const float dist = glm::dot(e2, q) / det;
-        if (dist > 0 && (best < 0 || dist < best)) best = dist;
+        if (dist > 0 && (best < 0 || dist < best)) {
+            best = dist;
+            if (vertex) *vertex = idx[t];
+        }
     }
     return best;
 }
@@ -153,6 +157,8 @@ int runView(const Arguments& arguments) {
         .check(simulation.max_memory_bytes, flagName);
     const FluidGrid grid = buildFluidGrid(surface, params.resolution);
     params.films = sceneFilmOverrides(scene_settings, surface, scene);
+    const std::vector<uint32_t> film_of_patch = filmOfPatch(params, grid.patches);
+    uint32_t picked_vertex = 0;
     // The panel's sliders show what the model makes of the defaults.
     params.viscosity = modelViscosity(params);
     params.gravity = modelGravity(params);
@@ -292,8 +298,13 @@ int runView(const Arguments& arguments) {
         auto filmAt = [&](double x, double y) -> std::optional<glm::vec3> {
             glm::vec3 origin, direction;
             camera.ray(float(x) / extent.width, float(y) / extent.height, aspect, origin, direction);
-            const float t = pick(renderer.vertices(), renderer.indices(), origin, direction);
+            const float t = pick(renderer.vertices(), renderer.indices(), origin, direction, &picked_vertex);
             return t > 0 ? std::optional(origin + t * direction) : std::nullopt;
+        };
+        // The film of the patch the last pick hit (the tessellation's vertices are patch-major).
+        auto pickedFilm = [&] {
+            const uint32_t side = renderer.tessellation() + 1;
+            return int(film_of_patch[std::min<size_t>(picked_vertex / (side * side), film_of_patch.size() - 1)]);
         };
         std::optional<glm::vec3> poke;
         if (input.burst_click) {
@@ -306,7 +317,8 @@ int runView(const Arguments& arguments) {
                 const glm::mat4 v = camera.view();
                 const glm::vec3 right(v[0][0], v[1][0], v[2][0]), up(v[0][1], v[1][1], v[2][1]);
                 const glm::vec3 drag = (dx * right - dy * up) * (40.0f * radius / float(extent.height));
-                step_input.splats.push_back({*grabbed, 0.18f * radius, drag / std::max(float(params.dt), 1e-3f)});
+                // It stirs the film under the pointer alone, not a neighbour within its reach.
+                step_input.splats.push_back({*grabbed, 0.18f * radius, drag / std::max(float(params.dt), 1e-3f), pickedFilm()});
             }
         }
         if (input.debug_view >= 0) renderer.settings().debug_view = uint32_t(input.debug_view);

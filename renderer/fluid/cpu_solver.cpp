@@ -33,6 +33,7 @@ struct KernelArrays {
     const vec4* op = nullptr;        // the multigrid's operator, every level
     const vec4* cell_coefficients = nullptr; // the film's, every level
     const AirWave* air = nullptr;            // the air flow's waves
+    const uint32_t* film_of_patch = nullptr; // FluidParams::films's film of each patch
     uint32_t* aggregates = nullptr;          // the aggregate levels' tables and operator entries
 };
 
@@ -64,6 +65,7 @@ float Kernels::loadIterate(int i) { return a.pressure[i]; }
 float Kernels::loadRhs(int i) { return a.rhs[i]; }
 void Kernels::storeRhs(int i, float value) { a.rhs[i] = value; }
 vec4 Kernels::loadCellPosition(int i) { return a.grid->cell_pos[size_t(i)]; }
+uint Kernels::loadCellFilm(int i) { return a.film_of_patch[uint(i) / uint(fluidCellsPerPatch(a.grid->n))]; }
 vec4 Kernels::loadCellInverseMetric(int i) { return a.grid->cell_inv[size_t(i)]; }
 vec4 Kernels::loadCellTangentU(int i) { return a.grid->cell_pu[size_t(i)]; }
 vec4 Kernels::loadCellTangentV(int i) { return a.grid->cell_pv[size_t(i)]; }
@@ -88,6 +90,8 @@ CpuFluidSolver::CpuFluidSolver(const FluidGrid& grid, const FluidParams& params)
     k_->a.op = operator_.data();
     k_->a.aggregates = aggregates_.data();
     k_->a.cell_coefficients = cell_coefficients_.data();
+    film_of_patch_ = filmOfPatch(params, grid.patches);
+    k_->a.film_of_patch = film_of_patch_.data();
     setState(initialFluidState(grid, params));
 }
 

@@ -51,6 +51,7 @@ private:
     std::vector<glm::vec4> operator_, cell_coefficients_; // the multigrid's operator and the film's coefficients, every level
     std::vector<uint32_t> aggregates_; // the aggregate levels' tables, with the operator's entries
     FilmCoarseLevels film_coarse_;
+    std::vector<uint32_t> film_of_patch_;
     std::unique_ptr<Kernels> k_;
     StepReport report_;
 

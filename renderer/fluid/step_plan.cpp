@@ -146,7 +146,7 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
     p.splat_count = uint(input.splats.size());
     for (uint k = 0; k < p.splat_count; ++k) {
         p.splat_pos[k] = vec4(input.splats[k].position, input.splats[k].radius);
-        p.splat_force[k] = vec4(input.splats[k].force, 0.0f);
+        p.splat_force[k] = vec4(input.splats[k].force, float(input.splats[k].film + 1));
     }
     // Flux = kappa h^3 (gravity . tangent): scaled so the mean film drains at `drainage`.
     c.drain_kappa = (params.seed_faithful || !stam || h_mean <= 0)

@@ -14,6 +14,7 @@ struct Splat {
     glm::vec3 position;  // world
     float radius;        // world
     glm::vec3 force;     // world, per unit mass: the drag direction times strength
+    int film = -1;       // the only film it stirs (FluidParams::films), -1: every film
 };
 
 struct StepInput {

@@ -86,7 +86,7 @@ BUBBLE_GPU_BEGIN
 struct FluidPush {
     vec4 gravity;        // world gravity direction (xyz, unit), magnitude in w (m/s^2)
     vec4 splat_pos[BUBBLE_FLUID_MAX_SPLATS];   // world centre (xyz), radius (w)
-    vec4 splat_force[BUBBLE_FLUID_MAX_SPLATS]; // world force per unit mass (xyz)
+    vec4 splat_force[BUBBLE_FLUID_MAX_SPLATS]; // world force per unit mass (xyz), the film it stirs + 1 (w; 0: all)
     uint n;              // cells per patch side
     uint patches;
     uint splat_count;

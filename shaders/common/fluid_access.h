@@ -14,6 +14,7 @@ float loadIterate(int i);   // the multigrid's iterate, any level (the pressure 
 float loadRhs(int i);       // the multigrid's right-hand side, any level
 void storeRhs(int i, float value); // a restriction's right-hand side of a coarser level
 vec4 loadCellPosition(int i);      // world position (xyz), sqrt g (w)
+uint loadCellFilm(int i);          // the film (FluidParams::films) of interior cell i
 vec4 loadCellInverseMetric(int i); // g^11, g^12, g^22, height against gravity
 vec4 loadCellTangentU(int i);      // dP/du (xyz)
 vec4 loadCellTangentV(int i);      // dP/dv (xyz)

@@ -70,6 +70,8 @@ vec2 splatForce(FluidPush pc, int i) {
     vec3 position = vec3(loadCellPosition(i));
     vec2 force = vec2(0.0f);
     for (uint k = 0u; k < splatCount(pc); ++k) {
+        uint film = uint(pc.splat_force[k].w); // the film it stirs + 1; 0: all
+        if (film != 0u && loadCellFilm(i) + 1u != film) continue;
         vec3 d = position - vec3(pc.splat_pos[k]);
         float r = pc.splat_pos[k].w;
         float w = exp(-dot(d, d) / (r * r));

@@ -226,6 +226,8 @@ uint filmOfPatch(uint patch_id) {
     return film;
 }
 
+uint loadCellFilm(int i) { return filmOfPatch(uint(i) / uint(fluidCellsPerPatch(pc.n))); }
+
 // reduceToPartials per film: the workgroup's sums of `value` over the invocations of each film
 // (an invocation's cells lie in patch gl_GlobalInvocationID.z), film f's at 2 f groups on.
 void reduceFilmTotals(vec2 value) {

@@ -164,6 +164,34 @@ TEST_F(GpuTest, FilmsKeepTheirOwnTotalsAsCpuDoes) {
     for (size_t f = 0; f < 2; ++f) EXPECT_NEAR(surfactant[f] / g.surfactant_targets[f], 1.0, 1e-5) << "film " << f;
 }
 
+// A splat that stirs one film (the viewer's, under the pointer) moves no cell of the other on
+// its first step's forces: the same on both solvers, and not what a splat on every film does.
+TEST_F(GpuTest, SplatStirsItsFilmAloneAsCpuDoes) {
+    const Scene s = load("cube.gltf", 16);
+    FluidParams params;
+    params.resolution = 16;
+    params.air_flow = 0; // no other force
+    FilmOverrides second;
+    second.first_patch = s.grid.patches / 2;
+    params.films = {FilmOverrides{}, second};
+    auto stepped = [&](int film) {
+        StepInput in = stir();
+        in.splats[0].film = film;
+        CpuFluidSolver cpu(s.grid, params);
+        GpuFluidSolver gpu(context(), s.grid, params);
+        cpu.step(in);
+        gpu.step(in);
+        expectWithin(compare(s.grid, cpu.state(), gpu.state()), 5e-5, "splat on film " + std::to_string(film));
+        return cpu.state();
+    };
+    const FluidState one = stepped(1), every = stepped(-1);
+    double differ = 0;
+    forEachInterior(s.grid, [&](int, int, int, int i) {
+        differ = std::max(differ, double(glm::length(glm::vec2(one.cells[size_t(i)]) - glm::vec2(every.cells[size_t(i)]))));
+    });
+    EXPECT_GT(differ, 1e-6);
+}
+
 // Profiling times every dispatch of a step, by pass and level, and leaves the flow as it is.
 TEST_F(GpuTest, ProfiledStepsTimeEveryPassAndGiveTheSameFlow) {
     const Scene s = load("cube.gltf", 16);
