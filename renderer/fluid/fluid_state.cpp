@@ -54,7 +54,7 @@ constexpr char kMagic[8] = {'B', 'U', 'B', 'F', 'L', 'O', 'W', '\0'};
 // 3: whole-file checksum, geometry fingerprint, physics settings; 4: the field table's planes;
 // 5: the chemomechanical film's settings and the model; 6: the film's cell coefficients of the
 // coarser multigrid levels; 7: the shot's timing
-constexpr uint32_t kVersion = 7;
+constexpr uint32_t kVersion = 8;
 
 uint64_t checksum(const void* data, size_t bytes, uint64_t h = 1469598103934665603ull) {
     const auto* p = static_cast<const unsigned char*>(data);
@@ -85,6 +85,7 @@ struct Header {
     uint64_t file_checksum; // FNV-1a of the whole file with this field zero
     uint64_t shot_recorded; // 1: a shot's frame, with its timing (ShotTiming) below
     uint64_t shot_steps_per_frame, shot_prewarm, shot_first_number;
+    uint64_t film_count; // the films' (volume, surfactant) targets, doubles, follow the payload's arrays
 };
 
 // The field table's layout (names and components, state_fields.h): a state written with another
@@ -342,6 +343,8 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     h.cell_count = state.cells.size();
     h.pressure_count = state.pressure.size();
     h.coefficient_count = state.coarse_film_coefficients.size();
+    if (state.volume_targets.size() != state.surfactant_targets.size()) throw std::logic_error("saveFluidState: film targets differ");
+    h.film_count = state.volume_targets.size();
     if (info.shot) {
         h.shot_recorded = 1;
         h.shot_steps_per_frame = info.shot->steps_per_frame;
@@ -357,6 +360,9 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     append(state.pressure);
     append(state.pressure_previous);
     append(state.coarse_film_coefficients);
+    std::vector<double> targets;
+    for (size_t f = 0; f < h.film_count; ++f) targets.insert(targets.end(), {state.volume_targets[f], state.surfactant_targets[f]});
+    append(targets);
     h.file_checksum = fileChecksum(h, std::string_view(file).substr(sizeof h));
     std::memcpy(file.data(), &h, sizeof h);
     writeFileAtomically(path, file);
@@ -379,10 +385,12 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     const size_t cells = size_t(h.patches) * (h.resolution + 2) * (h.resolution + 2);
     const size_t state_size = cells * BUBBLE_STATE_PLANES;
     // The coarser levels hold fewer cells than the grid; the grid's check below pins their count.
-    if (h.cell_count != state_size || h.pressure_count != cells || h.coefficient_count >= cells)
+    if (h.cell_count != state_size || h.pressure_count != cells || h.coefficient_count >= cells || h.film_count == 0 ||
+        h.film_count > BUBBLE_MAX_FILMS)
         fail("checkpoint sizes are inconsistent");
     const std::string_view payload = std::string_view(bytes).substr(sizeof h);
-    const size_t payload_bytes = state_size * sizeof(glm::vec4) + 2 * cells * sizeof(float) + h.coefficient_count * sizeof(glm::vec2);
+    const size_t payload_bytes = state_size * sizeof(glm::vec4) + 2 * cells * sizeof(float) + h.coefficient_count * sizeof(glm::vec2) +
+                                 2 * h.film_count * sizeof(double);
     if (payload.size() < payload_bytes) fail("checkpoint is truncated");
     if (payload.size() > payload_bytes) fail("checkpoint has trailing bytes");
     if (fileChecksum(h, payload) != h.file_checksum) fail("checkpoint checksum does not match (corrupt file)");
@@ -392,6 +400,9 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
         fail("checkpoint is for " + std::to_string(h.patches) + " patches at " + std::to_string(h.resolution) +
              " cells, the scene has " + std::to_string(expected.patches) + " patches at " + std::to_string(expected.resolution));
     if (h.coefficient_count != 0 && h.coefficient_count != expected.coarse_cells) fail("checkpoint sizes are inconsistent");
+    if (const size_t films = filmPhysics(expected.physics, h.patches).size(); h.film_count != films)
+        fail("checkpoint holds " + std::to_string(h.film_count) + " films, the scene has " + std::to_string(films) +
+             " (its mesh nodes that are not props)");
     if (h.field_table != fieldTableFingerprint())
         fail("checkpoint holds other state fields than this bubble's (written by another version)");
     if (h.geometry_fingerprint != expected.geometry_fingerprint)
@@ -441,12 +452,6 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     s.pressure_previous.resize(cells);
     s.steps = h.steps;
     s.time = h.time;
-    // The file keeps the films' totals; a scene of several films takes each film's from its
-    // cells (resumeFilmTargets).
-    if (filmPhysics(expected.physics, h.patches).size() == 1) {
-        s.volume_targets = {h.volume_target};
-        s.surfactant_targets = {h.surfactant_target};
-    }
     const char* p = payload.data();
     const size_t state_bytes = state_size * sizeof(glm::vec4);
     std::memcpy(s.cells.data(), p, state_bytes);
@@ -454,6 +459,18 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     std::memcpy(s.pressure_previous.data(), p + state_bytes + cells * sizeof(float), cells * sizeof(float));
     s.coarse_film_coefficients.resize(h.coefficient_count);
     std::memcpy(s.coarse_film_coefficients.data(), p + state_bytes + 2 * cells * sizeof(float), h.coefficient_count * sizeof(glm::vec2));
+    std::vector<double> targets(2 * h.film_count);
+    std::memcpy(targets.data(), p + state_bytes + 2 * cells * sizeof(float) + h.coefficient_count * sizeof(glm::vec2),
+                targets.size() * sizeof(double));
+    for (size_t f = 0; f < h.film_count; ++f) {
+        const double volume = targets[2 * f], surfactant = targets[2 * f + 1];
+        if (!(std::isfinite(volume) && volume > 0 && volume < 1e30))
+            fail("checkpoint film " + std::to_string(f) + "'s volume " + number(volume) + " is not a positive volume");
+        if (!(std::isfinite(surfactant) && surfactant >= 0 && surfactant < 1e30))
+            fail("checkpoint film " + std::to_string(f) + "'s surfactant " + number(surfactant) + " is not a valid amount");
+        s.volume_targets.push_back(volume);
+        s.surfactant_targets.push_back(surfactant);
+    }
     for (const auto& c : s.cells)
         if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w))
             fail("checkpoint holds non-finite values");

@@ -116,8 +116,7 @@ CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params);
 // InputError naming the file and what differs (grid, geometry, a physics setting) or is wrong.
 void saveFluidState(const std::string& path, const FluidState& state, const CheckpointInfo& info);
 FluidState loadFluidState(const std::string& path, const CheckpointInfo& expected);
-// A checkpoint keeps the films' totals together: with several films, each film's targets are
-// its amounts in the loaded cells (which the corrections kept to float rounding).
+// A state without its films' targets (one made by hand) takes each film's amounts in its cells.
 void resumeFilmTargets(FluidState& state, const FluidGrid& grid, const FluidParams& params);
 // The same from bytes in memory (the fuzz target's entry).
 FluidState parseFluidState(const std::string& name, const std::string& bytes, const CheckpointInfo& expected);

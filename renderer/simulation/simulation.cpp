@@ -321,8 +321,7 @@ CheckpointInfo Simulation::checkpointInfo() const { return bubble::checkpointInf
 void Simulation::saveState(const std::string& path, const CheckpointInfo& info) const { saveFluidState(path, state(), info); }
 
 void Simulation::loadState(const std::string& path, const CheckpointInfo& info) {
-    FluidState loaded = loadFluidState(path, info);
-    resumeFilmTargets(loaded, grid_, params_);
+    const FluidState loaded = loadFluidState(path, info);
     if (burst_) burst_->reset();
     restart(loaded);
 }

@@ -52,6 +52,13 @@ for a, b in zip(burst[:2], unburst[:2]):
         assert abs(a[key] / b[key] - 1) < 1e-6, (a["name"], key, a[key], b[key])
 PY
 
+# Resumed from a checkpoint (each film's targets in it), the films step as straight through.
+expect 0 '"films"' -- "$BUBBLE" simulate "$SCENES/bubbles.gltf" --resolution 16 --steps 6 --dump-cells "$SCRATCH/straight.csv"
+expect 0 '"films"' -- "$BUBBLE" simulate "$SCENES/bubbles.gltf" --resolution 16 --steps 3 --save-state "$SCRATCH/half.bin"
+expect 0 '"films"' -- "$BUBBLE" simulate "$SCENES/bubbles.gltf" --resolution 16 --steps 3 --load-state "$SCRATCH/half.bin" \
+    --dump-cells "$SCRATCH/resumed.csv"
+check "three films resumed from a checkpoint step as straight through, byte for byte" cmp -s "$SCRATCH/straight.csv" "$SCRATCH/resumed.csv"
+
 # Node keys: a film's own ones, the scene's refused on a node, props left out.
 python3 - "$SCENES/bubbles.gltf" "$SCRATCH" <<'PY'
 import json, sys
