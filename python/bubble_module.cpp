@@ -118,6 +118,21 @@ public:
     py::array_t<double> velocityWorld() const { return vectors(sim_->velocityWorld(), cells(3)); }
     py::array_t<double> cellPositions() const { return vectors(sim_->cellPositions(), cells(3)); }
     py::dict stats() const { return py::module_::import("json").attr("loads")(sim_->stats().dump()); }
+    // The scene's films (its mesh nodes) in node order, each with its patches: the arrays' first
+    // axis from `first_patch` to `patch_end` is that film's.
+    py::list films() const {
+        py::list out;
+        const std::vector<FilmPhysics> ranges = sim_->filmRanges();
+        for (size_t f = 0; f < ranges.size(); ++f) {
+            py::dict film;
+            film["node"] = sim_->films()[f].node;
+            film["name"] = sim_->films()[f].name;
+            film["first_patch"] = ranges[f].first_patch;
+            film["patch_end"] = ranges[f].patch_end;
+            out.append(film);
+        }
+        return out;
+    }
     py::object render(const std::optional<std::string>& path, int width, int height) {
         std::vector<float> rgba;
         {
@@ -189,6 +204,7 @@ PYBIND11_MODULE(bubble, m) {
         .def("velocity_world", &PySimulation::velocityWorld)
         .def("cell_positions", &PySimulation::cellPositions)
         .def("stats", &PySimulation::stats)
+        .def("films", &PySimulation::films)
         .def("render", &PySimulation::render, py::arg("path") = py::none(), py::arg("width") = 1280, py::arg("height") = 720)
         .def("export_gltf", &PySimulation::exportGltf, py::arg("path"), py::arg("tessellation") = 16, py::arg("texture_bits") = 16)
         .def("save_state", &PySimulation::saveState, py::arg("path"))

@@ -121,3 +121,15 @@ def test_step_releases_the_gil():
         longest, last = max(longest, now - last), now
     worker.join()
     assert longest < 0.5 * took[0], (longest, took[0])
+
+
+def test_films_are_patch_ranges_of_the_arrays():
+    s = bubble.Simulation(os.path.join(SCENES, "bubbles.gltf"), resolution=16)
+    films = s.films()
+    assert [(f["node"], f["name"]) for f in films] == [(0, "large"), (1, "medium"), (2, "small")]
+    assert films[0]["first_patch"] == 0 and films[-1]["patch_end"] == s.thickness_nm().shape[0]
+    assert all(a["patch_end"] == b["first_patch"] for a, b in zip(films, films[1:]))
+    s.step(2)
+    h = s.thickness_nm()
+    small = h[films[2]["first_patch"]:films[2]["patch_end"]]
+    assert abs(float(small.max()) - s.stats()["films"][2]["thickness_max_nm"]) < 1e-3
