@@ -147,10 +147,12 @@ bool gltf::isProp(const Validator& check, const tinygltf::Node& node, const std:
     if (!node.extras.IsObject() || !node.extras.Has("bubble")) return false;
     const tinygltf::Value& b = node.extras.Get("bubble");
     if (!b.IsObject()) check.fail(where + ".extras.bubble", "must be an object");
-    if (!b.Has("prop")) return false;
-    if (!b.Get("prop").IsBool()) check.fail(where + ".extras.bubble.prop", "must be true or false, not a " +
-                                                       std::string(b.Get("prop").IsNumber() ? "number" : "string or object"));
-    return b.Get("prop").Get<bool>();
+    if (!b.Has(kPropKey)) return false;
+    const tinygltf::Value& prop = b.Get(kPropKey);
+    if (!prop.IsBool())
+        check.fail(where + ".extras.bubble." + kPropKey,
+                   "must be true or false, not a " + std::string(prop.IsNumber() ? "number" : "string or object"));
+    return prop.Get<bool>();
 }
 
 PolygonSoup gltf::buildSoup(const std::string& file, const tinygltf::Model& model) {

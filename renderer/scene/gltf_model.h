@@ -136,7 +136,9 @@ std::shared_ptr<const MeshRig> buildMeshRig(const Validator& check, const tinygl
 // The scene's root nodes (the default scene's, else every node that is no one's child).
 std::vector<int> rootNodes(const Validator& check, const tinygltf::Model& model);
 
-// Whether the node's extras.bubble says "prop": true (a mesh that is no film: not simulated).
+// Whether the node's extras.bubble says "prop": true (a mesh that is no film: neither simulated
+// nor drawn).
+inline constexpr const char* kPropKey = "prop";
 bool isProp(const Validator& check, const tinygltf::Node& node, const std::string& where);
 
 // World transforms of every node reached from the scene's roots.

@@ -62,13 +62,13 @@ void readFilms(const gltf::Validator& check, const tinygltf::Model& model, Scene
                 const std::string& key = item.key();
                 const nlohmann::json& v = item.value();
                 const std::string where = "nodes[" + std::to_string(node) + "].extras.bubble." + key;
-                if (key == kPropKey) continue; // gltf::isProp's
+                if (key == gltf::kPropKey) continue; // gltf::isProp's
                 const auto row = std::find_if(std::begin(kFilmSettings), std::end(kFilmSettings),
                                               [&](const FilmSetting& r) { return key == r.key; });
                 if (row == std::end(kFilmSettings)) {
                     std::string keys;
                     for (const FilmSetting& r : kFilmSettings) keys += std::string(keys.empty() ? "" : ", ") + r.key;
-                    check.fail(where, "is not a setting a film may have of its own (a film sets " + keys + " and " + kPropKey +
+                    check.fail(where, "is not a setting a film may have of its own (a film sets " + keys + " and " + gltf::kPropKey +
                                           "; the others are the scene's, in scene.extras.bubble)");
                 }
                 if (!v.is_number()) check.fail(where, "must be a number, not " + v.dump());

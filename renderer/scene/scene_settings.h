@@ -79,7 +79,6 @@ inline constexpr FilmSetting kFilmSettings[] = {
     {"surfactant", &FilmOverrides::surfactant},
     {"evaporation", &FilmOverrides::evaporation},
 };
-inline constexpr const char* kPropKey = "prop"; // a node's extras.bubble.prop: true makes it no film
 
 // A film of the scene: one mesh node that is not a prop, in node order.
 struct SceneFilm {
