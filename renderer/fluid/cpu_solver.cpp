@@ -33,6 +33,7 @@ struct KernelArrays {
     const vec4* op = nullptr;        // the multigrid's operator, every level
     const vec4* cell_coefficients = nullptr; // the film's, every level
     const AirWave* air = nullptr;            // the air flow's waves
+    const uint32_t* film_of_patch = nullptr; // FluidParams::films's film of each patch
     uint32_t* aggregates = nullptr;          // the aggregate levels' tables and operator entries
 };
 
@@ -64,6 +65,7 @@ float Kernels::loadIterate(int i) { return a.pressure[i]; }
 float Kernels::loadRhs(int i) { return a.rhs[i]; }
 void Kernels::storeRhs(int i, float value) { a.rhs[i] = value; }
 vec4 Kernels::loadCellPosition(int i) { return a.grid->cell_pos[size_t(i)]; }
+uint Kernels::loadCellFilm(int i) { return a.film_of_patch[uint(i) / uint(fluidCellsPerPatch(a.grid->n))]; }
 vec4 Kernels::loadCellInverseMetric(int i) { return a.grid->cell_inv[size_t(i)]; }
 vec4 Kernels::loadCellTangentU(int i) { return a.grid->cell_pu[size_t(i)]; }
 vec4 Kernels::loadCellTangentV(int i) { return a.grid->cell_pv[size_t(i)]; }
@@ -88,6 +90,8 @@ CpuFluidSolver::CpuFluidSolver(const FluidGrid& grid, const FluidParams& params)
     k_->a.op = operator_.data();
     k_->a.aggregates = aggregates_.data();
     k_->a.cell_coefficients = cell_coefficients_.data();
+    film_of_patch_ = filmOfPatch(params, grid.patches);
+    k_->a.film_of_patch = film_of_patch_.data();
     setState(initialFluidState(grid, params));
 }
 
@@ -108,6 +112,7 @@ void CpuFluidSolver::setState(const FluidState& state) {
     if (!state.coarse_film_coefficients.empty() && state.coarse_film_coefficients.size() != grid_.coarseLevelsCellCount())
         throw std::invalid_argument("CpuFluidSolver::setState: wrong film coefficient size");
     state_ = state;
+    resumeFilmTargets(state_, grid_, params_);
     state_.coarse_film_coefficients.clear(); // held in cell_coefficients_
     for (size_t i = 0; i < state.coarse_film_coefficients.size(); ++i)
         cell_coefficients_[coarse_first + i] = vec4(state.coarse_film_coefficients[i], 0.0f, 0.0f);
@@ -374,19 +379,28 @@ void CpuFluidSolver::project(const PassCoefficients& c) {
 }
 
 void CpuFluidSolver::correctVolume(const PassCoefficients& c) {
-    const double volume = filmVolume(grid_, state_.cells), surfactant = fieldIntegral(grid_, state_.cells, "surfactant");
-    report_.volume_before_correction = volume;
-    const float scale = volume > 0 ? float(state_.volume_target / volume) : 1.0f;
-    const float surfactant_scale = surfactant > 0 ? float(state_.surfactant_target / surfactant) : 1.0f;
-    const float evaporation = float(params_.evaporation);
-    forEachInterior(grid_, [&](int, int, int, int i) {
+    // Each film keeps its own volume and surfactant, and evaporates at its own rate.
+    const std::vector<FilmPhysics> films = filmPhysics(params_, grid_.patches);
+    const std::vector<uint32_t> film_of = filmOfPatch(params_, grid_.patches);
+    const std::vector<double> volumes = filmVolumes(grid_, params_, state_.cells);
+    const std::vector<double> surfactants = fieldIntegrals(grid_, params_, state_.cells, "surfactant");
+    std::vector<float> scale(films.size()), surfactant_scale(films.size()), evaporation(films.size());
+    report_.volume_before_correction = 0;
+    for (size_t f = 0; f < films.size(); ++f) {
+        report_.volume_before_correction += volumes[f];
+        scale[f] = volumes[f] > 0 ? float(state_.volume_targets[f] / volumes[f]) : 1.0f;
+        surfactant_scale[f] = surfactants[f] > 0 ? float(state_.surfactant_targets[f] / surfactants[f]) : 1.0f;
+        evaporation[f] = float(films[f].evaporation);
+    }
+    forEachInterior(grid_, [&](int p, int, int, int i) {
+        const uint32_t f = film_of[size_t(p)];
         for (uint32_t plane = 0; plane < BUBBLE_STATE_PLANES; ++plane) {
             vec4& s = state_.cells[size_t(i + planeOffset(plane))];
-            s = s * correctionFactor(c.planes[plane].correction, scale, surfactant_scale);
-            if (plane == 0) s.z = std::max(s.z - evaporation * c.push.dt, 0.0f);
+            s = s * correctionFactor(c.planes[plane].correction, scale[f], surfactant_scale[f]);
+            if (plane == 0) s.z = std::max(s.z - evaporation[f] * c.push.dt, 0.0f);
         }
     });
-    if (evaporation > 0) state_.volume_target = filmVolume(grid_, state_.cells);
+    if (anyEvaporation(params_)) state_.volume_targets = filmVolumes(grid_, params_, state_.cells);
 }
 
 void CpuFluidSolver::runPass(FluidPass pass, const StepInput& input) {

@@ -126,7 +126,7 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
     p.dt = float(params.dt);
     p.time = float(state.time);
     p.mode = forcesMode(params); // the advection's, which the CPU reference reads
-    const double h_mean = grid.area > 0 ? state.volume_target / grid.area : 0.0;
+    const double h_mean = grid.area > 0 ? state.volumeTarget() / grid.area : 0.0;
     p.h_reference = (params.seed_faithful || !stam) ? 0.0f : float(h_mean);
     p.buoyancy = (params.seed_faithful || !stam) ? 0.0f : float(params.buoyancy);
     FilmConstants& f = c.film;
@@ -146,7 +146,7 @@ PassCoefficients passCoefficients(const FluidGrid& grid, const FluidParams& para
     p.splat_count = uint(input.splats.size());
     for (uint k = 0; k < p.splat_count; ++k) {
         p.splat_pos[k] = vec4(input.splats[k].position, input.splats[k].radius);
-        p.splat_force[k] = vec4(input.splats[k].force, 0.0f);
+        p.splat_force[k] = vec4(input.splats[k].force, float(input.splats[k].film + 1));
     }
     // Flux = kappa h^3 (gravity . tangent): scaled so the mean film drains at `drainage`.
     c.drain_kappa = (params.seed_faithful || !stam || h_mean <= 0)

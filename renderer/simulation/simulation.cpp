@@ -30,6 +30,7 @@ Simulation::Simulation(SimulationSettings settings)
     : settings_(std::move(settings)), scene_file_(loadScene(settings_)), params_(resolveFluidParams(settings_, scene_file_.settings)),
       burst_params_(settings_.burst ? resolveBurstParams(settings_, scene_file_.settings) : BurstParams{}),
       surface_(buildSubdivisionSurface(scene_file_.soup, settings_.scene)), grid_(checkedGrid()) {
+    params_.films = sceneFilmOverrides(scene_file_.settings, surface_, settings_.scene);
     start_ = initialFluidState(grid_, params_);
     if (settings_.cpu) {
         solver_ = std::make_unique<CpuFluidSolver>(grid_, params_);
@@ -55,6 +56,23 @@ Simulation::Simulation(SimulationSettings settings)
 
 Simulation::~Simulation() = default;
 
+std::vector<FilmOverrides> sceneFilmOverrides(const SceneSettings& scene, const SubdivisionSurface& surface, const std::string& name) {
+    const std::vector<SoupFilm>& films = surface.films;
+    if (films.size() > BUBBLE_MAX_FILMS)
+        throw InputError(name + ": " + std::to_string(films.size()) + " films (mesh nodes), at most " + std::to_string(BUBBLE_MAX_FILMS) +
+                         " in one scene: mark the others' extras.bubble \"prop\": true");
+    const std::vector<uint32_t> first = surface.filmFirstPatches();
+    std::vector<FilmOverrides> out;
+    for (size_t f = 0; f < films.size(); ++f) {
+        FilmOverrides o;
+        for (const SceneFilm& film : scene.films)
+            if (film.node == films[f].node) o = film.overrides;
+        o.first_patch = first[f];
+        out.push_back(o);
+    }
+    return out;
+}
+
 FluidGrid Simulation::checkedGrid() const {
     const uint64_t patches = uint64_t(surface_.limit.patchCount());
     const uint64_t tessellated = settings_.tessellation ? patches * (settings_.tessellation + 1) * (settings_.tessellation + 1) : 0;
@@ -69,6 +87,9 @@ void Simulation::restart(const FluidState& state) {
     solver_->setState(state);
     host_film_ = state.cells;
     first_ = filmFigures(grid_, params_, state.cells);
+    first_films_.clear();
+    for (const FilmPhysics& film : filmRanges())
+        first_films_.push_back(filmFigures(grid_, params_, state.cells, INFINITY, nullptr, {film.first_patch, film.patch_end}));
     guard_ = std::make_unique<FlowGuard>(grid_, params_, first_);
     steps_ = 0;
     flow_steps_ = 0;
@@ -120,16 +141,24 @@ StepReport Simulation::step(long n) {
     return report;
 }
 
-bool Simulation::bursting() const { return burst_ && burst_->started(); }
+bool Simulation::bursting() const { return burst_ && burst_->started() && !flowResumed(); }
+bool Simulation::flowResumed() const {
+    return burst_ && surface_.films.size() > 1 && burst_->frontStopped() && !burst_->gone();
+}
 std::optional<double> Simulation::burstStart() const {
-    return bursting() ? std::optional<double>(burst_->clock().startTime()) : std::nullopt;
+    return burst_ && burst_->started() ? std::optional<double>(burst_->clock().startTime()) : std::nullopt;
 }
 
 bool Simulation::gone() const { return burst_ && burst_->gone(); }
 
 double Simulation::time() const {
-    const double flow_time = start_.time + double(flow_steps_) * params_.dt; // the solver's clock, without reading its state back
-    return burst_ ? burst_->time(flow_time) : flow_time;
+    return timeAfterFlow(start_.time + double(flow_steps_) * params_.dt); // the solver's clock, without reading its state back
+}
+
+double Simulation::timeAfterFlow(double flow_time) const {
+    if (!burst_ || !burst_->started()) return flow_time;
+    // Flowing on after the burst: the flow's time since, after the burst's milliseconds.
+    return flowResumed() ? flow_time + burst_->clock().clock() : burst_->time(flow_time);
 }
 
 nlohmann::json Simulation::runRecord() const {
@@ -207,7 +236,12 @@ Simulation::Figures Simulation::figures(double above_nm) const {
     guard_->check(f.film, s.steps); // before any figure is reported or written
     f.pattern = filmPattern(grid_, params_, s.cells, &record);
     if (burst_) f.burst = burstFigures(grid_, params_, burst_->clock(), record, s.cells);
-    f.time_s = burst_ ? burst_->time(s.time) : s.time;
+    for (const FilmPhysics& film : filmRanges()) {
+        const PatchRange range{film.first_patch, film.patch_end};
+        f.films.push_back(filmFigures(grid_, params_, s.cells, above_nm, &record, range));
+        f.film_bursts.push_back(burst_ ? burstFigures(grid_, params_, burst_->clock(), record, s.cells, range) : BurstFigures{});
+    }
+    f.time_s = timeAfterFlow(s.time);
     return f;
 }
 
@@ -222,7 +256,7 @@ nlohmann::json Simulation::stats() const {
     const FluidState end = state();
     const auto [div_before, div_after] = flow_steps_ > 0 ? solver_->divergenceBeforeAfter() : std::pair{0.0, 0.0};
     nlohmann::json stats = runRecord();
-    const bool burst_started = bursting();
+    const bool burst_started = burstStart().has_value();
     stats.update({
         {"solver", gpu_ ? "gpu" : "cpu"},
         {"device", context_ ? std::string(context_->properties().deviceName) : std::string("cpu reference")},
@@ -268,6 +302,26 @@ nlohmann::json Simulation::stats() const {
         {"ms_per_step_median", median(step_ms_)},
         {"gpu_memory_bytes", gpu_ ? gpu_->gpuBytes() : size_t(0)},
     });
+    // Each film (mesh node) apart, in node order.
+    nlohmann::json films = nlohmann::json::array();
+    for (size_t k = 0; k < last.films.size(); ++k) {
+        const FilmFigures& film = last.films[k];
+        const BurstFigures& burst = last.film_bursts[k];
+        films.push_back({
+            {"node", surface_.films[k].node},
+            {"name", surface_.films[k].name},
+            {"volume_start", first_films_[k].volume_m3},
+            {"volume_end", film.volume_m3},
+            {"surfactant_start", first_films_[k].surfactant_mol},
+            {"surfactant_end", film.surfactant_mol},
+            {"burst_area_fraction", burst.area_fraction},
+            {"burst_time_s", burst.gone_time_s ? nlohmann::json(*burst.gone_time_s) : nlohmann::json()},
+            {"thickness_min_nm", film.thickness_min_nm},
+            {"thickness_mean_nm", film.thickness_mean_nm},
+            {"thickness_max_nm", film.thickness_max_nm},
+        });
+    }
+    stats["films"] = films;
     return stats;
 }
 
@@ -286,6 +340,7 @@ BubbleRenderer& Simulation::renderer(const RenderSettings& settings, const std::
     if (!renderer_) {
         renderer_ = std::make_unique<BubbleRenderer>(*context_, surface_.limit, sceneFilmLuts(scene_file_.settings), kDisplayFormat,
                                                      settings, environment);
+        renderer_->setFilms(surface_.filmFirstPatches());
         if (gpu_burst_)
             burst_drawn_ = std::make_unique<vk::Buffer>(*context_, GpuBurstEngine::drawBytes(grid_), GpuBurstEngine::kDrawUsage,
                                                         vk::MemoryUse::GpuOnly);
@@ -295,9 +350,9 @@ BubbleRenderer& Simulation::renderer(const RenderSettings& settings, const std::
 
 void Simulation::draw(const OrbitCamera& camera, const vk::OffscreenTarget& target, bool droplets, bool for_readback) {
     BubbleRenderer& r = renderer();
-    const bool burst = bursting();
+    const bool burst = burstStart().has_value(); // its record keeps what it swept gone, after it too
     r.settings().burst = burst;
-    r.settings().droplets = burst && droplets && burst_params_.droplets ? uint32_t(grid_.cellCount()) : 0u;
+    r.settings().droplets = bursting() && droplets && burst_params_.droplets ? uint32_t(grid_.cellCount()) : 0u;
     const vk::Buffer& drawn = burst ? *burst_drawn_ : gpu_->currentState();
     const VkExtent2D extent{target.width(), target.height()};
     context_->submitOnce([&](VkCommandBuffer cmd) {

@@ -31,6 +31,10 @@ namespace bubble {
 class GpuFluidSolver;
 class GpuBurstEngine;
 
+// The scene's films (its mesh nodes' settings) over the surface's patches, for
+// FluidParams::films; InputError naming the scene `name` beyond BUBBLE_MAX_FILMS.
+std::vector<FilmOverrides> sceneFilmOverrides(const SceneSettings& scene, const SubdivisionSurface& surface, const std::string& name);
+
 class Simulation {
 public:
     // Reads the scene, resolves the settings over it (InputError, SettingError), builds the grid
@@ -51,7 +55,11 @@ public:
     // One flow step, or the burst's clock `seconds` on (what `render`'s frames do with its slowdown).
     StepReport flowStep();
     void advanceBurst(double seconds);
+    // While the film bursts the flow stands still; in a scene of several films the others flow
+    // on once the burst's front has stopped (its own film swept, the others out of its reach),
+    // and the burst's record keeps what it swept gone. One burst a run.
     bool bursting() const;
+    bool flowResumed() const;
     bool gone() const;
 
     const SimulationSettings& settings() const { return settings_; }
@@ -91,7 +99,13 @@ public:
         FilmPattern pattern;
         BurstFigures burst;
         double time_s = 0;
+        // The same of each film (filmPhysics's order, the scene's node order).
+        std::vector<FilmFigures> films;
+        std::vector<BurstFigures> film_bursts;
     };
+    // The scene's films: nodes, names, and their patch ranges in the grid.
+    const std::vector<SoupFilm>& films() const { return surface_.films; }
+    std::vector<FilmPhysics> filmRanges() const { return filmPhysics(params_, grid_.patches); }
     Figures figures(double above_nm = INFINITY) const;
     // The flow's guard on the film now: throws when the flow has diverged.
     void checkFlow() const;
@@ -134,6 +148,7 @@ private:
     FluidGrid checkedGrid() const; // within the memory limit (InputError)
     void restart(const FluidState& state);
     std::vector<glm::vec4> burstRecord() const;
+    double timeAfterFlow(double flow_time) const; // the simulated time, after the flow's time `flow_time`
 
     SimulationSettings settings_;
     SceneFile scene_file_;
@@ -152,6 +167,7 @@ private:
     std::unique_ptr<FilmBurst> burst_;
     FluidState start_;
     FilmFigures first_;
+    std::vector<FilmFigures> first_films_;
     std::unique_ptr<FlowGuard> guard_;
     long steps_ = 0;          // step()'s steps since the start
     uint64_t flow_steps_ = 0; // of them, flow steps
