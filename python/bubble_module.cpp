@@ -161,13 +161,16 @@ public:
         }
         return out;
     }
-    py::object render(const std::optional<std::string>& path, int width, int height) {
+    py::object render(const std::optional<std::string>& path, int width, int height, const std::string& background) {
         if (path) outputPath(*path, "render");
+        if (background != "sky" && background != "none")
+            throw py::value_error("background: '" + background + "' is not sky or none");
+        const bool transparent = background == "none";
         std::vector<float> rgba;
         {
             py::gil_scoped_release release;
-            if (path) sim_->render(*path, width, height);
-            else rgba = sim_->render(width, height);
+            if (path) sim_->render(*path, width, height, transparent);
+            else rgba = sim_->render(width, height, transparent);
         }
         requireNoValidationErrors();
         if (path) return py::none();
@@ -246,7 +249,8 @@ PYBIND11_MODULE(bubble, m) {
         .def("cell_positions", &PySimulation::cellPositions)
         .def("stats", &PySimulation::stats)
         .def("films", &PySimulation::films)
-        .def("render", &PySimulation::render, py::arg("path") = py::none(), py::arg("width") = 1280, py::arg("height") = 720)
+        .def("render", &PySimulation::render, py::arg("path") = py::none(), py::arg("width") = 1280, py::arg("height") = 720,
+             py::arg("background") = "sky")
         .def("export_gltf", &PySimulation::exportGltf, py::arg("path"), py::arg("tessellation") = 16, py::arg("texture_bits") = 16)
         .def("save_state", &PySimulation::saveState, py::arg("path"))
         .def("load_state", &PySimulation::loadState, py::arg("path"))

@@ -369,7 +369,7 @@ OrbitCamera Simulation::camera(float aspect) {
     return camera;
 }
 
-std::vector<float> Simulation::render(int width, int height) {
+std::vector<float> Simulation::render(int width, int height, bool transparent) {
     if (!(width > 0 && height > 0 && width <= 16384 && height <= 16384))
         throw InputError("render: " + std::to_string(width) + "x" + std::to_string(height) + " is not an image size from 1x1 to 16384x16384");
     RenderSettings defaults;
@@ -377,17 +377,21 @@ std::vector<float> Simulation::render(int width, int height) {
     renderer(defaults);
     if (!target_ || target_->width() != uint32_t(width) || target_->height() != uint32_t(height))
         target_ = std::make_unique<vk::OffscreenTarget>(*context_, uint32_t(width), uint32_t(height), kDisplayFormat);
+    RenderSettings& settings = renderer_->settings();
+    const bool before = settings.transparent_background;
+    settings.transparent_background = transparent;
     draw(camera(float(width) / float(height)), *target_);
+    settings.transparent_background = before;
     std::vector<float> rgba = target_->readbackRgba(*context_);
     replaceNonFinite(rgba);
     return rgba;
 }
 
-void Simulation::render(const std::string& path, int width, int height) {
+void Simulation::render(const std::string& path, int width, int height, bool transparent) {
     if (lowerExtension(path) != ".png") throw InputError(path + ": render writes PNG images (.png); HDR frames are `bubble render`'s");
     ImageWriteOptions options;
     options.metadata = frameMetadata(runRecord(), int(totalSteps()), time());
-    writeImage(path, width, height, render(width, height), options);
+    writeImage(path, width, height, render(width, height, transparent), options);
 }
 
 const FilmMesh& Simulation::exportMesh(uint32_t tessellation) {

@@ -132,8 +132,10 @@ public:
     // An image of the film with the scene's camera: the tone-mapped display RGBA, linear (a PNG
     // applies the sRGB curve; alpha the coverage), row-major from the top-left; or written to a
     // PNG at `path`, the run's settings in its metadata.
-    std::vector<float> render(int width, int height);
-    void render(const std::string& path, int width, int height);
+    // `transparent`: no sky, ground or pillars behind the film (alpha: the film's coverage), as
+    // `render --background none`.
+    std::vector<float> render(int width, int height, bool transparent = false);
+    void render(const std::string& path, int width, int height, bool transparent = false);
 
     // `bubble export`: the limit surface tessellated once (`tessellation` quads a patch side,
     // welded, UVs into the thickness atlas; later calls return it as it is), the scene's camera

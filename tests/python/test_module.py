@@ -99,6 +99,12 @@ def test_render_to_array_and_file(tmp_path):
     # the film covers the middle and is coloured, the sky shows at the corners
     assert image[24, 32, 3] > 0.0 and image[24, 32, :3].max() > 0.0
     assert not np.array_equal(image[24, 32], image[0, 0])
+    assert (image[..., 3] == 1.0).all()  # over the sky
+    alone = s.render(width=64, height=48, background="none")  # the film alone: alpha its coverage
+    assert alone[0, 0, 3] == 0.0 and 0.0 < alone[24, 32, 3] < 1.0
+    assert (s.render(width=64, height=48)[..., 3] == 1.0).all()  # the sky is back for the next call
+    with pytest.raises(ValueError, match="background: 'black' is not sky or none"):
+        s.render(width=8, height=8, background="black")
     path = tmp_path / "frame.png"
     s.render(str(path), width=64, height=48)
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
