@@ -265,14 +265,6 @@ void buildLevelTopology(FluidGrid& g, const PatchAtlas& atlas, uint32_t n) {
     if (g.ghosts.size() != g.ghostCount()) throw std::logic_error("fluid grid: incomplete ghost ring");
 }
 
-// One level, both parts (the aggregate level's interpolation reads one of a cell a patch).
-FluidGrid buildLevel(const SubdivisionSurface& surface, uint32_t n, glm::dvec3 gravity_direction, int face_samples = 1) {
-    FluidGrid g;
-    buildLevelTopology(g, surface.atlas, n);
-    buildLevelGeometry(g, surface, gravity_direction, face_samples);
-    return g;
-}
-
 // An aggregate level below a patches' coarsest level of more cells than this, one unknown a
 // patch: the Chebyshev solve of that level (2 x 2 cells a patch) needed sweeps that grow with the
 // patch count (the 7942-patch sphere took the V-cycle to its cap), where the cube's 6 and the
@@ -312,8 +304,8 @@ void addTerm(std::vector<uint32_t>& terms, uint32_t where, uint32_t position, fl
 // Where aggregate level 0's A P values lie: its first table, after the headers.
 constexpr uint32_t kProductValuesAt = gpu::kAggregateHeader * BUBBLE_FLUID_MAX_LEVELS;
 
-// Aggregate level 0: one unknown a patch, P as prolongedCorrection from `single` (the surface's
-// level of one cell a patch side, for its ghosts) to the patches' coarsest level, whose stencils
+// Aggregate level 0: one unknown a patch, P as prolongedCorrection from `single` (the topology of
+// a level of one cell a patch side, for its ghosts) to the patches' coarsest level, whose stencils
 // reach their ghosts (the means of their sources). A P first (per cell and patch), then P^T (A P).
 AggregateTables patchAggregates(const FluidGrid& g, const FluidGrid& single, uint32_t base) {
     const GridLevel& level = g.levels.back();
@@ -443,7 +435,8 @@ void layOutAggregates(FluidGrid& g, std::vector<AggregateTables>& levels) {
 void buildAggregateLevels(FluidGrid& g, const SubdivisionSurface& surface) {
     const GridLevel& coarsest = g.levels.back();
     if (size_t(g.patches) * coarsest.n * coarsest.n <= kAggregateAboveCells) return;
-    const FluidGrid single = buildLevel(surface, 1, g.gravity_direction);
+    FluidGrid single; // its ghosts: a level's topology alone
+    buildLevelTopology(single, surface.atlas, 1);
     std::vector<AggregateTables> levels{patchAggregates(g, single, uint32_t(g.coef.size()))};
     g.aggregate_levels.push_back({levels[0].rows, uint32_t(g.coef.size()), uint32_t(levels[0].columns.size())});
     layOutAggregates(g, levels);
