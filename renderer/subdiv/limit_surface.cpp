@@ -9,6 +9,7 @@
 #include <opensubdiv/far/topologyDescriptor.h>
 
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 
 namespace bubble {
@@ -63,6 +64,8 @@ void requireManifold(size_t vertex_count, const std::vector<std::vector<uint32_t
 
 struct LimitSurface::Osd {
     std::unique_ptr<Far::TopologyRefiner> refiner;
+    std::once_flag stencils_made;
+    PointStencils stencils;
     std::unique_ptr<Far::PatchTable> patches;
     std::unique_ptr<Far::PatchMap> map;
 };
@@ -92,26 +95,29 @@ LimitSurface::LimitSurface(const std::vector<glm::dvec3>& cage_positions,
 
     const auto cvs = osd_->patches->GetPatchControlVerticesTable();
     cv_indices_.assign(cvs.begin(), cvs.end());
-    buildPointStencils();
     setCagePositions(cage_positions);
 }
 
-void LimitSurface::buildPointStencils() {
-    using Factory = Far::StencilTableFactoryReal<double>;
-    Factory::Options options;
-    options.generateControlVerts = true;       // the points start with the cage's own
-    options.generateIntermediateLevels = true; // every refined level, in the points' order
-    options.factorizeIntermediateLevels = true; // each in terms of the cage alone
-    options.maxLevel = osd_->refiner->GetMaxLevel();
-    std::unique_ptr<const Far::StencilTableReal<double>> vertices(Factory::Create(*osd_->refiner, options));
-    std::unique_ptr<const Far::StencilTableReal<double>> all;
-    if (const auto* local = osd_->patches->GetLocalPointStencilTable<double>(); local && local->GetNumStencils() > 0)
-        all.reset(Factory::AppendLocalPointStencilTable(*osd_->refiner, vertices.get(), local, true));
-    const Far::StencilTableReal<double>& table = all ? *all : *vertices;
-    stencils_.offsets.assign(1, 0);
-    for (int size : table.GetSizes()) stencils_.offsets.push_back(stencils_.offsets.back() + uint32_t(size));
-    stencils_.sources.assign(table.GetControlIndices().begin(), table.GetControlIndices().end());
-    stencils_.weights = table.GetWeights();
+const LimitSurface::PointStencils& LimitSurface::patchPointStencils() const {
+    std::call_once(osd_->stencils_made, [this] {
+        using Factory = Far::StencilTableFactoryReal<double>;
+        Factory::Options options;
+        options.generateControlVerts = true;       // the points start with the cage's own
+        options.generateIntermediateLevels = true; // every refined level, in the points' order
+        options.factorizeIntermediateLevels = true; // each in terms of the cage alone
+        options.maxLevel = osd_->refiner->GetMaxLevel();
+        std::unique_ptr<const Far::StencilTableReal<double>> vertices(Factory::Create(*osd_->refiner, options));
+        std::unique_ptr<const Far::StencilTableReal<double>> all;
+        if (const auto* local = osd_->patches->GetLocalPointStencilTable<double>(); local && local->GetNumStencils() > 0)
+            all.reset(Factory::AppendLocalPointStencilTable(*osd_->refiner, vertices.get(), local, true));
+        const Far::StencilTableReal<double>& table = all ? *all : *vertices;
+        PointStencils& out = osd_->stencils;
+        out.offsets.assign(1, 0);
+        for (int size : table.GetSizes()) out.offsets.push_back(out.offsets.back() + uint32_t(size));
+        out.sources.assign(table.GetControlIndices().begin(), table.GetControlIndices().end());
+        out.weights = table.GetWeights();
+    });
+    return osd_->stencils;
 }
 
 std::vector<glm::dvec3> LimitSurface::PointStencils::apply(const std::vector<glm::dvec3>& cage) const {

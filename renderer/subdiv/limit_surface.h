@@ -67,17 +67,16 @@ public:
         std::vector<double> weights;
         std::vector<glm::dvec3> apply(const std::vector<glm::dvec3>& cage) const;
     };
-    const PointStencils& patchPointStencils() const { return stencils_; }
+    // Made on first call (once, whichever thread asks first).
+    const PointStencils& patchPointStencils() const;
 
 private:
-    void buildPointStencils();
     struct Osd;
     std::unique_ptr<Osd> osd_;
     std::vector<glm::dvec3> cage_;
     std::vector<std::array<uint32_t, 4>> quads_;
     std::vector<glm::dvec3> points_;
     std::vector<int> cv_indices_;
-    PointStencils stencils_;
 };
 
 // The all-quad cage of a base mesh: itself if it is all quads, else one uniform Catmull-Clark

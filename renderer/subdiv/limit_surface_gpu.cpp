@@ -72,20 +72,25 @@ LimitSurfacePipeline::LimitSurfacePipeline(vk::Context& context) {
     points_pipeline = vk::makeComputePipeline(context, points_layout, vk::loadShader(device, "subdiv/patch_points.comp"));
 }
 
-GpuLimitEvaluator::GpuLimitEvaluator(vk::Context& context, const LimitSurface& surface) : context_(context), pipeline_(context) {
-    const VkDevice device = context.device();
+GpuLimitEvaluator::GpuLimitEvaluator(vk::Context& context, const LimitSurface& surface)
+    : context_(context), surface_(surface), pipeline_(context) {
     updatePoints(surface);
     cv_indices_ = vk::makeBuffer(context, surface.patchControlVertexIndices(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    const LimitSurface::PointStencils& stencils = surface.patchPointStencils();
-    point_count_ = uint32_t(stencils.offsets.size() - 1);
-    stencil_offsets_ = vk::makeBuffer(context, stencils.offsets, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    stencil_sources_ = vk::makeBuffer(context, stencils.sources, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    stencil_weights_ = vk::makeBuffer(context, std::vector<float>(stencils.weights.begin(), stencils.weights.end()),
-                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    cage_ = vk::makeBuffer(context, toFloat4(surface.cagePositions()), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     // Sets are written per record() from a pool reset each time: evaluation is not per frame.
-    pool_ = vk::makeDescriptorPool(device, 16, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * 16}},
+    pool_ = vk::makeDescriptorPool(context.device(), 16, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * 16}},
                                    VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT);
+}
+
+void GpuLimitEvaluator::preparePatchPoints() {
+    if (points_set_) return;
+    const VkDevice device = context_.device();
+    const LimitSurface::PointStencils& stencils = surface_.patchPointStencils();
+    point_count_ = uint32_t(stencils.offsets.size() - 1);
+    stencil_offsets_ = vk::makeBuffer(context_, stencils.offsets, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    stencil_sources_ = vk::makeBuffer(context_, stencils.sources, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    stencil_weights_ = vk::makeBuffer(context_, std::vector<float>(stencils.weights.begin(), stencils.weights.end()),
+                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    cage_ = vk::makeBuffer(context_, toFloat4(surface_.cagePositions()), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     // The patch points' set never changes (the same buffers for every cage): written once.
     points_pool_ = vk::makeDescriptorPool(device, 1, {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 5}}, 0);
     points_set_ = vk::allocateDescriptorSet(device, points_pool_, pipeline_.points_set_layout);
@@ -95,20 +100,19 @@ GpuLimitEvaluator::GpuLimitEvaluator(vk::Context& context, const LimitSurface& s
 }
 
 void GpuLimitEvaluator::moveCage(const std::vector<glm::dvec3>& cage_positions) {
+    preparePatchPoints();
     const auto cage = toFloat4(cage_positions);
     if (cage.size() * sizeof(glm::vec4) != cage_.size()) throw std::invalid_argument("moveCage: wrong number of control points");
     vk::upload(context_, cage_, cage.data(), cage_.size());
-    context_.submitOnce([&](VkCommandBuffer cmd) { recordPatchPoints(cmd); });
-}
-
-void GpuLimitEvaluator::recordPatchPoints(VkCommandBuffer cmd) {
     const gpu::PatchPointsPush push{point_count_};
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.points_pipeline);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.points_layout, 0, 1, &points_set_, 0, nullptr);
-    vkCmdPushConstants(cmd, pipeline_.points_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
-    vkCmdDispatch(cmd, (point_count_ + BUBBLE_LIMIT_WORKGROUP - 1) / BUBBLE_LIMIT_WORKGROUP, 1, 1);
-    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    context_.submitOnce([&](VkCommandBuffer cmd) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.points_pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.points_layout, 0, 1, &points_set_, 0, nullptr);
+        vkCmdPushConstants(cmd, pipeline_.points_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+        vkCmdDispatch(cmd, (point_count_ + BUBBLE_LIMIT_WORKGROUP - 1) / BUBBLE_LIMIT_WORKGROUP, 1, 1);
+        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    });
 }
 
 void GpuLimitEvaluator::updatePoints(const LimitSurface& surface) {

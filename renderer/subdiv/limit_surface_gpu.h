@@ -59,16 +59,14 @@ struct LimitSurfacePipeline {
 
 class GpuLimitEvaluator {
 public:
+    // `surface` outlives the evaluator (moveCage reads its stencils).
     GpuLimitEvaluator(vk::Context& context, const LimitSurface& surface);
     // Uploads the patch points again after the cage moved (LimitSurface::setCagePositions).
     void updatePoints(const LimitSurface& surface);
     // The cage moved (same topology): uploads its control points and makes the patch points
-    // from them on the GPU (LimitSurface::patchPointStencils), in place of updatePoints.
+    // from them on the GPU (LimitSurface::patchPointStencils), in place of updatePoints. The
+    // stencils go to the GPU on the first call: a surface that never moves pays nothing for them.
     void moveCage(const std::vector<glm::dvec3>& cage_positions);
-    // Records the patch points' making from the cage buffer's current contents (cageBuffer()),
-    // and a barrier making them visible to the evaluation.
-    void recordPatchPoints(VkCommandBuffer cmd);
-    vk::Buffer& cageBuffer() { return cage_; }
     // Records the evaluation of `samples` (and a barrier making the results visible to later
     // shader reads and transfers).
     void record(VkCommandBuffer cmd, const LimitSampleSet& samples);
@@ -76,7 +74,9 @@ public:
     std::vector<LimitPoint> evaluate(const LimitSampleSet& samples);
 
 private:
+    void preparePatchPoints(); // the stencils, cage buffer and set moveCage needs, once
     vk::Context& context_;
+    const LimitSurface& surface_;
     vk::Buffer points_;
     vk::Buffer cv_indices_;
     uint32_t point_count_ = 0;
