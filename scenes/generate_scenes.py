@@ -140,33 +140,43 @@ def sphere_quads(n):
     return points, quads
 
 
-def grid_sphere(path, n=3, seed=1):
-    """A rounder bubble: every cube face split into n x n quads, projected onto the unit
-    sphere; triangles with mixed diagonals, in shuffled order."""
-    points, quads = sphere_quads(n)
-    b = Builder()
-    # The scene format: a film material (KHR_materials_iridescence), a camera, a sun
-    # (KHR_lights_punctual) and bubble's settings in the scene's extras.
+def film_studio(b):
+    """The scene format's film and light: a soap-film material (KHR_materials_iridescence), a
+    sun (KHR_lights_punctual) and a perspective camera, for nodes studio_view places."""
     b.gltf["materials"] = [{"name": "soap film", "extensions": {"KHR_materials_iridescence": {
         "iridescenceFactor": 1.0, "iridescenceIor": 1.34,
         "iridescenceThicknessMinimum": 250.0, "iridescenceThicknessMaximum": 1100.0}}}]
     b.gltf["extensionsUsed"] = ["KHR_materials_iridescence", "KHR_lights_punctual"]
     b.gltf["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional", "intensity": 1.5}]}}
     b.gltf["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.7, "znear": 0.05}}]
+
+
+def studio_view(b, camera_at, tilt_degrees):
+    """The camera's node at `camera_at` looking along -z, tilted down by `tilt_degrees`, and the
+    sun's from the upper left behind it (the light points along its local -z)."""
+    tilt = math.radians(-tilt_degrees)
+    b.gltf["nodes"].append({"camera": 0, "translation": camera_at,
+                            "rotation": [math.sin(tilt / 2), 0.0, 0.0, math.cos(tilt / 2)]})
+    b.gltf["scenes"][0]["nodes"].append(len(b.gltf["nodes"]) - 1)
+    q = (-0.3, 0.3, 0.0, 0.905)
+    norm = math.sqrt(sum(c * c for c in q))
+    b.gltf["nodes"].append({"rotation": [c / norm for c in q], "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    b.gltf["scenes"][0]["nodes"].append(len(b.gltf["nodes"]) - 1)
+
+
+def grid_sphere(path, n=3, seed=1):
+    """A rounder bubble: every cube face split into n x n quads, projected onto the unit
+    sphere; triangles with mixed diagonals, in shuffled order."""
+    points, quads = sphere_quads(n)
+    b = Builder()
+    # The scene format: the film's material, a camera, a sun and bubble's settings in the
+    # scene's extras.
+    film_studio(b)
     prim = {"attributes": {"POSITION": b.positions(points)},
             "indices": b.indices(quads_to_triangles(quads, "alternate", random.Random(seed))), "mode": 4,
             "material": 0}
     b.node(b.mesh("bubble", [prim]), scale=[1.2, 1.2, 1.2])
-    # Camera 4.5 units out along +z, a little above, looking at the bubble.
-    tilt = math.radians(-8)
-    b.gltf["nodes"].append({"camera": 0, "translation": [0.0, 0.6, 4.5],
-                            "rotation": [math.sin(tilt / 2), 0.0, 0.0, math.cos(tilt / 2)]})
-    b.gltf["scenes"][0]["nodes"].append(len(b.gltf["nodes"]) - 1)
-    # Sun from the upper left behind the camera: the light points along its local -z.
-    q = (-0.3, 0.3, 0.0, 0.905)
-    n = math.sqrt(sum(c * c for c in q))
-    b.gltf["nodes"].append({"rotation": [c / n for c in q], "extensions": {"KHR_lights_punctual": {"light": 0}}})
-    b.gltf["scenes"][0]["nodes"].append(len(b.gltf["nodes"]) - 1)
+    studio_view(b, [0.0, 0.6, 4.5], 8)  # 4.5 units out along +z, a little above
     # The chemomechanical film in SI units: a 5 cm bubble (radius 1.2 units), less surfactant than
     # the default (a decay length of about 15 cm: colour bands from top to bottom), spread evenly
     # (so the uneven initial film keeps its pattern for the air to swirl), slow evaporation so the
@@ -183,12 +193,7 @@ def bubbles(path, n=3):
     its own volume, surfactant and burst); the small one thinner and with less surfactant."""
     points, quads = sphere_quads(n)
     b = Builder()
-    b.gltf["materials"] = [{"name": "soap film", "extensions": {"KHR_materials_iridescence": {
-        "iridescenceFactor": 1.0, "iridescenceIor": 1.34,
-        "iridescenceThicknessMinimum": 250.0, "iridescenceThicknessMaximum": 1100.0}}}]
-    b.gltf["extensionsUsed"] = ["KHR_materials_iridescence", "KHR_lights_punctual"]
-    b.gltf["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional", "intensity": 1.5}]}}
-    b.gltf["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.7, "znear": 0.05}}]
+    film_studio(b)
     prim = {"attributes": {"POSITION": b.positions(points)},
             "indices": b.indices(quads_to_triangles(quads, "alternate")), "mode": 4, "material": 0}
     mesh = b.mesh("bubble", [prim])
@@ -199,15 +204,7 @@ def bubbles(path, n=3):
         b.node(mesh, name=name, translation=[x, 0.0, 0.0], scale=[radius] * 3)
         if extras:
             b.gltf["nodes"][-1]["extras"] = {"bubble": extras}
-    # Camera 6 units out along +z from the middle of the three, a little above, looking at them.
-    tilt = math.radians(-5)
-    b.gltf["nodes"].append({"camera": 0, "translation": [0.45, 0.5, 6.0],
-                            "rotation": [math.sin(tilt / 2), 0.0, 0.0, math.cos(tilt / 2)]})
-    b.gltf["scenes"][0]["nodes"].append(len(b.gltf["nodes"]) - 1)
-    q = (-0.3, 0.3, 0.0, 0.905)
-    norm = math.sqrt(sum(c * c for c in q))
-    b.gltf["nodes"].append({"rotation": [c / norm for c in q], "extensions": {"KHR_lights_punctual": {"light": 0}}})
-    b.gltf["scenes"][0]["nodes"].append(len(b.gltf["nodes"]) - 1)
+    studio_view(b, [0.45, 0.5, 6.0], 5)  # 6 units out along +z from the middle of the three
     b.gltf["scenes"][0]["extras"] = {"bubble": {"resolution": 32, "model": "chemomechanical", "metres_per_unit": 0.042,
                                                 "surfactant": 2e-7, "uniform_surfactant": True, "air_flow": 0.03,
                                                 "dt": 0.0166667, "seed": 5, "exposure": 1.1}}
