@@ -99,6 +99,25 @@ void stepBoth(CpuFluidSolver& cpu, GpuFluidSolver& gpu, int steps, const std::st
     }
 }
 
+// The Diffuse and Project passes alone from a stirred start (three CPU steps): the GPU's move the
+// flow and give the CPU reference's to 1e-5.
+void expectPassesMatchCpu(vk::Context& context, const FluidGrid& grid, const FluidParams& params, const std::string& what) {
+    CpuFluidSolver cpu(grid, params);
+    for (int i = 0; i < 3; ++i) cpu.step(stir());
+    const FluidState start = cpu.state();
+    for (FluidPass pass : {FluidPass::Diffuse, FluidPass::Project}) {
+        CpuFluidSolver reference(grid, params);
+        reference.setState(start);
+        GpuFluidSolver gpu(context, grid, params);
+        gpu.setState(start);
+        reference.runPass(pass, stir());
+        gpu.runPass(pass, stir());
+        const std::string where = what + ", pass " + std::to_string(int(pass));
+        EXPECT_GT(compare(grid, start, gpu.state()).velocity, 1e-4) << where;
+        expectWithin(compare(grid, reference.state(), gpu.state()), 1e-5, where);
+    }
+}
+
 TEST_F(GpuTest, FluidChainOfStepsMatchesCpu) {
     const Scene s = load("cube.gltf", 16);
     FluidParams params;
@@ -356,19 +375,7 @@ TEST_F(GpuTest, FluidPassesOverShortColumnsMatchCpu) {
     ASSERT_NE(s.grid.levels.at(1).n % BUBBLE_FLUID_ROWS, 0u);
     FluidParams params;
     params.resolution = 18;
-    CpuFluidSolver cpu(s.grid, params);
-    for (int i = 0; i < 3; ++i) cpu.step(stir());
-    const FluidState start = cpu.state();
-    for (FluidPass pass : {FluidPass::Diffuse, FluidPass::Project}) {
-        CpuFluidSolver reference(s.grid, params);
-        reference.setState(start);
-        GpuFluidSolver gpu(context(), s.grid, params);
-        gpu.setState(start);
-        reference.runPass(pass, stir());
-        gpu.runPass(pass, stir());
-        EXPECT_GT(compare(s.grid, start, gpu.state()).velocity, 1e-4);
-        expectWithin(compare(s.grid, reference.state(), gpu.state()), 1e-5);
-    }
+    expectPassesMatchCpu(context(), s.grid, params, "the film");
 }
 
 INSTANTIATE_TEST_SUITE_P(Passes, FluidPassGpu,
@@ -608,20 +615,7 @@ TEST_P(FlowUnderProfile, MatchesCpu) {
         FluidParams params;
         params.model = model;
         params.resolution = 18;
-        CpuFluidSolver cpu(ico.grid, params);
-        for (int i = 0; i < 3; ++i) cpu.step(stir());
-        const FluidState start = cpu.state();
-        for (FluidPass pass : {FluidPass::Diffuse, FluidPass::Project}) {
-            CpuFluidSolver reference(ico.grid, params);
-            reference.setState(start);
-            GpuFluidSolver gpu(context(), ico.grid, params);
-            gpu.setState(start);
-            reference.runPass(pass, stir());
-            gpu.runPass(pass, stir());
-            const std::string what = std::string(model == FilmModel::Stam ? "Stam" : "film") + ", pass " + std::to_string(int(pass));
-            EXPECT_GT(compare(ico.grid, start, gpu.state()).velocity, 1e-4) << what;
-            expectWithin(compare(ico.grid, reference.state(), gpu.state()), 1e-5, what);
-        }
+        expectPassesMatchCpu(context(), ico.grid, params, model == FilmModel::Stam ? "Stam" : "film");
     }
     const Scene cube = load("cube.gltf", 16);
     FluidParams params;
