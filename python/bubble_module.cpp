@@ -23,7 +23,8 @@ namespace bubble {
 namespace {
 
 // The keywords that are not numbers of the table: switches, the model, the device.
-const char* const kSwitches[] = {"seed_faithful", "maccormack", "uniform_surfactant", "droplets", "cpu", "allow_outside_uris", "validate"};
+const char* const kSwitches[] = {"seed_faithful", "maccormack", "uniform_surfactant", "droplets", "cpu", "allow_outside_uris", "validate",
+                                 "shape_dynamics"};
 
 bool isSwitch(const std::string& key) {
     for (const char* s : kSwitches)
@@ -61,6 +62,7 @@ SimulationSettings settingsFromKeywords(const std::string& scene, const py::kwar
             else if (key == "droplets") s.droplets = on;
             else if (key == "cpu") s.cpu = on;
             else if (key == "allow_outside_uris") s.allow_outside_uris = on;
+            else if (key == "shape_dynamics") s.shape_dynamics = on;
             else s.device.validate = on;
         } else if (key == "model") {
             if (!py::isinstance<py::str>(value)) throw py::type_error("model must be a string: \"chemomechanical\" or \"stam\"");

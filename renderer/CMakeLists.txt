@@ -72,6 +72,8 @@ add_library(bubble_core STATIC
   export/film_gltf.cpp
   simulation/simulation_settings.cpp
   simulation/simulation.cpp
+  simulation/shape_dynamics.cpp
+  simulation/film_shapes.cpp
   ${BUBBLE_EMBEDDED_SHADERS_SOURCE}
 )
 set_source_files_properties(${BUBBLE_EMBEDDED_SHADERS_SOURCE} PROPERTIES OBJECT_DEPENDS "${BUBBLE_EMBEDDED_SHADER_FILES}")

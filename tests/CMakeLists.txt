@@ -16,6 +16,7 @@ add_executable(bubble_unit_tests
   unit/detail_levels_test.cpp
   unit/device_requirements_test.cpp
   unit/simulation_test.cpp
+  unit/shape_dynamics_test.cpp
 )
 target_include_directories(bubble_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_unit_tests PRIVATE bubble_core bubble_cli GTest::gtest_main)

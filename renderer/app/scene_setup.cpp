@@ -47,6 +47,9 @@ std::vector<OptionSpec> physicsOptions() {
     options.push_back({"--maccormack", "", "MacCormack advection with a limiter, sharper bands (the default)"});
     options.push_back({"--semi-lagrangian", "", "plain semi-Lagrangian advection instead (smoother, cheaper)"});
     options.push_back({"--seed-faithful", "", "the seed paper's passive density (stam, no drainage, no buoyancy)"});
+    options.push_back({"--shape-dynamics", "on|off", "a closed bubble's shape moves by itself: surface tension against the air inside and out (default: the scene's, else off)"});
+    options.push_back({"--squash", "F", "with shape dynamics: start squashed to F times the height along y at equal volume, and let go"});
+    options.push_back({"--poke", "X,Y,Z,SPEED", "with shape dynamics: push the surface in along its normal at the point nearest X,Y,Z (world coordinates) at SPEED m/s"});
     return options;
 }
 
@@ -102,6 +105,21 @@ SimulationSettings simulationSettings(const ParsedArgs& args, const std::string&
     if (args.has("--uniform-surfactant")) s.uniform_surfactant = true;
     if (args.has("--proportional-surfactant")) s.uniform_surfactant = false;
     s.burst_at = pointOption(args, "--burst-at", "burst_at");
+    if (auto shape = args.get("--shape-dynamics")) {
+        if (*shape != "on" && *shape != "off") throw UsageError("--shape-dynamics: '" + *shape + "' is not on or off");
+        s.shape_dynamics = *shape == "on";
+    }
+    if (auto poke = args.get("--poke")) {
+        const size_t comma = poke->rfind(',');
+        char* end = nullptr;
+        const char* speed = poke->c_str() + (comma == std::string::npos ? 0 : comma + 1);
+        s.poke_speed = std::strtod(speed, &end);
+        if (comma == std::string::npos || end == speed || *end != '\0')
+            throw UsageError("--poke: '" + *poke + "' is not X,Y,Z,SPEED (a world point and a speed in m/s)");
+        if (const std::string problem = settingProblem(settingRange("poke_speed"), s.poke_speed); !problem.empty())
+            throw UsageError("--poke: its speed " + problem);
+        s.poke_at = pointText("--poke", poke->substr(0, comma), "poke");
+    }
     s.droplets = !args.has("--no-droplets");
     return s;
 }
@@ -156,13 +174,17 @@ std::string applyEnvironment(const ParsedArgs& args, const SceneSettings& scene,
 std::optional<glm::dvec3> pointOption(const ParsedArgs& args, const std::string& flag, const char* range_key) {
     const auto given = args.get(flag);
     if (!given) return std::nullopt;
+    return pointText(flag, *given, range_key);
+}
+
+glm::dvec3 pointText(const std::string& flag, const std::string& given, const char* range_key) {
     glm::dvec3 point;
-    const char* text = given->c_str();
+    const char* text = given.c_str();
     for (int k = 0; k < 3; ++k) {
         char* end = nullptr;
         point[k] = std::strtod(text, &end);
         if (end == text || *end != (k == 2 ? '\0' : ','))
-            throw UsageError(flag + ": '" + *given + "' is not X,Y,Z (three numbers, world coordinates)");
+            throw UsageError(flag + ": '" + given + "' is not X,Y,Z (three numbers, world coordinates)");
         if (const std::string problem = settingProblem(settingRange(range_key), point[k]); !problem.empty())
             throw UsageError(flag + ": " + problem);
         text = end + 1;

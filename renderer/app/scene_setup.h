@@ -35,6 +35,8 @@ std::string applyEnvironment(const ParsedArgs& args, const SceneSettings& scene,
 
 // A flag's X,Y,Z (each coordinate within the range of `range_key`); nullopt when not given.
 std::optional<glm::dvec3> pointOption(const ParsedArgs& args, const std::string& flag, const char* range_key);
+// The same of text `given` (what `flag` was given).
+glm::dvec3 pointText(const std::string& flag, const std::string& given, const char* range_key);
 
 // How the film bursts: --burst-at X,Y,Z, --burst-time S, --burst-slowdown F, --no-droplets
 // (simulate, render and view), over the scene's keys.

@@ -214,6 +214,7 @@ SceneSettings readSettings(const std::string& path, const tinygltf::Model& model
                 } else if (key == "burst_time") s.burst.time = setting(v, where, "burst_time");
                 else if (key == "burst_slowdown") s.burst.slowdown = setting(v, where, "burst_slowdown");
                 else if (key == "droplets") s.burst.droplets = flag(v, where);
+                else if (key == "shape_dynamics") s.shape_dynamics = flag(v, where);
                 else if (key == "thickness_min_nm") f.thickness_min_nm = setting(v, where, "thickness_min_nm");
                 else if (key == "thickness_max_nm") f.thickness_max_nm = setting(v, where, "thickness_max_nm");
                 else s.warnings.push_back(path + ": " + where + " is not a bubble setting (ignored)");
@@ -271,7 +272,8 @@ void saveSceneWithSettings(const std::string& path, const std::string& out, cons
     nlohmann::json& extras = doc["scenes"][scene]["extras"];
     if (!extras.is_object()) extras = nlohmann::json::object();
     const nlohmann::json before = extras.value("bubble", nlohmann::json::object());
-    if (before.contains("environment")) b["environment"] = before["environment"];
+    for (const char* kept : {"environment", "shape_dynamics"}) // not the viewer's to change
+        if (before.contains(kept)) b[kept] = before[kept];
     extras["bubble"] = b;
     writeFileAtomically(out, glb ? glbBytes(doc.dump(), bin) : doc.dump(2) + "\n");
 }

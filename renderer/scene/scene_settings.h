@@ -97,6 +97,7 @@ struct SceneSettings {
     float exposure = 1.0f;
     std::string environment;     // equirectangular image, resolved against the scene's folder
     bool has_resolution = false; // the file chose the fluid resolution
+    bool shape_dynamics = false; // the bubble's shape moves by itself (simulation/film_shapes.h)
     std::vector<SceneFilm> films;      // empty for a file without nodes (one film)
     std::vector<std::string> warnings; // unknown keys
 };

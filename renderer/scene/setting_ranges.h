@@ -46,6 +46,10 @@ inline constexpr SettingRange kSettingRanges[] = {
     {"camera", -1e6, 1e6, false, "scene units"}, // each coordinate of --camera-position and --camera-target
     {"burst_slowdown", 1, 1e6, false, "times slower than real time"},
     {"burst_at", -1e6, 1e6, false, "scene units"}, // each coordinate
+    // The shape's own dynamics: a start squashed along y at equal volume, a push along the normal.
+    {"squash", 0.5, 2, false, "times the round bubble's height"},
+    {"poke", -1e6, 1e6, false, "scene units"}, // each coordinate of --poke's point
+    {"poke_speed", -10, 10, false, "m/s"},
 };
 
 // A setting's flag: "--" + key with '_' as '-' ("thickness_min_nm": "--thickness-min-nm").

@@ -31,6 +31,14 @@ Simulation::Simulation(SimulationSettings settings)
       burst_params_(settings_.burst ? resolveBurstParams(settings_, scene_file_.settings) : BurstParams{}),
       surface_(buildSubdivisionSurface(scene_file_.soup, settings_.scene)), grid_(checkedGrid()) {
     params_.films = sceneFilmOverrides(scene_file_.settings, surface_, settings_.scene);
+    if (resolveShapeDynamics(settings_, scene_file_.settings)) {
+        // The shape moves by itself, from a squash or a poke if asked: the film starts on its first shape.
+        shapes_ = std::make_unique<FilmShapes>(surface_, grid_, params_, settings_.scene);
+        if (auto it = settings_.values.find("squash"); it != settings_.values.end()) shapes_->squash(it->second);
+        if (settings_.poke_at) shapes_->poke(*settings_.poke_at, settings_.poke_speed);
+        surface_.limit.setCagePositions(shapes_->cage(surface_.limit.cagePositions()));
+        rebuildFluidGeometry(grid_, surface_);
+    }
     start_ = initialFluidState(grid_, params_);
     if (settings_.cpu) {
         solver_ = std::make_unique<CpuFluidSolver>(grid_, params_);
@@ -112,6 +120,10 @@ StepReport Simulation::flowStep() {
         burst_->afterFlowStep(start_.time + double(flow_steps_) * params_.dt, [this] { return solver_->state().cells; });
     }
     guard_->afterStep(*solver_, report, totalSteps(), bursting()); // a diverged film "ruptures"
+    if (shapes_) { // the shape a step on, pulled by the film as it is now
+        shapes_->step(params_.dt, grid_, params_, solver_->state());
+        reshape(shapes_->cage(surface_.limit.cagePositions()));
+    }
     return report;
 }
 
@@ -123,7 +135,7 @@ void Simulation::reshape(const std::vector<glm::dvec3>& cage) {
     surface_.limit.setCagePositions(cage);
     rebuildFluidGeometry(grid_, surface_);
     solver_->geometryChanged();
-    burst_engine_->geometryChanged();
+    if (burst_engine_) burst_engine_->geometryChanged(); // none without the burst
     if (renderer_) renderer_->updateSurface(surface_.limit);
     export_mesh_.reset(); // tessellated from the old shape
 }
@@ -322,6 +334,8 @@ nlohmann::json Simulation::stats() const {
         });
     }
     stats["films"] = films;
+    stats["shape_dynamics"] = shapes_ != nullptr;
+    if (shapes_) stats.update(shapes_->figures());
     return stats;
 }
 

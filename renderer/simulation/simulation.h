@@ -13,6 +13,7 @@
 #include "fluid/fluid_state.h"
 #include "render/bubble_renderer.h"
 #include "render/image_output.h"
+#include "simulation/film_shapes.h"
 #include "simulation/simulation_settings.h"
 #include "subdiv/subdivision_surface.h"
 #include "vk/context.h"
@@ -180,6 +181,7 @@ private:
     std::unique_ptr<vk::Buffer> burst_drawn_;
     std::unique_ptr<vk::OffscreenTarget> target_; // render()'s
     std::unique_ptr<FilmMesh> export_mesh_;
+    std::unique_ptr<FilmShapes> shapes_; // the shape's own dynamics (null: off): after each flow step, then reshape()
 };
 
 } // namespace bubble

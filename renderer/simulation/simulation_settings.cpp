@@ -87,6 +87,15 @@ BurstParams resolveBurstParams(const SimulationSettings& settings, const SceneSe
     return burst;
 }
 
+bool resolveShapeDynamics(const SimulationSettings& settings, const SceneSettings& scene) {
+    const bool on = settings.shape_dynamics.value_or(scene.shape_dynamics);
+    for (const char* key : {"squash", "poke"})
+        if (!on && (key == std::string_view("poke") ? settings.poke_at.has_value() : settings.values.count(key) > 0))
+            throw InputError(settings.name(key) + ": moves the bubble's own shape: needs " + settings.name("shape_dynamics") +
+                             " on (or the scene's shape_dynamics)");
+    return on;
+}
+
 SceneFile loadScene(const SimulationSettings& settings) {
     GltfReadOptions options;
     options.allow_outside_uris = settings.allow_outside_uris;

@@ -37,7 +37,7 @@ private:
 
 // The numeric settings a simulation takes by key: every row of kPhysicsSettings, then these.
 inline constexpr const char* kSimulationKeys[] = {"resolution", "seed", "residual", "thickness_min_nm", "thickness_max_nm",
-                                                  "burst_time", "burst_slowdown"};
+                                                  "burst_time", "burst_slowdown", "squash"};
 // True for a key of kPhysicsSettings or kSimulationKeys.
 bool isSimulationKey(std::string_view key);
 
@@ -52,6 +52,12 @@ struct SimulationSettings {
     std::optional<glm::dvec3> burst_at;              // world coordinates
     bool droplets = true;                            // the burst's rim sheds droplets
     bool burst = true;                               // false: the flow alone, never bursting
+    // The bubble's shape with dynamics of its own (film_shapes.h); unset: the scene's. A start
+    // squashed by values["squash"], and a push along the normal at the surface point nearest
+    // poke_at (world coordinates) at poke_speed m/s (inwards), need it on.
+    std::optional<bool> shape_dynamics;
+    std::optional<glm::dvec3> poke_at;
+    double poke_speed = 0;
     // The resolution where neither `values` nor the scene gives one; unset: FluidParams's.
     std::optional<uint32_t> default_resolution;
     bool cpu = false;  // the CPU reference instead of the GPU solver
@@ -78,6 +84,9 @@ struct SimulationSettings {
 // some volume, a burst time with a place); warnings for settings the model ignores.
 FluidParams resolveFluidParams(const SimulationSettings& settings, const SceneSettings& scene);
 BurstParams resolveBurstParams(const SimulationSettings& settings, const SceneSettings& scene);
+// Whether the shape moves by itself: the setting, or the scene's; InputError for a squash or a
+// poke without it.
+bool resolveShapeDynamics(const SimulationSettings& settings, const SceneSettings& scene);
 
 // The scene file read once (geometry and settings), its warnings given to settings.warn.
 SceneFile loadScene(const SimulationSettings& settings);
