@@ -73,12 +73,13 @@ set_tests_properties(loader.sanitized_and_fuzzed PROPERTIES TIMEOUT 900 SKIP_RET
 add_test(NAME cli.export COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_test.sh $<TARGET_FILE:bubble> ${CMAKE_SOURCE_DIR}/scenes
          ${CMAKE_SOURCE_DIR}/tools/web)
 add_test(NAME cli.films COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/films_test.sh $<TARGET_FILE:bubble> ${CMAKE_SOURCE_DIR}/scenes)
+add_test(NAME cli.shape COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/shape_test.sh $<TARGET_FILE:bubble> ${CMAKE_SOURCE_DIR}/scenes)
 add_test(NAME cli.animated_mesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/animated_mesh_test.sh $<TARGET_FILE:bubble>
          ${CMAKE_SOURCE_DIR}/scenes)
 set_tests_properties(cli.animated_mesh PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" TIMEOUT 300)
 # The viewer in a real X window (Xvfb), its presented frames checked in a screenshot.
 add_test(NAME window.xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh $<TARGET_FILE:bubble>)
-set_tests_properties(cli.end_to_end cli.broken_gltf cli.faults cli.export cli.films window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(cli.end_to_end cli.broken_gltf cli.faults cli.export cli.films cli.shape window.xvfb PROPERTIES ENVIRONMENT "${BUBBLE_TEST_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # docs/cli.md is what the program's help says.
 add_test(NAME docs.cli_reference COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/cli_reference.py $<TARGET_FILE:bubble>

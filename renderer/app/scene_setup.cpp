@@ -114,7 +114,7 @@ SimulationSettings simulationSettings(const ParsedArgs& args, const std::string&
         char* end = nullptr;
         const char* speed = poke->c_str() + (comma == std::string::npos ? 0 : comma + 1);
         s.poke_speed = std::strtod(speed, &end);
-        if (comma == std::string::npos || end == speed || *end != '\0')
+        if (std::count(poke->begin(), poke->end(), ',') != 3 || end == speed || *end != '\0')
             throw UsageError("--poke: '" + *poke + "' is not X,Y,Z,SPEED (a world point and a speed in m/s)");
         if (const std::string problem = settingProblem(settingRange("poke_speed"), s.poke_speed); !problem.empty())
             throw UsageError("--poke: its speed " + problem);

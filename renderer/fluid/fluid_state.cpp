@@ -54,7 +54,7 @@ constexpr char kMagic[8] = {'B', 'U', 'B', 'F', 'L', 'O', 'W', '\0'};
 // 3: whole-file checksum, geometry fingerprint, physics settings; 4: the field table's planes;
 // 5: the chemomechanical film's settings and the model; 6: the film's cell coefficients of the
 // coarser multigrid levels; 7: the shot's timing
-constexpr uint32_t kVersion = 8;
+constexpr uint32_t kVersion = 9; // 9: the bubble's own shape
 
 uint64_t checksum(const void* data, size_t bytes, uint64_t h = 1469598103934665603ull) {
     const auto* p = static_cast<const unsigned char*>(data);
@@ -86,6 +86,7 @@ struct Header {
     uint64_t shot_recorded; // 1: a shot's frame, with its timing (ShotTiming) below
     uint64_t shot_steps_per_frame, shot_prewarm, shot_first_number;
     uint64_t film_count; // the films' (volume, surfactant) targets, doubles, follow the payload's arrays
+    uint64_t shape_count; // then the bubble's own shape, doubles (FluidState::shape)
 };
 
 // The field table's layout (names and components, state_fields.h): a state written with another
@@ -345,6 +346,7 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     h.coefficient_count = state.coarse_film_coefficients.size();
     if (state.volume_targets.size() != state.surfactant_targets.size()) throw std::logic_error("saveFluidState: film targets differ");
     h.film_count = state.volume_targets.size();
+    h.shape_count = state.shape.size();
     if (info.shot) {
         h.shot_recorded = 1;
         h.shot_steps_per_frame = info.shot->steps_per_frame;
@@ -363,6 +365,7 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     std::vector<double> targets;
     for (size_t f = 0; f < h.film_count; ++f) targets.insert(targets.end(), {state.volume_targets[f], state.surfactant_targets[f]});
     append(targets);
+    append(state.shape);
     h.file_checksum = fileChecksum(h, std::string_view(file).substr(sizeof h));
     std::memcpy(file.data(), &h, sizeof h);
     writeFileAtomically(path, file);
@@ -386,11 +389,11 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     const size_t state_size = cells * BUBBLE_STATE_PLANES;
     // The coarser levels hold fewer cells than the grid; the grid's check below pins their count.
     if (h.cell_count != state_size || h.pressure_count != cells || h.coefficient_count >= cells || h.film_count == 0 ||
-        h.film_count > BUBBLE_MAX_FILMS)
+        h.film_count > BUBBLE_MAX_FILMS || h.shape_count > (uint64_t(1) << 20))
         fail("checkpoint sizes are inconsistent");
     const std::string_view payload = std::string_view(bytes).substr(sizeof h);
     const size_t payload_bytes = state_size * sizeof(glm::vec4) + 2 * cells * sizeof(float) + h.coefficient_count * sizeof(glm::vec2) +
-                                 2 * h.film_count * sizeof(double);
+                                 (2 * h.film_count + h.shape_count) * sizeof(double);
     if (payload.size() < payload_bytes) fail("checkpoint is truncated");
     if (payload.size() > payload_bytes) fail("checkpoint has trailing bytes");
     if (fileChecksum(h, payload) != h.file_checksum) fail("checkpoint checksum does not match (corrupt file)");
@@ -403,6 +406,12 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     if (const size_t films = filmPhysics(expected.physics, h.patches).size(); h.film_count != films)
         fail("checkpoint holds " + std::to_string(h.film_count) + " films, the scene has " + std::to_string(films) +
              " (its mesh nodes that are not props)");
+    if ((h.shape_count == 0) != (expected.shape_count == 0))
+        fail(std::string("checkpoint was written with shape dynamics ") + (h.shape_count ? "on" : "off") + ", this run has it " +
+             (expected.shape_count ? "on" : "off"));
+    if (h.shape_count != expected.shape_count)
+        fail("checkpoint's shape holds " + std::to_string(h.shape_count) + " numbers, this run's " + std::to_string(expected.shape_count) +
+             " (written by another version)");
     if (h.field_table != fieldTableFingerprint())
         fail("checkpoint holds other state fields than this bubble's (written by another version)");
     if (h.geometry_fingerprint != expected.geometry_fingerprint)
@@ -471,6 +480,11 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
         s.volume_targets.push_back(volume);
         s.surfactant_targets.push_back(surfactant);
     }
+    s.shape.resize(h.shape_count);
+    std::memcpy(s.shape.data(), p + state_bytes + 2 * cells * sizeof(float) + h.coefficient_count * sizeof(glm::vec2) + targets.size() * sizeof(double),
+                s.shape.size() * sizeof(double));
+    for (double x : s.shape)
+        if (!std::isfinite(x)) fail("checkpoint holds non-finite values");
     for (const auto& c : s.cells)
         if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w))
             fail("checkpoint holds non-finite values");

@@ -25,6 +25,9 @@ struct FluidState {
     // Per film (FluidParams::films): what the volume correction keeps, and what the surfactant's
     // keeps (mol/m^2 x scene units^2).
     std::vector<double> volume_targets, surfactant_targets;
+    // The bubble's own shape (FilmShapes::state: amplitudes and velocities); empty where the
+    // shape is the scene's.
+    std::vector<double> shape;
     double volumeTarget() const { return sum(volume_targets); } // over the films
     double surfactantTarget() const { return sum(surfactant_targets); }
     uint64_t steps = 0;
@@ -109,6 +112,9 @@ struct CheckpointInfo {
     // Written as a shot's frame: recorded; resumed as one: a checkpoint of another timing is
     // refused (one written outside a shot has none to compare).
     std::optional<ShotTiming> shot;
+    // The numbers of the bubble's own shape the run keeps (0: its shape is the scene's); with
+    // it, geometry_fingerprint, film_area and physics are the scene's shape's, not the moved one's.
+    size_t shape_count = 0;
 };
 CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params);
 

@@ -63,7 +63,7 @@ FilmShapes::FilmShapes(const SubdivisionSurface& surface, const FluidGrid& grid,
         const std::string film = f < surface.films.size() && !surface.films[f].name.empty() ? "film '" + surface.films[f].name + "'" : "the film";
         if (boundary_edges > 0)
             throw InputError(name + ": shape dynamics: " + film + " is open (" + std::to_string(boundary_edges) +
-                             " boundary edges): only a closed bubble holds air that keeps its shape; turn shape dynamics off for it");
+                             " boundary edges): only a closed bubble encloses the air that holds its shape; run it without shape dynamics");
         std::sort(vertices.begin(), vertices.end());
         vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
         std::vector<glm::dvec3> cage;
@@ -71,6 +71,8 @@ FilmShapes::FilmShapes(const SubdivisionSurface& surface, const FluidGrid& grid,
         films_.push_back({ShapeDynamics(cage, surfaceSamples(grid, params.metres_per_unit, range.first_patch, range.patch_end)), vertices, {}});
     }
     height_min_ = height_max_ = height_last_ = height();
+    checkpoint_info_ = bubble::checkpointInfo(grid, params);
+    checkpoint_info_.shape_count = 2 * size_t(kShapeModes) * films_.size();
 }
 
 double FilmShapes::height() const {

@@ -42,6 +42,9 @@ public:
     // along y through its centre, m) now, its least and greatest since the start and when it
     // first peaked (s since the start; null: not yet), half a period from a squash.
     nlohmann::json figures() const;
+    // What a checkpoint of the run must match: the scene's shape's (as this was made on it), and
+    // the shape's numbers.
+    const CheckpointInfo& checkpointInfo() const { return checkpoint_info_; }
     // Every film's state, for checkpoints, and back (std::invalid_argument on a wrong size).
     std::vector<double> state() const;
     void setState(const std::vector<double>& state);
@@ -55,6 +58,7 @@ private:
     double height() const; // the first film's
     std::vector<Film> films_;
     double metres_per_unit_ = 1;
+    CheckpointInfo checkpoint_info_;
     // The first film's height over the run.
     double time_ = 0, height_min_ = 0, height_max_ = 0, height_last_ = 0;
     bool rising_ = false;

@@ -14,6 +14,8 @@ constexpr int kDegreeOneBegin = 1, kDegreeTwoBegin = 4; // indices n^2 of degree
 // Y_1,m = kDegreeOne (y, z, x)
 const double kDegreeOne = std::sqrt(3.0 / (4.0 * kPi));
 
+constexpr double kPokeWidth = 0.35; // radians: a push about 20 degrees across
+
 int degreeOf(int index) { return int(std::sqrt(double(index))); }
 
 // Gauss-Legendre in cos(theta) times a uniform ring in phi: exact for r^3 of the modal radius
@@ -235,14 +237,20 @@ void ShapeDynamics::squash(double factor) {
 void ShapeDynamics::poke(glm::dvec3 point, double speed) {
     const glm::dvec3 u = glm::normalize(point - centre());
     const std::vector<double> y = realSphericalHarmonics(kShapeDegree, u);
-    // An impulse J at u gives mode k the velocity J Y_k(u) / M_k; the surface there then moves
-    // at J sum Y_k(u)^2 / M_k, which is -speed (inwards) for this J.
+    // A pressure impulse J f_n Y_k(u) over a cap about u gives mode k the velocity
+    // J f_n Y_k(u) / M_k; the surface at u then moves at J sum f_n Y_k(u)^2 / M_k, which is
+    // -speed (inwards) for this J. A point's impulse would go mostly to the finest modes (their
+    // masses fall as 1 / n, their number grows as 2n + 1): f_n = exp(-n (n + 1) w^2 / 2) spreads
+    // it over a cap of kPokeWidth, which the modes resolve.
     FilmMaterial film; // the masses' film term is small: a typical film
+    std::vector<double> share(kShapeModes, 0.0);
     double compliance = 0;
-    for (int k = kDegreeOneBegin; k < kShapeModes; ++k) compliance += y[size_t(k)] * y[size_t(k)] / shapeMode(degreeOf(k), radius_, film).mass;
-    const double impulse = -speed / compliance;
-    for (int k = kDegreeOneBegin; k < kShapeModes; ++k)
-        velocity_[size_t(k)] += impulse * y[size_t(k)] / shapeMode(degreeOf(k), radius_, film).mass;
+    for (int k = kDegreeOneBegin; k < kShapeModes; ++k) {
+        const int n = degreeOf(k);
+        share[size_t(k)] = std::exp(-0.5 * n * (n + 1) * kPokeWidth * kPokeWidth) * y[size_t(k)] / shapeMode(n, radius_, film).mass;
+        compliance += share[size_t(k)] * y[size_t(k)];
+    }
+    for (int k = kDegreeOneBegin; k < kShapeModes; ++k) velocity_[size_t(k)] += -speed / compliance * share[size_t(k)];
 }
 
 void ShapeDynamics::step(double dt, const FilmMaterial& film) {

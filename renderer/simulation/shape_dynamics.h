@@ -57,7 +57,8 @@ public:
     // volume), at rest.
     void squash(double factor);
     // A push along the normal where the surface is nearest `point` (m): the surface there moves
-    // inwards at `speed` (m/s; negative: outwards), the impulse spread over every mode by its mass.
+    // inwards at `speed` (m/s; negative: outwards), the impulse spread over a cap about 20
+    // degrees across and over the modes by their masses.
     void poke(glm::dvec3 point, double speed);
     // `dt` seconds on, with the film as it is now.
     void step(double dt, const FilmMaterial& film);

@@ -339,12 +339,20 @@ nlohmann::json Simulation::stats() const {
     return stats;
 }
 
-CheckpointInfo Simulation::checkpointInfo() const { return bubble::checkpointInfo(grid_, params_); }
+CheckpointInfo Simulation::checkpointInfo() const { return shapes_ ? shapes_->checkpointInfo() : bubble::checkpointInfo(grid_, params_); }
 
-void Simulation::saveState(const std::string& path, const CheckpointInfo& info) const { saveFluidState(path, state(), info); }
+void Simulation::saveState(const std::string& path, const CheckpointInfo& info) const {
+    FluidState s = state();
+    if (shapes_) s.shape = shapes_->state();
+    saveFluidState(path, s, info);
+}
 
 void Simulation::loadState(const std::string& path, const CheckpointInfo& info) {
     const FluidState loaded = loadFluidState(path, info);
+    if (shapes_) { // the shape the checkpoint had, the flow's geometry on it
+        shapes_->setState(loaded.shape);
+        reshape(shapes_->cage(surface_.limit.cagePositions()));
+    }
     if (burst_) burst_->reset();
     restart(loaded);
 }

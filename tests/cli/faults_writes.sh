@@ -67,7 +67,7 @@ expect 0 "resuming at frame 12" -- "$BUBBLE" render --size 16x16 --resolution 16
 python3 -c "
 import struct, sys
 b = bytearray(open(sys.argv[1], 'rb').read()); struct.pack_into('<I', b, 8, 6); open(sys.argv[2], 'wb').write(b)" "$S/st_0012.bin" "$S/v6.bin"
-expect 2 "v6.bin: checkpoint version 6, this bubble reads version 8 \(written by an older bubble" -- "${SIM[@]}" --load-state "$S/v6.bin"
+expect 2 "v6.bin: checkpoint version 6, this bubble reads version 9 \(written by an older bubble" -- "${SIM[@]}" --load-state "$S/v6.bin"
 
 # 7. Outputs that clip say so.
 expect 0 '"thickness_map_clipped_fraction": 1\.0' -- "$BUBBLE" export --prewarm 0 --resolution 16 --tessellation 2 \

@@ -19,8 +19,8 @@ mkdir -p "$corpus"
 cp "$SOURCE"/scenes/*.gltf "$SOURCE"/scenes/*.glb "$corpus/"
 python3 "$SOURCE/tests/cli/make_broken_gltf.py" "$SOURCE/scenes" "$corpus" >/dev/null
 python3 "$SOURCE/tests/cli/make_animated_gltf.py" "$SOURCE/scenes" "$corpus/animated.gltf"
-# A checkpoint header (version 8, 6 patches at 16 cells) for the checkpoint reader to start from.
-python3 -c "import struct,sys; sys.stdout.buffer.write(b'BUBFLOW\0' + struct.pack('<4I', 8, 6, 16, 0) + bytes(176))" >"$corpus/checkpoint.bin"
+# A checkpoint header (version 9, 6 patches at 16 cells) for the checkpoint reader to start from.
+python3 -c "import struct,sys; sys.stdout.buffer.write(b'BUBFLOW\0' + struct.pack('<4I', 9, 6, 16, 0) + bytes(176))" >"$corpus/checkpoint.bin"
 "$BUILD/bubble_gltf_fuzz" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=4096 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$BUILD/" "$corpus" 2>&1 | tail -15
 echo "1 passed, 0 failed"
