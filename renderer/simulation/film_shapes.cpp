@@ -51,9 +51,9 @@ double filmSurfaceTension(const FluidGrid& grid, const FluidParams& params, cons
 
 FilmShapes::FilmShapes(const SubdivisionSurface& surface, const FluidGrid& grid, const FluidParams& params, const std::string& name)
     : metres_per_unit_(params.metres_per_unit) {
-    const std::vector<FilmPhysics> ranges = filmPhysics(params, grid.patches);
-    for (size_t f = 0; f < ranges.size(); ++f) {
-        const FilmPhysics& range = ranges[f];
+    ranges_ = filmPhysics(params, grid.patches);
+    for (size_t f = 0; f < ranges_.size(); ++f) {
+        const FilmPhysics& range = ranges_[f];
         std::vector<uint32_t> vertices;
         int boundary_edges = 0;
         for (uint32_t p = range.first_patch; p < range.patch_end; ++p) {
@@ -68,7 +68,14 @@ FilmShapes::FilmShapes(const SubdivisionSurface& surface, const FluidGrid& grid,
         vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
         std::vector<glm::dvec3> cage;
         for (uint32_t v : vertices) cage.push_back(surface.limit.cagePositions()[v] * params.metres_per_unit);
-        films_.push_back({ShapeDynamics(cage, surfaceSamples(grid, params.metres_per_unit, range.first_patch, range.patch_end)), vertices, {}});
+        std::vector<std::array<uint32_t, 4>> quads; // in the film's own numbering
+        for (uint32_t p = range.first_patch; p < range.patch_end; ++p) {
+            std::array<uint32_t, 4> q = surface.limit.quads()[p];
+            for (uint32_t& v : q) v = uint32_t(std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin());
+            quads.push_back(q);
+        }
+        films_.push_back({ShapeDynamics(cage, quads, surfaceSamples(grid, params.metres_per_unit, range.first_patch, range.patch_end)),
+                          vertices, {}});
     }
     height_min_ = height_max_ = height_last_ = height();
     checkpoint_info_ = bubble::checkpointInfo(grid, params);
@@ -132,17 +139,22 @@ std::vector<glm::dvec3> FilmShapes::cage(std::vector<glm::dvec3> cage) const {
     return cage;
 }
 
-nlohmann::json FilmShapes::figures() const {
-    double start = 0, now = 0;
-    for (const Film& f : films_) {
-        start += f.dynamics.restVolume();
-        now += f.dynamics.volume();
+nlohmann::json FilmShapes::figures(const FluidGrid& grid) const {
+    double start = 0, now = 0, surface = 0;
+    for (size_t f = 0; f < films_.size(); ++f) {
+        start += films_[f].dynamics.restVolume();
+        now += films_[f].dynamics.volume();
+        // The divergence theorem over the cells, about the film's centre.
+        const glm::dvec3 centre = films_[f].dynamics.centre();
+        for (const ShapeSample& s : surfaceSamples(grid, metres_per_unit_, ranges_[f].first_patch, ranges_[f].patch_end))
+            surface += glm::dot(s.position - centre, s.normal) * s.area / 3;
     }
     const Film& first = films_.front();
     const ShapeMode n2 = shapeMode(2, first.dynamics.radius(), first.material);
     return {
         {"shape_volume_start_m3", start},
         {"shape_volume_end_m3", now},
+        {"shape_surface_volume_m3", surface},
         {"shape_radius_m", first.dynamics.radius()},
         {"shape_surface_tension_n_per_m", first.material.surface_tension},
         {"shape_n2_lamb_hz", std::sqrt(n2.stiffness / n2.mass) / (2 * kPi)},

@@ -41,7 +41,8 @@ public:
     // film's radius (m), surface tension, n = 2 frequency by Lamb (Hz), and its height (extent
     // along y through its centre, m) now, its least and greatest since the start and when it
     // first peaked (s since the start; null: not yet), half a period from a squash.
-    nlohmann::json figures() const;
+    // With the volume `grid`'s surface (the flow's cells) encloses, all films (m^3).
+    nlohmann::json figures(const FluidGrid& grid) const;
     // What a checkpoint of the run must match: the scene's shape's (as this was made on it), and
     // the shape's numbers.
     const CheckpointInfo& checkpointInfo() const { return checkpoint_info_; }
@@ -57,6 +58,7 @@ private:
     };
     double height() const; // the first film's
     std::vector<Film> films_;
+    std::vector<FilmPhysics> ranges_;
     double metres_per_unit_ = 1;
     CheckpointInfo checkpoint_info_;
     // The first film's height over the run.

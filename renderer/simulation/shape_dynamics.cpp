@@ -2,6 +2,7 @@
 
 #include "fluid/fluid_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -145,7 +146,8 @@ ShapeMode shapeMode(int n, double radius, const FilmMaterial& film) {
     return mode;
 }
 
-ShapeDynamics::ShapeDynamics(std::vector<glm::dvec3> cage, const std::vector<ShapeSample>& surface)
+ShapeDynamics::ShapeDynamics(std::vector<glm::dvec3> cage, const std::vector<std::array<uint32_t, 4>>& quads,
+                             const std::vector<ShapeSample>& surface)
     : cage_(std::move(cage)), amplitude_(kShapeModes, 0.0), velocity_(kShapeModes, 0.0), surface_(surface) {
     // The enclosed volume and its centroid by the divergence theorem over the samples, about
     // their mean position (about a far origin the samples' quadrature error would be multiplied).
@@ -173,10 +175,68 @@ ShapeDynamics::ShapeDynamics(std::vector<glm::dvec3> cage, const std::vector<Sha
     rest_degree_one_ = {rest[1], rest[2], rest[3]};
     volume_ = 0;
     volume_ = volume();
-    for (const glm::dvec3& p : cage_) {
-        cage_harmonics_.push_back(realSphericalHarmonics(kShapeDegree, glm::normalize(p - centre_)));
-        cage_rest_radius_.push_back(radiusFrom(cage_harmonics_.back()));
+    // A closed quad mesh's limit point of control point v of valence n: (n^2 v + 4 sum of its
+    // edge neighbours + sum of its faces' opposite corners) / (n (n + 5)).
+    std::vector<std::vector<std::pair<uint32_t, double>>> mask(cage_.size());
+    std::vector<int> valence(cage_.size(), 0);
+    for (const auto& q : quads)
+        for (int k = 0; k < 4; ++k) {
+            const uint32_t v = q[size_t(k)];
+            ++valence[v];
+            mask[v].push_back({q[size_t((k + 1) % 4)], 2.0});
+            mask[v].push_back({q[size_t((k + 3) % 4)], 2.0});
+            mask[v].push_back({q[size_t((k + 2) % 4)], 1.0});
+        }
+    limit_mask_.resize(cage_.size());
+    for (size_t v = 0; v < cage_.size(); ++v) {
+        const double n = valence[v];
+        if (n < 3) throw std::invalid_argument("shape dynamics: a control point of valence " + std::to_string(valence[v]) + " (the cage is not a closed quad mesh)");
+        mask[v].push_back({uint32_t(v), n * n});
+        std::sort(mask[v].begin(), mask[v].end());
+        for (const auto& [source, w] : mask[v]) { // merged by point
+            if (!limit_mask_[v].empty() && limit_mask_[v].back().first == source) limit_mask_[v].back().second += w / (n * (n + 5));
+            else limit_mask_[v].push_back({source, w / (n * (n + 5))});
+        }
     }
+    limit_rest_ = limitOf(cage_);
+    for (const glm::dvec3& p : limit_rest_) {
+        limit_harmonics_.push_back(realSphericalHarmonics(kShapeDegree, glm::normalize(p - centre_)));
+        limit_rest_radius_.push_back(radiusFrom(limit_harmonics_.back()));
+    }
+    cage_now_ = cage_;
+    while (degree_ > 1 && (degree_ + 1) * (degree_ + 1) > int(cage_.size())) --degree_;
+}
+
+std::vector<glm::dvec3> ShapeDynamics::limitOf(const std::vector<glm::dvec3>& cage) const {
+    std::vector<glm::dvec3> out(cage.size(), glm::dvec3(0.0));
+    for (size_t v = 0; v < cage.size(); ++v)
+        for (const auto& [source, w] : limit_mask_[v]) out[v] += w * cage[source];
+    return out;
+}
+
+void ShapeDynamics::moveCage() {
+    // Where each limit point goes: moved radially by the modal radius's ratio, and with the centre.
+    const glm::dvec3 moved = centre() - centre_;
+    std::vector<glm::dvec3> target(cage_.size()), c(cage_.size());
+    for (size_t v = 0; v < cage_.size(); ++v) {
+        const double ratio = radiusFrom(limit_harmonics_[v]) / limit_rest_radius_[v];
+        target[v] = centre_ + moved + (limit_rest_[v] - centre_) * ratio;
+        c[v] = centre_ + moved + (cage_[v] - centre_) * ratio; // the first guess: the control point moved alike
+    }
+    // The cage whose limit points those are: Richardson's iteration c += t - W c (W's eigenvalues
+    // lie in (0, 1]; what is left after the first guess is smooth and converges in a few sweeps),
+    // from the state alone so that a resumed run moves the same cage.
+    for (int sweep = 0; sweep < 500; ++sweep) {
+        const std::vector<glm::dvec3> limit = limitOf(c);
+        double worst = 0;
+        for (size_t v = 0; v < c.size(); ++v) {
+            const glm::dvec3 r = target[v] - limit[v];
+            c[v] += r;
+            worst = std::max(worst, glm::length(r));
+        }
+        if (worst < 1e-12 * radius_) break;
+    }
+    cage_now_ = std::move(c);
 }
 
 double ShapeDynamics::radiusFrom(const std::vector<double>& y) const {
@@ -229,9 +289,10 @@ void ShapeDynamics::squash(double factor) {
         s.normal = glm::normalize(n);
     }
     const std::vector<double> a = project(squashed, centre_, radius_);
-    for (int k = kDegreeTwoBegin; k < kShapeModes; ++k) amplitude_[size_t(k)] = a[size_t(k)];
+    for (int k = kDegreeTwoBegin; k < (degree_ + 1) * (degree_ + 1); ++k) amplitude_[size_t(k)] = a[size_t(k)];
     std::fill(velocity_.begin(), velocity_.end(), 0.0);
     keepVolume();
+    moveCage();
 }
 
 void ShapeDynamics::poke(glm::dvec3 point, double speed) {
@@ -245,28 +306,21 @@ void ShapeDynamics::poke(glm::dvec3 point, double speed) {
     FilmMaterial film; // the masses' film term is small: a typical film
     std::vector<double> share(kShapeModes, 0.0);
     double compliance = 0;
-    for (int k = kDegreeOneBegin; k < kShapeModes; ++k) {
+    for (int k = kDegreeOneBegin; k < (degree_ + 1) * (degree_ + 1); ++k) {
         const int n = degreeOf(k);
         share[size_t(k)] = std::exp(-0.5 * n * (n + 1) * kPokeWidth * kPokeWidth) * y[size_t(k)] / shapeMode(n, radius_, film).mass;
         compliance += share[size_t(k)] * y[size_t(k)];
     }
-    for (int k = kDegreeOneBegin; k < kShapeModes; ++k) velocity_[size_t(k)] += -speed / compliance * share[size_t(k)];
+    for (int k = kDegreeOneBegin; k < (degree_ + 1) * (degree_ + 1); ++k) velocity_[size_t(k)] += -speed / compliance * share[size_t(k)];
 }
 
 void ShapeDynamics::step(double dt, const FilmMaterial& film) {
-    for (int n = 1; n <= kShapeDegree; ++n) {
+    for (int n = 1; n <= degree_; ++n) {
         const ShapeMode mode = shapeMode(n, radius_, film);
         for (int k = n * n; k < (n + 1) * (n + 1); ++k) propagate(mode, dt, amplitude_[size_t(k)], velocity_[size_t(k)]);
     }
     keepVolume();
-}
-
-std::vector<glm::dvec3> ShapeDynamics::cage() const {
-    std::vector<glm::dvec3> out(cage_.size());
-    const glm::dvec3 moved = centre() - centre_;
-    for (size_t i = 0; i < cage_.size(); ++i)
-        out[i] = centre_ + moved + (cage_[i] - centre_) * (radiusFrom(cage_harmonics_[i]) / cage_rest_radius_[i]);
-    return out;
+    moveCage();
 }
 
 std::vector<double> ShapeDynamics::state() const {
@@ -281,6 +335,7 @@ void ShapeDynamics::setState(const std::vector<double>& state) {
                                     std::to_string(2 * kShapeModes));
     amplitude_.assign(state.begin(), state.begin() + kShapeModes);
     velocity_.assign(state.begin() + kShapeModes, state.end());
+    moveCage();
 }
 
 } // namespace bubble

@@ -335,7 +335,7 @@ nlohmann::json Simulation::stats() const {
     }
     stats["films"] = films;
     stats["shape_dynamics"] = shapes_ != nullptr;
-    if (shapes_) stats.update(shapes_->figures());
+    if (shapes_) stats.update(shapes_->figures(grid_));
     return stats;
 }
 

@@ -25,8 +25,11 @@ assert s["shape_height_min_m"] < 0.85 * 2 * R, s  # started squashed
 assert s["shape_height_max_m"] > 1.05 * 2 * R, s  # overshot past round
 assert abs(s["shape_first_peak_s"] / half_period - 1) < 0.1, (s["shape_first_peak_s"], half_period)
 assert abs(s["shape_volume_end_m3"] / s["shape_volume_start_m3"] - 1) < 1e-9, s
-# The film's liquid: kept to the stretching's first order (its thickness does not yet follow it).
-assert abs(s["volume_end"] / s["volume_start"] - 1) < 2e-3, (s["volume_end"], s["volume_start"])
+# What the flow's surface encloses (its cells, the limit surface of a coarse cage) follows.
+assert abs(s["shape_surface_volume_m3"] / s["shape_volume_start_m3"] - 1) < 5e-3, s
+# The film's liquid: each cell keeps its thickness as its area changes (the squash's few per
+# cent of area, far less since), until the thickness follows the stretching.
+assert abs(s["volume_end"] / s["volume_start"] - 1) < 1e-2, (s["volume_end"], s["volume_start"])
 ys = [float(r["y"]) for r in csv.DictReader(open(sys.argv[2]))]
 assert abs((max(ys) - min(ys)) / s["shape_height_m"] - 1) < 0.05, (max(ys) - min(ys), s["shape_height_m"])
 PY

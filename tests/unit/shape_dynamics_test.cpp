@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 namespace bubble {
 namespace {
@@ -12,11 +13,36 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // A round bubble of `radius` about `centre`: samples on a latitude-longitude grid (cell
-// centres, their areas), and a cage of points on a slightly larger sphere.
+// centres, their areas), and a cage: a cube's faces cut into 6 x 6 quads, on a larger sphere.
 struct RoundBubble {
     std::vector<ShapeSample> surface;
     std::vector<glm::dvec3> cage;
+    std::vector<std::array<uint32_t, 4>> quads;
 };
+void cubeSphere(RoundBubble& b, double radius, glm::dvec3 centre) {
+    constexpr int k = 6;
+    std::map<std::array<int, 3>, uint32_t> index; // welded by the cube's lattice point
+    auto vertex = [&](std::array<int, 3> at) {
+        auto [it, added] = index.insert({at, uint32_t(b.cage.size())});
+        if (added) b.cage.push_back(centre + radius * glm::normalize(glm::dvec3(at[0], at[1], at[2])));
+        return it->second;
+    };
+    for (int axis = 0; axis < 3; ++axis)
+        for (int side : {-k, k})
+            for (int i = -k; i < k; i += 2)
+                for (int j = -k; j < k; j += 2) {
+                    std::array<uint32_t, 4> q;
+                    const int corner[4][2] = {{i, j}, {i + 2, j}, {i + 2, j + 2}, {i, j + 2}};
+                    for (int c = 0; c < 4; ++c) {
+                        std::array<int, 3> at;
+                        at[size_t(axis)] = side;
+                        at[size_t((axis + 1) % 3)] = corner[c][0];
+                        at[size_t((axis + 2) % 3)] = corner[c][1];
+                        q[size_t(c)] = vertex(at);
+                    }
+                    b.quads.push_back(q);
+                }
+}
 RoundBubble roundBubble(double radius, glm::dvec3 centre = glm::dvec3(0.0)) {
     RoundBubble b;
     constexpr int rings = 48, around = 96;
@@ -26,10 +52,7 @@ RoundBubble roundBubble(double radius, glm::dvec3 centre = glm::dvec3(0.0)) {
             const glm::dvec3 u(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
             b.surface.push_back({centre + radius * u, u, radius * radius * (std::cos(t0) - std::cos(t1)) * 2 * kPi / around});
         }
-    for (int k = 0; k < 300; ++k) { // a Fibonacci sphere
-        const double z = 1 - (k + 0.5) * 2 / 300, r = std::sqrt(1 - z * z), phi = k * kPi * (3 - std::sqrt(5.0));
-        b.cage.push_back(centre + 1.2 * radius * glm::dvec3(r * std::cos(phi), r * std::sin(phi), z));
-    }
+    cubeSphere(b, 1.05 * radius, centre);
     return b;
 }
 
@@ -44,7 +67,7 @@ double lambHz(int n, double radius, double sigma, double h) {
 // The radius along y over `seconds` in steps of `dt`, after a squash by `factor`.
 std::vector<double> ringDown(double radius, double factor, double seconds, double dt, const FilmMaterial& film) {
     const RoundBubble b = roundBubble(radius, {0.3, -0.1, 0.2});
-    ShapeDynamics shape(b.cage, b.surface);
+    ShapeDynamics shape(b.cage, b.quads, b.surface);
     shape.squash(factor);
     std::vector<double> ry{shape.radiusAlong({0, 1, 0})};
     for (double t = 0; t < seconds - 0.5 * dt; t += dt) {
@@ -86,7 +109,7 @@ TEST(ShapeDynamics, HarmonicsAreOrthonormal) {
 
 TEST(ShapeDynamics, RoundBubbleStaysRound) {
     const RoundBubble b = roundBubble(0.04, {1, 2, 3});
-    ShapeDynamics shape(b.cage, b.surface);
+    ShapeDynamics shape(b.cage, b.quads, b.surface);
     EXPECT_NEAR(shape.radius(), 0.04, 1e-4);
     EXPECT_NEAR(glm::length(shape.centre() - glm::dvec3(1, 2, 3)), 0.0, 1e-6);
     for (int s = 0; s < 100; ++s) shape.step(0.01, {});
@@ -114,6 +137,26 @@ TEST(ShapeDynamics, SquashedBubbleRingsAtLambsFrequency) {
     EXPECT_NEAR(frequency[0] / frequency[1], std::pow(2.0, 1.5), 0.1);
 }
 
+TEST(ShapeDynamics, CageLimitPointsLieOnTheShape) {
+    // Squashed, then rung a while: each control point's limit point sits where the modal shape
+    // moved the rest one, radially (the cage solved for those limit points).
+    const RoundBubble b = roundBubble(0.03, {0.1, 0.2, 0.3});
+    const ShapeDynamics rest(b.cage, b.quads, b.surface);
+    ShapeDynamics shape(b.cage, b.quads, b.surface);
+    shape.squash(0.85);
+    shape.poke({0.1, 0.3, 0.3}, 0.1);
+    shape.step(0.01, {});
+    const std::vector<glm::dvec3> before = rest.limitPoints(), after = shape.limitPoints();
+    double worst = 0;
+    for (size_t v = 0; v < before.size(); ++v) {
+        const glm::dvec3 u = before[v] - rest.centre();
+        const glm::dvec3 want = shape.centre() + u * (shape.radiusAlong(u) / rest.radiusAlong(u));
+        worst = std::max(worst, glm::length(after[v] - want));
+    }
+    EXPECT_LT(worst, 1e-9);
+    EXPECT_GT(glm::length(shape.cage()[0] - b.cage[0]), 1e-4); // it moved
+}
+
 TEST(ShapeDynamics, AnyTimeStepIsStableAndExact) {
     // Each mode's propagator is exact: a step of most of a period lands where small steps do.
     const FilmMaterial film{0.025, 1e-6};
@@ -136,7 +179,7 @@ TEST(ShapeDynamics, OscillationDecaysByTheAirsDamping) {
     EXPECT_LT(gamma, 2.0);
 
     const RoundBubble b = roundBubble(radius);
-    ShapeDynamics shape(b.cage, b.surface);
+    ShapeDynamics shape(b.cage, b.quads, b.surface);
     shape.squash(0.95);
     const int index = n * n + n; // m = 0: the squash's mode
     const double start = shape.amplitude(index);
@@ -161,7 +204,7 @@ TEST(ShapeDynamics, OscillationDecaysByTheAirsDamping) {
 
 TEST(ShapeDynamics, PokePushesTheSurfaceInAtItsSpeed) {
     const RoundBubble b = roundBubble(0.03);
-    ShapeDynamics shape(b.cage, b.surface);
+    ShapeDynamics shape(b.cage, b.quads, b.surface);
     shape.poke({1, 0, 0}, 0.2);
     // The surface at +x moves inwards at 0.2 m/s; the bubble as a whole drifts away from the push.
     const std::vector<double> y = realSphericalHarmonics(kShapeDegree, {1, 0, 0});
@@ -178,7 +221,7 @@ TEST(ShapeDynamics, PokePushesTheSurfaceInAtItsSpeed) {
 
 TEST(ShapeDynamics, StateRoundTrips) {
     const RoundBubble b = roundBubble(0.03);
-    ShapeDynamics one(b.cage, b.surface), two(b.cage, b.surface);
+    ShapeDynamics one(b.cage, b.quads, b.surface), two(b.cage, b.quads, b.surface);
     one.squash(0.8);
     one.step(0.013, {});
     two.setState(one.state());
