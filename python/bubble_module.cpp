@@ -68,6 +68,11 @@ SimulationSettings settingsFromKeywords(const std::string& scene, const py::kwar
             const auto named = filmModelNamed(model);
             if (!named) throw py::value_error("model: '" + model + "' is not chemomechanical or stam");
             s.model = *named;
+        } else if (key == "animation") { // as --animation: a name, an index, or "none"
+            if (value.is_none()) continue; // the scene's first
+            if (py::isinstance<py::bool_>(value) || !(py::isinstance<py::str>(value) || py::isinstance<py::int_>(value)))
+                throw py::type_error("animation must be the scene's animation by name (str) or index (int), or \"none\"");
+            s.animation = std::string(py::str(value));
         } else if (key == "max_memory_gb") { // refused runs estimated over it, as --max-memory-gb
             const double gb = numberArgument(key, value);
             if (!(gb > 0 && gb <= 1e6)) throw py::value_error("max_memory_gb: " + settingNumber(gb) + " is outside (0, 1e6] GB");

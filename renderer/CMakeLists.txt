@@ -43,6 +43,7 @@ add_library(bubble_core STATIC
   fluid/fluid_grid.cpp
   fluid/device_limits.cpp
   fluid/fluid_state.cpp
+  fluid/moving_surface.cpp
   fluid/flow_bounds.cpp
   fluid/step_plan.cpp
   fluid/state_fields.cpp

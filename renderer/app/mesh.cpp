@@ -78,10 +78,7 @@ int runMesh(const Arguments& arguments) {
     const PolygonSoup soup = loadGltf(path, read_options);
     const BaseMesh base = buildBaseMesh(soup, path);
     const QuadCage cage = makeQuadCage(base, path); // rejects non-manifold meshes with their first bad edge
-    std::optional<size_t> animation;
-    if (soup.rig) animation = args.has("--animation") ? soup.rig->find(*args.get("--animation"), path) : soup.rig->firstMoving();
-    else if (args.has("--animation") && *args.get("--animation") != "none")
-        throw InputError(path + ": no animation '" + *args.get("--animation") + "' (nothing in it moves the mesh)");
+    const std::optional<size_t> animation = chooseAnimation(soup.rig.get(), args.get("--animation"), path);
     const double seconds = args.number("--time", 0.0);
     if (!args.has("--obj"))
         for (const char* flag : {"--animation", "--time"})

@@ -47,6 +47,7 @@ std::vector<OptionSpec> physicsOptions() {
     options.push_back({"--maccormack", "", "MacCormack advection with a limiter, sharper bands (the default)"});
     options.push_back({"--semi-lagrangian", "", "plain semi-Lagrangian advection instead (smoother, cheaper)"});
     options.push_back({"--seed-faithful", "", "the seed paper's passive density (stam, no drainage, no buoyancy)"});
+    options.push_back({"--animation", "NAME|INDEX|none", "the scene's glTF animation that moves its meshes, played in simulated time and looped; the film thins where it stretches (default the first that moves one; none: still)"});
     return options;
 }
 
@@ -93,6 +94,7 @@ SimulationSettings simulationSettings(const ParsedArgs& args, const std::string&
         s.values["thickness_max_nm"] = high;
     }
     s.seed_faithful = args.has("--seed-faithful");
+    s.animation = args.get("--animation");
     if (args.has("--maccormack") && args.has("--semi-lagrangian"))
         throw UsageError("--maccormack and --semi-lagrangian: give one advection");
     if (args.has("--uniform-surfactant") && args.has("--proportional-surfactant"))

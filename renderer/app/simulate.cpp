@@ -94,7 +94,8 @@ int runSimulate(const Arguments& arguments) {
     // The trace: a row before the first step and every trace_every steps after it.
     const bool tracing = args.has("--trace") || args.has("--trace-plot");
     std::string trace_csv = "step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,"
-                            "pressure_cycles,burst_area_fraction,burst_time_s,thickness_gradient_nm_per_mm,enstrophy";
+                            "pressure_cycles,burst_area_fraction,burst_time_s,thickness_gradient_nm_per_mm,enstrophy,area_m2,extent_x_m,"
+                            "extent_y_m,extent_z_m";
     // A scene of several films: each film's own figures after the totals.
     const size_t trace_films = sim.films().size() > 1 ? sim.films().size() : 0;
     for (size_t k = 0; k < trace_films; ++k)
@@ -117,7 +118,8 @@ int runSimulate(const Arguments& arguments) {
             std::snprintf(text, sizeof text, "%.9g", *figures.burst.gone_time_s);
             trace_csv += text;
         }
-        std::snprintf(text, sizeof text, ",%.9g,%.9g", row[9], row[10]);
+        std::snprintf(text, sizeof text, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", row[9], row[10], figures.area_m2, figures.extent_m.x,
+                      figures.extent_m.y, figures.extent_m.z);
         trace_csv += text;
         for (size_t k = 0; k < trace_films; ++k) {
             std::snprintf(text, sizeof text, ",%.9g,%.9g,%.9g,%.9g", figures.films[k].volume_m3, figures.films[k].surfactant_mol,

@@ -514,6 +514,7 @@ void buildGeometry(FluidGrid& g, const SubdivisionSurface& surface, glm::dvec3 g
         g.cell_inv[e.ghost].w = sum / float(e.count);
     }
     g.extent = std::max({box.x, box.y, box.z, 1e-6});
+    g.box_low = box_low, g.box_high = box_high;
     g.stratification_length = kStratificationFraction * std::max(high - low, 1e-6);
     for (auto* faces : {&g.face_u, &g.face_v})
         for (glm::vec4& f : *faces) f.w = float(f.x * n * g.stratification_length);

@@ -64,6 +64,7 @@ struct FluidGeometry {
     double area = 0;                 // of the whole surface
     double stratification_length = 0; // the drainage's scale height, scene units
     double extent = 0;               // the largest side of the surface's bounding box, scene units
+    glm::dvec3 box_low{0.0}, box_high{0.0}; // that box: its interior cells' positions, scene units
     // Per cell of every level, the Laplace-Beltrami stencil: sqrt g g^11 on the left face,
     // sqrt g g^22 on the bottom face, sqrt g g^12 at the bottom-left corner (0 on the patch
     // perimeter), and the diagonal A_ii.

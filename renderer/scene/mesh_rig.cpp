@@ -335,6 +335,13 @@ std::optional<size_t> MeshRig::find(const std::string& name_or_index, const std:
                      (names.empty() ? "none" : names) + ", or none");
 }
 
+std::optional<size_t> chooseAnimation(const MeshRig* rig, const std::optional<std::string>& name_or_index, const std::string& file) {
+    if (rig) return name_or_index ? rig->find(*name_or_index, file) : rig->firstMoving();
+    if (name_or_index && *name_or_index != "none")
+        throw InputError(file + ": no animation '" + *name_or_index + "' (nothing in it moves the mesh)");
+    return std::nullopt;
+}
+
 namespace gltf {
 
 std::shared_ptr<const MeshRig> buildMeshRig(const Validator& check, const tinygltf::Model& model,

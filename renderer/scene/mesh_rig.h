@@ -72,4 +72,8 @@ private:
     size_t vertex_count_ = 0;
 };
 
+// The animation a run plays: `name_or_index` of the file's (find), else the rig's first that
+// moves a mesh; nullopt with no rig (InputError when one was named, "none" aside).
+std::optional<size_t> chooseAnimation(const MeshRig* rig, const std::optional<std::string>& name_or_index, const std::string& file);
+
 } // namespace bubble

@@ -6,9 +6,11 @@
 #include "film/film_lut.h"
 #include "fluid/cpu_solver.h"
 #include "fluid/gpu_solver.h"
+#include "fluid/moving_surface.h"
 #include "fluid/state_fields.h"
 #include "fluid/step_plan.h"
 #include "render/camera.h"
+#include "scene/mesh_rig.h"
 
 #include <algorithm>
 #include <chrono>
@@ -29,8 +31,10 @@ double median(std::vector<double> v) {
 Simulation::Simulation(SimulationSettings settings)
     : settings_(std::move(settings)), scene_file_(loadScene(settings_)), params_(resolveFluidParams(settings_, scene_file_.settings)),
       burst_params_(settings_.burst ? resolveBurstParams(settings_, scene_file_.settings) : BurstParams{}),
-      surface_(buildSubdivisionSurface(scene_file_.soup, settings_.scene)), grid_(checkedGrid()) {
+      animation_(chooseAnimation(scene_file_.soup.rig.get(), settings_.animation, settings_.scene)), surface_(posedSurface()),
+      grid_(checkedGrid()) {
     params_.films = sceneFilmOverrides(scene_file_.settings, surface_, settings_.scene);
+    start_geometry_ = bubble::checkpointInfo(grid_, params_);
     start_ = initialFluidState(grid_, params_);
     if (settings_.cpu) {
         solver_ = std::make_unique<CpuFluidSolver>(grid_, params_);
@@ -106,6 +110,7 @@ StepReport Simulation::flowStep() {
     iterations_ += report.pressure_cycles;
     if (report.pressure_cycles >= params_.max_pressure_cycles && report.residual > params_.residual) ++capped_steps_;
     ++flow_steps_;
+    if (animation_) reshape(cageAt(flowTime()));
     if (burst_) {
         if (gpu_burst_) gpu_burst_->setFilm(gpu_->currentState());
         else host_film_ = solver_->state().cells;
@@ -119,13 +124,32 @@ void Simulation::advanceBurst(double seconds) {
     if (burst_) burst_->advance(seconds);
 }
 
-void Simulation::reshape(const std::vector<glm::dvec3>& cage) {
+SubdivisionSurface Simulation::posedSurface() const {
+    SubdivisionSurface surface = buildSubdivisionSurface(scene_file_.soup, settings_.scene);
+    if (animation_) surface.limit.setCagePositions(surface.cageFromSoup(surface.rig->positionsAt(animation_, 0.0)));
+    return surface;
+}
+
+std::vector<glm::dvec3> Simulation::cageAt(double seconds) const { return surface_.cageFromSoup(surface_.rig->positionsAt(animation_, seconds)); }
+
+void Simulation::moveSurface(const std::vector<glm::dvec3>& cage) {
     surface_.limit.setCagePositions(cage);
     rebuildFluidGeometry(grid_, surface_);
     solver_->geometryChanged();
-    burst_engine_->geometryChanged();
+    if (burst_engine_) burst_engine_->geometryChanged();
     if (renderer_) renderer_->updateSurface(surface_.limit);
-    export_mesh_.reset(); // tessellated from the old shape
+    export_mesh_stale_ = true; // tessellated from the old shape
+}
+
+void Simulation::reshape(const std::vector<glm::dvec3>& cage) {
+    FluidState state = solver_->state();
+    const CellFrames before = cellFrames(grid_);
+    moveSurface(cage);
+    carryFilm(grid_, before, state.cells);
+    state.coarse_film_coefficients.clear(); // restricted from the old geometry's operator
+    solver_->setState(state);               // its ghosts filled
+    if (gpu_burst_) gpu_burst_->setFilm(gpu_->currentState());
+    else host_film_ = solver_->state().cells;
 }
 
 StepReport Simulation::step(long n) {
@@ -242,6 +266,10 @@ Simulation::Figures Simulation::figures(double above_nm) const {
         f.film_bursts.push_back(burst_ ? burstFigures(grid_, params_, burst_->clock(), record, s.cells, range) : BurstFigures{});
     }
     f.time_s = timeAfterFlow(s.time);
+    const double m = params_.metres_per_unit;
+    f.area_m2 = grid_.area * m * m;
+    f.extent_m = (grid_.box_high - grid_.box_low) * m;
+    f.surface_tension_n_per_m = kWaterSurfaceTension - kGasConstant * params_.temperature * f.film.surfactant_mol / f.area_m2;
     return f;
 }
 
@@ -267,6 +295,9 @@ nlohmann::json Simulation::stats() const {
         {"resolution", grid_.n},
         {"patches", grid_.patches},
         {"metres_per_unit", params_.metres_per_unit},
+        {"surface_area_m2", last.area_m2},
+        {"surface_tension_n_per_m", last.surface_tension_n_per_m},
+        {"animation", animation_ ? nlohmann::json(surface_.rig->animations()[*animation_].name) : nlohmann::json()},
         // SI: m^3 of liquid, mol of surfactant on one face.
         {"volume_start", first_.volume_m3},
         {"volume_end", last.film.volume_m3},
@@ -325,13 +356,19 @@ nlohmann::json Simulation::stats() const {
     return stats;
 }
 
-CheckpointInfo Simulation::checkpointInfo() const { return bubble::checkpointInfo(grid_, params_); }
+CheckpointInfo Simulation::checkpointInfo() const {
+    CheckpointInfo info = bubble::checkpointInfo(grid_, params_);
+    info.geometry_fingerprint = start_geometry_.geometry_fingerprint; // the shape at the start: an animation moves it
+    info.film_area = start_geometry_.film_area;
+    return info;
+}
 
 void Simulation::saveState(const std::string& path, const CheckpointInfo& info) const { saveFluidState(path, state(), info); }
 
 void Simulation::loadState(const std::string& path, const CheckpointInfo& info) {
     const FluidState loaded = loadFluidState(path, info);
     if (burst_) burst_->reset();
+    if (animation_) moveSurface(cageAt(double(loaded.steps) * params_.dt)); // the checkpoint's film lies on that pose
     restart(loaded);
 }
 
@@ -396,9 +433,14 @@ void Simulation::render(const std::string& path, int width, int height, bool tra
 
 const FilmMesh& Simulation::exportMesh(uint32_t tessellation) {
     if (!context_) throw std::runtime_error("exporting needs the GPU: this simulation runs the CPU reference");
-    if (!export_mesh_)
-        export_mesh_ = std::make_unique<FilmMesh>(
-            tessellateFilm(*context_, surface_.limit, tessellation, atlasLayout(grid_.patches, params_.resolution)));
+    if (!export_mesh_) {
+        export_mesh_ = std::make_unique<FilmMesh>();
+        export_tessellation_ = tessellation;
+        export_mesh_stale_ = true;
+    }
+    if (export_mesh_stale_) // made again in place from the moved surface: callers may hold it
+        *export_mesh_ = tessellateFilm(*context_, surface_.limit, export_tessellation_, atlasLayout(grid_.patches, params_.resolution));
+    export_mesh_stale_ = false;
     return *export_mesh_;
 }
 

@@ -46,9 +46,13 @@ public:
 
     // The surface moved over the same cage (`cage` in LimitSurface::cagePositions' order, as
     // SubdivisionSurface::cageFromSoup gives it from a MeshRig's pose): the grid's geometry is
-    // made again over its topology, and the solver, the burst and the renderer follow it. Each
-    // cell keeps what it holds; how a film thins as its surface stretches is not modelled yet.
+    // made again over its topology, the film is carried onto it (carryFilm: a cell keeps its
+    // liquid and surfactant, so a stretched film thins), and the solver, the burst and the
+    // renderer follow it.
     void reshape(const std::vector<glm::dvec3>& cage);
+    // The animation that plays (an index into the scene's MeshRig::animations(); nullopt: the
+    // surface stands still). Each flow step ends on its pose at the flow's new time.
+    std::optional<size_t> animation() const { return animation_; }
     // `n` steps: flow steps, or while the film bursts (the flow stands still) the burst's clock a
     // time step on. Returns the last flow step's report (empty when none was a flow step).
     StepReport step(long n = 1);
@@ -99,6 +103,11 @@ public:
         FilmPattern pattern;
         BurstFigures burst;
         double time_s = 0;
+        // The surface now: its area, its bounding box's sides (world metres), and the film's surface
+        // tension, the area-weighted mean of sigma_a - R T G over both faces' area.
+        double area_m2 = 0;
+        glm::dvec3 extent_m{0.0};
+        double surface_tension_n_per_m = 0;
         // The same of each film (filmPhysics's order, the scene's node order).
         std::vector<FilmFigures> films;
         std::vector<BurstFigures> film_bursts;
@@ -137,10 +146,11 @@ public:
     std::vector<float> render(int width, int height, bool transparent = false);
     void render(const std::string& path, int width, int height, bool transparent = false);
 
-    // `bubble export`: the limit surface tessellated once (`tessellation` quads a patch side,
-    // welded, UVs into the thickness atlas; later calls return it as it is), the scene's camera
-    // and sun as the file's, and `state` (the film now: state()) as a glTF binary with its
-    // thickness texture (`texture_bits` 8 or 16), the atlas and texture it made. GPU only.
+    // `bubble export`: the limit surface tessellated (`tessellation` quads a patch side, welded,
+    // UVs into the thickness atlas; later calls return the same mesh, made again in place once
+    // the surface has moved), the scene's camera and sun as the file's, and `state` (the film
+    // now: state()) as a glTF binary with its thickness texture (`texture_bits` 8 or 16), the
+    // atlas and texture it made. GPU only.
     const FilmMesh& exportMesh(uint32_t tessellation = 16);
     FilmExportView exportView();
     std::string exportGlb(const FluidState& state, uint32_t tessellation = 16, int texture_bits = 16, ThicknessAtlas* atlas = nullptr,
@@ -148,6 +158,10 @@ public:
 
 private:
     FluidGrid checkedGrid() const; // within the memory limit (InputError)
+    SubdivisionSurface posedSurface() const; // the scene's, posed as the animation is at time 0
+    std::vector<glm::dvec3> cageAt(double seconds) const; // the animation's pose
+    double flowTime() const { return double(totalSteps()) * params_.dt; } // what the pose follows
+    void moveSurface(const std::vector<glm::dvec3>& cage); // the geometry alone: the state is set after
     void restart(const FluidState& state);
     std::vector<glm::vec4> burstRecord() const;
     double timeAfterFlow(double flow_time) const; // the simulated time, after the flow's time `flow_time`
@@ -155,7 +169,9 @@ private:
     SimulationSettings settings_;
     SceneFile scene_file_;
     FluidParams params_;
+    CheckpointInfo start_geometry_; // what checkpoints record of the grid
     BurstParams burst_params_;
+    std::optional<size_t> animation_;
     SubdivisionSurface surface_;
     FluidGrid grid_;
     std::unique_ptr<vk::Context> context_;
@@ -180,6 +196,8 @@ private:
     std::unique_ptr<vk::Buffer> burst_drawn_;
     std::unique_ptr<vk::OffscreenTarget> target_; // render()'s
     std::unique_ptr<FilmMesh> export_mesh_;
+    uint32_t export_tessellation_ = 0;
+    bool export_mesh_stale_ = false;
 };
 
 } // namespace bubble

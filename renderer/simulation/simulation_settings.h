@@ -50,6 +50,9 @@ struct SimulationSettings {
     bool seed_faithful = false;                      // the seed paper's passive density (Stam's model)
     std::optional<bool> maccormack, uniform_surfactant; // unset: the scene's
     std::optional<glm::dvec3> burst_at;              // world coordinates
+    // The glTF animation that moves the scene's meshes, by name or index, or "none"; unset: the
+    // scene's first that moves one. Played in simulated time, looped.
+    std::optional<std::string> animation;
     bool droplets = true;                            // the burst's rim sheds droplets
     bool burst = true;                               // false: the flow alone, never bursting
     // The resolution where neither `values` nor the scene gives one; unset: FluidParams's.

@@ -105,9 +105,9 @@ expect 0 '"model": "chemomechanical"' -- "$BUBBLE" simulate --steps 20 --resolut
 for key in time_s surfactant_start surfactant_end kinetic_energy thickness_below_rupture_fraction; do
     check "stats has $key" grep -q "\"$key\"" "$SCRATCH/film.json"
 done
-check "trace header" grep -qx 'step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,pressure_cycles,burst_area_fraction,burst_time_s,thickness_gradient_nm_per_mm,enstrophy' "$SCRATCH/trace.csv"
+check "trace header" grep -qx 'step,time_s,volume,surfactant,kinetic_energy,thickness_min_nm,thickness_mean_nm,thickness_max_nm,pressure_cycles,burst_area_fraction,burst_time_s,thickness_gradient_nm_per_mm,enstrophy,area_m2,extent_x_m,extent_y_m,extent_z_m' "$SCRATCH/trace.csv"
 check "trace has a row before the first step and every 5 steps" test "$(wc -l <"$SCRATCH/trace.csv")" -eq 6
-check "trace rows: 12 numbers, no burst time (the film is whole)" awk -F, 'NR > 1 && (NF != 13 || $10 != 0 || $11 != "" || $12 <= 0 || $13 < 0) { exit 1 }' "$SCRATCH/trace.csv"
+check "trace rows: 16 numbers, no burst time (the film is whole)" awk -F, 'NR > 1 && (NF != 17 || $10 != 0 || $11 != "" || $12 <= 0 || $13 < 0 || $14 <= 0 || $16 <= 0) { exit 1 }' "$SCRATCH/trace.csv"
 check "trace plot is a PNG" python3 -c "import sys; sys.exit(open('$SCRATCH/trace.png', 'rb').read(8) != b'\x89PNG\r\n\x1a\n')"
 check "cells header" grep -qx 'patch,i,j,x,y,z,area_m2,thickness_nm,surfactant,ux,uy,uz,arrival_time_s' "$SCRATCH/cells.csv"
 check "a row per interior cell" test "$(wc -l <"$SCRATCH/cells.csv")" -eq $((6 * 16 * 16 + 1))

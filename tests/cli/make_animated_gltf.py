@@ -1,15 +1,15 @@
 #!/usr/bin/env python3
-"""scenes/cube.gltf with a morph target that stretches it along y, and an animation "stretch"
+"""scenes/cube.gltf (or another scene of one mesh) with a morph target that stretches it along y, and an animation "stretch"
 whose weight goes 0 -> 1 -> 0 over two seconds (LINEAR).
 
-    make_animated_gltf.py SCENES_DIR OUT.gltf
+    make_animated_gltf.py SCENES_DIR OUT.gltf [SCENE.gltf]
 """
 import base64
 import json
 import struct
 import sys
 
-doc = json.load(open(f"{sys.argv[1]}/cube.gltf"))
+doc = json.load(open(f"{sys.argv[1]}/{sys.argv[3] if len(sys.argv) > 3 else 'cube.gltf'}"))
 positions = doc["accessors"][doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"]]
 uri = doc["buffers"][0]["uri"]
 data = base64.b64decode(uri.split(",", 1)[1])

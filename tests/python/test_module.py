@@ -179,3 +179,25 @@ def test_films_are_patch_ranges_of_the_arrays():
     h = s.thickness_nm()
     small = h[films[2]["first_patch"]:films[2]["patch_end"]]
     assert abs(float(small.max()) - s.stats()["films"][2]["thickness_max_nm"]) < 1e-3
+
+
+def test_an_animated_scene_plays_and_its_film_thins_as_it_stretches(tmp_path):
+    scene = tmp_path / "stretch.gltf"
+    maker = os.path.join(os.path.dirname(__file__), "..", "cli", "make_animated_gltf.py")
+    subprocess.run([sys.executable, maker, SCENES, str(scene)], check=True)
+    s = bubble.Simulation(str(scene), resolution=16, cpu=True)
+    start = s.stats()
+    assert start["animation"] == "stretch"
+    s.step(60)  # one second: the stretch's peak, twice the height
+    end = s.stats()
+    assert end["surface_area_m2"] > 1.5 * start["surface_area_m2"]
+    assert end["volume_end"] == pytest.approx(start["volume_end"], rel=1e-6)
+    assert end["thickness_mean_nm"] == pytest.approx(start["thickness_mean_nm"] * start["surface_area_m2"] / end["surface_area_m2"], rel=1e-3)
+    still = bubble.Simulation(str(scene), resolution=16, cpu=True, animation="none")
+    still.step(60)
+    assert still.stats()["animation"] is None
+    assert still.stats()["surface_area_m2"] == pytest.approx(start["surface_area_m2"])
+    with pytest.raises(ValueError, match="no animation 'wobble'"):
+        bubble.Simulation(str(scene), resolution=16, cpu=True, animation="wobble")
+    with pytest.raises(TypeError, match="animation must be"):
+        bubble.Simulation(str(scene), resolution=16, cpu=True, animation=2.5)

@@ -108,5 +108,45 @@ TEST(Simulation, ReshapedSurfaceCarriesTheFlowOn) {
     EXPECT_EQ(sim.figures().film.nonfinite, 0u);
 }
 
+// A stretched film thins: each cell keeps its liquid and surfactant (h and G times its area), so
+// the film's volume and surfactant stay and its mean thickness falls with its area; the velocity
+// keeps its speed. A rigid turn changes nothing the film holds in its own frame.
+TEST(Simulation, ReshapedFilmThinsAsItStretchesAndKeepsItsSpeed) {
+    Simulation sim(cubeOnTheCpu());
+    sim.step(5);
+    const Simulation::Figures before = sim.figures();
+    const FluidState state_before = sim.state();
+    const std::vector<glm::dvec3> speed_before = sim.velocityWorld();
+    std::vector<glm::dvec3> cage = sim.surface().limit.cagePositions();
+    for (glm::dvec3& p : cage) p.y *= 2.0;
+    sim.reshape(cage);
+    const Simulation::Figures stretched = sim.figures();
+    EXPECT_NEAR(stretched.film.volume_m3, before.film.volume_m3, 1e-6 * before.film.volume_m3);
+    EXPECT_NEAR(stretched.film.surfactant_mol, before.film.surfactant_mol, 1e-6 * before.film.surfactant_mol);
+    EXPECT_GT(stretched.area_m2, 1.4 * before.area_m2);
+    EXPECT_NEAR(stretched.extent_m.y, 2.0 * before.extent_m.y, 1e-6);
+    EXPECT_NEAR(stretched.extent_m.x, before.extent_m.x, 1e-9);
+    // Where the area doubled the film is half as thick: the mean over the area falls by the area's ratio.
+    const double thinning = stretched.film.thickness_mean_nm / before.film.thickness_mean_nm;
+    EXPECT_NEAR(thinning, before.area_m2 / stretched.area_m2, 1e-3);
+    const std::vector<glm::dvec3> speed_after = sim.velocityWorld();
+    for (size_t i = 0; i < speed_after.size(); ++i)
+        ASSERT_NEAR(glm::length(speed_after[i]), glm::length(speed_before[i]), 1e-5 * glm::length(speed_before[i]) + 1e-12) << i;
+
+    // A quarter turn about z, back from the stretch: in its own frame the film is as it was.
+    Simulation turned(cubeOnTheCpu());
+    turned.step(5);
+    std::vector<glm::dvec3> turn = turned.surface().limit.cagePositions();
+    for (glm::dvec3& p : turn) p = glm::dvec3(-p.y, p.x, p.z);
+    turned.reshape(turn);
+    const FluidState after = turned.state();
+    forEachInterior(turned.grid(), [&](int, int, int, int index) {
+        const glm::vec4 a = state_before.cells[size_t(index)], b = after.cells[size_t(index)];
+        for (int k = 0; k < 4; ++k) ASSERT_NEAR(b[k], a[k], 1e-4f * std::abs(a[k]) + 1e-9f) << index << " " << k;
+    });
+    EXPECT_NO_THROW(turned.step(3));
+    EXPECT_EQ(turned.figures().film.nonfinite, 0u);
+}
+
 } // namespace
 } // namespace bubble
