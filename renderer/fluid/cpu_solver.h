@@ -28,6 +28,10 @@ void planCoarseSolve(FluidGrid& grid, double smoother_weight, double tolerance);
 // once past `ceiling`. The estimate rises towards the radius from below; Chebyshev weights
 // from any value under 1 still damp every mode.
 double diffusionSweepRadius(const FluidGrid& grid, double kappa_dt, double ceiling = 1.0);
+// An upper bound of that radius from the stencils alone, one pass over the cells: what a grid
+// whose geometry moves every step takes (FluidTopology::moving), where measuring it each time
+// would cost more than the step.
+double diffusionSweepRadiusBound(const FluidGrid& grid, double kappa_dt);
 
 class CpuFluidSolver : public FluidSolver {
 public:

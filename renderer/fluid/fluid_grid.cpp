@@ -47,11 +47,22 @@ double drainComponent(const LimitPoint& p, const Metric& m, glm::dvec3 gravity, 
 const glm::imat2x2 kMirrorU(glm::ivec2(-1, 0), glm::ivec2(0, 1)); // negates u^1
 const glm::imat2x2 kMirrorV(glm::ivec2(1, 0), glm::ivec2(0, -1));
 
+// A level's sqrt(g) g^11 at the centre of each cell's left face and sqrt(g) g^22 at its bottom
+// face's, by the cell's index, before walls and shared edges: what a coarser level's face
+// samples read where they fall on these faces.
+struct FaceSamples {
+    uint32_t n = 0;
+    std::vector<double> u, v;
+};
+
 // One level's geometry: metric and stencil coefficients of an n x n grid per patch (g.n and
 // g.patches set). face_samples: points along each face whose flux coefficients are averaged (a
 // coarse level takes as many as the finest level has faces there, so its fluxes stand for the
-// fine ones).
-void buildLevelGeometry(FluidGrid& g, const SubdivisionSurface& surface, glm::dvec3 gravity_direction, int face_samples = 1) {
+// fine ones). With `finest`, those samples are read from the finest level's faces where they
+// are its face centres to the bit (face_samples a power of two times n the finest's n), else
+// evaluated; with `samples`, this level's are kept.
+void buildLevelGeometry(FluidGrid& g, const SubdivisionSurface& surface, glm::dvec3 gravity_direction, int face_samples = 1,
+                        const FaceSamples* finest = nullptr, FaceSamples* samples = nullptr) {
     const uint32_t n = g.n;
     g.gravity_direction = glm::normalize(gravity_direction);
     const size_t cells = g.cellCount();
@@ -64,6 +75,10 @@ void buildLevelGeometry(FluidGrid& g, const SubdivisionSurface& surface, glm::dv
     std::vector<float> corner(cells, 0.0f);
     const PatchAtlas& atlas = surface.atlas;
     const double h = 1.0 / n;
+    const int r = face_samples;
+    const bool read_finest = finest && (r & (r - 1)) == 0 && finest->n == n * uint32_t(r);
+    if (samples) *samples = {n, std::vector<double>(cells, 0.0), std::vector<double>(cells, 0.0)};
+    auto fineIndex = [&](int p, int x, int y) { return size_t(gpu::fluidIndex(finest->n, p, x, y)); };
 
     // Geometry per patch, on all cores.
     std::vector<double> patch_area(g.patches, 0.0);
@@ -87,9 +102,16 @@ void buildLevelGeometry(FluidGrid& g, const SubdivisionSurface& surface, glm::dv
                     const bool wall = (x == 0 && atlas.edges[p][3].boundary()) || (x == int(n) && atlas.edges[p][1].boundary());
                     double flux = 0;
                     for (int k = 0; k < face_samples; ++k) {
-                        const Metric mk = metricOf(surface.limit.evaluate(p, x * h, (y + (k + 0.5) / face_samples) * h));
-                        flux += mk.sqrt_g * mk.inv11 / face_samples;
+                        double sample; // its point is (x, y + (k + 0.5) / r) h, as the finest level's face centre
+                        if (face_samples == 1) sample = m.sqrt_g * m.inv11;
+                        else if (read_finest) sample = finest->u[fineIndex(p, x * r, y * r + k)];
+                        else {
+                            const Metric mk = metricOf(surface.limit.evaluate(p, x * h, (y + (k + 0.5) / face_samples) * h));
+                            sample = mk.sqrt_g * mk.inv11;
+                        }
+                        flux += sample / face_samples;
                     }
+                    if (samples) samples->u[i] = flux;
                     g.face_u[i] = glm::vec4(wall ? 0.0f : float(flux), float(m.sqrt_g),
                                             wall ? 0.0f : float(drainComponent(f, m, g.gravity_direction, 0)), 0.0f);
                 }
@@ -99,9 +121,16 @@ void buildLevelGeometry(FluidGrid& g, const SubdivisionSurface& surface, glm::dv
                     const bool wall = (y == 0 && atlas.edges[p][0].boundary()) || (y == int(n) && atlas.edges[p][2].boundary());
                     double flux = 0;
                     for (int k = 0; k < face_samples; ++k) {
-                        const Metric mk = metricOf(surface.limit.evaluate(p, (x + (k + 0.5) / face_samples) * h, y * h));
-                        flux += mk.sqrt_g * mk.inv22 / face_samples;
+                        double sample;
+                        if (face_samples == 1) sample = m.sqrt_g * m.inv22;
+                        else if (read_finest) sample = finest->v[fineIndex(p, x * r + k, y * r)];
+                        else {
+                            const Metric mk = metricOf(surface.limit.evaluate(p, (x + (k + 0.5) / face_samples) * h, y * h));
+                            sample = mk.sqrt_g * mk.inv22;
+                        }
+                        flux += sample / face_samples;
                     }
+                    if (samples) samples->v[i] = flux;
                     g.face_v[i] = glm::vec4(wall ? 0.0f : float(flux), float(m.sqrt_g),
                                             wall ? 0.0f : float(drainComponent(f, m, g.gravity_direction, 1)), 0.0f);
                 }
@@ -490,7 +519,8 @@ void buildTopology(FluidGrid& g, const SubdivisionSurface& surface, uint32_t n) 
 void buildGeometry(FluidGrid& g, const SubdivisionSurface& surface, glm::dvec3 gravity_direction) {
     const uint32_t n = g.n;
     static_cast<FluidGeometry&>(g) = FluidGeometry{};
-    buildLevelGeometry(g, surface, gravity_direction);
+    FaceSamples finest;
+    buildLevelGeometry(g, surface, gravity_direction, 1, nullptr, &finest);
     // The drainage's stratification (fluid_kernels.h): scale height a fraction of the film's
     // extent along gravity, so a drained film thins towards the top by e^(1/fraction) at rest.
     double low = INFINITY, high = -INFINITY;
@@ -524,7 +554,7 @@ void buildGeometry(FluidGrid& g, const SubdivisionSurface& surface, glm::dvec3 g
         FluidGrid coarse;
         coarse.n = g.levels[l].n;
         coarse.patches = g.patches;
-        buildLevelGeometry(coarse, surface, gravity_direction, int((n + coarse.n - 1) / coarse.n));
+        buildLevelGeometry(coarse, surface, gravity_direction, int((n + coarse.n - 1) / coarse.n), &finest);
         g.coef.insert(g.coef.end(), coarse.coef.begin(), coarse.coef.end());
     }
     // The coarsest level's Chebyshev sweeps: as many as leave a tenth of its error. On a

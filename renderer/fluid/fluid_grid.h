@@ -27,6 +27,9 @@ struct GridLevel {
 struct FluidTopology {
     uint32_t n = 0;       // cells per patch side
     uint32_t patches = 0;
+    // Its geometry changes between steps (an animated or deforming surface): spectral radii
+    // that would be measured anew every step are bounded instead (diffusionRadius).
+    bool moving = false;
     std::vector<glm::uvec4> edges;   // per patch: neighbour + 1 and frame transform per edge
     // Every level, this grid first (level 0), then ceil(n / 2) cells a side each, down to 2.
     std::vector<GridLevel> levels;

@@ -92,7 +92,10 @@ double diffusionRadius(const FluidGrid& grid, const FluidParams& params) {
     const int rung = int(std::ceil(8.0 * std::log2(kappa)));
     std::lock_guard<std::mutex> lock(grid.diffusion_radii->mutex);
     auto [it, added] = grid.diffusion_radii->by_rung.try_emplace(rung, 0.0);
-    if (added) it->second = std::min(kMaxDiffusionRadius, diffusionSweepRadius(grid, std::exp2(rung / 8.0), kMaxDiffusionRadius));
+    const double rung_kappa = std::exp2(rung / 8.0);
+    if (added)
+        it->second = std::min(kMaxDiffusionRadius, grid.moving ? diffusionSweepRadiusBound(grid, rung_kappa)
+                                                               : diffusionSweepRadius(grid, rung_kappa, kMaxDiffusionRadius));
     return it->second;
 }
 

@@ -47,8 +47,8 @@ uint32_t forcesMode(const FluidParams& params);
 std::vector<float> diffusionWeights(const FluidGrid& grid, const FluidParams& params);
 
 // The Jacobi radius those weights are for: the sweep's own at the larger diffusivity
-// (diffusionSweepRadius, measured once per grid and rung of it), at most 0.99; 0 where
-// nothing diffuses.
+// (diffusionSweepRadius, measured once per grid geometry and rung of it; on a moving grid its
+// bound, diffusionSweepRadiusBound), at most 0.99; 0 where nothing diffuses.
 double diffusionRadius(const FluidGrid& grid, const FluidParams& params);
 
 // The film's operator on the coarser multigrid levels is the V-cycle's coarse correction only:

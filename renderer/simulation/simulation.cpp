@@ -34,6 +34,7 @@ Simulation::Simulation(SimulationSettings settings)
       animation_(chooseAnimation(scene_file_.soup.rig.get(), settings_.animation, settings_.scene)), surface_(posedSurface()),
       grid_(checkedGrid()) {
     params_.films = sceneFilmOverrides(scene_file_.settings, surface_, settings_.scene);
+    grid_.moving = animation_.has_value();
     start_geometry_ = bubble::checkpointInfo(grid_, params_);
     start_ = initialFluidState(grid_, params_);
     if (settings_.cpu) {
@@ -142,6 +143,7 @@ void Simulation::moveSurface(const std::vector<glm::dvec3>& cage) {
 }
 
 void Simulation::reshape(const std::vector<glm::dvec3>& cage) {
+    const auto t0 = std::chrono::steady_clock::now();
     FluidState state = solver_->state();
     const CellFrames before = cellFrames(grid_);
     moveSurface(cage);
@@ -150,6 +152,7 @@ void Simulation::reshape(const std::vector<glm::dvec3>& cage) {
     solver_->setState(state);               // its ghosts filled
     if (gpu_burst_) gpu_burst_->setFilm(gpu_->currentState());
     else host_film_ = solver_->state().cells;
+    reshape_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
 }
 
 StepReport Simulation::step(long n) {
@@ -331,6 +334,7 @@ nlohmann::json Simulation::stats() const {
         {"diffusion_radius", diffusionRadius(grid_, params_)},
         {"nonfinite", last.film.nonfinite},
         {"ms_per_step_median", median(step_ms_)},
+        {"reshape_ms_median", median(reshape_ms_)}, // the surface moved and the film carried onto it, per step (0: still)
         {"gpu_memory_bytes", gpu_ ? gpu_->gpuBytes() : size_t(0)},
     });
     // Each film (mesh node) apart, in node order.

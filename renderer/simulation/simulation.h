@@ -192,6 +192,7 @@ private:
     double iterations_ = 0;   // pressure V-cycles
     long capped_steps_ = 0;   // the solve stopped at its V-cycle cap short of the residual
     std::vector<double> step_ms_;
+    std::vector<double> reshape_ms_; // reshape's wall time: the surface moved, the film carried
     std::unique_ptr<BubbleRenderer> renderer_;
     std::unique_ptr<vk::Buffer> burst_drawn_;
     std::unique_ptr<vk::OffscreenTarget> target_; // render()'s
