@@ -27,6 +27,9 @@ struct GridLevel {
 struct FluidTopology {
     uint32_t n = 0;       // cells per patch side
     uint32_t patches = 0;
+    // Its geometry changes between steps (an animated or deforming surface): spectral radii
+    // that would be measured anew every step are bounded instead (diffusionRadius).
+    bool moving = false;
     std::vector<glm::uvec4> edges;   // per patch: neighbour + 1 and frame transform per edge
     // Every level, this grid first (level 0), then ceil(n / 2) cells a side each, down to 2.
     std::vector<GridLevel> levels;
@@ -64,6 +67,7 @@ struct FluidGeometry {
     double area = 0;                 // of the whole surface
     double stratification_length = 0; // the drainage's scale height, scene units
     double extent = 0;               // the largest side of the surface's bounding box, scene units
+    glm::dvec3 box_low{0.0}, box_high{0.0}; // that box: its interior cells' positions, scene units
     // Per cell of every level, the Laplace-Beltrami stencil: sqrt g g^11 on the left face,
     // sqrt g g^22 on the bottom face, sqrt g g^12 at the bottom-left corner (0 on the patch
     // perimeter), and the diagonal A_ii.

@@ -78,8 +78,6 @@ FilmShapes::FilmShapes(const SubdivisionSurface& surface, const FluidGrid& grid,
                           vertices, {}});
     }
     height_min_ = height_max_ = height_last_ = height();
-    checkpoint_info_ = bubble::checkpointInfo(grid, params);
-    checkpoint_info_.shape_count = 2 * size_t(kShapeModes) * films_.size();
 }
 
 double FilmShapes::height() const {

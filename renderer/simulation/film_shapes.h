@@ -43,9 +43,6 @@ public:
     // first peaked (s since the start; null: not yet), half a period from a squash.
     // With the volume `grid`'s surface (the flow's cells) encloses, all films (m^3).
     nlohmann::json figures(const FluidGrid& grid) const;
-    // What a checkpoint of the run must match: the scene's shape's (as this was made on it), and
-    // the shape's numbers.
-    const CheckpointInfo& checkpointInfo() const { return checkpoint_info_; }
     // Every film's state, for checkpoints, and back (std::invalid_argument on a wrong size).
     std::vector<double> state() const;
     void setState(const std::vector<double>& state);
@@ -60,7 +57,6 @@ private:
     std::vector<Film> films_;
     std::vector<FilmPhysics> ranges_;
     double metres_per_unit_ = 1;
-    CheckpointInfo checkpoint_info_;
     // The first film's height over the run.
     double time_ = 0, height_min_ = 0, height_max_ = 0, height_last_ = 0;
     bool rising_ = false;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A bubble's own shape (--shape-dynamics): a squashed sphere let go rings at Lamb's n = 2
-# frequency and keeps its volume, the flow's cells follow the shape, a checkpoint resumes to the
-# same bytes, a poke pushes it in; open films and settings without it are refused.
+# frequency and keeps its volume, the flow's cells and film follow the shape, a checkpoint
+# resumes to the same bytes, a poke pushes it in; open films, animated meshes and settings
+# without it are refused.
 set -u
 BUBBLE=${1:?usage: shape_test.sh PATH_TO_BUBBLE SCENES_DIR}
 SCENES=${2:?usage: shape_test.sh PATH_TO_BUBBLE SCENES_DIR}
@@ -27,9 +28,9 @@ assert abs(s["shape_first_peak_s"] / half_period - 1) < 0.1, (s["shape_first_pea
 assert abs(s["shape_volume_end_m3"] / s["shape_volume_start_m3"] - 1) < 1e-9, s
 # What the flow's surface encloses (its cells, the limit surface of a coarse cage) follows.
 assert abs(s["shape_surface_volume_m3"] / s["shape_volume_start_m3"] - 1) < 5e-3, s
-# The film's liquid: each cell keeps its thickness as its area changes (the squash's few per
-# cent of area, far less since), until the thickness follows the stretching.
-assert abs(s["volume_end"] / s["volume_start"] - 1) < 1e-2, (s["volume_end"], s["volume_start"])
+# The film's liquid and surfactant ride on the moving surface (each cell keeps h and G times its area).
+assert abs(s["volume_end"] / s["volume_start"] - 1) < 1e-6, (s["volume_end"], s["volume_start"])
+assert abs(s["surfactant_end"] / s["surfactant_start"] - 1) < 1e-6, (s["surfactant_end"], s["surfactant_start"])
 ys = [float(r["y"]) for r in csv.DictReader(open(sys.argv[2]))]
 assert abs((max(ys) - min(ys)) / s["shape_height_m"] - 1) < 0.05, (max(ys) - min(ys), s["shape_height_m"])
 PY
@@ -64,7 +65,11 @@ expect 2 "error: --squash: moves the bubble's own shape: needs --shape-dynamics 
     --resolution 16 --steps 2 --squash 0.9 --shape-dynamics off
 expect 0 '"shape_dynamics": false' -- "$BUBBLE" simulate "$SCRATCH/sphere.gltf" --resolution 16 --steps 1
 
-# Refused: an open film, settings without shape dynamics, values out of range.
+# Refused: an open film, an animated mesh, settings without shape dynamics, values out of range.
+python3 "$(dirname "$0")/make_animated_gltf.py" "$SCENES" "$SCRATCH/stretch.gltf"
+expect 2 "error: --shape-dynamics: the scene's animation moves its meshes already: give --animation none" -- "$BUBBLE" simulate \
+    "$SCRATCH/stretch.gltf" --resolution 16 --steps 1 --shape-dynamics on
+expect 0 '"shape_dynamics": true' -- "$BUBBLE" simulate "$SCRATCH/stretch.gltf" --resolution 16 --steps 1 --shape-dynamics on --animation none
 expect 2 "ring_film.gltf: shape dynamics: the film is open \([0-9]+ boundary edges\)" -- "$BUBBLE" simulate "$SCENES/ring_film.gltf" \
     --resolution 16 --steps 1 --shape-dynamics on
 expect 2 "error: --poke: moves the bubble's own shape" -- "$BUBBLE" simulate "$SCRATCH/sphere.gltf" --resolution 16 --steps 1 --poke 0,1,0,1
