@@ -179,6 +179,10 @@ void FilmShapes::setState(const std::vector<double>& state) {
                                     std::to_string(films_.size()) + " films");
     for (size_t f = 0; f < films_.size(); ++f)
         films_[f].dynamics.setState(std::vector<double>(state.begin() + long(f * each), state.begin() + long((f + 1) * each)));
+    time_ = 0; // the height's record starts again from the resumed shape
+    height_min_ = height_max_ = height_last_ = height();
+    rising_ = false;
+    first_peak_.reset();
 }
 
 } // namespace bubble

@@ -40,7 +40,7 @@ public:
     // simulate's figures: the enclosed volumes at the start and now (m^3, all films), the first
     // film's radius (m), surface tension, n = 2 frequency by Lamb (Hz), and its height (extent
     // along y through its centre, m) now, its least and greatest since the start and when it
-    // first peaked (s since the start; null: not yet), half a period from a squash.
+    // first peaked (s since the start or the resumed state; null: not yet), half a period from a squash.
     // With the volume `grid`'s surface (the flow's cells) encloses, all films (m^3).
     nlohmann::json figures(const FluidGrid& grid) const;
     // Every film's state, for checkpoints, and back (std::invalid_argument on a wrong size).
