@@ -87,6 +87,35 @@ TEST(Simulation, StepsReportAndResumeAsStraightThrough) {
     EXPECT_THROW(b.renderer(), std::runtime_error); // no GPU, no images
 }
 
+// The bubble's own shape on the CPU reference: squashed, it rings (its height passes round and
+// beyond), the surface it gives the flow keeps the enclosed volume and the film its liquid, and a
+// resumed run steps as the straight one.
+TEST(Simulation, SquashedBubbleRingsAndResumesAsStraightThrough) {
+    SimulationSettings settings = cubeOnTheCpu();
+    settings.scene = std::string(BUBBLE_SCENES_DIR) + "/bubble.gltf";
+    settings.shape_dynamics = true;
+    settings.set("squash", 0.8);
+    settings.set("dt", 0.005);
+    settings.set("evaporation", 0); // the scene's own thins it
+    Simulation a(settings);
+    a.step(4);
+    const std::string path = (std::filesystem::temp_directory_path() / "bubble_shape_test.bubblestate").string();
+    a.saveState(path);
+    a.step(4);
+    const nlohmann::json stats = a.stats();
+    EXPECT_TRUE(stats["shape_dynamics"].get<bool>());
+    EXPECT_GT(stats["shape_height_max_m"].get<double>(), 1.1 * stats["shape_height_min_m"].get<double>());
+    EXPECT_NEAR(stats["shape_surface_volume_m3"].get<double>() / stats["shape_volume_start_m3"].get<double>(), 1.0, 1e-2);
+    EXPECT_NEAR(stats["volume_end"].get<double>() / stats["volume_start"].get<double>(), 1.0, 1e-6);
+    Simulation b(settings);
+    b.loadState(path);
+    b.step(4);
+    EXPECT_EQ(a.cellTable(), b.cellTable());
+    std::filesystem::remove(path);
+    settings.shape_dynamics = false; // a squash needs it
+    EXPECT_THROW(Simulation{settings}, InputError);
+}
+
 // The library's simulation follows a moved surface: its grid's geometry is the moved surface's,
 // over the same topology, and the flow goes on from the film it held.
 TEST(Simulation, ReshapedSurfaceCarriesTheFlowOn) {
