@@ -595,25 +595,14 @@ double diffusionSweepRadius(const FluidGrid& grid, double kappa_dt, double ceili
 }
 
 double diffusionSweepRadiusBound(const FluidGrid& grid, double kappa_dt) {
-    // rho(S^-1 N) <= its infinity norm: max over rows of sum_j |a_ij| / (1 / c_i + a_ii), with
-    // S = C^-1 + D and N = D - A; a ghost is a mean of its sources, so the stencil's own entries
-    // bound the row's.
-    Kernels k;
+    // J = S^-1 N with S = C^-1 + D and N = D - A: A is positive semi-definite (the geometry's
+    // corner limit keeps it so), so x.N x <= x.D x and J's Rayleigh quotient stays under
+    // max c d / (1 + c d).
     double bound = 0;
     forEachInterior(grid, [&](int, int, int, int i) {
-        const vec4 c = grid.coef[size_t(i)];
-        if (c.w <= 0) return;
-        const int s = gpu::fluidStride(grid.n);
-        const vec4 right = grid.coef[size_t(i + 1)], top = grid.coef[size_t(i + s)], top_right = grid.coef[size_t(i + s + 1)];
-        float f[9] = {};
-        double off = 0;
-        for (int position = 1; position < 9; ++position) { // laplacianOf's neighbours, one at a time
-            f[position] = 1.0f;
-            off += std::abs(double(k.laplacianOf(f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], c, right, top, top_right)));
-            f[position] = 0.0f;
-        }
-        const double diagonal = 1.0 / double(c.w), cell = kappa_dt * double(grid.n) * grid.n / grid.cell_pos[size_t(i)].w;
-        bound = std::max(bound, off / (1.0 / cell + diagonal));
+        if (grid.coef[size_t(i)].w <= 0) return; // a cell with no neighbours takes no part
+        const double d = 1.0 / grid.coef[size_t(i)].w, c = kappa_dt * double(grid.n) * grid.n / grid.cell_pos[size_t(i)].w;
+        bound = std::max(bound, c * d / (1.0 + c * d));
     });
     return bound;
 }

@@ -342,8 +342,8 @@ TEST(Fluid, DiffusionSweepsMeetTheirBound) {
 // The measured radius of the diffusion's Jacobi sweep J = (I + C D)^-1 C N (A = D - N, C the
 // cells' kappa dt N^2 / sqrt g) between two closed forms: at least the Rayleigh quotient of a
 // uniform h (A 1 = 0, so it is sum D / sum (D + C^-1)), at most max c d / (1 + c d) (A is
-// positive semi-definite). Gershgorin's bound, which the weights used before, is past 1 on
-// the bubble.
+// positive semi-definite), the bound a moving grid's weights take. Gershgorin's bound is past 1
+// on the bubble.
 TEST(Fluid, DiffusionSweepRadiusLiesBetweenClosedFormBounds) {
     for (auto [scene, n] : {std::pair{"bubble.gltf", 32u}, std::pair{"cube.gltf", 64u}, std::pair{"torus.gltf", 32u},
                             std::pair{"ring_film.gltf", 48u}}) {
@@ -358,6 +358,7 @@ TEST(Fluid, DiffusionSweepRadiusLiesBetweenClosedFormBounds) {
         });
         const double rho = diffusionSweepRadius(s->grid, kappa_dt), lower = diagonal / shifted;
         std::printf("%s at %u: %.5f <= %.5f <= %.5f\n", scene, n, lower, rho, upper);
+        EXPECT_DOUBLE_EQ(diffusionSweepRadiusBound(s->grid, kappa_dt), upper) << scene; // what a moving grid takes
         EXPECT_GE(rho, lower - 1e-4) << scene;
         EXPECT_LE(rho, upper + 1e-4) << scene;
         EXPECT_LT(upper - lower, 0.1) << scene; // the bounds mean something
