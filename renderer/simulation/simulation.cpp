@@ -138,8 +138,7 @@ void Simulation::moveSurface(const std::vector<glm::dvec3>& cage) {
     rebuildFluidGeometry(grid_, surface_);
     solver_->geometryChanged();
     if (burst_engine_) burst_engine_->geometryChanged();
-    if (renderer_) renderer_->updateSurface(surface_.limit);
-    export_mesh_stale_ = true; // tessellated from the old shape
+    renderer_surface_stale_ = export_mesh_stale_ = true; // tessellated from the old shape: made again when next drawn
 }
 
 void Simulation::reshape(const std::vector<glm::dvec3>& cage) {
@@ -385,7 +384,10 @@ BubbleRenderer& Simulation::renderer(const RenderSettings& settings, const std::
         if (gpu_burst_)
             burst_drawn_ = std::make_unique<vk::Buffer>(*context_, GpuBurstEngine::drawBytes(grid_), GpuBurstEngine::kDrawUsage,
                                                         vk::MemoryUse::GpuOnly);
+    } else if (renderer_surface_stale_) {
+        renderer_->updateSurface(surface_.limit);
     }
+    renderer_surface_stale_ = false;
     return *renderer_;
 }
 

@@ -131,7 +131,7 @@ public:
     // What the renderer draws into: the display-referred image, sRGB-encoded as it is written.
     static constexpr VkFormat kDisplayFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
     // The renderer, made on first call with these settings and environment image (later calls
-    // return it as it is). GPU only.
+    // return it, its surface made again where the surface has moved since). GPU only.
     BubbleRenderer& renderer(const RenderSettings& settings = {}, const std::string& environment = {});
     // The film as it is now (or bursting) drawn with `camera` into `target`; with `droplets`, the
     // burst's droplets too; `for_readback` leaves the colour image ready to be read back.
@@ -194,6 +194,7 @@ private:
     std::vector<double> step_ms_;
     std::vector<double> reshape_ms_; // reshape's wall time: the surface moved, the film carried
     std::unique_ptr<BubbleRenderer> renderer_;
+    bool renderer_surface_stale_ = false;
     std::unique_ptr<vk::Buffer> burst_drawn_;
     std::unique_ptr<vk::OffscreenTarget> target_; // render()'s
     std::unique_ptr<FilmMesh> export_mesh_;
