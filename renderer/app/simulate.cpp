@@ -103,13 +103,14 @@ int runSimulate(const Arguments& arguments) {
             trace_csv += ",film" + std::to_string(k) + "_" + column;
     trace_csv += "\n";
     std::vector<double> trace_time;
-    std::vector<std::vector<double>> trace_columns(10); // the row's figures after the time
+    std::vector<std::vector<double>> trace_columns(14); // the row's figures after the time
     auto traceRow = [&](long step, int cycles) {
         const Simulation::Figures figures = sim.figures();
         const FilmFigures& f = figures.film;
         const double row[] = {figures.time_s, f.volume_m3, f.surfactant_mol, f.kinetic_energy_j, f.thickness_min_nm,
                               f.thickness_mean_nm, f.thickness_max_nm, double(cycles), figures.burst.area_fraction,
-                              figures.pattern.thickness_gradient_nm_per_mm, figures.pattern.enstrophy_m2_per_s2};
+                              figures.pattern.thickness_gradient_nm_per_mm, figures.pattern.enstrophy_m2_per_s2, figures.area_m2,
+                              figures.extent_m.x, figures.extent_m.y, figures.extent_m.z};
         char text[512];
         std::snprintf(text, sizeof text, "%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,", step, row[0], row[1], row[2], row[3],
                       row[4], row[5], row[6], cycles, row[8]);
@@ -118,8 +119,7 @@ int runSimulate(const Arguments& arguments) {
             std::snprintf(text, sizeof text, "%.9g", *figures.burst.gone_time_s);
             trace_csv += text;
         }
-        std::snprintf(text, sizeof text, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", row[9], row[10], figures.area_m2, figures.extent_m.x,
-                      figures.extent_m.y, figures.extent_m.z);
+        std::snprintf(text, sizeof text, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", row[9], row[10], row[11], row[12], row[13], row[14]);
         trace_csv += text;
         for (size_t k = 0; k < trace_films; ++k) {
             std::snprintf(text, sizeof text, ",%.9g,%.9g,%.9g,%.9g", figures.films[k].volume_m3, figures.films[k].surfactant_mol,
@@ -183,16 +183,22 @@ int runSimulate(const Arguments& arguments) {
                      100 * above_table, FilmLutParams{}.max_thickness_nm);
     if (auto path = args.get("--stats")) writeFileAtomically(*path, stats.dump(2) + "\n");
     if (auto path = args.get("--trace")) writeFileAtomically(*path, trace_csv);
-    if (auto path = args.get("--trace-plot"))
-        writeTracePlot(*path, trace_time,
-                       {{"film thickness (nm)", {"min", "mean", "max"}, {trace_columns[3], trace_columns[4], trace_columns[5]}},
-                        {"kinetic energy (J)", {"kinetic energy"}, {trace_columns[2]}},
-                        {"thickness gradient (nm/mm)", {"mean"}, {trace_columns[8]}},
-                        {"enstrophy (m^2/s^2)", {"enstrophy"}, {trace_columns[9]}},
-                        {"volume (m^3)", {"film volume"}, {trace_columns[0]}},
-                        {"surfactant (mol)", {"surfactant"}, {trace_columns[1]}},
-                        {"multigrid V-cycles per step", {"cycles"}, {trace_columns[6]}},
-                        {"burst: area swept", {"fraction"}, {trace_columns[7]}}});
+    if (auto path = args.get("--trace-plot")) {
+        std::vector<TraceSeries> panels = {
+            {"film thickness (nm)", {"min", "mean", "max"}, {trace_columns[3], trace_columns[4], trace_columns[5]}},
+            {"kinetic energy (J)", {"kinetic energy"}, {trace_columns[2]}},
+            {"thickness gradient (nm/mm)", {"mean"}, {trace_columns[8]}},
+            {"enstrophy (m^2/s^2)", {"enstrophy"}, {trace_columns[9]}},
+            {"volume (m^3)", {"film volume"}, {trace_columns[0]}},
+            {"surfactant (mol)", {"surfactant"}, {trace_columns[1]}},
+            {"multigrid V-cycles per step", {"cycles"}, {trace_columns[6]}},
+            {"burst: area swept", {"fraction"}, {trace_columns[7]}}};
+        if (sim.grid().moving) { // the surface's own motion
+            panels.push_back({"surface area (m^2)", {"area"}, {trace_columns[10]}});
+            panels.push_back({"film's extent (m)", {"x", "y", "z"}, {trace_columns[11], trace_columns[12], trace_columns[13]}});
+        }
+        writeTracePlot(*path, trace_time, panels);
+    }
     if (auto path = args.get("--dump-cells")) writeFileAtomically(*path, sim.cellTable());
     if (auto path = args.get("--save-state")) {
         if (sim.bursting())
