@@ -396,9 +396,9 @@ void Simulation::saveState(const std::string& path, const CheckpointInfo& info) 
 
 void Simulation::loadState(const std::string& path, const CheckpointInfo& info) {
     const FluidState loaded = loadFluidState(path, info);
-    if (shapes_) { // the shape the checkpoint had, the flow's geometry on it
+    if (shapes_) { // the shape the checkpoint had, the flow's geometry on it (the state is set after)
         shapes_->setState(loaded.shape);
-        reshape(shapes_->cage(surface_.limit.cagePositions()));
+        moveSurface(shapes_->cage(surface_.limit.cagePositions()));
     }
     if (burst_) burst_->reset();
     if (animation_) moveSurface(cageAt(double(loaded.steps) * params_.dt)); // the checkpoint's film lies on that pose
