@@ -42,6 +42,7 @@ add_executable(bubble_gpu_tests
   gpu/fluid_gpu_test.cpp
   gpu/render_test.cpp
   gpu/burst_gpu_test.cpp
+  gpu/simulation_gpu_test.cpp
 )
 target_include_directories(bubble_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bubble_gpu_tests PRIVATE bubble_core GTest::gtest_main)

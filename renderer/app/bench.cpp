@@ -2,18 +2,13 @@
 #include "app/bench.h"
 
 #include "app/commands.h"
-#include "app/scene_setup.h"
 #include "base/atomic_file.h"
-#include "export/film_gltf.h"
-#include "render/image_output.h"
-#include "burst/film_burst.h"
-#include "burst/gpu_burst.h"
 #include "film/film_lut.h"
-#include "fluid/cpu_solver.h"
-#include "render/bubble_renderer.h"
 #include "fluid/gpu_solver.h"
+#include "render/bubble_renderer.h"
+#include "render/image_output.h"
 #include "scene/gltf_writer.h"
-#include "scene/scene_settings.h"
+#include "simulation/simulation.h"
 #include "subdiv/subdivision_surface.h"
 #include "vk/buffer.h"
 #include "vk/check.h"
@@ -28,6 +23,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <thread>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -59,7 +56,8 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 constexpr int kWarmup = 5;
 constexpr int kRuns = 31;
 
-std::vector<BenchFigure> deviceCosts(vk::Context& context) {
+std::vector<BenchFigure> deviceCosts(const std::shared_ptr<vk::Context>& shared) {
+    vk::Context& context = *shared;
     std::vector<BenchFigure> figures;
     const VkDevice device = context.device();
 
@@ -109,7 +107,7 @@ std::vector<BenchFigure> deviceCosts(vk::Context& context) {
     return figures;
 }
 
-std::vector<BenchFigure> filmTables(vk::Context&) {
+std::vector<BenchFigure> filmTables(const std::shared_ptr<vk::Context>&) {
     const Colorimetry colorimetry("D65");
     const double bake_ms = medianOf(2, 11, [&] {
         const auto start = std::chrono::steady_clock::now();
@@ -120,7 +118,7 @@ std::vector<BenchFigure> filmTables(vk::Context&) {
 }
 
 // Load, validate, weld, recover quads and build the patch table for a 10,000-face mesh.
-std::vector<BenchFigure> meshBuild(vk::Context&) {
+std::vector<BenchFigure> meshBuild(const std::shared_ptr<vk::Context>&) {
     std::vector<glm::vec3> positions;
     std::vector<uint32_t> indices;
     makeTorusMesh(125, 80, positions, indices); // 10,000 quads as 20,000 triangles
@@ -136,6 +134,24 @@ std::vector<BenchFigure> meshBuild(vk::Context&) {
     return {{"mesh.build_ms.10k_faces", ms, "ms", 5}};
 }
 
+// The scenes the figures are measured on.
+std::string cubeScene() { return BUBBLE_DEFAULT_SCENE; }
+std::string bubbleScene() { return (std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string(); }
+
+// A figure's set-up: `scene` with its own physics (`model` instead, where given) at `resolution`
+// cells a side, on the bench's device (null: the CPU reference), without the burst unless asked
+// for: the figures time the flow and the drawing alone.
+std::unique_ptr<Simulation> benchSimulation(const std::shared_ptr<vk::Context>& context, const std::string& scene, uint32_t resolution,
+                                            std::optional<FilmModel> model = std::nullopt, bool burst = false) {
+    SimulationSettings settings;
+    settings.scene = scene;
+    settings.set("resolution", resolution);
+    settings.model = model;
+    settings.burst = burst;
+    settings.cpu = !context;
+    return std::make_unique<Simulation>(std::move(settings), context);
+}
+
 // The bubble's film is past its start-up after this many steps (5 simulated seconds): from a
 // fresh film its solve takes two V-cycles a step for about 2.5 s, then one (1.08 a step on
 // average over a minute of film), where the cube's film settles within 25 steps.
@@ -143,23 +159,23 @@ constexpr int kBubbleStartUpSteps = 300;
 
 // Steps per second of the flow on the GPU (`name`) and of the CPU reference (name.cpu_reference)
 // in the same run, after `warmup` steps; with `start_up` > 0 also the GPU's over the film's first
-// steps (name.start_up, the median of `runs` after `start_up`), on the way there. The GPU solver
-// is left for more figures.
-std::unique_ptr<GpuFluidSolver> stepRates(vk::Context& context, const FluidGrid& grid, const FluidParams& params,
-                                          const std::string& name, int warmup, int runs, std::vector<BenchFigure>& figures,
-                                          int start_up = 0) {
-    auto gpu = std::make_unique<GpuFluidSolver>(context, grid, params);
+// steps (name.start_up, the median of `runs` after `start_up`), on the way there. The GPU's
+// simulation is left for more figures.
+std::unique_ptr<Simulation> stepRates(const std::shared_ptr<vk::Context>& context, const std::string& scene, uint32_t resolution,
+                                      std::optional<FilmModel> model, const std::string& name, int warmup, int runs,
+                                      std::vector<BenchFigure>& figures, int start_up = 0) {
+    auto gpu = benchSimulation(context, scene, resolution, model);
     auto gpuStep = [&] {
-        gpu->step({});
-        return gpu->lastStepMilliseconds();
+        gpu->flowStep();
+        return gpu->gpuSolver()->lastStepMilliseconds();
     };
     if (start_up > 0) figures.push_back({name + ".start_up", 1000.0 / medianOf(start_up, runs, gpuStep), "steps/s", runs});
     const double gpu_ms = medianOf(std::max(0, warmup - (start_up > 0 ? start_up + runs : 0)), runs, gpuStep);
     figures.push_back({name, 1000.0 / gpu_ms, "steps/s", runs});
-    CpuFluidSolver cpu(grid, params);
+    const auto cpu = benchSimulation(nullptr, scene, resolution, model);
     const double cpu_ms = medianOf(warmup, runs, [&] {
         const auto start = std::chrono::steady_clock::now();
-        cpu.step({});
+        cpu->flowStep();
         return secondsSince(start) * 1e3;
     });
     figures.push_back({name + ".cpu_reference", 1000.0 / cpu_ms, "steps/s", runs});
@@ -168,30 +184,24 @@ std::unique_ptr<GpuFluidSolver> stepRates(vk::Context& context, const FluidGrid&
 
 // Steps per second of the surface flow on the cube, GPU and CPU reference in the same run; at
 // 64 cells a side Stam's model besides the default chemomechanical film.
-std::vector<BenchFigure> simulateRates(vk::Context& context) {
+std::vector<BenchFigure> simulateRates(const std::shared_ptr<vk::Context>& context) {
     std::vector<BenchFigure> figures;
-    const SubdivisionSurface surface = loadSubdivisionSurface(BUBBLE_DEFAULT_SCENE);
     for (uint32_t n : {32u, 64u, 128u, 256u}) {
-        const FluidGrid grid = buildFluidGrid(surface, n);
-        FluidParams params;
-        params.resolution = n;
         const int runs = n <= 64 ? 31 : n <= 128 ? 5 : 3;
         const int warmup = n <= 64 ? 20 : 3; // past the start-up transient
         const std::string name = "simulate.steps_per_s.cube." + std::to_string(n);
-        const auto gpu_solver = stepRates(context, grid, params, name, warmup, runs, figures);
-        GpuFluidSolver& gpu = *gpu_solver;
-        figures.push_back({"simulate.gpu_memory_mb.cube." + std::to_string(n), gpu.gpuBytes() / 1048576.0, "MiB", 1});
+        const auto sim = stepRates(context, cubeScene(), n, std::nullopt, name, warmup, runs, figures);
+        figures.push_back({"simulate.gpu_memory_mb.cube." + std::to_string(n), sim->gpuSolver()->gpuBytes() / 1048576.0, "MiB", 1});
         if (n == 64) {
-            FluidParams stam = params;
-            stam.model = FilmModel::Stam;
-            stepRates(context, grid, stam, name + ".stam", warmup, runs, figures);
+            stepRates(context, cubeScene(), n, FilmModel::Stam, name + ".stam", warmup, runs, figures);
             // Stirred all along, as in the viewer while the mouse drags: the pressure solve works
             // harder than in the film's own slow flow.
+            const FluidGrid& grid = sim->grid();
             StepInput stir;
             stir.splats.push_back({glm::vec3(grid.cell_pos[grid.index(0, int(n / 2), int(n / 2))]), 0.3f, {0.0f, 20.0f, 10.0f}});
             const double stirred_ms = medianOf(3, runs, [&] {
-                gpu.step(stir);
-                return gpu.lastStepMilliseconds();
+                sim->flowStep(stir);
+                return sim->gpuSolver()->lastStepMilliseconds();
             });
             figures.push_back({name + ".stirred", 1000.0 / stirred_ms, "steps/s", runs});
         }
@@ -201,17 +211,10 @@ std::vector<BenchFigure> simulateRates(vk::Context& context) {
 
 // The 54-patch bubble at the viewer's CPU-device resolution, both models: the film past its
 // start-up, and (.start_up) over its first steps.
-std::vector<BenchFigure> bubbleRates(vk::Context& context) {
+std::vector<BenchFigure> bubbleRates(const std::shared_ptr<vk::Context>& context) {
     std::vector<BenchFigure> figures;
-    const SceneFile scene = loadSceneFile((std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string());
-    const SubdivisionSurface surface = buildSubdivisionSurface(scene.soup, "bubble.gltf");
-    FluidParams params = scene.settings.fluid; // its own physical settings
-    params.resolution = 32;
-    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
-    stepRates(context, grid, params, "simulate.steps_per_s.bubble.32", kBubbleStartUpSteps, 31, figures, 20);
-    params.model = FilmModel::Stam;
-    params.viscosity = params.gravity = -1; // its own defaults
-    stepRates(context, grid, params, "simulate.steps_per_s.bubble.32.stam", 20, 31, figures);
+    stepRates(context, bubbleScene(), 32, std::nullopt, "simulate.steps_per_s.bubble.32", kBubbleStartUpSteps, 31, figures, 20);
+    stepRates(context, bubbleScene(), 32, FilmModel::Stam, "simulate.steps_per_s.bubble.32.stam", 20, 31, figures);
     return figures;
 }
 
@@ -219,31 +222,26 @@ std::vector<BenchFigure> bubbleRates(vk::Context& context) {
 // viewer's CPU-device resolution) and a frame of the viewer's first view (the scene's camera and
 // lighting), past the flow's start-up (kBubbleStartUpSteps); `.framed`: the bubble framed whole
 // instead (a smaller picture: the figure earlier versions reported).
-std::vector<BenchFigure> bubbleViewRate(vk::Context& context) {
-    const SceneFile scene = loadSceneFile((std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string());
-    const SubdivisionSurface surface = buildSubdivisionSurface(scene.soup, "bubble.gltf");
-    FluidParams params = scene.settings.fluid;
-    params.resolution = 32;
-    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
-    GpuFluidSolver solver(context, grid, params);
-    for (int i = 0; i < kBubbleStartUpSteps; ++i) solver.step({});
+std::vector<BenchFigure> bubbleViewRate(const std::shared_ptr<vk::Context>& context) {
+    const auto sim = benchSimulation(context, bubbleScene(), 32);
+    sim->step(kBubbleStartUpSteps);
     RenderSettings settings = displayOnly();
-    applySceneLighting(scene.settings, settings);
-    settings.exposure = float(scene.settings.exposure);
-    BubbleRenderer renderer(context, surface.limit, bakeFilmLuts(Colorimetry("D65")), VK_FORMAT_R16G16B16A16_SFLOAT, settings);
+    applySceneLighting(sim->scene(), settings);
+    settings.exposure = float(sim->scene().exposure);
+    const BubbleRenderer& renderer = sim->renderer(settings);
     glm::vec3 centre;
     float radius;
     boundingSphere(renderer.vertices(), centre, radius);
-    vk::OffscreenTarget target(context, 1280, 720);
+    vk::OffscreenTarget target(*context, 1280, 720);
     std::vector<BenchFigure> figures;
-    for (const auto& [name, camera] : {std::pair{std::string("view.fps.bubble.1280x720"), sceneCamera(scene.settings, renderer.vertices())},
+    for (const auto& [name, camera] : {std::pair{std::string("view.fps.bubble.1280x720"), sceneCamera(sim->scene(), renderer.vertices())},
                                        std::pair{std::string("view.fps.bubble.1280x720.framed"), frameSphere(centre, radius)}}) {
         auto millisecondsOf = [&](int warmup, bool step, bool draw) {
             return medianOf(warmup, 11, [&] {
                 const auto start = std::chrono::steady_clock::now();
-                context.submitOnce([&](VkCommandBuffer cmd) {
-                    if (step) solver.recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles);
-                    if (draw) renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
+                context->submitOnce([&](VkCommandBuffer cmd) {
+                    if (step) sim->recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles);
+                    if (draw) sim->recordDraw(cmd, sim->gpuSolver()->currentState(), camera, target.color().get(), target.color().view(), {1280, 720});
                 });
                 return secondsSince(start) * 1e3;
             });
@@ -258,57 +256,38 @@ std::vector<BenchFigure> bubbleViewRate(vk::Context& context) {
 
 // A mesh of thousands of patches (a torus of 64 x 32 quads) at 16 cells a side: where the
 // pressure solve's coarsest level holds 8,192 cells and a whole-surface coupling.
-std::vector<BenchFigure> manyPatchRates(vk::Context& context) {
-    const PolygonSoup soup = makeTorusSoup(64, 32);
-    const SubdivisionSurface surface = buildSubdivisionSurface(soup, "torus 64 x 32");
-    const FluidGrid grid = buildFluidGrid(surface, 16);
-    FluidParams params;
-    params.resolution = 16;
-    const int runs = 5;
-    GpuFluidSolver gpu(context, grid, params);
-    const double gpu_ms = medianOf(2, runs, [&] {
-        gpu.step({});
-        return gpu.lastStepMilliseconds();
-    });
-    CpuFluidSolver cpu(grid, params);
-    const double cpu_ms = medianOf(2, runs, [&] {
-        const auto start = std::chrono::steady_clock::now();
-        cpu.step({});
-        return secondsSince(start) * 1e3;
-    });
-    const std::string name = "simulate.steps_per_s.torus2048.16";
-    return {{name, 1000.0 / gpu_ms, "steps/s", runs}, {name + ".cpu_reference", 1000.0 / cpu_ms, "steps/s", runs}};
+std::vector<BenchFigure> manyPatchRates(const std::shared_ptr<vk::Context>& context) {
+    std::vector<glm::vec3> positions;
+    std::vector<uint32_t> indices;
+    makeTorusMesh(64, 32, positions, indices);
+    const auto path = std::filesystem::temp_directory_path() / ("bubble_bench_torus_" + std::to_string(getpid()) + ".glb");
+    writeGlb(path.string(), positions, indices);
+    std::vector<BenchFigure> figures;
+    stepRates(context, path.string(), 16, std::nullopt, "simulate.steps_per_s.torus2048.16", 2, 5, figures);
+    std::filesystem::remove(path);
+    return figures;
 }
 
 // A frame of `bubble export` against a frame of `bubble render` on the bubble at 64 cells a side,
 // wall clock in one run: a flow step, then the state downloaded and written as a .glb (atlas,
 // 16-bit PNG, glTF), or drawn at 1280x720, read back and written as a PNG.
-std::vector<BenchFigure> exportCosts(vk::Context& context) {
-    const std::string scene = (std::filesystem::path(BUBBLE_DEFAULT_SCENE).parent_path() / "bubble.gltf").string();
-    const SubdivisionSurface surface = loadSubdivisionSurface(scene);
-    FluidParams params;
-    params.resolution = 64;
-    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
-    GpuFluidSolver solver(context, grid, params);
+std::vector<BenchFigure> exportCosts(const std::shared_ptr<vk::Context>& context) {
+    const auto sim = benchSimulation(context, bubbleScene(), 64);
     const auto dir = std::filesystem::temp_directory_path();
     const std::string tag = std::to_string(getpid());
-    const FilmMesh mesh = tessellateFilm(context, surface.limit, 16, atlasLayout(grid.patches, grid.n));
+    sim->exportMesh(16); // tessellated once, as `bubble export` does
     const std::string glb = (dir / ("bubble_bench_" + tag + ".glb")).string();
     const int runs = 7;
     const double export_s = medianOf(2, runs, [&] {
         const auto start = std::chrono::steady_clock::now();
-        solver.step({});
-        ThicknessAtlas atlas;
-        FilmTexture texture;
-        writeFileAtomically(glb, filmFrameGlb(mesh, grid, solver.state(), 1.33, FilmExportView{}, 16, atlas, texture));
+        sim->flowStep();
+        writeFileAtomically(glb, sim->exportGlb(sim->state()));
         return secondsSince(start);
     });
     std::filesystem::remove(glb);
 
-    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
-    const VkFormat format = VK_FORMAT_R16G16B16A16_SFLOAT;
-    BubbleRenderer renderer(context, surface.limit, luts, format, displayOnly());
-    vk::OffscreenTarget target(context, 1280, 720, format);
+    const BubbleRenderer& renderer = sim->renderer(displayOnly());
+    vk::OffscreenTarget target(*context, 1280, 720, Simulation::kDisplayFormat);
     glm::vec3 centre;
     float radius;
     boundingSphere(renderer.vertices(), centre, radius);
@@ -316,12 +295,9 @@ std::vector<BenchFigure> exportCosts(vk::Context& context) {
     const std::string png = (dir / ("bubble_bench_" + tag + ".png")).string();
     const double render_s = medianOf(2, runs, [&] {
         const auto start = std::chrono::steady_clock::now();
-        solver.step({});
-        context.submitOnce([&](VkCommandBuffer cmd) {
-            renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
-            vk::transition(cmd, target.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-        });
-        writeImage(png, 1280, 720, target.readbackRgba(context));
+        sim->flowStep();
+        sim->draw(camera, target);
+        writeImage(png, 1280, 720, target.readbackRgba(*context));
         return secondsSince(start);
     });
     std::filesystem::remove(png);
@@ -332,15 +308,12 @@ std::vector<BenchFigure> exportCosts(vk::Context& context) {
 
 // The bubble pass alone (GPU timestamps), the viewer's loop (one flow step and a frame, wall
 // clock), and the peak resident memory of a `bubble render` run.
-std::vector<BenchFigure> renderCosts(vk::Context& context) {
+std::vector<BenchFigure> renderCosts(const std::shared_ptr<vk::Context>& shared) {
+    vk::Context& context = *shared;
     std::vector<BenchFigure> figures;
-    const SubdivisionSurface surface = loadSubdivisionSurface(BUBBLE_DEFAULT_SCENE);
-    const FilmLuts luts = bakeFilmLuts(Colorimetry("D65"));
-    FluidParams params;
-    params.resolution = 64;
-    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
-    GpuFluidSolver solver(context, grid, params);
-    BubbleRenderer renderer(context, surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, displayOnly());
+    const auto sim = benchSimulation(shared, cubeScene(), 64);
+    BubbleRenderer& renderer = sim->renderer(displayOnly());
+    const vk::Buffer& state = sim->gpuSolver()->currentState();
     glm::vec3 centre;
     float radius;
     boundingSphere(renderer.vertices(), centre, radius);
@@ -349,14 +322,14 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
     // The bubble pass with its default anti-aliasing, and without (the cost of the samples).
     RenderSettings no_aa = displayOnly();
     no_aa.samples = 1;
-    BubbleRenderer aliased(context, surface.limit, luts, VK_FORMAT_R16G16B16A16_SFLOAT, no_aa);
+    BubbleRenderer aliased(context, sim->surface().limit, sceneFilmLuts(sim->scene()), Simulation::kDisplayFormat, no_aa);
     for (auto [r, name] : {std::pair{&renderer, "render.frame_ms.cube.1280x720"}, std::pair{&aliased, "render.frame_ms.cube.1280x720.samples_1"}}) {
         vk::OffscreenTarget target(context, 1280, 720);
         const double ms = medianOf(2, 11, [&] {
             context.submitOnce([&](VkCommandBuffer cmd) {
                 timer.reset(cmd);
                 timer.write(cmd, 0);
-                r->record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {1280, 720});
+                r->record(cmd, state, sim->grid().n, camera, target.color().get(), target.color().view(), {1280, 720});
                 timer.write(cmd, 1);
             });
             const auto t = timer.read(2);
@@ -370,8 +343,8 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
         const double ms = medianOf(10, 11, [&] {
             const auto start = std::chrono::steady_clock::now();
             context.submitOnce([&](VkCommandBuffer cmd) {
-                solver.recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles); // as the viewer does
-                renderer.record(cmd, solver.currentState(), grid.n, camera, target.color().get(), target.color().view(), {960, 540});
+                sim->recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles); // as the viewer does
+                sim->recordDraw(cmd, sim->gpuSolver()->currentState(), camera, target.color().get(), target.color().view(), {960, 540});
             });
             return secondsSince(start) * 1e3;
         });
@@ -381,26 +354,20 @@ std::vector<BenchFigure> renderCosts(vk::Context& context) {
         // The viewer's loop while the film bursts (poked at its top): the burst's sub-steps for
         // a frame at the default slowdown, its drawn state, droplets and all.
         vk::OffscreenTarget target(context, 960, 540);
-        GpuBurstEngine engine(context, grid);
-        const BurstParams burst_params;
-        FilmBurst burst(grid, params, burst_params, engine);
-        const vk::Buffer drawn(context, GpuBurstEngine::drawBytes(grid), GpuBurstEngine::kDrawUsage, vk::MemoryUse::GpuOnly);
-        engine.setFilm(solver.currentState());
-        burst.poke(glm::dvec3(0, 2, 0), solver.time(), [&] { return solver.state().cells; });
-        RenderSettings& s = renderer.settings();
-        s.burst = true;
-        s.droplets = uint32_t(grid.cellCount());
+        const auto bursting = benchSimulation(shared, cubeScene(), 64, std::nullopt, true);
+        bursting->renderer(displayOnly());
+        const vk::Buffer drawn(context, bursting->drawnBytes(), Simulation::kDrawnUsage, vk::MemoryUse::GpuOnly);
+        bursting->burstAt(glm::dvec3(0, 2, 0));
+        const double frame_s = bursting->params().dt / bursting->burstParams().slowdown;
         const double ms = medianOf(10, 11, [&] {
             const auto start = std::chrono::steady_clock::now();
             context.submitOnce([&](VkCommandBuffer cmd) {
-                for (const gpu::BurstPush& p : burst.plan(params.dt / burst_params.slowdown)) engine.recordSubStep(cmd, p);
-                engine.recordDraw(cmd, burst.clock().push(burst.clock().clock()), drawn);
-                renderer.record(cmd, drawn, grid.n, camera, target.color().get(), target.color().view(), {960, 540});
+                bursting->recordBurst(cmd, frame_s);
+                bursting->recordDrawn(cmd, drawn);
+                bursting->recordDraw(cmd, drawn, camera, target.color().get(), target.color().view(), {960, 540});
             });
             return secondsSince(start) * 1e3;
         });
-        s.burst = false;
-        s.droplets = 0;
         figures.push_back({"view.fps.burst.960x540", 1000.0 / ms, "fps", 11});
     }
     // Child `bubble render` runs: the peak RSS of one frame, and the cost of a frame of a
@@ -486,7 +453,7 @@ int runBench(const Arguments& arguments) {
     if (args.has("--filter") && prefix.empty())
         throw UsageError("--filter: the prefix is empty (leave --filter out to run every benchmark)");
     const bool json = args.has("--json");
-    vk::Context context(contextOptions(args));
+    const auto context = std::make_shared<vk::Context>(contextOptions(args));
 
     std::vector<BenchGroup> groups = allBenchmarks();
     std::vector<BenchFigure> figures;
@@ -497,10 +464,10 @@ int runBench(const Arguments& arguments) {
         for (auto& figure : group.run(context))
             if (figure.name.rfind(prefix, 0) == 0) figures.push_back(figure);
     }
-    requireNoValidationErrors(context);
+    requireNoValidationErrors(*context);
     if (figures.empty()) throw UsageError("--filter: no benchmark figure starts with '" + prefix + "'");
 
-    const std::string device = context.properties().deviceName;
+    const std::string device = context->properties().deviceName;
     if (json) {
         nlohmann::json out = nlohmann::json::array();
         for (const auto& f : figures)

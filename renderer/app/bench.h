@@ -1,6 +1,7 @@
 #pragma once
 // The benchmark runner: each figure is the median of repeated runs after a warm-up.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,7 @@ double medianOf(int warmup, int runs, const std::function<double()>& sample);
 // A group of figures that share their set-up; `names` lets --filter skip a group unbuilt.
 struct BenchGroup {
     std::vector<std::string> names;
-    std::function<std::vector<BenchFigure>(vk::Context&)> run;
+    std::function<std::vector<BenchFigure>(const std::shared_ptr<vk::Context>&)> run; // the simulations' shared device
 };
 
 std::vector<BenchGroup> allBenchmarks();

@@ -2,15 +2,11 @@
 #include "app/commands.h"
 #include "app/output_files.h"
 #include "app/viewer_panel.h"
-#include "burst/film_burst.h"
-#include "burst/gpu_burst.h"
-#include "film/film_lut.h"
-#include "fluid/flow_bounds.h"
+#include "app/scene_setup.h"
 #include "fluid/gpu_solver.h"
 #include "render/bubble_renderer.h"
-#include "simulation/simulation.h"
 #include "render/image_output.h"
-#include "app/scene_setup.h"
+#include "simulation/simulation.h"
 #include "vk/check.h"
 #include "vk/frames.h"
 #include "vk/swapchain.h"
@@ -70,39 +66,16 @@ struct ViewerInput {
     ViewerPanel* panel = nullptr;
 };
 
-// Ray against the tessellated surface (Moller-Trumbore); the nearest hit's distance, or < 0,
-// and a vertex of the triangle it hit (`vertex`).
-float pick(const std::vector<glm::vec3>& v, const std::vector<uint32_t>& idx, glm::vec3 o, glm::vec3 d, uint32_t* vertex = nullptr) {
-    float best = -1;
-    for (size_t t = 0; t + 2 < idx.size(); t += 3) {
-        const glm::vec3 a = v[idx[t]], e1 = v[idx[t + 1]] - a, e2 = v[idx[t + 2]] - a;
-        const glm::vec3 p = glm::cross(d, e2);
-        const float det = glm::dot(e1, p);
-        if (std::abs(det) < 1e-12f) continue;
-        const glm::vec3 s = o - a;
-        const float u = glm::dot(s, p) / det;
-        if (u < 0 || u > 1) continue;
-        const glm::vec3 q = glm::cross(s, e1);
-        const float w = glm::dot(d, q) / det;
-        if (w < 0 || u + w > 1) continue;
-        const float dist = glm::dot(e2, q) / det;
-        if (dist > 0 && (best < 0 || dist < best)) {
-            best = dist;
-            if (vertex) *vertex = idx[t];
-        }
-    }
-    return best;
-}
-
-// The current state (the flow's, or a burst's drawn one as settings say) drawn offscreen and
-// written as a PNG.
-void saveScreenshot(vk::Context& context, const vk::Buffer& state, uint32_t n, const LimitSurface& surface,
-                    const FilmLuts& luts, const RenderSettings& settings, const std::string& environment,
+// The film as a frame drew it (`drawn`: the flow's state, or a burst's drawn one as settings
+// say) drawn again offscreen, by a renderer of the display image's format, and written as a PNG.
+void saveScreenshot(Simulation& sim, const vk::Buffer& drawn, const RenderSettings& settings, const std::string& environment,
                     const OrbitCamera& camera, VkExtent2D extent, const std::string& path) {
-    BubbleRenderer renderer(context, surface, luts, VK_FORMAT_R16G16B16A16_SFLOAT, settings, environment);
+    vk::Context& context = *sim.context();
+    BubbleRenderer renderer(context, sim.surface().limit, sceneFilmLuts(sim.scene()), Simulation::kDisplayFormat, settings, environment);
+    renderer.setFilms(sim.surface().filmFirstPatches());
     vk::OffscreenTarget target(context, extent.width, extent.height);
     context.submitOnce([&](VkCommandBuffer cmd) {
-        renderer.record(cmd, state, n, camera, target.color().get(), target.color().view(), extent);
+        renderer.record(cmd, drawn, sim.grid().n, camera, target.color().get(), target.color().view(), extent);
         vk::transition(cmd, target.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     });
     writeImage(path, int(extent.width), int(extent.height), target.readbackRgba(context));
@@ -134,46 +107,33 @@ int runView(const Arguments& arguments) {
     files.input("the scene", scene);
     files.input("--environment", args.getOr("--environment", ""));
     if (screenshot_path) files.output("--screenshot", *screenshot_path, {".png", ".exr"});
-    const SimulationSettings simulation = simulationSettings(args, scene);
-    const SceneFile scene_file = loadScene(simulation);
-    const SceneSettings& scene_settings = scene_file.settings;
-    if (!args.has("--environment")) files.input("the scene's environment", scene_settings.environment);
-    const SubdivisionSurface surface = buildSubdivisionSurface(scene_file.soup, scene);
+    SimulationSettings simulation = simulationSettings(args, scene);
+    simulation.image_pixels = [&](uint32_t, uint32_t) { return uint64_t(width) * uint64_t(height); };
+    simulation.tessellation = RenderSettings{}.tessellation;
 
     GlfwSession glfw;
-    vk::ContextOptions options = contextOptions(args);
+    // The device draws into the window: its surface's extensions, and the swapchain.
+    vk::ContextOptions& options = simulation.device;
     options.present = true;
     uint32_t extension_count = 0;
     const char** extensions = glfwGetRequiredInstanceExtensions(&extension_count);
     if (!extensions) throw vk::NoDeviceError("GLFW reports no Vulkan surface support on this display");
     for (uint32_t i = 0; i < extension_count; ++i) options.instance_extensions.emplace_back(extensions[i]);
-    vk::Context context(options);
-
-    FluidParams params = resolveFluidParams(simulation, scene_settings);
-    if (!simulation.values.count("resolution") && !scene_settings.has_resolution) params.resolution = context.profile().viewer_resolution;
-    const uint64_t patches = uint64_t(surface.limit.patchCount());
-    MemoryEstimate{uint64_t(width) * uint64_t(height), patches * (params.resolution + 2) * (params.resolution + 2),
-                   patches * (RenderSettings{}.tessellation + 1) * (RenderSettings{}.tessellation + 1)}
-        .check(simulation.max_memory_bytes, flagName);
-    const FluidGrid grid = buildFluidGrid(surface, params.resolution);
-    params.films = sceneFilmOverrides(scene_settings, surface, scene);
-    const std::vector<uint32_t> film_of_patch = filmOfPatch(params, grid.patches);
-    uint32_t picked_vertex = 0;
-    // The panel's sliders show what the model makes of the defaults.
+    const auto device = std::make_shared<vk::Context>(options);
+    simulation.default_resolution = device->profile().viewer_resolution;
+    Simulation sim(std::move(simulation), device);
+    vk::Context& context = *device;
+    const SceneSettings& scene_settings = sim.scene();
+    if (!args.has("--environment")) files.input("the scene's environment", scene_settings.environment);
+    const FluidGrid& grid = sim.grid();
+    // What the panel edits, applied with setPhysics; its sliders show what the model makes of the defaults.
+    FluidParams params = sim.params();
+    BurstParams burst_params = sim.burstParams();
     params.viscosity = modelViscosity(params);
     params.gravity = modelGravity(params);
     params.air_friction = airFriction(params, grid.extent * params.metres_per_unit);
-    GpuFluidSolver solver(context, grid, params);
+    sim.setPhysics(params, burst_params);
     std::printf("bubble: %s model, %u x %u^2 cells\n", filmModelName(params.model), grid.patches, grid.n);
-    // The burst: its seed pass after each step (the host sees what it found a frame or two
-    // later), its sub-steps recorded into the frames, each frame dt / slowdown of its time.
-    BurstParams burst_params = resolveBurstParams(simulation, scene_settings);
-    GpuBurstEngine burst_engine(context, grid);
-    auto burst = std::make_unique<FilmBurst>(grid, params, burst_params, burst_engine);
-    const FilmBurst::FilmCells film_cells = [&] { return solver.state().cells; };
-    auto startBounds = [&] { return flowBounds(filmFigures(grid, params, initialFluidState(grid, params).cells)); };
-    FlowBounds flow_bounds = startBounds();
-    const FilmLuts luts = sceneFilmLuts(scene_settings);
 
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
@@ -223,8 +183,7 @@ int runView(const Arguments& arguments) {
     settings.exposure = float(args.setting("exposure", scene_settings.exposure));
     settings.whole_hdr = false; // only the display image is shown
     const std::string environment = applyEnvironment(args, scene_settings, settings);
-    BubbleRenderer renderer(context, surface.limit, luts, swapchain.format(), settings, environment);
-    renderer.setFilms(surface.filmFirstPatches());
+    BubbleRenderer& renderer = sim.renderer(settings, environment, swapchain.format());
     OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
     glm::vec3 centre;
     float radius; // sizes the stirring splat
@@ -237,7 +196,7 @@ int runView(const Arguments& arguments) {
     // this one is drawn and never write what it reads.
     std::vector<vk::Buffer> drawn_state;
     for (uint32_t i = 0; i < frames.framesInFlight(); ++i)
-        drawn_state.emplace_back(context, GpuBurstEngine::drawBytes(grid), GpuBurstEngine::kDrawUsage, vk::MemoryUse::GpuOnly);
+        drawn_state.emplace_back(context, sim.drawnBytes(), Simulation::kDrawnUsage, vk::MemoryUse::GpuOnly);
     const vk::Buffer* last_drawn = nullptr;
     // --screenshot-ui: what the window shows, copied from the swapchain image of the frame.
     const bool screenshot_ui = args.has("--screenshot-ui");
@@ -295,20 +254,14 @@ int runView(const Arguments& arguments) {
             input.scroll = 0;
         }
         // The film's point under window position (x, y) in pixels, if the ray there meets it.
-        auto filmAt = [&](double x, double y) -> std::optional<glm::vec3> {
+        auto filmAt = [&](double x, double y) {
             glm::vec3 origin, direction;
             camera.ray(float(x) / extent.width, float(y) / extent.height, aspect, origin, direction);
-            const float t = pick(renderer.vertices(), renderer.indices(), origin, direction, &picked_vertex);
-            return t > 0 ? std::optional(origin + t * direction) : std::nullopt;
-        };
-        // The film of the patch the last pick hit (the tessellation's vertices are patch-major).
-        auto pickedFilm = [&] {
-            const uint32_t side = renderer.tessellation() + 1;
-            return int(film_of_patch[std::min<size_t>(picked_vertex / (side * side), film_of_patch.size() - 1)]);
+            return sim.filmAt(origin, direction);
         };
         std::optional<glm::vec3> poke;
         if (input.burst_click) {
-            poke = filmAt(input.burst_click->x, input.burst_click->y);
+            if (const auto hit = filmAt(input.burst_click->x, input.burst_click->y)) poke = hit->point;
             input.burst_click.reset();
         } else if (input.burst_armed) {
             // No stirring while a burst is armed.
@@ -318,15 +271,18 @@ int runView(const Arguments& arguments) {
                 const glm::vec3 right(v[0][0], v[1][0], v[2][0]), up(v[0][1], v[1][1], v[2][1]);
                 const glm::vec3 drag = (dx * right - dy * up) * (40.0f * radius / float(extent.height));
                 // It stirs the film under the pointer alone, not a neighbour within its reach.
-                step_input.splats.push_back({*grabbed, 0.18f * radius, drag / std::max(float(params.dt), 1e-3f), pickedFilm()});
+                step_input.splats.push_back({grabbed->point, 0.18f * radius, drag / std::max(float(params.dt), 1e-3f), grabbed->film});
             }
         }
         if (input.debug_view >= 0) renderer.settings().debug_view = uint32_t(input.debug_view);
         input.debug_view = -1;
-        const PanelStatus status{frame_ms, solver.time(), grid.n, grid.patches, burst->started(), 1e3 * burst->clock().clock()};
+        const bool burst_began = sim.burstStart().has_value();
+        const PanelStatus status{frame_ms, sim.time(), grid.n, grid.patches, burst_began, 1e3 * sim.burstClock()};
         const PanelRequests requests = panel.build(params, burst_params, renderer.settings(), input.paused, status);
-        if (requests.reset) frames.waitAll(); // another model: its operator is uploaded
-        if (requests.flow_changed) solver.setParams(params);
+        const bool fresh = input.reset || requests.reset;
+        if (fresh) frames.waitAll(); // another model: its operator is uploaded
+        // (the thickness range, which the panel edits too, applies on reset)
+        if (requests.flow_changed || fresh) sim.setPhysics(params, burst_params);
         if (requests.save_settings) {
             const std::string out = savedScenePath(scene);
             try {
@@ -339,40 +295,32 @@ int runView(const Arguments& arguments) {
         }
         if (requests.burst_here) {
             // Where the view's axis meets the film, else the film nearest the camera.
-            poke = filmAt(0.5 * extent.width, 0.5 * extent.height).value_or(camera.position());
+            const auto hit = filmAt(0.5 * extent.width, 0.5 * extent.height);
+            poke = hit ? hit->point : camera.position();
         }
-        const bool fresh = input.reset || requests.reset;
         if (fresh) {
-            frames.waitAll();
-            solver.setState(initialFluidState(grid, params));
-            flow_bounds = startBounds();
-            burst->reset(); // a fresh bubble
+            sim.reset(); // a fresh bubble
             input.reset = false;
         }
-        if ((fresh || requests.flow_changed) && !burst->started())
-            burst = std::make_unique<FilmBurst>(grid, params, burst_params, burst_engine); // the new rupture thickness
         // Every 30 frames the flow's figures against its bounds (flow_bounds.h): a diverged flow
         // is stopped, reset to its start and paused with a message, not drawn.
-        if (!input.paused && !burst->started() && presented % 30 == 29) {
+        if (!input.paused && !sim.bursting() && presented % 30 == 29) {
             frames.waitAll();
-            if (const std::string problem = flowBoundsProblem(filmFigures(grid, params, solver.state().cells), flow_bounds);
-                !problem.empty()) {
+            if (const std::string problem = sim.flowProblem(); !problem.empty()) {
                 std::fprintf(stderr, "bubble: error: the flow diverged by %.2f s: %s; it is reset to its start and paused\n",
-                             solver.time(), problem.c_str());
-                solver.setState(initialFluidState(grid, params));
+                             sim.time(), problem.c_str());
+                sim.reset();
                 input.paused = true;
             }
         }
-        if (const auto due = burst->duePoke(solver.time()); due && !poke) poke = glm::vec3(*due);
+        if (const auto due = sim.scheduledBurst(); due && !poke) poke = glm::vec3(*due);
         if (poke) {
             frames.waitAll(); // the seed pass reads the film the frames in flight are done with
-            burst_engine.setFilm(solver.currentState());
-            burst->poke(glm::dvec3(*poke), solver.time(), film_cells);
-            std::printf("view: the film bursts at (%.3f, %.3f, %.3f), %.2f s\n", poke->x, poke->y, poke->z, solver.time());
+            sim.burstAt(glm::dvec3(*poke));
+            std::printf("view: the film bursts at (%.3f, %.3f, %.3f), %.2f s\n", poke->x, poke->y, poke->z, sim.time());
             std::fflush(stdout);
         }
-        if (!burst->started() && burst->ruptureFound(solver.time(), burst_engine.seeded(), film_cells))
-            std::printf("view: the film ruptured at %.2f s\n", solver.time()), std::fflush(stdout);
+        if (sim.ruptureFound()) std::printf("view: the film ruptured at %.2f s\n", sim.time()), std::fflush(stdout);
 
         VkCommandBuffer cmd = frames.begin();
         VkSemaphore acquire_sem = acquired[frames.slot()];
@@ -383,22 +331,13 @@ int runView(const Arguments& arguments) {
             continue;
         }
         const vk::Buffer& state = drawn_state[frames.slot()];
-        if (!burst->started()) {
-            if (!input.paused) {
-                solver.recordStep(cmd, step_input, GpuFluidSolver::kInteractiveCycles);
-                burst_engine.setFilm(solver.currentState());
-                if (const auto rupture = burst->rupturePush()) burst_engine.recordSeed(cmd, *rupture);
-            }
-            solver.recordCopyForDrawing(cmd, state);
-        } else {
-            // The flow stands still while the film bursts.
-            if (!input.paused)
-                for (const gpu::BurstPush& p : burst->plan(params.dt / burst_params.slowdown)) burst_engine.recordSubStep(cmd, p);
-            burst_engine.recordDraw(cmd, burst->clock().push(burst->clock().clock()), state);
+        if (!input.paused) {
+            // The flow stands still while the film bursts: a frame's time of the burst, slowed down.
+            if (sim.bursting()) sim.recordBurst(cmd, params.dt / burst_params.slowdown);
+            else sim.recordStep(cmd, step_input, GpuFluidSolver::kInteractiveCycles);
         }
-        renderer.settings().burst = burst->started();
-        renderer.settings().droplets = burst->started() && burst_params.droplets ? uint32_t(grid.cellCount()) : 0u;
-        renderer.record(cmd, state, grid.n, camera, swapchain.image(image), swapchain.view(image), extent);
+        sim.recordDrawn(cmd, state);
+        sim.recordDraw(cmd, state, camera, swapchain.image(image), swapchain.view(image), extent);
         last_drawn = &state;
         panel.record(cmd, swapchain, image, retire);
         const bool capture = screenshot_ui && (input.screenshot || (screenshot_path && presented + 1 == max_frames));
@@ -427,7 +366,7 @@ int runView(const Arguments& arguments) {
         if (presented % 10 == 0) {
             char title[160];
             std::snprintf(title, sizeof title, "bubble - %s - %.1f ms/frame - sim %.2f s%s%s", scene.c_str(), frame_ms,
-                          solver.time(), burst->started() ? " - bursting" : "", input.paused ? " (paused)" : "");
+                          sim.time(), sim.burstStart() ? " - bursting" : "", input.paused ? " (paused)" : "");
             glfwSetWindowTitle(window.get(), title);
         }
         if (presented == 10) {
@@ -453,8 +392,8 @@ int runView(const Arguments& arguments) {
                 std::printf("view: saved %s\n", path.c_str());
                 std::fflush(stdout);
             } else {
-                saveScreenshot(context, last_drawn ? *last_drawn : solver.currentState(), grid.n, surface.limit, luts,
-                               renderer.settings(), environment, camera, extent, path);
+                saveScreenshot(sim, last_drawn ? *last_drawn : sim.gpuSolver()->currentState(), renderer.settings(), environment, camera,
+                               extent, path);
             }
             input.screenshot = false;
         }

@@ -26,16 +26,19 @@ double median(std::vector<double> v) {
 
 } // namespace
 
-Simulation::Simulation(SimulationSettings settings)
+Simulation::Simulation(SimulationSettings settings) : Simulation(std::move(settings), nullptr) {}
+
+Simulation::Simulation(SimulationSettings settings, std::shared_ptr<vk::Context> context)
     : settings_(std::move(settings)), scene_file_(loadScene(settings_)), params_(resolveFluidParams(settings_, scene_file_.settings)),
       burst_params_(settings_.burst ? resolveBurstParams(settings_, scene_file_.settings) : BurstParams{}),
-      surface_(buildSubdivisionSurface(scene_file_.soup, settings_.scene)), grid_(checkedGrid()) {
+      surface_(buildSubdivisionSurface(scene_file_.soup, settings_.scene)), grid_(checkedGrid()), context_(std::move(context)) {
+    if (settings_.cpu && context_) throw std::invalid_argument("Simulation: the CPU reference runs on no device");
     params_.films = sceneFilmOverrides(scene_file_.settings, surface_, settings_.scene);
     start_ = initialFluidState(grid_, params_);
     if (settings_.cpu) {
         solver_ = std::make_unique<CpuFluidSolver>(grid_, params_);
     } else {
-        context_ = std::make_unique<vk::Context>(settings_.device);
+        if (!context_) context_ = std::make_shared<vk::Context>(settings_.device);
         auto gpu = std::make_unique<GpuFluidSolver>(*context_, grid_, params_);
         gpu_ = gpu.get();
         solver_ = std::move(gpu);
@@ -49,7 +52,7 @@ Simulation::Simulation(SimulationSettings settings)
         } else {
             burst_engine_ = std::make_unique<CpuBurstEngine>(grid_, host_film_);
         }
-        burst_ = std::make_unique<FilmBurst>(grid_, params_, burst_params_, *burst_engine_);
+        makeBurst();
     }
     restart(start_);
 }
@@ -98,9 +101,9 @@ void Simulation::restart(const FluidState& state) {
     step_ms_.clear();
 }
 
-StepReport Simulation::flowStep() {
+StepReport Simulation::flowStep(const StepInput& input) {
     const auto t0 = std::chrono::steady_clock::now();
-    const StepReport report = solver_->step({}); // the GPU's submits the pressure solve's V-cycles while they are needed
+    const StepReport report = solver_->step(input); // the GPU's submits the pressure solve's V-cycles while they are needed
     const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     step_ms_.push_back(gpu_ ? gpu_->lastStepMilliseconds() : wall_ms);
     iterations_ += report.pressure_cycles;
@@ -335,10 +338,10 @@ void Simulation::loadState(const std::string& path, const CheckpointInfo& info) 
     restart(loaded);
 }
 
-BubbleRenderer& Simulation::renderer(const RenderSettings& settings, const std::string& environment) {
+BubbleRenderer& Simulation::renderer(const RenderSettings& settings, const std::string& environment, VkFormat format) {
     if (!context_) throw std::runtime_error("rendering needs the GPU: this simulation runs the CPU reference");
     if (!renderer_) {
-        renderer_ = std::make_unique<BubbleRenderer>(*context_, surface_.limit, sceneFilmLuts(scene_file_.settings), kDisplayFormat,
+        renderer_ = std::make_unique<BubbleRenderer>(*context_, surface_.limit, sceneFilmLuts(scene_file_.settings), format,
                                                      settings, environment);
         renderer_->setFilms(surface_.filmFirstPatches());
         if (gpu_burst_)
@@ -349,15 +352,13 @@ BubbleRenderer& Simulation::renderer(const RenderSettings& settings, const std::
 }
 
 void Simulation::draw(const OrbitCamera& camera, const vk::OffscreenTarget& target, bool droplets, bool for_readback) {
-    BubbleRenderer& r = renderer();
+    renderer();
     const bool burst = burstStart().has_value(); // its record keeps what it swept gone, after it too
-    r.settings().burst = burst;
-    r.settings().droplets = bursting() && droplets && burst_params_.droplets ? uint32_t(grid_.cellCount()) : 0u;
     const vk::Buffer& drawn = burst ? *burst_drawn_ : gpu_->currentState();
     const VkExtent2D extent{target.width(), target.height()};
     context_->submitOnce([&](VkCommandBuffer cmd) {
-        if (burst) gpu_burst_->recordDraw(cmd, burst_->clock().push(burst_->clock().clock()), *burst_drawn_);
-        r.record(cmd, drawn, grid_.n, camera, target.color().get(), target.color().view(), extent);
+        if (burst) recordDrawn(cmd, *burst_drawn_);
+        recordDraw(cmd, drawn, camera, target.color().get(), target.color().view(), extent, droplets);
         if (for_readback)
             vk::transition(cmd, target.color(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     });
@@ -422,6 +423,119 @@ std::string Simulation::exportGlb(const FluidState& state, uint32_t tessellation
     const FilmMesh& mesh = exportMesh(tessellation);
     return filmFrameGlb(mesh, grid_, state, scene_file_.settings.film_ior, exportView(), texture_bits, atlas ? *atlas : own_atlas,
                         texture ? *texture : own_texture);
+}
+
+void Simulation::makeBurst() {
+    burst_ = std::make_unique<FilmBurst>(grid_, params_, burst_params_, *burst_engine_);
+}
+
+void Simulation::setPhysics(const FluidParams& params, const BurstParams& burst) {
+    const double now = flowTime();
+    std::vector<FilmOverrides> films = std::move(params_.films);
+    params_ = params;
+    params_.resolution = grid_.n;
+    params_.films = std::move(films); // the scene's
+    burst_params_ = burst;
+    start_.time = now - double(flow_steps_) * params_.dt; // the flow's clock runs on from now
+    if (gpu_) {
+        gpu_->setParams(params_);
+    } else {
+        const FluidState state = solver_->state(); // the reference takes its parameters once made
+        solver_ = std::make_unique<CpuFluidSolver>(grid_, params_);
+        solver_->setState(state);
+    }
+    if (burst_ && !burst_->started()) makeBurst();
+}
+
+void Simulation::reset() {
+    if (burst_) {
+        burst_->reset();
+        makeBurst(); // a burst of the physics now
+    }
+    restart(initialFluidState(grid_, params_));
+}
+
+std::string Simulation::flowProblem() const {
+    return flowBoundsProblem(filmFigures(grid_, params_, state().cells), guard_->bounds());
+}
+
+std::optional<Simulation::FilmHit> Simulation::filmAt(glm::vec3 origin, glm::vec3 direction) const {
+    if (!renderer_) throw std::logic_error("Simulation::filmAt: no renderer yet (its tessellation is what is hit)");
+    // Moller-Trumbore against each triangle; the nearest hit.
+    const std::vector<glm::vec3>& v = renderer_->vertices();
+    const std::vector<uint32_t>& idx = renderer_->indices();
+    float best = -1;
+    uint32_t vertex = 0;
+    for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+        const glm::vec3 a = v[idx[t]], e1 = v[idx[t + 1]] - a, e2 = v[idx[t + 2]] - a;
+        const glm::vec3 p = glm::cross(direction, e2);
+        const float det = glm::dot(e1, p);
+        if (std::abs(det) < 1e-12f) continue;
+        const glm::vec3 s = origin - a;
+        const float u = glm::dot(s, p) / det;
+        if (u < 0 || u > 1) continue;
+        const glm::vec3 q = glm::cross(s, e1);
+        const float w = glm::dot(direction, q) / det;
+        if (w < 0 || u + w > 1) continue;
+        const float dist = glm::dot(e2, q) / det;
+        if (dist > 0 && (best < 0 || dist < best)) {
+            best = dist;
+            vertex = idx[t];
+        }
+    }
+    if (best < 0) return std::nullopt;
+    // The film of the patch hit: the tessellation's vertices are patch-major.
+    const std::vector<uint32_t> film_of_patch = filmOfPatch(params_, grid_.patches);
+    const uint32_t side = renderer_->tessellation() + 1;
+    const int film = int(film_of_patch[std::min<size_t>(vertex / (side * side), film_of_patch.size() - 1)]);
+    return FilmHit{origin + best * direction, film};
+}
+
+void Simulation::burstAt(glm::dvec3 world) {
+    if (!burst_) throw std::logic_error("Simulation::burstAt: this simulation runs without the burst (SimulationSettings::burst)");
+    if (gpu_burst_) gpu_burst_->setFilm(gpu_->currentState()); // the seed pass reads the film as it is now
+    else host_film_ = solver_->state().cells;
+    burst_->poke(world, flowTime(), filmCells());
+}
+
+void Simulation::recordStep(VkCommandBuffer cmd, const StepInput& input, int max_cycles) {
+    if (!gpu_) throw std::logic_error("Simulation::recordStep: the CPU reference records nothing");
+    gpu_->recordStep(cmd, input, max_cycles);
+    ++steps_;
+    ++flow_steps_;
+    if (gpu_burst_) {
+        gpu_burst_->setFilm(gpu_->currentState());
+        if (const auto rupture = burst_->rupturePush()) gpu_burst_->recordSeed(cmd, *rupture);
+    }
+}
+
+std::optional<glm::dvec3> Simulation::scheduledBurst() { return burst_ ? burst_->duePoke(flowTime()) : std::nullopt; }
+
+bool Simulation::ruptureFound() {
+    return gpu_burst_ && !burst_->started() && burst_->ruptureFound(flowTime(), gpu_burst_->seeded(), filmCells());
+}
+
+void Simulation::recordBurst(VkCommandBuffer cmd, double seconds) {
+    if (!gpu_burst_) throw std::logic_error("Simulation::recordBurst: no burst on the GPU");
+    for (const gpu::BurstPush& p : burst_->plan(seconds)) gpu_burst_->recordSubStep(cmd, p);
+}
+
+const VkBufferUsageFlags Simulation::kDrawnUsage = GpuBurstEngine::kDrawUsage;
+
+VkDeviceSize Simulation::drawnBytes() const { return GpuBurstEngine::drawBytes(grid_); }
+
+void Simulation::recordDrawn(VkCommandBuffer cmd, const vk::Buffer& drawn) {
+    if (!gpu_) throw std::logic_error("Simulation::recordDrawn: the CPU reference records nothing");
+    if (burstStart()) gpu_burst_->recordDraw(cmd, burst_->clock().push(burst_->clock().clock()), drawn);
+    else gpu_->recordCopyForDrawing(cmd, drawn);
+}
+
+void Simulation::recordDraw(VkCommandBuffer cmd, const vk::Buffer& drawn, const OrbitCamera& camera, VkImage image, VkImageView view,
+                            VkExtent2D extent, bool droplets) {
+    BubbleRenderer& r = renderer();
+    r.settings().burst = burstStart().has_value(); // its record keeps what it swept gone, after it too
+    r.settings().droplets = bursting() && droplets && burst_params_.droplets ? uint32_t(grid_.cellCount()) : 0u;
+    r.record(cmd, drawn, grid_.n, camera, image, view, extent);
 }
 
 } // namespace bubble

@@ -15,6 +15,7 @@
 #include "render/image_output.h"
 #include "simulation/simulation_settings.h"
 #include "subdiv/subdivision_surface.h"
+#include "vk/buffer.h"
 #include "vk/context.h"
 #include "vk/image.h"
 
@@ -40,6 +41,9 @@ public:
     // Reads the scene, resolves the settings over it (InputError, SettingError), builds the grid
     // and the solver from the scene's initial film. Warnings go to settings.warn.
     explicit Simulation(SimulationSettings settings);
+    // The same on a device the caller made and shares (a window's, with its surface's
+    // extensions; one that runs other work besides): GPU runs only.
+    Simulation(SimulationSettings settings, std::shared_ptr<vk::Context> context);
     ~Simulation();
     Simulation(const Simulation&) = delete;
     Simulation& operator=(const Simulation&) = delete;
@@ -52,8 +56,9 @@ public:
     // `n` steps: flow steps, or while the film bursts (the flow stands still) the burst's clock a
     // time step on. Returns the last flow step's report (empty when none was a flow step).
     StepReport step(long n = 1);
-    // One flow step, or the burst's clock `seconds` on (what `render`'s frames do with its slowdown).
-    StepReport flowStep();
+    // One flow step (stirred by `input`'s splats), or the burst's clock `seconds` on (what
+    // `render`'s frames do with its slowdown).
+    StepReport flowStep(const StepInput& input = {});
     void advanceBurst(double seconds);
     // While the film bursts the flow stands still; in a scene of several films the others flow
     // on once the burst's front has stopped (its own film swept, the others out of its reach),
@@ -61,6 +66,53 @@ public:
     bool bursting() const;
     bool flowResumed() const;
     bool gone() const;
+
+    // New physics from the next step on, the grid's resolution and the films as they are (what an
+    // interactive client edits while the film flows): a burst not begun yet takes the new
+    // rupture thickness and burst settings, and the flow's clock runs on at a new dt.
+    void setPhysics(const FluidParams& params, const BurstParams& burst);
+    // Back to the start: the scene's initial film under the physics now (a new thickness range
+    // with them), no burst.
+    void reset();
+    // What has left the flow's bounds (flow_bounds.h) in its state now, empty where nothing has:
+    // for a client that goes on after a diverged flow (reset) instead of failing.
+    std::string flowProblem() const;
+
+    // The film under a ray (world coordinates, `direction` of unit length), on the renderer's
+    // tessellation (made with renderer()): the nearest hit and the film it lies on (films()' index).
+    struct FilmHit {
+        glm::vec3 point;
+        int film;
+    };
+    std::optional<FilmHit> filmAt(glm::vec3 origin, glm::vec3 direction) const;
+    // The film bursts from the surface point nearest `world`, now (settings.burst).
+    void burstAt(glm::dvec3 world);
+
+    // For a client that records its frames' work itself (the viewer: a frame's steps run while
+    // the one before is drawn). GPU only; no command buffer of these may be in flight when the
+    // calls above change the state.
+    // One flow step recorded into `cmd` (`max_cycles` V-cycles of the pressure solve at most, -1:
+    // the cap; GpuFluidSolver::recordStep), and the burst's rupture check after it: the host
+    // learns what that found frames later (ruptureFound).
+    void recordStep(VkCommandBuffer cmd, const StepInput& input = {}, int max_cycles = -1);
+    // What step() finds after each step, for the steps recorded: the scene's scheduled burst
+    // point once its time has come (once; burstAt it), and whether the rupture checks recorded so
+    // far found the film thinned through (once: the burst then begins; the frames that recorded
+    // them must be done).
+    std::optional<glm::dvec3> scheduledBurst();
+    bool ruptureFound();
+    // The burst's passes for `seconds` of its clock.
+    void recordBurst(VkCommandBuffer cmd, double seconds);
+    // The film as it is drawn now (the flow's state, or with the burst what it has left) copied
+    // into `drawn`, a buffer of drawnBytes() and kDrawnUsage that later steps never write.
+    void recordDrawn(VkCommandBuffer cmd, const vk::Buffer& drawn);
+    VkDeviceSize drawnBytes() const;
+    static const VkBufferUsageFlags kDrawnUsage;
+    // `drawn` (the film as recordDrawn copied it, or the solver's current state while no burst
+    // has begun) drawn by the renderer with `camera` into `image`; with `droplets`, the
+    // bursting rim's droplets too.
+    void recordDraw(VkCommandBuffer cmd, const vk::Buffer& drawn, const OrbitCamera& camera, VkImage image, VkImageView view,
+                    VkExtent2D extent, bool droplets = true);
 
     const SimulationSettings& settings() const { return settings_; }
     const SceneSettings& scene() const { return scene_file_.settings; }
@@ -82,6 +134,8 @@ public:
     uint64_t flowSteps() const { return flow_steps_; } // since the state's start
     // When the film began to burst (simulated s); nullopt while it has not.
     std::optional<double> burstStart() const;
+    // How far the burst has run in its own time (s; 0 before it begins).
+    double burstClock() const { return burst_ ? burst_->clock().clock() : 0.0; }
     // Per interior cell, patch by patch, row by row (patch, j, i): thickness (nm), surfactant
     // (mol/m^2), world velocity (m/s) and world position (m).
     std::vector<float> thicknessNm() const;
@@ -121,11 +175,12 @@ public:
 
     // What the renderer draws into: the display-referred image, sRGB-encoded as it is written.
     static constexpr VkFormat kDisplayFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
-    // The renderer, made on first call with these settings and environment image (later calls
-    // return it as it is). GPU only.
-    BubbleRenderer& renderer(const RenderSettings& settings = {}, const std::string& environment = {});
-    // The film as it is now (or bursting) drawn with `camera` into `target`; with `droplets`, the
-    // burst's droplets too; `for_readback` leaves the colour image ready to be read back.
+    // The renderer, made on first call with these settings and environment image, drawing into
+    // images of `format` (later calls return it as it is). GPU only.
+    BubbleRenderer& renderer(const RenderSettings& settings = {}, const std::string& environment = {}, VkFormat format = kDisplayFormat);
+    // The film as it is now (or bursting) drawn with `camera` into `target` (a renderer of
+    // kDisplayFormat's); with `droplets`, the burst's droplets too; `for_readback` leaves the
+    // colour image ready to be read back.
     void draw(const OrbitCamera& camera, const vk::OffscreenTarget& target, bool droplets = true, bool for_readback = true);
     // The scene's camera for an image of `aspect` (width / height): the file's, or one framing the bubble.
     OrbitCamera camera(float aspect);
@@ -151,6 +206,9 @@ private:
     void restart(const FluidState& state);
     std::vector<glm::vec4> burstRecord() const;
     double timeAfterFlow(double flow_time) const; // the simulated time, after the flow's time `flow_time`
+    double flowTime() const { return start_.time + double(flow_steps_) * params_.dt; }
+    FilmBurst::FilmCells filmCells() { return [this] { return solver_->state().cells; }; }
+    void makeBurst(); // with the physics now
 
     SimulationSettings settings_;
     SceneFile scene_file_;
@@ -158,7 +216,7 @@ private:
     BurstParams burst_params_;
     SubdivisionSurface surface_;
     FluidGrid grid_;
-    std::unique_ptr<vk::Context> context_;
+    std::shared_ptr<vk::Context> context_;
     std::unique_ptr<FluidSolver> solver_;
     GpuFluidSolver* gpu_ = nullptr;
     // The burst reads the film where the solver keeps it: the GPU's current state buffer, or a

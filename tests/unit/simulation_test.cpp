@@ -108,5 +108,64 @@ TEST(Simulation, ReshapedSurfaceCarriesTheFlowOn) {
     EXPECT_EQ(sim.figures().film.nonfinite, 0u);
 }
 
+// What an interactive client changes while the film flows: the physics take effect from the next
+// step as if the run had started with them, the flow's clock runs on at a new dt, and a reset
+// brings the scene's film back under the physics then.
+TEST(Simulation, LivePhysicsTakeEffectAndResetStartsAfresh) {
+    SimulationSettings evaporating = cubeOnTheCpu();
+    evaporating.set("evaporation", 20);
+    Simulation direct(evaporating);
+    direct.step(3);
+    Simulation live(cubeOnTheCpu());
+    FluidParams params = live.params();
+    params.evaporation = 20;
+    params.resolution = 32; // the grid's stays
+    live.setPhysics(params, live.burstParams());
+    EXPECT_EQ(live.params().resolution, 16u);
+    live.step(3);
+    EXPECT_EQ(live.thicknessNm(), direct.thicknessNm());
+
+    const double before = live.time();
+    params.dt = 2 * live.params().dt;
+    live.setPhysics(params, live.burstParams());
+    EXPECT_DOUBLE_EQ(live.time(), before);
+    live.step(1);
+    EXPECT_NEAR(live.time(), before + params.dt, 1e-12);
+    EXPECT_EQ(live.flowProblem(), "");
+
+    params.thickness_min_nm = params.thickness_max_nm = 250;
+    live.setPhysics(params, live.burstParams());
+    live.reset();
+    EXPECT_EQ(live.totalSteps(), 0u);
+    EXPECT_EQ(live.time(), 0.0);
+    for (float h : live.thicknessNm()) EXPECT_EQ(h, 250.0f);
+}
+
+// The burst where a client asks for it, and the scene's scheduled one once its time has come.
+TEST(Simulation, BurstsWhereAskedAndWhenScheduled) {
+    Simulation sim(cubeOnTheCpu());
+    sim.step(2);
+    EXPECT_FALSE(sim.burstStart());
+    sim.burstAt(glm::dvec3(0, 5, 0));
+    ASSERT_TRUE(sim.burstStart());
+    EXPECT_DOUBLE_EQ(*sim.burstStart(), 2 * sim.params().dt);
+    EXPECT_TRUE(sim.bursting());
+    sim.step(1); // the burst's clock a step on
+    EXPECT_GT(sim.burstClock(), 0.0);
+    EXPECT_GT(sim.figures().burst.area_fraction, 0.0);
+
+    // (step() pokes the scheduled burst itself; a client that records its steps asks.)
+    SimulationSettings scheduled = cubeOnTheCpu();
+    scheduled.burst_at = glm::dvec3(0, 5, 0);
+    scheduled.set("burst_time", 0.05);
+    EXPECT_FALSE(Simulation(scheduled).scheduledBurst()); // not yet, at 0 s
+    scheduled.set("burst_time", 0);
+    Simulation due(scheduled);
+    const std::optional<glm::dvec3> at = due.scheduledBurst();
+    ASSERT_TRUE(at);
+    EXPECT_EQ(*at, glm::dvec3(0, 5, 0));
+    EXPECT_FALSE(due.scheduledBurst()); // once
+}
+
 } // namespace
 } // namespace bubble
