@@ -172,7 +172,7 @@ int runRender(const Arguments& arguments) {
     vk::Context& context = *sim.context();
     BubbleRenderer& renderer = sim.renderer(settings, environment);
     const vk::OffscreenTarget output(context, uint32_t(width), uint32_t(height), Simulation::kDisplayFormat);
-    const ShotCamera shot(scene_settings, args, renderer.vertices(), float(width) / float(height));
+    const ShotCamera shot(scene_settings, args, renderer.vertices(), sim.camera(float(width) / float(height)));
 
     // The burst: checked after every flow step; once it runs, the flow stands still and each
     // frame moves its clock on by the frame's time over the slowdown.

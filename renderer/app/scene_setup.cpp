@@ -211,11 +211,10 @@ std::vector<OptionSpec> cameraOptions() {
 }
 
 ShotCamera::ShotCamera(const SceneSettings& scene, const ParsedArgs& args, const std::vector<glm::vec3>& surface_vertices,
-                       float aspect) {
+                       const OrbitCamera& still)
+    : still_(still) {
     float radius;
     boundingSphere(surface_vertices, centre_, radius);
-    still_ = sceneCamera(scene, surface_vertices);
-    if (!scene.camera && aspect < 1.0f) still_.fov_y /= aspect; // portrait: keep the bubble in frame
     const auto position = pointOption(args, "--camera-position", "camera");
     const auto target = pointOption(args, "--camera-target", "camera");
     if (position || target) {

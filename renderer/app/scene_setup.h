@@ -62,13 +62,13 @@ constexpr uint32_t kSequenceResolution = 32;
 // --max-memory-gb in bytes (default 8 GB).
 double maxMemoryBytes(const ParsedArgs& args);
 
-// A shot's camera (render): the scene's, following its glTF animation, unless
-// --camera-position X,Y,Z, --camera-target X,Y,Z (default: the bubble's centre) or --fov DEG
-// say otherwise.
+// A shot's camera (render): the scene's (`still`: Simulation::camera for the shot's aspect),
+// following its glTF animation, unless --camera-position X,Y,Z, --camera-target X,Y,Z (default:
+// the bubble's centre) or --fov DEG say otherwise.
 std::vector<OptionSpec> cameraOptions();
 class ShotCamera {
 public:
-    ShotCamera(const SceneSettings& scene, const ParsedArgs& args, const std::vector<glm::vec3>& surface_vertices, float aspect);
+    ShotCamera(const SceneSettings& scene, const ParsedArgs& args, const std::vector<glm::vec3>& surface_vertices, const OrbitCamera& still);
     OrbitCamera at(double seconds) const; // `seconds` into the shot
 
 private:
