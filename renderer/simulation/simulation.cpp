@@ -31,14 +31,14 @@ Simulation::Simulation(SimulationSettings settings) : Simulation(std::move(setti
 Simulation::Simulation(SimulationSettings settings, std::shared_ptr<vk::Context> context)
     : settings_(std::move(settings)), scene_file_(loadScene(settings_)), params_(resolveFluidParams(settings_, scene_file_.settings)),
       burst_params_(settings_.burst ? resolveBurstParams(settings_, scene_file_.settings) : BurstParams{}),
-      surface_(buildSubdivisionSurface(scene_file_.soup, settings_.scene)), grid_(checkedGrid()), context_(std::move(context)) {
-    if (settings_.cpu && context_) throw std::invalid_argument("Simulation: the CPU reference runs on no device");
+      surface_(buildSubdivisionSurface(scene_file_.soup, settings_.scene)), grid_(checkedGrid()) {
     params_.films = sceneFilmOverrides(scene_file_.settings, surface_, settings_.scene);
     start_ = initialFluidState(grid_, params_);
     if (settings_.cpu) {
+        if (context) throw std::invalid_argument("Simulation: the CPU reference runs on no device");
         solver_ = std::make_unique<CpuFluidSolver>(grid_, params_);
     } else {
-        if (!context_) context_ = std::make_shared<vk::Context>(settings_.device);
+        context_ = context ? std::move(context) : std::make_shared<vk::Context>(settings_.device);
         auto gpu = std::make_unique<GpuFluidSolver>(*context_, grid_, params_);
         gpu_ = gpu.get();
         solver_ = std::move(gpu);
@@ -430,7 +430,7 @@ void Simulation::makeBurst() {
 }
 
 void Simulation::setPhysics(const FluidParams& params, const BurstParams& burst) {
-    const double now = flowTime();
+    const double now = flowClock();
     std::vector<FilmOverrides> films = std::move(params_.films);
     params_ = params;
     params_.resolution = grid_.n;
@@ -495,7 +495,7 @@ void Simulation::burstAt(glm::dvec3 world) {
     if (!burst_) throw std::logic_error("Simulation::burstAt: this simulation runs without the burst (SimulationSettings::burst)");
     if (gpu_burst_) gpu_burst_->setFilm(gpu_->currentState()); // the seed pass reads the film as it is now
     else host_film_ = solver_->state().cells;
-    burst_->poke(world, flowTime(), filmCells());
+    burst_->poke(world, flowClock(), filmCells());
 }
 
 void Simulation::recordStep(VkCommandBuffer cmd, const StepInput& input, int max_cycles) {
@@ -509,10 +509,10 @@ void Simulation::recordStep(VkCommandBuffer cmd, const StepInput& input, int max
     }
 }
 
-std::optional<glm::dvec3> Simulation::scheduledBurst() { return burst_ ? burst_->duePoke(flowTime()) : std::nullopt; }
+std::optional<glm::dvec3> Simulation::scheduledBurst() { return burst_ ? burst_->duePoke(flowClock()) : std::nullopt; }
 
 bool Simulation::ruptureFound() {
-    return gpu_burst_ && !burst_->started() && burst_->ruptureFound(flowTime(), gpu_burst_->seeded(), filmCells());
+    return gpu_burst_ && !burst_->started() && burst_->ruptureFound(flowClock(), gpu_burst_->seeded(), filmCells());
 }
 
 void Simulation::recordBurst(VkCommandBuffer cmd, double seconds) {

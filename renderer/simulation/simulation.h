@@ -206,7 +206,7 @@ private:
     void restart(const FluidState& state);
     std::vector<glm::vec4> burstRecord() const;
     double timeAfterFlow(double flow_time) const; // the simulated time, after the flow's time `flow_time`
-    double flowTime() const { return start_.time + double(flow_steps_) * params_.dt; }
+    double flowClock() const { return start_.time + double(flow_steps_) * params_.dt; } // the flow's simulated time
     FilmBurst::FilmCells filmCells() { return [this] { return solver_->state().cells; }; }
     void makeBurst(); // with the physics now
 

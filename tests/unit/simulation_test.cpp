@@ -87,27 +87,6 @@ TEST(Simulation, StepsReportAndResumeAsStraightThrough) {
     EXPECT_THROW(b.renderer(), std::runtime_error); // no GPU, no images
 }
 
-// The library's simulation follows a moved surface: its grid's geometry is the moved surface's,
-// over the same topology, and the flow goes on from the film it held.
-TEST(Simulation, ReshapedSurfaceCarriesTheFlowOn) {
-    Simulation sim(cubeOnTheCpu());
-    sim.step(2);
-    std::vector<glm::dvec3> cage = sim.surface().limit.cagePositions();
-    for (glm::dvec3& p : cage) p.y *= 1.5;
-    const std::vector<gpu::GhostEntry> ghosts = sim.grid().ghosts;
-    sim.reshape(cage);
-    SubdivisionSurface moved = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/cube.gltf");
-    moved.limit.setCagePositions(cage);
-    const FluidGrid fresh = buildFluidGrid(moved, sim.grid().n);
-    EXPECT_EQ(sim.grid().cell_pos.size(), fresh.cell_pos.size());
-    EXPECT_EQ(std::memcmp(sim.grid().cell_pos.data(), fresh.cell_pos.data(), fresh.cell_pos.size() * sizeof(glm::vec4)), 0);
-    EXPECT_EQ(sim.grid().ghosts.size(), ghosts.size());
-    EXPECT_NEAR(sim.grid().area, fresh.area, 1e-12 * fresh.area);
-    sim.step(3);
-    EXPECT_EQ(sim.totalSteps(), 5u);
-    EXPECT_EQ(sim.figures().film.nonfinite, 0u);
-}
-
 // What an interactive client changes while the film flows: the physics take effect from the next
 // step as if the run had started with them, the flow's clock runs on at a new dt, and a reset
 // brings the scene's film back under the physics then.
@@ -165,6 +144,27 @@ TEST(Simulation, BurstsWhereAskedAndWhenScheduled) {
     ASSERT_TRUE(at);
     EXPECT_EQ(*at, glm::dvec3(0, 5, 0));
     EXPECT_FALSE(due.scheduledBurst()); // once
+}
+
+// The library's simulation follows a moved surface: its grid's geometry is the moved surface's,
+// over the same topology, and the flow goes on from the film it held.
+TEST(Simulation, ReshapedSurfaceCarriesTheFlowOn) {
+    Simulation sim(cubeOnTheCpu());
+    sim.step(2);
+    std::vector<glm::dvec3> cage = sim.surface().limit.cagePositions();
+    for (glm::dvec3& p : cage) p.y *= 1.5;
+    const std::vector<gpu::GhostEntry> ghosts = sim.grid().ghosts;
+    sim.reshape(cage);
+    SubdivisionSurface moved = loadSubdivisionSurface(std::string(BUBBLE_SCENES_DIR) + "/cube.gltf");
+    moved.limit.setCagePositions(cage);
+    const FluidGrid fresh = buildFluidGrid(moved, sim.grid().n);
+    EXPECT_EQ(sim.grid().cell_pos.size(), fresh.cell_pos.size());
+    EXPECT_EQ(std::memcmp(sim.grid().cell_pos.data(), fresh.cell_pos.data(), fresh.cell_pos.size() * sizeof(glm::vec4)), 0);
+    EXPECT_EQ(sim.grid().ghosts.size(), ghosts.size());
+    EXPECT_NEAR(sim.grid().area, fresh.area, 1e-12 * fresh.area);
+    sim.step(3);
+    EXPECT_EQ(sim.totalSteps(), 5u);
+    EXPECT_EQ(sim.figures().film.nonfinite, 0u);
 }
 
 } // namespace
