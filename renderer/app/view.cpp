@@ -183,7 +183,7 @@ int runView(const Arguments& arguments) {
     settings.exposure = float(args.setting("exposure", scene_settings.exposure));
     settings.whole_hdr = false; // only the display image is shown
     const std::string environment = applyEnvironment(args, scene_settings, settings);
-    BubbleRenderer& renderer = sim.renderer(settings, environment, swapchain.format());
+    BubbleRenderer& renderer = sim.renderer(swapchain.format(), settings, environment);
     OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
     glm::vec3 centre;
     float radius; // sizes the stirring splat

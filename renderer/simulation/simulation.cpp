@@ -338,10 +338,10 @@ void Simulation::loadState(const std::string& path, const CheckpointInfo& info) 
     restart(loaded);
 }
 
-BubbleRenderer& Simulation::renderer(const RenderSettings& settings, const std::string& environment, VkFormat format) {
+BubbleRenderer& Simulation::renderer(const RenderSettings& settings, const std::string& environment) {
     if (!context_) throw std::runtime_error("rendering needs the GPU: this simulation runs the CPU reference");
     if (!renderer_) {
-        renderer_ = std::make_unique<BubbleRenderer>(*context_, surface_.limit, sceneFilmLuts(scene_file_.settings), format,
+        renderer_ = std::make_unique<BubbleRenderer>(*context_, surface_.limit, sceneFilmLuts(scene_file_.settings), renderer_format_,
                                                      settings, environment);
         renderer_->setFilms(surface_.filmFirstPatches());
         if (gpu_burst_)
@@ -423,6 +423,11 @@ std::string Simulation::exportGlb(const FluidState& state, uint32_t tessellation
     const FilmMesh& mesh = exportMesh(tessellation);
     return filmFrameGlb(mesh, grid_, state, scene_file_.settings.film_ior, exportView(), texture_bits, atlas ? *atlas : own_atlas,
                         texture ? *texture : own_texture);
+}
+
+BubbleRenderer& Simulation::renderer(VkFormat format, const RenderSettings& settings, const std::string& environment) {
+    if (!renderer_) renderer_format_ = format;
+    return renderer(settings, environment);
 }
 
 void Simulation::makeBurst() {

@@ -108,6 +108,9 @@ public:
     void recordDrawn(VkCommandBuffer cmd, const vk::Buffer& drawn);
     VkDeviceSize drawnBytes() const;
     static const VkBufferUsageFlags kDrawnUsage;
+    // The renderer as renderer() makes it, drawing into images of `format` instead (a window's
+    // swapchain's; draw() and render() then draw with a renderer of their own format only).
+    BubbleRenderer& renderer(VkFormat format, const RenderSettings& settings, const std::string& environment);
     // `drawn` (the film as recordDrawn copied it, or the solver's current state while no burst
     // has begun) drawn by the renderer with `camera` into `image`; with `droplets`, the
     // bursting rim's droplets too.
@@ -175,12 +178,11 @@ public:
 
     // What the renderer draws into: the display-referred image, sRGB-encoded as it is written.
     static constexpr VkFormat kDisplayFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
-    // The renderer, made on first call with these settings and environment image, drawing into
-    // images of `format` (later calls return it as it is). GPU only.
-    BubbleRenderer& renderer(const RenderSettings& settings = {}, const std::string& environment = {}, VkFormat format = kDisplayFormat);
-    // The film as it is now (or bursting) drawn with `camera` into `target` (a renderer of
-    // kDisplayFormat's); with `droplets`, the burst's droplets too; `for_readback` leaves the
-    // colour image ready to be read back.
+    // The renderer, made on first call with these settings and environment image (later calls
+    // return it as it is). GPU only.
+    BubbleRenderer& renderer(const RenderSettings& settings = {}, const std::string& environment = {});
+    // The film as it is now (or bursting) drawn with `camera` into `target`; with `droplets`, the
+    // burst's droplets too; `for_readback` leaves the colour image ready to be read back.
     void draw(const OrbitCamera& camera, const vk::OffscreenTarget& target, bool droplets = true, bool for_readback = true);
     // The scene's camera for an image of `aspect` (width / height): the file's, or one framing the bubble.
     OrbitCamera camera(float aspect);
@@ -235,6 +237,7 @@ private:
     long capped_steps_ = 0;   // the solve stopped at its V-cycle cap short of the residual
     std::vector<double> step_ms_;
     std::unique_ptr<BubbleRenderer> renderer_;
+    VkFormat renderer_format_ = kDisplayFormat;
     std::unique_ptr<vk::Buffer> burst_drawn_;
     std::unique_ptr<vk::OffscreenTarget> target_; // render()'s
     std::unique_ptr<FilmMesh> export_mesh_;
