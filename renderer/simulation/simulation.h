@@ -237,9 +237,9 @@ private:
     long capped_steps_ = 0;   // the solve stopped at its V-cycle cap short of the residual
     std::vector<double> step_ms_;
     std::unique_ptr<BubbleRenderer> renderer_;
-    VkFormat renderer_format_ = kDisplayFormat;
     std::unique_ptr<vk::Buffer> burst_drawn_;
     std::unique_ptr<vk::OffscreenTarget> target_; // render()'s
+    VkFormat renderer_format_ = kDisplayFormat;   // what renderer_ draws into
     std::unique_ptr<FilmMesh> export_mesh_;
 };
 
