@@ -96,9 +96,9 @@ public:
     // learns what that found frames later (ruptureFound).
     void recordStep(VkCommandBuffer cmd, const StepInput& input = {}, int max_cycles = -1);
     // What step() finds after each step, for the steps recorded: the scene's scheduled burst
-    // point once its time has come (once; burstAt it), and whether the rupture checks recorded so
-    // far found the film thinned through (once: the burst then begins; the frames that recorded
-    // them must be done).
+    // point once its time has come (once; burstAt it), and whether the rupture checks of the
+    // frames done so far found the film thinned through (once: the burst then begins; a frame or
+    // two after the step that thinned it).
     std::optional<glm::dvec3> scheduledBurst();
     bool ruptureFound();
     // The burst's passes for `seconds` of its clock.
@@ -109,7 +109,7 @@ public:
     VkDeviceSize drawnBytes() const;
     static const VkBufferUsageFlags kDrawnUsage;
     // The renderer as renderer() makes it, drawing into images of `format` instead (a window's
-    // swapchain's; draw() and render() then draw with a renderer of their own format only).
+    // swapchain's); draw() and render() need it in kDisplayFormat.
     BubbleRenderer& renderer(VkFormat format, const RenderSettings& settings, const std::string& environment);
     // `drawn` (the film as recordDrawn copied it, or the solver's current state while no burst
     // has begun) drawn by the renderer with `camera` into `image`; with `droplets`, the
