@@ -16,6 +16,7 @@
 #include "simulation/film_shapes.h"
 #include "simulation/simulation_settings.h"
 #include "subdiv/subdivision_surface.h"
+#include "vk/buffer.h"
 #include "vk/context.h"
 #include "vk/image.h"
 
@@ -41,6 +42,9 @@ public:
     // Reads the scene, resolves the settings over it (InputError, SettingError), builds the grid
     // and the solver from the scene's initial film. Warnings go to settings.warn.
     explicit Simulation(SimulationSettings settings);
+    // The same on a device the caller made and shares (a window's, with its surface's
+    // extensions; one that runs other work besides): GPU runs only.
+    Simulation(SimulationSettings settings, std::shared_ptr<vk::Context> context);
     ~Simulation();
     Simulation(const Simulation&) = delete;
     Simulation& operator=(const Simulation&) = delete;
@@ -57,8 +61,9 @@ public:
     // `n` steps: flow steps, or while the film bursts (the flow stands still) the burst's clock a
     // time step on. Returns the last flow step's report (empty when none was a flow step).
     StepReport step(long n = 1);
-    // One flow step, or the burst's clock `seconds` on (what `render`'s frames do with its slowdown).
-    StepReport flowStep();
+    // One flow step (stirred by `input`'s splats), or the burst's clock `seconds` on (what
+    // `render`'s frames do with its slowdown).
+    StepReport flowStep(const StepInput& input = {});
     void advanceBurst(double seconds);
     // While the film bursts the flow stands still; in a scene of several films the others flow
     // on once the burst's front has stopped (its own film swept, the others out of its reach),
@@ -66,6 +71,66 @@ public:
     bool bursting() const;
     bool flowResumed() const;
     bool gone() const;
+
+    // New physics from the next step on, the grid's resolution and the films as they are (what an
+    // interactive client edits while the film flows): a burst not begun yet takes the new
+    // rupture thickness and burst settings, and the flow's clock runs on at a new dt.
+    void setPhysics(const FluidParams& params, const BurstParams& burst);
+    // Back to the start: the scene's initial film under the physics now (a new thickness range
+    // with them), no burst.
+    void reset();
+    // What has left the flow's bounds (flow_bounds.h) in its state now, empty where nothing has:
+    // for a client that goes on after a diverged flow (reset) instead of failing.
+    std::string flowProblem() const;
+
+    // The film under a ray (world coordinates, `direction` of unit length), on the renderer's
+    // tessellation (made with renderer()): the nearest hit and the film it lies on (films()' index).
+    struct FilmHit {
+        glm::vec3 point;
+        int film;
+    };
+    std::optional<FilmHit> filmAt(glm::vec3 origin, glm::vec3 direction);
+    // The film bursts from the surface point nearest `world`, now (settings.burst).
+    void burstAt(glm::dvec3 world);
+
+    // For a client that records its frames' work itself (the viewer: a frame's steps run while
+    // the one before is drawn). GPU only; no command buffer of these may be in flight when the
+    // calls above change the state.
+    // One flow step recorded into `cmd` (`max_cycles` V-cycles of the pressure solve at most, -1:
+    // the cap; GpuFluidSolver::recordStep), and the burst's rupture check after it: the host
+    // learns what that found frames later (ruptureFound).
+    void recordStep(VkCommandBuffer cmd, const StepInput& input = {}, int max_cycles = -1);
+    // What step() finds after each step, for the steps recorded: the scene's scheduled burst
+    // point once its time has come (once; burstAt it), and whether the rupture checks of the
+    // frames done so far found the film thinned through (once: the burst then begins; a frame or
+    // two after the step that thinned it).
+    std::optional<glm::dvec3> scheduledBurst();
+    // Whether the surface moves by itself (an animation plays, or the shape has dynamics).
+    bool surfaceMoves() const { return animation_.has_value() || shapes_ != nullptr; }
+    // After `steps` recorded flow steps have run (no command buffer of them in flight): the
+    // surface moved on as flowStep() moves it (the animation's pose at the steps' end, or the
+    // shape's dynamics stepped once for each), the film carried onto it.
+    void followRecordedSteps(int steps);
+    // A push on the shape along the normal at the surface point nearest `world` (scene units),
+    // at `speed` m/s (positive: inwards), as --poke gives at the start; InputError without shape
+    // dynamics.
+    void pokeShape(glm::dvec3 world, double speed);
+    bool ruptureFound();
+    // The burst's passes for `seconds` of its clock.
+    void recordBurst(VkCommandBuffer cmd, double seconds);
+    // The film as it is drawn now (the flow's state, or with the burst what it has left) copied
+    // into `drawn`, a buffer of drawnBytes() and kDrawnUsage that later steps never write.
+    void recordDrawn(VkCommandBuffer cmd, const vk::Buffer& drawn);
+    VkDeviceSize drawnBytes() const;
+    static const VkBufferUsageFlags kDrawnUsage;
+    // The renderer as renderer() makes it, drawing into images of `format` instead (a window's
+    // swapchain's); draw() and render() need it in kDisplayFormat.
+    BubbleRenderer& renderer(VkFormat format, const RenderSettings& settings, const std::string& environment);
+    // `drawn` (the film as recordDrawn copied it, or the solver's current state while no burst
+    // has begun) drawn by the renderer with `camera` into `image`; with `droplets`, the
+    // bursting rim's droplets too.
+    void recordDraw(VkCommandBuffer cmd, const vk::Buffer& drawn, const OrbitCamera& camera, VkImage image, VkImageView view,
+                    VkExtent2D extent, bool droplets = true);
 
     const SimulationSettings& settings() const { return settings_; }
     const SceneSettings& scene() const { return scene_file_.settings; }
@@ -87,6 +152,8 @@ public:
     uint64_t flowSteps() const { return flow_steps_; } // since the state's start
     // When the film began to burst (simulated s); nullopt while it has not.
     std::optional<double> burstStart() const;
+    // How far the burst has run in its own time (s; 0 before it begins).
+    double burstClock() const { return burst_ ? burst_->clock().clock() : 0.0; }
     // Per interior cell, patch by patch, row by row (patch, j, i): thickness (nm), surfactant
     // (mol/m^2), world velocity (m/s) and world position (m).
     std::vector<float> thicknessNm() const;
@@ -161,11 +228,14 @@ private:
     FluidGrid checkedGrid() const; // within the memory limit (InputError)
     SubdivisionSurface posedSurface() const; // the scene's, posed as the animation is at time 0
     std::vector<glm::dvec3> cageAt(double seconds) const; // the animation's pose
-    double flowTime() const { return double(totalSteps()) * params_.dt; } // what the pose follows
+    double poseTime() const { return double(totalSteps()) * params_.dt; } // what an animation's pose follows: the step count
     void moveSurface(const std::vector<glm::dvec3>& cage); // the geometry alone: the state is set after
     void restart(const FluidState& state);
     std::vector<glm::vec4> burstRecord() const;
     double timeAfterFlow(double flow_time) const; // the simulated time, after the flow's time `flow_time`
+    double flowClock() const { return start_.time + double(flow_steps_) * params_.dt; } // the flow's simulated time
+    FilmBurst::FilmCells filmCells() { return [this] { return solver_->state().cells; }; }
+    void makeBurst(); // with the physics now
 
     SimulationSettings settings_;
     SceneFile scene_file_;
@@ -175,7 +245,7 @@ private:
     std::optional<size_t> animation_;
     SubdivisionSurface surface_;
     FluidGrid grid_;
-    std::unique_ptr<vk::Context> context_;
+    std::shared_ptr<vk::Context> context_;
     std::unique_ptr<FluidSolver> solver_;
     GpuFluidSolver* gpu_ = nullptr;
     // The burst reads the film where the solver keeps it: the GPU's current state buffer, or a
@@ -198,10 +268,12 @@ private:
     bool renderer_surface_stale_ = false;
     std::unique_ptr<vk::Buffer> burst_drawn_;
     std::unique_ptr<vk::OffscreenTarget> target_; // render()'s
+    VkFormat renderer_format_ = kDisplayFormat;   // what renderer_ draws into
     std::unique_ptr<FilmMesh> export_mesh_;
     uint32_t export_tessellation_ = 0;
     bool export_mesh_stale_ = false;
-    std::unique_ptr<FilmShapes> shapes_; // the shape's own dynamics (null: off): after each flow step, then reshape()
+    std::unique_ptr<FilmShapes> shapes_;
+    std::vector<double> shape_start_; // its state at the start, what reset() brings back // the shape's own dynamics (null: off): after each flow step, then reshape()
 };
 
 } // namespace bubble

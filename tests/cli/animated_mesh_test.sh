@@ -73,6 +73,13 @@ PY
 expect 0 "wrote 2 frames" -- "$BUBBLE" render "$SCRATCH/stretch.gltf" --resolution 16 --frames 2 --steps-per-frame 60 --prewarm 0 --size 96x64 --background none --out "$SCRATCH/render_%d.png"
 coverage() { oiiotool "$1" --printstats 2>&1 | awk '/Stats Avg/ { print $6 }'; }
 check "the rendered film stretches with its surface" python3 -c "import sys; a, b = map(float, sys.argv[1:]); sys.exit(0 if b > 1.3 * a else 1)" "$(coverage "$SCRATCH/render_0.png")" "$(coverage "$SCRATCH/render_1.png")"
+# view (under Xvfb where there is one): the film's coverage after a second grows with the pose.
+if command -v xvfb-run >/dev/null; then
+    for a in stretch none; do
+        expect 0 "saved" -- xvfb-run -a -s "-screen 0 640x480x24" "$BUBBLE" view "$SCRATCH/stretch.gltf" --animation "$a" --resolution 16 --frames 60 --size 160x120 --background none --screenshot "$SCRATCH/view_$a.png"
+    done
+    check "the viewer plays the animation" python3 -c "import sys; a, b = map(float, sys.argv[1:]); sys.exit(0 if a > 1.3 * b else 1)" "$(coverage "$SCRATCH/view_stretch.png")" "$(coverage "$SCRATCH/view_none.png")"
+fi
 # export: each frame its own mesh, as tall as the pose at its time.
 expect 0 '"frames": 2' -- "$BUBBLE" export "$SCRATCH/stretch.gltf" --resolution 16 --frames 2 --steps-per-frame 60 --prewarm 0 --tessellation 4 --out "$SCRATCH/frame_%d.glb"
 check "each exported frame has the surface's pose at its time" python3 - "$SCRATCH/frame_0.glb" "$SCRATCH/frame_1.glb" <<'PY'
