@@ -254,6 +254,43 @@ std::vector<BenchFigure> bubbleViewRate(const std::shared_ptr<vk::Context>& cont
     return figures;
 }
 
+// The bubble deforming: squashed by 0.8 and let go with shape dynamics on, it rings for seconds,
+// so every step moves the surface and carries the film onto it. A flow step's wall time with
+// that (.reshape_ms: the geometry made again and the film carried, alone), and a frame of the
+// viewer's loop: its step, the surface followed, the draw.
+std::vector<BenchFigure> deformingRates(const std::shared_ptr<vk::Context>& context) {
+    SimulationSettings settings;
+    settings.scene = bubbleScene();
+    settings.set("resolution", 32);
+    settings.set("squash", 0.8);
+    settings.shape_dynamics = true;
+    settings.burst = false;
+    Simulation sim(std::move(settings), context);
+    std::vector<BenchFigure> figures;
+    const double step_ms = medianOf(10, 21, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        sim.flowStep();
+        return secondsSince(start) * 1e3;
+    });
+    figures.push_back({"simulate.steps_per_s.bubble.32.deforming", 1000.0 / step_ms, "steps/s", 21});
+    figures.push_back({"simulate.reshape_ms.bubble.32.deforming", sim.stats()["reshape_ms_median"].get<double>(), "ms", 21});
+    RenderSettings render = displayOnly();
+    applySceneLighting(sim.scene(), render);
+    const OrbitCamera camera = sceneCamera(sim.scene(), sim.renderer(render).vertices());
+    vk::OffscreenTarget target(*context, 1280, 720);
+    const double frame_ms = medianOf(3, 11, [&] {
+        const auto start = std::chrono::steady_clock::now();
+        context->submitOnce([&](VkCommandBuffer cmd) { sim.recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles); });
+        sim.followRecordedSteps(1);
+        context->submitOnce([&](VkCommandBuffer cmd) {
+            sim.recordDraw(cmd, sim.gpuSolver()->currentState(), camera, target.color().get(), target.color().view(), {1280, 720});
+        });
+        return secondsSince(start) * 1e3;
+    });
+    figures.push_back({"view.fps.bubble.1280x720.deforming", 1000.0 / frame_ms, "fps", 11});
+    return figures;
+}
+
 // A mesh of thousands of patches (a torus of 64 x 32 quads) at 16 cells a side: where the
 // pressure solve's coarsest level holds 8,192 cells and a whole-surface coupling.
 std::vector<BenchFigure> manyPatchRates(const std::shared_ptr<vk::Context>& context) {
@@ -436,6 +473,8 @@ std::vector<BenchGroup> allBenchmarks() {
             {{"view.fps.bubble.1280x720", "view.fps.bubble.1280x720.step_ms", "view.fps.bubble.1280x720.frame_ms",
               "view.fps.bubble.1280x720.framed"},
              bubbleViewRate},
+            {{"simulate.steps_per_s.bubble.32.deforming", "simulate.reshape_ms.bubble.32.deforming", "view.fps.bubble.1280x720.deforming"},
+             deformingRates},
             {{"simulate.steps_per_s.torus2048.16", "simulate.steps_per_s.torus2048.16.cpu_reference"}, manyPatchRates},
             {{"export.seconds_per_frame.bubble.64", "render.seconds_per_frame.bubble.64", "export.frame_cost_vs_render.bubble.64"},
              exportCosts},
