@@ -114,7 +114,7 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
                                     {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, max_sets}},
                                    VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT);
     evaluator_ = std::make_unique<GpuLimitEvaluator>(context, surface);
-    updateSurface(surface); // the levels of detail too: the index buffer holds them all
+    tessellate(surface); // the levels of detail too: the index buffer holds them all
     index_buffer_ = vk::makeBuffer(context, detail_.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
     hdr_sampler_ = vk::makeSampler(device, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, 0.0f);
 
@@ -125,26 +125,15 @@ BubbleRenderer::BubbleRenderer(vk::Context& context, const LimitSurface& surface
 
 BubbleRenderer::~BubbleRenderer() = default;
 
-void BubbleRenderer::updateSurface(const LimitSurface& surface) {
+void BubbleRenderer::tessellate(const LimitSurface& surface) {
     const uint32_t t = settings_.tessellation;
     requireTessellationLimits(context_, uint64_t(surface.patchCount()), t);
     std::vector<SurfaceSample> samples;
     for (int p = 0; p < surface.patchCount(); ++p)
         for (uint32_t j = 0; j <= t; ++j)
             for (uint32_t i = 0; i <= t; ++i) samples.push_back({p, float(i) / t, float(j) / t});
-    evaluator_->updatePoints(surface);
     samples_ = std::make_unique<LimitSampleSet>(context_, surface, samples);
-    const auto points = evaluator_->evaluate(*samples_);
-    vertices_.clear();
-    std::vector<glm::vec3> normals;
-    for (const auto& p : points) {
-        vertices_.push_back(glm::vec3(p.position));
-        glm::dvec3 n(0.0);
-        normals.push_back(p.tryNormal(n) ? glm::vec3(n) : glm::vec3(0.0f)); // none: reaches nothing on its own
-    }
-    detail_ = buildDetailLevels(vertices_, uint32_t(surface.patchCount()), t);
-    normals_ = std::move(normals);
-    lit_key_.reset(); // the triangles and their buffer are new
+    placeVertices(surface);
     // Room for every triangle of the finest level on both sides.
     lit_indices_ = vk::Buffer(context_, 2 * detail_.levels[0].index_count * sizeof(uint32_t),
                               VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::GpuOnly);
@@ -175,9 +164,27 @@ void BubbleRenderer::updateSurface(const LimitSurface& surface) {
     patch_colour_view_ = vk::makeBufferView(context_.device(), patch_colours_, VK_FORMAT_R32_UINT);
     limit_view_ = vk::makeBufferView(context_.device(), samples_->results(), VK_FORMAT_R32G32B32A32_SFLOAT);
     patches_ = patches;
-    bubble_sets_.clear();
-    vkResetDescriptorPool(context_.device(), pool_, 0);
-    tonemap_set_ = kept_display_set_ = samples_set_ = VK_NULL_HANDLE; // the reset freed them; ensureTarget makes them again
+}
+
+void BubbleRenderer::placeVertices(const LimitSurface& surface) {
+    evaluator_->updatePoints(surface);
+    const auto points = evaluator_->evaluate(*samples_); // into the samples' results, which the film's shaders read
+    vertices_.clear();
+    std::vector<glm::vec3> normals;
+    for (const auto& p : points) {
+        vertices_.push_back(glm::vec3(p.position));
+        glm::dvec3 n(0.0);
+        normals.push_back(p.tryNormal(n) ? glm::vec3(n) : glm::vec3(0.0f)); // none: reaches nothing on its own
+    }
+    detail_ = buildDetailLevels(vertices_, uint32_t(surface.patchCount()), settings_.tessellation); // indices by topology, errors by shape
+    normals_ = std::move(normals);
+    lit_key_.reset(); // the lit triangles are sorted again
+}
+
+void BubbleRenderer::updateSurface(const LimitSurface& surface) {
+    if (uint32_t(surface.patchCount()) != patches_)
+        throw std::invalid_argument("BubbleRenderer::updateSurface: the surface has another topology");
+    placeVertices(surface);
 }
 
 VkDescriptorSet BubbleRenderer::bubbleSet(const vk::Buffer& fluid_state, uint32_t fluid_n) {

@@ -85,7 +85,8 @@ public:
     // A scene of several films (each film's first patch, in order; one film: {0}): each is drawn
     // whole, far side then near side, the farthest film (by its bounding box's centre) first.
     void setFilms(std::vector<uint32_t> first_patches) { film_first_patches_ = std::move(first_patches); }
-    // Re-evaluates the tessellation after the cage moved.
+    // Re-evaluates the tessellation after the cage moved (the same topology): its points, normals
+    // and levels' errors; the triangles, the patch colours and every descriptor set stay.
     void updateSurface(const LimitSurface& surface);
     // The tessellated surface (for picking): positions per vertex, and triangles.
     const std::vector<glm::vec3>& vertices() const { return vertices_; }
@@ -97,6 +98,8 @@ public:
     void setRetire(vk::Swapchain::Retire retire) { retire_ = std::move(retire); }
 
 private:
+    void tessellate(const LimitSurface& surface);     // the sample points, triangles and patch colours, then placeVertices
+    void placeVertices(const LimitSurface& surface);  // where the surface is now: points, normals, the levels' errors
     void ensureTarget(VkExtent2D extent);
     VkDescriptorSet bubbleSet(const vk::Buffer& fluid_state, uint32_t fluid_n);
 
