@@ -33,7 +33,7 @@ constexpr KernelEntry kKernels[] = {
     {"fluid/volume.comp", bit(BUBBLE_BINDING_PARTIALS)},
     {"fluid/finish_reduction.comp", bit(BUBBLE_BINDING_CONTROL)},
     {"fluid/subtract_gradient.comp", bit(BUBBLE_BINDING_STATE_OUT) | bit(BUBBLE_BINDING_PARTIALS), 2, true},
-    {"fluid/apply_volume.comp", bit(BUBBLE_BINDING_STATE_IN) | bit(BUBBLE_BINDING_PARTIALS), 2},
+    {"fluid/apply_volume.comp", bit(BUBBLE_BINDING_STATE_IN) | bit(BUBBLE_BINDING_PARTIALS), 2, true},
     {"fluid/maccormack.comp", bit(BUBBLE_BINDING_STATE_OUT), 0, false, true},
     {"fluid/multigrid_coarse_cycle.comp",
      bit(BUBBLE_BINDING_PRESSURE) | bit(BUBBLE_BINDING_PRESSURE_OUT) | bit(BUBBLE_BINDING_RHS) | bit(BUBBLE_BINDING_CONTROL)},

@@ -513,10 +513,10 @@ void GpuFluidSolver::recordVolume(VkCommandBuffer cmd, const gpu::FluidPush& bas
     gpu::FluidPush apply = base;
     const bool evaporating = anyEvaporation(params_); // each film's rate is in the control buffer
     apply.mode = evaporating ? 1 : 0; // then it sums the new volume, the next step's target
-    dispatchEnd(cmd, FluidKernel::ApplyVolume, onCurrent(), apply, gpu::kEndInterior, gated);
+    dispatchEnd(cmd, FluidKernel::ApplyVolume, onCurrent(), apply, gpu::kEndColumns, gated);
     current_ghosts_filled_ = false;
     if (evaporating) {
-        finish.patches = partialCount(); // apply_volume's
+        finish.patches = columnPartialCount(); // apply_volume's
         finish.mode = 3;
         dispatchEnd(cmd, FluidKernel::Finish, onCurrent(), finish, gpu::kEndSingle, gated);
     }
