@@ -710,8 +710,8 @@ TEST_F(Checkpoints, BrokenFilesAreClearErrors) {
     }
     expectError(variant("text.bin", "hello, not a checkpoint"), "not a bubble flow checkpoint", info);
     std::string version = bytes;
-    version[8] = 9;
-    expectError(variant("version.bin", version), "version 9", info);
+    version[8] = 8;
+    expectError(variant("version.bin", version), "checkpoint version 8", info);
 }
 
 } // namespace
