@@ -43,6 +43,10 @@ public:
     // first peaked (s since the start or the resumed state; null: not yet), half a period from a squash.
     // With the volume `grid`'s surface (the flow's cells) encloses, all films (m^3).
     nlohmann::json figures(const FluidGrid& grid) const;
+    // The films (filmPhysics's order) and the highest degree each one's cage lets move (below 2:
+    // no deformation at all, only a translation).
+    size_t count() const { return films_.size(); }
+    int degree(size_t film) const { return films_[film].dynamics.degree(); }
     // Every film's state, for checkpoints, and back (std::invalid_argument on a wrong size).
     std::vector<double> state() const;
     void setState(const std::vector<double>& state);

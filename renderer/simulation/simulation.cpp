@@ -44,6 +44,12 @@ Simulation::Simulation(SimulationSettings settings, std::shared_ptr<vk::Context>
                              settings_.name("animation") + " none for a shape that moves by itself");
         // The shape moves by itself, from a squash or a poke if asked: the film starts on its first shape.
         shapes_ = std::make_unique<FilmShapes>(surface_, grid_, params_, settings_.scene);
+        for (size_t f = 0; f < shapes_->count(); ++f)
+            if (shapes_->degree(f) < 2) {
+                const std::string film = f < surface_.films.size() && !surface_.films[f].name.empty() ? "film '" + surface_.films[f].name + "'" : "the film";
+                settings_.warning(settings_.name("shape_dynamics") + ": " + film + "'s cage has too few control points to hold any " +
+                                  "deformation (a squash needs at least 9; subdivide its mesh once): its shape moves only as a whole");
+            }
         if (auto it = settings_.values.find("squash"); it != settings_.values.end()) shapes_->squash(it->second);
         if (settings_.poke_at) shapes_->poke(*settings_.poke_at, settings_.poke_speed);
         surface_.limit.setCagePositions(shapes_->cage(surface_.limit.cagePositions()));

@@ -84,4 +84,6 @@ d.setdefault("scenes", [{"nodes": [0]}])[0]["extras"] = {"bubble": {"shape_dynam
 json.dump(d, open(sys.argv[2], "w"))
 PY
 expect 2 "scene.extras.bubble.shape_dynamics: must be true or false" -- "$BUBBLE" simulate "$SCRATCH/bad_key.gltf" --resolution 16 --steps 1
+# The seed's cube: eight control points hold no deformation; a squash says so rather than doing nothing in silence.
+expect 0 "warning: --shape-dynamics: the film's cage has too few control points to hold any deformation" -- "$BUBBLE" simulate "$SCENES/cube.gltf" --shape-dynamics on --squash 0.7 --resolution 16 --steps 1
 finish
