@@ -281,7 +281,7 @@ std::vector<BenchFigure> deformingRates(const std::shared_ptr<vk::Context>& cont
     const double frame_ms = medianOf(3, 11, [&] {
         const auto start = std::chrono::steady_clock::now();
         context->submitOnce([&](VkCommandBuffer cmd) { sim.recordStep(cmd, {}, GpuFluidSolver::kInteractiveCycles); });
-        sim.followRecordedSteps(1);
+        sim.moveSurfaceOn(1);
         context->submitOnce([&](VkCommandBuffer cmd) {
             sim.recordDraw(cmd, sim.gpuSolver()->currentState(), camera, target.color().get(), target.color().view(), {1280, 720});
         });

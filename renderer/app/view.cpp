@@ -343,7 +343,7 @@ int runView(const Arguments& arguments) {
 
         if (stepped && sim.surfaceMoves()) { // the surface moves on with the last frame's step, once it is done
             frames.waitAll();
-            sim.followRecordedSteps(1);
+            sim.moveSurfaceOn(1);
         }
         stepped = false;
         VkCommandBuffer cmd = frames.begin();

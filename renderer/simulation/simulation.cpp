@@ -133,17 +133,13 @@ StepReport Simulation::flowStep(const StepInput& input) {
     iterations_ += report.pressure_cycles;
     if (report.pressure_cycles >= params_.max_pressure_cycles && report.residual > params_.residual) ++capped_steps_;
     ++flow_steps_;
-    if (animation_) reshape(cageAt(poseTime()));
     if (burst_) {
         if (gpu_burst_) gpu_burst_->setFilm(gpu_->currentState());
         else host_film_ = solver_->state().cells;
         burst_->afterFlowStep(start_.time + double(flow_steps_) * params_.dt, [this] { return solver_->state().cells; });
     }
     guard_->afterStep(*solver_, report, totalSteps(), bursting()); // a diverged film "ruptures"
-    if (shapes_) { // the shape a step on, pulled by the film as it is now
-        shapes_->step(params_.dt, grid_, params_, solver_->state());
-        reshape(shapes_->cage(surface_.limit.cagePositions()));
-    }
+    moveSurfaceOn(1);
     return report;
 }
 
@@ -167,9 +163,10 @@ void Simulation::moveSurface(const std::vector<glm::dvec3>& cage) {
     renderer_surface_stale_ = export_mesh_stale_ = true; // tessellated from the old shape: made again when next drawn
 }
 
-void Simulation::reshape(const std::vector<glm::dvec3>& cage) {
+void Simulation::reshape(const std::vector<glm::dvec3>& cage) { reshape(cage, solver_->state()); }
+
+void Simulation::reshape(const std::vector<glm::dvec3>& cage, FluidState state) {
     const auto t0 = std::chrono::steady_clock::now();
-    FluidState state = solver_->state();
     const CellFrames before = cellFrames(grid_);
     moveSurface(cage);
     carryFilm(grid_, before, state.cells);
@@ -595,13 +592,13 @@ void Simulation::burstAt(glm::dvec3 world) {
     burst_->poke(world, flowClock(), filmCells());
 }
 
-void Simulation::followRecordedSteps(int steps) {
-    if (steps <= 0 || !surfaceMoves()) return;
+void Simulation::moveSurfaceOn(int steps) {
+    if (steps <= 0) return;
     if (shapes_) {
-        const FluidState state = solver_->state();
+        FluidState state = solver_->state(); // the film that pulls the shape, as it is now
         for (int k = 0; k < steps; ++k) shapes_->step(params_.dt, grid_, params_, state);
-        reshape(shapes_->cage(surface_.limit.cagePositions()));
-    } else {
+        reshape(shapes_->cage(surface_.limit.cagePositions()), std::move(state));
+    } else if (animation_) {
         reshape(cageAt(poseTime()));
     }
 }

@@ -107,10 +107,11 @@ public:
     std::optional<glm::dvec3> scheduledBurst();
     // Whether the surface moves by itself (an animation plays, or the shape has dynamics).
     bool surfaceMoves() const { return animation_.has_value() || shapes_ != nullptr; }
-    // After `steps` recorded flow steps have run (no command buffer of them in flight): the
-    // surface moved on as flowStep() moves it (the animation's pose at the steps' end, or the
-    // shape's dynamics stepped once for each), the film carried onto it.
-    void followRecordedSteps(int steps);
+    // The surface moved on by `steps` flow steps, as flowStep() moves it after each (the
+    // animation's pose at the steps' end, or the shape's dynamics stepped once for each), the
+    // film carried onto it; nothing where the surface stands still. A client that records its
+    // steps calls it once they have run (no command buffer of them in flight).
+    void moveSurfaceOn(int steps);
     // A push on the shape along the normal at the surface point nearest `world` (scene units),
     // at `speed` m/s (positive: inwards), as --poke gives at the start; InputError without shape
     // dynamics.
@@ -230,6 +231,7 @@ private:
     std::vector<glm::dvec3> cageAt(double seconds) const; // the animation's pose
     double poseTime() const { return double(totalSteps()) * params_.dt; } // what an animation's pose follows: the step count
     void moveSurface(const std::vector<glm::dvec3>& cage); // the geometry alone: the state is set after
+    void reshape(const std::vector<glm::dvec3>& cage, FluidState state); // `state`: the film now, read already
     void restart(const FluidState& state);
     std::vector<glm::vec4> burstRecord() const;
     double timeAfterFlow(double flow_time) const; // the simulated time, after the flow's time `flow_time`
