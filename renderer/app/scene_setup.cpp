@@ -50,7 +50,7 @@ std::vector<OptionSpec> physicsOptions() {
     options.push_back({"--animation", "NAME|INDEX|none", "the scene's glTF animation that moves its meshes, played in simulated time and looped; the film thins where it stretches (default the first that moves one; none: still)"});
     options.push_back({"--shape-dynamics", "on|off", "a closed bubble's shape moves by itself: surface tension against the air inside and out (default: the scene's, else off)"});
     options.push_back({"--squash", "F", "with shape dynamics: start squashed to F times the height along y at equal volume, and let go"});
-    options.push_back({"--poke", "X,Y,Z,SPEED", "with shape dynamics: push the surface in along its normal at the point nearest X,Y,Z (world coordinates) at SPEED m/s"});
+    options.push_back({"--poke", "X,Y,Z,SPEED", "with shape dynamics: push the surface in along its normal at the point nearest X,Y,Z (world coordinates) at SPEED m/s [-10 to 10]"});
     return options;
 }
 
@@ -120,7 +120,7 @@ SimulationSettings simulationSettings(const ParsedArgs& args, const std::string&
             throw UsageError("--poke: '" + *poke + "' is not X,Y,Z,SPEED (a world point and a speed in m/s)");
         if (const std::string problem = settingProblem(settingRange("poke_speed"), s.poke_speed); !problem.empty())
             throw UsageError("--poke: its speed " + problem);
-        s.poke_at = pointText("--poke", poke->substr(0, comma), "poke");
+        s.poke_at = pointText("--poke", poke->substr(0, comma), "poke_at");
     }
     s.droplets = !args.has("--no-droplets");
     return s;

@@ -54,7 +54,7 @@ constexpr char kMagic[8] = {'B', 'U', 'B', 'F', 'L', 'O', 'W', '\0'};
 // 3: whole-file checksum, geometry fingerprint, physics settings; 4: the field table's planes;
 // 5: the chemomechanical film's settings and the model; 6: the film's cell coefficients of the
 // coarser multigrid levels; 7: the shot's timing
-constexpr uint32_t kVersion = 9; // 9: the bubble's own shape
+constexpr uint32_t kVersion = 9; // 9: the bubble's own shape, the animation played
 
 uint64_t checksum(const void* data, size_t bytes, uint64_t h = 1469598103934665603ull) {
     const auto* p = static_cast<const unsigned char*>(data);
@@ -87,6 +87,7 @@ struct Header {
     uint64_t shot_steps_per_frame, shot_prewarm, shot_first_number;
     uint64_t film_count; // the films' (volume, surfactant) targets, doubles, follow the payload's arrays
     uint64_t shape_count; // then the bubble's own shape, doubles (FluidState::shape)
+    uint64_t animation;   // CheckpointInfo::animation
 };
 
 // The field table's layout (names and components, state_fields.h): a state written with another
@@ -324,6 +325,11 @@ CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params) 
     return info;
 }
 
+uint64_t animationFingerprint(size_t index, const std::string& name) {
+    const std::string played = std::to_string(index) + ":" + name;
+    return checksum(played.data(), played.size()) | 1;
+}
+
 void saveFluidState(const std::string& path, const FluidState& state, const CheckpointInfo& info) {
     if (state.pressure_previous.size() != state.pressure.size()) throw std::logic_error("saveFluidState: pressure sizes differ");
     Header h{};
@@ -347,6 +353,7 @@ void saveFluidState(const std::string& path, const FluidState& state, const Chec
     if (state.volume_targets.size() != state.surfactant_targets.size()) throw std::logic_error("saveFluidState: film targets differ");
     h.film_count = state.volume_targets.size();
     h.shape_count = state.shape.size();
+    h.animation = info.animation;
     if (info.shot) {
         h.shot_recorded = 1;
         h.shot_steps_per_frame = info.shot->steps_per_frame;
@@ -409,6 +416,10 @@ FluidState parseFluidState(const std::string& path, const std::string& bytes, co
     if ((h.shape_count == 0) != (expected.shape_count == 0))
         fail(std::string("checkpoint was written with shape dynamics ") + (h.shape_count ? "on" : "off") + ", this run has it " +
              (expected.shape_count ? "on" : "off"));
+    if (h.animation != expected.animation)
+        fail(std::string("checkpoint was written with ") + (h.animation ? "an animation" : "no animation") + " moving the scene's meshes, " +
+             (expected.animation ? (h.animation ? "this run plays another" : "this run plays one") : "this run plays none") +
+             " (--animation): its film lies on another surface");
     if (h.shape_count != expected.shape_count)
         fail("checkpoint's shape holds " + std::to_string(h.shape_count) + " numbers, this run's " + std::to_string(expected.shape_count) +
              " (written by another version)");

@@ -115,8 +115,13 @@ struct CheckpointInfo {
     // The numbers of the bubble's own shape the run keeps (0: its shape is the scene's); with
     // it, geometry_fingerprint, film_area and physics are the scene's shape's, not the moved one's.
     size_t shape_count = 0;
+    // The animation that moves the surface (a hash of its index and name; 0: none): its film lies
+    // on that animation's pose, which a run playing another would not have.
+    uint64_t animation = 0;
 };
 CheckpointInfo checkpointInfo(const FluidGrid& grid, const FluidParams& params);
+// CheckpointInfo::animation for the animation at `index` of the scene's, named `name` (never 0).
+uint64_t animationFingerprint(size_t index, const std::string& name);
 
 // The whole file is covered by a checksum and every header value is range-checked; throws
 // InputError naming the file and what differs (grid, geometry, a physics setting) or is wrong.

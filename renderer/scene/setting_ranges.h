@@ -47,8 +47,8 @@ inline constexpr SettingRange kSettingRanges[] = {
     {"burst_slowdown", 1, 1e6, false, "times slower than real time"},
     {"burst_at", -1e6, 1e6, false, "scene units"}, // each coordinate
     // The shape's own dynamics: a start squashed along y at equal volume, a push along the normal.
-    {"squash", 0.5, 2, false, "times the round bubble's height"},
-    {"poke", -1e6, 1e6, false, "scene units"}, // each coordinate of --poke's point
+    {"squash", 0.7, 1.4, false, "times the round bubble's height"}, // where the cage holds the volume to about 1%
+    {"poke_at", -1e6, 1e6, false, "scene units"}, // each coordinate of --poke's point
     {"poke_speed", -10, 10, false, "m/s"},
 };
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 
 namespace bubble {
@@ -66,6 +67,16 @@ FilmShapes::FilmShapes(const SubdivisionSurface& surface, const FluidGrid& grid,
                              " boundary edges): only a closed bubble encloses the air that holds its shape; run it without shape dynamics");
         std::sort(vertices.begin(), vertices.end());
         vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+        // A radius about a centre describes a sphere's topology alone: V - E + F = 2.
+        std::set<std::pair<uint32_t, uint32_t>> edges;
+        for (uint32_t p = range.first_patch; p < range.patch_end; ++p) {
+            const std::array<uint32_t, 4>& q = surface.limit.quads()[p];
+            for (int k = 0; k < 4; ++k) edges.insert(std::minmax(q[size_t(k)], q[size_t((k + 1) % 4)]));
+        }
+        const long euler = long(vertices.size()) - long(edges.size()) + long(range.patch_end - range.first_patch);
+        if (euler != 2)
+            throw InputError(name + ": shape dynamics: " + film + " is closed but not a sphere's topology (Euler characteristic " +
+                             std::to_string(euler) + ": a torus or a handle): a bubble's shape is a radius about its centre; run it without shape dynamics");
         std::vector<glm::dvec3> cage;
         for (uint32_t v : vertices) cage.push_back(surface.limit.cagePositions()[v] * params.metres_per_unit);
         std::vector<std::array<uint32_t, 4>> quads; // in the film's own numbering

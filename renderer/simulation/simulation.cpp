@@ -39,15 +39,18 @@ Simulation::Simulation(SimulationSettings settings, std::shared_ptr<vk::Context>
     grid_.moving = animation_.has_value();
     start_geometry_ = bubble::checkpointInfo(grid_, params_);
     if (resolveShapeDynamics(settings_, scene_file_.settings)) {
+        // What turned it on: the client's setting, or the scene's key.
+        const std::string shape_dynamics = settings_.shape_dynamics ? settings_.name("shape_dynamics")
+                                                                    : settings_.scene + ": extras.bubble.shape_dynamics";
         if (animation_)
-            throw InputError(settings_.name("shape_dynamics") + ": the scene's animation moves its meshes already: give " +
-                             settings_.name("animation") + " none for a shape that moves by itself");
+            throw InputError(shape_dynamics + ": the scene's animation moves its meshes already: give " + settings_.name("animation") +
+                             " none for a shape that moves by itself");
         // The shape moves by itself, from a squash or a poke if asked: the film starts on its first shape.
         shapes_ = std::make_unique<FilmShapes>(surface_, grid_, params_, settings_.scene);
         for (size_t f = 0; f < shapes_->count(); ++f)
             if (shapes_->degree(f) < 2) {
                 const std::string film = f < surface_.films.size() && !surface_.films[f].name.empty() ? "film '" + surface_.films[f].name + "'" : "the film";
-                settings_.warning(settings_.name("shape_dynamics") + ": " + film + "'s cage has too few control points to hold any " +
+                settings_.warning(shape_dynamics + ": " + film + "'s cage has too few control points to hold any " +
                                   "deformation (a squash needs at least 9; subdivide its mesh once): its shape moves only as a whole");
             }
         if (auto it = settings_.values.find("squash"); it != settings_.values.end()) shapes_->squash(it->second);
@@ -388,6 +391,7 @@ CheckpointInfo Simulation::checkpointInfo() const {
     CheckpointInfo info = bubble::checkpointInfo(grid_, params_);
     info.geometry_fingerprint = start_geometry_.geometry_fingerprint; // the shape at the start: an animation moves it
     info.film_area = start_geometry_.film_area;
+    if (animation_) info.animation = animationFingerprint(*animation_, surface_.rig->animations()[*animation_].name);
     if (shapes_) { // as the shape it moves from had it (the air friction's default follows its size)
         info.physics = start_geometry_.physics;
         info.shape_count = shapes_->state().size();

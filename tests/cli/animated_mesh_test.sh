@@ -60,6 +60,8 @@ expect 0 "" -- "$BUBBLE" simulate "$SCRATCH/stretch.gltf" --resolution 16 --step
 expect 0 "" -- "$BUBBLE" simulate "$SCRATCH/stretch.gltf" --resolution 16 --steps 10 --save-state "$SCRATCH/half.state"
 expect 0 "" -- "$BUBBLE" simulate "$SCRATCH/stretch.gltf" --resolution 16 --steps 10 --load-state "$SCRATCH/half.state" --save-state "$SCRATCH/resumed.state"
 check "resuming an animated film gives the same bytes" cmp -s "$SCRATCH/straight.state" "$SCRATCH/resumed.state"
+expect 2 "half.state: checkpoint was written with an animation moving the scene's meshes, this run plays none \(--animation\)" -- "$BUBBLE" simulate "$SCRATCH/stretch.gltf" --resolution 16 --steps 1 --load-state "$SCRATCH/half.state" --animation none
+expect 2 "checkpoint was written with an animation moving the scene's meshes, this run plays none" -- "$BUBBLE" simulate "$SCENES/cube.gltf" --resolution 16 --steps 1 --load-state "$SCRATCH/half.state"
 # The GPU and the CPU reference carry the film alike.
 expect 0 "" -- "$BUBBLE" simulate "$SCRATCH/stretch.gltf" --resolution 16 --steps 30 --stats "$SCRATCH/gpu.json"
 expect 0 "" -- "$BUBBLE" simulate "$SCRATCH/stretch.gltf" --resolution 16 --steps 30 --cpu --stats "$SCRATCH/cpu.json"

@@ -48,8 +48,8 @@ done
 python3 - "$SCRATCH/good.bin" "$SCRATCH/fast.bin" <<'PY'
 import struct, sys
 b = bytearray(open(sys.argv[1], "rb").read())
-for i in range(6 * 18 * 18):  # plane 0's u^1 in every cell (the header is 280 bytes)
-    struct.pack_into("<f", b, 280 + 16 * i, 1e5)
+for i in range(6 * 18 * 18):  # plane 0's u^1 in every cell (the header is 288 bytes)
+    struct.pack_into("<f", b, 288 + 16 * i, 1e5)
 struct.pack_into("<Q", b, 224, 0)
 h = 1469598103934665603
 for x in b:

@@ -74,7 +74,7 @@ expect 2 "ring_film.gltf: shape dynamics: the film is open \([0-9]+ boundary edg
     --resolution 16 --steps 1 --shape-dynamics on
 expect 2 "error: --poke: moves the bubble's own shape" -- "$BUBBLE" simulate "$SCRATCH/sphere.gltf" --resolution 16 --steps 1 --poke 0,1,0,1
 expect 2 "error: --shape-dynamics: 'yes' is not on or off" -- "${SIM[@]}" --steps 1 --shape-dynamics yes
-expect 2 "error: --squash: 3 is outside \[0.5, 2\]" -- "${SIM[@]}" --steps 1 --squash 3
+expect 2 "error: --squash: 3 is outside \[0.7, 1.4\]" -- "${SIM[@]}" --steps 1 --squash 3
 expect 2 "error: --poke: '0,1,0' is not X,Y,Z,SPEED" -- "${SIM[@]}" --steps 1 --poke 0,1,0
 expect 2 "error: --poke: its speed 30 is outside \[-10, 10\] m/s" -- "${SIM[@]}" --steps 1 --poke 0,1,0,30
 python3 - "$SCRATCH/sphere.gltf" "$SCRATCH/bad_key.gltf" <<'PY'
@@ -86,4 +86,6 @@ PY
 expect 2 "scene.extras.bubble.shape_dynamics: must be true or false" -- "$BUBBLE" simulate "$SCRATCH/bad_key.gltf" --resolution 16 --steps 1
 # The seed's cube: eight control points hold no deformation; a squash says so rather than doing nothing in silence.
 expect 0 "warning: --shape-dynamics: the film's cage has too few control points to hold any deformation" -- "$BUBBLE" simulate "$SCENES/cube.gltf" --shape-dynamics on --squash 0.7 --resolution 16 --steps 1
+# A closed film that is not a sphere's topology: its shape is no radius about a centre.
+expect 2 "torus.gltf: shape dynamics: the film is closed but not a sphere's topology \(Euler characteristic 0" -- "$BUBBLE" simulate "$SCENES/torus.gltf" --shape-dynamics on --resolution 16 --steps 1
 finish
