@@ -97,6 +97,21 @@ SimulationSettings settingsFromKeywords(const std::string& scene, const py::kwar
                     throw SettingError("burst_at", at[k], problem);
             }
             s.burst_at = at;
+        } else if (key == "poke") { // as --poke: (x, y, z, speed)
+            if (py::isinstance<py::str>(value) || !py::isinstance<py::sequence>(value))
+                throw py::type_error("poke must be a sequence of four numbers (x, y, z, speed)");
+            const auto poke = value.cast<std::vector<py::object>>();
+            if (poke.size() != 4) throw py::value_error("poke: needs (x, y, z, speed): a world point and a speed in m/s");
+            glm::dvec3 at;
+            for (int k = 0; k < 3; ++k) {
+                at[k] = numberArgument("poke", poke[size_t(k)]);
+                if (const std::string problem = settingProblem(settingRange("poke_at"), at[k]); !problem.empty())
+                    throw SettingError("poke", at[k], problem);
+            }
+            s.poke_speed = numberArgument("poke", poke[3]);
+            if (const std::string problem = settingProblem(settingRange("poke_speed"), s.poke_speed); !problem.empty())
+                throw SettingError("poke", s.poke_speed, "its speed " + problem);
+            s.poke_at = at;
         } else {
             throw py::type_error("Simulation() got an unexpected keyword argument '" + key + "'");
         }

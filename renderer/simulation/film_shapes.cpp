@@ -133,7 +133,7 @@ void FilmShapes::step(double dt, const FluidGrid& grid, const FluidParams& param
     }
     time_ += dt;
     const double now = height();
-    if (rising_ && now < height_last_ && !first_peak_) first_peak_ = time_ - dt;
+    if (rising_ && now < height_last_ && !first_peak_ && peak_since_release_) first_peak_ = time_ - dt;
     rising_ = now > height_last_;
     height_last_ = now;
     height_min_ = std::min(height_min_, now);
@@ -183,7 +183,7 @@ std::vector<double> FilmShapes::state() const {
     return out;
 }
 
-void FilmShapes::setState(const std::vector<double>& state) {
+void FilmShapes::setState(const std::vector<double>& state, bool resumed) {
     const size_t each = 2 * size_t(kShapeModes);
     if (state.size() != each * films_.size())
         throw std::invalid_argument("shape dynamics: a state of " + std::to_string(state.size()) + " numbers for " +
@@ -194,6 +194,7 @@ void FilmShapes::setState(const std::vector<double>& state) {
     height_min_ = height_max_ = height_last_ = height();
     rising_ = false;
     first_peak_.reset();
+    peak_since_release_ = !resumed; // a resumed run did not see the release
 }
 
 } // namespace bubble

@@ -40,7 +40,7 @@ public:
     // simulate's figures: the enclosed volumes at the start and now (m^3, all films), the first
     // film's radius (m), surface tension, n = 2 frequency by Lamb (Hz), and its height (extent
     // along y through its centre, m) now, its least and greatest since the start and when it
-    // first peaked (s since the start or the resumed state; null: not yet), half a period from a squash.
+    // first peaked (s since the start; null: not yet, or a resumed run), half a period from a squash.
     // With the volume `grid`'s surface (the flow's cells) encloses, all films (m^3).
     nlohmann::json figures(const FluidGrid& grid) const;
     // The films (filmPhysics's order) and the highest degree each one's cage lets move (below 2:
@@ -49,7 +49,8 @@ public:
     int degree(size_t film) const { return films_[film].dynamics.degree(); }
     // Every film's state, for checkpoints, and back (std::invalid_argument on a wrong size).
     std::vector<double> state() const;
-    void setState(const std::vector<double>& state);
+    // `resumed`: a checkpoint's, whose release this run did not see (its first peak stays null).
+    void setState(const std::vector<double>& state, bool resumed = true);
 
 private:
     struct Film {
@@ -65,6 +66,7 @@ private:
     double time_ = 0, height_min_ = 0, height_max_ = 0, height_last_ = 0;
     bool rising_ = false;
     std::optional<double> first_peak_;
+    bool peak_since_release_ = true;
 };
 
 } // namespace bubble

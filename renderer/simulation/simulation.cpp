@@ -540,7 +540,7 @@ void Simulation::setPhysics(const FluidParams& params, const BurstParams& burst)
 
 void Simulation::reset() {
     if (shapes_) { // the shape as it started (squashed or poked as asked)
-        shapes_->setState(shape_start_);
+        shapes_->setState(shape_start_, false);
         moveSurface(shapes_->cage(surface_.limit.cagePositions()));
     } else if (animation_) {
         moveSurface(cageAt(0.0));

@@ -201,3 +201,16 @@ def test_an_animated_scene_plays_and_its_film_thins_as_it_stretches(tmp_path):
         bubble.Simulation(str(scene), resolution=16, cpu=True, animation="wobble")
     with pytest.raises(TypeError, match="animation must be"):
         bubble.Simulation(str(scene), resolution=16, cpu=True, animation=2.5)
+
+
+def test_a_poked_shape_moves_and_a_poke_needs_shape_dynamics():
+    s = bubble.Simulation(BUBBLE, resolution=16, cpu=True, shape_dynamics=True, poke=(0, 1, 0, 0.5))
+    s.step(4)
+    stats = s.stats()
+    assert stats["shape_height_min_m"] < stats["shape_height_max_m"]
+    with pytest.raises(ValueError, match="needs --shape-dynamics on|shape_dynamics"):
+        bubble.Simulation(BUBBLE, resolution=16, cpu=True, poke=(0, 1, 0, 0.5))
+    with pytest.raises(ValueError, match="poke"):
+        bubble.Simulation(BUBBLE, resolution=16, cpu=True, shape_dynamics=True, poke=(0, 1, 0, 50))
+    with pytest.raises(TypeError, match="poke must be"):
+        bubble.Simulation(BUBBLE, resolution=16, cpu=True, shape_dynamics=True, poke="here")
