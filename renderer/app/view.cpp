@@ -192,7 +192,7 @@ int runView(const Arguments& arguments) {
     settings.whole_hdr = false; // only the display image is shown
     const std::string environment = applyEnvironment(args, scene_settings, settings);
     BubbleRenderer& renderer = sim.renderer(swapchain.format(), settings, environment);
-    OrbitCamera camera = sceneCamera(scene_settings, renderer.vertices());
+    OrbitCamera camera = sceneCamera(scene_settings, sim.framed(renderer.vertices()));
     glm::vec3 centre;
     float radius; // sizes the stirring splat
     boundingSphere(renderer.vertices(), centre, radius);

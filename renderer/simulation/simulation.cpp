@@ -445,8 +445,38 @@ void Simulation::draw(const OrbitCamera& camera, const vk::OffscreenTarget& targ
     });
 }
 
+std::vector<glm::vec3> Simulation::framed(std::vector<glm::vec3> points) const {
+    auto sphere = [](const std::vector<glm::vec3>& p) {
+        glm::vec3 centre;
+        float radius;
+        boundingSphere(p, centre, radius);
+        return std::pair{centre, radius};
+    };
+    if (animation_ && !points.empty()) {
+        // Every pose the animation takes, its cage drawn in about its centre as far as the
+        // surface now lies inside the cage now (a cage encloses its limit surface, loosely).
+        auto cageSphere = [&](const std::vector<glm::dvec3>& cage) {
+            std::vector<glm::vec3> p;
+            for (const glm::dvec3& c : cage) p.push_back(glm::vec3(c));
+            return std::pair{p, sphere(p)};
+        };
+        const float inside = sphere(points).second / std::max(cageSphere(surface_.limit.cagePositions()).second.second, 1e-6f);
+        const double duration = surface_.rig->animations()[*animation_].duration;
+        for (int k = 0; k <= 16; ++k) {
+            const auto [pose, bound] = cageSphere(cageAt(duration * k / 16.0));
+            for (const glm::vec3& p : pose) points.push_back(bound.first + inside * (p - bound.first));
+        }
+    } else if (auto squash = settings_.values.find("squash"); shapes_ && squash != settings_.values.end() && !points.empty()) {
+        // A squash by F rings out to about 2 - F the other way: room for it about the centre.
+        const glm::vec3 centre = sphere(points).first;
+        const float room = 1.0f + float(std::abs(1.0 - squash->second));
+        for (size_t i = 0, n = points.size(); i < n; ++i) points.push_back(centre + room * (points[i] - centre));
+    }
+    return points;
+}
+
 OrbitCamera Simulation::camera(float aspect) {
-    OrbitCamera camera = sceneCamera(scene_file_.settings, renderer().vertices());
+    OrbitCamera camera = sceneCamera(scene_file_.settings, framed(renderer().vertices()));
     if (!scene_file_.settings.camera && aspect < 1.0f) camera.fov_y /= aspect; // portrait: keep the bubble in frame
     return camera;
 }
@@ -491,7 +521,7 @@ const FilmMesh& Simulation::exportMesh(uint32_t tessellation) {
 
 FilmExportView Simulation::exportView() {
     FilmExportView view;
-    const OrbitCamera camera = sceneCamera(scene_file_.settings, exportMesh().positions);
+    const OrbitCamera camera = sceneCamera(scene_file_.settings, framed(exportMesh().positions));
     view.camera_position = camera.position();
     view.camera_forward = glm::normalize(camera.target - camera.position());
     view.yfov = camera.fov_y;

@@ -205,7 +205,11 @@ public:
     // The film as it is now (or bursting) drawn with `camera` into `target`; with `droplets`, the
     // burst's droplets too; `for_readback` leaves the colour image ready to be read back.
     void draw(const OrbitCamera& camera, const vk::OffscreenTarget& target, bool droplets = true, bool for_readback = true);
-    // The scene's camera for an image of `aspect` (width / height): the file's, or one framing the bubble.
+    // `points` of the surface now, with what a moving surface will reach: an animation's every
+    // pose, a squashed shape's ringing out the other way. What the scene's camera frames.
+    std::vector<glm::vec3> framed(std::vector<glm::vec3> points) const;
+    // The scene's camera for an image of `aspect` (width / height): the file's, or one framing the
+    // bubble (framed: as far as it moves).
     OrbitCamera camera(float aspect);
     // An image of the film with the scene's camera: the tone-mapped display RGBA, linear (a PNG
     // applies the sRGB curve; alpha the coverage), row-major from the top-left; or written to a
