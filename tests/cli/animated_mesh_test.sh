@@ -75,12 +75,13 @@ PY
 expect 0 "wrote 2 frames" -- "$BUBBLE" render "$SCRATCH/stretch.gltf" --resolution 16 --frames 2 --steps-per-frame 60 --prewarm 0 --size 96x64 --background none --out "$SCRATCH/render_%d.png"
 coverage() { oiiotool "$1" --printstats 2>&1 | awk '/Stats Avg/ { print $6 }'; }
 check "the rendered film stretches with its surface" python3 -c "import sys; a, b = map(float, sys.argv[1:]); sys.exit(0 if b > 1.3 * a else 1)" "$(coverage "$SCRATCH/render_0.png")" "$(coverage "$SCRATCH/render_1.png")"
-# view (under Xvfb where there is one): the film's coverage after a second grows with the pose.
+# view (under Xvfb where there is one): the film's coverage after a second (60 frames of a
+# step) grows with the pose, against its first frame under the same framing.
 if command -v xvfb-run >/dev/null; then
-    for a in stretch none; do
-        expect 0 "saved" -- xvfb-run -a -s "-screen 0 640x480x24" "$BUBBLE" view "$SCRATCH/stretch.gltf" --animation "$a" --resolution 16 --frames 60 --size 160x120 --background none --screenshot "$SCRATCH/view_$a.png"
+    for frames in 60 1; do
+        expect 0 "saved" -- xvfb-run -a -s "-screen 0 640x480x24" "$BUBBLE" view "$SCRATCH/stretch.gltf" --resolution 16 --frames "$frames" --size 160x120 --background none --screenshot "$SCRATCH/view_$frames.png"
     done
-    check "the viewer plays the animation" python3 -c "import sys; a, b = map(float, sys.argv[1:]); sys.exit(0 if a > 1.3 * b else 1)" "$(coverage "$SCRATCH/view_stretch.png")" "$(coverage "$SCRATCH/view_none.png")"
+    check "the viewer plays the animation" python3 -c "import sys; a, b = map(float, sys.argv[1:]); sys.exit(0 if a > 1.3 * b else 1)" "$(coverage "$SCRATCH/view_60.png")" "$(coverage "$SCRATCH/view_1.png")"
 fi
 # export: each frame its own mesh, as tall as the pose at its time.
 expect 0 '"frames": 2' -- "$BUBBLE" export "$SCRATCH/stretch.gltf" --resolution 16 --frames 2 --steps-per-frame 60 --prewarm 0 --tessellation 4 --out "$SCRATCH/frame_%d.glb"
