@@ -27,10 +27,10 @@ const CommandSpec kExportSpec{
     "[SCENE] --out PATTERN.glb [options]",
     "Simulate the film as `render` does and write each frame as a glTF binary: the limit surface\n"
     "tessellated (welded across patch edges, normals, one UV set into a patch atlas; each frame\n"
-    "its own mesh where an animation moves it), a material with KHR_materials_iridescence whose\n"
-    "thickness texture is the film, see-through (KHR_materials_transmission, thin-walled\n"
-    "KHR_materials_volume), and the scene's camera and sun. Blender (4.2+), three.js, Babylon.js\n"
-    "and Filament read it. Prints a JSON summary.",
+    "its own mesh where an animation or shape dynamics moves it), a material with\n"
+    "KHR_materials_iridescence whose thickness texture is the film, see-through\n"
+    "(KHR_materials_transmission, thin-walled KHR_materials_volume), and the scene's camera and\n"
+    "sun. Blender (4.2+), three.js, Babylon.js and Filament read it. Prints a JSON summary.",
     withOptions(withOptions(frameSequenceOptions(), physicsOptions()), {
         {"--out", "PATTERN.glb", "output file per frame; %04d takes the frame number (default out/film_%04d.glb)"},
         {"--tessellation", "N", "quads per patch side of the exported mesh (default 16)"},
