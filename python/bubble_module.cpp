@@ -38,6 +38,27 @@ double numberArgument(const std::string& key, const py::handle& value) {
     return value.cast<double>();
 }
 
+// `value` as a sequence of `count` items: a TypeError naming what it must be (`items`) for a
+// string or anything else, a ValueError naming what it needs (`needs`) for another length.
+std::vector<py::object> sequenceArgument(const std::string& key, const py::handle& value, size_t count, const std::string& items,
+                                         const std::string& needs) {
+    if (py::isinstance<py::str>(value) || !py::isinstance<py::sequence>(value))
+        throw py::type_error(key + " must be a sequence of " + items);
+    auto sequence = value.cast<std::vector<py::object>>();
+    if (sequence.size() != count) throw py::value_error(key + ": needs " + needs);
+    return sequence;
+}
+
+// The first three of `items` as a world point, each coordinate within `range_key`'s range.
+glm::dvec3 pointArgument(const std::string& key, const std::vector<py::object>& items, const char* range_key) {
+    glm::dvec3 at;
+    for (int k = 0; k < 3; ++k) {
+        at[k] = numberArgument(key, items[size_t(k)]);
+        if (const std::string problem = settingProblem(settingRange(range_key), at[k]); !problem.empty()) throw SettingError(key, at[k], problem);
+    }
+    return at;
+}
+
 SimulationSettings settingsFromKeywords(const std::string& scene, const py::kwargs& kwargs) {
     SimulationSettings s;
     s.scene = scene;
@@ -86,28 +107,11 @@ SimulationSettings settingsFromKeywords(const std::string& scene, const py::kwar
             s.device.device = py::str(value);
             s.device.device_source = "device";
         } else if (key == "burst_at") {
-            if (py::isinstance<py::str>(value) || !py::isinstance<py::sequence>(value))
-                throw py::type_error("burst_at must be a sequence of three numbers (x, y, z)");
-            const auto point = value.cast<std::vector<py::object>>();
-            if (point.size() != 3) throw py::value_error("burst_at: needs three coordinates (x, y, z), world coordinates");
-            glm::dvec3 at;
-            for (int k = 0; k < 3; ++k) {
-                at[k] = numberArgument("burst_at", point[size_t(k)]);
-                if (const std::string problem = settingProblem(settingRange("burst_at"), at[k]); !problem.empty())
-                    throw SettingError("burst_at", at[k], problem);
-            }
-            s.burst_at = at;
+            const auto point = sequenceArgument(key, value, 3, "three numbers (x, y, z)", "three coordinates (x, y, z), world coordinates");
+            s.burst_at = pointArgument(key, point, "burst_at");
         } else if (key == "poke") { // as --poke: (x, y, z, speed)
-            if (py::isinstance<py::str>(value) || !py::isinstance<py::sequence>(value))
-                throw py::type_error("poke must be a sequence of four numbers (x, y, z, speed)");
-            const auto poke = value.cast<std::vector<py::object>>();
-            if (poke.size() != 4) throw py::value_error("poke: needs (x, y, z, speed): a world point and a speed in m/s");
-            glm::dvec3 at;
-            for (int k = 0; k < 3; ++k) {
-                at[k] = numberArgument("poke", poke[size_t(k)]);
-                if (const std::string problem = settingProblem(settingRange("poke_at"), at[k]); !problem.empty())
-                    throw SettingError("poke", at[k], problem);
-            }
+            const auto poke = sequenceArgument(key, value, 4, "four numbers (x, y, z, speed)", "(x, y, z, speed): a world point and a speed in m/s");
+            const glm::dvec3 at = pointArgument(key, poke, "poke_at");
             s.poke_speed = numberArgument("poke", poke[3]);
             if (const std::string problem = settingProblem(settingRange("poke_speed"), s.poke_speed); !problem.empty())
                 throw SettingError("poke", s.poke_speed, "its speed " + problem);

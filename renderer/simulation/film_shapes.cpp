@@ -50,6 +50,10 @@ double filmSurfaceTension(const FluidGrid& grid, const FluidParams& params, cons
     return area > 0 ? tension / area : kWaterSurfaceTension;
 }
 
+std::string filmLabel(const SubdivisionSurface& surface, size_t film) {
+    return film < surface.films.size() && !surface.films[film].name.empty() ? "film '" + surface.films[film].name + "'" : "the film";
+}
+
 FilmShapes::FilmShapes(const SubdivisionSurface& surface, const FluidGrid& grid, const FluidParams& params, const std::string& name)
     : metres_per_unit_(params.metres_per_unit) {
     ranges_ = filmPhysics(params, grid.patches);
@@ -61,7 +65,7 @@ FilmShapes::FilmShapes(const SubdivisionSurface& surface, const FluidGrid& grid,
             for (uint32_t v : surface.limit.quads()[p]) vertices.push_back(v);
             for (const PatchEdge& e : surface.atlas.edges[p]) boundary_edges += e.boundary() ? 1 : 0;
         }
-        const std::string film = f < surface.films.size() && !surface.films[f].name.empty() ? "film '" + surface.films[f].name + "'" : "the film";
+        const std::string film = filmLabel(surface, f);
         if (boundary_edges > 0)
             throw InputError(name + ": shape dynamics: " + film + " is open (" + std::to_string(boundary_edges) +
                              " boundary edges): only a closed bubble encloses the air that holds its shape; run it without shape dynamics");

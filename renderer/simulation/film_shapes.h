@@ -24,6 +24,9 @@ inline constexpr double kSoapFilmSurfaceTension = 0.025; // N/m
 // sigma_a - RT G (one face, N/m), or kSoapFilmSurfaceTension for Stam's model.
 double filmSurfaceTension(const FluidGrid& grid, const FluidParams& params, const FluidState& state, uint32_t first, uint32_t end);
 
+// How messages name film `film` of `surface`: "film 'NAME'", or "the film" where it has no name.
+std::string filmLabel(const SubdivisionSurface& surface, size_t film);
+
 class FilmShapes {
 public:
     // Every film of `surface` (filmPhysics's patch ranges); InputError naming the scene `name`

@@ -36,7 +36,6 @@ Simulation::Simulation(SimulationSettings settings, std::shared_ptr<vk::Context>
       animation_(chooseAnimation(scene_file_.soup.rig.get(), settings_.animation, settings_.scene)), surface_(posedSurface()),
       grid_(checkedGrid()) {
     params_.films = sceneFilmOverrides(scene_file_.settings, surface_, settings_.scene);
-    grid_.moving = animation_.has_value();
     start_geometry_ = bubble::checkpointInfo(grid_, params_);
     if (resolveShapeDynamics(settings_, scene_file_.settings)) {
         // What turned it on: the client's setting, or the scene's key.
@@ -48,18 +47,16 @@ Simulation::Simulation(SimulationSettings settings, std::shared_ptr<vk::Context>
         // The shape moves by itself, from a squash or a poke if asked: the film starts on its first shape.
         shapes_ = std::make_unique<FilmShapes>(surface_, grid_, params_, settings_.scene);
         for (size_t f = 0; f < shapes_->count(); ++f)
-            if (shapes_->degree(f) < 2) {
-                const std::string film = f < surface_.films.size() && !surface_.films[f].name.empty() ? "film '" + surface_.films[f].name + "'" : "the film";
-                settings_.warning(shape_dynamics + ": " + film + "'s cage has too few control points to hold any " +
+            if (shapes_->degree(f) < 2)
+                settings_.warning(shape_dynamics + ": " + filmLabel(surface_, f) + "'s cage has too few control points to hold any " +
                                   "deformation (a squash needs at least 9; subdivide its mesh once): its shape moves only as a whole");
-            }
         if (auto it = settings_.values.find("squash"); it != settings_.values.end()) shapes_->squash(it->second);
         if (settings_.poke_at) shapes_->poke(*settings_.poke_at, settings_.poke_speed);
         surface_.limit.setCagePositions(shapes_->cage(surface_.limit.cagePositions()));
         rebuildFluidGeometry(grid_, surface_);
-        grid_.moving = true;
         shape_start_ = shapes_->state();
     }
+    grid_.moving = surfaceMoves();
     start_ = initialFluidState(grid_, params_);
     if (settings_.cpu) {
         if (context) throw std::invalid_argument("Simulation: the CPU reference runs on no device");
@@ -137,13 +134,17 @@ StepReport Simulation::flowStep(const StepInput& input) {
     if (report.pressure_cycles >= params_.max_pressure_cycles && report.residual > params_.residual) ++capped_steps_;
     ++flow_steps_;
     if (burst_) {
-        if (gpu_burst_) gpu_burst_->setFilm(gpu_->currentState());
-        else host_film_ = solver_->state().cells;
-        burst_->afterFlowStep(start_.time + double(flow_steps_) * params_.dt, [this] { return solver_->state().cells; });
+        handFilmToBurst();
+        burst_->afterFlowStep(flowClock(), filmCells());
     }
     guard_->afterStep(*solver_, report, totalSteps(), bursting()); // a diverged film "ruptures"
     moveSurfaceOn(1);
     return report;
+}
+
+void Simulation::handFilmToBurst() {
+    if (gpu_burst_) gpu_burst_->setFilm(gpu_->currentState());
+    else host_film_ = solver_->state().cells;
 }
 
 void Simulation::advanceBurst(double seconds) {
@@ -175,8 +176,7 @@ void Simulation::reshape(const std::vector<glm::dvec3>& cage, FluidState state) 
     carryFilm(grid_, before, state.cells);
     state.coarse_film_coefficients.clear(); // restricted from the old geometry's operator
     solver_->setState(state);               // its ghosts filled
-    if (gpu_burst_) gpu_burst_->setFilm(gpu_->currentState());
-    else host_film_ = solver_->state().cells;
+    handFilmToBurst();
     reshape_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
 }
 
@@ -204,7 +204,7 @@ std::optional<double> Simulation::burstStart() const {
 bool Simulation::gone() const { return burst_ && burst_->gone(); }
 
 double Simulation::time() const {
-    return timeAfterFlow(start_.time + double(flow_steps_) * params_.dt); // the solver's clock, without reading its state back
+    return timeAfterFlow(flowClock()); // the solver's clock, without reading its state back
 }
 
 double Simulation::timeAfterFlow(double flow_time) const {
@@ -455,16 +455,13 @@ std::vector<glm::vec3> Simulation::framed(std::vector<glm::vec3> points) const {
     if (animation_ && !points.empty()) {
         // Every pose the animation takes, its cage drawn in about its centre as far as the
         // surface now lies inside the cage now (a cage encloses its limit surface, loosely).
-        auto cageSphere = [&](const std::vector<glm::dvec3>& cage) {
-            std::vector<glm::vec3> p;
-            for (const glm::dvec3& c : cage) p.push_back(glm::vec3(c));
-            return std::pair{p, sphere(p)};
-        };
-        const float inside = sphere(points).second / std::max(cageSphere(surface_.limit.cagePositions()).second.second, 1e-6f);
+        auto floats = [](const std::vector<glm::dvec3>& cage) { return std::vector<glm::vec3>(cage.begin(), cage.end()); };
+        const float inside = sphere(points).second / std::max(sphere(floats(surface_.limit.cagePositions())).second, 1e-6f);
         const double duration = surface_.rig->animations()[*animation_].duration;
         for (int k = 0; k <= 16; ++k) {
-            const auto [pose, bound] = cageSphere(cageAt(duration * k / 16.0));
-            for (const glm::vec3& p : pose) points.push_back(bound.first + inside * (p - bound.first));
+            const std::vector<glm::vec3> pose = floats(cageAt(duration * k / 16.0));
+            const glm::vec3 centre = sphere(pose).first;
+            for (const glm::vec3& p : pose) points.push_back(centre + inside * (p - centre));
         }
     } else if (auto squash = settings_.values.find("squash"); shapes_ && squash != settings_.values.end() && !points.empty()) {
         // A squash by F rings out to about 2 - F the other way: room for it about the centre.
@@ -621,8 +618,7 @@ std::optional<Simulation::FilmHit> Simulation::filmAt(glm::vec3 origin, glm::vec
 
 void Simulation::burstAt(glm::dvec3 world) {
     if (!burst_) throw std::logic_error("Simulation::burstAt: this simulation runs without the burst (SimulationSettings::burst)");
-    if (gpu_burst_) gpu_burst_->setFilm(gpu_->currentState()); // the seed pass reads the film as it is now
-    else host_film_ = solver_->state().cells;
+    handFilmToBurst(); // the seed pass reads the film as it is now
     burst_->poke(world, flowClock(), filmCells());
 }
 

@@ -241,6 +241,7 @@ private:
     double timeAfterFlow(double flow_time) const; // the simulated time, after the flow's time `flow_time`
     double flowClock() const { return start_.time + double(flow_steps_) * params_.dt; } // the flow's simulated time
     FilmBurst::FilmCells filmCells() { return [this] { return solver_->state().cells; }; }
+    void handFilmToBurst(); // the burst reads the film where the solver keeps it now
     void makeBurst(); // with the physics now
 
     SimulationSettings settings_;
